@@ -1,0 +1,21 @@
+# gran::analysis: kernels that take plain frames (gran::formats::Frame) and compute what the
+# paper measures. gran-analyze: the thin CLI over them.
+
+add_library(gran_analysis
+  src/block_average.cpp
+  src/frame_range.cpp
+)
+add_library(gran::analysis ALIAS gran_analysis)
+target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gran_analysis
+  PUBLIC gran::formats Eigen3::Eigen
+  PRIVATE PkgConfig::FFTW3 GSL::gsl gran::warnings gran::tuning)
+
+add_executable(gran-analyze
+  app/gran_analyze.cpp
+)
+target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
+
+install(TARGETS gran-analyze RUNTIME DESTINATION bin)
+install(PROGRAMS plot/gran-plot DESTINATION bin)
+install(DIRECTORY plot/gran_plot DESTINATION share/gran PATTERN __pycache__ EXCLUDE)

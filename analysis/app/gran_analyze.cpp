@@ -1,0 +1,41 @@
+// gran-analyze: analyses of gran trajectory files. Thin: every subcommand is registered from its
+// own file; main only maps exceptions to exit codes.
+
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "command.hpp"
+#include "gran/formats/error.hpp"
+#include "gran/formats/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace gran::analysis::app;
+  CLI::App app{
+      "gran-analyze: analyses of gran trajectory files (H5MD).\n"
+      "Units throughout: lengths in sigma (disk diameter), velocities in v0, time in sigma/v0,\n"
+      "temperature in m v0^2 (per degree of freedom)."};
+  app.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
+                                        gran::formats::git_commit + ")");
+  app.require_subcommand(1);
+
+  std::string subcommand = "gran-analyze";
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_ok : exit_usage;
+  } catch (const gran::formats::FormatError& e) {
+    for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
+    std::cerr << subcommand << ": error: " << e.what() << '\n';
+    return exit_bad_data;
+  } catch (const std::invalid_argument& e) {
+    for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
+    std::cerr << subcommand << ": error: " << e.what() << '\n';
+    return exit_usage;
+  } catch (const std::exception& e) {
+    for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
+    std::cerr << subcommand << ": internal error: " << e.what() << '\n';
+    return exit_internal_error;
+  }
+  return exit_ok;
+}

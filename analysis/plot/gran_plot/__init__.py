@@ -1,0 +1,1 @@
+"""Figure modules for gran-plot: each exposes main(argv) -> exit code."""

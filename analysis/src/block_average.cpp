@@ -1,0 +1,81 @@
+#include "gran/analysis/block_average.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace gran::analysis {
+namespace {
+
+void check_blocks(std::size_t samples, std::size_t blocks) {
+  if (blocks < 1) throw std::invalid_argument("block average: need at least one block");
+  if (samples < blocks) {
+    throw std::invalid_argument("block average: " + std::to_string(samples) +
+                                " samples cannot fill " + std::to_string(blocks) + " blocks");
+  }
+}
+
+MeanError mean_and_error(const std::vector<double>& block_values, double mean) {
+  MeanError result{mean, std::numeric_limits<double>::quiet_NaN(), block_values.size()};
+  const std::size_t m = block_values.size();
+  if (m < 2) return result;
+  double sum_sq = 0.0;
+  for (double v : block_values) sum_sq += (v - mean) * (v - mean);
+  result.error = std::sqrt(sum_sq / static_cast<double>(m * (m - 1)));
+  return result;
+}
+
+}  // namespace
+
+MeanError block_average(std::span<const double> values, std::size_t blocks) {
+  const std::size_t ones = values.size();
+  return block_ratio(values, std::vector<double>(ones, 1.0), blocks);
+}
+
+MeanError block_ratio(std::span<const double> numerator, std::span<const double> denominator,
+                      std::size_t blocks) {
+  if (numerator.size() != denominator.size()) {
+    throw std::invalid_argument("block ratio: numerator and denominator differ in length");
+  }
+  check_blocks(numerator.size(), blocks);
+  const std::size_t length = numerator.size() / blocks;
+  std::vector<double> ratios;
+  double total_num = 0.0;
+  double total_den = 0.0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double num = 0.0;
+    double den = 0.0;
+    for (std::size_t k = b * length; k < (b + 1) * length; ++k) {
+      num += numerator[k];
+      den += denominator[k];
+    }
+    ratios.push_back(num / den);
+    total_num += num;
+    total_den += den;
+  }
+  return mean_and_error(ratios, total_num / total_den);
+}
+
+std::vector<MeanError> block_average_bins(const std::vector<std::vector<double>>& per_frame,
+                                          std::size_t blocks) {
+  check_blocks(per_frame.size(), blocks);
+  const std::size_t bins = per_frame.front().size();
+  const std::size_t length = per_frame.size() / blocks;
+  std::vector<MeanError> result(bins);
+  std::vector<double> block_means;
+  for (std::size_t bin = 0; bin < bins; ++bin) {
+    block_means.clear();
+    double total = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      double sum = 0.0;
+      for (std::size_t k = b * length; k < (b + 1) * length; ++k) sum += per_frame[k][bin];
+      block_means.push_back(sum / static_cast<double>(length));
+      total += block_means.back();
+    }
+    result[bin] = mean_and_error(block_means, total / static_cast<double>(blocks));
+  }
+  return result;
+}
+
+}  // namespace gran::analysis

@@ -1,0 +1,1 @@
+# gran::sim and gran-sim: the event-driven engine (issue 3).

@@ -1,0 +1,7 @@
+include(GoogleTest)
+
+# Python checks (MDAnalysis, h5py) run with ${GRAN_PYTHON}, set at the top level.
+
+add_subdirectory(formats)
+add_subdirectory(sim)
+add_subdirectory(analysis)
