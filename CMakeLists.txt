@@ -24,6 +24,10 @@ find_package(GSL REQUIRED)
 # Debian's interpreter: it sees python3-mdanalysis, -h5py, -numpy and -matplotlib.
 set(GRAN_PYTHON /usr/bin/python3 CACHE FILEPATH "Python used by gran-plot and the Python tests")
 
+# All programs land in <build>/bin (gran-sim, gran-analyze, and links to the Python tools).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(analysis)

@@ -19,3 +19,7 @@ target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::war
 install(TARGETS gran-analyze RUNTIME DESTINATION bin)
 install(PROGRAMS plot/gran-plot DESTINATION bin)
 install(DIRECTORY plot/gran_plot DESTINATION share/gran PATTERN __pycache__ EXCLUDE)
+# Links in <build>/bin so the build tree works like an install (the scripts find their Python
+# packages through the link target).
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/plot/gran-plot ${PROJECT_BINARY_DIR}/bin/gran-plot
+  SYMBOLIC)
