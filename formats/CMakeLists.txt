@@ -1,10 +1,21 @@
+# gran::formats: H5MD trajectory writer and reader, result writer, schema validation.
 configure_file(include/gran/formats/version.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/gran/formats/version.hpp @ONLY)
 
-# Headers only until the H5MD writer/reader sources land (issue 2).
-add_library(gran_formats INTERFACE)
+add_library(gran_formats
+  src/hdf5_io.cpp
+  src/parameters_io.cpp
+  src/result_writer.cpp
+  src/schema_version.cpp
+  src/trajectory_reader.cpp
+  src/trajectory_writer.cpp
+)
 add_library(gran::formats ALIAS gran_formats)
-target_include_directories(gran_formats INTERFACE
+target_include_directories(gran_formats PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(gran_formats INTERFACE Eigen3::Eigen)
+target_include_directories(gran_formats SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(gran_formats PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(gran_formats
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${HDF5_C_LIBRARIES} gran::warnings gran::tuning)

@@ -1,0 +1,526 @@
+#include "hdf5_io.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <system_error>
+
+namespace gran::formats::detail {
+
+void silence_hdf5_errors() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+std::string file_name_of(hid_t object) {
+  const ssize_t size = H5Fget_name(object, nullptr, 0);
+  if (size <= 0) return "<unknown file>";
+  std::string name(static_cast<std::size_t>(size) + 1, '\0');
+  H5Fget_name(object, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(size));
+  return name;
+}
+
+std::string path_of(hid_t object) {
+  const ssize_t size = H5Iget_name(object, nullptr, 0);
+  if (size <= 0) return "/";
+  std::string name(static_cast<std::size_t>(size) + 1, '\0');
+  H5Iget_name(object, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(size));
+  return name;
+}
+
+void fail(hid_t object, const std::string& what) {
+  throw FormatError(file_name_of(object), path_of(object), what);
+}
+
+void fail(hid_t object, const std::string& relative, const std::string& what) {
+  throw FormatError(file_name_of(object), join(path_of(object), relative), what);
+}
+
+std::string join(const std::string& base, const std::string& name) {
+  if (name.empty()) return base;
+  if (name.front() == '@') return base + name;
+  if (name.front() == '/') return name;
+  if (base.empty() || base.back() == '/') return base + name;
+  return base + "/" + name;
+}
+
+Handle create_file(const std::filesystem::path& path) {
+  silence_hdf5_errors();
+  // Earliest file format on purpose: no superblock consistency flags that a killed writer would
+  // leave set (see data-schema/README.md, "Crash safety"). Creation-order tracking and virtual
+  // datasets still get the object-header versions they need.
+  Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
+  Handle file = file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  if (!file) {
+    throw FormatError(path.string(), "/",
+                      "expected a writable location, found that the file cannot be created");
+  }
+  return file;
+}
+
+Handle open_file(const std::filesystem::path& path, bool writable) {
+  silence_hdf5_errors();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw FormatError(path.string(), "/", "expected an existing file, found nothing");
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    throw FormatError(path.string(), "/", "expected an HDF5 file, found a directory");
+  }
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    throw FormatError(path.string(), "/",
+                      "expected an HDF5 file, found no HDF5 signature (not an HDF5 file)");
+  }
+  Handle file =
+      file_handle(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!file) {
+    throw FormatError(path.string(), "/",
+                      std::string("expected a readable HDF5 file, found one HDF5 cannot open "
+                                  "(truncated, damaged") +
+                          (writable ? ", read-only or locked by another writer)" : ")"));
+  }
+  return file;
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  if (path.empty() || path == "/") return true;
+  std::string prefix;
+  std::size_t start = 0;
+  if (path.front() == '/') {
+    prefix = "/";
+    start = 1;
+  }
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    if (end > start) {
+      prefix += path.substr(start, end - start);
+      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      prefix += "/";
+    }
+    start = end + 1;
+  }
+  return true;
+}
+
+ObjectKind kind_of(hid_t loc, const std::string& path) {
+  if (!exists(loc, path)) return ObjectKind::none;
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(loc, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) {
+    return ObjectKind::none;
+  }
+  switch (info.type) {
+    case H5O_TYPE_GROUP:
+      return ObjectKind::group;
+    case H5O_TYPE_DATASET:
+      return ObjectKind::dataset;
+    default:
+      return ObjectKind::other;
+  }
+}
+
+namespace {
+std::string kind_name(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::none:
+      return "nothing";
+    case ObjectKind::group:
+      return "a group";
+    case ObjectKind::dataset:
+      return "a dataset";
+    case ObjectKind::other:
+      return "a named datatype";
+  }
+  return "something else";
+}
+}  // namespace
+
+Handle open_group(hid_t loc, const std::string& path) {
+  const ObjectKind kind = kind_of(loc, path);
+  if (kind != ObjectKind::group) fail(loc, path, "expected a group, found " + kind_name(kind));
+  Handle group = group_handle(H5Gopen2(loc, path.c_str(), H5P_DEFAULT));
+  if (!group) fail(loc, path, "expected a readable group, found one HDF5 cannot open");
+  return group;
+}
+
+Handle open_dataset(hid_t loc, const std::string& path) {
+  const ObjectKind kind = kind_of(loc, path);
+  if (kind != ObjectKind::dataset) {
+    fail(loc, path, "expected a dataset, found " + kind_name(kind));
+  }
+  Handle dataset = dataset_handle(H5Dopen2(loc, path.c_str(), H5P_DEFAULT));
+  if (!dataset) fail(loc, path, "expected a readable dataset, found one HDF5 cannot open");
+  return dataset;
+}
+
+namespace {
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+std::vector<std::string> children(hid_t group) {
+  std::vector<std::string> names;
+  H5_index_t index = H5_INDEX_NAME;
+  Handle gcpl = plist_handle(H5Gget_create_plist(group));
+  unsigned flags = 0;
+  if (gcpl && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
+      (flags & H5P_CRT_ORDER_INDEXED) != 0) {
+    index = H5_INDEX_CRT_ORDER;
+  }
+  hsize_t position = 0;
+  if (H5Literate(group, index, H5_ITER_INC, &position, collect_name, &names) < 0) {
+    names.clear();
+    position = 0;
+    if (H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &position, collect_name, &names) < 0) {
+      fail(group, "expected a group whose links can be listed, found an unreadable group");
+    }
+  }
+  return names;
+}
+
+std::vector<hsize_t> shape_of(hid_t dataset) {
+  Handle space = space_handle(H5Dget_space(dataset));
+  if (!space) fail(dataset, "expected a readable dataspace, found none");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail(dataset, "expected a simple dataspace, found another kind");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+H5T_class_t type_class_of(hid_t dataset) {
+  Handle type = type_handle(H5Dget_type(dataset));
+  return H5Tget_class(type.get());
+}
+
+std::size_t type_size_of(hid_t dataset) {
+  Handle type = type_handle(H5Dget_type(dataset));
+  return H5Tget_size(type.get());
+}
+
+std::string describe_type(hid_t dataset) {
+  Handle type = type_handle(H5Dget_type(dataset));
+  const std::size_t bits = 8 * H5Tget_size(type.get());
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT:
+      return "float" + std::to_string(bits);
+    case H5T_INTEGER:
+      return (H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+    case H5T_STRING:
+      return "string";
+    case H5T_COMPOUND:
+      return "compound";
+    case H5T_ENUM:
+      return "enum";
+    default:
+      return "another type";
+  }
+}
+
+std::string describe_shape(const std::vector<hsize_t>& shape) {
+  if (shape.empty()) return "scalar";
+  std::string text;
+  for (const hsize_t d : shape) {
+    text += '[';
+    text += std::to_string(d);
+    text += ']';
+  }
+  return text;
+}
+
+void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void* buffer) {
+  if (count == 0) return;
+  const std::vector<hsize_t> dims = shape_of(dataset);
+  if (dims.empty() || first + count > dims[0]) {
+    fail(dataset, "expected at least " + std::to_string(first + count) + " rows, found " +
+                      (dims.empty() ? std::string("a scalar") : std::to_string(dims[0])));
+  }
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = first;
+  block[0] = count;
+  Handle file_space = space_handle(H5Dget_space(dataset));
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
+                      nullptr);
+  Handle mem_space =
+      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  if (H5Dread(dataset, memtype, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer) < 0) {
+    fail(dataset, "expected readable rows " + std::to_string(first) + ".." +
+                      std::to_string(first + count - 1) +
+                      ", found data HDF5 cannot read or convert (damaged file or wrong type)");
+  }
+}
+
+void read_all(hid_t dataset, hid_t memtype, void* buffer) {
+  if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) {
+    fail(dataset, "expected readable numeric data, found data HDF5 cannot read or convert (" +
+                      describe_type(dataset) + ")");
+  }
+}
+
+namespace {
+std::size_t element_count(hid_t dataset) {
+  std::size_t n = 1;
+  for (const hsize_t d : shape_of(dataset)) n *= static_cast<std::size_t>(d);
+  return n;
+}
+
+void require_numeric(hid_t dataset) {
+  const H5T_class_t cls = type_class_of(dataset);
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER) {
+    fail(dataset, "expected a numeric dataset, found " + describe_type(dataset));
+  }
+}
+}  // namespace
+
+std::vector<double> read_doubles(hid_t dataset) {
+  require_numeric(dataset);
+  std::vector<double> values(element_count(dataset));
+  if (!values.empty()) read_all(dataset, H5T_NATIVE_DOUBLE, values.data());
+  return values;
+}
+
+std::vector<std::int64_t> read_int64s(hid_t dataset) {
+  require_numeric(dataset);
+  std::vector<std::int64_t> values(element_count(dataset));
+  if (!values.empty()) read_all(dataset, H5T_NATIVE_INT64, values.data());
+  return values;
+}
+
+bool has_attribute(hid_t object, const std::string& name) {
+  return H5Aexists(object, name.c_str()) > 0;
+}
+
+H5T_class_t attribute_class(hid_t object, const std::string& name) {
+  if (!has_attribute(object, name)) return H5T_NO_CLASS;
+  Handle attr = attribute_handle(H5Aopen(object, name.c_str(), H5P_DEFAULT));
+  Handle type = type_handle(H5Aget_type(attr.get()));
+  return H5Tget_class(type.get());
+}
+
+namespace {
+// Reads every element of a string attribute, fixed or variable length.
+std::vector<std::string> read_strings(hid_t object, const std::string& name) {
+  Handle attr = attribute_handle(H5Aopen(object, name.c_str(), H5P_DEFAULT));
+  if (!attr) fail(object, "@" + name, "expected a readable attribute, found none");
+  Handle type = type_handle(H5Aget_type(attr.get()));
+  if (H5Tget_class(type.get()) != H5T_STRING) {
+    fail(object, "@" + name, "expected a string attribute, found another type");
+  }
+  Handle space = space_handle(H5Aget_space(attr.get()));
+  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  std::vector<std::string> result;
+  if (count <= 0) return result;
+  const auto n = static_cast<std::size_t>(count);
+  Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
+  H5Tset_cset(memtype.get(), H5Tget_cset(type.get()));
+  if (H5Tis_variable_str(type.get()) > 0) {
+    H5Tset_size(memtype.get(), H5T_VARIABLE);
+    std::vector<char*> buffer(n, nullptr);
+    if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) {
+      fail(object, "@" + name, "expected a readable string attribute, found unreadable data");
+    }
+    for (char* s : buffer) result.emplace_back(s != nullptr ? s : "");
+    H5Dvlen_reclaim(memtype.get(), space.get(), H5P_DEFAULT, buffer.data());
+  } else {
+    const std::size_t size = H5Tget_size(type.get());
+    H5Tset_size(memtype.get(), size);
+    H5Tset_strpad(memtype.get(), H5Tget_strpad(type.get()));
+    std::vector<char> buffer(n * size + 1, '\0');
+    if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) {
+      fail(object, "@" + name, "expected a readable string attribute, found unreadable data");
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      std::string s(buffer.data() + k * size, size);
+      s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+      while (!s.empty() && s.back() == ' ') s.pop_back();
+      result.push_back(std::move(s));
+    }
+  }
+  return result;
+}
+}  // namespace
+
+std::optional<std::string> read_string_attribute(hid_t object, const std::string& name) {
+  if (!has_attribute(object, name)) return std::nullopt;
+  std::vector<std::string> values = read_strings(object, name);
+  if (values.size() != 1) {
+    fail(object, "@" + name,
+         "expected one string, found " + std::to_string(values.size()) + " strings");
+  }
+  return values.front();
+}
+
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name) {
+  if (!has_attribute(object, name)) return {};
+  return read_strings(object, name);
+}
+
+std::vector<std::int64_t> read_int_array_attribute(hid_t object, const std::string& name) {
+  if (!has_attribute(object, name)) return {};
+  Handle attr = attribute_handle(H5Aopen(object, name.c_str(), H5P_DEFAULT));
+  Handle type = type_handle(H5Aget_type(attr.get()));
+  if (H5Tget_class(type.get()) != H5T_INTEGER) {
+    fail(object, "@" + name, "expected an integer attribute, found another type");
+  }
+  Handle space = space_handle(H5Aget_space(attr.get()));
+  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  std::vector<std::int64_t> values(static_cast<std::size_t>(std::max<hssize_t>(count, 0)));
+  if (!values.empty() && H5Aread(attr.get(), H5T_NATIVE_INT64, values.data()) < 0) {
+    fail(object, "@" + name, "expected a readable integer attribute, found unreadable data");
+  }
+  return values;
+}
+
+Handle vlen_string_type() {
+  Handle type = type_handle(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  return type;
+}
+
+namespace {
+void write_attribute(hid_t object, const std::string& name, hid_t file_type, hid_t memtype,
+                     hid_t space, const void* buffer) {
+  if (has_attribute(object, name)) H5Adelete(object, name.c_str());
+  Handle attr = attribute_handle(
+      H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr || H5Awrite(attr.get(), memtype, buffer) < 0) {
+    fail(object, "@" + name, "expected a writable attribute, found that HDF5 refused it");
+  }
+}
+}  // namespace
+
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value) {
+  Handle type = vlen_string_type();
+  Handle space = space_handle(H5Screate(H5S_SCALAR));
+  const char* data = value.c_str();
+  write_attribute(object, name, type.get(), type.get(), space.get(), &data);
+}
+
+void write_string_array_attribute(hid_t object, const std::string& name,
+                                  const std::vector<std::string>& values) {
+  Handle type = vlen_string_type();
+  const hsize_t n = values.size();
+  Handle space = space_handle(H5Screate_simple(1, &n, nullptr));
+  std::vector<const char*> data;
+  data.reserve(values.size());
+  for (const std::string& v : values) data.push_back(v.c_str());
+  write_attribute(object, name, type.get(), type.get(), space.get(), data.data());
+}
+
+void write_int_array_attribute(hid_t object, const std::string& name,
+                               const std::vector<std::int32_t>& values) {
+  const hsize_t n = values.size();
+  Handle space = space_handle(H5Screate_simple(1, &n, nullptr));
+  write_attribute(object, name, H5T_STD_I32LE, H5T_NATIVE_INT32, space.get(), values.data());
+}
+
+void write_int_attribute(hid_t object, const std::string& name, std::int64_t value) {
+  Handle space = space_handle(H5Screate(H5S_SCALAR));
+  write_attribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, space.get(), &value);
+}
+
+void write_double_attribute(hid_t object, const std::string& name, double value) {
+  Handle space = space_handle(H5Screate(H5S_SCALAR));
+  write_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, space.get(), &value);
+}
+
+namespace {
+Handle intermediate_lcpl() {
+  Handle lcpl = plist_handle(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  H5Pset_char_encoding(lcpl.get(), H5T_CSET_UTF8);
+  return lcpl;
+}
+}  // namespace
+
+Handle create_group(hid_t loc, const std::string& path, bool track_order) {
+  Handle lcpl = intermediate_lcpl();
+  Handle gcpl = plist_handle(H5Pcreate(H5P_GROUP_CREATE));
+  if (track_order) {
+    H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  }
+  Handle group = group_handle(H5Gcreate2(loc, path.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT));
+  if (!group) fail(loc, path, "expected to create a group, found that HDF5 refused it");
+  return group;
+}
+
+Handle create_series(hid_t loc, const std::string& path, const SeriesLayout& layout) {
+  std::vector<hsize_t> dims{0};
+  dims.insert(dims.end(), layout.row_shape.begin(), layout.row_shape.end());
+  std::vector<hsize_t> max_dims = dims;
+  max_dims[0] = H5S_UNLIMITED;
+  std::vector<hsize_t> chunk{std::max<hsize_t>(layout.chunk_rows, 1)};
+  const std::vector<hsize_t>& tail =
+      layout.chunk_tail.empty() ? layout.row_shape : layout.chunk_tail;
+  for (const hsize_t d : tail) chunk.push_back(std::max<hsize_t>(d, 1));
+  Handle space =
+      space_handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()));
+  Handle dcpl = plist_handle(H5Pcreate(H5P_DATASET_CREATE));
+  H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+  if (layout.compress) {
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), 4);
+  }
+  Handle lcpl = intermediate_lcpl();
+  Handle dataset = dataset_handle(H5Dcreate2(loc, path.c_str(), layout.file_type, space.get(),
+                                             lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  if (!dataset) fail(loc, path, "expected to create a dataset, found that HDF5 refused it");
+  return dataset;
+}
+
+void set_rows(hid_t dataset, hsize_t rows) {
+  std::vector<hsize_t> dims = shape_of(dataset);
+  dims[0] = rows;
+  if (H5Dset_extent(dataset, dims.data()) < 0) {
+    fail(dataset, "expected an extendible dataset, found that its extent cannot change");
+  }
+}
+
+void append_rows(hid_t dataset, hid_t memtype, const void* buffer, hsize_t count) {
+  if (count == 0) return;
+  std::vector<hsize_t> dims = shape_of(dataset);
+  const hsize_t first = dims[0];
+  dims[0] = first + count;
+  if (H5Dset_extent(dataset, dims.data()) < 0) {
+    fail(dataset, "expected an extendible dataset, found that its extent cannot change");
+  }
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = first;
+  block[0] = count;
+  Handle file_space = space_handle(H5Dget_space(dataset));
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
+                      nullptr);
+  Handle mem_space =
+      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  if (H5Dwrite(dataset, memtype, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer) < 0) {
+    fail(dataset, "expected to write rows, found that HDF5 refused (disk full or file closed?)");
+  }
+}
+
+void write_array(hid_t loc, const std::string& path, hid_t file_type, hid_t memtype,
+                 const std::vector<hsize_t>& shape, const void* buffer) {
+  Handle space = space_handle(
+      shape.empty() ? H5Screate(H5S_SCALAR)
+                    : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+  Handle lcpl = intermediate_lcpl();
+  Handle dataset = dataset_handle(
+      H5Dcreate2(loc, path.c_str(), file_type, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!dataset || H5Dwrite(dataset.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) {
+    fail(loc, path, "expected to write a dataset, found that HDF5 refused it");
+  }
+}
+
+void write_string_dataset(hid_t loc, const std::string& path, const std::string& value) {
+  Handle type = vlen_string_type();
+  const char* data = value.c_str();
+  write_array(loc, path, type.get(), type.get(), {}, &data);
+}
+
+}  // namespace gran::formats::detail

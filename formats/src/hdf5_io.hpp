@@ -1,0 +1,99 @@
+#pragma once
+// Private to gran::formats: the few HDF5 operations the writer, reader and validator share.
+// Every failure throws FormatError `file: /hdf5/path: ...`; HDF5's own error stack is silenced.
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gran/formats/error.hpp"
+#include "hdf5_handles.hpp"
+
+namespace gran::formats::detail {
+
+/// Turns off HDF5's automatic error-stack printing (once per process).
+void silence_hdf5_errors();
+
+/// The file name and HDF5 path of an open object, for messages.
+std::string file_name_of(hid_t object);
+std::string path_of(hid_t object);
+[[noreturn]] void fail(hid_t object, const std::string& what);
+[[noreturn]] void fail(hid_t object, const std::string& relative, const std::string& what);
+
+/// Joins an HDF5 path and a relative name.
+std::string join(const std::string& base, const std::string& name);
+
+// --- files -----------------------------------------------------------------------------------
+Handle create_file(const std::filesystem::path& path);
+/// Opens an existing HDF5 file; `display` names it in messages.
+Handle open_file(const std::filesystem::path& path, bool writable);
+
+// --- navigation ------------------------------------------------------------------------------
+/// True if every component of the relative (or absolute) `path` exists below `loc`.
+bool exists(hid_t loc, const std::string& path);
+enum class ObjectKind { none, group, dataset, other };
+ObjectKind kind_of(hid_t loc, const std::string& path);
+Handle open_group(hid_t loc, const std::string& path);
+Handle open_dataset(hid_t loc, const std::string& path);
+/// Child link names of a group, in creation order when the group tracks it, else by name.
+std::vector<std::string> children(hid_t group);
+
+// --- dataset shape and type --------------------------------------------------------------
+std::vector<hsize_t> shape_of(hid_t dataset);
+H5T_class_t type_class_of(hid_t dataset);
+std::size_t type_size_of(hid_t dataset);
+std::string describe_type(hid_t dataset);  ///< e.g. "float32", "int64", "string", "compound"
+std::string describe_shape(const std::vector<hsize_t>& shape);  ///< e.g. "[10][4][2]" or "scalar"
+
+/// Reads rows [first, first + count) along dimension 0 (all of the trailing dimensions),
+/// converting to `memtype`.
+void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void* buffer);
+void read_all(hid_t dataset, hid_t memtype, void* buffer);
+std::vector<double> read_doubles(hid_t dataset);
+std::vector<std::int64_t> read_int64s(hid_t dataset);
+
+// --- attributes ------------------------------------------------------------------------------
+bool has_attribute(hid_t object, const std::string& name);
+/// H5T_NO_CLASS if absent.
+H5T_class_t attribute_class(hid_t object, const std::string& name);
+/// A string attribute, fixed or variable length, scalar or a one-element array.
+std::optional<std::string> read_string_attribute(hid_t object, const std::string& name);
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name);
+std::vector<std::int64_t> read_int_array_attribute(hid_t object, const std::string& name);
+void write_string_attribute(hid_t object, const std::string& name, const std::string& value);
+void write_string_array_attribute(hid_t object, const std::string& name,
+                                  const std::vector<std::string>& values);
+void write_int_array_attribute(hid_t object, const std::string& name,
+                               const std::vector<std::int32_t>& values);
+void write_int_attribute(hid_t object, const std::string& name, std::int64_t value);
+void write_double_attribute(hid_t object, const std::string& name, double value);
+
+/// Variable-length UTF-8 string type (caller owns).
+Handle vlen_string_type();
+
+// --- writing ---------------------------------------------------------------------------------
+Handle create_group(hid_t loc, const std::string& path, bool track_order = false);
+
+struct SeriesLayout {
+  hid_t file_type;                  ///< e.g. H5T_IEEE_F64LE
+  std::vector<hsize_t> row_shape;   ///< trailing dimensions of one row, e.g. {N, 2}; {} for [F]
+  hsize_t chunk_rows;               ///< rows per chunk
+  std::vector<hsize_t> chunk_tail;  ///< chunk size of the trailing dims (defaults to row_shape)
+  bool compress;                    ///< deflate 4 + shuffle
+};
+/// Creates an extendible dataset [0][row_shape...] with unlimited first dimension.
+Handle create_series(hid_t loc, const std::string& path, const SeriesLayout& layout);
+/// Grows the dataset by `count` rows and writes them from `buffer` (in `memtype`).
+void append_rows(hid_t dataset, hid_t memtype, const void* buffer, hsize_t count);
+/// Sets the number of rows (shrinks or grows).
+void set_rows(hid_t dataset, hsize_t rows);
+/// Writes a fixed dataset with the given shape ({} = scalar).
+void write_array(hid_t loc, const std::string& path, hid_t file_type, hid_t memtype,
+                 const std::vector<hsize_t>& shape, const void* buffer);
+void write_string_dataset(hid_t loc, const std::string& path, const std::string& value);
+
+}  // namespace gran::formats::detail

@@ -1,0 +1,141 @@
+#include "parameters_io.hpp"
+
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "hdf5_io.hpp"
+
+namespace gran::formats::detail {
+
+void write_parameters(hid_t group, const Parameters& parameters) {
+  for (const auto& [key, value] : parameters) {
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, std::int64_t>) {
+            write_array(group, key, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, &v);
+          } else if constexpr (std::is_same_v<T, double>) {
+            write_array(group, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &v);
+          } else {
+            write_string_dataset(group, key, v);
+          }
+        },
+        value);
+  }
+}
+
+void write_parameter_attributes(hid_t object, const Parameters& parameters) {
+  for (const auto& [key, value] : parameters) {
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, std::int64_t>) {
+            write_int_attribute(object, key, v);
+          } else if constexpr (std::is_same_v<T, double>) {
+            write_double_attribute(object, key, v);
+          } else {
+            write_string_attribute(object, key, v);
+          }
+        },
+        value);
+  }
+}
+
+namespace {
+
+// Converts one scalar value (dataset or attribute) of `type` read through `read`.
+template <typename ReadFn>
+std::optional<ParameterValue> scalar_value(hid_t type, hssize_t count, ReadFn read) {
+  if (count != 1) return std::nullopt;
+  switch (H5Tget_class(type)) {
+    case H5T_INTEGER: {
+      std::int64_t v = 0;
+      if (!read(H5T_NATIVE_INT64, &v)) return std::nullopt;
+      return ParameterValue{v};
+    }
+    case H5T_FLOAT: {
+      double v = 0.0;
+      if (!read(H5T_NATIVE_DOUBLE, &v)) return std::nullopt;
+      return ParameterValue{v};
+    }
+    case H5T_STRING: {
+      Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
+      H5Tset_cset(memtype.get(), H5Tget_cset(type));
+      if (H5Tis_variable_str(type) > 0) {
+        H5Tset_size(memtype.get(), H5T_VARIABLE);
+        char* s = nullptr;
+        if (!read(memtype.get(), &s)) return std::nullopt;
+        std::string text = s != nullptr ? s : "";
+        H5free_memory(s);
+        return ParameterValue{text};
+      }
+      const std::size_t size = H5Tget_size(type);
+      H5Tset_size(memtype.get(), size);
+      std::vector<char> buffer(size + 1, '\0');
+      if (!read(memtype.get(), buffer.data())) return std::nullopt;
+      std::string text(buffer.data());
+      while (!text.empty() && text.back() == ' ') text.pop_back();
+      return ParameterValue{text};
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
+  H5O_info_t info;
+  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return;
+  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    Handle attr = attribute_handle(
+        H5Aopen_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+    if (!attr) continue;
+    const ssize_t size = H5Aget_name(attr.get(), 0, nullptr);
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(size, 0)) + 1, '\0');
+    H5Aget_name(attr.get(), name.size(), name.data());
+    name.resize(static_cast<std::size_t>(std::max<ssize_t>(size, 0)));
+    Handle type = type_handle(H5Aget_type(attr.get()));
+    Handle space = space_handle(H5Aget_space(attr.get()));
+    auto value = scalar_value(
+        type.get(), H5Sget_simple_extent_npoints(space.get()),
+        [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; });
+    if (value) out[prefix + name] = *value;
+  }
+}
+
+void read_group(hid_t group, const std::string& prefix, Parameters& out) {
+  read_attributes(group, prefix, out);
+  for (const std::string& name : children(group)) {
+    switch (kind_of(group, name)) {
+      case ObjectKind::group: {
+        Handle sub = open_group(group, name);
+        read_group(sub.get(), prefix + name + "/", out);
+        break;
+      }
+      case ObjectKind::dataset: {
+        Handle dataset = open_dataset(group, name);
+        Handle type = type_handle(H5Dget_type(dataset.get()));
+        Handle space = space_handle(H5Dget_space(dataset.get()));
+        auto value = scalar_value(type.get(), H5Sget_simple_extent_npoints(space.get()),
+                                  [&](hid_t memtype, void* buffer) {
+                                    return H5Dread(dataset.get(), memtype, H5S_ALL, H5S_ALL,
+                                                   H5P_DEFAULT, buffer) >= 0;
+                                  });
+        if (value) out[prefix + name] = *value;
+        break;
+      }
+      default:
+        break;
+    }
+  }
+}
+
+}  // namespace
+
+Parameters read_parameters(hid_t group) {
+  Parameters out;
+  read_group(group, "", out);
+  return out;
+}
+
+}  // namespace gran::formats::detail

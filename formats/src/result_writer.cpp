@@ -1,0 +1,198 @@
+// write_results: the one HDF5/CSV writer of analysis results (layout in result_writer.hpp and
+// data-schema/README.md, "Result files").
+
+#include "gran/formats/result_writer.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+
+#include "gran/formats/error.hpp"
+#include "gran/formats/validation.hpp"
+#include "gran/formats/version.hpp"
+#include "hdf5_io.hpp"
+#include "parameters_io.hpp"
+
+namespace gran::formats {
+
+using detail::Handle;
+
+namespace {
+
+std::string creator() {
+  return std::string("gran ") + software_version + " (" + git_commit + ")";
+}
+
+void check_tables(const std::filesystem::path& path, const ResultSet& results) {
+  std::set<std::string> names;
+  for (const ResultTable& table : results.tables) {
+    if (table.name.empty() || table.name.front() == '/' || table.name.back() == '/') {
+      throw std::invalid_argument(path.string() + ": result table name '" + table.name +
+                                  "' must be a non-empty relative path like run0/correlation");
+    }
+    if (!names.insert(table.name).second) {
+      throw std::invalid_argument(path.string() + ": result table '" + table.name +
+                                  "' appears twice");
+    }
+    std::set<std::string> columns;
+    for (const ResultColumn& column : table.columns) {
+      if (column.name.empty() || column.name.find_first_of("/,\n\"") != std::string::npos) {
+        throw std::invalid_argument(path.string() + ": /" + table.name + ": column name '" +
+                                    column.name + "' must be non-empty without / , \" or newline");
+      }
+      if (!columns.insert(column.name).second) {
+        throw std::invalid_argument(path.string() + ": /" + table.name + ": column '" +
+                                    column.name + "' appears twice");
+      }
+      if (column.values.size() != table.columns.front().values.size()) {
+        throw std::invalid_argument(
+            path.string() + ": /" + table.name + "/" + column.name + ": expected " +
+            std::to_string(table.columns.front().values.size()) + " values (as column " +
+            table.columns.front().name + "), found " + std::to_string(column.values.size()));
+      }
+    }
+  }
+}
+
+void write_hdf5(const std::filesystem::path& temporary, const std::filesystem::path& shown,
+                const ResultSet& results) {
+  Handle file = detail::create_file(temporary);
+  Handle root = detail::create_group(file.get(), "/gran_result");
+  detail::write_string_attribute(root.get(), "kind", results.kind);
+  detail::write_string_attribute(root.get(), "schema_version", schema_version());
+  detail::write_string_attribute(root.get(), "creator", creator());
+  Handle provenance = detail::create_group(root.get(), "provenance");
+  detail::write_parameters(provenance.get(), results.provenance);
+  for (const ResultTable& table : results.tables) {
+    Handle group = detail::create_group(file.get(), "/" + table.name, true);
+    detail::write_parameter_attributes(group.get(), table.attributes);
+    for (const ResultColumn& column : table.columns) {
+      const hsize_t n = column.values.size();
+      Handle space = detail::space_handle(H5Screate_simple(1, &n, nullptr));
+      Handle dcpl = detail::plist_handle(H5Pcreate(H5P_DATASET_CREATE));
+      Handle dataset =
+          detail::dataset_handle(H5Dcreate2(group.get(), column.name.c_str(), H5T_IEEE_F64LE,
+                                            space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+      if (!dataset || (n > 0 && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
+                                         H5P_DEFAULT, column.values.data()) < 0)) {
+        throw FormatError(shown.string(), "/" + table.name + "/" + column.name,
+                          "expected to write the column, found that HDF5 refused it");
+      }
+      detail::write_string_attribute(dataset.get(), "unit", column.unit);
+      detail::write_string_attribute(dataset.get(), "description", column.meaning);
+    }
+  }
+  if (!file.reset()) {
+    throw FormatError(shown.string(), "/", "expected to close the file, found an HDF5 error");
+  }
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+std::string value_text(const ParameterValue& value) {
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value)) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", *d);
+    return buffer;
+  }
+  return one_line(std::get<std::string>(value));
+}
+
+void write_csv(const std::filesystem::path& temporary, const std::filesystem::path& shown,
+               const ResultSet& results) {
+  std::ofstream out(temporary);
+  if (!out) {
+    throw FormatError(shown.string(), "/", "expected a writable location, found none");
+  }
+  out << "# gran_result kind=" << one_line(results.kind) << " schema_version=" << schema_version()
+      << " creator=" << creator() << '\n';
+  for (const auto& [key, value] : results.provenance) {
+    out << "# provenance " << key << " = " << value_text(value) << '\n';
+  }
+  std::vector<std::string> header;
+  for (const ResultTable& table : results.tables) {
+    out << "# table " << table.name << '\n';
+    for (const auto& [key, value] : table.attributes) {
+      out << "# table " << table.name << " attribute " << key << " = " << value_text(value) << '\n';
+    }
+    for (const ResultColumn& column : table.columns) {
+      out << "# table " << table.name << " column " << column.name << " unit=" << column.unit
+          << " : " << one_line(column.meaning) << '\n';
+    }
+    std::vector<std::string> names;
+    for (const ResultColumn& column : table.columns) names.push_back(column.name);
+    if (names != header || &table == &results.tables.front()) {
+      header = names;
+      out << "table";
+      for (const std::string& name : names) out << ',' << name;
+      out << '\n';
+    }
+    const std::size_t rows = table.columns.empty() ? 0 : table.columns.front().values.size();
+    const std::string name = csv_field(table.name);
+    char buffer[32];
+    for (std::size_t k = 0; k < rows; ++k) {
+      out << name;
+      for (const ResultColumn& column : table.columns) {
+        std::snprintf(buffer, sizeof buffer, "%.17g", column.values[k]);
+        out << ',' << buffer;
+      }
+      out << '\n';
+    }
+  }
+  out.close();
+  if (!out) throw FormatError(shown.string(), "/", "expected to write the file, found an error");
+}
+
+}  // namespace
+
+void write_results(const std::filesystem::path& path, const ResultSet& results) {
+  const std::string extension = path.extension().string();
+  if (extension != ".h5" && extension != ".csv") {
+    throw std::invalid_argument(path.string() +
+                                ": expected an output file ending in .h5 or .csv, found '" +
+                                extension + "'");
+  }
+  check_tables(path, results);
+  std::filesystem::path temporary = path;
+  temporary += ".tmp-" + std::to_string(::getpid());
+  try {
+    if (extension == ".h5") {
+      write_hdf5(temporary, path, results);
+    } else {
+      write_csv(temporary, path, results);
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) {
+      throw FormatError(path.string(), "/",
+                        "expected to rename the finished file into place, " +
+                            std::string("found ") + ec.message());
+    }
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+}
+
+}  // namespace gran::formats

@@ -1,0 +1,532 @@
+// TrajectoryWriter: gran's H5MD 1.1 layout (data-schema/README.md has the tree).
+//
+// Crash safety: the file uses HDF5's earliest (default) format and is flushed with H5Fflush
+// after every frame; no SWMR. data-schema/README.md ("Crash safety") records why and the
+// measurement behind it. Every element is extended row by row in write_frame, so a writer
+// killed mid-frame leaves some series one row longer than others; the reader takes the minimum
+// length over all of them.
+
+#include "gran/formats/trajectory_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "gran/formats/version.hpp"
+#include "hdf5_io.hpp"
+#include "layout.hpp"
+#include "parameters_io.hpp"
+
+namespace gran::formats {
+
+using detail::Handle;
+
+struct TrajectoryWriter::Impl {
+  std::filesystem::path path;
+  Handle file;
+  std::size_t particle_count = 0;
+  std::size_t checkpoint_words = 0;
+  bool collision_log = false;
+
+  Handle step, time, position, velocity, image, edges, checkpoint;
+  std::vector<Handle> observables;
+  Handle collision_time, collision_pair, collision_approach, collision_relative,
+      collision_restitution, collision_impulse;
+  std::vector<CollisionRecord> pending;
+
+  std::size_t frames = 0;
+  double last_time = -INFINITY;
+
+  [[noreturn]] void fail(const std::string& hdf5_path, const std::string& what) const {
+    throw FormatError(path.string(), hdf5_path, what);
+  }
+  void require_open() const {
+    if (!file) fail("/", "expected an open trajectory writer, found one already closed");
+  }
+  void flush_collisions();
+  /// Opens every per-frame handle of an existing gran file (shared by create and reopen).
+  void open_series();
+};
+
+namespace {
+
+std::string str(std::string_view s) {
+  return std::string(s);
+}
+
+std::string element(std::string_view name) {
+  return str(layout::primary) + "/" + str(name);
+}
+
+hsize_t particle_chunk(std::size_t n) {
+  return std::max<hsize_t>(1, std::min<hsize_t>(n, layout::max_particles_per_chunk));
+}
+
+/// Hard-links the primary step/time into the time-dependent element group `group`.
+void link_step_time(hid_t file, const std::string& group) {
+  for (const char* name : {"step", "time"}) {
+    const std::string source = element("position") + "/" + name;
+    const std::string target = group + "/" + name;
+    if (H5Lcreate_hard(file, source.c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
+      detail::fail(file, target, "expected to create a hard link, found that HDF5 refused it");
+    }
+  }
+}
+
+void write_h5md_metadata(hid_t file, const TrajectoryHeader& header) {
+  Handle h5md = detail::create_group(file, "/h5md");
+  detail::write_int_array_attribute(h5md.get(), "version", {1, 1});
+  Handle author = detail::create_group(h5md.get(), "author");
+  detail::write_string_attribute(author.get(), "name", header.author_name);
+  Handle creator = detail::create_group(h5md.get(), "creator");
+  detail::write_string_attribute(creator.get(), "name", header.creator_name);
+  detail::write_string_attribute(creator.get(), "version",
+                                 header.creator_version.empty()
+                                     ? std::string(software_version) + " (" + git_commit + ")"
+                                     : header.creator_version);
+  Handle module = detail::create_group(file, str(layout::module_group));
+  detail::write_int_array_attribute(module.get(), "version",
+                                    {layout::schema_major, layout::schema_minor});
+  detail::write_string_attribute(module.get(), "software_version",
+                                 std::string(software_version) + " (" + git_commit + ")");
+}
+
+void write_box_group(hid_t parent, int dimension) {
+  Handle box = detail::create_group(parent, "box");
+  detail::write_int_array_attribute(box.get(), "dimension", {dimension});
+  detail::write_string_array_attribute(
+      box.get(), "boundary",
+      std::vector<std::string>(static_cast<std::size_t>(dimension), "periodic"));
+}
+
+/// The primary 2D group /particles/disks. Returns nothing; handles are reopened by the caller.
+void create_primary(hid_t file, const TrajectoryHeader& header) {
+  const std::size_t n = header.particle_count;
+  const hsize_t hn = n;
+  Handle group = detail::create_group(file, str(layout::primary));
+  write_box_group(group.get(), 2);
+
+  const detail::SeriesLayout small{H5T_STD_I64LE, {}, layout::series_chunk_rows, {}, false};
+  Handle step = detail::create_series(file, element("position/step"), small);
+  Handle time = detail::create_series(file, element("position/time"),
+                                      {H5T_IEEE_F64LE, {}, layout::series_chunk_rows, {}, false});
+  detail::write_string_attribute(time.get(), "gran_unit", "sigma/v0");
+
+  const detail::SeriesLayout vectors{H5T_IEEE_F64LE, {hn, 2}, 1, {particle_chunk(n), 2}, true};
+  Handle position = detail::create_series(file, element("position/value"), vectors);
+  detail::write_string_attribute(position.get(), "gran_unit", "sigma");
+  Handle velocity = detail::create_series(file, element("velocity/value"), vectors);
+  detail::write_string_attribute(velocity.get(), "gran_unit", "v0");
+  Handle image = detail::create_series(file, element("image/value"),
+                                       {H5T_STD_I32LE, {hn, 2}, 1, {particle_chunk(n), 2}, true});
+  detail::write_string_attribute(image.get(), "gran_unit", "1");
+  Handle edges =
+      detail::create_series(file, element("box/edges/value"),
+                            {H5T_IEEE_F64LE, {2}, layout::series_chunk_rows, {2}, false});
+  detail::write_string_attribute(edges.get(), "gran_unit", "sigma");
+  for (const char* name : {"velocity", "image", "box/edges"}) {
+    link_step_time(file, element(name));
+  }
+
+  const std::vector<double> mass(n, header.mass);
+  const std::vector<double> diameter(n, header.diameter);
+  const std::vector<double> radius(n, header.diameter / 2.0);
+  const std::vector<std::int32_t> species(n, 0);
+  detail::write_array(file, element("mass"), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hn}, mass.data());
+  detail::write_array(file, element("diameter"), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hn},
+                      diameter.data());
+  detail::write_array(file, element("radius"), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hn},
+                      radius.data());
+  detail::write_array(file, element("species"), H5T_STD_I32LE, H5T_NATIVE_INT32, {hn},
+                      species.data());
+  for (const char* name : {"mass", "diameter", "radius"}) {
+    Handle d = detail::open_dataset(file, element(name));
+    detail::write_string_attribute(d.get(), "gran_unit",
+                                   name == std::string("mass") ? "m" : "sigma");
+  }
+}
+
+/// A 3D virtual dataset [F][n][3] over a 2D source [F][n][2]; z stays at the fill value 0.
+void create_vector_view(hid_t file, const std::string& target, const std::string& source,
+                        hsize_t n) {
+  const hsize_t dims[3] = {0, n, 3};
+  const hsize_t max_dims[3] = {H5S_UNLIMITED, n, 3};
+  Handle space = detail::space_handle(H5Screate_simple(3, dims, max_dims));
+  Handle dcpl = detail::plist_handle(H5Pcreate(H5P_DATASET_CREATE));
+  const double zero = 0.0;
+  H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &zero);
+  const hsize_t src_dims[3] = {0, n, 2};
+  const hsize_t src_max[3] = {H5S_UNLIMITED, n, 2};
+  for (hsize_t c = 0; c < 2; ++c) {
+    Handle vspace = detail::space_handle(H5Screate_simple(3, dims, max_dims));
+    const hsize_t start[3] = {0, 0, c};
+    const hsize_t stride[3] = {1, 1, 1};
+    const hsize_t count[3] = {H5S_UNLIMITED, 1, 1};
+    const hsize_t block[3] = {1, n, 1};
+    H5Sselect_hyperslab(vspace.get(), H5S_SELECT_SET, start, stride, count, block);
+    Handle sspace = detail::space_handle(H5Screate_simple(3, src_dims, src_max));
+    H5Sselect_hyperslab(sspace.get(), H5S_SELECT_SET, start, stride, count, block);
+    H5Pset_virtual(dcpl.get(), vspace.get(), ".", source.c_str(), sspace.get());
+  }
+  Handle lcpl = detail::plist_handle(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle dataset = detail::dataset_handle(H5Dcreate2(
+      file, target.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  if (!dataset) detail::fail(file, target, "expected to create a virtual dataset, found refusal");
+}
+
+/// [F][3][3] = diag(Lx, Ly, Lx) over the primary edges [F][2]. Lz only has to be positive for
+/// MDAnalysis' minimum image (all z are 0); Lx keeps it in the same units without extra storage.
+void create_box_view(hid_t file, const std::string& target, const std::string& source) {
+  const hsize_t dims[3] = {0, 3, 3};
+  const hsize_t max_dims[3] = {H5S_UNLIMITED, 3, 3};
+  Handle space = detail::space_handle(H5Screate_simple(3, dims, max_dims));
+  Handle dcpl = detail::plist_handle(H5Pcreate(H5P_DATASET_CREATE));
+  const double zero = 0.0;
+  H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &zero);
+  const hsize_t src_dims[2] = {0, 2};
+  const hsize_t src_max[2] = {H5S_UNLIMITED, 2};
+  const std::pair<hsize_t, hsize_t> mappings[3] = {{0, 0}, {1, 1}, {0, 2}};
+  for (const auto& [column, diagonal] : mappings) {
+    Handle vspace = detail::space_handle(H5Screate_simple(3, dims, max_dims));
+    const hsize_t vstart[3] = {0, diagonal, diagonal};
+    const hsize_t vcount[3] = {H5S_UNLIMITED, 1, 1};
+    const hsize_t vone[3] = {1, 1, 1};
+    H5Sselect_hyperslab(vspace.get(), H5S_SELECT_SET, vstart, vone, vcount, vone);
+    Handle sspace = detail::space_handle(H5Screate_simple(2, src_dims, src_max));
+    const hsize_t sstart[2] = {0, column};
+    const hsize_t scount[2] = {H5S_UNLIMITED, 1};
+    const hsize_t sone[2] = {1, 1};
+    H5Sselect_hyperslab(sspace.get(), H5S_SELECT_SET, sstart, sone, scount, sone);
+    H5Pset_virtual(dcpl.get(), vspace.get(), ".", source.c_str(), sspace.get());
+  }
+  Handle lcpl = detail::plist_handle(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle dataset = detail::dataset_handle(H5Dcreate2(
+      file, target.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  if (!dataset) detail::fail(file, target, "expected to create a virtual dataset, found refusal");
+}
+
+/// Fills /particles/trajectory (created, with its box attributes, before the primary group): the
+/// 3D view MDAnalysis reads. MDAnalysis opens the first group h5py lists; /particles tracks
+/// creation order, so that is this one.
+void create_view(hid_t file, std::size_t n) {
+  const std::string view = str(layout::view);
+  create_vector_view(file, view + "/position/value", element("position/value"), n);
+  create_vector_view(file, view + "/velocity/value", element("velocity/value"), n);
+  create_box_view(file, view + "/box/edges/value", element("box/edges/value"));
+  for (const char* name : {"position", "velocity", "box/edges"}) {
+    link_step_time(file, view + "/" + name);
+  }
+}
+
+void create_observables(hid_t file, const std::vector<ObservableDeclaration>& declarations) {
+  Handle root = detail::create_group(file, str(layout::observables), true);
+  for (const ObservableDeclaration& d : declarations) {
+    if (d.name.empty() || d.name.find('/') != std::string::npos) {
+      detail::fail(file, str(layout::observables),
+                   "expected an observable name without '/', found '" + d.name + "'");
+    }
+    const std::string group = str(layout::observables) + "/" + d.name;
+    if (detail::exists(file, group)) {
+      detail::fail(file, group, "expected each observable declared once, found a duplicate");
+    }
+    Handle value = detail::create_series(
+        file, group + "/value", {H5T_IEEE_F64LE, {}, layout::series_chunk_rows, {}, false});
+    detail::write_string_attribute(value.get(), "gran_unit", d.unit);
+    detail::write_string_attribute(value.get(), "description", d.meaning);
+    link_step_time(file, group);
+  }
+}
+
+void create_collision_table(hid_t file) {
+  const std::string table = str(layout::collisions);
+  Handle group = detail::create_group(file, table);
+  detail::write_string_attribute(
+      group.get(), "description",
+      "one row per logged binary collision; parallel columns of equal length");
+  const detail::SeriesLayout column{H5T_IEEE_F64LE, {}, layout::collision_chunk_rows, {}, false};
+  const std::pair<std::string_view, const char*> columns[] = {
+      {layout::collision_time, "sigma/v0"},
+      {layout::collision_approach_speed, "v0"},
+      {layout::collision_relative_speed, "v0"},
+      {layout::collision_restitution, "1"},
+      {layout::collision_impulse, "m v0"}};
+  for (const auto& [name, unit] : columns) {
+    Handle d = detail::create_series(file, table + "/" + str(name), column);
+    detail::write_string_attribute(d.get(), "gran_unit", unit);
+  }
+  Handle pair =
+      detail::create_series(file, table + "/" + str(layout::collision_pair),
+                            {H5T_STD_I32LE, {2}, layout::collision_chunk_rows, {2}, false});
+  detail::write_string_attribute(pair.get(), "gran_unit", "1");
+}
+
+}  // namespace
+
+TrajectoryWriter::TrajectoryWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TrajectoryWriter::TrajectoryWriter(TrajectoryWriter&&) noexcept = default;
+TrajectoryWriter& TrajectoryWriter::operator=(TrajectoryWriter&&) noexcept = default;
+TrajectoryWriter::~TrajectoryWriter() {
+  if (impl_ && impl_->file) {
+    try {
+      close();
+    } catch (...) {  // a destructor must not throw; close() reports errors when called directly
+    }
+  }
+}
+
+TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
+                                          const TrajectoryHeader& header) {
+  if (header.particle_count == 0) {
+    throw FormatError(path.string(), str(layout::primary),
+                      "expected at least one particle, found particle_count = 0");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->file = detail::create_file(path);
+  const hid_t file = impl->file.get();
+
+  write_h5md_metadata(file, header);
+  // /particles tracks creation order so that MDAnalysis, which opens the first listed group,
+  // finds the 3D view; the view's datasets need the primary ones to exist, so create the
+  // view group first and fill it afterwards.
+  {
+    Handle particles = detail::create_group(file, str(layout::particles_root), true);
+    Handle view = detail::create_group(file, str(layout::view));
+    write_box_group(view.get(), 3);
+  }
+  create_primary(file, header);
+  create_view(file, header.particle_count);
+  create_observables(file, header.observables);
+  if (header.collision_log) create_collision_table(file);
+  if (header.checkpoint_words > 0) {
+    Handle state = detail::create_series(
+        file, str(layout::checkpoint_state),
+        {H5T_STD_U64LE, {header.checkpoint_words}, 1, {header.checkpoint_words}, true});
+    detail::write_string_attribute(
+        state.get(), "description",
+        "opaque producer state per frame for exact resume (not for analysis)");
+  }
+  Handle parameters = detail::create_group(file, str(layout::parameters));
+  detail::write_parameters(parameters.get(), header.parameters);
+
+  impl->open_series();
+  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) impl->fail("/", "expected to flush, found an error");
+  return TrajectoryWriter(std::move(impl));
+}
+
+void TrajectoryWriter::Impl::open_series() {
+  Impl& impl = *this;
+  const hid_t f = impl.file.get();
+  impl.step = detail::open_dataset(f, element("position/step"));
+  impl.time = detail::open_dataset(f, element("position/time"));
+  impl.position = detail::open_dataset(f, element("position/value"));
+  impl.velocity = detail::open_dataset(f, element("velocity/value"));
+  impl.image = detail::open_dataset(f, element("image/value"));
+  impl.edges = detail::open_dataset(f, element("box/edges/value"));
+  impl.particle_count = static_cast<std::size_t>(detail::shape_of(impl.position.get()).at(1));
+  impl.observables.clear();
+  Handle obs = detail::open_group(f, str(layout::observables));
+  for (const std::string& name : detail::children(obs.get())) {
+    impl.observables.push_back(detail::open_dataset(obs.get(), name + "/value"));
+  }
+  impl.collision_log = detail::exists(f, str(layout::collisions));
+  if (impl.collision_log) {
+    const std::string t = str(layout::collisions) + "/";
+    impl.collision_time = detail::open_dataset(f, t + str(layout::collision_time));
+    impl.collision_pair = detail::open_dataset(f, t + str(layout::collision_pair));
+    impl.collision_approach = detail::open_dataset(f, t + str(layout::collision_approach_speed));
+    impl.collision_relative = detail::open_dataset(f, t + str(layout::collision_relative_speed));
+    impl.collision_restitution = detail::open_dataset(f, t + str(layout::collision_restitution));
+    impl.collision_impulse = detail::open_dataset(f, t + str(layout::collision_impulse));
+  }
+  impl.checkpoint_words = 0;
+  if (detail::exists(f, str(layout::checkpoint_state))) {
+    impl.checkpoint = detail::open_dataset(f, str(layout::checkpoint_state));
+    impl.checkpoint_words = static_cast<std::size_t>(detail::shape_of(impl.checkpoint.get()).at(1));
+  }
+}
+
+void TrajectoryWriter::Impl::flush_collisions() {
+  if (pending.empty()) return;
+  const std::size_t m = pending.size();
+  std::vector<double> t(m), approach(m), relative(m), restitution(m), impulse(m);
+  std::vector<std::int32_t> pair(2 * m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const CollisionRecord& r = pending[k];
+    t[k] = r.time;
+    pair[2 * k] = r.i;
+    pair[2 * k + 1] = r.j;
+    approach[k] = r.approach_speed;
+    relative[k] = r.relative_speed;
+    restitution[k] = r.restitution;
+    impulse[k] = r.impulse;
+  }
+  const auto rows = static_cast<hsize_t>(m);
+  detail::append_rows(collision_time.get(), H5T_NATIVE_DOUBLE, t.data(), rows);
+  detail::append_rows(collision_pair.get(), H5T_NATIVE_INT32, pair.data(), rows);
+  detail::append_rows(collision_approach.get(), H5T_NATIVE_DOUBLE, approach.data(), rows);
+  detail::append_rows(collision_relative.get(), H5T_NATIVE_DOUBLE, relative.data(), rows);
+  detail::append_rows(collision_restitution.get(), H5T_NATIVE_DOUBLE, restitution.data(), rows);
+  detail::append_rows(collision_impulse.get(), H5T_NATIVE_DOUBLE, impulse.data(), rows);
+  pending.clear();
+}
+
+void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> observable_values,
+                                   std::span<const std::uint64_t> checkpoint) {
+  Impl& w = *impl_;
+  w.require_open();
+  const std::size_t n = w.particle_count;
+  const auto count = [](std::size_t k) { return std::to_string(k); };
+  if (frame.position.size() != n) {
+    w.fail(element("position/value"),
+           "expected " + count(n) + " positions, found " + count(frame.position.size()));
+  }
+  if (frame.velocity.size() != n) {
+    w.fail(element("velocity/value"),
+           "expected " + count(n) + " velocities, found " + count(frame.velocity.size()));
+  }
+  if (!frame.image.empty() && frame.image.size() != n) {
+    w.fail(element("image/value"), "expected " + count(n) + " image counters (or none), found " +
+                                       count(frame.image.size()));
+  }
+  if (observable_values.size() != w.observables.size()) {
+    w.fail(str(layout::observables), "expected " + count(w.observables.size()) +
+                                         " observable values, found " +
+                                         count(observable_values.size()));
+  }
+  if (checkpoint.size() != w.checkpoint_words) {
+    w.fail(str(layout::checkpoint_state), "expected " + count(w.checkpoint_words) +
+                                              " checkpoint words, found " +
+                                              count(checkpoint.size()));
+  }
+  if (!std::isfinite(frame.time) || !(frame.time > w.last_time)) {
+    w.fail(element("position/time"), "expected a finite time greater than " +
+                                         std::to_string(w.last_time) + ", found " +
+                                         std::to_string(frame.time));
+  }
+  if (!(frame.box.x() > 0.0) || !(frame.box.y() > 0.0) || !frame.box.allFinite()) {
+    w.fail(element("box/edges/value"), "expected positive finite box edges, found (" +
+                                           std::to_string(frame.box.x()) + ", " +
+                                           std::to_string(frame.box.y()) + ")");
+  }
+
+  w.flush_collisions();
+  std::vector<double> buffer(2 * n);
+  const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
+    for (std::size_t k = 0; k < n; ++k) {
+      buffer[2 * k] = v[k].x();
+      buffer[2 * k + 1] = v[k].y();
+    }
+    return buffer.data();
+  };
+  detail::append_rows(w.position.get(), H5T_NATIVE_DOUBLE, pack(frame.position), 1);
+  detail::append_rows(w.velocity.get(), H5T_NATIVE_DOUBLE, pack(frame.velocity), 1);
+  std::vector<std::int32_t> image(2 * n, 0);
+  for (std::size_t k = 0; k < frame.image.size(); ++k) {
+    image[2 * k] = frame.image[k].x();
+    image[2 * k + 1] = frame.image[k].y();
+  }
+  detail::append_rows(w.image.get(), H5T_NATIVE_INT32, image.data(), 1);
+  const double edges[2] = {frame.box.x(), frame.box.y()};
+  detail::append_rows(w.edges.get(), H5T_NATIVE_DOUBLE, edges, 1);
+  for (std::size_t k = 0; k < w.observables.size(); ++k) {
+    detail::append_rows(w.observables[k].get(), H5T_NATIVE_DOUBLE, &observable_values[k], 1);
+  }
+  if (w.checkpoint) {
+    detail::append_rows(w.checkpoint.get(), H5T_NATIVE_UINT64, checkpoint.data(), 1);
+  }
+  // step and time last: a frame whose time is on disk has all of its other rows too.
+  detail::append_rows(w.step.get(), H5T_NATIVE_INT64, &frame.step, 1);
+  detail::append_rows(w.time.get(), H5T_NATIVE_DOUBLE, &frame.time, 1);
+  if (H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL) < 0) {
+    w.fail("/", "expected to flush frame " + count(w.frames) + " to disk, found an error");
+  }
+  ++w.frames;
+  w.last_time = frame.time;
+}
+
+void TrajectoryWriter::append_collisions(std::span<const CollisionRecord> records) {
+  Impl& w = *impl_;
+  w.require_open();
+  if (!w.collision_log) {
+    w.fail(str(layout::collisions),
+           "expected a collision table (TrajectoryHeader::collision_log = true), found none");
+  }
+  w.pending.insert(w.pending.end(), records.begin(), records.end());
+}
+
+std::size_t TrajectoryWriter::frames_written() const {
+  return impl_->frames;
+}
+
+const std::filesystem::path& TrajectoryWriter::path() const {
+  return impl_->path;
+}
+
+void TrajectoryWriter::close() {
+  Impl& w = *impl_;
+  w.require_open();
+  w.flush_collisions();
+  w.observables.clear();
+  for (Handle* h : {&w.step, &w.time, &w.position, &w.velocity, &w.image, &w.edges, &w.checkpoint,
+                    &w.collision_time, &w.collision_pair, &w.collision_approach,
+                    &w.collision_relative, &w.collision_restitution, &w.collision_impulse}) {
+    h->reset();
+  }
+  if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
+}
+
+TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
+                                          std::size_t keep_frames) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->file = detail::open_file(path, true);
+  const hid_t file = impl->file.get();
+  if (!detail::exists(file, str(layout::module_group))) {
+    impl->fail(str(layout::module_group),
+               "expected a gran trajectory (written by TrajectoryWriter), found no gran module");
+  }
+  impl->open_series();
+
+  // Complete frames: the shortest per-frame series (a killed writer may leave longer ones).
+  std::vector<hid_t> series{impl->step.get(),     impl->time.get(),  impl->position.get(),
+                            impl->velocity.get(), impl->image.get(), impl->edges.get()};
+  for (const Handle& h : impl->observables) series.push_back(h.get());
+  if (impl->checkpoint) series.push_back(impl->checkpoint.get());
+  hsize_t complete = detail::shape_of(series.front()).at(0);
+  for (const hid_t d : series) complete = std::min(complete, detail::shape_of(d).at(0));
+  if (keep_frames > complete) {
+    impl->fail(element("position/value"), "expected keep_frames <= " + std::to_string(complete) +
+                                              " complete frames, found " +
+                                              std::to_string(keep_frames));
+  }
+  for (const hid_t d : series) detail::set_rows(d, keep_frames);
+
+  if (keep_frames > 0) {
+    detail::read_rows(impl->time.get(), H5T_NATIVE_DOUBLE, keep_frames - 1, 1, &impl->last_time);
+  }
+  if (impl->collision_log) {
+    std::vector<hid_t> columns{impl->collision_time.get(),        impl->collision_pair.get(),
+                               impl->collision_approach.get(),    impl->collision_relative.get(),
+                               impl->collision_restitution.get(), impl->collision_impulse.get()};
+    hsize_t rows = detail::shape_of(columns.front()).at(0);
+    for (const hid_t d : columns) rows = std::min(rows, detail::shape_of(d).at(0));
+    std::vector<double> t(static_cast<std::size_t>(rows));
+    if (rows > 0)
+      detail::read_rows(impl->collision_time.get(), H5T_NATIVE_DOUBLE, 0, rows, t.data());
+    hsize_t keep_rows = 0;
+    if (keep_frames > 0) {
+      // Rows are appended in time order: keep those up to the last kept frame's time.
+      keep_rows =
+          static_cast<hsize_t>(std::upper_bound(t.begin(), t.end(), impl->last_time) - t.begin());
+    }
+    for (const hid_t d : columns) detail::set_rows(d, keep_rows);
+  }
+  impl->frames = keep_frames;
+  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) impl->fail("/", "expected to flush, found an error");
+  return TrajectoryWriter(std::move(impl));
+}
+
+}  // namespace gran::formats
