@@ -13,6 +13,8 @@ target_link_libraries(gran_analysis
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
+  app/info_command.cpp
+  app/validate_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 

@@ -2,18 +2,29 @@
 configure_file(include/gran/formats/version.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/gran/formats/version.hpp @ONLY)
 
+# data-schema/trajectory.tsv is compiled in: validate_trajectory() checks files against it.
+set(GRAN_TRAJECTORY_SCHEMA ${PROJECT_SOURCE_DIR}/data-schema/trajectory.tsv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GRAN_TRAJECTORY_SCHEMA})
+file(READ ${GRAN_TRAJECTORY_SCHEMA} GRAN_TRAJECTORY_TSV)
+configure_file(src/trajectory_schema.cpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp @ONLY)
+
 add_library(gran_formats
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
   src/hdf5_io.cpp
   src/parameters_io.cpp
   src/result_writer.cpp
+  src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp
   src/trajectory_writer.cpp
+  src/validation.cpp
 )
 add_library(gran::formats ALIAS gran_formats)
 target_include_directories(gran_formats PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(gran_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(gran_formats SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(gran_formats PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(gran_formats

@@ -255,6 +255,25 @@ void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void*
   }
 }
 
+bool row_is_readable(hid_t dataset, hsize_t row) {
+  const std::vector<hsize_t> dims = shape_of(dataset);
+  if (dims.empty() || row >= dims[0]) return false;
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = row;
+  block[0] = 1;
+  std::size_t count = 1;
+  for (const hsize_t d : block) count *= static_cast<std::size_t>(d);
+  Handle file_space = space_handle(H5Dget_space(dataset));
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
+                      nullptr);
+  Handle mem_space =
+      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  std::vector<double> scratch(count);
+  return H5Dread(dataset, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                 scratch.data()) >= 0;
+}
+
 void read_all(hid_t dataset, hid_t memtype, void* buffer) {
   if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) {
     fail(dataset, "expected readable numeric data, found data HDF5 cannot read or convert (" +
@@ -289,6 +308,29 @@ std::vector<std::int64_t> read_int64s(hid_t dataset) {
   std::vector<std::int64_t> values(element_count(dataset));
   if (!values.empty()) read_all(dataset, H5T_NATIVE_INT64, values.data());
   return values;
+}
+
+namespace {
+template <typename T>
+std::vector<T> read_series(hid_t dataset, hid_t memtype) {
+  require_numeric(dataset);
+  const std::vector<hsize_t> dims = shape_of(dataset);
+  if (dims.size() != 1) fail(dataset, "expected shape [F], found " + describe_shape(dims));
+  std::vector<T> values(static_cast<std::size_t>(dims[0]));
+  if (values.empty()) return values;
+  if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0) return values;
+  values.pop_back();
+  read_rows(dataset, memtype, 0, values.size(), values.data());
+  return values;
+}
+}  // namespace
+
+std::vector<double> read_series_doubles(hid_t dataset) {
+  return read_series<double>(dataset, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<std::int64_t> read_series_int64s(hid_t dataset) {
+  return read_series<std::int64_t>(dataset, H5T_NATIVE_INT64);
 }
 
 bool has_attribute(hid_t object, const std::string& name) {

@@ -53,8 +53,15 @@ std::string describe_shape(const std::vector<hsize_t>& shape);  ///< e.g. "[10][
 /// converting to `memtype`.
 void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void* buffer);
 void read_all(hid_t dataset, hid_t memtype, void* buffer);
+/// True if row `row` of the dataset can be read (its chunk is inside the file). Used to drop a
+/// last frame whose metadata reached the disk before its data when a writer was killed.
+bool row_is_readable(hid_t dataset, hsize_t row);
 std::vector<double> read_doubles(hid_t dataset);
 std::vector<std::int64_t> read_int64s(hid_t dataset);
+/// Like read_doubles / read_int64s for a 1-D per-frame series, but a last row that cannot be
+/// read (a killed writer's torn last frame) is dropped instead of failing.
+std::vector<double> read_series_doubles(hid_t dataset);
+std::vector<std::int64_t> read_series_int64s(hid_t dataset);
 
 // --- attributes ------------------------------------------------------------------------------
 bool has_attribute(hid_t object, const std::string& name);

@@ -230,7 +230,7 @@ void TrajectoryReader::Impl::read_sampling(const Element& e, std::vector<double>
     t.resize(static_cast<std::size_t>(rows));
     for (std::size_t k = 0; k < t.size(); ++k) t[k] = offset + static_cast<double>(k) * interval;
   } else if (time_shape.size() == 1) {
-    t = detail::read_doubles(time.get());
+    t = detail::read_series_doubles(time.get());
   } else {
     fail(time_path, "expected shape [F] or scalar, found " + detail::describe_shape(time_shape));
   }
@@ -250,7 +250,7 @@ void TrajectoryReader::Impl::read_sampling(const Element& e, std::vector<double>
         s[k] = offset + static_cast<std::int64_t>(k) * interval;
       }
     } else if (step_shape.size() == 1) {
-      s = detail::read_int64s(step.get());
+      s = detail::read_series_int64s(step.get());
     } else {
       fail(step_path, "expected shape [F] or scalar, found " + detail::describe_shape(step_shape));
     }
@@ -444,6 +444,10 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
     if (e->value) frames = std::min(frames, e->shape[0]);
   }
   r.open_box(frames);
+  // Per-frame series whose last row a killed writer may have left incomplete.
+  std::vector<Handle> series;
+  if (r.edges_time_dependent)
+    series.push_back(detail::open_dataset(f, r.group + "/box/edges/value"));
   if (r.own_file) {
     // Our writer appends every series once per frame: a killed writer leaves the last frame
     // incomplete in some of them, so the complete frames are the shortest series.
@@ -453,13 +457,30 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
         if (detail::kind_of(obs.get(), name + "/value") != ObjectKind::dataset) continue;
         Handle v = detail::open_dataset(obs.get(), name + "/value");
         const std::vector<hsize_t> shape = detail::shape_of(v.get());
-        if (shape.size() == 1) frames = std::min(frames, shape[0]);
+        if (shape.size() != 1) continue;
+        frames = std::min(frames, shape[0]);
+        series.push_back(std::move(v));
       }
     }
     if (detail::kind_of(f, str(layout::checkpoint_state)) == ObjectKind::dataset) {
       Handle c = detail::open_dataset(f, str(layout::checkpoint_state));
       frames = std::min(frames, detail::shape_of(c.get()).at(0));
+      series.push_back(std::move(c));
     }
+  }
+  // A writer killed inside H5Fflush can leave the last frame's metadata on disk but not its
+  // data (HDF5: "addr overflow"); such a frame was never completed, so drop it.
+  const auto last_row_readable = [&](hsize_t row) {
+    for (const Element* e : {&r.position, &r.velocity, &r.image}) {
+      if (e->value && !detail::row_is_readable(e->value.get(), row)) return false;
+    }
+    return std::all_of(series.begin(), series.end(),
+                       [&](const Handle& h) { return detail::row_is_readable(h.get(), row); });
+  };
+  while (frames > 0 && !last_row_readable(frames - 1)) {
+    --frames;
+    r.info.warnings.push_back(r.group + ": frame " + num(static_cast<std::size_t>(frames)) +
+                              " is incomplete (writer killed mid-frame?) and was ignored");
   }
   const auto frame_count = static_cast<std::size_t>(frames);
   r.times.resize(frame_count);

@@ -93,7 +93,7 @@ void write_h5md_metadata(hid_t file, const TrajectoryHeader& header) {
 
 void write_box_group(hid_t parent, int dimension) {
   Handle box = detail::create_group(parent, "box");
-  detail::write_int_array_attribute(box.get(), "dimension", {dimension});
+  detail::write_int_attribute(box.get(), "dimension", dimension);
   detail::write_string_array_attribute(
       box.get(), "boundary",
       std::vector<std::string>(static_cast<std::size_t>(dimension), "periodic"));
@@ -284,7 +284,16 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  impl->file = detail::create_file(path);
+  // Built under a temporary name and renamed once the metadata is on disk, so a writer killed
+  // inside create() never leaves a half-made file under `path`.
+  std::filesystem::path partial = path;
+  partial += ".partial";
+  try {
+    impl->file = detail::create_file(partial);
+  } catch (const FormatError&) {
+    throw FormatError(path.string(), "/",
+                      "expected a writable location, found that the file cannot be created");
+  }
   const hid_t file = impl->file.get();
 
   write_h5md_metadata(file, header);
@@ -311,8 +320,16 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
   Handle parameters = detail::create_group(file, str(layout::parameters));
   detail::write_parameters(parameters.get(), header.parameters);
 
+  parameters.reset();
+  if (!impl->file.reset()) impl->fail("/", "expected to write the file metadata, found an error");
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    impl->fail("/", "expected to move the new file into place, found " + ec.message());
+  }
+  impl->file = detail::open_file(path, true);
   impl->open_series();
-  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) impl->fail("/", "expected to flush, found an error");
   return TrajectoryWriter(std::move(impl));
 }
 
@@ -497,6 +514,12 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
   if (impl->checkpoint) series.push_back(impl->checkpoint.get());
   hsize_t complete = detail::shape_of(series.front()).at(0);
   for (const hid_t d : series) complete = std::min(complete, detail::shape_of(d).at(0));
+  // A writer killed inside H5Fflush can leave a last frame whose data never reached the disk.
+  while (complete > 0 && !std::all_of(series.begin(), series.end(), [&](hid_t d) {
+           return detail::row_is_readable(d, complete - 1);
+         })) {
+    --complete;
+  }
   if (keep_frames > complete) {
     impl->fail(element("position/value"), "expected keep_frames <= " + std::to_string(complete) +
                                               " complete frames, found " +

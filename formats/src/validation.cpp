@@ -1,0 +1,406 @@
+// validate_trajectory: checks a file against data-schema/trajectory.tsv (compiled in) and then
+// reads every frame, observable and collision row through TrajectoryReader.
+//
+// Schema checks apply to files with the gran module (/h5md/modules/gran); a foreign H5MD file
+// gets the reader's checks only. Every object of a gran file must be documented in the TSV, so
+// the writer and the schema cannot drift apart unnoticed.
+
+#include "gran/formats/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "gran/formats/error.hpp"
+#include "gran/formats/trajectory_reader.hpp"
+#include "hdf5_io.hpp"
+#include "layout.hpp"
+#include "schema.hpp"
+
+namespace gran::formats {
+
+using detail::Handle;
+using detail::ObjectKind;
+using detail::SchemaRow;
+
+namespace {
+
+struct Problems {
+  std::vector<ValidationProblem> list;
+  void add(const std::string& path, const std::string& message) {
+    for (const ValidationProblem& p : list) {
+      if (p.hdf5_path == path && p.message == message) return;
+    }
+    list.push_back({path, message});
+  }
+  /// A FormatError's message is `file: path: what`; keep path and what.
+  void add(const std::string& file, const FormatError& error) {
+    std::string what = error.what();
+    if (what.rfind(file + ": ", 0) == 0) what = what.substr(file.size() + 2);
+    const std::size_t colon = what.find(": ");
+    if (!what.empty() && what.front() == '/' && colon != std::string::npos) {
+      add(what.substr(0, colon), what.substr(colon + 2));
+    } else {
+      add("/", what);
+    }
+  }
+};
+
+// --- what the file holds ---------------------------------------------------------------------
+
+struct Entry {
+  std::string kind;  ///< group | dataset | attribute | other
+};
+
+herr_t visit_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
+  auto& entries = *static_cast<std::map<std::string, Entry>*>(data);
+  std::string path = "/";
+  path += name;
+  entries[path] = {info->type == H5L_TYPE_HARD ? std::string() : "other"};
+  return 0;
+}
+
+std::string attribute_name(hid_t attr) {
+  const ssize_t size = H5Aget_name(attr, 0, nullptr);
+  std::string name(static_cast<std::size_t>(std::max<ssize_t>(size, 0)) + 1, '\0');
+  H5Aget_name(attr, name.size(), name.data());
+  name.resize(static_cast<std::size_t>(std::max<ssize_t>(size, 0)));
+  return name;
+}
+
+std::map<std::string, Entry> list_file(hid_t file) {
+  std::map<std::string, Entry> entries;
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, visit_link, &entries);
+  std::map<std::string, Entry> attributes;
+  entries["/"] = {};
+  for (auto& [path, entry] : entries) {
+    if (entry.kind == "other") continue;
+    const ObjectKind kind = detail::kind_of(file, path);
+    entry.kind = kind == ObjectKind::group     ? "group"
+                 : kind == ObjectKind::dataset ? "dataset"
+                                               : "other";
+    Handle object = detail::object_handle(H5Oopen(file, path.c_str(), H5P_DEFAULT));
+    if (!object) continue;
+    H5O_info_t info;
+    if (H5Oget_info2(object.get(), &info, H5O_INFO_NUM_ATTRS) < 0) continue;
+    for (hsize_t k = 0; k < info.num_attrs; ++k) {
+      Handle attr = detail::attribute_handle(H5Aopen_by_idx(
+          object.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+      if (attr)
+        attributes[(path == "/" ? "" : path) + "@" + attribute_name(attr.get())] = {"attribute"};
+    }
+  }
+  entries.erase("/");
+  entries.merge(attributes);
+  return entries;
+}
+
+// --- matching schema rows --------------------------------------------------------------------
+
+std::vector<std::string> components(const std::string& path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (start < path.size()) {
+    std::size_t end = path.find_first_of("/@", start + 1);
+    if (end == std::string::npos) end = path.size();
+    parts.push_back(path.substr(start, end - start));
+    start = end;
+  }
+  return parts;
+}
+
+bool is_placeholder(const std::string& part) {
+  const std::size_t at = part.front() == '/' || part.front() == '@' ? 1 : 0;
+  return part.size() > at + 1 && part[at] == '{' && part.back() == '}';
+}
+
+/// `{x}` matches one path component; with `free_form`, a `{x}` last component matches any depth
+/// below (the free-form /parameters tree); `{object}@attr` matches the attribute on any object.
+bool matches(const std::string& pattern, const std::string& path, bool free_form) {
+  if (pattern.rfind("{object}@", 0) == 0) {
+    const std::size_t at = path.rfind('@');
+    return at != std::string::npos && path.substr(at) == pattern.substr(8);
+  }
+  const std::vector<std::string> p = components(pattern);
+  const std::vector<std::string> q = components(path);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (k >= q.size()) return false;
+    if (is_placeholder(p[k])) {
+      if (p[k].front() != q[k].front()) return false;  // '/' vs '@'
+      if (free_form && k + 1 == p.size() && p[k].front() == '/') {
+        return std::none_of(q.begin() + static_cast<std::ptrdiff_t>(k), q.end(),
+                            [](const std::string& c) { return c.front() == '@'; });
+      }
+      continue;
+    }
+    if (p[k] != q[k]) return false;
+  }
+  return p.size() == q.size();
+}
+
+// --- checking one object ---------------------------------------------------------------------
+
+std::string describe_attribute_type(hid_t attr) {
+  Handle type = detail::type_handle(H5Aget_type(attr));
+  const std::size_t bits = 8 * H5Tget_size(type.get());
+  switch (H5Tget_class(type.get())) {
+    case H5T_FLOAT:
+      return "float" + std::to_string(bits);
+    case H5T_INTEGER:
+      return (H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+    case H5T_STRING:
+      return "string";
+    default:
+      return "another type";
+  }
+}
+
+std::vector<hsize_t> attribute_shape(hid_t attr) {
+  Handle space = detail::space_handle(H5Aget_space(attr));
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+class Checker {
+ public:
+  Checker(hid_t file, Problems& problems) : file_(file), problems_(problems) {}
+
+  void check(const SchemaRow& row, const std::string& path, const std::string& kind,
+             bool free_form_group) {
+    if (kind != row.type) {
+      if (free_form_group && kind == "group") return;
+      problems_.add(path, "expected a " + row.type + ", found a " + kind);
+      return;
+    }
+    if (row.type == "group") return;
+    std::string dtype;
+    std::vector<hsize_t> shape;
+    if (row.type == "dataset") {
+      Handle d = detail::open_dataset(file_, path);
+      dtype = detail::describe_type(d.get());
+      shape = detail::shape_of(d.get());
+      check_unit(row, path, d.get());
+      if (row.path == "/observables/{name}/value") {
+        for (const char* attr : {"gran_unit", "description"}) {
+          if (!detail::has_attribute(d.get(), attr)) {
+            problems_.add(path, std::string("expected attribute ") + attr + ", found none");
+          }
+        }
+      }
+      check_hard_link(row, path);
+    } else {
+      const std::size_t at = path.rfind('@');
+      const std::string object = at == 0 ? "/" : path.substr(0, at);
+      Handle attr = detail::attribute_handle(H5Aopen_by_name(
+          file_, object.c_str(), path.substr(at + 1).c_str(), H5P_DEFAULT, H5P_DEFAULT));
+      if (!attr) return;
+      dtype = describe_attribute_type(attr.get());
+      shape = attribute_shape(attr.get());
+    }
+    if (row.dtype != "any" && dtype != row.dtype) {
+      problems_.add(path, "expected dtype " + row.dtype + ", found " + dtype);
+    }
+    check_shape(row, path, shape);
+  }
+
+ private:
+  void check_unit(const SchemaRow& row, const std::string& path, hid_t dataset) {
+    if (row.unit == "-" || !detail::has_attribute(dataset, "gran_unit")) return;
+    const std::string unit = detail::read_string_attribute(dataset, "gran_unit").value_or("");
+    if (unit != row.unit) {
+      problems_.add(path + "@gran_unit", "expected \"" + row.unit + "\", found \"" + unit + "\"");
+    }
+  }
+
+  void check_hard_link(const SchemaRow& row, const std::string& path) {
+    static constexpr std::string_view prefix = "hard link to ";
+    if (row.meaning.rfind(prefix, 0) != 0) return;
+    const std::string target = row.meaning.substr(prefix.size());
+    H5O_info_t a;
+    H5O_info_t b;
+    if (H5Oget_info_by_name2(file_, path.c_str(), &a, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+        H5Oget_info_by_name2(file_, target.c_str(), &b, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+        a.addr != b.addr) {
+      problems_.add(path, "expected a hard link to " + target + ", found a separate object");
+    }
+  }
+
+  void check_shape(const SchemaRow& row, const std::string& path,
+                   const std::vector<hsize_t>& shape) {
+    if (row.shape == "-") return;
+    if (row.shape == "scalar") {
+      if (!shape.empty() && !(shape.size() == 1 && shape[0] == 1)) {
+        problems_.add(path, "expected a scalar, found shape " + detail::describe_shape(shape));
+      }
+      return;
+    }
+    std::vector<std::string> dims;
+    for (std::size_t k = 0; k < row.shape.size(); ++k) {
+      if (row.shape[k] == '[')
+        dims.push_back(row.shape.substr(k + 1, row.shape.find(']', k) - k - 1));
+    }
+    if (dims.size() != shape.size()) {
+      problems_.add(path,
+                    "expected shape " + row.shape + ", found " + detail::describe_shape(shape));
+      return;
+    }
+    for (std::size_t k = 0; k < dims.size(); ++k) {
+      const std::string& d = dims[k];
+      if (std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        if (std::stoull(d) != shape[k]) {
+          problems_.add(path,
+                        "expected shape " + row.shape + ", found " + detail::describe_shape(shape));
+          return;
+        }
+        continue;
+      }
+      const auto [it, inserted] = bound_.try_emplace(d, shape[k], path);
+      if (!inserted && it->second.first != shape[k]) {
+        problems_.add(path,
+                      "expected " + d + " = " + std::to_string(it->second.first) + " (as in " +
+                          it->second.second + "), found " + std::to_string(shape[k]) +
+                          (d == "F" ? " (an incomplete last frame: was the writer killed?)" : ""));
+      }
+    }
+  }
+
+  hid_t file_;
+  Problems& problems_;
+  std::map<std::string, std::pair<hsize_t, std::string>> bound_;  ///< F, N, ... -> size, where
+};
+
+/// A dataset row ending in `{key}` stands for a free-form tree of scalar datasets and groups.
+bool free_form_row(const SchemaRow& row) {
+  return row.type == "dataset" && row.path.back() == '}';
+}
+
+void check_schema(hid_t file, Problems& problems) {
+  const std::map<std::string, Entry> entries = list_file(file);
+  const std::vector<SchemaRow>& rows = detail::trajectory_schema();
+  Checker checker(file, problems);
+  for (const SchemaRow& row : rows) {
+    const bool pattern = row.path.find('{') != std::string::npos;
+    if (!pattern) {
+      const auto it = entries.find(row.path);
+      if (it == entries.end()) {
+        if (row.required) problems.add(row.path, "expected a " + row.type + ", found nothing");
+        continue;
+      }
+      checker.check(row, row.path, it->second.kind, false);
+      continue;
+    }
+    const bool free_form = free_form_row(row);
+    for (const auto& [path, entry] : entries) {
+      if (matches(row.path, path, free_form)) checker.check(row, path, entry.kind, free_form);
+    }
+  }
+  for (const auto& [path, entry] : entries) {
+    const bool documented = std::any_of(rows.begin(), rows.end(), [&](const SchemaRow& row) {
+      return row.path == path || matches(row.path, path, free_form_row(row));
+    });
+    if (!documented) {
+      problems.add(path,
+                   "expected only objects documented in data-schema/trajectory.tsv, found "
+                   "an undocumented " +
+                       entry.kind);
+    }
+  }
+}
+
+// --- checking the content through the reader ---------------------------------------------------
+
+void check_content(const std::filesystem::path& path, Problems& problems) {
+  const std::string file = path.string();
+  try {
+    const TrajectoryReader reader(path);
+    const TrajectoryInfo& info = reader.info();
+    std::size_t bad_frames = 0;
+    for (std::size_t k = 0; k < reader.frame_count(); ++k) {
+      try {
+        (void)reader.read_frame(k);
+      } catch (const FormatError& e) {
+        if (++bad_frames <= 10) problems.add(file, e);
+      }
+    }
+    if (bad_frames > 10) {
+      problems.add(info.particles_group, "expected readable finite frames, found " +
+                                             std::to_string(bad_frames) + " bad frames in all");
+    }
+    for (const std::string& name : reader.observable_names()) {
+      const std::string where = std::string(layout::observables) + "/" + name + "/value";
+      try {
+        const std::vector<double> values = reader.observable(name);
+        const auto bad =
+            std::find_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); });
+        if (bad != values.end()) {
+          problems.add(where, "expected finite values, found " + std::to_string(*bad) +
+                                  " at frame " + std::to_string(bad - values.begin()));
+        }
+      } catch (const FormatError& e) {
+        problems.add(file, e);
+      }
+    }
+    const std::string table = std::string(layout::collisions);
+    constexpr std::size_t block = 100000;
+    double previous = -INFINITY;
+    const std::size_t before = problems.list.size();
+    for (std::size_t first = 0; first < info.collision_count; first += block) {
+      if (problems.list.size() > before + 10) {
+        problems.add(table, "expected valid rows, found more problems than listed (stopped)");
+        break;
+      }
+      const std::vector<CollisionRecord> records = reader.read_collisions(first, first + block);
+      for (std::size_t k = 0; k < records.size(); ++k) {
+        const CollisionRecord& r = records[k];
+        const std::string row = " at row " + std::to_string(first + k);
+        if (!std::isfinite(r.time) || r.time < previous) {
+          problems.add(table + "/time", "expected finite non-decreasing times, found " +
+                                            std::to_string(r.time) + row);
+        }
+        previous = r.time;
+        const auto n = static_cast<std::int64_t>(info.particle_count);
+        if (r.i < 0 || r.j < 0 || r.i >= n || r.j >= n || r.i == r.j) {
+          problems.add(table + "/pair", "expected two distinct indices in [0, " +
+                                            std::to_string(n) + "), found (" + std::to_string(r.i) +
+                                            ", " + std::to_string(r.j) + ")" + row);
+        }
+        if (!(r.restitution >= 0.0 && r.restitution <= 1.0)) {
+          problems.add(table + "/restitution",
+                       "expected a value in [0, 1], found " + std::to_string(r.restitution) + row);
+        }
+        for (const auto& [name, value] :
+             {std::pair{"approach_speed", r.approach_speed},
+              std::pair{"relative_speed", r.relative_speed}, std::pair{"impulse", r.impulse}}) {
+          if (!std::isfinite(value) || value < 0.0) {
+            problems.add(table + "/" + name,
+                         "expected a finite value >= 0, found " + std::to_string(value) + row);
+          }
+        }
+      }
+    }
+  } catch (const FormatError& e) {
+    problems.add(file, e);
+  }
+}
+
+}  // namespace
+
+std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& path) {
+  Problems problems;
+  try {
+    const Handle file = detail::open_file(path, false);
+    if (detail::exists(file.get(), std::string(layout::module_group))) {
+      check_schema(file.get(), problems);
+    }
+  } catch (const FormatError& e) {
+    problems.add(path.string(), e);
+    return problems.list;
+  }
+  check_content(path, problems);
+  return problems.list;
+}
+
+}  // namespace gran::formats
