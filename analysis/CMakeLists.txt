@@ -4,6 +4,9 @@
 add_library(gran_analysis
   src/block_average.cpp
   src/frame_range.cpp
+  src/fit_range.cpp
+  src/log_fit.cpp
+  src/pressure.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,120 @@
+#pragma once
+// Virial pressure, compressibility factor Z, the paper's G(nu) (eq. 4) and the collision
+// frequency of a hard-disk gas, from the per-interval accumulators gran-sim writes under
+// /observables (formats/observables.hpp). No collision log needed.
+//
+// Over a window of intervals with total duration t, area A = Lx Ly, n = N / A:
+//   T       = sum interval_thermal_energy_integral / (N t)                  [m v0^2]
+//   P       = n T + sum interval_sum_virial / (2 A t)                        [m v0^2 / sigma^2]
+//   Z       = P / (n T)                                                      [1]
+//   e_eff   = sum interval_sum_restitution_approach_speed / sum interval_sum_approach_speed
+//   G       = (Z - 1) / (1 + e_eff)                                          [1]
+//   G_u     = m sigma sum interval_sum_approach_speed / (4 A t n T)          [1], equal to G
+//             when every collision's impulse is m (1 + e) u / 2 (a cross-check)
+//   omega   = 2 sum interval_collisions / (N t)   collisions per particle    [v0 / sigma]
+//   G_omega = sqrt(pi) sigma omega / (8 sqrt(T / m))   (Enskog)              [1]
+// Error bars: the window is cut into `blocks` contiguous blocks of intervals; ratios use
+// block_ratio, G and G_omega the spread of their per-block values (block_average).
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "gran/analysis/block_average.hpp"
+
+namespace gran::analysis {
+
+/// The interval_* observables of one frame: sums over the interval (t[k-1], t[k]] ending there.
+struct IntervalSums {
+  double duration = 0.0;                        ///< sigma / v0, > 0
+  double collisions = 0.0;                      ///< number of binary collisions, >= 0
+  double sum_approach_speed = 0.0;              ///< sum of u, v0
+  double sum_restitution_approach_speed = 0.0;  ///< sum of e(u) u, v0
+  double sum_virial = 0.0;                      ///< sum of sigma |dp|, m v0 sigma
+  double thermal_energy_integral = 0.0;  ///< integral of sum m |v - V_cm|^2 / 2 dt, m v0^2 sigma/v0
+
+  IntervalSums& operator+=(const IntervalSums& other);
+};
+
+/// What is fixed for a run.
+struct PressureSystem {
+  std::size_t particles = 0;      ///< N, >= 1
+  Eigen::Vector2d box{0.0, 0.0};  ///< periodic box edges Lx, Ly, sigma, > 0
+  double diameter = 1.0;          ///< sigma, > 0
+  double mass = 1.0;              ///< m, > 0
+};
+
+struct PressureResult {
+  std::size_t intervals = 0;      ///< intervals (frames) in the window
+  double duration = 0.0;          ///< t, sigma / v0
+  double collisions = 0.0;        ///< collisions in the window
+  MeanError temperature;          ///< T, m v0^2
+  MeanError pressure;             ///< P, m v0^2 / sigma^2 (force per length in 2D)
+  MeanError compressibility;      ///< Z = P / (n T)
+  MeanError restitution;          ///< e_eff, impulse-weighted
+  MeanError g;                    ///< G = (Z - 1) / (1 + e_eff)
+  MeanError g_approach;           ///< G_u, the cross-check
+  MeanError collision_frequency;  ///< omega per particle, v0 / sigma
+  MeanError g_frequency;          ///< G_omega
+};
+
+/// Freud-style compute object: accumulate the intervals of a window, read the result.
+class PressureEstimator {
+ public:
+  /// Throws std::invalid_argument naming the offending parameter (particles, box, diameter,
+  /// mass, blocks >= 2).
+  PressureEstimator(const PressureSystem& system, std::size_t blocks);
+
+  /// Adds one interval. Throws std::invalid_argument for a non-positive duration or a negative
+  /// or non-finite sum.
+  void accumulate(const IntervalSums& interval);
+
+  /// Estimates over everything accumulated. Means use every interval; error bars come from
+  /// `blocks` blocks. Throws std::invalid_argument if fewer intervals than blocks were added
+  /// or the window holds no thermal energy or no collisions.
+  [[nodiscard]] PressureResult result() const;
+
+  void reset();
+  [[nodiscard]] std::size_t intervals() const { return intervals_.size(); }
+  [[nodiscard]] const PressureSystem& system() const { return system_; }
+
+ private:
+  PressureSystem system_;
+  std::size_t blocks_;
+  std::vector<IntervalSums> intervals_;
+};
+
+/// The paper's quantities as functions of window sums (one block, or the whole window).
+struct PressureFormulas {
+  PressureSystem system;
+  [[nodiscard]] double area() const { return system.box.x() * system.box.y(); }
+  [[nodiscard]] double temperature(const IntervalSums& s) const;
+  [[nodiscard]] double pressure(const IntervalSums& s) const;
+  [[nodiscard]] double compressibility(const IntervalSums& s) const;
+  [[nodiscard]] double restitution(const IntervalSums& s) const;
+  [[nodiscard]] double g(const IntervalSums& s) const;
+  [[nodiscard]] double g_approach(const IntervalSums& s) const;
+  [[nodiscard]] double collision_frequency(const IntervalSums& s) const;
+  [[nodiscard]] double g_frequency(const IntervalSums& s) const;
+};
+
+/// Automatic transient detection on the temperature of a run.
+struct TransientDetection {
+  std::size_t first_interval = 0;  ///< index into the series of the first interval kept
+  std::size_t candidates_tested = 0;
+  double drift_statistic = 0.0;  ///< |first block - rest| in standard errors at the chosen start
+};
+
+/// Tests window starts at 0, 1/20, 2/20, ... 10/20 of the series of intervals (given as the
+/// thermal energy integral and the duration of each interval). At each start the kept
+/// intervals are cut into 10 blocks; the start is accepted when the first block's temperature
+/// differs from the mean of the other nine by at most `threshold` standard errors (the block
+/// spread estimated from the mean squared successive difference of those nine, which a smooth
+/// drift hardly inflates). Returns the first accepted start. Throws
+/// std::invalid_argument if the series has fewer than 20 intervals, and std::runtime_error if no
+/// start up to half the series is accepted (the run never reaches a steady state).
+TransientDetection detect_transient(std::span<const double> thermal_energy_integral,
+                                    std::span<const double> duration, double threshold = 4.0);
+
+}  // namespace gran::analysis

@@ -1,0 +1,277 @@
+#include "gran/analysis/pressure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace gran::analysis {
+namespace {
+
+void require_finite_non_negative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw std::invalid_argument(std::string("pressure: interval ") + name +
+                                " must be finite and >= 0, found " + std::to_string(value));
+  }
+}
+
+/// Sums of consecutive blocks of `length` intervals (the tail that does not fill a block is left
+/// out, as in block_average.hpp).
+std::vector<IntervalSums> block_sums(const std::vector<IntervalSums>& intervals,
+                                     std::size_t blocks) {
+  const std::size_t length = intervals.size() / blocks;
+  std::vector<IntervalSums> sums(blocks);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t k = b * length; k < (b + 1) * length; ++k) sums[b] += intervals[k];
+  }
+  return sums;
+}
+
+/// Mean from the whole window; error from the spread of the per-block values.
+template <class Quantity>
+MeanError block_estimate(const IntervalSums& total, const std::vector<IntervalSums>& blocks,
+                         Quantity quantity) {
+  std::vector<double> values;
+  values.reserve(blocks.size());
+  for (const auto& block : blocks) values.push_back(quantity(block));
+  MeanError estimate = block_average(values, values.size());
+  estimate.mean = quantity(total);
+  return estimate;
+}
+
+/// Ratio estimator sum(numerator) / sum(denominator) via block_ratio; the mean from the whole
+/// window (block_ratio leaves out a tail shorter than one block).
+template <class Numerator, class Denominator>
+MeanError ratio_estimate(const std::vector<IntervalSums>& intervals, std::size_t blocks,
+                         Numerator numerator, Denominator denominator) {
+  std::vector<double> num;
+  std::vector<double> den;
+  num.reserve(intervals.size());
+  den.reserve(intervals.size());
+  double total_num = 0.0;
+  double total_den = 0.0;
+  for (const auto& s : intervals) {
+    num.push_back(numerator(s));
+    den.push_back(denominator(s));
+    total_num += num.back();
+    total_den += den.back();
+  }
+  MeanError estimate = block_ratio(num, den, blocks);
+  estimate.mean = total_num / total_den;
+  return estimate;
+}
+
+MeanError scaled(MeanError value, double factor, double offset = 0.0) {
+  value.mean = value.mean * factor + offset;
+  value.error *= std::abs(factor);
+  return value;
+}
+
+}  // namespace
+
+IntervalSums& IntervalSums::operator+=(const IntervalSums& other) {
+  duration += other.duration;
+  collisions += other.collisions;
+  sum_approach_speed += other.sum_approach_speed;
+  sum_restitution_approach_speed += other.sum_restitution_approach_speed;
+  sum_virial += other.sum_virial;
+  thermal_energy_integral += other.thermal_energy_integral;
+  return *this;
+}
+
+double PressureFormulas::temperature(const IntervalSums& s) const {
+  return s.thermal_energy_integral / (static_cast<double>(system.particles) * s.duration);
+}
+
+double PressureFormulas::pressure(const IntervalSums& s) const {
+  const double n = static_cast<double>(system.particles) / area();
+  return n * temperature(s) + s.sum_virial / (2.0 * area() * s.duration);
+}
+
+double PressureFormulas::compressibility(const IntervalSums& s) const {
+  // P / (n T) = 1 + sum virial / (2 A t n T) and A t n T = thermal energy integral.
+  return 1.0 + s.sum_virial / (2.0 * s.thermal_energy_integral);
+}
+
+double PressureFormulas::restitution(const IntervalSums& s) const {
+  return s.sum_restitution_approach_speed / s.sum_approach_speed;
+}
+
+double PressureFormulas::g(const IntervalSums& s) const {
+  return (compressibility(s) - 1.0) / (1.0 + restitution(s));
+}
+
+double PressureFormulas::g_approach(const IntervalSums& s) const {
+  return system.mass * system.diameter * s.sum_approach_speed / (4.0 * s.thermal_energy_integral);
+}
+
+double PressureFormulas::collision_frequency(const IntervalSums& s) const {
+  return 2.0 * s.collisions / (static_cast<double>(system.particles) * s.duration);
+}
+
+double PressureFormulas::g_frequency(const IntervalSums& s) const {
+  return std::sqrt(std::numbers::pi) * system.diameter * collision_frequency(s) /
+         (8.0 * std::sqrt(temperature(s) / system.mass));
+}
+
+PressureEstimator::PressureEstimator(const PressureSystem& system, std::size_t blocks)
+    : system_(system), blocks_(blocks) {
+  if (system.particles < 1) {
+    throw std::invalid_argument("pressure: requires at least one particle, found 0");
+  }
+  if (!(system.box.x() > 0.0 && system.box.y() > 0.0 && std::isfinite(system.box.x()) &&
+        std::isfinite(system.box.y()))) {
+    throw std::invalid_argument("pressure: requires positive finite box edges");
+  }
+  if (!(system.diameter > 0.0 && std::isfinite(system.diameter))) {
+    throw std::invalid_argument("pressure: requires a positive diameter");
+  }
+  if (!(system.mass > 0.0 && std::isfinite(system.mass))) {
+    throw std::invalid_argument("pressure: requires a positive mass");
+  }
+  if (blocks < 2) {
+    throw std::invalid_argument("--blocks: error bars need at least 2 blocks, found " +
+                                std::to_string(blocks));
+  }
+}
+
+void PressureEstimator::accumulate(const IntervalSums& interval) {
+  if (!(interval.duration > 0.0 && std::isfinite(interval.duration))) {
+    throw std::invalid_argument("pressure: interval duration must be positive, found " +
+                                std::to_string(interval.duration));
+  }
+  require_finite_non_negative(interval.collisions, "collision count");
+  require_finite_non_negative(interval.sum_approach_speed, "sum of approach speeds");
+  require_finite_non_negative(interval.sum_restitution_approach_speed,
+                              "sum of restitution * approach speed");
+  require_finite_non_negative(interval.sum_virial, "virial sum");
+  require_finite_non_negative(interval.thermal_energy_integral, "thermal energy integral");
+  intervals_.push_back(interval);
+}
+
+void PressureEstimator::reset() {
+  intervals_.clear();
+}
+
+PressureResult PressureEstimator::result() const {
+  if (intervals_.size() < blocks_) {
+    throw std::invalid_argument("pressure: " + std::to_string(intervals_.size()) +
+                                " intervals cannot fill " + std::to_string(blocks_) +
+                                " blocks (use fewer --blocks or more frames)");
+  }
+  IntervalSums total;
+  for (const auto& s : intervals_) total += s;
+  const auto blocks = block_sums(intervals_, blocks_);
+  for (const auto& b : blocks) {
+    if (b.thermal_energy_integral <= 0.0) {
+      throw std::invalid_argument("pressure: a block of the window has zero thermal energy");
+    }
+    if (b.sum_approach_speed <= 0.0) {
+      throw std::invalid_argument(
+          "pressure: a block of the window has no collisions (use fewer --blocks or longer "
+          "frame intervals)");
+    }
+  }
+
+  const PressureFormulas f{system_};
+  const double n_particles = static_cast<double>(system_.particles);
+  const double area = f.area();
+  PressureResult r;
+  r.intervals = intervals_.size();
+  r.duration = total.duration;
+  r.collisions = total.collisions;
+  const auto duration = [](const IntervalSums& s) { return s.duration; };
+  r.temperature =
+      scaled(ratio_estimate(
+                 intervals_, blocks_,
+                 [](const IntervalSums& s) { return s.thermal_energy_integral; }, duration),
+             1.0 / n_particles);
+  r.pressure = ratio_estimate(
+      intervals_, blocks_,
+      [area](const IntervalSums& s) {
+        return (s.thermal_energy_integral + 0.5 * s.sum_virial) / area;
+      },
+      duration);
+  r.compressibility =
+      scaled(ratio_estimate(
+                 intervals_, blocks_, [](const IntervalSums& s) { return s.sum_virial; },
+                 [](const IntervalSums& s) { return s.thermal_energy_integral; }),
+             0.5, 1.0);
+  r.restitution = ratio_estimate(
+      intervals_, blocks_, [](const IntervalSums& s) { return s.sum_restitution_approach_speed; },
+      [](const IntervalSums& s) { return s.sum_approach_speed; });
+  r.g = block_estimate(total, blocks, [&f](const IntervalSums& s) { return f.g(s); });
+  r.g_approach =
+      scaled(ratio_estimate(
+                 intervals_, blocks_, [](const IntervalSums& s) { return s.sum_approach_speed; },
+                 [](const IntervalSums& s) { return s.thermal_energy_integral; }),
+             system_.mass * system_.diameter / 4.0);
+  r.collision_frequency =
+      scaled(ratio_estimate(
+                 intervals_, blocks_, [](const IntervalSums& s) { return s.collisions; }, duration),
+             2.0 / n_particles);
+  r.g_frequency =
+      block_estimate(total, blocks, [&f](const IntervalSums& s) { return f.g_frequency(s); });
+  return r;
+}
+
+TransientDetection detect_transient(std::span<const double> thermal_energy_integral,
+                                    std::span<const double> duration, double threshold) {
+  constexpr std::size_t steps = 20;   // candidate starts at multiples of 1/20 of the series
+  constexpr std::size_t tested = 10;  // ... up to half of it
+  constexpr std::size_t blocks = 10;
+  const std::size_t count = thermal_energy_integral.size();
+  if (duration.size() != count) {
+    throw std::invalid_argument("transient detection: series differ in length");
+  }
+  if (count < 2 * blocks) {
+    throw std::invalid_argument("transient detection needs at least " + std::to_string(2 * blocks) +
+                                " intervals, found " + std::to_string(count) +
+                                "; give --skip TIME instead");
+  }
+  TransientDetection detection;
+  double statistic = 0.0;
+  for (std::size_t step = 0; step <= tested; ++step) {
+    const std::size_t start = step * count / steps;
+    const std::size_t length = (count - start) / blocks;
+    std::vector<double> temperature(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      double energy = 0.0;
+      double time = 0.0;
+      for (std::size_t k = start + b * length; k < start + (b + 1) * length; ++k) {
+        energy += thermal_energy_integral[k];
+        time += duration[k];
+      }
+      temperature[b] = energy / time;
+    }
+    // The spread of one block comes from the mean squared successive difference of the last
+    // nine blocks (von Neumann): unbiased for independent blocks and, unlike the plain variance,
+    // hardly inflated by a smooth drift, which would otherwise hide itself. A floor of 1e-12
+    // relative keeps an exactly constant temperature (elastic, undriven) drift-free.
+    const MeanError rest =
+        block_average(std::span<const double>(temperature).subspan(1), blocks - 1);
+    double squared_steps = 0.0;
+    for (std::size_t b = 2; b < blocks; ++b) {
+      squared_steps +=
+          (temperature[b] - temperature[b - 1]) * (temperature[b] - temperature[b - 1]);
+    }
+    const double variance = squared_steps / (2.0 * static_cast<double>(blocks - 2));
+    const double error =
+        std::max(std::sqrt(variance * (1.0 + 1.0 / static_cast<double>(blocks - 1))),
+                 1e-12 * std::abs(rest.mean));
+    statistic = std::abs(temperature[0] - rest.mean) / error;
+    ++detection.candidates_tested;
+    if (statistic <= threshold) {
+      detection.first_interval = start;
+      detection.drift_statistic = statistic;
+      return detection;
+    }
+  }
+  throw std::runtime_error(
+      "no steady state: the temperature still drifts after discarding half of the run (first "
+      "block " +
+      std::to_string(statistic) + " standard errors from the rest); give --skip TIME");
+}
+
+}  // namespace gran::analysis
