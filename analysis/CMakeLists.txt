@@ -7,6 +7,8 @@ add_library(gran_analysis
   src/fit_range.cpp
   src/log_fit.cpp
   src/pressure.cpp
+  src/pressure_report.cpp
+  src/pressure_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -213,6 +213,11 @@ PressureResult PressureEstimator::result() const {
              2.0 / n_particles);
   r.g_frequency =
       block_estimate(total, blocks, [&f](const IntervalSums& s) { return f.g_frequency(s); });
+  for (const auto& b : blocks) {
+    r.blocks.push_back(PressureBlock{intervals_.size() / blocks_, b.duration, f.temperature(b),
+                                     f.compressibility(b), f.restitution(b), f.g(b),
+                                     f.collision_frequency(b)});
+  }
   return r;
 }
 

@@ -45,18 +45,30 @@ struct PressureSystem {
   double mass = 1.0;              ///< m, > 0
 };
 
+/// One block's estimates (the values whose spread gives the error bars).
+struct PressureBlock {
+  std::size_t intervals = 0;
+  double duration = 0.0;             ///< sigma / v0
+  double temperature = 0.0;          ///< m v0^2
+  double compressibility = 0.0;      ///< Z
+  double restitution = 0.0;          ///< e_eff
+  double g = 0.0;                    ///< G
+  double collision_frequency = 0.0;  ///< v0 / sigma
+};
+
 struct PressureResult {
-  std::size_t intervals = 0;      ///< intervals (frames) in the window
-  double duration = 0.0;          ///< t, sigma / v0
-  double collisions = 0.0;        ///< collisions in the window
-  MeanError temperature;          ///< T, m v0^2
-  MeanError pressure;             ///< P, m v0^2 / sigma^2 (force per length in 2D)
-  MeanError compressibility;      ///< Z = P / (n T)
-  MeanError restitution;          ///< e_eff, impulse-weighted
-  MeanError g;                    ///< G = (Z - 1) / (1 + e_eff)
-  MeanError g_approach;           ///< G_u, the cross-check
-  MeanError collision_frequency;  ///< omega per particle, v0 / sigma
-  MeanError g_frequency;          ///< G_omega
+  std::size_t intervals = 0;          ///< intervals (frames) in the window
+  double duration = 0.0;              ///< t, sigma / v0
+  double collisions = 0.0;            ///< collisions in the window
+  MeanError temperature;              ///< T, m v0^2
+  MeanError pressure;                 ///< P, m v0^2 / sigma^2 (force per length in 2D)
+  MeanError compressibility;          ///< Z = P / (n T)
+  MeanError restitution;              ///< e_eff, impulse-weighted
+  MeanError g;                        ///< G = (Z - 1) / (1 + e_eff)
+  MeanError g_approach;               ///< G_u, the cross-check
+  MeanError collision_frequency;      ///< omega per particle, v0 / sigma
+  MeanError g_frequency;              ///< G_omega
+  std::vector<PressureBlock> blocks;  ///< in time order; a tail shorter than a block is left out
 };
 
 /// Freud-style compute object: accumulate the intervals of a window, read the result.

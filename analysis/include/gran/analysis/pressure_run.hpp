@@ -1,0 +1,94 @@
+#pragma once
+// gran-analyze pressure: reads the per-interval observables of one or more trajectory files,
+// discards the transient, estimates P, T, Z, e_eff, G, omega and G_omega per run (pressure.hpp),
+// optionally fits G = a + b log2(L / L0) over the runs (log_fit.hpp, fit_range.hpp), writes the
+// result file and prints a summary. Layout of the result: data-schema/results/pressure.md.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "gran/analysis/fit_range.hpp"
+#include "gran/analysis/log_fit.hpp"
+#include "gran/analysis/pressure.hpp"
+#include "gran/formats/result_writer.hpp"
+
+namespace gran::analysis {
+
+/// Reference values printed and stored beside the measurement (physics.md, paper Fig. 2).
+namespace pressure_reference {
+inline constexpr double elastic_g = 1.55318;  ///< hard disks at nu = 0.5, Kolafa & Rottner 2006
+inline constexpr double elastic_z = 4.10636;
+inline constexpr double paper_l0 = 52.0;    ///< sigma, the paper's smallest box
+inline constexpr double paper_all_a = 1.3;  ///< fit to all four boxes
+inline constexpr double paper_all_b = -0.04;
+inline constexpr double paper_largest3_a = 1.295;  ///< fit to the three largest boxes
+inline constexpr double paper_largest3_b = -0.038;
+}  // namespace pressure_reference
+
+struct PressureOptions {
+  std::vector<std::filesystem::path> inputs;
+  /// Time discarded from the start of each run, sigma / v0, counted from its first frame;
+  /// nullopt: automatic detection (detect_transient).
+  std::optional<double> skip;
+  std::size_t blocks = 10;  ///< blocks per run for the error bars
+  bool fit = false;
+  std::vector<std::string> fit_ranges;  ///< FitRange specifications; empty with fit: {"all"}
+  std::optional<double> l0;             ///< sigma; nullopt: the smallest L among the runs
+  std::filesystem::path output;         ///< .h5 or .csv
+};
+
+/// One input file analysed.
+struct PressureRun {
+  std::filesystem::path source;
+  std::string schema_version;  ///< of the input file; empty for foreign files
+  PressureSystem system;
+  double box_edge = 0.0;          ///< L = sqrt(Lx Ly), sigma
+  double packing_fraction = 0.0;  ///< nu = N pi sigma^2 / (4 A)
+  std::size_t first_frame = 0;    ///< the window starts at this frame (it adds no interval)
+  std::size_t frame_count = 0;    ///< frames in the file
+  double first_time = 0.0;        ///< time of frame 0, sigma / v0
+  double window_start = 0.0;      ///< time of first_frame, sigma / v0
+  double window_end = 0.0;        ///< time of the last frame, sigma / v0
+  bool skip_automatic = false;
+  double drift_statistic = 0.0;  ///< automatic detection only: see TransientDetection
+  PressureResult result;
+};
+
+struct PressureFit {
+  FitRange range;
+  std::vector<std::size_t> runs;  ///< indices into PressureReport::runs, increasing L
+  LogFit fit;
+};
+
+struct PressureReport {
+  std::vector<PressureRun> runs;
+  std::vector<PressureFit> fits;
+};
+
+/// Analyses one file. Throws formats::FormatError if the file lacks an observable this needs
+/// (naming the dataset), holds inconsistent or negative interval sums, or never reaches a
+/// steady state; std::invalid_argument for options the file cannot satisfy (--skip beyond the
+/// end, too few frames for the blocks).
+PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
+                                  std::size_t blocks);
+
+/// Fits G over the runs for every range in options (none unless options.fit).
+std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
+                                           const PressureOptions& options);
+
+/// The result file's content (data-schema/results/pressure.md).
+formats::ResultSet pressure_results(const PressureReport& report, const PressureOptions& options);
+
+/// Human summary: one line per run, the fits beside the paper's and the elastic reference.
+void print_pressure_report(const PressureReport& report, const PressureOptions& options,
+                           std::ostream& out);
+
+/// The whole subcommand: analyse every input, fit, write options.output, print the summary.
+PressureReport run_pressure(const PressureOptions& options, std::ostream& out);
+
+}  // namespace gran::analysis

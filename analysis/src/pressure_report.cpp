@@ -1,0 +1,277 @@
+// Result tables and the printed summary of gran-analyze pressure (layout documented in
+// data-schema/results/pressure.md; keep the two in step).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gran/analysis/pressure_run.hpp"
+#include "gran/formats/version.hpp"
+
+namespace gran::analysis {
+namespace {
+
+using formats::ResultColumn;
+using formats::ResultTable;
+namespace ref = pressure_reference;
+
+/// Adds `name` and `name_error` columns from one MeanError per run.
+template <class Get>
+void add_with_error(ResultTable& table, const std::vector<PressureRun>& runs,
+                    const std::string& name, const std::string& unit, const std::string& meaning,
+                    Get get) {
+  ResultColumn value{name, unit, meaning, {}};
+  ResultColumn error{
+      name + "_error", unit, "standard error of " + name + " from block averaging over frames", {}};
+  for (const auto& run : runs) {
+    const MeanError m = get(run.result);
+    value.values.push_back(m.mean);
+    error.values.push_back(m.error);
+  }
+  table.columns.push_back(std::move(value));
+  table.columns.push_back(std::move(error));
+}
+
+template <class Get>
+ResultColumn run_column(const std::vector<PressureRun>& runs, std::string name, std::string unit,
+                        std::string meaning, Get get) {
+  ResultColumn column{std::move(name), std::move(unit), std::move(meaning), {}};
+  for (const auto& run : runs) column.values.push_back(get(run));
+  return column;
+}
+
+ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks) {
+  ResultTable t;
+  t.name = "runs";
+  t.attributes["blocks"] = static_cast<std::int64_t>(blocks);
+  t.attributes["elastic_G_reference"] = ref::elastic_g;
+  t.attributes["elastic_Z_reference"] = ref::elastic_z;
+  t.attributes["temperature_definition"] =
+      std::string("(1/2N) sum m |v - V_cm|^2, time-averaged, V_cm subtracted");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    t.attributes["source_" + std::to_string(i)] = runs[i].source.string();
+  }
+  auto& c = t.columns;
+  c.push_back(run_column(runs, "run", "1", "index of the run (input file order; see source_<i>)",
+                         [i = 0.0](const PressureRun&) mutable { return i++; }));
+  c.push_back(run_column(runs, "L", "sigma", "box edge sqrt(Lx Ly)",
+                         [](const PressureRun& r) { return r.box_edge; }));
+  c.push_back(run_column(runs, "Lx", "sigma", "box edge along x",
+                         [](const PressureRun& r) { return r.system.box.x(); }));
+  c.push_back(run_column(runs, "Ly", "sigma", "box edge along y",
+                         [](const PressureRun& r) { return r.system.box.y(); }));
+  c.push_back(run_column(runs, "N", "1", "number of disks", [](const PressureRun& r) {
+    return static_cast<double>(r.system.particles);
+  }));
+  c.push_back(run_column(runs, "nu", "1", "packing fraction N pi sigma^2 / (4 Lx Ly)",
+                         [](const PressureRun& r) { return r.packing_fraction; }));
+  c.push_back(run_column(runs, "skip", "sigma/v0",
+                         "time discarded as transient, from the first frame",
+                         [](const PressureRun& r) { return r.window_start - r.first_time; }));
+  c.push_back(run_column(runs, "skip_automatic", "1",
+                         "1 if the transient was detected automatically, 0 if set by --skip",
+                         [](const PressureRun& r) { return r.skip_automatic ? 1.0 : 0.0; }));
+  c.push_back(run_column(runs, "first_frame", "1", "frame at which the window starts",
+                         [](const PressureRun& r) { return static_cast<double>(r.first_frame); }));
+  c.push_back(run_column(runs, "intervals", "1", "frame intervals averaged over",
+                         [](const auto& r) { return static_cast<double>(r.result.intervals); }));
+  c.push_back(run_column(runs, "duration", "sigma/v0", "length t of the averaging window",
+                         [](const PressureRun& r) { return r.result.duration; }));
+  c.push_back(run_column(runs, "collisions", "1", "collisions in the window",
+                         [](const PressureRun& r) { return r.result.collisions; }));
+  add_with_error(t, runs, "T", "m v0^2", "temperature per degree of freedom, time average",
+                 [](const PressureResult& r) { return r.temperature; });
+  add_with_error(t, runs, "P", "m v0^2/sigma^2", "virial pressure n T + sum sigma |dp| / (2 A t)",
+                 [](const PressureResult& r) { return r.pressure; });
+  add_with_error(t, runs, "Z", "1", "compressibility factor P / (n T)",
+                 [](const PressureResult& r) { return r.compressibility; });
+  add_with_error(t, runs, "e_eff", "1", "impulse-weighted restitution sum e u / sum u",
+                 [](const PressureResult& r) { return r.restitution; });
+  add_with_error(t, runs, "G", "1", "G = (Z - 1) / (1 + e_eff), paper eq. 4",
+                 [](const PressureResult& r) { return r.g; });
+  add_with_error(t, runs, "G_u", "1", "cross-check m sigma sum u / (4 A t n T); equals G",
+                 [](const PressureResult& r) { return r.g_approach; });
+  add_with_error(t, runs, "omega", "v0/sigma", "collisions per particle per time, 2 C / (N t)",
+                 [](const PressureResult& r) { return r.collision_frequency; });
+  add_with_error(t, runs, "G_omega", "1",
+                 "Enskog estimate sqrt(pi) sigma omega / (8 sqrt(T/m)) from the collision rate",
+                 [](const PressureResult& r) { return r.g_frequency; });
+  return t;
+}
+
+ResultTable blocks_table(const PressureRun& run, std::size_t index) {
+  ResultTable t;
+  t.name = "run" + std::to_string(index) + "/blocks";
+  t.attributes["source"] = run.source.string();
+  t.attributes["schema_version"] = run.schema_version;
+  t.attributes["N"] = static_cast<std::int64_t>(run.system.particles);
+  t.attributes["L"] = run.box_edge;
+  t.attributes["diameter"] = run.system.diameter;
+  t.attributes["mass"] = run.system.mass;
+  t.attributes["first_frame"] = static_cast<std::int64_t>(run.first_frame);
+  t.attributes["frames"] = static_cast<std::int64_t>(run.frame_count);
+  t.attributes["window_start"] = run.window_start;
+  t.attributes["window_end"] = run.window_end;
+  t.attributes["skip_automatic"] = static_cast<std::int64_t>(run.skip_automatic ? 1 : 0);
+  if (run.skip_automatic) t.attributes["drift_statistic"] = run.drift_statistic;
+
+  ResultColumn start{"t_start", "sigma/v0", "start of the block", {}};
+  ResultColumn end{"t_end", "sigma/v0", "end of the block", {}};
+  ResultColumn temperature{"T", "m v0^2", "temperature over the block", {}};
+  ResultColumn z{"Z", "1", "compressibility factor over the block", {}};
+  ResultColumn e{"e_eff", "1", "impulse-weighted restitution over the block", {}};
+  ResultColumn g{"G", "1", "G over the block", {}};
+  ResultColumn omega{"omega", "v0/sigma", "collision frequency per particle over the block", {}};
+  double time = run.window_start;
+  for (const auto& b : run.result.blocks) {
+    start.values.push_back(time);
+    time += b.duration;
+    end.values.push_back(time);
+    temperature.values.push_back(b.temperature);
+    z.values.push_back(b.compressibility);
+    e.values.push_back(b.restitution);
+    g.values.push_back(b.g);
+    omega.values.push_back(b.collision_frequency);
+  }
+  t.columns = {start, end, temperature, z, e, g, omega};
+  return t;
+}
+
+ResultTable fit_table(const std::vector<PressureFit>& fits, const std::vector<PressureRun>& runs) {
+  ResultTable t;
+  t.name = "fit";
+  t.attributes["model"] = std::string("G = a + b log2(L / L0), weighted by 1 / G_error^2 (GSL)");
+  t.attributes["paper_L0"] = ref::paper_l0;
+  t.attributes["paper_all_a"] = ref::paper_all_a;
+  t.attributes["paper_all_b"] = ref::paper_all_b;
+  t.attributes["paper_largest3_a"] = ref::paper_largest3_a;
+  t.attributes["paper_largest3_b"] = ref::paper_largest3_b;
+  t.attributes["elastic_G_reference"] = ref::elastic_g;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    t.attributes["range_" + std::to_string(i)] = fits[i].range.to_string();
+  }
+  auto column = [&fits](std::string name, std::string unit, std::string meaning, auto get) {
+    ResultColumn c{std::move(name), std::move(unit), std::move(meaning), {}};
+    for (const auto& f : fits) c.values.push_back(get(f));
+    return c;
+  };
+  t.columns = {
+      column("range", "1", "index of the fit range (see range_<i>)",
+             [i = 0.0](const PressureFit&) mutable { return i++; }),
+      column("L0", "sigma", "reference box edge", [](const PressureFit& f) { return f.fit.l0; }),
+      column("a", "1", "G at L = L0", [](const PressureFit& f) { return f.fit.a; }),
+      column("a_error", "1", "standard error of a (from the weights, not rescaled)",
+             [](const PressureFit& f) { return f.fit.a_error; }),
+      column("b", "1", "change of G per doubling of L",
+             [](const PressureFit& f) { return f.fit.b; }),
+      column("b_error", "1", "standard error of b (from the weights, not rescaled)",
+             [](const PressureFit& f) { return f.fit.b_error; }),
+      column("cov_ab", "1", "covariance of a and b",
+             [](const PressureFit& f) { return f.fit.covariance_ab; }),
+      column("chi2", "1", "weighted sum of squared residuals",
+             [](const PressureFit& f) { return f.fit.chi_squared; }),
+      column("dof", "1", "degrees of freedom, runs - 2",
+             [](const PressureFit& f) { return static_cast<double>(f.fit.degrees_of_freedom); }),
+      column("chi2_per_dof", "1", "chi2 / dof (NaN for two runs)",
+             [](const PressureFit& f) { return f.fit.chi_squared_per_dof; }),
+      column("runs", "1", "number of runs fitted",
+             [](const PressureFit& f) { return static_cast<double>(f.runs.size()); }),
+      column("L_min", "sigma", "smallest L fitted",
+             [&runs](const PressureFit& f) { return runs[f.runs.front()].box_edge; }),
+      column("L_max", "sigma", "largest L fitted",
+             [&runs](const PressureFit& f) { return runs[f.runs.back()].box_edge; }),
+  };
+  return t;
+}
+
+/// "1.2345 +- 0.0012": the error to two significant digits, the value to the same decimal.
+std::string with_error(const MeanError& m) {
+  char buffer[96];
+  if (!(m.error > 0.0) || !std::isfinite(m.error)) {
+    std::snprintf(buffer, sizeof buffer, "%.6g", m.mean);
+    return buffer;
+  }
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(m.error))));
+  std::snprintf(buffer, sizeof buffer, "%.*f +- %.*f", decimals, m.mean, decimals, m.error);
+  return buffer;
+}
+
+std::string fit_line(double a, double b) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "G = %g %c %g log2(L/L0)", a, b < 0 ? '-' : '+',
+                std::abs(b));
+  return buffer;
+}
+
+}  // namespace
+
+formats::ResultSet pressure_results(const PressureReport& report, const PressureOptions& options) {
+  formats::ResultSet set;
+  set.kind = "pressure";
+  set.provenance["software/version"] = std::string(formats::software_version);
+  set.provenance["software/git_commit"] = std::string(formats::git_commit);
+  std::string inputs;
+  for (const auto& input : options.inputs) {
+    if (!inputs.empty()) inputs += ' ';
+    inputs += input.string();
+  }
+  set.provenance["inputs"] = inputs;
+  set.provenance["skip"] = options.skip ? std::to_string(*options.skip) : std::string("automatic");
+  set.provenance["blocks"] = static_cast<std::int64_t>(options.blocks);
+  set.tables.push_back(runs_table(report.runs, options.blocks));
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    set.tables.push_back(blocks_table(report.runs[i], i));
+  }
+  if (!report.fits.empty()) set.tables.push_back(fit_table(report.fits, report.runs));
+  return set;
+}
+
+void print_pressure_report(const PressureReport& report, const PressureOptions& options,
+                           std::ostream& out) {
+  out << "gran-analyze pressure: " << report.runs.size() << " run"
+      << (report.runs.size() == 1 ? "" : "s") << ", errors are one standard error from "
+      << options.blocks << " blocks per run\n";
+  char line[512];
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    const PressureRun& r = report.runs[i];
+    std::snprintf(line, sizeof line,
+                  "run %zu: %s\n  N = %zu, L = %.4g, nu = %.4f; window t = %.6g .. %.6g (%zu "
+                  "intervals, %.4g collisions); skipped %.6g",
+                  i, r.source.string().c_str(), r.system.particles, r.box_edge, r.packing_fraction,
+                  r.window_start, r.window_end, r.result.intervals, r.result.collisions,
+                  r.window_start - r.first_time);
+    out << line
+        << (r.skip_automatic ? " (automatic: temperature drift-free from frame " +
+                                   std::to_string(r.first_frame) + ")"
+                             : " (--skip)")
+        << '\n';
+    out << "  T = " << with_error(r.result.temperature)
+        << "   P = " << with_error(r.result.pressure)
+        << "   Z = " << with_error(r.result.compressibility) << '\n'
+        << "  e_eff = " << with_error(r.result.restitution) << "   G = " << with_error(r.result.g)
+        << "   (G_u = " << with_error(r.result.g_approach) << ")\n"
+        << "  omega = " << with_error(r.result.collision_frequency)
+        << "   G_omega = " << with_error(r.result.g_frequency) << '\n';
+  }
+  std::snprintf(line, sizeof line,
+                "elastic hard disks at nu = 0.5 (Kolafa & Rottner 2006): G = %.5f, Z = %.5f\n",
+                ref::elastic_g, ref::elastic_z);
+  out << line;
+  for (const auto& f : report.fits) {
+    std::snprintf(line, sizeof line,
+                  "fit '%s' (%zu runs, L0 = %.4g): G = (%.4f +- %.4f) + (%.4f +- %.4f) "
+                  "log2(L/L0), cov(a,b) = %.3g, chi2/dof = %.3g (dof %zu)\n",
+                  f.range.to_string().c_str(), f.runs.size(), f.fit.l0, f.fit.a, f.fit.a_error,
+                  f.fit.b, f.fit.b_error, f.fit.covariance_ab, f.fit.chi_squared_per_dof,
+                  f.fit.degrees_of_freedom);
+    out << line;
+  }
+  if (!report.fits.empty()) {
+    out << "paper (L0 = 52 sigma): all four boxes " << fit_line(ref::paper_all_a, ref::paper_all_b)
+        << "; three largest " << fit_line(ref::paper_largest3_a, ref::paper_largest3_b) << '\n';
+  }
+  out << "wrote " << options.output.string() << '\n';
+}
+
+}  // namespace gran::analysis

@@ -1,0 +1,239 @@
+// Reading, window selection and fitting for gran-analyze pressure. Output and the summary are in
+// pressure_report.cpp.
+
+#include "gran/analysis/pressure_run.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "gran/formats/error.hpp"
+#include "gran/formats/observables.hpp"
+#include "gran/formats/parameter_keys.hpp"
+#include "gran/formats/trajectory_reader.hpp"
+
+namespace gran::analysis {
+namespace {
+
+namespace obs = formats::observables;
+
+/// The per-interval series this analysis needs, in IntervalSums order.
+constexpr std::array needed{
+    obs::interval_duration,           obs::interval_collisions,
+    obs::interval_sum_approach_speed, obs::interval_sum_restitution_approach_speed,
+    obs::interval_sum_virial,         obs::interval_thermal_energy_integral};
+
+std::string needed_list() {
+  std::string list;
+  for (const auto& spec : needed) {
+    if (!list.empty()) list += ", ";
+    list += spec.name;
+  }
+  return list;
+}
+
+std::string dataset_path(const obs::Spec& spec) {
+  return "/observables/" + std::string(spec.name);
+}
+
+double mass_of(const formats::TrajectoryReader& reader) {
+  const auto value = reader.parameter(std::string(formats::parameter_keys::mass));
+  if (!value) return 1.0;
+  if (const auto* d = std::get_if<double>(&*value)) return *d;
+  if (const auto* i = std::get_if<std::int64_t>(&*value)) return static_cast<double>(*i);
+  throw formats::FormatError(reader.info().path.string(),
+                             "/parameters/" + std::string(formats::parameter_keys::mass),
+                             "expected a number, found a string");
+}
+
+/// The six series, checked: present, one value per frame, finite and >= 0 (durations > 0 after
+/// the first frame).
+std::array<std::vector<double>, needed.size()> read_series(
+    const formats::TrajectoryReader& reader) {
+  const std::string file = reader.info().path.string();
+  std::array<std::vector<double>, needed.size()> series;
+  for (std::size_t i = 0; i < needed.size(); ++i) {
+    const std::string name(needed[i].name);
+    if (!reader.has_observable(name)) {
+      throw formats::FormatError(
+          file, dataset_path(needed[i]),
+          "expected the per-interval series that gran-sim writes (pressure needs " + needed_list() +
+              "), found no such dataset");
+    }
+    series[i] = reader.observable(name);
+    for (std::size_t k = 0; k < series[i].size(); ++k) {
+      const double v = series[i][k];
+      const bool duration = i == 0;
+      if (!std::isfinite(v) || v < 0.0 || (duration && k > 0 && v <= 0.0)) {
+        throw formats::FormatError(file, dataset_path(needed[i]),
+                                   std::string("expected ") + (duration ? "> 0" : ">= 0") +
+                                       " at frame " + std::to_string(k) + ", found " +
+                                       std::to_string(v));
+      }
+    }
+  }
+  return series;
+}
+
+IntervalSums interval_at(const std::array<std::vector<double>, needed.size()>& s, std::size_t k) {
+  return IntervalSums{s[0][k], s[1][k], s[2][k], s[3][k], s[4][k], s[5][k]};
+}
+
+/// First frame whose time is at least first time + skip (a relative tolerance absorbs the
+/// rounding of frame times written as multiples of the frame interval).
+std::size_t frame_after(const std::vector<double>& times, double skip, const std::string& file) {
+  const double target = times.front() + skip;
+  const double slack = 1e-9 * std::max(1.0, std::abs(target));
+  const auto it =
+      std::find_if(times.begin(), times.end(), [&](double t) { return t >= target - slack; });
+  if (it == times.end()) {
+    throw std::invalid_argument("--skip " + std::to_string(skip) + ": " + file + " lasts only " +
+                                std::to_string(times.back() - times.front()) + " sigma/v0");
+  }
+  return static_cast<std::size_t>(it - times.begin());
+}
+
+}  // namespace
+
+PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
+                                  std::size_t blocks) {
+  const formats::TrajectoryReader reader(path);
+  const formats::TrajectoryInfo& info = reader.info();
+  const std::string file = path.string();
+  if (!info.box_is_constant) {
+    throw formats::FormatError(file, info.particles_group + "/box/edges",
+                               "expected a constant box, found one that changes between frames");
+  }
+  if (info.frame_count < 2) {
+    throw formats::FormatError(
+        file, info.particles_group + "/position",
+        "expected at least two frames, found " + std::to_string(info.frame_count));
+  }
+  const auto series = read_series(reader);
+  const std::vector<double>& times = reader.times();
+
+  PressureRun run;
+  run.source = path;
+  run.schema_version = info.schema_version;
+  run.system = PressureSystem{info.particle_count, info.first_box, info.diameter, mass_of(reader)};
+  const double area = run.system.box.x() * run.system.box.y();
+  run.box_edge = std::sqrt(area);
+  run.packing_fraction = static_cast<double>(run.system.particles) * std::numbers::pi *
+                         run.system.diameter * run.system.diameter / (4.0 * area);
+  run.frame_count = info.frame_count;
+  run.first_time = times.front();
+
+  if (skip) {
+    if (!(*skip >= 0.0) || !std::isfinite(*skip)) {
+      throw std::invalid_argument("--skip: expected a time >= 0, found " + std::to_string(*skip));
+    }
+    run.first_frame = frame_after(times, *skip, file);
+  } else {
+    // Interval k ends at frame k; frame 0's is empty. Detect on the intervals of frames 1...
+    const std::vector<double> energy(series[5].begin() + 1, series[5].end());
+    const std::vector<double> duration(series[0].begin() + 1, series[0].end());
+    try {
+      const TransientDetection detection = detect_transient(energy, duration);
+      run.first_frame = detection.first_interval;  // the interval of frame s + 1 starts at s
+      run.drift_statistic = detection.drift_statistic;
+      run.skip_automatic = true;
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(file + ": " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw formats::FormatError(file, dataset_path(obs::interval_thermal_energy_integral),
+                                 e.what());
+    }
+  }
+  run.window_start = times[run.first_frame];
+  run.window_end = times.back();
+
+  PressureEstimator estimator(run.system, blocks);
+  double total_duration = 0.0;
+  for (std::size_t k = run.first_frame + 1; k < times.size(); ++k) {
+    estimator.accumulate(interval_at(series, k));
+    total_duration += series[0][k];
+  }
+  const double span = run.window_end - run.window_start;
+  if (std::abs(total_duration - span) > 1e-6 * std::max(span, 1.0)) {
+    throw formats::FormatError(file, dataset_path(obs::interval_duration),
+                               "expected the durations after frame " +
+                                   std::to_string(run.first_frame) + " to add up to the frame " +
+                                   "time span " + std::to_string(span) + ", found " +
+                                   std::to_string(total_duration));
+  }
+  if (estimator.intervals() < blocks) {
+    throw std::invalid_argument(file + ": " + std::to_string(estimator.intervals()) +
+                                " frames after the transient cannot fill --blocks " +
+                                std::to_string(blocks));
+  }
+  try {
+    run.result = estimator.result();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file + ": " + e.what());
+  }
+  return run;
+}
+
+std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
+                                           const PressureOptions& options) {
+  std::vector<PressureFit> fits;
+  if (!options.fit) return fits;
+  std::vector<double> boxes;
+  for (const auto& run : runs) boxes.push_back(run.box_edge);
+  const double l0 = options.l0 ? *options.l0 : *std::min_element(boxes.begin(), boxes.end());
+  const std::vector<std::string> specs =
+      options.fit_ranges.empty() ? std::vector<std::string>{"all"} : options.fit_ranges;
+  for (const auto& spec : specs) {
+    PressureFit fit{FitRange::parse(spec), {}, {}};
+    fit.runs = fit.range.select(boxes);
+    std::vector<double> box;
+    std::vector<double> g;
+    std::vector<double> error;
+    for (std::size_t i : fit.runs) {
+      box.push_back(runs[i].box_edge);
+      g.push_back(runs[i].result.g.mean);
+      error.push_back(runs[i].result.g.error);
+    }
+    try {
+      fit.fit = fit_log2(box, g, error, l0);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + " (fit range '" + spec + "')");
+    }
+    fits.push_back(std::move(fit));
+  }
+  return fits;
+}
+
+PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
+  if (options.inputs.empty()) throw std::invalid_argument("pressure: no input files");
+  // Options are checked before any file is read.
+  for (const auto& spec : options.fit_ranges) (void)FitRange::parse(spec);
+  if (options.l0 && !(*options.l0 > 0.0)) {
+    throw std::invalid_argument("--l0: expected a positive box edge, found " +
+                                std::to_string(*options.l0));
+  }
+  if (options.blocks < 2) {
+    throw std::invalid_argument("--blocks: expected at least 2, found " +
+                                std::to_string(options.blocks));
+  }
+  const auto extension = options.output.extension();
+  if (extension != ".h5" && extension != ".csv") {
+    throw std::invalid_argument("-o: expected a .h5 or .csv file, found '" +
+                                options.output.string() + "'");
+  }
+
+  PressureReport report;
+  for (const auto& input : options.inputs) {
+    report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
+  }
+  report.fits = fit_pressure_runs(report.runs, options);
+  formats::write_results(options.output, pressure_results(report, options));
+  print_pressure_report(report, options, out);
+  return report;
+}
+
+}  // namespace gran::analysis
