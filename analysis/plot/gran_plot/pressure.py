@@ -1,0 +1,88 @@
+"""Paper Fig. 2: G as a function of the box size L (log2 axis), with the fit lines.
+
+Input: result files of `gran-analyze pressure` (.h5). Draws every run's G +- error, each fit
+stored in /fit (one line per fit range), the paper's two fits (L0 = 52 sigma: dotted, all four
+boxes, G = 1.3 - 0.04 log2(L/L0); solid grey, three largest, G = 1.295 - 0.038 log2(L/L0)) and
+the elastic hard-disk value G = 1.55318 at nu = 0.5.
+"""
+import argparse
+
+from gran_plot._common import fail, open_result
+
+FIGURE = "pressure"
+ELASTIC_G = 1.55318
+PAPER_L0 = 52.0
+PAPER_FITS = (("paper, all four boxes", 1.3, -0.04, ":"),
+              ("paper, three largest", 1.295, -0.038, "-"))
+
+
+def read(paths):
+    """Runs (L, G, G_error) and fits (label, a, b, L0, Lmin, Lmax) from the result files."""
+    runs, fits = [], []
+    for path in paths:
+        with open_result(FIGURE, path, "pressure") as f:
+            if "runs" not in f:
+                raise SystemExit(fail(FIGURE, f"{path}: /runs: expected the runs table, found none"))
+            table = f["runs"]
+            for name in ("L", "G", "G_error"):
+                if name not in table:
+                    raise SystemExit(fail(FIGURE, f"{path}: /runs/{name}: expected a column, found none"))
+            runs.extend(zip(table["L"][()], table["G"][()], table["G_error"][()]))
+            if "fit" in f:
+                fit = f["fit"]
+                for s in range(len(fit["a"])):
+                    label = fit.attrs.get(f"range_{s}", str(s))
+                    if isinstance(label, bytes):
+                        label = label.decode()
+                    fits.append((label, fit["a"][s], fit["b"][s], fit["L0"][s],
+                                 fit["L_min"][s], fit["L_max"][s]))
+    if not runs:
+        raise SystemExit(fail(FIGURE, "no runs in the input files"))
+    return runs, fits
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="gran-plot pressure", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", nargs="+", help="gran-analyze pressure result files (.h5)")
+    parser.add_argument("-o", "--output", required=True, help="image file (.png, .pdf or .svg)")
+    parser.add_argument("--no-paper", action="store_true", help="leave out the paper's fit lines")
+    parser.add_argument("--title", default=None, help="figure title")
+    args = parser.parse_args(argv)
+    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
+        return fail(FIGURE, f"-o {args.output}: expected a .png, .pdf or .svg file", 2)
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.ticker import ScalarFormatter
+
+    runs, fits = read(args.results)
+    boxes = np.array([r[0] for r in runs])
+    g = np.array([r[1] for r in runs])
+    g_error = np.array([r[2] for r in runs])
+
+    fig, ax = plt.subplots(figsize=(5.0, 3.8))
+    ax.errorbar(boxes, g, yerr=g_error, fmt="o", color="C0", capsize=3, label="this work")
+    low, high = min(boxes.min(), PAPER_L0) / 1.2, boxes.max() * 1.2
+    line = np.geomspace(low, high, 100)
+    for k, (label, a, b, l0, lmin, lmax) in enumerate(fits):
+        ax.plot(line, a + b * np.log2(line / l0), color=f"C{k + 1}",
+                label=f"fit {label}: {a:.3f} {'-' if b < 0 else '+'} {abs(b):.3f} log2(L/{l0:.3g})")
+    if not args.no_paper:
+        for label, a, b, style in PAPER_FITS:
+            ax.plot(line, a + b * np.log2(line / PAPER_L0), style, color="0.45", label=label)
+    ax.axhline(ELASTIC_G, color="k", linestyle="--", linewidth=0.8,
+               label=f"elastic, nu = 0.5: G = {ELASTIC_G}")
+    ax.set_xscale("log", base=2)
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.set_xlim(low, high)
+    ax.set_xlabel(r"$L/\sigma$")
+    ax.set_ylabel(r"$G(\nu)$")
+    if args.title:
+        ax.set_title(args.title)
+    ax.legend(fontsize=7, loc="best")
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=150)
+    plt.close(fig)
+    print(f"gran-plot pressure: wrote {args.output} ({len(runs)} runs, {len(fits)} fits)")
+    return 0
