@@ -1,0 +1,50 @@
+// gran-analyze pressure: options -> PressureOptions -> run_pressure
+// (analysis/src/pressure_run.cpp).
+
+#include <iostream>
+#include <memory>
+
+#include "command.hpp"
+#include "gran/analysis/pressure_run.hpp"
+
+namespace gran::analysis::app {
+
+void add_pressure_command(CLI::App& app) {
+  auto options = std::make_shared<PressureOptions>();
+  auto skip = std::make_shared<double>(0.0);
+  auto* sub = app.add_subcommand(
+      "pressure",
+      "Virial pressure P, temperature T, Z = P/(nT), e_eff, G = (Z-1)/(1+e_eff) (paper eq. 4),\n"
+      "collision frequency omega and G_omega from the per-interval observables of each FILE\n"
+      "(one run per file, e.g. one per box size), with block-averaged error bars; optionally a\n"
+      "weighted fit G = a + b log2(L/L0) over the runs (paper Fig. 2). Units: sigma, v0, m.");
+  sub->add_option("files", options->inputs, "trajectory files (H5MD) written by gran-sim")
+      ->required();
+  auto* skip_option =
+      sub->add_option("--skip", *skip,
+                      "discard the transient: time (sigma/v0) counted from each file's first "
+                      "frame; default: automatic detection (first of 0, 1/20, ..., 10/20 of the "
+                      "run after which block means of T show no drift), reported in the output")
+          ->check(CLI::NonNegativeNumber);
+  sub->add_option("--blocks", options->blocks, "blocks per run for the block-averaged error bars")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  auto* fit = sub->add_flag("--fit", options->fit,
+                            "fit G = a + b log2(L/L0) over the runs, weighted by 1/G_error^2");
+  sub->add_option("--fit-range", options->fit_ranges,
+                  "runs used by a fit (repeat for several fits; default all): all | LMIN:LMAX "
+                  "(box edge in sigma, inclusive, either side may be empty, e.g. 100:) | "
+                  "largest=K | smallest=K. The paper: --fit-range all --fit-range largest=3")
+      ->needs(fit);
+  auto* l0 = sub->add_option("--l0", "reference box edge L0 (sigma); default: the smallest L")
+                 ->needs(fit)
+                 ->check(CLI::PositiveNumber);
+  sub->add_option("-o,--output", options->output, "result file, .h5 (HDF5) or .csv")->required();
+  sub->callback([options, skip, skip_option, l0] {
+    options->skip = skip_option->count() > 0 ? std::optional<double>(*skip) : std::nullopt;
+    options->l0 = l0->count() > 0 ? std::optional<double>(l0->as<double>()) : std::nullopt;
+    run_pressure(*options, std::cout);
+  });
+}
+
+}  // namespace gran::analysis::app
