@@ -16,6 +16,7 @@ enum ExitCode : int {
   exit_bad_data = 3,  ///< an input file does not hold what is needed, or fails validation
 };
 
+
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_pressure_command(CLI::App& app);
 
