@@ -12,6 +12,7 @@ namespace gran::analysis::app {
 void add_pressure_command(CLI::App& app) {
   auto options = std::make_shared<PressureOptions>();
   auto skip = std::make_shared<double>(0.0);
+  auto l0_value = std::make_shared<double>(0.0);
   auto* sub = app.add_subcommand(
       "pressure",
       "Virial pressure P, temperature T, Z = P/(nT), e_eff, G = (Z-1)/(1+e_eff) (paper eq. 4),\n"
@@ -21,10 +22,11 @@ void add_pressure_command(CLI::App& app) {
   sub->add_option("files", options->inputs, "trajectory files (H5MD) written by gran-sim")
       ->required();
   auto* skip_option =
-      sub->add_option("--skip", *skip,
-                      "discard the transient: time (sigma/v0) counted from each file's first "
-                      "frame; default: automatic detection (first of 0, 1/20, ..., 10/20 of the "
-                      "run after which block means of T show no drift), reported in the output")
+      sub->add_option(
+             "--skip", *skip,
+             "time to discard as transient: time (sigma/v0) counted from each file's first "
+             "frame; default: automatic detection (first of 0, 1/20, ..., 10/20 of the "
+             "run after which block means of T show no drift), reported in the output")
           ->check(CLI::NonNegativeNumber);
   sub->add_option("--blocks", options->blocks, "blocks per run for the block-averaged error bars")
       ->check(CLI::Range(2, 1000))
@@ -35,14 +37,17 @@ void add_pressure_command(CLI::App& app) {
                   "runs used by a fit (repeat for several fits; default all): all | LMIN:LMAX "
                   "(box edge in sigma, inclusive, either side may be empty, e.g. 100:) | "
                   "largest=K | smallest=K. The paper: --fit-range all --fit-range largest=3")
+      ->allow_extra_args(false)  // one SPEC per --fit-range; the files stay positional
+      ->type_name("SPEC")
       ->needs(fit);
-  auto* l0 = sub->add_option("--l0", "reference box edge L0 (sigma); default: the smallest L")
-                 ->needs(fit)
-                 ->check(CLI::PositiveNumber);
+  auto* l0 =
+      sub->add_option("--l0", *l0_value, "reference box edge L0 (sigma); default: the smallest L")
+          ->needs(fit)
+          ->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", options->output, "result file, .h5 (HDF5) or .csv")->required();
-  sub->callback([options, skip, skip_option, l0] {
+  sub->callback([options, skip, skip_option, l0_value, l0] {
     options->skip = skip_option->count() > 0 ? std::optional<double>(*skip) : std::nullopt;
-    options->l0 = l0->count() > 0 ? std::optional<double>(l0->as<double>()) : std::nullopt;
+    options->l0 = l0->count() > 0 ? std::optional<double>(*l0_value) : std::nullopt;
     run_pressure(*options, std::cout);
   });
 }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "number_text.hpp"
+
 namespace gran::analysis {
 namespace {
 
@@ -42,7 +44,8 @@ LogFit fit_log2(std::span<const double> box, std::span<const double> value,
                                 std::to_string(n) + " run" + (n == 1 ? "" : "s"));
   }
   if (!(l0 > 0.0 && std::isfinite(l0))) {
-    throw std::invalid_argument("--l0: expected a positive box edge, found " + std::to_string(l0));
+    throw std::invalid_argument("--l0: expected a positive box edge, found " +
+                                detail::number_text(l0));
   }
   std::vector<double> x(n);
   std::vector<double> w(n);
@@ -50,11 +53,11 @@ LogFit fit_log2(std::span<const double> box, std::span<const double> value,
   for (std::size_t i = 0; i < n; ++i) {
     if (!(box[i] > 0.0 && std::isfinite(box[i]))) {
       throw std::invalid_argument("--fit: box edges must be positive, found " +
-                                  std::to_string(box[i]));
+                                  detail::number_text(box[i]));
     }
     if (!(error[i] > 0.0 && std::isfinite(error[i])) || !std::isfinite(value[i])) {
-      throw std::invalid_argument("--fit: run with L = " + std::to_string(box[i]) +
-                                  " has no usable error bar (" + std::to_string(error[i]) +
+      throw std::invalid_argument("--fit: run with L = " + detail::number_text(box[i]) +
+                                  " has no usable error bar (" + detail::number_text(error[i]) +
                                   "); a weighted fit needs a positive error for every run");
     }
     x[i] = std::log2(box[i] / l0);
@@ -63,7 +66,7 @@ LogFit fit_log2(std::span<const double> box, std::span<const double> value,
   }
   if (all_equal) {
     throw std::invalid_argument("--fit: all " + std::to_string(n) +
-                                " runs have the same L = " + std::to_string(box[0]) +
+                                " runs have the same L = " + detail::number_text(box[0]) +
                                 "; a line in log2(L/L0) needs at least two different L");
   }
 

@@ -6,13 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "number_text.hpp"
+
 namespace gran::analysis {
 namespace {
 
 void require_finite_non_negative(double value, const char* name) {
   if (!std::isfinite(value) || value < 0.0) {
     throw std::invalid_argument(std::string("pressure: interval ") + name +
-                                " must be finite and >= 0, found " + std::to_string(value));
+                                " must be finite and >= 0, found " + detail::number_text(value));
   }
 }
 
@@ -139,7 +141,7 @@ PressureEstimator::PressureEstimator(const PressureSystem& system, std::size_t b
 void PressureEstimator::accumulate(const IntervalSums& interval) {
   if (!(interval.duration > 0.0 && std::isfinite(interval.duration))) {
     throw std::invalid_argument("pressure: interval duration must be positive, found " +
-                                std::to_string(interval.duration));
+                                detail::number_text(interval.duration));
   }
   require_finite_non_negative(interval.collisions, "collision count");
   require_finite_non_negative(interval.sum_approach_speed, "sum of approach speeds");
@@ -276,7 +278,7 @@ TransientDetection detect_transient(std::span<const double> thermal_energy_integ
   throw std::runtime_error(
       "no steady state: the temperature still drifts after discarding half of the run (first "
       "block " +
-      std::to_string(statistic) + " standard errors from the rest); give --skip TIME");
+      detail::number_text(statistic) + " standard errors from the rest); give --skip TIME");
 }
 
 }  // namespace gran::analysis

@@ -188,7 +188,8 @@ ResultTable fit_table(const std::vector<PressureFit>& fits, const std::vector<Pr
 /// "1.2345 +- 0.0012": the error to two significant digits, the value to the same decimal.
 std::string with_error(const MeanError& m) {
   char buffer[96];
-  if (!(m.error > 0.0) || !std::isfinite(m.error)) {
+  // No spread (or none beyond rounding, e.g. e_eff = 1 for elastic disks): the value alone.
+  if (!(m.error > 1e-12 * std::abs(m.mean)) || !std::isfinite(m.error)) {
     std::snprintf(buffer, sizeof buffer, "%.6g", m.mean);
     return buffer;
   }

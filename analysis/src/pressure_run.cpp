@@ -15,6 +15,7 @@
 #include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
 #include "gran/formats/trajectory_reader.hpp"
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -72,7 +73,7 @@ std::array<std::vector<double>, needed.size()> read_series(
         throw formats::FormatError(file, dataset_path(needed[i]),
                                    std::string("expected ") + (duration ? "> 0" : ">= 0") +
                                        " at frame " + std::to_string(k) + ", found " +
-                                       std::to_string(v));
+                                       detail::number_text(v));
       }
     }
   }
@@ -91,8 +92,9 @@ std::size_t frame_after(const std::vector<double>& times, double skip, const std
   const auto it =
       std::find_if(times.begin(), times.end(), [&](double t) { return t >= target - slack; });
   if (it == times.end()) {
-    throw std::invalid_argument("--skip " + std::to_string(skip) + ": " + file + " lasts only " +
-                                std::to_string(times.back() - times.front()) + " sigma/v0");
+    throw std::invalid_argument("--skip " + detail::number_text(skip) + ": " + file +
+                                " lasts only " + detail::number_text(times.back() - times.front()) +
+                                " sigma/v0");
   }
   return static_cast<std::size_t>(it - times.begin());
 }
@@ -129,7 +131,8 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
 
   if (skip) {
     if (!(*skip >= 0.0) || !std::isfinite(*skip)) {
-      throw std::invalid_argument("--skip: expected a time >= 0, found " + std::to_string(*skip));
+      throw std::invalid_argument("--skip: expected a time >= 0, found " +
+                                  detail::number_text(*skip));
     }
     run.first_frame = frame_after(times, *skip, file);
   } else {
@@ -162,8 +165,8 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
     throw formats::FormatError(file, dataset_path(obs::interval_duration),
                                "expected the durations after frame " +
                                    std::to_string(run.first_frame) + " to add up to the frame " +
-                                   "time span " + std::to_string(span) + ", found " +
-                                   std::to_string(total_duration));
+                                   "time span " + detail::number_text(span) + ", found " +
+                                   detail::number_text(total_duration));
   }
   if (estimator.intervals() < blocks) {
     throw std::invalid_argument(file + ": " + std::to_string(estimator.intervals()) +
@@ -214,7 +217,7 @@ PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
   for (const auto& spec : options.fit_ranges) (void)FitRange::parse(spec);
   if (options.l0 && !(*options.l0 > 0.0)) {
     throw std::invalid_argument("--l0: expected a positive box edge, found " +
-                                std::to_string(*options.l0));
+                                detail::number_text(*options.l0));
   }
   if (options.blocks < 2) {
     throw std::invalid_argument("--blocks: expected at least 2, found " +
