@@ -17,7 +17,7 @@ PAPER_FITS = (("paper, all four boxes", 1.3, -0.04, ":"),
 
 
 def read(paths):
-    """Runs (L, G, G_error) and fits (label, a, b, L0, Lmin, Lmax) from the result files."""
+    """Runs (L, G, G_error, G_omega, G_omega_error) and fits (label, a, b, L0, Lmin, Lmax) from the result files."""
     runs, fits = [], []
     for path in paths:
         with open_result(FIGURE, path, "pressure") as f:
@@ -27,7 +27,11 @@ def read(paths):
             for name in ("L", "G", "G_error"):
                 if name not in table:
                     raise SystemExit(fail(FIGURE, f"{path}: /runs/{name}: expected a column, found none"))
-            runs.extend(zip(table["L"][()], table["G"][()], table["G_error"][()]))
+            g_omega = table["G_omega"][()] if "G_omega" in table else [float("nan")] * len(table["L"])
+            g_omega_error = (table["G_omega_error"][()] if "G_omega_error" in table
+                             else [float("nan")] * len(table["L"]))
+            runs.extend(zip(table["L"][()], table["G"][()], table["G_error"][()], g_omega,
+                            g_omega_error))
             if "fit" in f:
                 fit = f["fit"]
                 for s in range(len(fit["a"])):
@@ -47,6 +51,8 @@ def main(argv):
     parser.add_argument("results", nargs="+", help="gran-analyze pressure result files (.h5)")
     parser.add_argument("-o", "--output", required=True, help="image file (.png, .pdf or .svg)")
     parser.add_argument("--no-paper", action="store_true", help="leave out the paper's fit lines")
+    parser.add_argument("--g-omega", action="store_true",
+                        help="also draw G_omega, the estimate from the collision rate (open symbols)")
     parser.add_argument("--title", default=None, help="figure title")
     args = parser.parse_args(argv)
     if not args.output.lower().endswith((".png", ".pdf", ".svg")):
@@ -62,7 +68,10 @@ def main(argv):
     g_error = np.array([r[2] for r in runs])
 
     fig, ax = plt.subplots(figsize=(5.0, 3.8))
-    ax.errorbar(boxes, g, yerr=g_error, fmt="o", color="C0", capsize=3, label="this work")
+    ax.errorbar(boxes, g, yerr=g_error, fmt="o", color="C0", capsize=3, label="G (virial)")
+    if args.g_omega:
+        ax.errorbar(boxes, [r[3] for r in runs], yerr=[r[4] for r in runs], fmt="s",
+                    mfc="none", color="C0", capsize=3, label="G_omega (collision rate)")
     low, high = min(boxes.min(), PAPER_L0) / 1.2, boxes.max() * 1.2
     line = np.geomspace(low, high, 100)
     for k, (label, a, b, l0, lmin, lmax) in enumerate(fits):

@@ -187,6 +187,11 @@ def check_plot(plot, result, image):
     with open(image, "rb") as i:
         if i.read(8) != b"\x89PNG\r\n\x1a\n":
             fail(f"{image}: not a PNG file")
+    variant = image[:-4] + "_variant.png"
+    completed = subprocess.run([plot, "pressure", result, "--g-omega", "--no-paper", "--title", "t",
+                                "-o", variant], capture_output=True, text=True, timeout=120)
+    if completed.returncode != 0 or os.path.getsize(variant) < 10000:
+        fail(f"gran-plot pressure --g-omega --no-paper: exit {completed.returncode}, {completed.stderr}")
     run_bad = subprocess.run([plot, "pressure", image, "-o", image + ".png"], capture_output=True,
                              text=True, timeout=120)
     if run_bad.returncode == 0 or not re.search(r"cannot open|expected", run_bad.stderr):
