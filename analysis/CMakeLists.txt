@@ -4,6 +4,11 @@
 add_library(gran_analysis
   src/block_average.cpp
   src/frame_range.cpp
+  src/fit_range.cpp
+  src/log_fit.cpp
+  src/pressure.cpp
+  src/pressure_report.cpp
+  src/pressure_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -15,6 +20,7 @@ add_executable(gran-analyze
   app/gran_analyze.cpp
   app/info_command.cpp
   app/validate_command.cpp
+  app/pressure_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   add_info_command(app);
   add_validate_command(app);
+  add_pressure_command(app);
 
   std::string subcommand = "gran-analyze";
   try {
