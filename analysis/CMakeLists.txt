@@ -4,6 +4,9 @@
 add_library(gran_analysis
   src/block_average.cpp
   src/frame_range.cpp
+  src/correlation_exact.cpp
+  src/correlation_fft.cpp
+  src/velocity_correlation.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -19,3 +22,7 @@ target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::war
 install(TARGETS gran-analyze RUNTIME DESTINATION bin)
 install(PROGRAMS plot/gran-plot DESTINATION bin)
 install(DIRECTORY plot/gran_plot DESTINATION share/gran PATTERN __pycache__ EXCLUDE)
+
+if(GRAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,176 @@
+#include "gran/analysis/velocity_correlation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace gran::analysis {
+namespace {
+
+std::string number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+void add_into(CorrelationSums& into, const CorrelationSums& from, std::size_t first_bin,
+              std::size_t end_bin) {
+  for (std::size_t b = first_bin; b < end_bin; ++b) {
+    into.par[b] += from.par[b];
+    into.perp[b] += from.perp[b];
+    into.pairs[b] += from.pairs[b];
+  }
+}
+
+std::vector<double> ratio(const std::vector<double>& num, const std::vector<double>& den) {
+  std::vector<double> out(num.size());
+  for (std::size_t b = 0; b < num.size(); ++b) {
+    out[b] = den[b] > 0.0 ? num[b] / den[b] : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
+}  // namespace
+
+CorrelationMethod parse_correlation_method(const std::string& text) {
+  if (text == "auto") return CorrelationMethod::automatic;
+  if (text == "exact") return CorrelationMethod::exact;
+  if (text == "fft") return CorrelationMethod::fft;
+  throw std::invalid_argument("--method: expected auto, exact or fft, found '" + text + "'");
+}
+
+std::string to_string(CorrelationMethod method) {
+  switch (method) {
+    case CorrelationMethod::automatic:
+      return "auto";
+    case CorrelationMethod::exact:
+      return "exact";
+    case CorrelationMethod::fft:
+      return "fft";
+  }
+  return "auto";
+}
+
+double default_grid_spacing(double dr) {
+  return std::min(0.5 * dr, 0.25);
+}
+
+VelocityCorrelation::VelocityCorrelation(const VelocityCorrelationParams& params)
+    : params_(params) {
+  if (!(params_.dr > 0.0) || !std::isfinite(params_.dr)) {
+    throw std::invalid_argument("--dr: expected a positive bin width, found " + number(params_.dr));
+  }
+  if (!(params_.r_max > 0.0) || !std::isfinite(params_.r_max)) {
+    throw std::invalid_argument("--rmax: expected a positive radius, found " +
+                                number(params_.r_max));
+  }
+  if (params_.r_max / params_.dr > 1e7) {
+    throw std::invalid_argument("--dr: " + number(params_.dr) + " makes more than 1e7 bins up to " +
+                                number(params_.r_max));
+  }
+  if (params_.grid_spacing < 0.0 || !std::isfinite(params_.grid_spacing)) {
+    throw std::invalid_argument("correlation: grid spacing must be positive (or 0 for default)");
+  }
+  if (params_.grid_spacing == 0.0) params_.grid_spacing = default_grid_spacing(params_.dr);
+  bins_ = static_cast<std::size_t>(std::ceil(params_.r_max / params_.dr - 1e-9));
+}
+
+double VelocityCorrelation::bin_lower(std::size_t bin) const {
+  return static_cast<double>(bin) * params_.dr;
+}
+
+double VelocityCorrelation::bin_upper(std::size_t bin) const {
+  return std::min(params_.r_max, static_cast<double>(bin + 1) * params_.dr);
+}
+
+void VelocityCorrelation::accumulate(const formats::Frame& frame) {
+  if (frame.velocity.empty()) {
+    throw std::invalid_argument("correlation: the frame has no velocities");
+  }
+  if (frame.velocity.size() != frame.size()) {
+    throw std::invalid_argument("correlation: the frame has " +
+                                std::to_string(frame.velocity.size()) + " velocities for " +
+                                std::to_string(frame.size()) + " particles");
+  }
+  if (frame.size() < 2) throw std::invalid_argument("correlation: a frame needs two particles");
+  const double half_box = 0.5 * std::min(frame.box.x(), frame.box.y());
+  if (params_.r_max > half_box * (1.0 + 1e-12)) {
+    throw std::invalid_argument("--rmax: expected at most half the box, " + number(half_box) +
+                                " sigma, found " + number(params_.r_max));
+  }
+
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& v : frame.velocity) mean += v;
+  mean /= static_cast<double>(frame.size());
+  std::vector<Eigen::Vector2d> velocity(frame.velocity);
+  double thermal = 0.0;
+  for (auto& v : velocity) {
+    thermal += (v - mean).squaredNorm();
+    if (!params_.lab_frame) v -= mean;
+  }
+  const double temperature = thermal / (2.0 * static_cast<double>(frame.size()));
+
+  const double dr = params_.dr;
+  const double r_max = params_.r_max;
+  CorrelationSums sums(bins_);
+  grid_spacing_used_ = 0.0;
+  Eigen::Vector2d spacing{0.0, 0.0};
+  switch (params_.method) {
+    case CorrelationMethod::exact:
+      sums = correlation_sums_exact(frame, velocity, dr, r_max);
+      method_used_ = "exact";
+      break;
+    case CorrelationMethod::fft:
+      sums = correlation_sums_fft(frame, velocity, dr, r_max, 0.0, params_.grid_spacing, &spacing);
+      method_used_ = "fft";
+      break;
+    case CorrelationMethod::automatic: {
+      // The exact part covers whole bins: up to the first bin edge at or above exact_below.
+      const auto exact_bins =
+          std::min(bins_, static_cast<std::size_t>(std::ceil(params_.exact_below / dr - 1e-9)));
+      const double split = std::min(r_max, static_cast<double>(exact_bins) * dr);
+      if (exact_bins >= bins_) {
+        sums = correlation_sums_exact(frame, velocity, dr, r_max);
+        method_used_ = "exact";
+        break;
+      }
+      const CorrelationSums near = correlation_sums_exact(frame, velocity, dr, split);
+      add_into(sums, near, 0, exact_bins);
+      const CorrelationSums far =
+          correlation_sums_fft(frame, velocity, dr, r_max, split, params_.grid_spacing, &spacing);
+      add_into(sums, far, exact_bins, bins_);
+      method_used_ = "exact+fft";
+      break;
+    }
+  }
+  grid_spacing_used_ = std::max(spacing.x(), spacing.y());
+  per_frame_.push_back(std::move(sums));
+  temperatures_.push_back(temperature);
+}
+
+void VelocityCorrelation::reset() {
+  per_frame_.clear();
+  temperatures_.clear();
+  method_used_.clear();
+  grid_spacing_used_ = 0.0;
+}
+
+CorrelationSums VelocityCorrelation::totals() const {
+  CorrelationSums total(bins_);
+  for (const auto& f : per_frame_) add_into(total, f, 0, bins_);
+  return total;
+}
+
+std::vector<double> VelocityCorrelation::par() const {
+  const CorrelationSums t = totals();
+  return ratio(t.par, t.pairs);
+}
+
+std::vector<double> VelocityCorrelation::perp() const {
+  const CorrelationSums t = totals();
+  return ratio(t.perp, t.pairs);
+}
+
+}  // namespace gran::analysis
