@@ -7,6 +7,7 @@ add_library(gran_analysis
   src/correlation_exact.cpp
   src/correlation_fft.cpp
   src/velocity_correlation.cpp
+  src/collision_distribution.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,8 +3,8 @@ include(GoogleTest)
 
 # Python checks (MDAnalysis, h5py) run with ${GRAN_PYTHON}, set at the top level.
 
-# corr: velocity correlation kernels on synthetic frames, and FFT vs exact agreement.
-foreach(name corr_kernel_test corr_fft_test)
+# corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement.
+foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
