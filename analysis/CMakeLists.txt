@@ -8,6 +8,9 @@ add_library(gran_analysis
   src/correlation_fft.cpp
   src/velocity_correlation.cpp
   src/collision_distribution.cpp
+  src/output_path.cpp
+  src/corr_run.cpp
+  src/collisions_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

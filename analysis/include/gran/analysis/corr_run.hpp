@@ -1,0 +1,33 @@
+#pragma once
+// gran-analyze corr: reads trajectory files, runs VelocityCorrelation over the selected frames
+// of each, forms block-average error bars and writes one result table per input file
+// (data-schema/results/corr.md). The app only fills CorrConfig and calls run_corr.
+
+#include <cstddef>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gran/analysis/velocity_correlation.hpp"
+
+namespace gran::analysis {
+
+struct CorrConfig {
+  std::vector<std::filesystem::path> inputs;  ///< trajectory files, one result table each
+  std::filesystem::path output;               ///< .h5 or .csv
+  double dr = 0.5;                            ///< bin width, sigma
+  std::optional<double> r_max;                ///< sigma; default min(Lx, Ly) / 2 per file
+  std::string frames = ":";                   ///< --frames start:stop:step
+  CorrelationMethod method = CorrelationMethod::automatic;
+  bool lab_frame = false;
+  std::size_t blocks = 10;  ///< blocks for the error bars (at most one per frame)
+  std::string command_line;
+};
+
+/// Runs the analysis and writes config.output; prints a short summary to `summary`.
+/// Throws formats::FormatError for bad files, std::invalid_argument for bad options.
+void run_corr(const CorrConfig& config, std::ostream& summary);
+
+}  // namespace gran::analysis
