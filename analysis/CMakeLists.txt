@@ -20,6 +20,8 @@ target_link_libraries(gran_analysis
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
+  app/corr_command.cpp
+  app/collisions_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 

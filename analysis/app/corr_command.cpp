@@ -16,7 +16,6 @@ void add_corr_command(CLI::App& app) {
       "Velocity correlation functions <v1par v2par>(r) and <v1perp v2perp>(r) (paper eqs. 2-3,\n"
       "Fig. 1) over all pairs, binned in r, averaged over the selected frames, with block-average\n"
       "error bars; also divided by T. One result table per FILE (run0, run1, ...).");
-  std::vector<std::string> inputs;
   sub->add_option("FILE", config->inputs, "trajectory files (H5MD), one result table each")
       ->required()
       ->check(CLI::ExistingFile);

@@ -30,9 +30,8 @@ formats::ResultColumn column(std::string name, std::string unit, std::string mea
   return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
 }
 
-formats::ResultTable analyse_file(const CollisionsConfig& config,
-                                  const std::filesystem::path& path, std::size_t index,
-                                  std::ostream& summary) {
+formats::ResultTable analyse_file(const CollisionsConfig& config, const std::filesystem::path& path,
+                                  std::size_t index, std::ostream& summary) {
   const formats::TrajectoryReader reader(path);
   const formats::TrajectoryInfo& info = reader.info();
   const std::string file = path.string();
@@ -50,7 +49,8 @@ formats::ResultTable analyse_file(const CollisionsConfig& config,
   if (info.frame_count < 2) {
     throw formats::FormatError(file, info.particles_group + "/position",
                                "expected at least two frames (T is averaged over frame "
-                               "intervals), found " + std::to_string(info.frame_count));
+                               "intervals), found " +
+                                   std::to_string(info.frame_count));
   }
   const double t_first = reader.read_collisions(0, 1).front().time;
   const double t_last = reader.read_collisions(n - 1, n).front().time;
@@ -76,7 +76,8 @@ formats::ResultTable analyse_file(const CollisionsConfig& config,
   }
   if (!(sum_den > 0.0) || !(sum_num > 0.0)) {
     throw formats::FormatError(
-        file, "/observables/" + std::string(formats::observables::interval_thermal_energy_integral.name),
+        file,
+        "/observables/" + std::string(formats::observables::interval_thermal_energy_integral.name),
         "expected a positive thermal energy over the collision window, found " +
             std::to_string(sum_num) + " over a duration " + std::to_string(sum_den));
   }
@@ -155,7 +156,8 @@ formats::ResultTable analyse_file(const CollisionsConfig& config,
       {"x_max", config.x_max},
       {"blocks", static_cast<std::int64_t>(blocks)},
   };
-  if (const auto every = reader.parameter(std::string(formats::parameter_keys::collision_log_every))) {
+  if (const auto every =
+          reader.parameter(std::string(formats::parameter_keys::collision_log_every))) {
     table.attributes["collision_log_every"] = *every;
   }
   char line[512];

@@ -138,22 +138,23 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
 
   formats::ResultTable table;
   table.name = "run" + std::to_string(index) + "/correlation";
-  const std::string v = config.lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";
+  const std::string v =
+      config.lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";
   const std::string err = "standard error from " + std::to_string(blocks) +
                           " block(s) of consecutive frames (NaN below 2 blocks)";
   table.columns = {
       column("r", "sigma", "bin centre", r),
       column("r_lower", "sigma", "bin lower edge (inclusive)", r_lo),
       column("r_upper", "sigma", "bin upper edge (exclusive)", r_hi),
-      column("pairs", "1", "mean number of pairs per frame in the bin (fft bins: pairs placed by grid offset)",
+      column("pairs", "1",
+             "mean number of pairs per frame in the bin (fft bins: pairs placed by grid offset)",
              mean_pairs),
       column("par", "v0^2", "<v1par v2par>: sum over pairs of (v1.k)(v2.k) / pairs, " + v, par_v),
       column("par_error", "v0^2", "error of par: " + err, par_e),
       column("perp", "v0^2", "<v1perp v2perp>: sum over pairs of (v1.p)(v2.p) / pairs, " + v,
              perp_v),
       column("perp_error", "v0^2", "error of perp: " + err, perp_e),
-      column("par_over_T", "1", "par with each frame's products divided by that frame's T",
-             par_tv),
+      column("par_over_T", "1", "par with each frame's products divided by that frame's T", par_tv),
       column("par_over_T_error", "1", "error of par_over_T: " + err, par_te),
       column("perp_over_T", "1", "perp with each frame's products divided by that frame's T",
              perp_tv),
@@ -192,8 +193,8 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
                 "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                 file.c_str(), info.particle_count, info.first_box.x(), nframes,
                 corr.method_used().c_str(), t_all, first < bins ? par_tv[first] : nan,
-                first < bins ? perp_tv[first] : nan, first < bins ? r[first] : nan,
-                par_tv[quarter], perp_tv[quarter], r[quarter]);
+                first < bins ? perp_tv[first] : nan, first < bins ? r[first] : nan, par_tv[quarter],
+                perp_tv[quarter], r[quarter]);
   summary << line;
   return table;
 }

@@ -9,3 +9,14 @@ foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
   target_link_libraries(${name} PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# corr and collisions on synthetic trajectory files, through the drivers and the command line.
+foreach(name corr_file_test)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE gran::analysis ${HDF5_C_LIBRARIES} GTest::gtest_main
+    gran::warnings gran::tuning)
+  target_include_directories(${name} SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>")
+  add_dependencies(${name} gran-analyze)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()

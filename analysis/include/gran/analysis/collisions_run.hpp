@@ -14,8 +14,8 @@ namespace gran::analysis {
 struct CollisionsConfig {
   std::vector<std::filesystem::path> inputs;  ///< trajectory files with a collision log
   std::filesystem::path output;               ///< .h5 or .csv
-  double bin_width = 0.1;  ///< histogram bin width in v / sqrt(T), dimensionless
-  double x_max = 8.0;      ///< upper edge of the last bin in v / sqrt(T)
+  double bin_width = 0.1;                     ///< histogram bin width in v / sqrt(T), dimensionless
+  double x_max = 8.0;                         ///< upper edge of the last bin in v / sqrt(T)
   std::size_t blocks = 10;  ///< time blocks of consecutive collisions for the error bars
   std::string command_line;
 };

@@ -1,0 +1,136 @@
+#pragma once
+// Test helpers for the corr and collisions file-level tests: temporary directories, synthetic
+// trajectory files written with formats::TrajectoryWriter, and a reader for the CSV results.
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gran/formats/observables.hpp"
+#include "gran/formats/trajectory_writer.hpp"
+
+namespace gran::analysis::test {
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device device;
+    path_ = std::filesystem::temp_directory_path() /
+            ("gran-corr-test-" + std::to_string(device()) + std::to_string(device()));
+    std::filesystem::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const {
+    return path_ / name;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// A header declaring every observable gran-sim writes, optionally with a collision log.
+inline formats::TrajectoryHeader header(std::size_t n, double box, bool collision_log) {
+  formats::TrajectoryHeader h;
+  h.particle_count = n;
+  for (const auto& spec : formats::observables::all) {
+    h.observables.push_back(
+        {std::string(spec.name), std::string(spec.unit), std::string(spec.meaning)});
+  }
+  h.parameters = {{"particles", static_cast<std::int64_t>(n)}, {"box", box}};
+  h.creator_version = "corr test";
+  h.collision_log = collision_log;
+  return h;
+}
+
+/// Observable values for a frame: thermal energy integral = N T dt and duration dt (the two
+/// series the collisions analysis reads), the rest zero.
+inline std::vector<double> observables(std::size_t n, double temperature, double dt) {
+  std::vector<double> values(formats::observables::all.size(), 0.0);
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const auto name = formats::observables::all[k].name;
+    if (name == formats::observables::interval_duration.name) values[k] = dt;
+    if (name == formats::observables::interval_thermal_energy_integral.name) {
+      values[k] = static_cast<double>(n) * temperature * dt;
+    }
+    if (name == formats::observables::temperature.name) values[k] = temperature;
+  }
+  return values;
+}
+
+/// Writes `frames` to `path` (frame k at time k, interval observables at temperature T).
+inline void write_trajectory(const std::filesystem::path& path,
+                             const std::vector<formats::Frame>& frames, double temperature = 1.0,
+                             const std::vector<formats::CollisionRecord>& log = {},
+                             bool collision_log = false) {
+  const std::size_t n = frames.empty() ? 1 : frames.front().size();
+  const double box = frames.empty() ? 10.0 : frames.front().box.x();
+  auto writer = formats::TrajectoryWriter::create(path, header(n, box, collision_log));
+  if (!log.empty()) writer.append_collisions(log);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    formats::Frame f = frames[k];
+    f.step = static_cast<std::int64_t>(k);
+    f.time = static_cast<double>(k);
+    writer.write_frame(f, observables(n, temperature, k == 0 ? 0.0 : 1.0));
+  }
+  writer.close();
+}
+
+/// Removes an HDF5 link (e.g. the velocity element) to make a malformed file.
+inline void remove_link(const std::filesystem::path& path, const std::string& link) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  H5Ldelete(file, link.c_str(), H5P_DEFAULT);
+  H5Fclose(file);
+}
+
+/// One table of a CSV result: its attributes (as text) and its columns.
+struct CsvTable {
+  std::map<std::string, std::string> attributes;
+  std::map<std::string, std::vector<double>> columns;
+};
+
+/// Reads formats::write_results' CSV layout: '# table NAME attribute KEY = VALUE' lines,
+/// a header row 'table,<columns>' and rows 'NAME,<values>'.
+inline std::map<std::string, CsvTable> read_csv(const std::filesystem::path& path) {
+  std::map<std::string, CsvTable> tables;
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    if (line.rfind("# table ", 0) == 0) {
+      const std::string rest = line.substr(8);
+      const auto at = rest.find(" attribute ");
+      if (at == std::string::npos) continue;
+      const std::string name = rest.substr(0, at);
+      const std::string kv = rest.substr(at + 11);
+      const auto eq = kv.find(" = ");
+      tables[name].attributes[kv.substr(0, eq)] = kv.substr(eq + 3);
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, ',')) fields.push_back(field);
+    if (fields.front() == "table") {
+      header = fields;
+      continue;
+    }
+    for (std::size_t c = 1; c < fields.size(); ++c) {
+      tables[fields[0]].columns[header[c]].push_back(std::stod(fields[c]));
+    }
+  }
+  return tables;
+}
+
+}  // namespace gran::analysis::test
