@@ -11,7 +11,7 @@ foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
 endforeach()
 
 # corr and collisions on synthetic trajectory files, through the drivers and the command line.
-foreach(name corr_file_test)
+foreach(name corr_file_test collisions_file_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE gran::analysis ${HDF5_C_LIBRARIES} GTest::gtest_main
     gran::warnings gran::tuning)
