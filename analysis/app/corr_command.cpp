@@ -1,6 +1,7 @@
 // gran-analyze corr: velocity correlation functions <v1par v2par>(r), <v1perp v2perp>(r).
 
 #include <iostream>
+#include <sstream>
 
 #include "command.hpp"
 #include "gran/analysis/corr_run.hpp"
@@ -39,9 +40,15 @@ void add_corr_command(CLI::App& app) {
   sub->callback([config, method, r_max, sub]() {
     config->method = parse_correlation_method(*method);
     if (sub->count("--rmax") > 0) config->r_max = *r_max;
-    config->command_line = "gran-analyze " + sub->get_name();
-    for (const auto& f : config->inputs) config->command_line += " " + f.string();
-    config->command_line += " " + sub->config_to_str(true, false);
+    // The effective invocation, every option spelled out (stored in the result's provenance).
+    std::ostringstream line;
+    line << "gran-analyze corr";
+    for (const auto& f : config->inputs) line << ' ' << f.string();
+    line << " -o " << config->output.string() << " --dr " << config->dr;
+    if (config->r_max) line << " --rmax " << *config->r_max;
+    line << " --frames " << config->frames << " --method " << *method
+         << (config->lab_frame ? " --lab-frame" : "") << " --blocks " << config->blocks;
+    config->command_line = line.str();
     run_corr(*config, std::cout);
   });
 }

@@ -20,3 +20,33 @@ foreach(name corr_file_test collisions_file_test)
   add_dependencies(${name} gran-analyze)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Command line and gran-plot smoke tests on small synthetic trajectories (two box sizes).
+add_executable(write_sample_trajectory write_sample_trajectory.cpp)
+target_link_libraries(write_sample_trajectory PRIVATE gran::analysis ${HDF5_C_LIBRARIES}
+  gran::warnings gran::tuning)
+target_include_directories(write_sample_trajectory SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+set(corr_smoke ${CMAKE_CURRENT_BINARY_DIR}/corr_smoke)
+foreach(box 20 30)
+  add_test(NAME corr_smoke_trajectory_L${box}
+    COMMAND $<TARGET_FILE:write_sample_trajectory> ${corr_smoke}/L${box}.h5 ${box})
+  set_tests_properties(corr_smoke_trajectory_L${box} PROPERTIES FIXTURES_SETUP corr_smoke_files)
+endforeach()
+add_test(NAME corr_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> corr ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    -o ${corr_smoke}/corr.h5)
+add_test(NAME collisions_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> collisions ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    -o ${corr_smoke}/collisions.h5)
+set_tests_properties(corr_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  FIXTURES_SETUP corr_smoke_corr PASS_REGULAR_EXPRESSION "L30.h5: N = 540")
+set_tests_properties(collisions_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  FIXTURES_SETUP corr_smoke_collisions PASS_REGULAR_EXPRESSION "<v_c\\^2>/T = ")
+# The figures: the PNG must exist and be more than 20 kB (a blank or failed figure is smaller).
+foreach(figure corr collisions)
+  add_test(NAME ${figure}_plot_smoke
+    COMMAND ${GRAN_PYTHON} -c
+      "import subprocess, os, sys; d = sys.argv[1]; f = sys.argv[2]; out = os.path.join(d, f + '.png'); subprocess.run([sys.argv[3], f, os.path.join(d, f + '.h5'), '-o', out], check=True); sys.exit(0 if os.path.getsize(out) > 20000 else 1)"
+      ${corr_smoke} ${figure} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
+  set_tests_properties(${figure}_plot_smoke PROPERTIES FIXTURES_REQUIRED corr_smoke_${figure})
+endforeach()

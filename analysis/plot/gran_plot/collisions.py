@@ -1,0 +1,75 @@
+"""gran-plot collisions: paper Fig. 3, distribution of collision velocities per run.
+
+Input: gran-analyze collisions result files (.h5). Every table run<k>/collisions is one set of
+points, labelled by its box size, with the elastic molecular-chaos curve
+P(v_c/sqrt(T)) = x^2 exp(-x^2/4) / (2 sqrt(pi)) drawn as a solid line. --approach adds a
+second panel for the normal approach speed u.
+"""
+import argparse
+
+from ._common import fail, open_result
+
+MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
+
+
+def read_tables(paths):
+    runs = []
+    for path in paths:
+        f = open_result("collisions", path, "collisions")
+        with f:
+            for name in sorted(k for k in f.keys() if k != "gran_result"):
+                if "collisions" not in f[name]:
+                    continue
+                g = f[name]["collisions"]
+                runs.append({
+                    "label": f"L = {g.attrs['box_x']:.4g} σ, H = {g.attrs['hellinger_vc']:.3f}",
+                    "columns": {k: g[k][()] for k in g.keys()},
+                })
+    return runs
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="gran-plot collisions", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", nargs="+", help="gran-analyze collisions result files (.h5)")
+    parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf, .svg)")
+    parser.add_argument("--approach", action="store_true",
+                        help="add a panel for the approach speed u")
+    parser.add_argument("--logy", action="store_true", help="logarithmic probability axis")
+    args = parser.parse_args(argv)
+    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
+        return fail("collisions", f"-o {args.output}: expected .png, .pdf or .svg", 2)
+    runs = read_tables(args.results)
+    if not runs:
+        return fail("collisions", "no run<k>/collisions table in " + ", ".join(args.results))
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    panels = [("vc", r"$v_c / \sqrt{T}$", lambda x: x**2 * np.exp(-x**2 / 4) / (2 * np.sqrt(np.pi)))]
+    if args.approach:
+        panels.append(("u", r"$u / \sqrt{T}$", lambda x: 0.5 * x * np.exp(-x**2 / 4)))
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
+    for ax, (key, xlabel, curve) in zip(axes[0], panels):
+        x_max = 0.0
+        for k, run in enumerate(runs):
+            c = run["columns"]
+            x = c["x"]
+            y = c["p_" + key]
+            err = c["p_" + key + "_error"]
+            x_max = max(x_max, float(c["x_upper"][-1]))
+            ax.errorbar(x, y, yerr=np.where(np.isfinite(err), err, 0.0),
+                        marker=MARKERS[k % len(MARKERS)], markersize=4, linestyle="none",
+                        label=run["label"])
+        xs = np.linspace(0.0, x_max, 400)
+        ax.plot(xs, curve(xs), "k-", linewidth=1.2, label="elastic")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("probability density")
+        if args.logy:
+            ax.set_yscale("log")
+        ax.legend(fontsize=8)
+    fig.suptitle("Collision velocities")
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=150)
+    print(f"gran-plot collisions: wrote {args.output} ({len(runs)} run(s))")
+    return 0

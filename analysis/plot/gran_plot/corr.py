@@ -1,0 +1,74 @@
+"""gran-plot corr: paper Fig. 1, velocity correlations vs separation, one curve per run.
+
+Input: gran-analyze corr result files (.h5). Every table run<k>/correlation of every file is
+one curve, labelled by its box size. Left panel <v1par v2par>, right panel <v1perp v2perp>,
+divided by T unless --raw.
+"""
+import argparse
+
+from ._common import fail, open_result
+
+MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
+
+
+def read_tables(paths):
+    runs = []
+    for path in paths:
+        f = open_result("corr", path, "corr")
+        with f:
+            for name in sorted(k for k in f.keys() if k != "gran_result"):
+                if "correlation" not in f[name]:
+                    continue
+                g = f[name]["correlation"]
+                runs.append({
+                    "label": f"L = {g.attrs['box_x']:.4g} σ",
+                    "columns": {k: g[k][()] for k in g.keys()},
+                    "source": f"{path}:/{name}/correlation",
+                })
+    return runs
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="gran-plot corr", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", nargs="+", help="gran-analyze corr result files (.h5)")
+    parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf, .svg)")
+    parser.add_argument("--raw", action="store_true", help="plot in v0^2 instead of divided by T")
+    parser.add_argument("--logx", action="store_true", help="logarithmic r axis")
+    parser.add_argument("--no-errors", action="store_true", help="omit the error bars")
+    args = parser.parse_args(argv)
+    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
+        return fail("corr", f"-o {args.output}: expected .png, .pdf or .svg", 2)
+    runs = read_tables(args.results)
+    if not runs:
+        return fail("corr", "no run<k>/correlation table in " + ", ".join(args.results))
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    suffix = "" if args.raw else "_over_T"
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharex=True)
+    for k, run in enumerate(runs):
+        c = run["columns"]
+        r = c["r"]
+        for ax, which in zip(axes, ("par", "perp")):
+            y = c[which + suffix]
+            err = c[which + suffix + "_error"]
+            keep = np.isfinite(y)
+            ax.errorbar(r[keep], y[keep], yerr=None if args.no_errors else np.where(
+                np.isfinite(err[keep]), err[keep], 0.0), marker=MARKERS[k % len(MARKERS)],
+                markersize=4, linestyle="-", linewidth=0.6, capsize=0, label=run["label"])
+    names = {"par": r"$\langle v_1^{\parallel} v_2^{\parallel}\rangle$",
+             "perp": r"$\langle v_1^{\perp} v_2^{\perp}\rangle$"}
+    for ax, which in zip(axes, ("par", "perp")):
+        ax.axhline(0.0, color="k", linewidth=0.5)
+        ax.set_xlabel(r"$r / \sigma$")
+        ax.set_ylabel(names[which] + ("  [$v_0^2$]" if args.raw else r" / $T$"))
+        if args.logx:
+            ax.set_xscale("log")
+        ax.legend(fontsize=8)
+    fig.suptitle("Velocity correlations vs separation")
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=150)
+    print(f"gran-plot corr: wrote {args.output} ({len(runs)} curve(s))")
+    return 0
