@@ -9,6 +9,13 @@ add_library(gran_analysis
   src/pressure.cpp
   src/pressure_report.cpp
   src/pressure_run.cpp
+  src/correlation_exact.cpp
+  src/correlation_fft.cpp
+  src/velocity_correlation.cpp
+  src/collision_distribution.cpp
+  src/output_path.cpp
+  src/corr_run.cpp
+  src/collisions_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -21,6 +28,8 @@ add_executable(gran-analyze
   app/info_command.cpp
   app/validate_command.cpp
   app/pressure_command.cpp
+  app/corr_command.cpp
+  app/collisions_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 
@@ -31,3 +40,7 @@ install(DIRECTORY plot/gran_plot DESTINATION share/gran PATTERN __pycache__ EXCL
 # packages through the link target).
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/plot/gran-plot ${PROJECT_BINARY_DIR}/bin/gran-plot
   SYMBOLIC)
+
+if(GRAN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -20,5 +20,7 @@ enum ExitCode : int {
 void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_pressure_command(CLI::App& app);
+void add_corr_command(CLI::App& app);
+void add_collisions_command(CLI::App& app);
 
 }  // namespace gran::analysis::app

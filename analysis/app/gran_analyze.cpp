@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   add_info_command(app);
   add_validate_command(app);
   add_pressure_command(app);
+  add_corr_command(app);
+  add_collisions_command(app);
 
   std::string subcommand = "gran-analyze";
   try {
