@@ -4,6 +4,8 @@
 add_library(gran_analysis
   src/block_average.cpp
   src/frame_range.cpp
+  src/flow_field.cpp
+  src/vortex_structure.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,1 +1,5 @@
 # Tests of gran::analysis.
+
+add_executable(test_flow_field test_flow_field.cpp)
+target_link_libraries(test_flow_field PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
+gtest_discover_tests(test_flow_field)

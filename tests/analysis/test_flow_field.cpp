@@ -1,0 +1,448 @@
+// The co-moving flow field (flow_field.hpp) and its derived fields (vortex_structure.hpp) on
+// synthetic frames with known answers.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/vortex_structure.hpp"
+
+namespace gran::analysis {
+namespace {
+
+using formats::Frame;
+
+Frame random_frame(std::size_t n, double box, std::mt19937_64& rng, double temperature = 1.0) {
+  std::uniform_real_distribution<double> uniform(0.0, box);
+  std::normal_distribution<double> gauss(0.0, std::sqrt(temperature));
+  Frame frame;
+  frame.box = {box, box};
+  for (std::size_t i = 0; i < n; ++i) {
+    frame.position.emplace_back(uniform(rng), uniform(rng));
+    frame.velocity.emplace_back(gauss(rng), gauss(rng));
+  }
+  return frame;
+}
+
+std::size_t bin_at(const FlowGrid& grid, double x, double y) {
+  const auto ix = static_cast<std::size_t>(std::lround(x / grid.bin) + grid.half_bins);
+  const auto iy = static_cast<std::size_t>(std::lround(y / grid.bin) + grid.half_bins);
+  return iy * static_cast<std::size_t>(grid.side()) + ix;
+}
+
+/// Every pair by brute force with the minimum image: the reference the cell list must match.
+FlowFieldSums brute_force(const FlowGrid& grid, const Frame& origin, const Frame& later,
+                          bool subtract_mean) {
+  Eigen::Vector2d mean_o = Eigen::Vector2d::Zero();
+  Eigen::Vector2d mean_l = Eigen::Vector2d::Zero();
+  if (subtract_mean) {
+    for (std::size_t i = 0; i < origin.size(); ++i) {
+      mean_o += origin.velocity[i] / static_cast<double>(origin.size());
+      mean_l += later.velocity[i] / static_cast<double>(later.size());
+    }
+  }
+  FlowFieldSums sums;
+  sums.sum_x.assign(grid.bins(), 0.0);
+  sums.sum_y.assign(grid.bins(), 0.0);
+  sums.count.assign(grid.bins(), 0.0);
+  const Eigen::Vector2d box = origin.box;
+  for (std::size_t i = 0; i < origin.size(); ++i) {
+    const Eigen::Vector2d v = origin.velocity[i] - mean_o;
+    const double theta = std::atan2(v.y(), v.x());
+    // Clockwise by theta.
+    Eigen::Matrix2d rotate;
+    rotate << std::cos(theta), std::sin(theta), -std::sin(theta), std::cos(theta);
+    sums.centres += 1.0;
+    sums.origin_x += (rotate * (later.velocity[i] - mean_l)).x();
+    for (std::size_t j = 0; j < origin.size(); ++j) {
+      if (j == i) continue;
+      Eigen::Vector2d d = later.position[j] - origin.position[i];
+      d.x() -= box.x() * std::round(d.x() / box.x());
+      d.y() -= box.y() * std::round(d.y() / box.y());
+      const Eigen::Vector2d r = rotate * d;
+      const double fx = r.x() / grid.bin + grid.half_bins + 0.5;
+      const double fy = r.y() / grid.bin + grid.half_bins + 0.5;
+      if (fx < 0 || fy < 0 || fx >= grid.side() || fy >= grid.side()) continue;
+      const std::size_t b =
+          static_cast<std::size_t>(static_cast<int>(fy) * grid.side() + static_cast<int>(fx));
+      const Eigen::Vector2d w = rotate * (later.velocity[j] - mean_l);
+      sums.sum_x[b] += w.x();
+      sums.sum_y[b] += w.y();
+      sums.count[b] += 1.0;
+    }
+  }
+  return sums;
+}
+
+TEST(FlowGrid, BinsAreCentredOnTheOrigin) {
+  FlowField field({.extent = 3.0, .bin = 0.5});
+  const FlowGrid& grid = field.grid();
+  EXPECT_EQ(grid.half_bins, 6);
+  EXPECT_EQ(grid.side(), 13);
+  EXPECT_DOUBLE_EQ(grid.centre(0), -3.0);
+  EXPECT_DOUBLE_EQ(grid.centre(6), 0.0);
+  EXPECT_DOUBLE_EQ(grid.half_width(), 3.25);
+  EXPECT_EQ(grid.origin_index(), 6u * 13u + 6u);
+}
+
+TEST(FlowField, RejectsBadOptionsNamingTheOption) {
+  const auto message_of = [](FlowFieldOptions options) {
+    try {
+      FlowField field(options);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message_of({.extent = 0.0, .bin = 1.0}).find("--extent"), std::string::npos);
+  EXPECT_NE(message_of({.extent = 5.0, .bin = -1.0}).find("--bin"), std::string::npos);
+  EXPECT_NE(message_of({.extent = 5.0, .bin = 6.0}).find("--bin"), std::string::npos);
+  EXPECT_NE(message_of({.extent = NAN, .bin = 1.0}).find("--extent"), std::string::npos);
+}
+
+TEST(FlowField, RejectsAGridLargerThanHalfTheBox) {
+  std::mt19937_64 rng(1);
+  const Frame frame = random_frame(50, 20.0, rng);
+  FlowField field({.extent = 7.0, .bin = 1.0});  // half-diagonal 7.5 sqrt 2 = 10.6 > 10
+  try {
+    field.accumulate(frame);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--extent"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FlowField, RejectsAFrameWithoutVelocities) {
+  std::mt19937_64 rng(2);
+  Frame frame = random_frame(50, 30.0, rng);
+  frame.velocity.clear();
+  FlowField field({.extent = 5.0, .bin = 1.0});
+  EXPECT_THROW(field.accumulate(frame), std::invalid_argument);
+}
+
+// A particle moving along +y and one moving along +x: after the clockwise rotation that takes
+// each velocity to +x, the neighbour to the left of the motion lies at +y.
+TEST(FlowField, RotationConventionForTwoParticles) {
+  Frame frame;
+  frame.box = {30.0, 30.0};
+  frame.position = {{10.0, 10.0}, {8.5, 10.0}};
+  frame.velocity = {{0.0, 1.0}, {0.5, 0.0}};
+  FlowField field({.extent = 3.0, .bin = 0.5, .subtract_mean_velocity = false});
+  field.accumulate(frame);
+  const FlowFieldSums sums = field.total();
+  const FlowGrid& grid = field.grid();
+  // Seen from particle 0 (moving +y): particle 1 is on its left, at +y, moving "right" of it.
+  const std::size_t left = bin_at(grid, 0.0, 1.5);
+  EXPECT_DOUBLE_EQ(sums.count[left], 1.0);
+  EXPECT_NEAR(sums.sum_x[left], 0.0, 1e-15);
+  EXPECT_NEAR(sums.sum_y[left], -0.5, 1e-15);
+  // Seen from particle 1 (moving +x, no rotation): particle 0 ahead at +x, moving +y.
+  const std::size_t ahead = bin_at(grid, 1.5, 0.0);
+  EXPECT_DOUBLE_EQ(sums.count[ahead], 1.0);
+  EXPECT_NEAR(sums.sum_x[ahead], 0.0, 1e-15);
+  EXPECT_NEAR(sums.sum_y[ahead], 1.0, 1e-15);
+  double total = 0.0;
+  for (double c : sums.count) total += c;
+  EXPECT_EQ(total, 2.0);
+  EXPECT_NEAR(sums.origin_x, 1.5, 1e-15);  // |v_0| + |v_1|
+}
+
+// Rotating the whole configuration by 90 degrees (positions about the box centre, velocities
+// alike) must not change the co-moving field at all.
+TEST(FlowField, RotatedConfigurationGivesTheSameField) {
+  std::mt19937_64 rng(3);
+  const double box = 40.0;
+  const Frame a = random_frame(800, box, rng);
+  Frame b = a;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    b.position[i] = {box - a.position[i].y(), a.position[i].x()};
+    if (b.position[i].x() >= box) b.position[i].x() -= box;
+    b.velocity[i] = {-a.velocity[i].y(), a.velocity[i].x()};
+  }
+  FlowField field_a({.extent = 8.0, .bin = 1.0});
+  FlowField field_b({.extent = 8.0, .bin = 1.0});
+  field_a.accumulate(a);
+  field_b.accumulate(b);
+  const FlowFieldSums sa = field_a.total();
+  const FlowFieldSums sb = field_b.total();
+  for (std::size_t k = 0; k < sa.count.size(); ++k) {
+    ASSERT_EQ(sa.count[k], sb.count[k]) << "bin " << k;
+    ASSERT_NEAR(sa.sum_x[k], sb.sum_x[k], 1e-10) << "bin " << k;
+    ASSERT_NEAR(sa.sum_y[k], sb.sum_y[k], 1e-10) << "bin " << k;
+  }
+}
+
+TEST(FlowField, CellListMatchesBruteForce) {
+  std::mt19937_64 rng(4);
+  const Frame frame = random_frame(600, 36.0, rng);
+  FlowField field({.extent = 9.0, .bin = 0.75});
+  field.accumulate(frame);
+  const FlowFieldSums fast = field.total();
+  const FlowFieldSums slow = brute_force(field.grid(), frame, frame, true);
+  EXPECT_NEAR(fast.origin_x, slow.origin_x, 1e-9);
+  double binned = 0.0;
+  for (std::size_t k = 0; k < fast.count.size(); ++k) {
+    ASSERT_EQ(fast.count[k], slow.count[k]) << "bin " << k;
+    ASSERT_NEAR(fast.sum_x[k], slow.sum_x[k], 1e-10) << "bin " << k;
+    ASSERT_NEAR(fast.sum_y[k], slow.sum_y[k], 1e-10) << "bin " << k;
+    binned += fast.count[k];
+  }
+  EXPECT_GT(binned, 5e4);  // the comparison covered many pairs
+}
+
+// Uniform flow, lab frame: every neighbour moves like the centre, so the conditional mean is
+// exactly the flow speed along +x in every visited bin, and eq. 6 is that times the occupancy.
+TEST(FlowField, UniformFlowGivesAUniformFieldEqualToTheFlow) {
+  std::mt19937_64 rng(5);
+  Frame frame = random_frame(1000, 40.0, rng);
+  const Eigen::Vector2d flow{0.3, -0.7};
+  for (auto& v : frame.velocity) v = flow;
+  FlowField field({.extent = 6.0, .bin = 1.0, .subtract_mean_velocity = false});
+  field.accumulate(frame);
+  field.accumulate(frame);
+  const FlowFieldResult r = field.result();
+  EXPECT_NEAR(r.origin.mean, flow.norm(), 1e-12);
+  std::size_t visited = 0;
+  for (std::size_t k = 0; k < r.count.size(); ++k) {
+    if (r.count[k] == 0.0) continue;
+    ++visited;
+    ASSERT_NEAR(r.mean_x[k], flow.norm(), 1e-12) << "bin " << k;
+    ASSERT_NEAR(r.mean_y[k], 0.0, 1e-12) << "bin " << k;
+    ASSERT_NEAR(r.u_x[k], flow.norm() * r.count[k] / r.centres, 1e-12) << "bin " << k;
+  }
+  EXPECT_GT(visited, r.count.size() - 5);
+
+  // Relative to the frame mean the same flow is at rest: no particle defines a direction.
+  FlowField relative({.extent = 6.0, .bin = 1.0});
+  relative.accumulate(frame);
+  EXPECT_EQ(relative.total().centres, 0.0);
+  EXPECT_EQ(relative.total().skipped, 1000.0);
+}
+
+// Independent Gaussian velocities at random places: no correlation, so every off-origin bin's
+// conditional mean is zero within its sampling error sqrt(T / count). Tolerance 5 standard
+// errors per bin: with 289 bins the chance of one false alarm for independent samples is 2e-4
+// (and the seed is fixed). The origin value is the mean speed sqrt(pi T / 2) of a 2D Maxwellian
+// (5 standard errors of the 40000-sample mean, std of the speed 0.655 sqrt(T)).
+TEST(FlowField, IndependentRandomVelocitiesGiveZeroExceptAtTheOrigin) {
+  std::mt19937_64 rng(6);
+  const double temperature = 1.0;
+  FlowField field({.extent = 8.0, .bin = 1.0});
+  const std::size_t frames = 20;
+  for (std::size_t f = 0; f < frames; ++f) field.accumulate(random_frame(2000, 60.0, rng));
+  const FlowFieldResult r = field.result(10);
+  ASSERT_EQ(r.error_blocks, 10u);
+  const double speed = std::sqrt(std::numbers::pi * temperature / 2.0);
+  EXPECT_NEAR(r.origin.mean, speed, 5.0 * 0.655 / std::sqrt(40000.0));
+  EXPECT_NEAR(r.origin_perpendicular.mean, 0.0, 5.0 * std::sqrt(temperature / 40000.0));
+
+  std::vector<double> error_ratios;
+  double mean_g = 0.0;
+  for (std::size_t k = 0; k < r.count.size(); ++k) {
+    if (k == r.grid.origin_index()) continue;
+    const double standard_error = std::sqrt(temperature / r.count[k]);
+    ASSERT_LT(std::abs(r.mean_x[k]), 5.0 * standard_error) << "bin " << k;
+    ASSERT_LT(std::abs(r.mean_y[k]), 5.0 * standard_error) << "bin " << k;
+    error_ratios.push_back(r.mean_x_error[k] / standard_error);
+    mean_g += r.pair_distribution[k] / static_cast<double>(r.count.size() - 1);
+  }
+  // Block errors from 10 blocks scatter by about 1/sqrt(18) = 24 % each; their median over 288
+  // bins must sit near the true sampling error.
+  std::nth_element(error_ratios.begin(), error_ratios.begin() + 144, error_ratios.end());
+  EXPECT_GT(error_ratios[144], 0.8);
+  EXPECT_LT(error_ratios[144], 1.25);
+  // Uniform random positions: g = 1 on average (3e6 neighbours binned: 0.1 % statistical).
+  EXPECT_NEAR(mean_g, 1.0, 0.01);
+  // The longest off-origin vector is noise: far below the origin value (paper's elastic 0.008
+  // comes from a much larger sample; here the noise in u is about sqrt(T n B^2 / samples)).
+  EXPECT_LT(r.ratio, 0.02);
+}
+
+// Frames made by moving every particle ballistically: with one common velocity (lab frame) the
+// lagged pair density is the equal-time one shifted by |U| tau along +x, the field stays |U|
+// along +x, and the particle's own velocity at t' is |U|.
+TEST(FlowFieldLag, UniformMotionShiftsTheFieldDownstream) {
+  std::mt19937_64 rng(7);
+  Frame origin = random_frame(1500, 40.0, rng);
+  const Eigen::Vector2d flow = Eigen::Vector2d(std::cos(0.4), std::sin(0.4)) * 0.8;
+  for (auto& v : origin.velocity) v = flow;
+  const double bin = 0.5;
+  const double tau = 2.0 * bin / flow.norm();  // moves everything by two bins
+  Frame later = origin;
+  for (auto& p : later.position) {
+    p += flow * tau;
+    p.x() = std::fmod(p.x(), 40.0);
+    p.y() = std::fmod(p.y(), 40.0);
+  }
+  FlowField equal({.extent = 5.0, .bin = bin, .subtract_mean_velocity = false});
+  FlowField lagged({.extent = 5.0, .bin = bin, .subtract_mean_velocity = false});
+  equal.accumulate(origin);
+  lagged.accumulate(origin, later);
+  const FlowFieldSums s0 = equal.total();
+  const FlowFieldSums s1 = lagged.total();
+  const int side = equal.grid().side();
+  for (int iy = 0; iy < side; ++iy) {
+    for (int ix = 2; ix < side; ++ix) {
+      const auto k1 = static_cast<std::size_t>(iy * side + ix);
+      const auto k0 = static_cast<std::size_t>(iy * side + ix - 2);
+      ASSERT_EQ(s1.count[k1], s0.count[k0]) << ix << ", " << iy;
+      ASSERT_NEAR(s1.sum_x[k1], flow.norm() * s1.count[k1], 1e-9);
+      ASSERT_NEAR(s1.sum_y[k1], 0.0, 1e-9);
+    }
+  }
+  EXPECT_NEAR(s1.origin_x / s1.centres, flow.norm(), 1e-12);
+}
+
+// Random velocities, moved ballistically: the lagged field (origins and rotations from t,
+// neighbours from t') must equal the brute-force sum over all pairs.
+TEST(FlowFieldLag, BallisticFramesMatchTheBruteForceLaggedField) {
+  std::mt19937_64 rng(8);
+  const double box = 36.0;
+  const Frame origin = random_frame(500, box, rng);
+  Frame later = origin;
+  const double tau = 1.7;
+  for (std::size_t i = 0; i < later.size(); ++i) {
+    Eigen::Vector2d p = origin.position[i] + origin.velocity[i] * tau;
+    p.x() -= box * std::floor(p.x() / box);
+    p.y() -= box * std::floor(p.y() / box);
+    later.position[i] = p;
+  }
+  FlowField field({.extent = 8.0, .bin = 1.0});
+  field.accumulate(origin, later);
+  const FlowFieldSums fast = field.total();
+  const FlowFieldSums slow = brute_force(field.grid(), origin, later, true);
+  for (std::size_t k = 0; k < fast.count.size(); ++k) {
+    ASSERT_EQ(fast.count[k], slow.count[k]) << "bin " << k;
+    ASSERT_NEAR(fast.sum_x[k], slow.sum_x[k], 1e-10) << "bin " << k;
+    ASSERT_NEAR(fast.sum_y[k], slow.sum_y[k], 1e-10) << "bin " << k;
+  }
+  // Velocities unchanged by ballistic motion: the own velocity at t' is still |v_i(t)|.
+  EXPECT_NEAR(fast.origin_x, slow.origin_x, 1e-9);
+  FlowField equal({.extent = 8.0, .bin = 1.0});
+  equal.accumulate(origin);
+  EXPECT_NEAR(fast.origin_x, equal.total().origin_x, 1e-9);
+}
+
+/// A counter-rotating pair of Gaussian vortices, psi0 = A (exp(-|r - a|^2 / 2 s^2) -
+/// exp(-|r - b|^2 / 2 s^2)), a = (x0, y0) above the axis (psi max, counter-clockwise) and b =
+/// (x0, -y0) below it; u = (d psi0 / dy, -d psi0 / dx).
+struct VortexPair {
+  double x0 = 1.0, y0 = 2.5, s = 1.2, amplitude = 0.1;
+
+  [[nodiscard]] double psi(double x, double y) const {
+    const auto g = [this](double dx, double dy) {
+      return std::exp(-(dx * dx + dy * dy) / (2 * s * s));
+    };
+    return amplitude * (g(x - x0, y - y0) - g(x - x0, y + y0));
+  }
+  [[nodiscard]] Eigen::Vector2d velocity(double x, double y) const {
+    const auto g = [this](double dx, double dy) {
+      return std::exp(-(dx * dx + dy * dy) / (2 * s * s));
+    };
+    const double ga = g(x - x0, y - y0);
+    const double gb = g(x - x0, y + y0);
+    const double s2 = s * s;
+    const double dpsi_dx = amplitude * (-(x - x0) / s2 * ga + (x - x0) / s2 * gb);
+    const double dpsi_dy = amplitude * (-(y - y0) / s2 * ga + (y + y0) / s2 * gb);
+    return {dpsi_dy, -dpsi_dx};
+  }
+};
+
+TEST(VortexStructure, PrescribedPairOnTheGrid) {
+  const VortexPair pair;
+  FlowField field({.extent = 10.0, .bin = 0.25});
+  const FlowGrid& grid = field.grid();
+  std::vector<double> ux(grid.bins());
+  std::vector<double> uy(grid.bins());
+  for (int iy = 0; iy < grid.side(); ++iy) {
+    for (int ix = 0; ix < grid.side(); ++ix) {
+      const Eigen::Vector2d u = pair.velocity(grid.centre(ix), grid.centre(iy));
+      ux[static_cast<std::size_t>(iy * grid.side() + ix)] = u.x();
+      uy[static_cast<std::size_t>(iy * grid.side() + ix)] = u.y();
+    }
+  }
+  const VortexStructure v = vortex_structure(grid, ux, uy);
+  ASSERT_TRUE(v.upper.found);
+  ASSERT_TRUE(v.lower.found);
+  // Sub-bin refinement of a smooth extremum: within a tenth of a bin.
+  EXPECT_NEAR(v.upper.x, pair.x0, 0.1 * grid.bin);
+  EXPECT_NEAR(v.upper.y, pair.y0, 0.1 * grid.bin);
+  EXPECT_NEAR(v.lower.x, pair.x0, 0.1 * grid.bin);
+  EXPECT_NEAR(v.lower.y, -pair.y0, 0.1 * grid.bin);
+  EXPECT_GT(v.upper.stream_function, 0.0);
+  EXPECT_GT(v.upper.vorticity, 0.0);  // counter-clockwise above the axis
+  EXPECT_LT(v.lower.vorticity, 0.0);
+  // The stream function is recovered (psi0 is ~0 on the boundary) to the discretisation error
+  // of the central-difference vorticity, O((h / s)^2) = 4 % of the amplitude.
+  double worst = 0.0;
+  for (int iy = 0; iy < grid.side(); ++iy) {
+    for (int ix = 0; ix < grid.side(); ++ix) {
+      const double exact = pair.psi(grid.centre(ix), grid.centre(iy));
+      worst = std::max(
+          worst,
+          std::abs(v.stream_function[static_cast<std::size_t>(iy * grid.side() + ix)] - exact));
+    }
+  }
+  EXPECT_LT(worst, 0.04 * pair.amplitude);
+}
+
+// The same pair sampled through the kernel: clusters far apart, each a centre particle (random
+// heading phi) with one tracer at a bin centre of the co-moving grid, carrying the prescribed
+// flow rotated by phi. The centre's own field then holds the prescribed sample. The centre
+// moves at 1e-8 (a direction is all it needs), so a tracer-centred field, which sees that
+// centre, gains only 1e-6 of the signal; clusters sit three grid half-diagonals apart, so a
+// tracer never sees another cluster. Lab frame: the tiny centre speeds must not be shifted by
+// the mean velocity.
+TEST(VortexStructure, PrescribedPairThroughTheKernelIsFoundWhereItWasPut) {
+  const VortexPair pair{.x0 = 1.0, .y0 = 2.0, .s = 0.8, .amplitude = 0.05};
+  const double bin = 0.5;
+  FlowField field({.extent = 6.0, .bin = bin, .subtract_mean_velocity = false});
+  const FlowGrid& grid = field.grid();
+  const double spacing = 3.0 * grid.half_width() * std::sqrt(2.0) + 1.0;
+  std::vector<Eigen::Vector2d> tracers;
+  for (int iy = 0; iy < grid.side(); ++iy) {
+    for (int ix = 0; ix < grid.side(); ++ix) {
+      if (ix == grid.half_bins && iy == grid.half_bins) continue;
+      tracers.emplace_back(grid.centre(ix), grid.centre(iy));
+    }
+  }
+  const auto per_row =
+      static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(tracers.size()))));
+  Frame frame;
+  frame.box = Eigen::Vector2d::Constant(static_cast<double>(per_row) * spacing);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> heading(0.0, 2 * std::numbers::pi);
+  for (std::size_t t = 0; t < tracers.size(); ++t) {
+    const double phi = heading(rng);
+    Eigen::Matrix2d rotate;  // counter-clockwise by phi: co-moving frame -> lab frame
+    rotate << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
+    const Eigen::Vector2d home{(static_cast<double>(t % per_row) + 0.5) * spacing,
+                               (static_cast<double>(t / per_row) + 0.5) * spacing};
+    frame.position.push_back(home);
+    frame.velocity.push_back(rotate * Eigen::Vector2d(1e-8, 0.0));
+    frame.position.push_back(home + rotate * tracers[t]);
+    frame.velocity.push_back(rotate * pair.velocity(tracers[t].x(), tracers[t].y()));
+  }
+  field.accumulate(frame);
+  const FlowFieldResult r = field.result();
+  const VortexStructure v = vortex_structure(grid, r.u_x, r.u_y);
+  ASSERT_TRUE(v.upper.found);
+  ASSERT_TRUE(v.lower.found);
+  // The field is the prescribed one sampled at bin centres (zero at the origin bin, where the
+  // pair's flow is small anyway): the centres come back within a quarter bin.
+  EXPECT_NEAR(v.upper.x, pair.x0, 0.25 * bin);
+  EXPECT_NEAR(v.upper.y, pair.y0, 0.25 * bin);
+  EXPECT_NEAR(v.lower.x, pair.x0, 0.25 * bin);
+  EXPECT_NEAR(v.lower.y, -pair.y0, 0.25 * bin);
+  EXPECT_GT(v.upper.vorticity, 0.0);
+  EXPECT_LT(v.lower.vorticity, 0.0);
+}
+
+}  // namespace
+}  // namespace gran::analysis
