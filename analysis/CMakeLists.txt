@@ -6,12 +6,13 @@ add_library(gran_analysis
   src/frame_range.cpp
   src/flow_field.cpp
   src/vortex_structure.cpp
+  src/snapshot.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gran_analysis
   PUBLIC gran::formats Eigen3::Eigen
-  PRIVATE PkgConfig::FFTW3 GSL::gsl gran::warnings gran::tuning)
+  PRIVATE PkgConfig::FFTW3 PkgConfig::CAIRO GSL::gsl gran::warnings gran::tuning)
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
