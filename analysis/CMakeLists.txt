@@ -7,6 +7,8 @@ add_library(gran_analysis
   src/flow_field.cpp
   src/vortex_structure.cpp
   src/snapshot.cpp
+  src/snapshot_run.cpp
+  src/vortex_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -16,6 +18,8 @@ target_link_libraries(gran_analysis
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
+  app/snapshot_command.cpp
+  app/vortex_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 

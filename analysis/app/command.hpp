@@ -18,5 +18,7 @@ enum ExitCode : int {
 
 
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
+void add_vortex_command(CLI::App& app);
+void add_snapshot_command(CLI::App& app);
 
 }  // namespace gran::analysis::app

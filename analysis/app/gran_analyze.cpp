@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   app.require_subcommand(1);
+  add_vortex_command(app);
+  add_snapshot_command(app);
 
   std::string subcommand = "gran-analyze";
   try {

@@ -1,0 +1,58 @@
+// gran-analyze vortex: the co-moving flow field around a particle (paper eqs. 5-7, Figs. 4-5).
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "gran/analysis/vortex_run.hpp"
+
+namespace gran::analysis::app {
+
+void add_vortex_command(CLI::App& app) {
+  auto config = std::make_shared<VortexConfig>();
+  auto inputs = std::make_shared<std::vector<std::string>>();
+  auto output = std::make_shared<std::string>();
+  auto frames = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand(
+      "vortex",
+      "Average velocity field around a particle in its co-moving frame (velocity along +x), "
+      "eq. 6 normalisation (sum / centres) and conditional means; Alder-Wainwright lags; "
+      "vorticity, stream function and vortex centres. Summary on stdout: origin speed and the "
+      "longest off-origin vector / origin ratio.");
+  sub->add_option("FILE", *inputs, "trajectory files (one table set each)")->required();
+  sub->add_option("--extent", config->extent,
+                  "grid half-width to the outermost bin centre, sigma (bins centred on k B, "
+                  "|k| <= R / B)")
+      ->capture_default_str();
+  sub->add_option("--bin", config->bin, "bin side B, sigma")->capture_default_str();
+  sub->add_option("--lag", config->lags,
+                  "time lags TAU..., sigma/v0, each rounded to a whole number of frame "
+                  "intervals (default: 0 only); rotation and origin from frame t, neighbours "
+                  "from t + TAU");
+  sub->add_option("--frames", *frames,
+                  "origin frames start:stop:step (default: about 100 spread over the file)");
+  sub->add_flag("--lab-frame", config->lab_frame,
+                "keep lab-frame velocities (default: subtract each frame's mean velocity)");
+  sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
+  sub->callback([config, inputs, output, frames] {
+    config->inputs.assign(inputs->begin(), inputs->end());
+    config->output = *output;
+    if (!frames->empty()) config->frames = *frames;
+    std::ostringstream line;
+    line << "gran-analyze vortex";
+    for (const auto& f : *inputs) line << ' ' << f;
+    line << " --extent " << config->extent << " --bin " << config->bin;
+    if (!config->lags.empty()) {
+      line << " --lag";
+      for (double tau : config->lags) line << ' ' << tau;
+    }
+    if (config->frames) line << " --frames " << *config->frames;
+    if (config->lab_frame) line << " --lab-frame";
+    line << " -o " << *output;
+    config->command_line = line.str();
+    run_vortex(*config, std::cout);
+  });
+}
+
+}  // namespace gran::analysis::app

@@ -1,0 +1,386 @@
+#include "gran/analysis/vortex_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/frame_range.hpp"
+#include "gran/analysis/vortex_structure.hpp"
+#include "gran/formats/error.hpp"
+#include "gran/formats/observables.hpp"
+#include "gran/formats/trajectory_reader.hpp"
+#include "gran/formats/version.hpp"
+
+namespace gran::analysis {
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t default_frames = 100;
+
+struct OriginSelection {
+  std::vector<std::size_t> indices;
+  std::string text;  ///< as start:stop:step
+};
+
+OriginSelection origin_frames(const VortexConfig& config, std::size_t frame_count) {
+  if (config.frames)
+    return {FrameRange::parse(*config.frames).indices(frame_count), *config.frames};
+  const std::size_t step =
+      std::max<std::size_t>(1, (frame_count + default_frames - 1) / default_frames);
+  const std::string text = "0:" + std::to_string(frame_count) + ":" + std::to_string(step);
+  return {FrameRange::parse(text).indices(frame_count), text + " (default)"};
+}
+
+/// The frame interval, sigma/v0; lags need equally spaced frames (checked to 1e-6).
+double frame_interval(const formats::TrajectoryReader& reader, bool need_lags) {
+  const std::vector<double>& t = reader.times();
+  if (t.size() < 2) return nan;
+  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  if (need_lags) {
+    for (std::size_t k = 1; k < t.size(); ++k) {
+      const double step = t[k] - t[k - 1];
+      if (std::abs(step - dt) > 1e-6 * dt) {
+        std::ostringstream what;
+        what << "expected equally spaced frame times for --lag, found an interval of " << step
+             << " sigma/v0 between frames " << k - 1 << " and " << k << " (mean " << dt << ")";
+        throw formats::FormatError(reader.info().path.string(),
+                                   reader.info().particles_group + "/position/time", what.str());
+      }
+    }
+  }
+  return dt;
+}
+
+/// Mean time between collisions of one particle, 1 / omega with omega = 2 C / (N D): C
+/// collisions in the intervals of total length D (the whole file), sigma/v0. NaN when the file
+/// does not carry the simulator's observables.
+double mean_collision_time(const formats::TrajectoryReader& reader) {
+  namespace obs = formats::observables;
+  const std::string collisions{obs::interval_collisions.name};
+  const std::string duration{obs::interval_duration.name};
+  if (!reader.has_observable(collisions) || !reader.has_observable(duration)) return nan;
+  double c = 0.0;
+  double d = 0.0;
+  for (double value : reader.observable(collisions)) c += value;
+  for (double value : reader.observable(duration)) d += value;
+  const auto n = static_cast<double>(reader.info().particle_count);
+  if (!(c > 0.0) || !(d > 0.0) || !(n > 0.0)) return nan;
+  return n * d / (2.0 * c);
+}
+
+struct LagPlan {
+  double requested = 0.0;  ///< sigma/v0, as given
+  std::size_t frames = 0;  ///< whole frame intervals
+  double time = 0.0;       ///< frames * interval, sigma/v0
+};
+
+std::vector<LagPlan> plan_lags(const VortexConfig& config, double interval,
+                               const std::string& file) {
+  std::vector<double> lags = config.lags.empty() ? std::vector<double>{0.0} : config.lags;
+  std::vector<LagPlan> plans;
+  for (double tau : lags) {
+    if (!(tau >= 0.0) || !std::isfinite(tau)) {
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
+                                  std::to_string(tau));
+    }
+    LagPlan plan{tau, 0, 0.0};
+    if (tau > 0.0) {
+      if (!std::isfinite(interval)) {
+        throw std::invalid_argument(file + ": --lag " + std::to_string(tau) +
+                                    ": the file has a single frame");
+      }
+      plan.frames = static_cast<std::size_t>(std::llround(tau / interval));
+      plan.time = static_cast<double>(plan.frames) * interval;
+    }
+    plans.push_back(plan);
+  }
+  return plans;
+}
+
+formats::ResultColumn column(std::string name, std::string unit, std::string meaning,
+                             std::vector<double> values) {
+  return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
+}
+
+formats::ResultTable field_table(const std::string& name, const formats::Parameters& common,
+                                 const FlowFieldResult& r, const VortexStructure& v) {
+  formats::ResultTable table;
+  table.name = name;
+  table.attributes = common;
+  const FlowGrid& grid = r.grid;
+  std::vector<double> x(grid.bins());
+  std::vector<double> y(grid.bins());
+  for (int iy = 0; iy < grid.side(); ++iy) {
+    for (int ix = 0; ix < grid.side(); ++ix) {
+      x[static_cast<std::size_t>(iy * grid.side() + ix)] = grid.centre(ix);
+      y[static_cast<std::size_t>(iy * grid.side() + ix)] = grid.centre(iy);
+    }
+  }
+  table.columns = {
+      column("x", "sigma", "bin centre along the centre particle's velocity", x),
+      column("y", "sigma", "bin centre, perpendicular (left of the motion is +y)", y),
+      column("count", "1", "neighbours binned, over all centres and origin frames", r.count),
+      column("pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)",
+             r.pair_distribution),
+      column("u_x", "v0", "eq. 6 field: sum of rotated neighbour velocities / centres, x", r.u_x),
+      column("u_y", "v0", "eq. 6 field, y", r.u_y),
+      column("u_x_error", "v0", "block-average standard error of u_x", r.u_x_error),
+      column("u_y_error", "v0", "block-average standard error of u_y", r.u_y_error),
+      column("mean_x", "v0", "conditional mean velocity of a neighbour in the bin, x (NaN: empty)",
+             r.mean_x),
+      column("mean_y", "v0", "conditional mean velocity of a neighbour in the bin, y", r.mean_y),
+      column("mean_x_error", "v0", "block-average standard error of mean_x", r.mean_x_error),
+      column("mean_y_error", "v0", "block-average standard error of mean_y", r.mean_y_error),
+      column("vorticity", "v0/sigma", "d u_y/dx - d u_x/dy of the eq. 6 field", v.vorticity),
+      column("stream_function", "v0 sigma", "psi with u = (dpsi/dy, -dpsi/dx), psi = 0 outside",
+             v.stream_function),
+  };
+  return table;
+}
+
+struct SummaryRow {
+  LagPlan lag;
+  double lag_collision_times = nan;
+  FlowFieldResult result;
+  VortexStructure vortices;
+};
+
+formats::ResultTable summary_table(const std::string& name, const formats::Parameters& common,
+                                   const std::vector<SummaryRow>& rows) {
+  formats::ResultTable table;
+  table.name = name;
+  table.attributes = common;
+  const auto series = [&rows](auto get) {
+    std::vector<double> values;
+    for (const SummaryRow& row : rows) values.push_back(get(row));
+    return values;
+  };
+  const auto centre_x = [](const VortexCentre& c) { return c.found ? c.x : nan; };
+  const auto centre_y = [](const VortexCentre& c) { return c.found ? c.y : nan; };
+  table.columns = {
+      column("lag_requested", "sigma/v0", "lag asked for with --lag",
+             series([](const SummaryRow& r) { return r.lag.requested; })),
+      column("lag_frames", "1", "lag in whole frame intervals (the requested lag, rounded)",
+             series([](const SummaryRow& r) { return static_cast<double>(r.lag.frames); })),
+      column("lag_time", "sigma/v0", "lag used: lag_frames * frame interval",
+             series([](const SummaryRow& r) { return r.lag.time; })),
+      column("lag_collision_times", "1", "lag_time / mean collision time (NaN: unknown)",
+             series([](const SummaryRow& r) { return r.lag_collision_times; })),
+      column("origins", "1", "origin frames averaged",
+             series([](const SummaryRow& r) { return static_cast<double>(r.result.frames); })),
+      column("origin_speed", "v0",
+             "origin value: mean own rotated velocity at t', x (= <|v_i|> at lag 0)",
+             series([](const SummaryRow& r) { return r.result.origin.mean; })),
+      column("origin_speed_error", "v0", "block-average standard error of origin_speed",
+             series([](const SummaryRow& r) { return r.result.origin.error; })),
+      column("origin_perpendicular", "v0", "mean own rotated velocity at t', y (0 by symmetry)",
+             series([](const SummaryRow& r) { return r.result.origin_perpendicular.mean; })),
+      column("longest", "v0", "longest off-origin vector |u| of the eq. 6 field",
+             series([](const SummaryRow& r) { return r.result.longest; })),
+      column("longest_error", "v0", "standard error of longest",
+             series([](const SummaryRow& r) { return r.result.longest_error; })),
+      column("longest_x", "sigma", "bin centre of the longest vector, x",
+             series([](const SummaryRow& r) {
+               return r.result.grid.centre(static_cast<int>(r.result.longest_index) %
+                                           r.result.grid.side());
+             })),
+      column("longest_y", "sigma", "bin centre of the longest vector, y",
+             series([](const SummaryRow& r) {
+               return r.result.grid.centre(static_cast<int>(r.result.longest_index) /
+                                           r.result.grid.side());
+             })),
+      column("ratio", "1", "longest / origin_speed (paper: 0.2, 0.27, 0.008, 0.008)",
+             series([](const SummaryRow& r) { return r.result.ratio; })),
+      column("ratio_error", "1", "standard error of ratio",
+             series([](const SummaryRow& r) { return r.result.ratio_error; })),
+      column("upper_vortex_x", "sigma", "centre of the vortex at y > 0 (stream-function extremum)",
+             series([&](const SummaryRow& r) { return centre_x(r.vortices.upper); })),
+      column("upper_vortex_y", "sigma", "same, y",
+             series([&](const SummaryRow& r) { return centre_y(r.vortices.upper); })),
+      column("upper_vortex_stream_function", "v0 sigma", "psi there (> 0: counter-clockwise)",
+             series([](const SummaryRow& r) { return r.vortices.upper.stream_function; })),
+      column("upper_vortex_vorticity", "v0/sigma", "vorticity in that bin",
+             series([](const SummaryRow& r) { return r.vortices.upper.vorticity; })),
+      column("lower_vortex_x", "sigma", "centre of the vortex at y < 0",
+             series([&](const SummaryRow& r) { return centre_x(r.vortices.lower); })),
+      column("lower_vortex_y", "sigma", "same, y",
+             series([&](const SummaryRow& r) { return centre_y(r.vortices.lower); })),
+      column("lower_vortex_stream_function", "v0 sigma", "psi there (< 0: clockwise)",
+             series([](const SummaryRow& r) { return r.vortices.lower.stream_function; })),
+      column("lower_vortex_vorticity", "v0/sigma", "vorticity in that bin",
+             series([](const SummaryRow& r) { return r.vortices.lower.vorticity; })),
+  };
+  return table;
+}
+
+void print_summary(std::ostream& out, const std::string& file, std::size_t particles,
+                   const Eigen::Vector2d& box, const std::vector<SummaryRow>& rows) {
+  out << "gran-analyze vortex: " << file << ": N = " << particles << ", L = " << box.x();
+  if (box.y() != box.x()) out << " x " << box.y();
+  out << " sigma\n";
+  for (const SummaryRow& row : rows) {
+    const FlowFieldResult& r = row.result;
+    out << std::setprecision(4) << "  lag " << row.lag.time << " sigma/v0 (" << row.lag.frames
+        << " frames";
+    if (std::isfinite(row.lag_collision_times)) {
+      out << ", " << row.lag_collision_times << " collision times";
+    }
+    out << "), " << r.frames << " origin frames: origin speed " << r.origin.mean << " +- "
+        << r.origin.error << " v0, longest off-origin vector " << r.longest << " +- "
+        << r.longest_error << " v0 at ("
+        << r.grid.centre(static_cast<int>(r.longest_index) % r.grid.side()) << ", "
+        << r.grid.centre(static_cast<int>(r.longest_index) / r.grid.side()) << "), ratio "
+        << r.ratio << " +- " << r.ratio_error << '\n';
+    const auto centre = [&out](const char* side, const VortexCentre& c) {
+      out << side;
+      if (c.found) {
+        out << "(" << c.x << ", " << c.y << ") psi " << c.stream_function;
+      } else {
+        out << "none";
+      }
+    };
+    centre("    vortex centres: upper ", row.vortices.upper);
+    centre(", lower ", row.vortices.lower);
+    out << '\n';
+  }
+}
+
+/// Reads frames on demand and keeps the ones still needed by a later origin.
+class FrameCache {
+ public:
+  explicit FrameCache(const formats::TrajectoryReader& reader) : reader_(reader) {}
+  const formats::Frame& get(std::size_t index) {
+    auto it = frames_.find(index);
+    if (it == frames_.end()) it = frames_.emplace(index, reader_.read_frame(index)).first;
+    return it->second;
+  }
+  void forget_before(std::size_t index) {
+    frames_.erase(frames_.begin(), frames_.lower_bound(index));
+  }
+
+ private:
+  const formats::TrajectoryReader& reader_;
+  std::map<std::size_t, formats::Frame> frames_;
+};
+
+void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSet& results,
+                  std::ostream& summary) {
+  const std::filesystem::path& path = config.inputs[run];
+  const formats::TrajectoryReader reader(path);
+  const formats::TrajectoryInfo& info = reader.info();
+  if (!info.has_velocity) {
+    throw formats::FormatError(path.string(), info.particles_group + "/velocity",
+                               "expected velocities, found none");
+  }
+  const bool need_lags =
+      std::any_of(config.lags.begin(), config.lags.end(), [](double tau) { return tau > 0.0; });
+  const double interval = frame_interval(reader, need_lags);
+  const double collision_time = mean_collision_time(reader);
+  const std::vector<LagPlan> lags = plan_lags(config, interval, path.string());
+  const OriginSelection selection = origin_frames(config, reader.frame_count());
+  const std::vector<std::size_t>& origins = selection.indices;
+
+  const FlowFieldOptions options{config.extent, config.bin, !config.lab_frame};
+  std::vector<FlowField> fields(lags.size(), FlowField(options));
+  FrameCache cache(reader);
+  for (std::size_t origin : origins) {
+    const formats::Frame& now = cache.get(origin);
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+      const std::size_t later = origin + lags[k].frames;
+      if (later >= reader.frame_count()) continue;
+      try {
+        fields[k].accumulate(now, cache.get(later));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(path.string() + ": " + e.what());
+      }
+    }
+    cache.forget_before(origin + 1);
+  }
+
+  const std::string prefix = "run" + std::to_string(run);
+  formats::Parameters common{
+      {"source_file", path.string()},
+      {"particles", static_cast<std::int64_t>(info.particle_count)},
+      {"box_x", info.first_box.x()},
+      {"box_y", info.first_box.y()},
+      {"frame_interval", interval},
+      {"mean_collision_time", collision_time},
+      {"origin_frames", selection.text},
+      {"extent", config.extent},
+      {"bin", config.bin},
+      {"grid_side", static_cast<std::int64_t>(fields.front().grid().side())},
+      {"grid_half_width", fields.front().grid().half_width()},
+      {"velocities",
+       std::string(config.lab_frame ? "lab frame" : "relative to each frame's mean velocity")},
+      {"error_blocks", static_cast<std::int64_t>(config.error_blocks)},
+  };
+
+  std::vector<SummaryRow> rows;
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    if (fields[k].frame_sums().empty()) {
+      throw std::invalid_argument(path.string() + ": --lag " + std::to_string(lags[k].requested) +
+                                  ": no selected origin frame has a frame " +
+                                  std::to_string(lags[k].frames) + " frames later (the file has " +
+                                  std::to_string(reader.frame_count()) + " frames)");
+    }
+    SummaryRow row;
+    row.lag = lags[k];
+    row.lag_collision_times = lags[k].time / collision_time;
+    row.result = fields[k].result(config.error_blocks);
+    row.vortices = vortex_structure(row.result.grid, row.result.u_x, row.result.u_y);
+    formats::Parameters attributes = common;
+    attributes["lag_time"] = row.lag.time;
+    attributes["lag_frames"] = static_cast<std::int64_t>(row.lag.frames);
+    attributes["lag_collision_times"] = row.lag_collision_times;
+    attributes["origins"] = static_cast<std::int64_t>(row.result.frames);
+    attributes["origin_speed"] = row.result.origin.mean;
+    attributes["origin_speed_error"] = row.result.origin.error;
+    attributes["ratio"] = row.result.ratio;
+    results.tables.push_back(
+        field_table(prefix + "/lag" + std::to_string(k), attributes, row.result, row.vortices));
+    rows.push_back(std::move(row));
+  }
+  results.tables.push_back(summary_table(prefix + "/summary", common, rows));
+  print_summary(summary, path.string(), info.particle_count, info.first_box, rows);
+}
+
+}  // namespace
+
+formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
+  if (config.inputs.empty()) throw std::invalid_argument("vortex: expected at least one FILE");
+  if (config.error_blocks < 1) throw std::invalid_argument("vortex: error blocks must be >= 1");
+  FlowField check(FlowFieldOptions{config.extent, config.bin, !config.lab_frame});  // validates
+  if (config.frames) FrameRange::parse(*config.frames);
+  for (double tau : config.lags) {
+    if (!(tau >= 0.0) || !std::isfinite(tau)) {
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
+                                  std::to_string(tau));
+    }
+  }
+
+  formats::ResultSet results;
+  results.kind = "vortex";
+  results.provenance = {{"command_line", config.command_line},
+                        {"software_version", std::string(formats::software_version)},
+                        {"git_commit", std::string(formats::git_commit)}};
+  for (std::size_t run = 0; run < config.inputs.size(); ++run) {
+    results.provenance["input" + std::to_string(run)] = config.inputs[run].string();
+    analyse_file(config, run, results, summary);
+  }
+  return results;
+}
+
+void run_vortex(const VortexConfig& config, std::ostream& summary) {
+  const formats::ResultSet results = compute_vortex(config, summary);
+  formats::write_results(config.output, results);
+  summary << "gran-analyze vortex: wrote " << config.output.string() << '\n';
+}
+
+}  // namespace gran::analysis
