@@ -22,6 +22,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # gran-analyze snapshot (PNG/SVG/PDF)
 find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)
 # Debian's interpreter: it sees python3-mdanalysis, -h5py, -numpy and -matplotlib.
 set(GRAN_PYTHON /usr/bin/python3 CACHE FILEPATH "Python used by gran-plot and the Python tests")
 

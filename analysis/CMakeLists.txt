@@ -14,7 +14,7 @@ add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gran_analysis
   PUBLIC gran::formats Eigen3::Eigen
-  PRIVATE PkgConfig::FFTW3 PkgConfig::CAIRO GSL::gsl gran::warnings gran::tuning)
+  PRIVATE PkgConfig::FFTW3 PkgConfig::CAIRO GSL::gsl Threads::Threads gran::warnings gran::tuning)
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
@@ -26,3 +26,10 @@ target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::war
 install(TARGETS gran-analyze RUNTIME DESTINATION bin)
 install(PROGRAMS plot/gran-plot DESTINATION bin)
 install(DIRECTORY plot/gran_plot DESTINATION share/gran PATTERN __pycache__ EXCLUDE)
+
+if(GRAN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_flow_field bench/bench_flow_field.cpp)
+  target_link_libraries(bench_flow_field PRIVATE gran::analysis benchmark::benchmark
+    gran::warnings gran::tuning)
+endif()

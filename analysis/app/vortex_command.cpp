@@ -34,6 +34,7 @@ void add_vortex_command(CLI::App& app) {
                   "origin frames start:stop:step (default: about 100 spread over the file)");
   sub->add_flag("--lab-frame", config->lab_frame,
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
+  sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
   sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
   sub->callback([config, inputs, output, frames] {
     config->inputs.assign(inputs->begin(), inputs->end());
@@ -49,6 +50,7 @@ void add_vortex_command(CLI::App& app) {
     }
     if (config->frames) line << " --frames " << *config->frames;
     if (config->lab_frame) line << " --lab-frame";
+    if (config->threads != 1) line << " --threads " << config->threads;
     line << " -o " << *output;
     config->command_line = line.str();
     run_vortex(*config, std::cout);

@@ -6,6 +6,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace gran::analysis {
 namespace {
@@ -25,6 +26,11 @@ Eigen::Vector2d mean_velocity(const formats::Frame& frame) {
   return frame.velocity.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(frame.size()));
 }
 
+/// One particle as the hot loop reads it: wrapped position, sigma, and velocity, v0.
+struct Slot {
+  double x, y, vx, vy;
+};
+
 /// Positions and velocities of one frame sorted into square-ish cells (a cell list), so the
 /// neighbours of a point are found by visiting a fixed set of nearby cells.
 class CellList {
@@ -43,19 +49,13 @@ class CellList {
     }
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-    x_.resize(n);
-    y_.resize(n);
-    vx_.resize(n);
-    vy_.resize(n);
+    slots_.resize(n);
     index_.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t slot = fill[cell_of[j]]++;
       const Eigen::Vector2d p = wrap(frame.position[j]);
       const Eigen::Vector2d v = frame.velocity[j] - velocity_offset;
-      x_[slot] = p.x();
-      y_[slot] = p.y();
-      vx_[slot] = v.x();
-      vy_[slot] = v.y();
+      slots_[slot] = {p.x(), p.y(), v.x(), v.y()};
       index_[slot] = j;
     }
   }
@@ -85,7 +85,7 @@ class CellList {
   Eigen::Vector2d box_;
   Eigen::Vector2d width_;
   std::vector<std::size_t> start_;  ///< particles of cell c are slots start_[c] .. start_[c+1)
-  std::vector<double> x_, y_, vx_, vy_;
+  std::vector<Slot> slots_;         ///< position (wrapped) and velocity, in cell order
   std::vector<std::size_t> index_;  ///< original particle index of each slot
 };
 
@@ -108,6 +108,77 @@ std::vector<CellOffset> offsets_within(const CellList& cells, double reach) {
   }
   return offsets;
 }
+
+/// What one thread accumulates.
+struct Partial {
+  std::vector<double> binned;  ///< interleaved sum_x, sum_y, count per bin, then 8 miss bins
+  double centres = 0.0;
+  double skipped = 0.0;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+};
+
+/// The inner loops: bins every neighbour of one centre.
+struct HotLoop {
+  const CellList& cells;
+  const std::vector<CellOffset>& offsets;
+  double half_width;  ///< sigma
+  double inv_bin;     ///< 1 / sigma
+  double bin_shift;
+  int side;
+  std::ptrdiff_t outside;  ///< first of the eight miss bins
+
+  /// The centre `self` at `home`, in cell (hx, hy), rotated by (c, s).
+  void centre(const Eigen::Vector2d& home, int hx, int hy, std::size_t self, double c, double s,
+              double* binned) const {
+    const double side_d = side;
+    // A cell can only hold neighbours inside the rotated grid if its centre, rotated, lies within
+    // the grid's half-width plus the cell's half-extent along the rotated axes.
+    const double cell_reach_x =
+        0.5 * (cells.width_.x() * std::abs(c) + cells.width_.y() * std::abs(s));
+    const double cell_reach_y =
+        0.5 * (cells.width_.x() * std::abs(s) + cells.width_.y() * std::abs(c));
+    const double limit_x = half_width + cell_reach_x;
+    const double limit_y = half_width + cell_reach_y;
+    const double home_dx = (hx + 0.5) * cells.width_.x() - home.x();
+    const double home_dy = (hy + 0.5) * cells.width_.y() - home.y();
+    for (const CellOffset& offset : offsets) {
+      const double cx = home_dx + offset.dx * cells.width_.x();
+      const double cy = home_dy + offset.dy * cells.width_.y();
+      if (std::abs(c * cx + s * cy) > limit_x || std::abs(c * cy - s * cx) > limit_y) continue;
+      const int tx = hx + offset.dx;
+      const int ty = hy + offset.dy;
+      const int wx = ((tx % cells.cells_x_) + cells.cells_x_) % cells.cells_x_;
+      const int wy = ((ty % cells.cells_y_) + cells.cells_y_) % cells.cells_y_;
+      // The periodic image of the target cell that lies next to the home cell.
+      const double base_x =
+          static_cast<double>((tx - wx) / cells.cells_x_) * cells.box_.x() - home.x();
+      const double base_y =
+          static_cast<double>((ty - wy) / cells.cells_y_) * cells.box_.y() - home.y();
+      const std::size_t cell =
+          static_cast<std::size_t>(wy) * static_cast<std::size_t>(cells.cells_x_) +
+          static_cast<std::size_t>(wx);
+      const std::size_t last = cells.start_[cell + 1];
+      for (std::size_t slot = cells.start_[cell]; slot < last; ++slot) {
+        const Slot& p = cells.slots_[slot];
+        const double dx = p.x + base_x;
+        const double dy = p.y + base_y;
+        const double fx = (c * dx + s * dy) * inv_bin + bin_shift;
+        const double fy = (c * dy - s * dx) * inv_bin + bin_shift;
+        const bool inside = (fx >= 0.0) & (fx < side_d) & (fy >= 0.0) & (fy < side_d) &
+                            (cells.index_[slot] != self);
+        // fx, fy are bounded by the box size, so the conversions are defined even when outside.
+        const std::ptrdiff_t bin =
+            inside ? static_cast<std::ptrdiff_t>(static_cast<int>(fy) * side + static_cast<int>(fx))
+                   : outside + static_cast<std::ptrdiff_t>(slot & 7);
+        double* target = binned + 3 * bin;
+        target[0] += c * p.vx + s * p.vy;
+        target[1] += c * p.vy - s * p.vx;
+        target[2] += 1.0;
+      }
+    }
+  }
+};
 
 void check_frame(const formats::Frame& frame, const char* which) {
   if (frame.velocity.size() != frame.size()) {
@@ -175,7 +246,10 @@ void FlowField::accumulate(const formats::Frame& origin, const formats::Frame& l
       options_.subtract_mean_velocity ? mean_velocity(origin) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d later_mean =
       options_.subtract_mean_velocity ? mean_velocity(later) : Eigen::Vector2d::Zero();
-  const CellList cells(later, later_mean, std::max(1.0, reach / 4.0));
+  // Cells of about 2.5 sigma: small enough that the cells cut to the rotated grid hold few
+  // pairs outside it, large enough that the per-cell overhead stays small.
+  const double cell_target = std::min(0.25 * shorter, std::max(1.0, std::min(2.5, reach / 4.0)));
+  const CellList cells(later, later_mean, cell_target);
   const std::vector<CellOffset> offsets = offsets_within(cells, reach);
 
   // A direction needs a speed clearly above the rounding of the mean subtraction, which scales
@@ -187,68 +261,74 @@ void FlowField::accumulate(const formats::Frame& origin, const formats::Frame& l
   const double min_speed = 1e-9 * rms;
 
   const std::size_t n_bins = grid_.bins();
+  // Centres in cell order, so consecutive centres read the same neighbour cells.
+  const CellList centres(origin, origin_mean, cell_target);
+  const auto scan = [&](std::size_t first_cell, std::size_t last_cell, Partial& part) {
+    // Interleaved (sum_x, sum_y, count) per bin plus eight bins that take the pairs outside the
+    // grid, so the hot loop needs no unpredictable branch (eight, taken in turn, so that
+    // consecutive misses do not wait for each other's stores).
+    part.binned.assign(3 * (n_bins + 8), 0.0);
+    const HotLoop loop{cells,
+                       offsets,
+                       grid_.half_width(),
+                       1.0 / grid_.bin,
+                       grid_.half_bins + 0.5,  // maps rotated x = -half_width to 0
+                       grid_.side(),
+                       static_cast<std::ptrdiff_t>(n_bins)};
+    for (std::size_t home_cell = first_cell; home_cell < last_cell; ++home_cell) {
+      // Same box and cell size: the home cell is the same in both cell lists.
+      const int hx = static_cast<int>(home_cell % static_cast<std::size_t>(centres.cells_x_));
+      const int hy = static_cast<int>(home_cell / static_cast<std::size_t>(centres.cells_x_));
+      for (std::size_t c_slot = centres.start_[home_cell]; c_slot < centres.start_[home_cell + 1];
+           ++c_slot) {
+        const Slot& centre = centres.slots_[c_slot];
+        const std::size_t i = centres.index_[c_slot];
+        const double speed = std::hypot(centre.vx, centre.vy);
+        if (!(speed > min_speed)) {
+          part.skipped += 1.0;
+          continue;
+        }
+        // Clockwise rotation by theta_i: (x, y) -> (c x + s y, -s x + c y) takes v_i to +x.
+        const double c = centre.vx / speed;
+        const double s = centre.vy / speed;
+        part.centres += 1.0;
+        const Eigen::Vector2d own = later.velocity[i] - later_mean;
+        part.origin_x += c * own.x() + s * own.y();
+        part.origin_y += c * own.y() - s * own.x();
+        loop.centre({centre.x, centre.y}, hx, hy, i, c, s, part.binned.data());
+      }
+    }
+  };
+
+  // Threads take contiguous bands of home cells, each with its own sums.
+  const std::size_t n_cells = centres.start_.size() - 1;
+  const std::size_t threads = std::max<std::size_t>(1, std::min(options_.threads, n_cells));
+  std::vector<Partial> parts(threads);
+  {
+    std::vector<std::jthread> workers;
+    for (std::size_t t = 1; t < threads; ++t) {
+      workers.emplace_back(scan, n_cells * t / threads, n_cells * (t + 1) / threads,
+                           std::ref(parts[t]));
+    }
+    scan(0, n_cells / threads, parts[0]);
+  }  // joins
+
   FlowFieldSums sums;
+  sums.density = static_cast<double>(origin.size() - std::min<std::size_t>(origin.size(), 1)) /
+                 (origin.box.x() * origin.box.y());
   sums.sum_x.assign(n_bins, 0.0);
   sums.sum_y.assign(n_bins, 0.0);
   sums.count.assign(n_bins, 0.0);
-  sums.density = static_cast<double>(origin.size() - std::min<std::size_t>(origin.size(), 1)) /
-                 (origin.box.x() * origin.box.y());
-
-  const int side = grid_.side();
-  const double inv_bin = 1.0 / grid_.bin;
-  const double bin_shift = grid_.half_bins + 0.5;  // maps rotated x = -half_width to 0
-  const double side_d = side;
-  double* sum_x = sums.sum_x.data();
-  double* sum_y = sums.sum_y.data();
-  double* count = sums.count.data();
-
-  for (std::size_t i = 0; i < origin.size(); ++i) {
-    const Eigen::Vector2d v = origin.velocity[i] - origin_mean;
-    const double speed = v.norm();
-    if (!(speed > min_speed)) {
-      sums.skipped += 1.0;
-      continue;
+  for (const Partial& part : parts) {
+    for (std::size_t b = 0; b < n_bins; ++b) {
+      sums.sum_x[b] += part.binned[3 * b];
+      sums.sum_y[b] += part.binned[3 * b + 1];
+      sums.count[b] += part.binned[3 * b + 2];
     }
-    // Clockwise rotation by theta_i: (x, y) -> (c x + s y, -s x + c y) takes v_i to +x.
-    const double c = v.x() / speed;
-    const double s = v.y() / speed;
-    sums.centres += 1.0;
-    const Eigen::Vector2d own = later.velocity[i] - later_mean;
-    sums.origin_x += c * own.x() + s * own.y();
-    sums.origin_y += c * own.y() - s * own.x();
-
-    const Eigen::Vector2d home = cells.wrap(origin.position[i]);
-    const int hx = cells.cell_x(home.x());
-    const int hy = cells.cell_y(home.y());
-    for (const CellOffset& offset : offsets) {
-      const int tx = hx + offset.dx;
-      const int ty = hy + offset.dy;
-      const int wx = ((tx % cells.cells_x_) + cells.cells_x_) % cells.cells_x_;
-      const int wy = ((ty % cells.cells_y_) + cells.cells_y_) % cells.cells_y_;
-      // The periodic image of the target cell that lies next to the home cell.
-      const double shift_x = static_cast<double>((tx - wx) / cells.cells_x_) * cells.box_.x();
-      const double shift_y = static_cast<double>((ty - wy) / cells.cells_y_) * cells.box_.y();
-      const double base_x = shift_x - home.x();
-      const double base_y = shift_y - home.y();
-      const std::size_t cell =
-          static_cast<std::size_t>(wy) * static_cast<std::size_t>(cells.cells_x_) +
-          static_cast<std::size_t>(wx);
-      for (std::size_t slot = cells.start_[cell]; slot < cells.start_[cell + 1]; ++slot) {
-        const double dx = cells.x_[slot] + base_x;
-        const double dy = cells.y_[slot] + base_y;
-        const double fx = (c * dx + s * dy) * inv_bin + bin_shift;
-        const double fy = (c * dy - s * dx) * inv_bin + bin_shift;
-        if (!(fx >= 0.0 && fx < side_d && fy >= 0.0 && fy < side_d)) continue;
-        if (cells.index_[slot] == i) continue;
-        const std::size_t bin =
-            static_cast<std::size_t>(static_cast<int>(fy) * side + static_cast<int>(fx));
-        const double vx = cells.vx_[slot];
-        const double vy = cells.vy_[slot];
-        sum_x[bin] += c * vx + s * vy;
-        sum_y[bin] += c * vy - s * vx;
-        count[bin] += 1.0;
-      }
-    }
+    sums.centres += part.centres;
+    sums.skipped += part.skipped;
+    sums.origin_x += part.origin_x;
+    sums.origin_y += part.origin_y;
   }
   sums_.push_back(std::move(sums));
 }

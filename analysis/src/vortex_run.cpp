@@ -287,7 +287,7 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
   const OriginSelection selection = origin_frames(config, reader.frame_count());
   const std::vector<std::size_t>& origins = selection.indices;
 
-  const FlowFieldOptions options{config.extent, config.bin, !config.lab_frame};
+  const FlowFieldOptions options{config.extent, config.bin, !config.lab_frame, config.threads};
   std::vector<FlowField> fields(lags.size(), FlowField(options));
   FrameCache cache(reader);
   for (std::size_t origin : origins) {
@@ -356,6 +356,10 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
 formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
   if (config.inputs.empty()) throw std::invalid_argument("vortex: expected at least one FILE");
   if (config.error_blocks < 1) throw std::invalid_argument("vortex: error blocks must be >= 1");
+  if (config.threads < 1 || config.threads > 256) {
+    throw std::invalid_argument("--threads: expected 1 to 256, found " +
+                                std::to_string(config.threads));
+  }
   FlowField check(FlowFieldOptions{config.extent, config.bin, !config.lab_frame});  // validates
   if (config.frames) FrameRange::parse(*config.frames);
   for (double tau : config.lags) {

@@ -196,6 +196,24 @@ TEST(FlowField, CellListMatchesBruteForce) {
   EXPECT_GT(binned, 5e4);  // the comparison covered many pairs
 }
 
+TEST(FlowField, TwoThreadsGiveTheSameSums) {
+  std::mt19937_64 rng(10);
+  const Frame frame = random_frame(3000, 70.0, rng);
+  FlowField one({.extent = 10.0, .bin = 1.0, .threads = 1});
+  FlowField two({.extent = 10.0, .bin = 1.0, .threads = 2});
+  one.accumulate(frame);
+  two.accumulate(frame);
+  const FlowFieldSums a = one.total();
+  const FlowFieldSums b = two.total();
+  EXPECT_EQ(a.centres, b.centres);
+  EXPECT_NEAR(a.origin_x, b.origin_x, 1e-9);
+  for (std::size_t k = 0; k < a.count.size(); ++k) {
+    ASSERT_EQ(a.count[k], b.count[k]) << "bin " << k;
+    ASSERT_NEAR(a.sum_x[k], b.sum_x[k], 1e-10) << "bin " << k;  // summation order only
+    ASSERT_NEAR(a.sum_y[k], b.sum_y[k], 1e-10) << "bin " << k;
+  }
+}
+
 // Uniform flow, lab frame: every neighbour moves like the centre, so the conditional mean is
 // exactly the flow speed along +x in every visited bin, and eq. 6 is that times the occupancy.
 TEST(FlowField, UniformFlowGivesAUniformFieldEqualToTheFlow) {

@@ -25,6 +25,7 @@ struct VortexConfig {
   /// evenly over the file (every ceil(F / 100)-th frame from the first).
   std::optional<std::string> frames;
   bool lab_frame = false;         ///< --lab-frame: do not subtract each frame's mean velocity
+  std::size_t threads = 1;        ///< --threads: worker threads per frame
   std::size_t error_blocks = 10;  ///< blocks of origin frames behind the error bars
   std::filesystem::path output;   ///< -o: .h5 or .csv
   std::string command_line;       ///< stored as provenance
