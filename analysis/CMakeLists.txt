@@ -16,12 +16,17 @@ add_library(gran_analysis
   src/output_path.cpp
   src/corr_run.cpp
   src/collisions_run.cpp
+  src/flow_field.cpp
+  src/vortex_structure.cpp
+  src/snapshot.cpp
+  src/snapshot_run.cpp
+  src/vortex_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
 target_include_directories(gran_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gran_analysis
   PUBLIC gran::formats Eigen3::Eigen
-  PRIVATE PkgConfig::FFTW3 GSL::gsl gran::warnings gran::tuning)
+  PRIVATE PkgConfig::FFTW3 PkgConfig::CAIRO GSL::gsl Threads::Threads gran::warnings gran::tuning)
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
@@ -30,6 +35,8 @@ add_executable(gran-analyze
   app/pressure_command.cpp
   app/corr_command.cpp
   app/collisions_command.cpp
+  app/snapshot_command.cpp
+  app/vortex_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)
 

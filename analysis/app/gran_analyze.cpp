@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   add_pressure_command(app);
   add_corr_command(app);
   add_collisions_command(app);
+  add_vortex_command(app);
+  add_snapshot_command(app);
 
   std::string subcommand = "gran-analyze";
   try {
