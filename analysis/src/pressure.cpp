@@ -227,7 +227,7 @@ TransientDetection detect_transient(std::span<const double> thermal_energy_integ
                                     std::span<const double> duration, double threshold) {
   constexpr std::size_t steps = 20;   // candidate starts at multiples of 1/20 of the series
   constexpr std::size_t tested = 10;  // ... up to half of it
-  constexpr std::size_t blocks = 10;
+  constexpr std::size_t blocks = 20;  // 18 successive differences estimate the spread
   const std::size_t count = thermal_energy_integral.size();
   if (duration.size() != count) {
     throw std::invalid_argument("transient detection: series differ in length");
@@ -252,10 +252,10 @@ TransientDetection detect_transient(std::span<const double> thermal_energy_integ
       }
       temperature[b] = energy / time;
     }
-    // The spread of one block comes from the mean squared successive difference of the last
-    // nine blocks (von Neumann): unbiased for independent blocks and, unlike the plain variance,
-    // hardly inflated by a smooth drift, which would otherwise hide itself. A floor of 1e-12
-    // relative keeps an exactly constant temperature (elastic, undriven) drift-free.
+    // The spread of one block comes from the mean squared successive difference of the blocks
+    // after the first (von Neumann): unbiased for independent blocks and, unlike the plain
+    // variance, hardly inflated by a smooth drift, which would otherwise hide itself. A floor of
+    // 1e-12 relative keeps an exactly constant temperature (elastic, undriven) drift-free.
     const MeanError rest =
         block_average(std::span<const double>(temperature).subspan(1), blocks - 1);
     double squared_steps = 0.0;

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "gran/analysis/pressure_run.hpp"
 #include "gran/formats/version.hpp"
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -15,6 +17,7 @@ namespace {
 using formats::ResultColumn;
 using formats::ResultTable;
 namespace ref = pressure_reference;
+using detail::number_text;
 
 /// Adds `name` and `name_error` columns from one MeanError per run.
 template <class Get>
@@ -205,11 +208,26 @@ std::string fit_line(double a, double b) {
   return buffer;
 }
 
+/// The effective invocation, every option spelled out.
+std::string effective_command_line(const PressureOptions& options) {
+  std::ostringstream line;
+  line << "gran-analyze pressure";
+  for (const auto& input : options.inputs) line << ' ' << input.string();
+  if (options.skip) line << " --skip " << number_text(*options.skip);
+  line << " --blocks " << options.blocks;
+  if (options.fit) line << " --fit";
+  for (const auto& range : options.fit_ranges) line << " --fit-range " << range;
+  if (options.l0) line << " --l0 " << number_text(*options.l0);
+  line << " -o " << options.output.string();
+  return line.str();
+}
+
 }  // namespace
 
 formats::ResultSet pressure_results(const PressureReport& report, const PressureOptions& options) {
   formats::ResultSet set;
   set.kind = "pressure";
+  set.provenance["command_line"] = effective_command_line(options);
   set.provenance["software/version"] = std::string(formats::software_version);
   set.provenance["software/git_commit"] = std::string(formats::git_commit);
   std::string inputs;

@@ -12,41 +12,63 @@ target_link_libraries(pressure_file_test PRIVATE gran::analysis gran::formats GT
   gran::warnings gran::tuning)
 gtest_discover_tests(pressure_file_test TEST_PREFIX "pressure.")
 
+# pressure on the command line: four synthetic runs with G = 1.3 - 0.04 log2(L/26.3) (1 %
+# scatter per interval), analysed and fitted, written as .h5 and .csv, checked against
+# data-schema/results/pressure.tsv, drawn by gran-plot; bad input gives the right exit codes.
+add_executable(write_pressure_trajectory pressure/write_pressure_trajectory.cpp)
+target_link_libraries(write_pressure_trajectory PRIVATE gran::formats gran::warnings gran::tuning)
+set(pressure_dir ${CMAKE_CURRENT_BINARY_DIR}/pressure_cli)
+file(MAKE_DIRECTORY ${pressure_dir})
+set(pressure_check ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pressure/check_pressure_result.py)
+set(pressure_runs)
+foreach(box 26.3 52.6 105.2 210.4)
+  add_test(NAME pressure.cli.trajectory_L${box}
+    COMMAND ${GRAN_PYTHON} -c
+      "import math, subprocess, sys; L = float(sys.argv[2]); subprocess.run([sys.argv[1], sys.argv[3], sys.argv[2], repr(1.3 - 0.04 * math.log2(L / 26.3)), str(int(L * 10))], check=True)"
+      $<TARGET_FILE:write_pressure_trajectory> ${box} ${pressure_dir}/L${box}.h5)
+  set_tests_properties(pressure.cli.trajectory_L${box} PROPERTIES
+    FIXTURES_SETUP pressure_cli_trajectories)
+  list(APPEND pressure_runs ${pressure_dir}/L${box}.h5)
+endforeach()
+add_test(NAME pressure.cli.analyze
+  COMMAND gran-analyze pressure ${pressure_runs} --fit --fit-range all --fit-range largest=3
+    -o ${pressure_dir}/pressure.h5)
+add_test(NAME pressure.cli.analyze_csv
+  COMMAND gran-analyze pressure ${pressure_runs} --skip 10 --fit -o ${pressure_dir}/pressure.csv)
+set_tests_properties(pressure.cli.analyze pressure.cli.analyze_csv PROPERTIES
+  FIXTURES_REQUIRED pressure_cli_trajectories FIXTURES_SETUP pressure_cli_results
+  PASS_REGULAR_EXPRESSION "fit 'all' \\(4 runs, L0 = 26.3\\).*paper \\(L0 = 52 sigma\\)")
+add_test(NAME pressure.cli.fit_check COMMAND ${pressure_check} fit ${pressure_dir}/pressure.h5 1.3 -0.04)
+add_test(NAME pressure.cli.schema
+  COMMAND ${pressure_check} schema ${pressure_dir}/pressure.h5
+    ${PROJECT_SOURCE_DIR}/data-schema/results/pressure.tsv)
+add_test(NAME pressure.cli.errors
+  COMMAND ${pressure_check} cli $<TARGET_FILE:gran-analyze> ${pressure_dir}/L26.3.h5
+    ${pressure_dir}/errors)
+add_test(NAME pressure.plot
+  COMMAND ${pressure_check} plot ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot
+    ${pressure_dir}/pressure.h5 ${pressure_dir}/fig2.png)
+set_tests_properties(pressure.cli.fit_check pressure.cli.schema pressure.cli.errors pressure.plot
+  PROPERTIES FIXTURES_REQUIRED "pressure_cli_trajectories;pressure_cli_results")
+
 # pressure end to end: an elastic run at nu = 0.5 must give Kolafa & Rottner's G = 1.55318.
 # N = 1024 (finite-size effects below 1e-3), 200 frames of 2 sigma/v0: about 1.4e6 collisions
 # at T = 1, so the error of G is about 1.3 / sqrt(1.4e6) = 0.1 % (the check needs < 0.5 %).
 if(TARGET gran-sim)
-  set(pressure_dir ${CMAKE_CURRENT_BINARY_DIR}/pressure_e2e)
-  file(MAKE_DIRECTORY ${pressure_dir})
-  set(pressure_check ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pressure/check_pressure_result.py)
+  set(pressure_e2e ${CMAKE_CURRENT_BINARY_DIR}/pressure_e2e)
+  file(MAKE_DIRECTORY ${pressure_e2e})
   add_test(NAME pressure.e2e.elastic_sim
     COMMAND gran-sim --particles 1024 --packing 0.5 --restitution elastic --forcing none
-      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 -o ${pressure_dir}/elastic.h5)
-  add_test(NAME pressure.e2e.small_sim
-    COMMAND gran-sim --particles 256 --packing 0.5 --restitution elastic --forcing none
-      --frames 100 --frame-interval 2 --equilibrate 20 --seed 62 -o ${pressure_dir}/small.h5)
-  set_tests_properties(pressure.e2e.elastic_sim pressure.e2e.small_sim PROPERTIES
-    FIXTURES_SETUP pressure_trajectories)
+      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 -o ${pressure_e2e}/elastic.h5)
+  set_tests_properties(pressure.e2e.elastic_sim PROPERTIES FIXTURES_SETUP pressure_elastic_run)
   add_test(NAME pressure.e2e.elastic_analyze
-    COMMAND gran-analyze pressure ${pressure_dir}/elastic.h5 -o ${pressure_dir}/elastic_pressure.h5)
-  add_test(NAME pressure.e2e.fit_analyze
-    COMMAND gran-analyze pressure ${pressure_dir}/small.h5 ${pressure_dir}/elastic.h5 --skip 10
-      --fit -o ${pressure_dir}/fit_pressure.h5)
-  set_tests_properties(pressure.e2e.elastic_analyze pressure.e2e.fit_analyze PROPERTIES
-    FIXTURES_REQUIRED pressure_trajectories FIXTURES_SETUP pressure_results)
+    COMMAND gran-analyze pressure ${pressure_e2e}/elastic.h5 -o ${pressure_e2e}/pressure.h5)
+  set_tests_properties(pressure.e2e.elastic_analyze PROPERTIES
+    FIXTURES_REQUIRED pressure_elastic_run FIXTURES_SETUP pressure_elastic_result)
   add_test(NAME pressure.e2e.elastic_check
-    COMMAND ${pressure_check} elastic ${pressure_dir}/elastic_pressure.h5)
-  add_test(NAME pressure.e2e.schema
-    COMMAND ${pressure_check} schema ${pressure_dir}/fit_pressure.h5
-      ${PROJECT_SOURCE_DIR}/data-schema/results/pressure.tsv)
-  add_test(NAME pressure.e2e.cli_errors
-    COMMAND ${pressure_check} cli $<TARGET_FILE:gran-analyze> ${pressure_dir}/small.h5
-      ${pressure_dir}/cli)
-  add_test(NAME pressure.plot
-    COMMAND ${pressure_check} plot ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot
-      ${pressure_dir}/fit_pressure.h5 ${pressure_dir}/fig2.png)
-  set_tests_properties(pressure.e2e.elastic_check pressure.e2e.schema pressure.e2e.cli_errors
-    pressure.plot PROPERTIES FIXTURES_REQUIRED "pressure_trajectories;pressure_results")
+    COMMAND ${pressure_check} elastic ${pressure_e2e}/pressure.h5)
+  set_tests_properties(pressure.e2e.elastic_check PROPERTIES
+    FIXTURES_REQUIRED "pressure_elastic_run;pressure_elastic_result")
 endif()
 include(GoogleTest)
 

@@ -4,6 +4,8 @@
   check_pressure_result.py elastic RESULT.h5
       the elastic hard-disk check at nu = 0.5: G = 1.55318 within 3 error bars and 0.5 %,
       with an error bar below 0.5 %
+  check_pressure_result.py fit RESULT.h5 A B
+      the first fit of RESULT recovers G = A + B log2(L/L0) within 4 of its error bars
   check_pressure_result.py schema RESULT.h5 PRESSURE.tsv
       every required path of data-schema/results/pressure.tsv exists with its type and dtype,
       and every column in the file is documented
@@ -59,6 +61,20 @@ def check_elastic(path):
     # Without velocity correlations the collision-rate estimate agrees with the virial one.
     if abs(g_omega - ELASTIC_G) > max(3 * g_omega_err, 0.005 * ELASTIC_G):
         fail(f"G_omega = {g_omega} +- {g_omega_err} disagrees with {ELASTIC_G}")
+
+
+def check_fit(path, a_true, b_true):
+    with h5py.File(path, "r") as f:
+        fit = f["fit"]
+        a, a_err, b, b_err = (float(fit[c][0]) for c in ("a", "a_error", "b", "b_error"))
+        runs = int(fit["runs"][0])
+    print(f"a = {a:.5f} +- {a_err:.5f} (true {a_true}), b = {b:.5f} +- {b_err:.5f} (true {b_true}), "
+          f"{runs} runs")
+    # Gaussian scatter: 4 error bars is a 6e-5 false-alarm level per parameter.
+    if not (a_err > 0 and b_err > 0):
+        fail("expected positive parameter errors")
+    if abs(a - a_true) > 4 * a_err or abs(b - b_true) > 4 * b_err:
+        fail("fit does not recover the line within 4 error bars")
 
 
 def expand(path, f):
@@ -203,6 +219,8 @@ def main(argv):
     mode = argv[1]
     if mode == "elastic":
         check_elastic(argv[2])
+    elif mode == "fit":
+        check_fit(argv[2], float(argv[3]), float(argv[4]))
     elif mode == "schema":
         check_schema(argv[2], argv[3])
     elif mode == "cli":

@@ -120,11 +120,11 @@ struct TransientDetection {
 
 /// Tests window starts at 0, 1/20, 2/20, ... 10/20 of the series of intervals (given as the
 /// thermal energy integral and the duration of each interval). At each start the kept
-/// intervals are cut into 10 blocks; the start is accepted when the first block's temperature
-/// differs from the mean of the other nine by at most `threshold` standard errors (the block
-/// spread estimated from the mean squared successive difference of those nine, which a smooth
+/// intervals are cut into 20 blocks; the start is accepted when the first block's temperature
+/// differs from the mean of the other 19 by at most `threshold` standard errors (the block
+/// spread estimated from the mean squared successive difference of those 19, which a smooth
 /// drift hardly inflates). Returns the first accepted start. Throws
-/// std::invalid_argument if the series has fewer than 20 intervals, and std::runtime_error if no
+/// std::invalid_argument if the series has fewer than 40 intervals, and std::runtime_error if no
 /// start up to half the series is accepted (the run never reaches a steady state).
 TransientDetection detect_transient(std::span<const double> thermal_energy_integral,
                                     std::span<const double> duration, double threshold = 4.0);
