@@ -46,13 +46,26 @@ std::string join(const std::string& base, const std::string& name) {
   return base + "/" + name;
 }
 
+namespace {
+// Access properties of files gran writes: no metadata / small-data aggregation blocks, so every
+// allocation goes to the end of the file and a flush never hands back space that a later frame
+// reuses (see data-schema/README.md, "Crash safety").
+Handle writer_access() {
+  Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_meta_block_size(fapl.get(), 0);
+  H5Pset_small_data_block_size(fapl.get(), 0);
+  return fapl;
+}
+}  // namespace
+
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
   // Earliest file format on purpose: no superblock consistency flags that a killed writer would
   // leave set (see data-schema/README.md, "Crash safety"). Creation-order tracking and virtual
   // datasets still get the object-header versions they need.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
-  Handle file = file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  Handle file =
+      file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), writer_access().get()));
   if (!file) {
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
@@ -73,8 +86,8 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     throw FormatError(path.string(), "/",
                       "expected an HDF5 file, found no HDF5 signature (not an HDF5 file)");
   }
-  Handle file =
-      file_handle(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT));
+  Handle file = file_handle(writable ? H5Fopen(path.c_str(), H5F_ACC_RDWR, writer_access().get())
+                                     : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file) {
     throw FormatError(path.string(), "/",
                       std::string("expected a readable HDF5 file, found one HDF5 cannot open "
@@ -258,6 +271,24 @@ void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void*
 bool row_is_readable(hid_t dataset, hsize_t row) {
   const std::vector<hsize_t> dims = shape_of(dataset);
   if (dims.empty() || row >= dims[0]) return false;
+  // A chunk that was never written reads as the fill value without an error: for datasets
+  // chunked one row per chunk, an unallocated chunk means the row was never written.
+  Handle dcpl = plist_handle(H5Dget_create_plist(dataset));
+  if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+    std::vector<hsize_t> chunk(dims.size());
+    H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    if (chunk[0] == 1) {
+      std::vector<hsize_t> offset(dims.size(), 0);
+      offset[0] = row;
+      unsigned filter_mask = 0;
+      haddr_t address = HADDR_UNDEF;
+      hsize_t size = 0;
+      if (H5Dget_chunk_info_by_coord(dataset, offset.data(), &filter_mask, &address, &size) < 0 ||
+          address == HADDR_UNDEF) {
+        return false;
+      }
+    }
+  }
   std::vector<hsize_t> start(dims.size(), 0);
   std::vector<hsize_t> block = dims;
   start[0] = row;

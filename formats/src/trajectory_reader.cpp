@@ -564,7 +564,8 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
   const auto read_vectors = [&](const Element& e, std::vector<Eigen::Vector2d>& out) {
     const std::string path = e.path + "/value";
     detail::read_rows(e.value.get(), H5T_NATIVE_DOUBLE, index, 1, buffer.data());
-    if (d == 3) r.check_z(buffer, index, path);
+    // Quasi-2D: z must stay at the first frame's value; the velocity z is dropped unchecked.
+    if (d == 3 && &e == &r.position) r.check_z(buffer, index, path);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       out[i] = {buffer[d * i], buffer[d * i + 1]};

@@ -16,3 +16,27 @@ target_compile_definitions(test_formats_crash_safety PRIVATE
   GRAN_CRASH_WRITER="$<TARGET_FILE:gran_crash_writer>")
 add_dependencies(test_formats_crash_safety gran_crash_writer)
 gtest_discover_tests(test_formats_crash_safety DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# Fixtures: a complete gran sample (crash_writer run to the end), then foreign layouts, bad
+# inputs and MDAnalysis/h5dump/h5repack read-backs made by make_fixtures.py.
+find_program(GRAN_H5DUMP h5dump REQUIRED)
+find_program(GRAN_H5REPACK h5repack REQUIRED)
+set(GRAN_FORMATS_FIXTURES ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+file(MAKE_DIRECTORY ${GRAN_FORMATS_FIXTURES})
+add_test(NAME formats_fixture_sample
+  COMMAND $<TARGET_FILE:gran_crash_writer> ${GRAN_FORMATS_FIXTURES}/gran_sample.h5md 6 5)
+set_tests_properties(formats_fixture_sample PROPERTIES FIXTURES_SETUP formats_sample)
+add_test(NAME formats_fixture_files
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/make_fixtures.py ${GRAN_FORMATS_FIXTURES}
+    ${GRAN_FORMATS_FIXTURES}/gran_sample.h5md ${GRAN_H5DUMP} ${GRAN_H5REPACK})
+set_tests_properties(formats_fixture_files PROPERTIES
+  FIXTURES_SETUP formats_fixtures FIXTURES_REQUIRED formats_sample TIMEOUT 120)
+
+add_executable(test_formats_foreign test_foreign.cpp)
+target_link_libraries(test_formats_foreign PRIVATE gran::formats GTest::gtest_main
+  gran::warnings gran::tuning)
+target_compile_definitions(test_formats_foreign PRIVATE
+  GRAN_FIXTURE_DIR="${GRAN_FORMATS_FIXTURES}" GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>")
+add_dependencies(test_formats_foreign gran-analyze)
+gtest_discover_tests(test_formats_foreign DISCOVERY_TIMEOUT 30
+  PROPERTIES FIXTURES_REQUIRED formats_fixtures)

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -99,16 +100,18 @@ std::size_t run_and_kill(const std::vector<std::string>& args, std::size_t first
 /// Every frame of the file equals what crash_writer writes for that index.
 void expect_frames_intact(const std::filesystem::path& path, std::size_t reported) {
   const TrajectoryReader reader(path);
+  std::string warnings;
+  for (const std::string& w : reader.info().warnings) warnings += w + "\n";
+  SCOPED_TRACE("reader warnings: " + warnings);
   // A kill after write_frame returned but before "frame K" was printed leaves one more frame.
   EXPECT_GE(reader.frame_count(), reported);
   EXPECT_LE(reader.frame_count(), reported + 1);
   const std::vector<double> energy = reader.observable("kinetic_energy");
   for (std::size_t k = 0; k < reader.frame_count(); ++k) {
     const Frame frame = reader.read_frame(k);
-    const Frame expected =
-        testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k),
-                              0.5 * static_cast<double>(k) + 0.125,
-                              static_cast<std::uint32_t>(k + 1));
+    const Frame expected = testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k),
+                                                 0.5 * static_cast<double>(k) + 0.125,
+                                                 static_cast<std::uint32_t>(k + 1));
     ASSERT_EQ(frame.time, expected.time) << k;
     ASSERT_EQ(frame.position, expected.position) << k;
     ASSERT_EQ(frame.velocity, expected.velocity) << k;
@@ -123,15 +126,19 @@ TEST(CrashSafety, KilledWriterLeavesEveryCompletedFrame) {
   testing::TempDir dir;
   std::mt19937 rng(20261212);  // fixed seed: the kill moments are reproducible up to timing
   std::uniform_int_distribution<int> delay_ms(0, 150);
-  for (int run = 0; run < 6; ++run) {
+  // GRAN_CRASH_KILLS=500 turns this into the stress measurement quoted in data-schema/README.md.
+  const char* kills = std::getenv("GRAN_CRASH_KILLS");
+  const int runs = kills != nullptr ? std::atoi(kills) : 6;
+  for (int run = 0; run < runs; ++run) {
     const auto path = dir / ("killed" + std::to_string(run) + ".h5md");
     const auto delay = std::chrono::milliseconds(delay_ms(rng));
     const std::size_t reported =
         run_and_kill({path.string(), std::to_string(n), "100000000"}, 1, delay);
-    SCOPED_TRACE("run " + std::to_string(run) + ", killed after " +
-                 std::to_string(delay.count()) + " ms, " + std::to_string(reported) + " frames");
+    SCOPED_TRACE("run " + std::to_string(run) + ", killed after " + std::to_string(delay.count()) +
+                 " ms, " + std::to_string(reported) + " frames");
     ASSERT_GE(reported, 1U);
     expect_frames_intact(path, reported);
+    std::filesystem::remove(path);
   }
 }
 
@@ -140,15 +147,14 @@ TEST(CrashSafety, KilledFileCanBeReopenedAndKilledAgain) {
   const auto path = dir / "resumed.h5md";
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> delay_ms(0, 100);
-  std::size_t reported =
-      run_and_kill({path.string(), std::to_string(n), "100000000"}, 1,
-                   std::chrono::milliseconds(delay_ms(rng)));
+  std::size_t reported = run_and_kill({path.string(), std::to_string(n), "100000000"}, 1,
+                                      std::chrono::milliseconds(delay_ms(rng)));
   for (int round = 0; round < 3; ++round) {
     const std::size_t keep = TrajectoryReader(path).frame_count();
     ASSERT_GE(keep, reported);
-    reported = run_and_kill({path.string(), std::to_string(n), "100000000", "--reopen",
-                             std::to_string(keep)},
-                            keep + 1, std::chrono::milliseconds(delay_ms(rng)));
+    reported = run_and_kill(
+        {path.string(), std::to_string(n), "100000000", "--reopen", std::to_string(keep)}, keep + 1,
+        std::chrono::milliseconds(delay_ms(rng)));
     SCOPED_TRACE("round " + std::to_string(round) + ": kept " + std::to_string(keep) +
                  ", reported " + std::to_string(reported));
     expect_frames_intact(path, reported);
