@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "gran/formats/error.hpp"
+#include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/validation.hpp"
 
 namespace gran::analysis::app {
@@ -24,7 +25,10 @@ void add_validate_command(CLI::App& app) {
     for (const std::string& file : *files) {
       const auto problems = gran::formats::validate_trajectory(file);
       if (problems.empty()) {
-        std::cout << file << ": ok\n";
+        const bool foreign = gran::formats::TrajectoryReader(file).info().schema_version.empty();
+        std::cout << file
+                  << (foreign ? ": ok (foreign H5MD without the gran module: read checks only)\n"
+                              : ": ok\n");
         continue;
       }
       if (bad_files++ == 0) first_bad = file;

@@ -126,7 +126,7 @@ void TrajectoryReader::Impl::open_h5md() {
       fail(where, "expected the gran schema version (int[2]), found nothing");
     }
     info.schema_version = std::to_string(major) + "." + std::to_string(minor);
-    if (major > layout::schema_major || major < 1) {
+    if (major > layout::schema_major) {
       fail(where, "expected gran schema version " + std::to_string(layout::schema_major) +
                       ".x or older (this build reads up to " +
                       std::to_string(layout::schema_major) + "." +

@@ -40,3 +40,10 @@ target_compile_definitions(test_formats_foreign PRIVATE
 add_dependencies(test_formats_foreign gran-analyze)
 gtest_discover_tests(test_formats_foreign DISCOVERY_TIMEOUT 30
   PROPERTIES FIXTURES_REQUIRED formats_fixtures)
+
+add_executable(test_formats_schema test_schema.cpp)
+target_link_libraries(test_formats_schema PRIVATE gran::formats GTest::gtest_main
+  gran::warnings gran::tuning)
+target_compile_definitions(test_formats_schema PRIVATE
+  GRAN_SCHEMA_TSV="${PROJECT_SOURCE_DIR}/data-schema/trajectory.tsv")
+gtest_discover_tests(test_formats_schema DISCOVERY_TIMEOUT 30)

@@ -9,6 +9,7 @@ crash_writer.cpp). This script writes into OUT_DIR:
                    quasi-2D with a fixed 3x3 box, fixed-interval step/time) + foreign_*.txt with
                    the values they hold (the C++ reader must return exactly these);
   bad_*.h5md       inputs the reader must refuse (the C++ test checks file and dataset named);
+  compat_*.h5md    gran files stamped with an older schema / a newer minor version (accepted);
   mda_*.txt        what MDAnalysis reads from GRAN_SAMPLE and from its h5repack copy:
                    times, boxes, positions, velocities and minimum-image distances.
 It also checks that h5dump and h5repack accept GRAN_SAMPLE. Exit status non-zero on failure.
@@ -207,6 +208,11 @@ def bad_inputs(out_dir, sample):
         f["h5md/modules/gran"].attrs["version"] = np.array([2, 0], dtype=np.int32)
     with h5py.File(copy("h5md_version"), "a") as f:
         f["h5md"].attrs["version"] = np.array([2, 0], dtype=np.int32)
+    for name, version in (("compat_older_schema", [0, 9]), ("compat_newer_minor", [1, 7])):
+        path = os.path.join(out_dir, f"{name}.h5md")
+        shutil.copyfile(sample, path)
+        with h5py.File(path, "a") as f:
+            f["h5md/modules/gran"].attrs["version"] = np.array(version, dtype=np.int32)
     with h5py.File(copy("wrong_dtype"), "a") as f:
         value = f["particles/disks/position/value"][:]
         del f["particles/disks/position/value"]

@@ -108,6 +108,11 @@ TEST(ForeignFiles, FixedIntervalStepAndTime) {
   EXPECT_EQ(reader.read_frame(3).step, 5 + 3 * 10);
 }
 
+TEST(SchemaVersion, OlderAndNewerMinorAreAccepted) {
+  EXPECT_EQ(TrajectoryReader(fixture("compat_older_schema.h5md")).info().schema_version, "0.9");
+  EXPECT_EQ(TrajectoryReader(fixture("compat_newer_minor.h5md")).info().schema_version, "1.7");
+}
+
 struct BadCase {
   const char* file;
   const char* dataset;   ///< the HDF5 path the message must name
@@ -201,6 +206,11 @@ TEST(Cli, ValidateExitsThreeAndNamesFileAndDataset) {
             std::string::npos)
       << r.output;
   EXPECT_EQ(run("validate " + good).status, 0);
+  const auto lammps = fixture("foreign_lammps.h5md").string();
+  const CommandResult foreign = run("validate " + lammps);
+  EXPECT_EQ(foreign.status, 0) << foreign.output;
+  EXPECT_NE(foreign.output.find(lammps + ": ok (foreign H5MD"), std::string::npos)
+      << foreign.output;
 }
 
 TEST(Cli, InfoSummarisesAndFailsOnBadData) {
