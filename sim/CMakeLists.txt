@@ -1,1 +1,12 @@
-# gran::sim and gran-sim: the event-driven engine (issue 3).
+# gran::sim and gran-sim: the event-driven engine (issue 3). The baths (issue 4) add their
+# sources to gran_sim.
+
+add_library(gran_sim
+  src/forcing_factory.cpp
+)
+add_library(gran::sim ALIAS gran_sim)
+target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(gran_sim
+  PUBLIC gran::formats Eigen3::Eigen
+  PRIVATE gran::warnings gran::tuning)

@@ -1,0 +1,100 @@
+#pragma once
+// Trajectory propagation between events, as a compile-time policy of the engine, so the
+// ballistic hot loop pays nothing for parabolas.
+//
+// A policy P provides:
+//   P::Particle                  the hot per-particle record (state at the local clock t);
+//   P::accelerated               true if particles carry constant accelerations;
+//   P::partial_rescan_on_crossing
+//                                true if, after a cell crossing, scanning only the newly
+//                                adjacent cells is enough (the stored collision candidate is
+//                                kept). Needs candidates predicted without a horizon.
+//   P::advance(p, t)             brings p to time t (t >= p.t);
+//   P::position_at / velocity_at the state at time t without changing p;
+//   P::contact_time(dr, dv, da, sigma, horizon)
+//                                first approaching contact of a pair in [0, horizon] counted
+//                                from now, +infinity if none; dr = r2 - r1 etc. at now;
+//   P::cell_exit(x, v, a, lower, upper)
+//                                when and through which wall a coordinate leaves [lower, upper].
+// Position at time t: r(t) = r + v (t - t0) + a (t - t0)^2 / 2, t0 = the particle's clock.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace gran::sim {
+
+inline constexpr double infinite_time = std::numeric_limits<double>::infinity();
+
+/// Result of a per-axis cell-wall exit computation.
+struct AxisExit {
+  double time = infinite_time;  ///< from now, sigma/v0; +infinity if never
+  int direction = 0;            ///< -1 lower wall, +1 upper wall, 0 never
+};
+
+/// First contact of two disks on straight lines, stable root (STYLE.md):
+///   t = (r^2 - sigma^2) / (-b + sqrt(b^2 - v^2 (r^2 - sigma^2))),  b = dr.dv < 0.
+/// A pair that already touches or overlaps by rounding and approaches collides now (t = 0).
+/// +infinity if the pair is receding or misses.
+inline double ballistic_contact_time(double dx, double dy, double dvx, double dvy,
+                                     double sigma_squared) {
+  const double b = dx * dvx + dy * dvy;
+  if (b >= 0.0) return infinite_time;
+  const double v2 = dvx * dvx + dvy * dvy;
+  const double c = dx * dx + dy * dy - sigma_squared;
+  const double discriminant = b * b - v2 * c;
+  if (discriminant <= 0.0) return infinite_time;
+  const double t = c / (-b + std::sqrt(discriminant));
+  return t > 0.0 ? t : 0.0;
+}
+
+/// Exit of x(t) = x + v t from [lower, upper] (ballistic). A coordinate a rounding error
+/// outside the wall it moves towards leaves now (t = 0).
+inline AxisExit ballistic_cell_exit(double x, double v, double lower, double upper) {
+  if (v > 0.0) {
+    const double t = (upper - x) / v;
+    return {t > 0.0 ? t : 0.0, +1};
+  }
+  if (v < 0.0) {
+    const double t = (lower - x) / v;
+    return {t > 0.0 ? t : 0.0, -1};
+  }
+  return {};
+}
+
+/// Straight flights (no forcing, white noise, Boltzmann bath).
+struct Ballistic {
+  /// 48 bytes: the data one event touches.
+  struct Particle {
+    double x, y;            ///< position at t, sigma (unwrapped within the cell grid)
+    double vx, vy;          ///< velocity, v0
+    double t;               ///< local clock, sigma/v0
+    std::uint32_t counter;  ///< velocity changes since the frame; invalidates events
+    std::int32_t cell;      ///< cell index
+  };
+  static constexpr bool accelerated = false;
+  static constexpr bool partial_rescan_on_crossing = true;
+
+  static void advance(Particle& p, double t) {
+    const double dt = t - p.t;
+    p.x += p.vx * dt;
+    p.y += p.vy * dt;
+    p.t = t;
+  }
+  static double x_at(const Particle& p, double t) { return p.x + p.vx * (t - p.t); }
+  static double y_at(const Particle& p, double t) { return p.y + p.vy * (t - p.t); }
+  static double vx_at(const Particle& p, double /*t*/) { return p.vx; }
+  static double vy_at(const Particle& p, double /*t*/) { return p.vy; }
+  static double ax(const Particle& /*p*/) { return 0.0; }
+  static double ay(const Particle& /*p*/) { return 0.0; }
+
+  static double contact_time(double dx, double dy, double dvx, double dvy, double /*dax*/,
+                             double /*day*/, double sigma, double /*horizon*/) {
+    return ballistic_contact_time(dx, dy, dvx, dvy, sigma * sigma);
+  }
+  static AxisExit cell_exit(double x, double v, double /*a*/, double lower, double upper) {
+    return ballistic_cell_exit(x, v, lower, upper);
+  }
+};
+
+}  // namespace gran::sim
