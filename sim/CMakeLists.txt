@@ -2,7 +2,11 @@
 # sources to gran_sim.
 
 add_library(gran_sim
+  src/cell_grid.cpp
+  src/engine.cpp
   src/forcing_factory.cpp
+  src/initial_state.cpp
+  src/restitution.cpp
 )
 add_library(gran::sim ALIAS gran_sim)
 target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

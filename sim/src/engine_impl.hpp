@@ -1,0 +1,595 @@
+#pragma once
+// Definitions of Engine<Motion> (gran/sim/engine.hpp). Included by engine.cpp, which
+// instantiates Engine<Ballistic>; the accelerated bath instantiates Engine<Accelerated> from
+// its own .cpp the same way.
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "gran/sim/collision_rule.hpp"
+#include "gran/sim/engine.hpp"
+#include "gran/sim/error.hpp"
+#include "gran/sim/motion.hpp"
+
+namespace gran::sim {
+
+namespace engine_detail {
+inline std::int32_t pack_cell(int cx, int cy) {
+  return (cy << 16) | cx;
+}
+inline int cell_x(std::int32_t cell) {
+  return cell & 0xFFFF;
+}
+inline int cell_y(std::int32_t cell) {
+  return cell >> 16;
+}
+}  // namespace engine_detail
+
+template <class Motion>
+Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
+    : restitution_(setup.restitution),
+      forcing_(&forcing),
+      rng_(setup.forcing_rng),
+      log_every_(setup.collision_log_every),
+      log_phase_(setup.collision_log_phase),
+      check_overlaps_(setup.check_overlaps) {
+  const std::size_t n = setup.position.size();
+  if (n < 2) throw SimulationError("need at least 2 particles, found " + std::to_string(n));
+  if (n > static_cast<std::size_t>(INT32_MAX / 2)) throw SimulationError("too many particles");
+  if (setup.velocity.size() != n) {
+    throw SimulationError("expected " + std::to_string(n) + " velocities, found " +
+                          std::to_string(setup.velocity.size()));
+  }
+  if (!setup.image.empty() && setup.image.size() != n) {
+    throw SimulationError("expected " + std::to_string(n) + " image counters, found " +
+                          std::to_string(setup.image.size()));
+  }
+  if (!setup.acceleration.empty()) {
+    if (!Motion::accelerated) {
+      throw SimulationError("accelerations given for ballistic motion");
+    }
+    if (setup.acceleration.size() != n) {
+      throw SimulationError("expected " + std::to_string(n) + " accelerations, found " +
+                            std::to_string(setup.acceleration.size()));
+    }
+  }
+  if (!(setup.box > 0.0) || !std::isfinite(setup.box)) {
+    throw SimulationError("box side must be positive and finite");
+  }
+  grid_ = CellGrid(setup.box, n, 1.0);
+  half_box_ = 0.5 * setup.box;
+  hot_.resize(n);
+  events_.resize(n);
+  image_.assign(n, Eigen::Vector2i::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& r = setup.position[i];
+    const Eigen::Vector2d& v = setup.velocity[i];
+    if (!r.allFinite() || !v.allFinite()) {
+      throw SimulationError("particle " + std::to_string(i) + ": non-finite position or velocity");
+    }
+    if (r.x() < 0.0 || r.x() >= setup.box || r.y() < 0.0 || r.y() >= setup.box) {
+      throw SimulationError("particle " + std::to_string(i) + ": position outside [0, L)");
+    }
+    Particle& p = hot_[i];
+    p = Particle{};
+    p.x = r.x();
+    p.y = r.y();
+    p.vx = v.x();
+    p.vy = v.y();
+    p.t = 0.0;
+    if constexpr (Motion::accelerated) {
+      if (!setup.acceleration.empty()) {
+        p.ax = setup.acceleration[i].x();
+        p.ay = setup.acceleration[i].y();
+      }
+    }
+    if (!setup.image.empty()) image_[i] = setup.image[i];
+  }
+  calendar_.reset(n);
+  rebuild();
+  check_overlaps();
+}
+
+template <class Motion>
+void Engine<Motion>::start_forcing() {
+  in_start_ = true;
+  now_ = 0.0;
+  forcing_->start(*this);
+  in_start_ = false;
+  changed_.clear();
+  rebuild();
+}
+
+template <class Motion>
+void Engine<Motion>::run_until(double t) {
+  std::int64_t events = 0;
+  const std::int64_t first = stats_.collisions;
+  while (calendar_.top().time <= t) {
+    process_next();
+    if (progress_ && (++events & ((1 << 18) - 1)) == 0) progress_(stats_.collisions - first, now_);
+  }
+  synchronise(t);
+}
+
+template <class Motion>
+double Engine<Motion>::run_collisions(std::int64_t count) {
+  const std::int64_t first = stats_.collisions;
+  const std::int64_t target = first + count;
+  std::int64_t events = 0;
+  while (stats_.collisions < target) {
+    if (!std::isfinite(calendar_.top().time)) {
+      throw SimulationError("no further events: every particle is at rest");
+    }
+    process_next();
+    if (progress_ && (++events & ((1 << 18) - 1)) == 0) progress_(stats_.collisions - first, now_);
+  }
+  const double t = now_;
+  synchronise(t);
+  return t;
+}
+
+template <class Motion>
+void Engine<Motion>::process_next() {
+  const EventCalendar::Entry& top = calendar_.top();
+  now_ = top.time;
+  const std::int32_t i = top.index;
+  const Event& ev = events_[static_cast<std::size_t>(i)];
+  if (ev.t_crossing <= ev.t_collision) {
+    process_crossing(i);
+    return;
+  }
+  const std::int32_t j = ev.partner;
+  if (hot_[static_cast<std::size_t>(j)].counter != ev.partner_counter) {
+    ++stats_.stale_events;
+    predict(i);
+    return;
+  }
+  process_collision(i, j);
+}
+
+template <class Motion>
+void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
+  Particle& a = hot_[static_cast<std::size_t>(i)];
+  Particle& b = hot_[static_cast<std::size_t>(j)];
+  Motion::advance(a, now_);
+  Motion::advance(b, now_);
+  const double box = grid_.box();
+  double dx = b.x - a.x;
+  double dy = b.y - a.y;
+  if (dx > half_box_) {
+    dx -= box;
+  } else if (dx < -half_box_) {
+    dx += box;
+  }
+  if (dy > half_box_) {
+    dy -= box;
+  } else if (dy < -half_box_) {
+    dy += box;
+  }
+  const double inverse_r = 1.0 / std::sqrt(dx * dx + dy * dy);
+  const double kx = dx * inverse_r;
+  const double ky = dy * inverse_r;
+  const double gx = a.vx - b.vx;
+  const double gy = a.vy - b.vy;
+  if (gx * kx + gy * ky <= 0.0) {
+    // A rounding-level grazing contact that is already separating: no impulse.
+    predict(i);
+    return;
+  }
+  roll_aggregates(now_);
+  const CollisionOutcome out = apply_collision(a.vx, a.vy, b.vx, b.vy, kx, ky, restitution_);
+  kinetic_ -= out.energy_loss;
+  if constexpr (Motion::accelerated) {
+    kinetic_rate_ += out.impulse * ((b.ax - a.ax) * kx + (b.ay - a.ay) * ky);
+  }
+  const double g2 = gx * gx + gy * gy;
+  tally_.collisions += 1;
+  tally_.sum_approach_speed += out.approach_speed;
+  tally_.sum_restitution_speed += out.restitution * out.approach_speed;
+  tally_.sum_virial += out.impulse;  // sigma = 1
+  tally_.sum_relative_speed_squared += g2;
+  tally_.energy_dissipated += out.energy_loss;
+  ++a.counter;
+  ++b.counter;
+  ++stats_.collisions;
+  ++log_phase_;
+  if (log_every_ > 0 && log_phase_ % log_every_ == 0) {
+    log_.push_back(formats::CollisionRecord{now_, i, j, out.approach_speed, std::sqrt(g2),
+                                            out.restitution, out.impulse});
+  }
+  forcing_->after_collision(*this, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+  predict(i);
+  predict(j);
+  if (!changed_.empty()) repredict_changed(i, j);
+}
+
+template <class Motion>
+void Engine<Motion>::process_crossing(std::int32_t i) {
+  Particle& a = hot_[static_cast<std::size_t>(i)];
+  Motion::advance(a, now_);
+  const Event& ev = events_[static_cast<std::size_t>(i)];
+  const int axis = ev.crossing_axis;
+  const int direction = ev.crossing_direction;
+  const int m = grid_.cells_per_side();
+  int cx = engine_detail::cell_x(a.cell);
+  int cy = engine_detail::cell_y(a.cell);
+  grid_.remove(cy * m + cx, i);
+  int& c = axis == 0 ? cx : cy;
+  double& coordinate = axis == 0 ? a.x : a.y;
+  int& image =
+      axis == 0 ? image_[static_cast<std::size_t>(i)].x() : image_[static_cast<std::size_t>(i)].y();
+  if (direction > 0) {
+    if (c == m - 1) {
+      c = 0;
+      coordinate -= grid_.box();
+      ++image;
+    } else {
+      ++c;
+    }
+  } else {
+    if (c == 0) {
+      c = m - 1;
+      coordinate += grid_.box();
+      --image;
+    } else {
+      --c;
+    }
+  }
+  a.cell = engine_detail::pack_cell(cx, cy);
+  grid_.insert(cy * m + cx, i);
+  ++stats_.cell_crossings;
+  if constexpr (Motion::partial_rescan_on_crossing) {
+    predict_after_crossing(i, axis, direction);
+  } else {
+    predict(i);
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::set_crossing(std::int32_t i, Event& event) const {
+  const Particle& a = hot_[static_cast<std::size_t>(i)];
+  const int cx = engine_detail::cell_x(a.cell);
+  const int cy = engine_detail::cell_y(a.cell);
+  const AxisExit ex =
+      Motion::cell_exit(a.x, a.vx, Motion::ax(a), grid_.lower(cx), grid_.lower(cx + 1));
+  const AxisExit ey =
+      Motion::cell_exit(a.y, a.vy, Motion::ay(a), grid_.lower(cy), grid_.lower(cy + 1));
+  if (ex.time <= ey.time) {
+    event.t_crossing = now_ + ex.time;
+    event.crossing_axis = 0;
+    event.crossing_direction = static_cast<std::int8_t>(ex.direction);
+  } else {
+    event.t_crossing = now_ + ey.time;
+    event.crossing_axis = 1;
+    event.crossing_direction = static_cast<std::int8_t>(ey.direction);
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::scan_cell(std::int32_t i, int column, int row, double shift_x, double shift_y,
+                               double& best, std::int32_t& partner, double horizon) const {
+  const Particle& a = hot_[static_cast<std::size_t>(i)];
+  const int cell = row * grid_.cells_per_side() + column;
+  const int n = grid_.count(cell);
+  const std::int32_t* members = grid_.members(cell);
+  for (int k = 0; k < n; ++k) {
+    const std::int32_t j = members[k];
+    if (j == i) continue;
+    const Particle& b = hot_[static_cast<std::size_t>(j)];
+    const double dx = Motion::x_at(b, now_) + shift_x - a.x;
+    const double dy = Motion::y_at(b, now_) + shift_y - a.y;
+    const double dvx = Motion::vx_at(b, now_) - a.vx;
+    const double dvy = Motion::vy_at(b, now_) - a.vy;
+    const double t =
+        Motion::contact_time(dx, dy, dvx, dvy, Motion::ax(b) - Motion::ax(a),
+                             Motion::ay(b) - Motion::ay(a), 1.0, std::min(horizon, best));
+    if (t < best) {
+      best = t;
+      partner = j;
+    }
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::predict(std::int32_t i) {
+  Particle& a = hot_[static_cast<std::size_t>(i)];
+  Motion::advance(a, now_);
+  Event& ev = events_[static_cast<std::size_t>(i)];
+  set_crossing(i, ev);
+  const double horizon = Motion::partial_rescan_on_crossing ? infinite_time : ev.t_crossing - now_;
+  const int cx = engine_detail::cell_x(a.cell);
+  const int cy = engine_detail::cell_y(a.cell);
+  double best = infinite_time;
+  std::int32_t partner = -1;
+  for (int ky = 0; ky < 3; ++ky) {
+    const int row = grid_.neighbour(cy, ky);
+    const double sy = grid_.shift(cy, ky);
+    for (int kx = 0; kx < 3; ++kx) {
+      scan_cell(i, grid_.neighbour(cx, kx), row, grid_.shift(cx, kx), sy, best, partner, horizon);
+    }
+  }
+  ev.partner = partner;
+  ev.partner_counter = partner >= 0 ? hot_[static_cast<std::size_t>(partner)].counter : 0U;
+  ev.t_collision = now_ + best;
+  schedule(i);
+}
+
+template <class Motion>
+void Engine<Motion>::predict_after_crossing(std::int32_t i, int axis, int direction) {
+  const Particle& a = hot_[static_cast<std::size_t>(i)];
+  Event& ev = events_[static_cast<std::size_t>(i)];
+  set_crossing(i, ev);
+  const int cx = engine_detail::cell_x(a.cell);
+  const int cy = engine_detail::cell_y(a.cell);
+  const int k_new = direction > 0 ? 2 : 0;  // the newly adjacent column or row
+  double best = ev.t_collision - now_;
+  std::int32_t partner = -1;
+  if (axis == 0) {
+    const int column = grid_.neighbour(cx, k_new);
+    const double sx = grid_.shift(cx, k_new);
+    for (int ky = 0; ky < 3; ++ky) {
+      scan_cell(i, column, grid_.neighbour(cy, ky), sx, grid_.shift(cy, ky), best, partner,
+                infinite_time);
+    }
+  } else {
+    const int row = grid_.neighbour(cy, k_new);
+    const double sy = grid_.shift(cy, k_new);
+    for (int kx = 0; kx < 3; ++kx) {
+      scan_cell(i, grid_.neighbour(cx, kx), row, grid_.shift(cx, kx), sy, best, partner,
+                infinite_time);
+    }
+  }
+  if (partner >= 0) {
+    ev.partner = partner;
+    ev.partner_counter = hot_[static_cast<std::size_t>(partner)].counter;
+    ev.t_collision = now_ + best;
+  }
+  schedule(i);
+}
+
+template <class Motion>
+void Engine<Motion>::schedule(std::int32_t i) {
+  const Event& ev = events_[static_cast<std::size_t>(i)];
+  calendar_.update(static_cast<std::size_t>(i), std::min(ev.t_collision, ev.t_crossing));
+}
+
+template <class Motion>
+void Engine<Motion>::mark_changed(std::int32_t i) {
+  if (in_start_) return;  // start_forcing() rebuilds everything afterwards
+  if (std::find(changed_.begin(), changed_.end(), i) == changed_.end()) changed_.push_back(i);
+}
+
+template <class Motion>
+void Engine<Motion>::repredict_changed(std::int32_t i, std::int32_t j) {
+  for (const std::int32_t k : changed_) {
+    if (k != i && k != j) predict(k);
+  }
+  changed_.clear();
+}
+
+template <class Motion>
+Eigen::Vector2d Engine<Motion>::velocity(std::size_t i) {
+  Particle& p = hot_.at(i);
+  Motion::advance(p, now_);
+  return {p.vx, p.vy};
+}
+
+template <class Motion>
+void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
+  Particle& p = hot_.at(i);
+  Motion::advance(p, now_);
+  roll_aggregates(now_);
+  const double dvx = v.x() - p.vx;
+  const double dvy = v.y() - p.vy;
+  kinetic_ += 0.5 * (v.squaredNorm() - (p.vx * p.vx + p.vy * p.vy));
+  momentum_ += Eigen::Vector2d{dvx, dvy};
+  if constexpr (Motion::accelerated) kinetic_rate_ += p.ax * dvx + p.ay * dvy;
+  p.vx = v.x();
+  p.vy = v.y();
+  ++p.counter;
+  mark_changed(static_cast<std::int32_t>(i));
+}
+
+template <class Motion>
+Eigen::Vector2d Engine<Motion>::acceleration(std::size_t i) const {
+  const Particle& p = hot_.at(i);
+  return {Motion::ax(p), Motion::ay(p)};
+}
+
+template <class Motion>
+void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc) {
+  if constexpr (!Motion::accelerated) {
+    (void)i;
+    (void)acc;
+    throw SimulationError(
+        "the forcing set an acceleration, but the engine runs ballistic motion (the forcing "
+        "must report uses_acceleration())");
+  } else {
+    Particle& p = hot_.at(i);
+    Motion::advance(p, now_);
+    roll_aggregates(now_);
+    kinetic_rate_ += (acc.x() - p.ax) * p.vx + (acc.y() - p.ay) * p.vy;
+    kinetic_curvature_ += acc.squaredNorm() - (p.ax * p.ax + p.ay * p.ay);
+    force_ += Eigen::Vector2d{acc.x() - p.ax, acc.y() - p.ay};
+    p.ax = acc.x();
+    p.ay = acc.y();
+    ++p.counter;
+    mark_changed(static_cast<std::int32_t>(i));
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::roll_aggregates(double t) {
+  const double tau = t - aggregate_time_;
+  const double inverse_2n = 0.5 / static_cast<double>(hot_.size());
+  if constexpr (!Motion::accelerated) {
+    tally_.thermal_energy_integral += (kinetic_ - momentum_.squaredNorm() * inverse_2n) * tau;
+  } else {
+    const double tau2 = tau * tau;
+    const double tau3 = tau2 * tau;
+    const double kinetic_integral =
+        kinetic_ * tau + kinetic_rate_ * tau2 / 2.0 + kinetic_curvature_ * tau3 / 6.0;
+    const double momentum2_integral = momentum_.squaredNorm() * tau + momentum_.dot(force_) * tau2 +
+                                      force_.squaredNorm() * tau3 / 3.0;
+    tally_.thermal_energy_integral += kinetic_integral - momentum2_integral * inverse_2n;
+    const double work = kinetic_rate_ * tau + kinetic_curvature_ * tau2 / 2.0;
+    tally_.energy_injected += work;
+    kinetic_ += work;
+    kinetic_rate_ += kinetic_curvature_ * tau;
+    momentum_ += force_ * tau;
+  }
+  aggregate_time_ = t;
+}
+
+template <class Motion>
+void Engine<Motion>::recompute_aggregates() {
+  kinetic_ = 0.0;
+  kinetic_rate_ = 0.0;
+  kinetic_curvature_ = 0.0;
+  momentum_.setZero();
+  force_.setZero();
+  for (const Particle& p : hot_) {
+    kinetic_ += 0.5 * (p.vx * p.vx + p.vy * p.vy);
+    momentum_ += Eigen::Vector2d{p.vx, p.vy};
+    if constexpr (Motion::accelerated) {
+      kinetic_rate_ += p.ax * p.vx + p.ay * p.vy;
+      kinetic_curvature_ += p.ax * p.ax + p.ay * p.ay;
+      force_ += Eigen::Vector2d{p.ax, p.ay};
+    }
+  }
+  aggregate_time_ = now_;
+}
+
+template <class Motion>
+void Engine<Motion>::synchronise(double t) {
+  now_ = t;
+  roll_aggregates(t);
+  tally_.duration += t;
+  const double box = grid_.box();
+  for (std::size_t i = 0; i < hot_.size(); ++i) {
+    Particle& p = hot_[i];
+    Motion::advance(p, t);
+    Eigen::Vector2i& image = image_[i];
+    if (p.x < 0.0) {
+      p.x += box;
+      --image.x();
+    }
+    if (p.x >= box) {
+      p.x -= box;
+      ++image.x();
+    }
+    if (p.y < 0.0) {
+      p.y += box;
+      --image.y();
+    }
+    if (p.y >= box) {
+      p.y -= box;
+      ++image.y();
+    }
+    p.t = 0.0;
+  }
+  now_ = 0.0;
+  rebuild();
+  ++stats_.synchronisations;
+  if (check_overlaps_) check_overlaps();
+}
+
+template <class Motion>
+void Engine<Motion>::rebuild() {
+  grid_.clear();
+  const int m = grid_.cells_per_side();
+  for (std::size_t i = 0; i < hot_.size(); ++i) {
+    Particle& p = hot_[i];
+    const int cx = grid_.column_of(p.x);
+    const int cy = grid_.column_of(p.y);
+    p.cell = engine_detail::pack_cell(cx, cy);
+    p.counter = 0;
+    grid_.insert(cy * m + cx, static_cast<std::int32_t>(i));
+  }
+  calendar_.reset(hot_.size());
+  for (std::size_t i = 0; i < hot_.size(); ++i) predict(static_cast<std::int32_t>(i));
+  recompute_aggregates();
+}
+
+template <class Motion>
+void Engine<Motion>::check_overlaps() const {
+  // All clocks are equal after a synchronisation; compare positions directly.
+  constexpr double tolerance = 1e-9;
+  const double limit2 = (1.0 - tolerance) * (1.0 - tolerance);
+  const int m = grid_.cells_per_side();
+  for (std::size_t i = 0; i < hot_.size(); ++i) {
+    const Particle& a = hot_[i];
+    const int cx = engine_detail::cell_x(a.cell);
+    const int cy = engine_detail::cell_y(a.cell);
+    for (int ky = 0; ky < 3; ++ky) {
+      for (int kx = 0; kx < 3; ++kx) {
+        const int cell = grid_.neighbour(cy, ky) * m + grid_.neighbour(cx, kx);
+        const std::int32_t* members = grid_.members(cell);
+        for (int k = 0; k < grid_.count(cell); ++k) {
+          const auto j = static_cast<std::size_t>(members[k]);
+          if (j <= i) continue;
+          const Particle& b = hot_[j];
+          const double dx = Motion::x_at(b, a.t) + grid_.shift(cx, kx) - Motion::x_at(a, a.t);
+          const double dy = Motion::y_at(b, a.t) + grid_.shift(cy, ky) - Motion::y_at(a, a.t);
+          const double r2 = dx * dx + dy * dy;
+          if (r2 < limit2) {
+            std::ostringstream message;
+            message.precision(17);
+            message << "overlap: particles " << i << " and " << j << " are at distance "
+                    << std::sqrt(r2) << " sigma (< sigma = 1) after " << stats_.collisions
+                    << " collisions";
+            throw SimulationError(message.str());
+          }
+        }
+      }
+    }
+  }
+}
+
+template <class Motion>
+Eigen::Vector2d Engine<Motion>::position(std::size_t i) const {
+  return {hot_.at(i).x, hot_.at(i).y};
+}
+
+template <class Motion>
+Eigen::Vector2d Engine<Motion>::velocity_of(std::size_t i) const {
+  return {hot_.at(i).vx, hot_.at(i).vy};
+}
+
+template <class Motion>
+Eigen::Vector2d Engine<Motion>::acceleration_of(std::size_t i) const {
+  return {Motion::ax(hot_.at(i)), Motion::ay(hot_.at(i))};
+}
+
+template <class Motion>
+void Engine<Motion>::fill_frame(formats::Frame& frame) const {
+  const std::size_t n = hot_.size();
+  frame.box = Eigen::Vector2d{grid_.box(), grid_.box()};
+  frame.position.resize(n);
+  frame.velocity.resize(n);
+  frame.image.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    frame.position[i] = {hot_[i].x, hot_[i].y};
+    frame.velocity[i] = {hot_[i].vx, hot_[i].vy};
+    frame.image[i] = image_[i];
+  }
+}
+
+template <class Motion>
+std::vector<formats::CollisionRecord> Engine<Motion>::take_collision_log() {
+  std::vector<formats::CollisionRecord> out;
+  out.swap(log_);
+  return out;
+}
+
+template <class Motion>
+std::size_t Engine<Motion>::memory_bytes() const {
+  return hot_.capacity() * sizeof(Particle) + events_.capacity() * sizeof(Event) +
+         image_.capacity() * sizeof(Eigen::Vector2i) + calendar_.memory_bytes() +
+         grid_.memory_bytes();
+}
+
+}  // namespace gran::sim
