@@ -88,6 +88,12 @@ Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
     }
     if (!setup.image.empty()) image_[i] = setup.image[i];
   }
+  id_.resize(n);
+  slot_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    id_[i] = static_cast<std::int32_t>(i);
+    slot_[i] = static_cast<std::int32_t>(i);
+  }
   calendar_.reset(n);
   rebuild();
   check_overlaps();
@@ -197,10 +203,12 @@ void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
   ++stats_.collisions;
   ++log_phase_;
   if (log_every_ > 0 && log_phase_ % log_every_ == 0) {
-    log_.push_back(formats::CollisionRecord{now_, i, j, out.approach_speed, std::sqrt(g2),
-                                            out.restitution, out.impulse});
+    log_.push_back(formats::CollisionRecord{now_, id_[static_cast<std::size_t>(i)],
+                                            id_[static_cast<std::size_t>(j)], out.approach_speed,
+                                            std::sqrt(g2), out.restitution, out.impulse});
   }
-  forcing_->after_collision(*this, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+  forcing_->after_collision(*this, static_cast<std::size_t>(id_[static_cast<std::size_t>(i)]),
+                            static_cast<std::size_t>(id_[static_cast<std::size_t>(j)]));
   predict(i);
   predict(j);
   if (!changed_.empty()) repredict_changed(i, j);
@@ -269,28 +277,36 @@ void Engine<Motion>::set_crossing(std::int32_t i, Event& event) const {
 }
 
 template <class Motion>
-void Engine<Motion>::scan_cell(std::int32_t i, int column, int row, double shift_x, double shift_y,
-                               double& best, std::int32_t& partner, double horizon) const {
+[[gnu::always_inline]] inline void Engine<Motion>::scan_cell(std::int32_t i, int column, int row,
+                                                             double shift_x, double shift_y,
+                                                             double& best, std::int32_t& partner,
+                                                             double horizon) const {
   const Particle& a = hot_[static_cast<std::size_t>(i)];
+  const double ax = a.x - shift_x;
+  const double ay = a.y - shift_y;
   const int cell = row * grid_.cells_per_side() + column;
   const int n = grid_.count(cell);
   const std::int32_t* members = grid_.members(cell);
+  double local_best = best;
+  std::int32_t local_partner = partner;
   for (int k = 0; k < n; ++k) {
     const std::int32_t j = members[k];
     if (j == i) continue;
     const Particle& b = hot_[static_cast<std::size_t>(j)];
-    const double dx = Motion::x_at(b, now_) + shift_x - a.x;
-    const double dy = Motion::y_at(b, now_) + shift_y - a.y;
+    const double dx = Motion::x_at(b, now_) - ax;
+    const double dy = Motion::y_at(b, now_) - ay;
     const double dvx = Motion::vx_at(b, now_) - a.vx;
     const double dvy = Motion::vy_at(b, now_) - a.vy;
     const double t =
         Motion::contact_time(dx, dy, dvx, dvy, Motion::ax(b) - Motion::ax(a),
-                             Motion::ay(b) - Motion::ay(a), 1.0, std::min(horizon, best));
-    if (t < best) {
-      best = t;
-      partner = j;
+                             Motion::ay(b) - Motion::ay(a), 1.0, std::min(horizon, local_best));
+    if (t < local_best) {
+      local_best = t;
+      local_partner = j;
     }
   }
+  best = local_best;
+  partner = local_partner;
 }
 
 template <class Motion>
@@ -372,14 +388,14 @@ void Engine<Motion>::repredict_changed(std::int32_t i, std::int32_t j) {
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::velocity(std::size_t i) {
-  Particle& p = hot_.at(i);
+  Particle& p = hot_[internal(i)];
   Motion::advance(p, now_);
   return {p.vx, p.vy};
 }
 
 template <class Motion>
 void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
-  Particle& p = hot_.at(i);
+  Particle& p = hot_[internal(i)];
   Motion::advance(p, now_);
   roll_aggregates(now_);
   const double dvx = v.x() - p.vx;
@@ -390,12 +406,12 @@ void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
   p.vx = v.x();
   p.vy = v.y();
   ++p.counter;
-  mark_changed(static_cast<std::int32_t>(i));
+  mark_changed(slot_[i]);
 }
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::acceleration(std::size_t i) const {
-  const Particle& p = hot_.at(i);
+  const Particle& p = hot_[internal(i)];
   return {Motion::ax(p), Motion::ay(p)};
 }
 
@@ -408,7 +424,7 @@ void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc)
         "the forcing set an acceleration, but the engine runs ballistic motion (the forcing "
         "must report uses_acceleration())");
   } else {
-    Particle& p = hot_.at(i);
+    Particle& p = hot_[internal(i)];
     Motion::advance(p, now_);
     roll_aggregates(now_);
     kinetic_rate_ += (acc.x() - p.ax) * p.vx + (acc.y() - p.ay) * p.vy;
@@ -417,7 +433,7 @@ void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc)
     p.ax = acc.x();
     p.ay = acc.y();
     ++p.counter;
-    mark_changed(static_cast<std::int32_t>(i));
+    mark_changed(slot_[i]);
   }
 }
 
@@ -499,18 +515,42 @@ void Engine<Motion>::synchronise(double t) {
 
 template <class Motion>
 void Engine<Motion>::rebuild() {
-  grid_.clear();
+  // Re-number the particles internally in cell order (row-major cells, then particle id), so
+  // neighbours are close in memory and in the calendar. A pure function of the state.
+  const std::size_t n = hot_.size();
   const int m = grid_.cells_per_side();
-  for (std::size_t i = 0; i < hot_.size(); ++i) {
-    Particle& p = hot_[i];
+  const auto cells = static_cast<std::size_t>(m) * static_cast<std::size_t>(m);
+  std::vector<std::size_t> start(cells + 1, 0);
+  std::vector<std::int32_t> cell_of(n);
+  for (std::size_t id = 0; id < n; ++id) {
+    const Particle& p = hot_[static_cast<std::size_t>(slot_[id])];
     const int cx = grid_.column_of(p.x);
     const int cy = grid_.column_of(p.y);
-    p.cell = engine_detail::pack_cell(cx, cy);
-    p.counter = 0;
-    grid_.insert(cy * m + cx, static_cast<std::int32_t>(i));
+    cell_of[id] = cy * m + cx;
+    ++start[static_cast<std::size_t>(cell_of[id]) + 1];
   }
-  calendar_.reset(hot_.size());
-  for (std::size_t i = 0; i < hot_.size(); ++i) predict(static_cast<std::int32_t>(i));
+  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<Particle> hot(n);
+  std::vector<Eigen::Vector2i> image(n);
+  grid_.clear();
+  for (std::size_t id = 0; id < n; ++id) {
+    const auto cell = static_cast<std::size_t>(cell_of[id]);
+    const std::size_t k = start[cell]++;
+    const auto old = static_cast<std::size_t>(slot_[id]);
+    hot[k] = hot_[old];
+    image[k] = image_[old];
+    const int cx = static_cast<int>(cell % static_cast<std::size_t>(m));
+    const int cy = static_cast<int>(cell / static_cast<std::size_t>(m));
+    hot[k].cell = engine_detail::pack_cell(cx, cy);
+    hot[k].counter = 0;
+    id_[k] = static_cast<std::int32_t>(id);
+    slot_[id] = static_cast<std::int32_t>(k);
+    grid_.insert(static_cast<int>(cell), static_cast<std::int32_t>(k));
+  }
+  hot_.swap(hot);
+  image_.swap(image);
+  calendar_.reset(n);
+  for (std::size_t i = 0; i < n; ++i) predict(static_cast<std::int32_t>(i));
   recompute_aggregates();
 }
 
@@ -538,7 +578,7 @@ void Engine<Motion>::check_overlaps() const {
           if (r2 < limit2) {
             std::ostringstream message;
             message.precision(17);
-            message << "overlap: particles " << i << " and " << j << " are at distance "
+            message << "overlap: particles " << id_[i] << " and " << id_[j] << " are at distance "
                     << std::sqrt(r2) << " sigma (< sigma = 1) after " << stats_.collisions
                     << " collisions";
             throw SimulationError(message.str());
@@ -551,17 +591,20 @@ void Engine<Motion>::check_overlaps() const {
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::position(std::size_t i) const {
-  return {hot_.at(i).x, hot_.at(i).y};
+  const Particle& p = hot_[internal(i)];
+  return {p.x, p.y};
 }
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::velocity_of(std::size_t i) const {
-  return {hot_.at(i).vx, hot_.at(i).vy};
+  const Particle& p = hot_[internal(i)];
+  return {p.vx, p.vy};
 }
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::acceleration_of(std::size_t i) const {
-  return {Motion::ax(hot_.at(i)), Motion::ay(hot_.at(i))};
+  const Particle& p = hot_[internal(i)];
+  return {Motion::ax(p), Motion::ay(p)};
 }
 
 template <class Motion>
@@ -572,9 +615,10 @@ void Engine<Motion>::fill_frame(formats::Frame& frame) const {
   frame.velocity.resize(n);
   frame.image.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    frame.position[i] = {hot_[i].x, hot_[i].y};
-    frame.velocity[i] = {hot_[i].vx, hot_[i].vy};
-    frame.image[i] = image_[i];
+    const auto k = static_cast<std::size_t>(slot_[i]);
+    frame.position[i] = {hot_[k].x, hot_[k].y};
+    frame.velocity[i] = {hot_[k].vx, hot_[k].vy};
+    frame.image[i] = image_[k];
   }
 }
 
@@ -588,8 +632,8 @@ std::vector<formats::CollisionRecord> Engine<Motion>::take_collision_log() {
 template <class Motion>
 std::size_t Engine<Motion>::memory_bytes() const {
   return hot_.capacity() * sizeof(Particle) + events_.capacity() * sizeof(Event) +
-         image_.capacity() * sizeof(Eigen::Vector2i) + calendar_.memory_bytes() +
-         grid_.memory_bytes();
+         image_.capacity() * sizeof(Eigen::Vector2i) + (id_.capacity() + slot_.capacity()) * 4 +
+         calendar_.memory_bytes() + grid_.memory_bytes();
 }
 
 }  // namespace gran::sim

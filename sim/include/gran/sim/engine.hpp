@@ -11,6 +11,8 @@
 //    its next cell-wall crossing, kept in a tournament tree (EventCalendar).
 //  - Cell crossings keep the cell lists exact; with straight flights only the three newly
 //    adjacent cells are scanned after a crossing (the stored candidate stays a valid bound).
+//  - Internally particles are numbered in cell order (re-sorted at every synchronisation) for
+//    memory locality; every public function and the Forcing see the particle ids.
 //  - At every synchronisation (output frame, end of equilibration) all particles are brought to
 //    the same time, positions are wrapped into [0, L) (image counters updated), the clock is
 //    re-based to 0, the cell lists are rebuilt in index order and every event is predicted
@@ -97,7 +99,7 @@ class Engine final : private ForcingContext {
   [[nodiscard]] Eigen::Vector2d position(std::size_t i) const;
   [[nodiscard]] Eigen::Vector2d velocity_of(std::size_t i) const;
   [[nodiscard]] Eigen::Vector2d acceleration_of(std::size_t i) const;
-  [[nodiscard]] Eigen::Vector2i image(std::size_t i) const { return image_[i]; }
+  [[nodiscard]] Eigen::Vector2i image(std::size_t i) const { return image_[internal(i)]; }
   /// Fills frame.position/velocity/image/box (step and time are the caller's).
   void fill_frame(formats::Frame& frame) const;
 
@@ -155,12 +157,18 @@ class Engine final : private ForcingContext {
   void roll_aggregates(double t);
   void recompute_aggregates();
 
+  [[nodiscard]] std::size_t internal(std::size_t id) const {
+    return static_cast<std::size_t>(slot_.at(id));
+  }
+
   CellGrid grid_;
   Restitution restitution_;
   Forcing* forcing_;
   std::vector<Particle> hot_;
   std::vector<Event> events_;
-  std::vector<Eigen::Vector2i> image_;
+  std::vector<Eigen::Vector2i> image_;  ///< by internal index, like hot_ and events_
+  std::vector<std::int32_t> id_;        ///< particle id of internal index k
+  std::vector<std::int32_t> slot_;      ///< internal index of particle id
   EventCalendar calendar_;
   Rng rng_;
   double now_ = 0.0;

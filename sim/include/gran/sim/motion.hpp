@@ -13,7 +13,8 @@
 //   P::position_at / velocity_at the state at time t without changing p;
 //   P::contact_time(dr, dv, da, sigma, horizon)
 //                                first approaching contact of a pair in [0, horizon] counted
-//                                from now, +infinity if none; dr = r2 - r1 etc. at now;
+//                                from now, +infinity if none; dr = r2 - r1 etc. at now
+//                                (a contact after horizon may be reported or not);
 //   P::cell_exit(x, v, a, lower, upper)
 //                                when and through which wall a coordinate leaves [lower, upper].
 // Position at time t: r(t) = r + v (t - t0) + a (t - t0)^2 / 2, t0 = the particle's clock.
@@ -35,13 +36,17 @@ struct AxisExit {
 /// First contact of two disks on straight lines, stable root (STYLE.md):
 ///   t = (r^2 - sigma^2) / (-b + sqrt(b^2 - v^2 (r^2 - sigma^2))),  b = dr.dv < 0.
 /// A pair that already touches or overlaps by rounding and approaches collides now (t = 0).
-/// +infinity if the pair is receding or misses.
+/// +infinity if the pair is receding or misses, or - without computing the root - if the
+/// contact cannot come before `horizon`: for c = r^2 - sigma^2 >= 0 the root is at least
+/// c / (-2 b), so c >= -2 b horizon rules it out.
 inline double ballistic_contact_time(double dx, double dy, double dvx, double dvy,
-                                     double sigma_squared) {
+                                     double sigma_squared,
+                                     double horizon = std::numeric_limits<double>::infinity()) {
   const double b = dx * dvx + dy * dvy;
   if (b >= 0.0) return infinite_time;
-  const double v2 = dvx * dvx + dvy * dvy;
   const double c = dx * dx + dy * dy - sigma_squared;
+  if (c >= -2.0 * b * horizon) return infinite_time;
+  const double v2 = dvx * dvx + dvy * dvy;
   const double discriminant = b * b - v2 * c;
   if (discriminant <= 0.0) return infinite_time;
   const double t = c / (-b + std::sqrt(discriminant));
@@ -89,8 +94,8 @@ struct Ballistic {
   static double ay(const Particle& /*p*/) { return 0.0; }
 
   static double contact_time(double dx, double dy, double dvx, double dvy, double /*dax*/,
-                             double /*day*/, double sigma, double /*horizon*/) {
-    return ballistic_contact_time(dx, dy, dvx, dvy, sigma * sigma);
+                             double /*day*/, double sigma, double horizon) {
+    return ballistic_contact_time(dx, dy, dvx, dvy, sigma * sigma, horizon);
   }
   static AxisExit cell_exit(double x, double v, double /*a*/, double lower, double upper) {
     return ballistic_cell_exit(x, v, lower, upper);
