@@ -7,6 +7,7 @@ add_library(gran_sim
   src/forcing_factory.cpp
   src/initial_state.cpp
   src/restitution.cpp
+  src/simulation.cpp
 )
 add_library(gran::sim ALIAS gran_sim)
 target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -14,3 +15,7 @@ target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(gran_sim
   PUBLIC gran::formats Eigen3::Eigen
   PRIVATE gran::warnings gran::tuning)
+
+add_executable(gran-sim app/gran_sim.cpp)
+target_link_libraries(gran-sim PRIVATE gran::sim CLI11::CLI11 gran::warnings gran::tuning)
+install(TARGETS gran-sim RUNTIME DESTINATION bin)

@@ -103,6 +103,15 @@ class Engine final : private ForcingContext {
   /// Fills frame.position/velocity/image/box (step and time are the caller's).
   void fill_frame(formats::Frame& frame) const;
 
+  /// Starts the recorded part of a fresh run: image counters restart at zero, collisions are
+  /// logged every `log_every`-th (0 = none) counting from here.
+  void start_recording(std::int64_t log_every) {
+    for (auto& image : image_) image.setZero();
+    log_every_ = log_every;
+    log_phase_ = 0;
+    log_.clear();
+  }
+
   [[nodiscard]] const Rng& forcing_rng() const { return rng_; }
   [[nodiscard]] std::int64_t collision_log_phase() const { return log_phase_; }
   /// Logged collisions since the last call (times on the local clock of their interval).

@@ -1,0 +1,138 @@
+// gran-sim: event-driven simulation of inelastic hard disks. Thin: CLI11 -> SimConfig -> one
+// library call; main maps exceptions to exit codes (2 usage, 3 bad file, 1 other, 128 + signal
+// when stopped by SIGINT/SIGTERM after closing the file cleanly).
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "gran/formats/error.hpp"
+#include "gran/formats/version.hpp"
+#include "gran/sim/error.hpp"
+#include "gran/sim/simulation.hpp"
+#include "options.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t interrupt_signal = 0;
+extern "C" void on_signal(int signal) {
+  interrupt_signal = signal;
+}
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+void print_progress(const gran::sim::Progress& p) {
+  if (p.equilibrating) {
+    std::fprintf(stderr, "\requilibrating: %lld collisions, %.3g collisions/s, ETA %.0f s      ",
+                 static_cast<long long>(p.collisions), p.collisions_per_second, p.eta_seconds);
+  } else {
+    std::fprintf(stderr, "\rframe %lld%s%s, t = %.6g, %.3g collisions/s, ETA %s      ",
+                 static_cast<long long>(p.frame), p.frames_total > 0 ? "/" : "",
+                 p.frames_total > 0 ? std::to_string(p.frames_total).c_str() : "", p.time,
+                 p.collisions_per_second,
+                 p.eta_seconds >= 0.0
+                     ? (std::to_string(static_cast<long long>(p.eta_seconds)) + " s").c_str()
+                     : "?");
+  }
+  std::fflush(stderr);
+}
+
+std::string join_command_line(int argc, char** argv) {
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    if (i > 0) out += ' ';
+    out += argv[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace gran::sim;
+  CLI::App cli{
+      "gran-sim: event-driven simulation of inelastic hard disks in a periodic square box.\n"
+      "Units: diameter sigma = 1, mass m = 1, velocities in v0 (the restitution scale), time in\n"
+      "sigma/v0, temperature in m v0^2 per degree of freedom. Writes an H5MD trajectory with\n"
+      "frames at fixed time intervals, per-interval observables and a checkpoint per frame.\n"
+      "Example: gran-sim --particles 1762 --packing 0.5 --restitution paper --forcing none \\\n"
+      "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5"};
+  cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
+                                        gran::formats::git_commit + ")");
+  SimConfig config;
+  app::SessionOptions session;
+  app::add_run_options(cli, config);
+  cli.set_config("--config", "", "read options from a TOML file (command line wins)");
+  cli.add_option("--resume", session.resume,
+                 "continue FILE from its last complete frame with its stored parameters (a new "
+                 "--frames / --duration / --collisions-per-particle extends the run); "
+                 "bit-for-bit the uninterrupted run");
+  cli.add_flag("-q,--quiet", session.quiet, "no progress on stderr");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? 0 : 2;
+  }
+
+  RunControl control;
+  control.interrupt = &interrupt_signal;
+  if (!session.quiet && ::isatty(STDERR_FILENO) != 0) control.progress = print_progress;
+  install_signal_handlers();
+
+  try {
+    RunSummary summary;
+    if (!session.resume.empty()) {
+      // The stored configuration, re-read with the same option table; stops given now win.
+      SimConfig stored;
+      CLI::App reparse;
+      app::add_run_options(reparse, stored);
+      std::istringstream text(stored_config(session.resume));
+      reparse.parse_from_stream(text);
+      if (cli.count("--frames") + cli.count("--duration") + cli.count("--collisions-per-particle") >
+          0) {
+        stored.frames = config.frames;
+        stored.duration = config.duration;
+        stored.collisions_per_particle = config.collisions_per_particle;
+      }
+      stored.output = session.resume;
+      stored.check_overlaps = stored.check_overlaps || config.check_overlaps;
+      stored.command_line = join_command_line(argc, argv);
+      summary = resume_simulation(session.resume, stored, control);
+    } else {
+      config.command_line = join_command_line(argc, argv);
+      config.config_text = cli.config_to_str(true, false);
+      summary = run_simulation(config, control);
+    }
+    if (control.progress) std::fputc('\n', stderr);
+    if (summary.interrupted_by != 0) {
+      std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by << " after "
+                << summary.frames_written << " frames; resume with --resume\n";
+      return 128 + summary.interrupted_by;
+    }
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "gran-sim: error: --resume " << session.resume
+              << ": stored configuration: " << e.what() << '\n';
+    return 3;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gran-sim: error: " << e.what() << '\n';
+    return 2;
+  } catch (const gran::formats::FormatError& e) {
+    std::cerr << "gran-sim: error: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "gran-sim: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,111 @@
+#pragma once
+// One gran-sim run from a configuration: validate, build (or restore) the state, equilibrate,
+// record frames at fixed time intervals into the H5MD trajectory, stop. The app parses its
+// options into SimConfig and makes one call.
+//
+// Units: sigma = 1 (diameter), m = 1 (mass), v0 = 1 (restitution velocity scale); times in
+// sigma/v0, temperatures in m v0^2 per degree of freedom.
+
+#include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "gran/sim/forcing_factory.hpp"
+
+namespace gran::sim {
+
+struct SimConfig {
+  // System: exactly one of particles / box (the other follows from packing).
+  std::int64_t particles = 0;  ///< N; 0 = derive from box and packing
+  double box = 0.0;            ///< L, sigma; 0 = derive from particles and packing
+  double packing = 0.5;        ///< nu = N pi sigma^2 / (4 L^2), in (0, 0.9069)
+
+  std::string restitution = "paper";  ///< paper | constant | elastic
+  double epsilon = 0.7;               ///< e for u >= v0 (paper) or the constant e, in [0, 1]
+  double beta = 0.75;                 ///< exponent of the paper's e(u), > 0
+  double v0 = 1.0;                    ///< velocity scale of e(u), v0 units, > 0
+
+  ForcingConfig forcing;
+
+  // Stop: at most one of frames / duration / collisions_per_particle (default 100 frames).
+  std::int64_t frames = 0;             ///< frames written, including frame 0 at t = 0
+  double duration = 0.0;               ///< simulated time to cover, sigma/v0
+  double collisions_per_particle = 0;  ///< 2 C / N after equilibration (each collision counts
+                                       ///< for both partners)
+  double frame_interval = 1.0;         ///< sigma/v0, > 0
+  double equilibrate = 100.0;          ///< collisions per particle before frame 0, >= 0
+
+  std::uint64_t seed = 1;
+  double initial_temperature = 1.0;  ///< T0, m v0^2, > 0
+
+  std::filesystem::path output;        ///< the trajectory file (.h5)
+  std::string collision_log = "auto";  ///< auto | none | all | k (every k-th collision)
+#ifdef NDEBUG
+  bool check_overlaps = false;
+#else
+  bool check_overlaps = true;  ///< on by default in Debug builds
+#endif
+
+  // Provenance, stored under /parameters.
+  std::string command_line;
+  std::string config_text;  ///< the effective configuration as TOML
+};
+
+/// The derived system size: N, L and the actual packing fraction.
+struct SystemSize {
+  std::int64_t particles = 0;
+  double box = 0.0;
+  double packing = 0.0;
+};
+
+/// Checks every parameter before any work. Throws std::invalid_argument whose message names
+/// the option (e.g. "--packing: expected 0 < nu < 0.9069 (close packing), found 0.95").
+SystemSize validate(const SimConfig& config);
+
+/// Collision-log stride for `config`: 0 = none, 1 = all, k = every k-th. "auto" aims at about
+/// 1e6 records from the Enskog collision rate at T0 (Henderson's contact value).
+std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size);
+
+struct Progress {
+  std::int64_t frame = 0;         ///< frames written
+  std::int64_t frames_total = 0;  ///< 0 if the stop is by collisions
+  double time = 0.0;              ///< simulated time, sigma/v0
+  std::int64_t collisions = 0;    ///< since frame 0
+  double collisions_per_second = 0.0;
+  double eta_seconds = -1.0;  ///< < 0 if unknown
+  bool equilibrating = false;
+};
+
+struct RunControl {
+  /// Non-zero when a signal asked to stop: the run finishes the current frame and returns.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
+  /// Called about once a second of wall time (and never if empty).
+  std::function<void(const Progress&)> progress;
+};
+
+struct RunSummary {
+  std::int64_t frames_written = 0;  ///< frames in the file at the end
+  std::int64_t collisions = 0;      ///< since frame 0 (including before a resume)
+  double wall_seconds = 0.0;
+  double collisions_per_second = 0.0;  ///< over this call's recorded part
+  int interrupted_by = 0;              ///< the signal number if stopped by one, else 0
+  std::size_t engine_bytes = 0;        ///< heap memory of the engine
+};
+
+/// A fresh run of `config` into config.output.
+RunSummary run_simulation(const SimConfig& config, const RunControl& control = {});
+
+/// Continues the run stored in `path` from its last complete frame. `config` must be the
+/// stored configuration (see stored_config), optionally with a changed stop; the result is
+/// bit-for-bit what the uninterrupted run would have written.
+RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
+                             const RunControl& control = {});
+
+/// The effective configuration (TOML text) stored in a gran-sim trajectory, for resuming.
+/// Throws formats::FormatError naming the file if it has none.
+std::string stored_config(const std::filesystem::path& path);
+
+}  // namespace gran::sim

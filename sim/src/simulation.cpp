@@ -1,0 +1,273 @@
+#include "gran/sim/simulation.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "driver.hpp"
+#include "gran/formats/error.hpp"
+#include "gran/sim/motion.hpp"
+
+namespace gran::sim {
+
+namespace {
+
+constexpr double close_packing = 0.9069;  // pi / (2 sqrt 3), hexagonal close packing
+constexpr double minimum_box = 4.0;       // sigma: at least three cells of side >= sigma
+
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+
+void check_output(const std::filesystem::path& output) {
+  if (output.empty()) throw std::invalid_argument("-o: an output file is required");
+  std::error_code ec;
+  if (std::filesystem::is_directory(output, ec)) {
+    throw std::invalid_argument("-o " + output.string() + ": is a directory");
+  }
+  std::filesystem::path dir = output.parent_path();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw std::invalid_argument("-o " + output.string() + ": directory " + dir.string() +
+                                " does not exist");
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw std::invalid_argument("-o " + output.string() + ": directory " + dir.string() +
+                                " is not writable");
+  }
+}
+
+driver::RunPlan make_plan(const SimConfig& config, Forcing& forcing) {
+  driver::RunPlan plan;
+  plan.config = config;
+  plan.size = validate(config);
+  plan.log_stride = collision_log_stride(config, plan.size);
+  plan.forcing = &forcing;
+  if (config.collisions_per_particle > 0.0) {
+    plan.frames_total = 0;
+  } else if (config.duration > 0.0) {
+    plan.frames_total =
+        static_cast<std::int64_t>(std::floor(config.duration / config.frame_interval + 1e-9)) + 1;
+  } else {
+    plan.frames_total = config.frames > 0 ? config.frames : 100;
+  }
+  return plan;
+}
+
+template <class Run>
+RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic) {
+  if (plan.forcing->uses_acceleration()) {
+    throw SimulationError("--forcing " + plan.forcing->name() +
+                          ": accelerated (parabolic) motion is not built into this gran-sim");
+  }
+  return run_ballistic(plan);
+}
+
+}  // namespace
+
+SystemSize validate(const SimConfig& config) {
+  SystemSize size;
+  if (!(config.packing > 0.0 && config.packing < close_packing)) {
+    throw std::invalid_argument("--packing: expected 0 < nu < 0.9069 (close packing), found " +
+                                number(config.packing));
+  }
+  const bool by_count = config.particles != 0;
+  const bool by_box = config.box != 0.0;
+  if (by_count == by_box) {
+    throw std::invalid_argument("--particles / --box: give exactly one of them");
+  }
+  if (by_count) {
+    if (config.particles < 2) {
+      throw std::invalid_argument("--particles: expected N >= 2, found " +
+                                  std::to_string(config.particles));
+    }
+    size.particles = config.particles;
+    size.box = std::sqrt(static_cast<double>(config.particles) * std::numbers::pi /
+                         (4.0 * config.packing));
+    if (size.box < minimum_box) {
+      throw std::invalid_argument("--particles: N = " + std::to_string(config.particles) +
+                                  " at --packing " + number(config.packing) +
+                                  " gives a box of side " + number(size.box) +
+                                  " sigma; expected L >= 4 sigma");
+    }
+  } else {
+    if (!(config.box >= minimum_box) || !std::isfinite(config.box)) {
+      throw std::invalid_argument("--box: expected L >= 4 sigma, found " + number(config.box));
+    }
+    size.box = config.box;
+    size.particles =
+        std::llround(config.packing * config.box * config.box * 4.0 / std::numbers::pi);
+    if (size.particles < 2) {
+      throw std::invalid_argument("--box / --packing: fewer than 2 particles fit");
+    }
+  }
+  if (size.particles > 100'000'000) {
+    throw std::invalid_argument("--particles: at most 1e8 supported, found " +
+                                std::to_string(size.particles));
+  }
+  size.packing =
+      static_cast<double>(size.particles) * std::numbers::pi / (4.0 * size.box * size.box);
+  if (size.packing >= close_packing) {
+    throw std::invalid_argument("--box: the rounded N gives nu >= 0.9069");
+  }
+  (void)Restitution(parse_restitution_model(config.restitution), config.epsilon, config.beta,
+                    config.v0);
+  (void)make_forcing(config.forcing);
+  if (!(config.frame_interval > 0.0) || !std::isfinite(config.frame_interval)) {
+    throw std::invalid_argument("--frame-interval: expected a positive time, found " +
+                                number(config.frame_interval));
+  }
+  const int stops =
+      (config.frames != 0) + (config.duration != 0.0) + (config.collisions_per_particle != 0.0);
+  if (stops > 1) {
+    throw std::invalid_argument(
+        "--frames / --duration / --collisions-per-particle: give at most one stop");
+  }
+  if (config.frames < 0) {
+    throw std::invalid_argument("--frames: expected >= 1, found " + std::to_string(config.frames));
+  }
+  if (config.duration < 0.0 || !std::isfinite(config.duration)) {
+    throw std::invalid_argument("--duration: expected a positive time, found " +
+                                number(config.duration));
+  }
+  if (config.collisions_per_particle < 0.0 || !std::isfinite(config.collisions_per_particle)) {
+    throw std::invalid_argument("--collisions-per-particle: expected a positive number, found " +
+                                number(config.collisions_per_particle));
+  }
+  if (!(config.equilibrate >= 0.0) || !std::isfinite(config.equilibrate)) {
+    throw std::invalid_argument("--equilibrate: expected collisions per particle >= 0, found " +
+                                number(config.equilibrate));
+  }
+  if (!(config.initial_temperature > 0.0) || !std::isfinite(config.initial_temperature)) {
+    throw std::invalid_argument("--initial-temperature: expected T0 > 0, found " +
+                                number(config.initial_temperature));
+  }
+  (void)collision_log_stride(config, size);
+  check_output(config.output);
+  return size;
+}
+
+std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size) {
+  const std::string& mode = config.collision_log;
+  if (mode == "none") return 0;
+  if (mode == "all") return 1;
+  if (mode == "auto") {
+    // Enskog rate per particle omega = 8 G sqrt(T) / sqrt(pi), G = nu g(sigma), Henderson's
+    // g(sigma) = (1 - 7 nu / 16) / (1 - nu)^2; collisions = N omega t / 2.
+    const double nu = size.packing;
+    const double g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+    const double omega = 8.0 * nu * g * std::sqrt(config.initial_temperature / std::numbers::pi);
+    const auto n = static_cast<double>(size.particles);
+    double expected = 0.0;
+    if (config.collisions_per_particle > 0.0) {
+      expected = config.collisions_per_particle * n / 2.0;
+    } else {
+      const double frames = config.duration > 0.0
+                                ? config.duration / config.frame_interval
+                                : static_cast<double>(config.frames > 0 ? config.frames : 100);
+      expected = 0.5 * n * omega * frames * config.frame_interval;
+    }
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(expected / 1e6)));
+  }
+  std::size_t used = 0;
+  long long k = 0;
+  try {
+    k = std::stoll(mode, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != mode.size() || k < 1) {
+    throw std::invalid_argument(
+        "--collision-log: expected auto, none, all or a positive integer k, found '" + mode + "'");
+  }
+  return k;
+}
+
+namespace driver {
+
+std::vector<formats::ObservableDeclaration> observable_declarations() {
+  std::vector<formats::ObservableDeclaration> out;
+  for (const auto& spec : formats::observables::all) {
+    out.push_back({std::string(spec.name), std::string(spec.unit), std::string(spec.meaning)});
+  }
+  return out;
+}
+
+formats::Parameters run_parameters(const RunPlan& plan, const Forcing& forcing) {
+  namespace key = formats::parameter_keys;
+  const SimConfig& c = plan.config;
+  formats::Parameters p = forcing.parameters();
+  auto put = [&](std::string_view k, formats::ParameterValue v) {
+    p[std::string(k)] = std::move(v);
+  };
+  put(key::particles, plan.size.particles);
+  put(key::box, plan.size.box);
+  put(key::packing_fraction, plan.size.packing);
+  put(key::diameter, 1.0);
+  put(key::mass, 1.0);
+  put(key::restitution_model, c.restitution);
+  put(key::restitution_epsilon, c.epsilon);
+  put(key::restitution_beta, c.beta);
+  put(key::restitution_v0, c.v0);
+  put(key::forcing_model, forcing.name());
+  put(key::initial_temperature, c.initial_temperature);
+  put(key::equilibrate, c.equilibrate);
+  put(key::frame_interval, c.frame_interval);
+  put(key::seed, static_cast<std::int64_t>(c.seed));
+  put(key::collision_log_every, plan.log_stride);
+  put(key::software_version, std::string(formats::software_version));
+  put(key::software_git_commit, std::string(formats::git_commit));
+  put(key::command_line, c.command_line);
+  put(key::config, c.config_text);
+  // Stop criterion (extra keys of the free-form tree).
+  put("stop/frames", plan.frames_total);
+  put("stop/collisions_per_particle", c.collisions_per_particle);
+  return p;
+}
+
+}  // namespace driver
+
+RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
+  const std::unique_ptr<Forcing> forcing = make_forcing(config.forcing);
+  const driver::RunPlan plan = make_plan(config, *forcing);
+  return dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); });
+}
+
+RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
+                             const RunControl& control) {
+  SimConfig c = config;
+  if (c.output.empty()) c.output = path;
+  const std::unique_ptr<Forcing> forcing = make_forcing(c.forcing);
+  driver::RunPlan plan = make_plan(c, *forcing);
+  plan.resume_path = path;
+  // The stride actually used is the stored one (auto depends on the stop, which may change).
+  {
+    formats::TrajectoryReader reader(path);
+    const auto stored = reader.parameter(std::string(formats::parameter_keys::collision_log_every));
+    if (stored && std::holds_alternative<std::int64_t>(*stored)) {
+      plan.log_stride = std::get<std::int64_t>(*stored);
+    }
+  }
+  return dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); });
+}
+
+std::string stored_config(const std::filesystem::path& path) {
+  formats::TrajectoryReader reader(path);
+  const auto value = reader.parameter(std::string(formats::parameter_keys::config));
+  if (!value || !std::holds_alternative<std::string>(*value)) {
+    throw formats::FormatError(path.string(), "/parameters/config",
+                               "expected the gran-sim configuration (string), found none");
+  }
+  return std::get<std::string>(*value);
+}
+
+}  // namespace gran::sim
