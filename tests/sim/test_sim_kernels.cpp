@@ -1,0 +1,245 @@
+// Unit tests of the engine's kernels: contact times, the collision rule, e(u), the calendar,
+// and periodic images across every edge and corner.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gran/sim/collision_rule.hpp"
+#include "gran/sim/engine.hpp"
+#include "gran/sim/error.hpp"
+#include "gran/sim/event_calendar.hpp"
+#include "gran/sim/motion.hpp"
+#include "gran/sim/random.hpp"
+#include "gran/sim/restitution.hpp"
+
+namespace gran::sim {
+namespace {
+
+TEST(ContactTime, HeadOn) {
+  // Centres 3 sigma apart closing at 2 v0: the gap of 2 sigma closes at t = 1.
+  EXPECT_DOUBLE_EQ(ballistic_contact_time(3.0, 0.0, -2.0, 0.0, 1.0), 1.0);
+  // Receding pair: never.
+  EXPECT_TRUE(std::isinf(ballistic_contact_time(3.0, 0.0, 2.0, 0.0, 1.0)));
+}
+
+TEST(ContactTime, Grazing) {
+  // Impact parameter h < sigma: contact when the x-separation is sqrt(1 - h^2).
+  const double h = 0.999;
+  EXPECT_NEAR(ballistic_contact_time(5.0, h, -1.0, 0.0, 1.0), 5.0 - std::sqrt(1.0 - h * h), 1e-13);
+  // Impact parameter just above sigma: a miss.
+  EXPECT_TRUE(std::isinf(ballistic_contact_time(5.0, 1.0 + 1e-9, -1.0, 0.0, 1.0)));
+}
+
+TEST(ContactTime, StableRootForTinyGap) {
+  // Gap g = 2^-30 sigma closed head-on at 1000 v0: t = g / 1000. Forming c = r^2 - sigma^2
+  // rounds away g^2 (relative error g / 2 = 4.7e-10 of the input), hence tolerance 1e-8.
+  const double g = std::ldexp(1.0, -30);
+  const double t = ballistic_contact_time(1.0 + g, 0.0, -1000.0, 0.0, 1.0);
+  EXPECT_NEAR(t / (g / 1000.0), 1.0, 1e-8);
+}
+
+TEST(ContactTime, RootResidualIsAtRoundingLevelForNearContacts) {
+  // Pairs 1e-12 .. 1e-1 sigma from contact, approaching from random directions: the stable
+  // root is never negative and puts the pair at |r(t)| = sigma to rounding (|r(t)|^2 - 1
+  // within 1e-13; a cancelling root form can miss by up to ~1e-16 |b| / v^2 in t).
+  Rng rng(3, RngStream::initial_state);
+  int hits = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double gap = std::pow(10.0, -1.0 - 11.0 * rng.uniform());
+    const double phi = rng.angle();
+    const double dx = (1.0 + gap) * std::cos(phi), dy = (1.0 + gap) * std::sin(phi);
+    const double speed = std::pow(10.0, 3.0 * rng.uniform() - 1.0);
+    const double psi = rng.angle();
+    const double dvx = speed * std::cos(psi), dvy = speed * std::sin(psi);
+    const double t = ballistic_contact_time(dx, dy, dvx, dvy, 1.0);
+    if (std::isinf(t)) continue;
+    ++hits;
+    ASSERT_GE(t, 0.0);
+    const double rx = dx + dvx * t, ry = dy + dvy * t;
+    ASSERT_NEAR(rx * rx + ry * ry, 1.0, 1e-13) << "gap " << gap << " speed " << speed;
+  }
+  EXPECT_GT(hits, 10000);
+}
+
+TEST(ContactTime, TouchingAndApproachingCollidesNow) {
+  EXPECT_EQ(ballistic_contact_time(1.0 - 1e-15, 0.0, -1.0, 0.0, 1.0), 0.0);
+}
+
+TEST(ContactTime, HorizonPruneNeverDropsAnEarlierRoot) {
+  Rng rng(11, RngStream::initial_state);
+  for (int k = 0; k < 100000; ++k) {
+    const double dx = 1.0 + 3.0 * rng.uniform(), dy = 3.0 * (rng.uniform() - 0.5);
+    const double dvx = rng.normal(), dvy = rng.normal();
+    const double t = ballistic_contact_time(dx, dy, dvx, dvy, 1.0);
+    const double horizon = 3.0 * rng.uniform();
+    const double pruned = ballistic_contact_time(dx, dy, dvx, dvy, 1.0, horizon);
+    if (t < horizon * (1.0 - 1e-12)) {
+      EXPECT_EQ(pruned, t);
+    }
+  }
+}
+
+TEST(CellExit, BallisticWalls) {
+  const AxisExit up = ballistic_cell_exit(0.25, 0.5, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(up.time, 1.5);
+  EXPECT_EQ(up.direction, +1);
+  const AxisExit down = ballistic_cell_exit(0.25, -0.5, 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(down.time, 0.5);
+  EXPECT_EQ(down.direction, -1);
+  EXPECT_TRUE(std::isinf(ballistic_cell_exit(0.25, 0.0, 0.0, 1.0).time));
+  // A rounding error past the wall it moves towards: leaves now, never a negative time.
+  EXPECT_EQ(ballistic_cell_exit(1.0 + 1e-16, 0.5, 0.0, 1.0).time, 0.0);
+}
+
+TEST(CollisionRule, ConservesMomentumAndLosesTheStatedEnergy) {
+  Rng rng(5, RngStream::initial_state);
+  const Restitution paper(RestitutionModel::paper, 0.7, 0.75, 1.0);
+  for (int k = 0; k < 10000; ++k) {
+    const double angle = rng.angle();
+    const double kx = std::cos(angle), ky = std::sin(angle);
+    double v1x = rng.normal(), v1y = rng.normal(), v2x = rng.normal(), v2y = rng.normal();
+    if ((v1x - v2x) * kx + (v1y - v2y) * ky <= 0.0) std::swap(v1x, v2x), std::swap(v1y, v2y);
+    if ((v1x - v2x) * kx + (v1y - v2y) * ky <= 0.0) continue;
+    const double px = v1x + v2x, py = v1y + v2y;
+    const double e0 = 0.5 * (v1x * v1x + v1y * v1y + v2x * v2x + v2y * v2y);
+    const CollisionOutcome out = apply_collision(v1x, v1y, v2x, v2y, kx, ky, paper);
+    // Rounding of the two opposite updates only.
+    EXPECT_NEAR(v1x + v2x, px, 1e-14);
+    EXPECT_NEAR(v1y + v2y, py, 1e-14);
+    const double e1 = 0.5 * (v1x * v1x + v1y * v1y + v2x * v2x + v2y * v2y);
+    const double u = out.approach_speed;
+    EXPECT_NEAR(e0 - e1, (1.0 - out.restitution * out.restitution) * u * u / 4.0, 1e-13 * e0);
+    EXPECT_NEAR(out.impulse, (1.0 + out.restitution) * u / 2.0, 1e-15 * (1.0 + u));
+    // The normal relative velocity is reversed and scaled by e.
+    EXPECT_NEAR((v1x - v2x) * kx + (v1y - v2y) * ky, -out.restitution * u, 1e-13 * (1.0 + u));
+  }
+}
+
+TEST(Restitution, PaperModelAtAndAroundV0) {
+  const Restitution e(RestitutionModel::paper, 0.7, 0.75, 1.0);
+  EXPECT_DOUBLE_EQ(e(1.0), 0.7);
+  EXPECT_DOUBLE_EQ(e(3.0), 0.7);
+  EXPECT_NEAR(e(1.0 - 1e-9), 0.7, 1e-9);  // continuous at v0
+  EXPECT_NEAR(e(0.5), 1.0 - 0.3 * std::pow(0.5, 0.75), 1e-15);
+  EXPECT_NEAR(e(1e-8), 1.0, 1e-5);  // e -> 1 as u -> 0
+  EXPECT_DOUBLE_EQ(e(0.0), 1.0);
+  // Another v0 and beta: B = (1 - epsilon) v0^-beta, general-exponent path.
+  const Restitution f(RestitutionModel::paper, 0.5, 0.5, 2.0);
+  EXPECT_NEAR(f(1.0), 1.0 - 0.5 * std::pow(2.0, -0.5), 1e-15);
+  EXPECT_DOUBLE_EQ(f(2.0), 0.5);
+  EXPECT_DOUBLE_EQ(Restitution(RestitutionModel::constant, 0.9, 0.75, 1.0)(0.1), 0.9);
+  EXPECT_DOUBLE_EQ(Restitution(RestitutionModel::elastic, 0.3, 0.75, 1.0)(5.0), 1.0);
+}
+
+TEST(Restitution, RefusesBadParametersNamingTheOption) {
+  try {
+    Restitution(RestitutionModel::paper, 1.5, 0.75, 1.0);
+    FAIL() << "epsilon > 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--epsilon"), std::string::npos);
+  }
+  EXPECT_THROW(Restitution(RestitutionModel::paper, 0.7, -1.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(Restitution(RestitutionModel::paper, 0.7, 0.75, 0.0), std::invalid_argument);
+}
+
+TEST(EventCalendar, TopIsTheEarliestAfterRandomUpdates) {
+  for (const std::size_t n : {1UL, 2UL, 7UL, 64UL, 1000UL}) {
+    EventCalendar calendar(n);
+    std::vector<double> times(n, INFINITY);
+    Rng rng(n, RngStream::initial_state);
+    for (int k = 0; k < 20000; ++k) {
+      const std::size_t i = rng.below(n);
+      times[i] = rng.uniform() < 0.05 ? INFINITY : rng.uniform();
+      calendar.update(i, times[i]);
+      const auto best = std::min_element(times.begin(), times.end());
+      ASSERT_EQ(calendar.top().time, *best);
+      ASSERT_EQ(times[static_cast<std::size_t>(calendar.top().index)], *best);
+    }
+  }
+}
+
+// Two disks that meet across the periodic boundary (edge or corner), in a box big enough for
+// a 10 x 10 cell grid (resting filler disks in the middle keep N large enough).
+struct PairAcross {
+  Eigen::Vector2d r0, r1, v0, v1;
+};
+
+void expect_collision_across(const PairAcross& pair) {
+  const double box = 10.0;
+  EngineSetup setup;
+  setup.box = box;
+  setup.position = {pair.r0, pair.r1};
+  setup.velocity = {pair.v0, pair.v1};
+  for (int k = 0; k < 30; ++k) {
+    setup.position.emplace_back(2.5 + (k % 6) * 1.1, 3.5 + (k / 6) * 1.1);
+    setup.velocity.emplace_back(0.0, 0.0);
+  }
+  NoForcing forcing;
+  Engine<Ballistic> engine(setup, forcing);
+  ASSERT_EQ(engine.size(), 32U);
+  // Minimum-image gap and approach speed give the contact time by hand.
+  Eigen::Vector2d d = pair.r1 - pair.r0;
+  for (int a = 0; a < 2; ++a) d[a] -= box * std::round(d[a] / box);
+  const Eigen::Vector2d k = d.normalized();
+  const double u = (pair.v0 - pair.v1).dot(k);
+  const double t_contact = (d.norm() - 1.0) / u;  // head-on along k
+  engine.run_until(0.5 * t_contact);
+  EXPECT_EQ(engine.tally().collisions, 0);
+  engine.reset_tally();
+  engine.run_until(t_contact);  // to 1.5 t_contact: the contact is in this interval
+  EXPECT_EQ(engine.tally().collisions, 1);
+  // Elastic head-on collision of equal masses: the velocities are exchanged.
+  EXPECT_NEAR((engine.velocity_of(0) - pair.v1).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((engine.velocity_of(1) - pair.v0).norm(), 0.0, 1e-12);
+  // Wrapped into [0, L) at the synchronisation.
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_GE(engine.position(0)[a], 0.0);
+    EXPECT_LT(engine.position(0)[a], box);
+  }
+}
+
+TEST(PeriodicImages, CollisionAcrossEachEdge) {
+  const double s = 1.0 / std::sqrt(1.0);
+  // Left/right edge, both orders.
+  expect_collision_across({{0.3, 5.0}, {9.2, 5.0}, {-s, 0.0}, {s, 0.0}});
+  expect_collision_across({{9.2, 5.0}, {0.3, 5.0}, {s, 0.0}, {-s, 0.0}});
+  // Bottom/top edge, both orders.
+  expect_collision_across({{5.0, 0.3}, {5.0, 9.2}, {0.0, -s}, {0.0, s}});
+  expect_collision_across({{5.0, 9.2}, {5.0, 0.3}, {0.0, s}, {0.0, -s}});
+}
+
+TEST(PeriodicImages, CollisionAcrossEachCorner) {
+  const double s = 1.0 / std::sqrt(2.0);
+  expect_collision_across({{0.2, 0.2}, {9.4, 9.4}, {-s, -s}, {s, s}});  // (0,0) <-> (L,L)
+  expect_collision_across({{9.8, 0.2}, {0.6, 9.4}, {s, -s}, {-s, s}});  // (L,0) <-> (0,L)
+  expect_collision_across({{9.4, 9.4}, {0.2, 0.2}, {s, s}, {-s, -s}});
+  expect_collision_across({{0.6, 9.4}, {9.8, 0.2}, {-s, s}, {s, -s}});
+}
+
+TEST(OverlapChecker, DetectsAPlantedOverlap) {
+  EngineSetup setup;
+  setup.box = 10.0;
+  setup.position = {{2.0, 2.0}, {2.9, 2.0}, {6.0, 6.0}};  // 0 and 1 overlap by 0.1 sigma
+  setup.velocity = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+  NoForcing forcing;
+  try {
+    Engine<Ballistic> engine(setup, forcing);
+    FAIL() << "overlap not detected";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("overlap"), std::string::npos) << what;
+    EXPECT_NE(what.find("particles 0 and 1"), std::string::npos) << what;
+  }
+  // Across the periodic edge too.
+  setup.position = {{0.2, 5.0}, {9.5, 5.0}, {5.0, 5.0}};
+  EXPECT_THROW(Engine<Ballistic>(setup, forcing), SimulationError);
+  // Touching exactly is fine.
+  setup.position = {{2.0, 2.0}, {3.0, 2.0}, {6.0, 6.0}};
+  EXPECT_NO_THROW(Engine<Ballistic>(setup, forcing));
+}
+
+}  // namespace
+}  // namespace gran::sim
