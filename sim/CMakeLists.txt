@@ -3,7 +3,12 @@
 
 add_library(gran_sim
   src/forcing_factory.cpp
+  src/accelerated_bath.cpp
+  src/boltzmann_bath.cpp
+  src/kick_calibration.cpp
   src/parabolic_contact.cpp
+  src/steady_state.cpp
+  src/white_noise_bath.cpp
 )
 add_library(gran::sim ALIAS gran_sim)
 target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -3,3 +3,11 @@
 add_executable(test_parabolic_contact test_parabolic_contact.cpp)
 target_link_libraries(test_parabolic_contact PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
 gtest_discover_tests(test_parabolic_contact)
+
+add_executable(test_forcing_baths test_forcing_baths.cpp)
+target_link_libraries(test_forcing_baths PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
+gtest_discover_tests(test_forcing_baths)
+
+add_executable(test_forcing_calibration test_forcing_calibration.cpp)
+target_link_libraries(test_forcing_calibration PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
+gtest_discover_tests(test_forcing_calibration)

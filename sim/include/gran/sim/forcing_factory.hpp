@@ -2,6 +2,7 @@
 // From the --forcing options to a Forcing object. Issue 4 adds its baths' fields here and the
 // matching cases in src/forcing_factory.cpp; gran-sim registers the options.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -11,6 +12,15 @@ namespace gran::sim {
 
 struct ForcingConfig {
   std::string model = "none";  ///< none | white-noise | accelerated | boltzmann
+  /// white-noise: kick speed dv [v0]; 0 = not given (then --target-temperature chooses it).
+  double kick = 0.0;
+  /// white-noise: make the two kicks of a collision equal and opposite (no momentum drift).
+  bool remove_drift = false;
+  /// white-noise: requested steady temperature [m v0^2]; 0 = not given.
+  double target_temperature = 0.0;
+  double acceleration = 0.0;        ///< accelerated: a [v0^2/sigma]
+  std::int64_t bath_particles = 1;  ///< boltzmann: K particles redrawn per collision
+  double bath_temperature = 0.0;    ///< boltzmann: T_b [m v0^2]
 };
 
 /// The bath for `config`. Throws std::invalid_argument naming --forcing for a model this build

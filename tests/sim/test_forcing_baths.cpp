@@ -1,0 +1,338 @@
+// The three heat baths on plain velocity arrays (no engine): who gets changed, by how much,
+// with what distribution, and that the booked energy is the exact kinetic-energy change.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "array_forcing_context.hpp"
+#include "gran/formats/parameter_keys.hpp"
+#include "gran/sim/accelerated_bath.hpp"
+#include "gran/sim/boltzmann_bath.hpp"
+#include "gran/sim/white_noise_bath.hpp"
+
+namespace {
+
+using Eigen::Vector2d;
+using gran::sim::AcceleratedBath;
+using gran::sim::BoltzmannBath;
+using gran::sim::WhiteNoiseBath;
+using gran::sim::testing::ArrayForcingContext;
+namespace keys = gran::formats::parameter_keys;
+
+/// Gaussian velocities at temperature T (each component variance T).
+void thermalise(ArrayForcingContext& ctx, double temperature, std::uint64_t seed) {
+  gran::sim::Rng rng(seed, gran::sim::RngStream::initial_state);
+  for (auto& v : ctx.velocities) {
+    v = std::sqrt(temperature) * Vector2d{rng.normal(), rng.normal()};
+  }
+}
+
+/// Pearson chi-square of counts against equal expected counts.
+double chi_square_uniform(const std::vector<double>& counts) {
+  double total = 0.0;
+  for (double c : counts) total += c;
+  const double expected = total / static_cast<double>(counts.size());
+  double chi2 = 0.0;
+  for (double c : counts) chi2 += (c - expected) * (c - expected) / expected;
+  return chi2;
+}
+
+/// Histogram of angles in [0, 2 pi) in `bins` equal bins.
+void add_angle(std::vector<double>& histogram, const Vector2d& direction) {
+  double phi = std::atan2(direction.y(), direction.x());
+  if (phi < 0.0) phi += 2.0 * std::numbers::pi;
+  const auto bins = histogram.size();
+  auto bin = static_cast<std::size_t>(phi / (2.0 * std::numbers::pi) * static_cast<double>(bins));
+  histogram[std::min(bin, bins - 1)] += 1.0;
+}
+
+// Chi-square thresholds: for 31 degrees of freedom the 99.9 % quantile is 61.1; for 7, 24.3.
+// With fixed seeds a correct implementation passes; a biased choice or direction (e.g. never
+// picking the last index, or angles in [0, pi)) exceeds them by orders of magnitude.
+constexpr double chi2_999_dof31 = 61.1;
+constexpr double chi2_999_dof7 = 24.3;
+
+// ---------------------------------------------------------------------------------------------
+// White noise
+
+TEST(NthNotExcluded, SkipsTheExcludedInOrder) {
+  // Others of {0..5} without {1, 3}: 0, 2, 4, 5.
+  EXPECT_EQ(gran::sim::nth_not_excluded(0, {1, 3}), 0u);
+  EXPECT_EQ(gran::sim::nth_not_excluded(1, {1, 3}), 2u);
+  EXPECT_EQ(gran::sim::nth_not_excluded(2, {1, 3}), 4u);
+  EXPECT_EQ(gran::sim::nth_not_excluded(3, {1, 3}), 5u);
+  EXPECT_EQ(gran::sim::nth_not_excluded(0, {0, 1, 2}), 3u);
+}
+
+TEST(WhiteNoiseBath, KicksTwoDistinctOthersByExactlyDv) {
+  ArrayForcingContext ctx(12, 1);
+  thermalise(ctx, 1.0, 2);
+  WhiteNoiseBath bath(0.8);
+  bath.start(ctx);
+  for (int c = 0; c < 2000; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c) % 12;
+    const std::size_t j = (i + 1 + static_cast<std::size_t>(c) % 11) % 12;
+    const auto before = ctx.velocities;
+    ctx.touched.clear();
+    bath.after_collision(ctx, i, j);
+    ASSERT_EQ(ctx.touched.size(), 2u);
+    for (std::size_t k : ctx.touched) {
+      EXPECT_NE(k, i);
+      EXPECT_NE(k, j);
+      EXPECT_NEAR((ctx.velocities[k] - before[k]).norm(), 0.8, 1e-12);
+    }
+  }
+}
+
+TEST(WhiteNoiseBath, ChoosesTheOthersUniformly) {
+  // 40000 collisions of the pair (3, 7) among N = 10: each of the 8 others is kicked with
+  // probability 1/4 per collision; chi-square over the 8 counts (7 degrees of freedom).
+  ArrayForcingContext ctx(10, 3);
+  WhiteNoiseBath bath(1.0);
+  std::vector<double> counts(10, 0.0);
+  for (int c = 0; c < 40000; ++c) {
+    ctx.touched.clear();
+    bath.after_collision(ctx, 3, 7);
+    for (std::size_t k : ctx.touched) counts[k] += 1.0;
+  }
+  EXPECT_EQ(counts[3], 0.0);
+  EXPECT_EQ(counts[7], 0.0);
+  std::vector<double> others;
+  for (std::size_t k = 0; k < 10; ++k) {
+    if (k != 3 && k != 7) others.push_back(counts[k]);
+  }
+  EXPECT_LT(chi_square_uniform(others), chi2_999_dof7);
+}
+
+TEST(WhiteNoiseBath, KickDirectionsAreUniform) {
+  // 50000 kicks binned in 32 angular bins (31 degrees of freedom).
+  ArrayForcingContext ctx(6, 4);
+  WhiteNoiseBath bath(1.0);
+  std::vector<double> histogram(32, 0.0);
+  for (int c = 0; c < 25000; ++c) {
+    const auto before = ctx.velocities;
+    ctx.touched.clear();
+    bath.after_collision(ctx, 0, 1);
+    for (std::size_t k : ctx.touched) add_angle(histogram, ctx.velocities[k] - before[k]);
+  }
+  EXPECT_LT(chi_square_uniform(histogram), chi2_999_dof31);
+}
+
+TEST(WhiteNoiseBath, BooksTheExactEnergyChangeAndDvSquaredOverTwoOnAverage) {
+  // 100000 collisions = 200000 kicks with dv = 1 into 400 particles starting at T = 1 (the
+  // kicks heat the gas as it goes; that does not matter: the cross term m v . dv r_hat has zero
+  // mean for any v). The booked energy must equal the kinetic-energy change to rounding
+  // (relative 1e-10); the mean per kick must be dv^2/2 within 5 standard errors, the error
+  // measured from the per-collision spread (collisions are independent given the velocities).
+  ArrayForcingContext ctx(400, 5);
+  thermalise(ctx, 1.0, 6);
+  const double dv = 1.0;
+  WhiteNoiseBath bath(dv);
+  const double initial = ctx.kinetic_energy();
+  double sum = 0.0;
+  double sum_squares = 0.0;
+  const int collisions = 100000;
+  for (int c = 0; c < collisions; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c) % 400;
+    const double booked_before = ctx.injected;
+    bath.after_collision(ctx, i, (i + 1) % 400);
+    const double per_collision = ctx.injected - booked_before;
+    sum += per_collision;
+    sum_squares += per_collision * per_collision;
+  }
+  EXPECT_NEAR(ctx.injected, ctx.kinetic_energy() - initial, 1e-10 * ctx.kinetic_energy());
+  const double mean_per_kick = sum / (2.0 * collisions);
+  const double variance = sum_squares / collisions - (sum / collisions) * (sum / collisions);
+  const double standard_error = std::sqrt(variance / collisions) / 2.0;
+  EXPECT_NEAR(mean_per_kick, 0.5 * dv * dv, 5.0 * standard_error);
+  EXPECT_LT(standard_error, 0.05);  // the check has teeth
+}
+
+TEST(WhiteNoiseBath, RemoveDriftConservesMomentumExactly) {
+  ArrayForcingContext ctx(50, 7);
+  thermalise(ctx, 1.0, 8);
+  WhiteNoiseBath free_bath(1.0, false);
+  WhiteNoiseBath drift_free(1.0, true);
+  const Vector2d p0 = ctx.momentum();
+  const double e0 = ctx.kinetic_energy();
+  ArrayForcingContext drifting = ctx;
+  for (int c = 0; c < 5000; ++c) {
+    drift_free.after_collision(ctx, 0, 1);
+    free_bath.after_collision(drifting, 0, 1);
+  }
+  // Sums of 5000 pairs of opposite kicks of size 1: rounding only.
+  EXPECT_LT((ctx.momentum() - p0).norm(), 1e-11);
+  // Without it the momentum random-walks: |dP| ~ sqrt(10000) = 100.
+  EXPECT_GT((drifting.momentum() - p0).norm(), 10.0);
+  EXPECT_NEAR(ctx.injected, ctx.kinetic_energy() - e0, 1e-10 * ctx.kinetic_energy());
+}
+
+TEST(WhiteNoiseBath, ParametersAndBadInput) {
+  const WhiteNoiseBath bath(3.9, true, 30.0);
+  const auto parameters = bath.parameters();
+  EXPECT_EQ(std::get<double>(parameters.at(std::string(keys::forcing_kick))), 3.9);
+  EXPECT_EQ(std::get<std::int64_t>(parameters.at(std::string(keys::forcing_remove_drift))), 1);
+  EXPECT_EQ(std::get<double>(parameters.at(std::string(keys::forcing_target_temperature))), 30.0);
+  EXPECT_EQ(WhiteNoiseBath(1.0).parameters().count(std::string(keys::forcing_target_temperature)),
+            0u);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()}) {
+    try {
+      WhiteNoiseBath rejected(bad);
+      ADD_FAILURE() << "kick " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--kick"), std::string::npos) << e.what();
+    }
+  }
+  ArrayForcingContext tiny(3, 1);
+  WhiteNoiseBath ok(1.0);
+  EXPECT_THROW(ok.start(tiny), std::invalid_argument);
+}
+
+TEST(WhiteNoiseBath, SameSeedSameKicks) {
+  ArrayForcingContext a(30, 11);
+  ArrayForcingContext b(30, 11);
+  WhiteNoiseBath bath(0.5);
+  for (int c = 0; c < 1000; ++c) {
+    bath.after_collision(a, 4, 9);
+    bath.after_collision(b, 4, 9);
+  }
+  EXPECT_EQ(a.velocities, b.velocities);
+  EXPECT_EQ(a.random.state(), b.random.state());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accelerated
+
+TEST(AcceleratedBath, StartGivesEveryParticleMagnitudeAInUniformDirections) {
+  ArrayForcingContext ctx(20000, 12);
+  AcceleratedBath bath(0.25);
+  EXPECT_TRUE(bath.uses_acceleration());
+  bath.start(ctx);
+  std::vector<double> histogram(32, 0.0);
+  for (const auto& a : ctx.accelerations) {
+    EXPECT_NEAR(a.norm(), 0.25, 1e-15);
+    add_angle(histogram, a);
+  }
+  EXPECT_LT(chi_square_uniform(histogram), chi2_999_dof31);
+  EXPECT_EQ(ctx.injected, 0.0);
+  for (const auto& v : ctx.velocities) EXPECT_EQ(v, Vector2d::Zero());
+}
+
+TEST(AcceleratedBath, RedrawsOnlyThePartners) {
+  ArrayForcingContext ctx(10, 13);
+  thermalise(ctx, 1.0, 14);
+  AcceleratedBath bath(2.0);
+  bath.start(ctx);
+  const auto velocities = ctx.velocities;
+  for (int c = 0; c < 100; ++c) {
+    const auto before = ctx.accelerations;
+    ctx.touched.clear();
+    bath.after_collision(ctx, 2, 5);
+    EXPECT_EQ(ctx.touched, (std::set<std::size_t>{2, 5}));
+    EXPECT_NE(ctx.accelerations[2], before[2]);
+    EXPECT_NEAR(ctx.accelerations[5].norm(), 2.0, 1e-15);
+  }
+  EXPECT_EQ(ctx.velocities, velocities);  // no velocity jumps: the engine books the work
+  EXPECT_EQ(ctx.injected, 0.0);
+  EXPECT_THROW(AcceleratedBath(0.0), std::invalid_argument);
+  EXPECT_EQ(std::get<double>(bath.parameters().at(std::string(keys::forcing_acceleration))), 2.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Boltzmann
+
+TEST(BoltzmannBath, RedrawsKDistinctParticlesAndBooksExactly) {
+  ArrayForcingContext ctx(40, 15);
+  thermalise(ctx, 3.0, 16);
+  BoltzmannBath bath(5, 1.5);
+  bath.start(ctx);
+  const double initial = ctx.kinetic_energy();
+  for (int c = 0; c < 3000; ++c) {
+    ctx.touched.clear();
+    bath.after_collision(ctx, 0, 1);
+    EXPECT_EQ(ctx.touched.size(), 5u);
+  }
+  EXPECT_NEAR(ctx.injected, ctx.kinetic_energy() - initial, 1e-10 * initial);
+}
+
+TEST(BoltzmannBath, DrawsAreMaxwellianAtTheBathTemperature) {
+  // 200000 velocity components drawn at T_b = 2.5 from a gas at T = 10: mean 0 and variance
+  // T_b within 5 standard errors (sqrt(T_b / n) and T_b sqrt(2 / n)); Kolmogorov-Smirnov
+  // distance to the normal CDF below 1.95 / sqrt(n) (the 0.1 % critical value).
+  const double tb = 2.5;
+  ArrayForcingContext ctx(2, 17);
+  BoltzmannBath bath(1, tb);
+  std::vector<double> components;
+  for (int c = 0; c < 100000; ++c) {
+    ctx.velocities.assign(2, Vector2d{std::sqrt(10.0), -std::sqrt(10.0)});
+    ctx.touched.clear();
+    bath.after_collision(ctx, 0, 1);
+    const std::size_t k = *ctx.touched.begin();
+    components.push_back(ctx.velocities[k].x());
+    components.push_back(ctx.velocities[k].y());
+  }
+  const auto n = static_cast<double>(components.size());
+  double mean = 0.0;
+  for (double x : components) mean += x;
+  mean /= n;
+  double variance = 0.0;
+  for (double x : components) variance += (x - mean) * (x - mean);
+  variance /= n - 1.0;
+  EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(tb / n));
+  EXPECT_NEAR(variance, tb, 5.0 * tb * std::sqrt(2.0 / n));
+  std::sort(components.begin(), components.end());
+  double distance = 0.0;
+  for (std::size_t k = 0; k < components.size(); ++k) {
+    const double cdf = 0.5 * std::erfc(-components[k] / std::sqrt(2.0 * tb));
+    distance = std::max({distance, std::abs(cdf - static_cast<double>(k) / n),
+                         std::abs(cdf - static_cast<double>(k + 1) / n)});
+  }
+  EXPECT_LT(distance, 1.95 / std::sqrt(n));
+}
+
+TEST(BoltzmannBath, ChoosesParticlesUniformly) {
+  // K = 3 of N = 8, 20000 collisions: every particle (the colliders included) is picked with
+  // probability 3/8; chi-square over the 8 counts.
+  ArrayForcingContext ctx(8, 18);
+  BoltzmannBath bath(3, 1.0);
+  std::vector<double> counts(8, 0.0);
+  for (int c = 0; c < 20000; ++c) {
+    ctx.touched.clear();
+    bath.after_collision(ctx, 0, 1);
+    for (std::size_t k : ctx.touched) counts[k] += 1.0;
+  }
+  EXPECT_LT(chi_square_uniform(counts), chi2_999_dof7);
+}
+
+TEST(BoltzmannBath, ParametersAndBadInput) {
+  const BoltzmannBath bath(2, 1.05);
+  const auto parameters = bath.parameters();
+  EXPECT_EQ(std::get<std::int64_t>(parameters.at(std::string(keys::forcing_bath_particles))), 2);
+  EXPECT_EQ(std::get<double>(parameters.at(std::string(keys::forcing_bath_temperature))), 1.05);
+  try {
+    BoltzmannBath rejected(0, 1.0);
+    ADD_FAILURE() << "K = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--bath-particles"), std::string::npos);
+  }
+  try {
+    BoltzmannBath rejected(1, -1.0);
+    ADD_FAILURE() << "T_b = -1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--bath-temperature"), std::string::npos);
+  }
+  ArrayForcingContext small(4, 1);
+  BoltzmannBath too_many(5, 1.0);
+  EXPECT_THROW(too_many.start(small), std::invalid_argument);
+}
+
+}  // namespace
