@@ -2,13 +2,11 @@
 # sources to gran_sim.
 
 add_library(gran_sim
+  src/cell_grid.cpp
+  src/engine.cpp
   src/forcing_factory.cpp
-  src/accelerated_bath.cpp
-  src/boltzmann_bath.cpp
-  src/kick_calibration.cpp
-  src/parabolic_contact.cpp
-  src/steady_state.cpp
-  src/white_noise_bath.cpp
+  src/initial_state.cpp
+  src/restitution.cpp
 )
 add_library(gran::sim ALIAS gran_sim)
 target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -16,3 +14,13 @@ target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(gran_sim
   PUBLIC gran::formats Eigen3::Eigen
   PRIVATE gran::warnings gran::tuning)
+
+# Heat baths and parabolic flights (issue 4).
+target_sources(gran_sim PRIVATE
+  src/accelerated_bath.cpp
+  src/boltzmann_bath.cpp
+  src/kick_calibration.cpp
+  src/parabolic_contact.cpp
+  src/steady_state.cpp
+  src/white_noise_bath.cpp
+)
