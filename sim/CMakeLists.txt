@@ -18,9 +18,11 @@ target_link_libraries(gran_sim
 # Heat baths and parabolic flights (issue 4).
 target_sources(gran_sim PRIVATE
   src/accelerated_bath.cpp
+  src/engine_accelerated.cpp
   src/boltzmann_bath.cpp
   src/kick_calibration.cpp
   src/parabolic_contact.cpp
   src/steady_state.cpp
   src/white_noise_bath.cpp
+  src/white_noise_calibration.cpp
 )

@@ -11,3 +11,7 @@ gtest_discover_tests(test_forcing_baths)
 add_executable(test_forcing_calibration test_forcing_calibration.cpp)
 target_link_libraries(test_forcing_calibration PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
 gtest_discover_tests(test_forcing_calibration)
+
+add_executable(test_forcing_engine test_forcing_engine.cpp)
+target_link_libraries(test_forcing_engine PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
+gtest_discover_tests(test_forcing_engine)

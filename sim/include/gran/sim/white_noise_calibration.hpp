@@ -1,0 +1,45 @@
+#pragma once
+// The calibration runs behind --target-temperature: short white-noise simulations of the same
+// system (N, L, restitution, drift removal) that measure the steady temperature T(dv), driven by
+// calibrate_kick (kick_calibration.hpp) from the mean-field dv.
+//
+// Each run starts from a fresh lattice at the target temperature (so the transient is short),
+// runs `equilibrate` collisions per particle unrecorded, then `frames` intervals of
+// `measure / frames` collisions per particle; the interval temperatures (time averages of
+// (1/2N) sum m |v - V_cm|^2, V_cm subtracted) go through SteadyStateDetector, whose mean and
+// block error are the run's result. Run k draws its lattice and kicks from streams of the seed
+// mixed with k, so calibration never touches the production run's random numbers.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "gran/sim/kick_calibration.hpp"
+#include "gran/sim/restitution.hpp"
+
+namespace gran::sim {
+
+struct WhiteNoiseCalibrationConfig {
+  std::size_t particles = 0;  ///< N
+  double box = 0.0;           ///< L [sigma]
+  Restitution restitution;
+  bool remove_drift = false;
+  std::uint64_t seed = 0;
+  double target_temperature = 0.0;  ///< [m v0^2]
+  /// Stop when |T - target| <= tolerance * target (default 3 %: a few times the statistical
+  /// error of a short run at N ~ 1000, well below the paper's 28-32 spread across box sizes).
+  double tolerance = 0.03;
+  std::int64_t equilibrate = 100;  ///< collisions per particle before measuring, each run
+  std::int64_t measure = 300;      ///< collisions per particle measured, each run
+  int frames = 30;                 ///< intervals the measurement is cut into
+  int max_runs = 6;
+};
+
+/// Runs the calibration. Throws std::invalid_argument for bad settings (naming the option) and
+/// SimulationError if a run fails.
+KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& config);
+
+/// One calibration run with kick dv (run number `run` selects its random streams).
+CalibrationRun white_noise_steady_temperature(const WhiteNoiseCalibrationConfig& config,
+                                              double kick, int run);
+
+}  // namespace gran::sim
