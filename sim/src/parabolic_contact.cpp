@@ -28,14 +28,17 @@ struct SeparationFunction {
   double d2f(double t) const { return 2.0 * (dp(t).squaredNorm() + 2.0 * p(t).dot(h)); }
 };
 
-/// A root of g in [lo, hi], given that g(lo) = g_lo and g(hi) have opposite signs (or g(hi) = 0).
+/// A root of g in [lo, hi], given that g(lo) = g_lo and g(hi) = g_hi have opposite signs (or
+/// g_hi = 0).
 /// Safeguarded Newton (rtsafe): a Newton step that leaves the bracket or does not halve the
 /// step is replaced by bisection. The point returned has the sign of g_lo or is an exact zero,
 /// so for the separation function (g_lo > 0) it is never an overlapping configuration.
 template <class G, class DG>
-double bracketed_root(const G& g, const DG& dg, double lo, double hi, double g_lo) {
+double bracketed_root(const G& g, const DG& dg, double lo, double hi, double g_lo, double g_hi) {
   const bool lo_positive = g_lo > 0.0;
-  double t = 0.5 * (lo + hi);
+  // Start from the secant point of the bracket (the root itself for a nearly linear piece).
+  double t = lo + (hi - lo) * (g_lo / (g_lo - g_hi));
+  if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
   double step_old = hi - lo;
   double step = step_old;
   for (int iteration = 0; iteration < 200; ++iteration) {
@@ -128,28 +131,47 @@ double root_bound(const SeparationFunction& s) {
 /// Values of f and f' at one end of a piece.
 struct Sample {
   double t;
-  double f;
+  double f;  ///< exactly 0 when within the contact tolerance ("touching")
   double df;
+};
+
+/// What counts as touching and as approaching. Right after a collision |f(0)| is rounding
+/// noise, and the sign of f' must agree with the engine's own approach test; without these
+/// bands a separating pair would be "found" colliding again a few ulps later, over and over.
+struct Tolerances {
+  double f;   ///< |f| <= this is contact: 1e-10 sigma^2, a gap of 5e-11 sigma
+  double df;  ///< f' < -this is clearly approaching: 1e-10 of the relative-speed scale
 };
 
 /// Searches one piece [a, b] on which f' is monotone (f is convex or concave throughout) for
 /// the first approach-contact. Returns +infinity if there is none in the piece.
-double contact_in_piece(const SeparationFunction& s, const Sample& a, const Sample& b) {
+double contact_in_piece(const SeparationFunction& s, const Sample& a, const Sample& b,
+                        const Tolerances& tolerance) {
   const auto f = [&s](double t) { return s.f(t); };
   const auto df = [&s](double t) { return s.df(t); };
   const auto d2f = [&s](double t) { return s.d2f(t); };
   if (a.f <= 0.0) {
-    // In contact at a (only possible at t = 0, after rounding): colliding now if approaching.
-    if (a.df < 0.0 || (a.df == 0.0 && b.df < 0.0)) return a.t;
-    if (b.df >= 0.0) return infinity;  // separating throughout the piece
-    // Concave, with a maximum of f inside: the disks part (or not) and come back.
-    const double top = bracketed_root(df, d2f, a.t, b.t, a.df);
-    const double f_top = s.f(top);
-    if (f_top <= 0.0) return top;  // never parted: approaching again from here on
-    return b.f <= 0.0 ? bracketed_root(f, df, top, b.t, f_top) : infinity;
+    // Touching at a (in practice t = 0 just after a collision): colliding now only if clearly
+    // approaching.
+    if (a.df < -tolerance.df) return a.t;
+    if (b.df >= -tolerance.df) return infinity;  // never clearly approaching in this piece
+    double from = a.t;
+    if (a.df > 0.0) {
+      // Concave, with a maximum of f inside: the disks part (or not) and come back.
+      const double top = bracketed_root(df, d2f, a.t, b.t, a.df, b.df);
+      const double f_top = s.f(top);
+      if (f_top > tolerance.f) {
+        return b.f <= 0.0 ? bracketed_root(f, df, top, b.t, f_top, b.f) : infinity;
+      }
+      from = top;
+    }
+    // Still touching and pushed together by the accelerations: collide when the approach
+    // becomes clear (the overlap by then is second order, ~ tolerance.df^2 / f'').
+    const auto shifted = [&s, &tolerance](double t) { return s.df(t) + tolerance.df; };
+    return bracketed_root(shifted, d2f, from, b.t, shifted(from), b.df + tolerance.df);
   }
   // f(a) > 0. A sign change means exactly one crossing in the piece (convex or concave).
-  if (b.f <= 0.0) return bracketed_root(f, df, a.t, b.t, a.f);
+  if (b.f <= 0.0) return bracketed_root(f, df, a.t, b.t, a.f, b.f);
   // Both ends apart: a contact needs a minimum of f inside the piece that reaches zero.
   if (!(a.df < 0.0 && b.df > 0.0)) return infinity;
   // f is convex here, so it lies above both end tangents; their crossing bounds f from below.
@@ -159,9 +181,10 @@ double contact_in_piece(const SeparationFunction& s, const Sample& a, const Samp
   const double lower_bound = a.f + a.df * std::clamp(x, 0.0, width);
   const double margin = 64.0 * epsilon * (s.sigma2 + s.r.squaredNorm());
   if (lower_bound > margin) return infinity;
-  const double bottom = bracketed_root(df, d2f, a.t, b.t, a.df);
-  if (s.f(bottom) > 0.0) return infinity;
-  return bracketed_root(f, df, a.t, bottom, a.f);
+  const double bottom = bracketed_root(df, d2f, a.t, b.t, a.df, b.df);
+  const double f_bottom = s.f(bottom);
+  if (f_bottom > 0.0) return infinity;
+  return bracketed_root(f, df, a.t, bottom, a.f, f_bottom);
 }
 
 }  // namespace
@@ -172,13 +195,16 @@ double first_contact_time_accelerated(const Eigen::Vector2d& dr, const Eigen::Ve
   const double c4 = s.h.squaredNorm();
   if (c4 == 0.0) return ballistic_contact_time(dr, dv, sigma, horizon);
   if (!(horizon >= 0.0)) return infinity;
-  const double limit = std::min(horizon, root_bound(s));
+  const double limit = std::isfinite(horizon) ? horizon : root_bound(s);
 
-  // Cheap rejection: the separation cannot shrink faster than |dv| t + |da| t^2 / 2. The
-  // relative margin keeps rounding in the bound from rejecting a real contact.
-  const double reach = max_displacement(dv.norm(), da.norm(), limit);
-  const double distance = dr.norm();
-  if (distance - reach > sigma * (1.0 + 1e-12) + 1e-12 * (distance + reach)) return infinity;
+  // Cheap rejection: |p(t)| >= |dr + dv t| - |h| t^2 >= (closest approach of the straight
+  // part over [0, limit]) - |h| limit^2. The relative margin keeps rounding in the bound from
+  // rejecting a real contact.
+  const double speed2 = dv.squaredNorm();
+  const double closest_time = speed2 > 0.0 ? std::clamp(-dr.dot(dv) / speed2, 0.0, limit) : 0.0;
+  const double closest = (dr + closest_time * dv).norm();
+  const double bend = std::sqrt(c4) * limit * limit;
+  if (closest - bend > sigma * (1.0 + 1e-12) + 1e-12 * (closest + bend)) return infinity;
 
   // Roots of f''(t) = 12 c4 t^2 + 6 c3 t + 2 c2 split [0, limit] into pieces where f' is
   // monotone.
@@ -193,10 +219,16 @@ double first_contact_time_accelerated(const Eigen::Vector2d& dr, const Eigen::Ve
   for (std::size_t k = 0; k < n; ++k) ends[count++] = inflections[k];
   ends[count++] = limit;
 
-  Sample a{0.0, s.f(0.0), s.df(0.0)};
+  const Tolerances tolerance{
+      1e-10 * s.sigma2, 1e-10 * sigma * (std::sqrt(speed2) + std::sqrt(da.squaredNorm()) * limit)};
+  const auto sample = [&s, &tolerance](double t) {
+    const double f = s.f(t);
+    return Sample{t, std::abs(f) <= tolerance.f ? 0.0 : f, s.df(t)};
+  };
+  Sample a = sample(0.0);
   for (std::size_t k = 1; k < count; ++k) {
-    const Sample b{ends[k], s.f(ends[k]), s.df(ends[k])};
-    const double t = contact_in_piece(s, a, b);
+    const Sample b = sample(ends[k]);
+    const double t = contact_in_piece(s, a, b, tolerance);
     if (t <= limit) return t;
     a = b;
   }

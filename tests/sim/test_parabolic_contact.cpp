@@ -45,8 +45,17 @@ TEST(ParabolicContact, SeparatingPairTurnedBackByAcceleration) {
 TEST(ParabolicContact, AlreadyInContact) {
   // Overlapping by rounding and approaching: collide now.
   EXPECT_EQ(first_contact_time_accelerated({1.0 - 1e-15, 0}, {-1, 0}, {0.1, 0}, 1.0, 10.0), 0.0);
-  // Exactly touching with zero relative velocity, accelerated together: collide now.
-  EXPECT_EQ(first_contact_time_accelerated({1, 0}, {0, 0}, {-1, 0}, 1.0, 10.0), 0.0);
+  // Exactly touching with zero relative velocity, accelerated together: collide as soon as
+  // the approach is clear of rounding (|f'| = 2t > 1e-10 a t: t ~ 1e-9), overlapping by ~t^2.
+  const double resting = first_contact_time_accelerated({1, 0}, {0, 0}, {-1, 0}, 1.0, 10.0);
+  EXPECT_GT(resting, 0.0);
+  EXPECT_LT(resting, 1e-8);
+  // Touching, moving apart tangentially, pulled together: not a spurious t ~ 1e-16 (the
+  // engine would find the pair separating and ask again forever).
+  const double pulled = first_contact_time_accelerated(
+      {-0.19538470875198755, 0.98072667730917829}, {0.51691158401699089, 0.14705477862881428},
+      {-0.094686048107111564, -1.6961102803215971}, 1.0, 0.5462291213915611);
+  EXPECT_GT(pulled, 1e-3);
   // Just collided (overlap by rounding) and separating, pulled back: the next contact, when
   // 1 - 1e-15 + t - 2 t^2 = 1 again, at t ~ 0.5 - not a spurious t ~ 1e-15.
   const double t = first_contact_time_accelerated({1.0 - 1e-15, 0}, {1, 0}, {-4, 0}, 1.0, 10.0);
