@@ -26,3 +26,8 @@ target_sources(gran_sim PRIVATE
   src/white_noise_bath.cpp
   src/white_noise_calibration.cpp
 )
+
+if(GRAN_BUILD_BENCHMARKS)
+  add_executable(gran-bench-forcing bench/forcing_bench.cpp)
+  target_link_libraries(gran-bench-forcing PRIVATE gran::sim gran::warnings gran::tuning)
+endif()

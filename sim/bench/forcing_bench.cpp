@@ -1,0 +1,92 @@
+// Collisions per second of the event-driven engine driven by each heat bath, at nu = 0.5 with
+// the paper's restitution, for N = 1762 and 112768 (issue 4). Prints figures; asserts nothing.
+//
+//   gran-bench-forcing [--quick]
+//
+// Each case: lattice start at the bath's rough steady temperature, 20 collisions per particle
+// to melt and settle (untimed), then a timed run of max(2e6, 20 N) collisions (a quarter of
+// that for the accelerated bath, whose quartic contact times cost more) on one thread, timed
+// in process CPU time.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "gran/sim/accelerated_bath.hpp"
+#include "gran/sim/accelerated_motion.hpp"
+#include "gran/sim/boltzmann_bath.hpp"
+#include "gran/sim/engine.hpp"
+#include "gran/sim/initial_state.hpp"
+#include "gran/sim/motion.hpp"
+#include "gran/sim/white_noise_bath.hpp"
+
+namespace {
+
+using namespace gran::sim;
+
+struct Result {
+  double collisions_per_second;
+  double bytes_per_particle;
+  double temperature;
+};
+
+template <class Motion>
+Result measure(Forcing& bath, std::size_t n, double t0, std::int64_t collisions) {
+  const double box = std::sqrt(static_cast<double>(n) * std::numbers::pi / 4.0 / 0.5);
+  Rng rng(2026, RngStream::initial_state);
+  InitialState initial = make_lattice_state(n, box, t0, rng);
+  EngineSetup setup;
+  setup.box = box;
+  setup.restitution = Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0);
+  setup.position = std::move(initial.position);
+  setup.velocity = std::move(initial.velocity);
+  setup.forcing_rng = Rng(2026, RngStream::forcing).state();
+  Engine<Motion> engine(std::move(setup), bath);
+  engine.start_forcing();
+  engine.run_collisions(static_cast<std::int64_t>(10 * n));
+  engine.reset_tally();
+  // CPU time of this process: on the shared 2-core machine wall time measures the neighbours.
+  const std::clock_t start = std::clock();
+  engine.run_collisions(collisions);
+  const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+  const IntervalTally& tally = engine.tally();
+  return {static_cast<double>(collisions) / seconds,
+          static_cast<double>(engine.memory_bytes()) / static_cast<double>(n),
+          tally.thermal_energy_integral / tally.duration / static_cast<double>(n)};
+}
+
+void print(const char* bath, std::size_t n, const Result& r) {
+  std::printf("%-12s N = %6zu  %9.3g collisions/s  %5.0f bytes/particle  steady T = %.3g\n", bath,
+              n, r.collisions_per_second, r.bytes_per_particle, r.temperature);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::string_view(argv[1]) == "--quick";
+  for (const std::size_t n : {std::size_t{1762}, std::size_t{112768}}) {
+    const std::int64_t base =
+        quick ? 200000 : std::max<std::int64_t>(2000000, 20 * static_cast<std::int64_t>(n));
+    {
+      WhiteNoiseBath bath(1.0);  // steady T ~ 2.3
+      print("white-noise", n, measure<Ballistic>(bath, n, 2.3, base));
+    }
+    {
+      BoltzmannBath bath(1, 1.0);
+      print("boltzmann", n, measure<Ballistic>(bath, n, 0.5, base));
+    }
+    {
+      AcceleratedBath bath(1.0);  // steady T ~ 0.3
+      print("accelerated", n, measure<Accelerated>(bath, n, 0.3, base / 4));
+    }
+  }
+  return 0;
+}
