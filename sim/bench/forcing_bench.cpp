@@ -3,10 +3,10 @@
 //
 //   gran-bench-forcing [--quick]
 //
-// Each case: lattice start at the bath's rough steady temperature, 20 collisions per particle
-// to melt and settle (untimed), then a timed run of max(2e6, 20 N) collisions (a quarter of
-// that for the accelerated bath, whose quartic contact times cost more) on one thread, timed
-// in process CPU time.
+// Each case (paper restitution; the undriven reference is elastic): lattice start at the bath's
+// rough steady temperature, 20 collisions per particle to melt and settle (untimed), then a timed
+// run of max(2e6, 20 N) collisions (a quarter of that for the accelerated bath, whose quartic
+// contact times cost more) on one thread, timed in process CPU time.
 
 #include <algorithm>
 #include <cmath>
@@ -38,13 +38,14 @@ struct Result {
 };
 
 template <class Motion>
-Result measure(Forcing& bath, std::size_t n, double t0, std::int64_t collisions) {
+Result measure(Forcing& bath, std::size_t n, double t0, std::int64_t collisions,
+               RestitutionModel model = RestitutionModel::paper) {
   const double box = std::sqrt(static_cast<double>(n) * std::numbers::pi / 4.0 / 0.5);
   Rng rng(2026, RngStream::initial_state);
   InitialState initial = make_lattice_state(n, box, t0, rng);
   EngineSetup setup;
   setup.box = box;
-  setup.restitution = Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0);
+  setup.restitution = Restitution(model, 0.7, 0.75, 1.0);
   setup.position = std::move(initial.position);
   setup.velocity = std::move(initial.velocity);
   setup.forcing_rng = Rng(2026, RngStream::forcing).state();
@@ -63,8 +64,8 @@ Result measure(Forcing& bath, std::size_t n, double t0, std::int64_t collisions)
 }
 
 void print(const char* bath, std::size_t n, const Result& r) {
-  std::printf("%-12s N = %6zu  %9.3g collisions/s  %5.0f bytes/particle  steady T = %.3g\n", bath,
-              n, r.collisions_per_second, r.bytes_per_particle, r.temperature);
+  std::printf("%-12s N = %6zu  %9.3g collisions/s  %5.0f bytes/particle  mean T = %.3g\n", bath, n,
+              r.collisions_per_second, r.bytes_per_particle, r.temperature);
   std::fflush(stdout);
 }
 
@@ -75,6 +76,10 @@ int main(int argc, char** argv) {
   for (const std::size_t n : {std::size_t{1762}, std::size_t{112768}}) {
     const std::int64_t base =
         quick ? 200000 : std::max<std::int64_t>(2000000, 20 * static_cast<std::int64_t>(n));
+    {
+      NoForcing bath;  // the undriven elastic engine, for comparison
+      print("none/elastic", n, measure<Ballistic>(bath, n, 2.3, base, RestitutionModel::elastic));
+    }
     {
       WhiteNoiseBath bath(1.0);  // steady T ~ 2.3
       print("white-noise", n, measure<Ballistic>(bath, n, 2.3, base));
