@@ -1,6 +1,7 @@
 #include "gran/sim/white_noise_calibration.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -66,6 +67,39 @@ KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& co
       config.target_temperature, config.tolerance, initial,
       [&](double kick) { return white_noise_steady_temperature(config, kick, run++); },
       config.max_runs);
+}
+
+ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t particles, double box,
+                                       const Restitution& restitution, std::uint64_t seed,
+                                       const std::function<void(const std::string&)>& log) {
+  if (forcing.model != "white-noise" || forcing.kick != 0.0 ||
+      !(forcing.target_temperature > 0.0)) {
+    return forcing;
+  }
+  WhiteNoiseCalibrationConfig config;
+  config.particles = particles;
+  config.box = box;
+  config.restitution = restitution;
+  config.remove_drift = forcing.remove_drift;
+  config.seed = seed;
+  config.target_temperature = forcing.target_temperature;
+  const KickCalibration result = calibrate_white_noise_kick(config);
+  if (log) {
+    char line[200];
+    for (std::size_t k = 0; k < result.runs.size(); ++k) {
+      const CalibrationRun& run = result.runs[k];
+      std::snprintf(line, sizeof line,
+                    "calibration run %zu: kick dv = %.6g, steady T = %.6g +- %.2g (target %.6g)",
+                    k + 1, run.kick, run.temperature, run.error, config.target_temperature);
+      log(line);
+    }
+    std::snprintf(line, sizeof line, "%s: kick dv = %.6g (steady T %.6g, tolerance %.0f %%)",
+                  result.converged ? "calibrated" : "calibration did not converge, using closest",
+                  result.kick, result.temperature, 100.0 * config.tolerance);
+    log(line);
+  }
+  forcing.kick = result.kick;
+  return forcing;
 }
 
 }  // namespace gran::sim

@@ -16,6 +16,7 @@
 #include "gran/formats/parameter_keys.hpp"
 #include "gran/sim/accelerated_bath.hpp"
 #include "gran/sim/boltzmann_bath.hpp"
+#include "gran/sim/forcing_factory.hpp"
 #include "gran/sim/white_noise_bath.hpp"
 
 namespace {
@@ -333,6 +334,72 @@ TEST(BoltzmannBath, ParametersAndBadInput) {
   ArrayForcingContext small(4, 1);
   BoltzmannBath too_many(5, 1.0);
   EXPECT_THROW(too_many.start(small), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options to baths
+
+/// The message of the std::invalid_argument that validate_forcing throws ("" if none).
+std::string rejection(const gran::sim::ForcingConfig& config) {
+  try {
+    gran::sim::validate_forcing(config);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ForcingFactory, BuildsEachBathFromItsOptions) {
+  gran::sim::ForcingConfig config;
+  EXPECT_EQ(gran::sim::make_forcing(config)->name(), "none");
+  config.model = "white-noise";
+  config.kick = 0.7;
+  EXPECT_EQ(gran::sim::make_forcing(config)->name(), "white-noise");
+  config = {};
+  config.model = "accelerated";
+  config.acceleration = 1.0;
+  EXPECT_TRUE(gran::sim::make_forcing(config)->uses_acceleration());
+  config = {};
+  config.model = "boltzmann";
+  config.bath_temperature = 1.0;
+  config.bath_particles = 3;
+  const auto bath = gran::sim::make_forcing(config);
+  EXPECT_EQ(
+      std::get<std::int64_t>(bath->parameters().at(std::string(keys::forcing_bath_particles))), 3);
+}
+
+TEST(ForcingFactory, ValidationNamesTheOffendingOption) {
+  gran::sim::ForcingConfig config;
+  EXPECT_EQ(rejection(config), "");
+  config.model = "jiggle";
+  EXPECT_NE(rejection(config).find("--forcing"), std::string::npos);
+  config.model = "white-noise";
+  EXPECT_NE(rejection(config).find("--target-temperature"), std::string::npos);  // neither
+  config.kick = 1.0;
+  config.target_temperature = 30.0;
+  EXPECT_NE(rejection(config).find("not both"), std::string::npos);
+  config.target_temperature = 0.0;
+  EXPECT_EQ(rejection(config), "");
+  config.kick = -1.0;
+  EXPECT_NE(rejection(config).find("--kick"), std::string::npos);
+  config.kick = 0.0;
+  config.target_temperature = -3.0;
+  EXPECT_NE(rejection(config).find("--target-temperature"), std::string::npos);
+  config = {};
+  config.model = "accelerated";
+  EXPECT_NE(rejection(config).find("--acceleration"), std::string::npos);
+  config.acceleration = 1.0;
+  config.kick = 1.0;  // another bath's option
+  EXPECT_NE(rejection(config).find("--kick: not used by --forcing accelerated"), std::string::npos);
+  config = {};
+  config.model = "boltzmann";
+  config.bath_temperature = 1.0;
+  config.bath_particles = 0;
+  EXPECT_NE(rejection(config).find("--bath-particles"), std::string::npos);
+  config = {};
+  config.bath_temperature = 2.0;
+  EXPECT_NE(rejection(config).find("--bath-temperature: not used by --forcing none"),
+            std::string::npos);
 }
 
 }  // namespace

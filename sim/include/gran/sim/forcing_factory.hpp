@@ -23,6 +23,12 @@ struct ForcingConfig {
   double bath_temperature = 0.0;    ///< boltzmann: T_b [m v0^2]
 };
 
+/// Checks the forcing options before any work: the model is known, its own options are valid
+/// (--kick or --target-temperature for white noise, not both; --acceleration; --bath-particles
+/// and --bath-temperature) and no option of another bath is set. Throws std::invalid_argument
+/// naming the option.
+void validate_forcing(const ForcingConfig& config);
+
 /// The bath for `config`. Throws std::invalid_argument naming --forcing for a model this build
 /// does not provide (the message lists the ones it does).
 std::unique_ptr<Forcing> make_forcing(const ForcingConfig& config);

@@ -12,7 +12,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <string>
 
+#include "gran/sim/forcing_factory.hpp"
 #include "gran/sim/kick_calibration.hpp"
 #include "gran/sim/restitution.hpp"
 
@@ -37,6 +40,15 @@ struct WhiteNoiseCalibrationConfig {
 /// Runs the calibration. Throws std::invalid_argument for bad settings (naming the option) and
 /// SimulationError if a run fails.
 KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& config);
+
+/// For `--forcing white-noise --target-temperature T` without --kick: calibrates dv for this
+/// system (N, L, restitution, drift removal, seed) with the default run sizes, reports each run
+/// through `log` (if set), and returns `forcing` with kick set to the chosen dv (target kept,
+/// so both are recorded). Any other configuration is returned unchanged. If the calibration
+/// does not reach its tolerance, the closest run's dv is used and `log` says so.
+ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t particles, double box,
+                                       const Restitution& restitution, std::uint64_t seed,
+                                       const std::function<void(const std::string&)>& log = {});
 
 /// One calibration run with kick dv (run number `run` selects its random streams).
 CalibrationRun white_noise_steady_temperature(const WhiteNoiseCalibrationConfig& config,
