@@ -20,6 +20,9 @@ inline constexpr std::string_view forcing_kick = "forcing/kick";    ///< dv [v0]
 inline constexpr std::string_view forcing_acceleration = "forcing/acceleration";  ///< a [v0^2/sigma]
 inline constexpr std::string_view forcing_bath_temperature = "forcing/bath_temperature";  ///< [m v0^2]
 inline constexpr std::string_view forcing_bath_particles = "forcing/bath_particles";  ///< K (int)
+inline constexpr std::string_view forcing_remove_drift = "forcing/remove_drift";  ///< 0|1 (int)
+/// --target-temperature T [m v0^2] the kick was calibrated for (absent if dv was given)
+inline constexpr std::string_view forcing_target_temperature = "forcing/target_temperature";
 inline constexpr std::string_view initial_temperature = "initial_temperature";  ///< T0 [m v0^2]
 inline constexpr std::string_view equilibrate = "equilibrate";  ///< collisions per particle
 inline constexpr std::string_view frame_interval = "frame_interval";  ///< [sigma/v0]
