@@ -54,13 +54,30 @@ gran::formats::Frame synthetic_frame(std::size_t n, double box, unsigned seed) {
   return frame;
 }
 
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+/// CPU seconds of this process per frame, printed next to the wall time because the machine
+/// is shared (a busy machine inflates wall time, not CPU time).
+double cpu_per_frame = 0.0;
+
 double seconds_per_frame(const gran::formats::Frame& frame, VelocityCorrelationParams params,
-                         int repeats, std::string* method_used = nullptr,
-                         double* spacing = nullptr) {
+                         int repeats, std::string* method_used = nullptr, double* spacing = nullptr,
+                         bool warm_up = true) {
   VelocityCorrelation corr(params);
+  // Warm-up: allocates the grid and plans once, as for the first of many frames.
+  if (warm_up) corr.accumulate(frame);
+  const double cpu_start = cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
   for (int r = 0; r < repeats; ++r) corr.accumulate(frame);
   const auto stop = std::chrono::steady_clock::now();
+  cpu_per_frame = (cpu_seconds() - cpu_start) / repeats;
   if (method_used != nullptr) *method_used = corr.method_used();
   if (spacing != nullptr) *spacing = corr.grid_spacing_used();
   return std::chrono::duration<double>(stop - start).count() / repeats;
@@ -110,30 +127,32 @@ int main(int argc, char** argv) {
   double spacing = 0.0;
   const double t_fft = seconds_per_frame(frame, params, 3, nullptr, &spacing);
   std::printf(
-      "full box (r_max = L/2, dr = %.2f): fft   %.3f s/frame (grid spacing %.3f sigma)  "
-      "peak RSS %.0f MiB\n",
-      params.dr, t_fft, spacing, peak_rss_mib());
+      "full box (r_max = L/2, dr = %.2f): fft   %.3f s/frame wall, %.3f s CPU (grid spacing "
+      "%.3f sigma)  peak RSS %.0f MiB\n",
+      params.dr, t_fft, cpu_per_frame, spacing, peak_rss_mib());
   params.method = CorrelationMethod::automatic;
   std::string used;
   const double t_auto = seconds_per_frame(frame, params, 3, &used);
   std::printf(
-      "full box (r_max = L/2, dr = %.2f): auto  %.3f s/frame (%s, exact below %.1f sigma)"
-      "  peak RSS %.0f MiB\n",
-      params.dr, t_auto, used.c_str(), params.exact_below, peak_rss_mib());
+      "full box (r_max = L/2, dr = %.2f): auto  %.3f s/frame wall, %.3f s CPU (%s, exact below "
+      "%.1f sigma)  peak RSS %.0f MiB\n",
+      params.dr, t_auto, cpu_per_frame, used.c_str(), params.exact_below, peak_rss_mib());
 
   params.method = CorrelationMethod::exact;
   params.r_max = r_small;
-  const double t_exact_small = seconds_per_frame(frame, params, 3);
-  std::printf("r_max = %.1f sigma: exact %.3f s/frame\n", r_small, t_exact_small);
+  const double t_exact_small = seconds_per_frame(frame, params, 3, nullptr, nullptr, false);
+  std::printf("r_max = %.1f sigma: exact %.3f s/frame wall, %.3f s CPU\n", r_small, t_exact_small,
+              cpu_per_frame);
   params.method = CorrelationMethod::fft;
   const double t_fft_small = seconds_per_frame(frame, params, 1);
-  std::printf("r_max = %.1f sigma: fft   %.3f s/frame\n", r_small, t_fft_small);
+  std::printf("r_max = %.1f sigma: fft   %.3f s/frame wall, %.3f s CPU\n", r_small, t_fft_small,
+              cpu_per_frame);
   if (exact_full) {
     params.method = CorrelationMethod::exact;
     params.r_max = box / 2;
-    const double t_exact = seconds_per_frame(frame, params, 1);
-    std::printf("full box (r_max = L/2): exact %.3f s/frame  peak RSS %.0f MiB\n", t_exact,
-                peak_rss_mib());
+    const double t_exact = seconds_per_frame(frame, params, 1, nullptr, nullptr, false);
+    std::printf("full box (r_max = L/2): exact %.3f s/frame wall, %.3f s CPU  peak RSS %.0f MiB\n",
+                t_exact, cpu_per_frame, peak_rss_mib());
   }
   std::fflush(stdout);
 

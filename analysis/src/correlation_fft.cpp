@@ -75,10 +75,49 @@ double wrap(double x, double length) {
 
 }  // namespace
 
+/// Grid buffers and FFTW plans for one grid size, kept between frames: allocating and first
+/// touching ~100 MB per frame cost a quarter of the time at N = 112768.
+struct FftCorrelator::Workspace {
+  Workspace(int mx_, int my_)
+      : mx(mx_),
+        my(my_),
+        real_size(static_cast<std::size_t>(mx_) * static_cast<std::size_t>(my_)),
+        complex_size(static_cast<std::size_t>(mx_) * (static_cast<std::size_t>(my_) / 2 + 1)),
+        real(real_size),
+        work(complex_size),
+        spec_n(complex_size),
+        spec_x(complex_size),
+        spec_y(complex_size),
+        // FFTW_ESTIMATE plans never touch the arrays, so planning before filling is safe.
+        forward(fftw_plan_dft_r2c_2d(mx_, my_, real.data(), work.data(), FFTW_ESTIMATE)),
+        backward(fftw_plan_dft_c2r_2d(mx_, my_, work.data(), real.data(), FFTW_ESTIMATE)) {}
+
+  int mx, my;
+  std::size_t real_size, complex_size;
+  FftwBuffer<double> real;
+  FftwBuffer<fftw_complex> work;
+  // Spectra of the density and of both velocity components.
+  FftwBuffer<fftw_complex> spec_n, spec_x, spec_y;
+  FftwPlan forward, backward;
+};
+
+FftCorrelator::FftCorrelator() = default;
+FftCorrelator::FftCorrelator(FftCorrelator&&) noexcept = default;
+FftCorrelator& FftCorrelator::operator=(FftCorrelator&&) noexcept = default;
+FftCorrelator::~FftCorrelator() = default;
+
 CorrelationSums correlation_sums_fft(const formats::Frame& frame,
                                      std::span<const Eigen::Vector2d> velocity, double dr,
                                      double r_max, double r_min, double grid_spacing,
                                      Eigen::Vector2d* used_spacing) {
+  FftCorrelator correlator;
+  return correlator.compute(frame, velocity, dr, r_max, r_min, grid_spacing, used_spacing);
+}
+
+CorrelationSums FftCorrelator::compute(const formats::Frame& frame,
+                                       std::span<const Eigen::Vector2d> velocity, double dr,
+                                       double r_max, double r_min, double grid_spacing,
+                                       Eigen::Vector2d* used_spacing) {
   if (velocity.size() != frame.size()) {
     throw std::invalid_argument("correlation: velocity count differs from particle count");
   }
@@ -96,20 +135,21 @@ CorrelationSums correlation_sums_fft(const formats::Frame& frame,
   if (used_spacing != nullptr) *used_spacing = {hx, hy};
   const auto umx = static_cast<std::size_t>(mx);
   const auto umy = static_cast<std::size_t>(my);
-  const std::size_t real_size = umx * umy;
   const std::size_t half_y = umy / 2 + 1;
-  const std::size_t complex_size = umx * half_y;
-
-  FftwBuffer<double> real(real_size);
-  FftwBuffer<fftw_complex> work(complex_size);
-  // Spectra of the density and of both velocity components.
-  FftwBuffer<fftw_complex> spec_n(complex_size);
-  FftwBuffer<fftw_complex> spec_x(complex_size);
-  FftwBuffer<fftw_complex> spec_y(complex_size);
-
-  // FFTW_ESTIMATE plans never touch the arrays, so planning before filling is safe.
-  const FftwPlan forward(fftw_plan_dft_r2c_2d(mx, my, real.data(), work.data(), FFTW_ESTIMATE));
-  const FftwPlan backward(fftw_plan_dft_c2r_2d(mx, my, work.data(), real.data(), FFTW_ESTIMATE));
+  if (!workspace_ || workspace_->mx != mx || workspace_->my != my) {
+    workspace_.reset();  // free the old grid before allocating the new one
+    workspace_ = std::make_unique<Workspace>(mx, my);
+  }
+  Workspace& ws = *workspace_;
+  const std::size_t real_size = ws.real_size;
+  const std::size_t complex_size = ws.complex_size;
+  FftwBuffer<double>& real = ws.real;
+  FftwBuffer<fftw_complex>& work = ws.work;
+  FftwBuffer<fftw_complex>& spec_n = ws.spec_n;
+  FftwBuffer<fftw_complex>& spec_x = ws.spec_x;
+  FftwBuffer<fftw_complex>& spec_y = ws.spec_y;
+  const FftwPlan& forward = ws.forward;
+  const FftwPlan& backward = ws.backward;
 
   std::vector<std::size_t> cell(frame.size());
   for (std::size_t i = 0; i < frame.size(); ++i) {

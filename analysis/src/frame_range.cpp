@@ -61,9 +61,11 @@ std::vector<std::size_t> FrameRange::indices(std::size_t frame_count) const {
   const long first = has_start ? resolve(start) : 0;
   const long last = has_stop ? resolve(stop) : count;
   if (first < 0 || first >= count || last > count || last <= first) {
-    throw std::invalid_argument("--frames " + to_string() + ": selects no frames or frames "
-                                "outside the file, which has " + std::to_string(frame_count) +
-                                " frames (0.." + std::to_string(count - 1) + ")");
+    throw std::invalid_argument("--frames " + to_string() +
+                                ": selects no frames or frames "
+                                "outside the file, which has " +
+                                std::to_string(frame_count) + " frames (0.." +
+                                std::to_string(count - 1) + ")");
   }
   std::vector<std::size_t> selected;
   for (long k = first; k < last; k += step) selected.push_back(static_cast<std::size_t>(k));

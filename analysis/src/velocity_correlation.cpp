@@ -123,7 +123,7 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
       method_used_ = "exact";
       break;
     case CorrelationMethod::fft:
-      sums = correlation_sums_fft(frame, velocity, dr, r_max, 0.0, params_.grid_spacing, &spacing);
+      sums = fft_.compute(frame, velocity, dr, r_max, 0.0, params_.grid_spacing, &spacing);
       method_used_ = "fft";
       break;
     case CorrelationMethod::automatic: {
@@ -139,7 +139,7 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
       const CorrelationSums near = correlation_sums_exact(frame, velocity, dr, split);
       add_into(sums, near, 0, exact_bins);
       const CorrelationSums far =
-          correlation_sums_fft(frame, velocity, dr, r_max, split, params_.grid_spacing, &spacing);
+          fft_.compute(frame, velocity, dr, r_max, split, params_.grid_spacing, &spacing);
       add_into(sums, far, exact_bins, bins_);
       method_used_ = "exact+fft";
       break;

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -79,6 +80,25 @@ CorrelationSums correlation_sums_fft(const formats::Frame& frame,
                                      double r_max, double r_min, double grid_spacing,
                                      Eigen::Vector2d* used_spacing = nullptr);
 
+/// The FFT method as an object that keeps its grid buffers and FFTW plans between calls with
+/// the same grid size (what VelocityCorrelation uses frame after frame).
+class FftCorrelator {
+ public:
+  FftCorrelator();
+  FftCorrelator(FftCorrelator&&) noexcept;
+  FftCorrelator& operator=(FftCorrelator&&) noexcept;
+  ~FftCorrelator();
+
+  /// As correlation_sums_fft.
+  CorrelationSums compute(const formats::Frame& frame, std::span<const Eigen::Vector2d> velocity,
+                          double dr, double r_max, double r_min, double grid_spacing,
+                          Eigen::Vector2d* used_spacing = nullptr);
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> workspace_;
+};
+
 class VelocityCorrelation {
  public:
   /// Throws std::invalid_argument naming the option (--dr, --rmax) for a bad parameter.
@@ -118,6 +138,7 @@ class VelocityCorrelation {
   std::vector<double> temperatures_;
   std::string method_used_;
   double grid_spacing_used_ = 0.0;
+  FftCorrelator fft_;
 };
 
 }  // namespace gran::analysis
