@@ -27,9 +27,11 @@ void add_corr_command(CLI::App& app) {
   sub->add_option("--frames", config->frames,
                   "frames to use, Python slice start:stop:step (negative counts from the end)")
       ->capture_default_str();
-  sub->add_option("--method", *method,
-                  "exact: all pairs via cell lists; fft: grid correlations (FFTW), grid spacing\n"
-                  "min(dr/2, 0.25 sigma); auto: exact below 6 sigma, fft beyond")
+  sub->add_option(
+         "--method", *method,
+         "exact: all pairs via cell lists; fft: grid correlations (FFTW), grid spacing\n"
+         "min(dr/2, 0.25 sigma); auto: exact if rmax <= 10 sigma, else exact below 6 sigma\n"
+         "and fft beyond")
       ->check(CLI::IsMember({"auto", "exact", "fft"}))
       ->capture_default_str();
   sub->add_flag("--lab-frame", config->lab_frame,

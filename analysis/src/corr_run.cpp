@@ -177,6 +177,7 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
       {"method_requested", to_string(config.method)},
       {"grid_spacing", corr.grid_spacing_used()},
       {"exact_below", params.exact_below},
+      {"exact_up_to", params.exact_up_to},
       {"lab_frame", static_cast<std::int64_t>(config.lab_frame ? 1 : 0)},
       {"blocks", static_cast<std::int64_t>(blocks)},
       {"temperature", t_all},

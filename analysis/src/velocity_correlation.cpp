@@ -131,7 +131,7 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
       const auto exact_bins =
           std::min(bins_, static_cast<std::size_t>(std::ceil(params_.exact_below / dr - 1e-9)));
       const double split = std::min(r_max, static_cast<double>(exact_bins) * dr);
-      if (exact_bins >= bins_) {
+      if (exact_bins >= bins_ || r_max <= params_.exact_up_to) {
         sums = correlation_sums_exact(frame, velocity, dr, r_max);
         method_used_ = "exact";
         break;

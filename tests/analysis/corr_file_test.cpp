@@ -57,7 +57,8 @@ TEST(CorrFile, SeveralFilesGiveOneTableEach) {
   EXPECT_EQ(t0.columns.at("r").size(), 20u);  // L/2 = 10 by default, dr = 0.5
   EXPECT_EQ(t1.columns.at("r").size(), 28u);
   EXPECT_EQ(t0.attributes.at("frames_used"), "5");
-  EXPECT_EQ(t0.attributes.at("method"), "exact+fft");
+  EXPECT_EQ(t0.attributes.at("method"), "exact");      // auto, r_max = 10 <= exact_up_to
+  EXPECT_EQ(t1.attributes.at("method"), "exact+fft");  // auto, r_max = 14
 
   VelocityCorrelationParams p;
   p.dr = 0.5;

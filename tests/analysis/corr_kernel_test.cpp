@@ -21,6 +21,7 @@ VelocityCorrelationParams params(double dr, double r_max, CorrelationMethod meth
   p.r_max = r_max;
   p.method = method;
   p.lab_frame = lab_frame;
+  p.exact_up_to = 0.0;  // automatic always splits: exact below 6 sigma, fft beyond
   return p;
 }
 

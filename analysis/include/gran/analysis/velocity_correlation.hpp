@@ -19,9 +19,10 @@
 //    projected onto its own direction and binned by |d|; the self pairs at d = 0 are removed.
 //    A pair is therefore placed at its grid offset, off its true separation by less than
 //    sqrt(2) h; this is the method's only approximation. O(M^2 log M), M = L / h.
-//  - automatic: exact for the bins below exact_below (where the grid's error in distance and
-//    direction matters most and pairs are few), fft for the bins beyond it; exact alone when
-//    r_max <= exact_below.
+//  - automatic: exact alone when r_max <= exact_up_to (10 sigma: below it the exact method is
+//    cheaper than one FFT; both costs scale with N, so the crossover is a radius, set here by the
+//    benchmark at nu = 0.5); otherwise exact for the bins below exact_below (where the grid's
+//    error in distance and direction matters most and pairs are few), fft beyond.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -50,6 +51,8 @@ struct VelocityCorrelationParams {
   double grid_spacing = 0.0;
   /// automatic method: bins entirely below this radius (sigma) are computed exactly.
   double exact_below = 6.0;
+  /// automatic method: r_max (sigma) up to which everything is computed exactly.
+  double exact_up_to = 10.0;
 };
 
 /// Default FFT grid spacing for a bin width dr (sigma): dr / 2, at most 0.25 sigma. With it the
