@@ -310,16 +310,15 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
       {"particles", static_cast<std::int64_t>(info.particle_count)},
       {"box_x", info.first_box.x()},
       {"box_y", info.first_box.y()},
+      {"frame_selection", selection.text},
       {"frame_interval", interval},
       {"mean_collision_time", collision_time},
-      {"origin_frames", selection.text},
       {"extent", config.extent},
       {"bin", config.bin},
       {"grid_side", static_cast<std::int64_t>(fields.front().grid().side())},
       {"grid_half_width", fields.front().grid().half_width()},
-      {"velocities",
-       std::string(config.lab_frame ? "lab frame" : "relative to each frame's mean velocity")},
-      {"error_blocks", static_cast<std::int64_t>(config.error_blocks)},
+      {"lab_frame", static_cast<std::int64_t>(config.lab_frame ? 1 : 0)},
+      {"blocks", static_cast<std::int64_t>(config.error_blocks)},
   };
 
   std::vector<SummaryRow> rows;
@@ -336,13 +335,17 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
     row.result = fields[k].result(config.error_blocks);
     row.vortices = vortex_structure(row.result.grid, row.result.u_x, row.result.u_y);
     formats::Parameters attributes = common;
+    attributes["lag_requested"] = row.lag.requested;
     attributes["lag_time"] = row.lag.time;
     attributes["lag_frames"] = static_cast<std::int64_t>(row.lag.frames);
     attributes["lag_collision_times"] = row.lag_collision_times;
-    attributes["origins"] = static_cast<std::int64_t>(row.result.frames);
+    attributes["frames_used"] = static_cast<std::int64_t>(row.result.frames);
+    attributes["centres"] = row.result.centres;
+    attributes["skipped"] = row.result.skipped;
     attributes["origin_speed"] = row.result.origin.mean;
     attributes["origin_speed_error"] = row.result.origin.error;
     attributes["ratio"] = row.result.ratio;
+    attributes["ratio_error"] = row.result.ratio_error;
     results.tables.push_back(
         field_table(prefix + "/lag" + std::to_string(k), attributes, row.result, row.vortices));
     rows.push_back(std::move(row));
@@ -374,8 +377,13 @@ formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summ
   results.provenance = {{"command_line", config.command_line},
                         {"software_version", std::string(formats::software_version)},
                         {"git_commit", std::string(formats::git_commit)}};
+  std::string inputs;
+  for (const auto& input : config.inputs) {
+    if (!inputs.empty()) inputs.push_back(' ');
+    inputs.append(input.string());
+  }
+  results.provenance["inputs"] = inputs;
   for (std::size_t run = 0; run < config.inputs.size(); ++run) {
-    results.provenance["input" + std::to_string(run)] = config.inputs[run].string();
     analyse_file(config, run, results, summary);
   }
   return results;

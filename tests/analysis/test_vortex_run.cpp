@@ -159,7 +159,7 @@ TEST(VortexRun, FrameSelectionAndOutputFiles) {
   EXPECT_EQ(values(table(results, "run1/summary"), "origins")[0], 3.0);  // frames 1, 3, 5
   const auto& field = table(results, "run0/lag0");
   EXPECT_EQ(values(field, "x").size(), 21u * 21u);
-  EXPECT_EQ(std::get<std::string>(field.attributes.at("origin_frames")), "1:6:2");
+  EXPECT_EQ(std::get<std::string>(field.attributes.at("frame_selection")), "1:6:2");
   std::ifstream csv(dir / "out.csv");
   std::stringstream text;
   text << csv.rdbuf();

@@ -1,0 +1,135 @@
+"""gran-plot vortex: the average flow field around a particle (paper Figs. 4 and 5).
+
+One panel per result file (e.g. white noise, accelerated, Boltzmann, elastic), each from a
+`gran-analyze vortex` result: the eq. 6 field u in the co-moving frame (the central particle
+at the origin moving along +x). As in the paper, the origin vector is suppressed and each
+field is scaled separately so its longest remaining vector is one bin long; the title gives
+that vector's length relative to the (suppressed) origin value. --closeup X0 X1 Y0 Y1 adds a
+second row with that region enlarged and rescaled (Fig. 5), boxed in the first row; the vortex
+centres found by gran-analyze are marked. Optional colour underlay: vorticity or stream
+function.
+
+Usage: gran-plot vortex RESULT.h5... -o OUT.png [--run run0] [--lag 0] [--labels A B ...]
+       [--closeup X0 X1 Y0 Y1] [--background none|vorticity|stream_function]
+"""
+import argparse
+
+from gran_plot._common import fail, open_result
+
+FIGURE = "vortex"
+
+
+def parse(argv):
+    p = argparse.ArgumentParser(prog="gran-plot vortex", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("results", nargs="+", help="gran-analyze vortex result files (.h5)")
+    p.add_argument("-o", "--output", required=True, help="figure file: .png, .pdf or .svg")
+    p.add_argument("--run", default="run0", help="table group in each file (default run0)")
+    p.add_argument("--lag", type=int, default=0, help="lag table index: lag0, lag1, ... (default 0)")
+    p.add_argument("--labels", nargs="+", help="panel titles, one per file (default: file names)")
+    p.add_argument("--closeup", nargs=4, type=float, metavar=("X0", "X1", "Y0", "Y1"),
+                   help="region (sigma) to enlarge in a second row, like the paper's Fig. 5")
+    p.add_argument("--background", choices=["none", "vorticity", "stream_function"],
+                   default="none", help="colour map under the arrows (default none)")
+    return p.parse_args(argv)
+
+
+def load(path, run, lag):
+    import numpy as np
+
+    with open_result(FIGURE, path, "vortex") as f:
+        name = f"/{run}/lag{lag}"
+        if name not in f:
+            raise SystemExit(fail(FIGURE, f"{path}: {name}: expected a vortex field table, found nothing"))
+        g = f[name]
+        data = {key: np.asarray(g[key][...]) for key in
+                ("x", "y", "u_x", "u_y", "vorticity", "stream_function")}
+        attrs = {key: g.attrs[key] for key in g.attrs}
+        summary = f.get(f"/{run}/summary")
+        centres = []
+        if summary is not None:
+            for side in ("upper", "lower"):
+                cx = summary[f"{side}_vortex_x"][lag]
+                cy = summary[f"{side}_vortex_y"][lag]
+                if np.isfinite(cx) and np.isfinite(cy):
+                    centres.append((cx, cy))
+    side = int(attrs["grid_side"])
+    for key in data:
+        data[key] = data[key].reshape(side, side)  # [iy][ix]
+    return data, attrs, centres
+
+
+def draw(ax, data, attrs, centres, region, background):
+    import numpy as np
+
+    x, y = data["x"], data["y"]
+    ux, uy = np.nan_to_num(data["u_x"]), np.nan_to_num(data["u_y"])
+    bin_size = float(attrs["bin"])
+    origin = (np.abs(x) < 0.5 * bin_size) & (np.abs(y) < 0.5 * bin_size)
+    inside = np.ones_like(x, dtype=bool)
+    if region is not None:
+        x0, x1, y0, y1 = region
+        inside = (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
+    show = inside & ~origin
+    length = np.hypot(ux, uy)
+    longest = length[show].max() if show.any() else 0.0
+    scale = bin_size / longest if longest > 0 else 1.0
+    if background != "none":
+        field = data[background]
+        limit = np.nanmax(np.abs(field[inside])) or 1.0
+        mesh = ax.pcolormesh(x, y, field, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest")
+        ax.figure.colorbar(mesh, ax=ax, shrink=0.8,
+                           label="vorticity [v0/sigma]" if background == "vorticity" else "psi [v0 sigma]")
+    ax.quiver(x[show], y[show], ux[show] * scale, uy[show] * scale, angles="xy",
+              scale_units="xy", scale=1.0, width=0.004, headwidth=3.5, color="k")
+    ax.plot([0], [0], marker="o", color="tab:red", markersize=4)  # the (suppressed) particle
+    for cx, cy in centres:
+        if region is None or (region[0] <= cx <= region[1] and region[2] <= cy <= region[3]):
+            ax.plot([cx], [cy], marker="+", color="tab:blue", markersize=10, mew=2)
+    if region is not None:
+        ax.set_xlim(region[0] - 0.5 * bin_size, region[1] + 0.5 * bin_size)
+        ax.set_ylim(region[2] - 0.5 * bin_size, region[3] + 0.5 * bin_size)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [sigma] (along the particle's velocity)")
+    ax.set_ylabel("y [sigma]")
+    return longest
+
+
+def main(argv):
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.patches import Rectangle
+
+    args = parse(argv)
+    if args.labels and len(args.labels) != len(args.results):
+        return fail(FIGURE, f"--labels: expected {len(args.results)} labels, found {len(args.labels)}", 2)
+    if args.closeup and (args.closeup[0] >= args.closeup[1] or args.closeup[2] >= args.closeup[3]):
+        return fail(FIGURE, "--closeup: expected X0 < X1 and Y0 < Y1", 2)
+    panels = [load(path, args.run, args.lag) for path in args.results]
+    rows = 2 if args.closeup else 1
+    cols = len(panels)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 4.4 * rows), squeeze=False)
+    longest_full = []
+    for k, (data, attrs, centres) in enumerate(panels):
+        label = args.labels[k] if args.labels else str(attrs["source_file"]).split("/")[-1]
+        longest = draw(axes[0][k], data, attrs, centres, None, args.background)
+        longest_full.append(longest)
+        origin = float(attrs["origin_speed"])
+        lag = float(attrs["lag_time"])
+        title = f"{label}\nlongest / origin = {longest / origin:.3g}" if origin > 0 else label
+        if lag > 0:
+            title += f", lag {lag:.3g} sigma/v0"
+        axes[0][k].set_title(title, fontsize=10)
+        if args.closeup:
+            x0, x1, y0, y1 = args.closeup
+            axes[0][k].add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="tab:blue"))
+            zoomed = draw(axes[1][k], data, attrs, centres, args.closeup, args.background)
+            axes[1][k].set_title(f"close-up: longest = {zoomed / origin:.3g} of origin", fontsize=10)
+    if args.closeup and len(longest_full) > 1 and min(longest_full) > 0:
+        fig.suptitle("longest vectors relative to the first panel: " +
+                     ", ".join(f"{v / longest_full[0]:.2g}" for v in longest_full), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=150)
+    plt.close(fig)
+    print(f"gran-plot vortex: wrote {args.output}")
+    return 0 if np.isfinite(longest_full).all() else 3
