@@ -51,3 +51,6 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/plot/gran-plot ${PROJECT_BINARY_DIR
 if(GRAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/gran-paper
+  ${PROJECT_BINARY_DIR}/bin/gran-paper SYMBOLIC)
+install(PROGRAMS pipeline/gran-paper DESTINATION bin)
