@@ -126,7 +126,7 @@ void TrajectoryReader::Impl::open_h5md() {
       fail(where, "expected the gran schema version (int[2]), found nothing");
     }
     info.schema_version = std::to_string(major) + "." + std::to_string(minor);
-    if (major > layout::schema_major || major < 1) {
+    if (major > layout::schema_major) {
       fail(where, "expected gran schema version " + std::to_string(layout::schema_major) +
                       ".x or older (this build reads up to " +
                       std::to_string(layout::schema_major) + "." +
@@ -564,7 +564,8 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
   const auto read_vectors = [&](const Element& e, std::vector<Eigen::Vector2d>& out) {
     const std::string path = e.path + "/value";
     detail::read_rows(e.value.get(), H5T_NATIVE_DOUBLE, index, 1, buffer.data());
-    if (d == 3) r.check_z(buffer, index, path);
+    // Quasi-2D: z must stay at the first frame's value; the velocity z is dropped unchecked.
+    if (d == 3 && &e == &r.position) r.check_z(buffer, index, path);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       out[i] = {buffer[d * i], buffer[d * i + 1]};
