@@ -59,7 +59,8 @@ if(TARGET gran-sim)
   file(MAKE_DIRECTORY ${pressure_e2e})
   add_test(NAME pressure.e2e.elastic_sim
     COMMAND gran-sim --particles 1024 --packing 0.5 --restitution elastic --forcing none
-      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 -o ${pressure_e2e}/elastic.h5)
+      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 --collision-log none --quiet
+      -o ${pressure_e2e}/elastic.h5)
   set_tests_properties(pressure.e2e.elastic_sim PROPERTIES FIXTURES_SETUP pressure_elastic_run)
   add_test(NAME pressure.e2e.elastic_analyze
     COMMAND gran-analyze pressure ${pressure_e2e}/elastic.h5 -o ${pressure_e2e}/pressure.h5)
@@ -69,6 +70,17 @@ if(TARGET gran-sim)
     COMMAND ${pressure_check} elastic ${pressure_e2e}/pressure.h5)
   set_tests_properties(pressure.e2e.elastic_check PROPERTIES
     FIXTURES_REQUIRED "pressure_elastic_run;pressure_elastic_result")
+  # Undriven with the paper's e(u): a cooling gas. No steady state for the automatic detection;
+  # with --skip 0 the virial G and the cross-check G_u agree (every impulse is m (1+e) u / 2).
+  add_test(NAME pressure.e2e.cooling_sim
+    COMMAND gran-sim --particles 256 --packing 0.5 --restitution paper --forcing none
+      --frames 100 --frame-interval 1 --equilibrate 5 --seed 63 --collision-log none --quiet
+      -o ${pressure_e2e}/cooling.h5)
+  set_tests_properties(pressure.e2e.cooling_sim PROPERTIES FIXTURES_SETUP pressure_cooling_run)
+  add_test(NAME pressure.e2e.cooling_check
+    COMMAND ${pressure_check} cooling $<TARGET_FILE:gran-analyze> ${pressure_e2e}/cooling.h5
+      ${pressure_e2e}/cooling)
+  set_tests_properties(pressure.e2e.cooling_check PROPERTIES FIXTURES_REQUIRED pressure_cooling_run)
 endif()
 include(GoogleTest)
 

@@ -11,6 +11,9 @@
       and every column in the file is documented
   check_pressure_result.py cli GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
       bad input gives exit 3 (data) or 2 (usage) with a message naming file and dataset/option
+  check_pressure_result.py cooling GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
+      an undriven inelastic (cooling) run: the automatic transient detection refuses it, with
+      --skip 0 it is analysed and the virial G equals the cross-check G_u
   check_pressure_result.py plot GRAN_PLOT RESULT.h5 OUT.png
       gran-plot pressure draws a non-trivial image
 """
@@ -189,6 +192,31 @@ def check_cli(analyze, trajectory, workdir):
         fail(f"{out}: written although every run failed")
 
 
+def check_cooling(analyze, trajectory, workdir):
+    os.makedirs(workdir, exist_ok=True)
+    out = os.path.join(workdir, "cooling_pressure.h5")
+    run([analyze, "pressure", trajectory, "-o", out], 3, "no steady state",
+        "/observables/interval_thermal_energy_integral", os.path.basename(trajectory))
+    completed = subprocess.run([analyze, "pressure", trajectory, "--skip", "0", "-o", out],
+                               capture_output=True, text=True, timeout=120)
+    print(completed.stdout)
+    if completed.returncode != 0:
+        fail(f"--skip 0: exit {completed.returncode}: {completed.stderr}")
+    with h5py.File(out, "r") as f:
+        runs = f["runs"]
+        g, g_u, e = float(runs["G"][0]), float(runs["G_u"][0]), float(runs["e_eff"][0])
+        automatic = float(runs["skip_automatic"][0])
+    # Every collision's impulse is m (1 + e) u / 2, so (Z - 1)/(1 + e_eff) and
+    # m sigma sum u / (4 A t n T) are the same number up to rounding (1e-9 relative).
+    if abs(g - g_u) > 1e-9 * abs(g):
+        fail(f"G = {g!r} and G_u = {g_u!r} differ")
+    if not (0.7 <= e < 1.0):
+        fail(f"expected 0.7 <= e_eff < 1 for the paper's e(u), found {e}")
+    if automatic != 0:
+        fail("expected skip_automatic = 0 with --skip")
+    print(f"G = {g} = G_u = {g_u}, e_eff = {e}")
+
+
 def check_plot(plot, result, image):
     if os.path.exists(image):
         os.remove(image)
@@ -225,6 +253,8 @@ def main(argv):
         check_schema(argv[2], argv[3])
     elif mode == "cli":
         check_cli(argv[2], argv[3], argv[4])
+    elif mode == "cooling":
+        check_cooling(argv[2], argv[3], argv[4])
     elif mode == "plot":
         check_plot(argv[2], argv[3], argv[4])
     else:
