@@ -38,18 +38,30 @@ add_test(NAME pressure.cli.analyze_csv
 set_tests_properties(pressure.cli.analyze pressure.cli.analyze_csv PROPERTIES
   FIXTURES_REQUIRED pressure_cli_trajectories FIXTURES_SETUP pressure_cli_results
   PASS_REGULAR_EXPRESSION "fit 'all' \\(4 runs, L0 = 26.3\\).*paper \\(L0 = 52 sigma\\)")
-add_test(NAME pressure.cli.fit_check COMMAND ${pressure_check} fit ${pressure_dir}/pressure.h5 1.3 -0.04)
+add_test(NAME pressure.cli.fit_check
+  COMMAND ${pressure_check} fit ${pressure_dir}/pressure.h5 1.3 -0.04)
 add_test(NAME pressure.cli.schema
   COMMAND ${pressure_check} schema ${pressure_dir}/pressure.h5
     ${PROJECT_SOURCE_DIR}/data-schema/results/pressure.tsv)
 add_test(NAME pressure.cli.errors
   COMMAND ${pressure_check} cli $<TARGET_FILE:gran-analyze> ${pressure_dir}/L26.3.h5
     ${pressure_dir}/errors)
+add_test(NAME pressure.cli.archived_schema
+  COMMAND ${pressure_check} archive $<TARGET_FILE:gran-analyze> ${pressure_dir}/L52.6.h5
+    ${pressure_dir}/archive)
 add_test(NAME pressure.plot
   COMMAND ${pressure_check} plot ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot
     ${pressure_dir}/pressure.h5 ${pressure_dir}/fig2.png)
-set_tests_properties(pressure.cli.fit_check pressure.cli.schema pressure.cli.errors pressure.plot
+set_tests_properties(pressure.cli.fit_check pressure.cli.schema pressure.cli.errors
+  pressure.cli.archived_schema pressure.plot
   PROPERTIES FIXTURES_REQUIRED "pressure_cli_trajectories;pressure_cli_results")
+
+# Foreign H5MD files (the LAMMPS and MDAnalysis layouts of tests/formats) lack the observables.
+set(pressure_foreign ${PROJECT_BINARY_DIR}/tests/formats/fixtures)
+add_test(NAME pressure.cli.foreign
+  COMMAND ${pressure_check} foreign $<TARGET_FILE:gran-analyze>
+    ${pressure_foreign}/foreign_lammps.h5md ${pressure_foreign}/foreign_mdanalysis.h5md)
+set_tests_properties(pressure.cli.foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures)
 
 # pressure end to end: an elastic run at nu = 0.5 must give Kolafa & Rottner's G = 1.55318.
 # N = 1024 (finite-size effects below 1e-3), 200 frames of 2 sigma/v0: about 1.4e6 collisions

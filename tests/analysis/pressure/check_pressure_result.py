@@ -11,6 +11,11 @@
       and every column in the file is documented
   check_pressure_result.py cli GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
       bad input gives exit 3 (data) or 2 (usage) with a message naming file and dataset/option
+  check_pressure_result.py archive GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
+      copies marked with older/newer-minor gran schema versions (0.9, 1.7) give the same result
+  check_pressure_result.py foreign GRAN_ANALYZE FILE.h5md...
+      H5MD files from other programs (no per-interval observables) are refused, exit 3, naming
+      the file and /observables/interval_duration
   check_pressure_result.py cooling GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
       an undriven inelastic (cooling) run: the automatic transient detection refuses it, with
       --skip 0 it is analysed and the virial G equals the cross-check G_u
@@ -192,6 +197,36 @@ def check_cli(analyze, trajectory, workdir):
         fail(f"{out}: written although every run failed")
 
 
+def result_g(analyze, trajectory, out):
+    completed = subprocess.run([analyze, "pressure", trajectory, "--skip", "0", "-o", out],
+                               capture_output=True, text=True, timeout=120)
+    if completed.returncode != 0:
+        fail(f"{trajectory}: exit {completed.returncode}: {completed.stderr}")
+    with h5py.File(out, "r") as f:
+        return float(f["runs"]["G"][0]), float(f["runs"]["G_error"][0])
+
+
+def check_archive(analyze, trajectory, workdir):
+    os.makedirs(workdir, exist_ok=True)
+    reference = result_g(analyze, trajectory, os.path.join(workdir, "current.h5"))
+    for version in ([0, 9], [1, 7]):
+        copy = os.path.join(workdir, f"schema_{version[0]}_{version[1]}.h5")
+        shutil.copyfile(trajectory, copy)
+        with h5py.File(copy, "a") as f:
+            f["h5md/modules/gran"].attrs["version"] = np.array(version, dtype=np.int32)
+        found = result_g(analyze, copy, os.path.join(workdir, "archived.h5"))
+        if found != reference:
+            fail(f"{copy}: G = {found}, expected {reference} as from the current schema")
+        print(f"schema {version}: G = {found[0]} +- {found[1]}, as the current file")
+
+
+def check_foreign(analyze, files):
+    for path in files:
+        out = os.path.join(os.getcwd(), "foreign_pressure.h5")  # never written: the run fails
+        run([analyze, "pressure", path, "-o", out], 3, os.path.basename(path),
+            "/observables/interval_duration")
+
+
 def check_cooling(analyze, trajectory, workdir):
     os.makedirs(workdir, exist_ok=True)
     out = os.path.join(workdir, "cooling_pressure.h5")
@@ -253,6 +288,10 @@ def main(argv):
         check_schema(argv[2], argv[3])
     elif mode == "cli":
         check_cli(argv[2], argv[3], argv[4])
+    elif mode == "archive":
+        check_archive(argv[2], argv[3], argv[4])
+    elif mode == "foreign":
+        check_foreign(argv[2], argv[3:])
     elif mode == "cooling":
         check_cooling(argv[2], argv[3], argv[4])
     elif mode == "plot":
