@@ -44,20 +44,26 @@ void write_parameter_attributes(hid_t object, const Parameters& parameters) {
 
 namespace {
 
-// Converts one scalar value (dataset or attribute) of `type` read through `read`.
+// Converts one scalar value (dataset or attribute) of `type` read through `read` and stores it
+// as out[key]; anything else (arrays, compound types) is skipped. Writing into the map directly
+// (rather than returning std::optional<ParameterValue>) also avoids a GCC 12 false
+// -Wmaybe-uninitialized under the sanitizers.
 template <typename ReadFn>
-std::optional<ParameterValue> scalar_value(hid_t type, hssize_t count, ReadFn read) {
-  if (count != 1) return std::nullopt;
+void store_scalar(hid_t type, hssize_t count, ReadFn read, Parameters& out,
+                  const std::string& key) {
+  if (count != 1) return;
   switch (H5Tget_class(type)) {
     case H5T_INTEGER: {
       std::int64_t v = 0;
-      if (!read(H5T_NATIVE_INT64, &v)) return std::nullopt;
-      return ParameterValue{v};
+      if (!read(H5T_NATIVE_INT64, &v)) return;
+      out[key] = v;
+      return;
     }
     case H5T_FLOAT: {
       double v = 0.0;
-      if (!read(H5T_NATIVE_DOUBLE, &v)) return std::nullopt;
-      return ParameterValue{v};
+      if (!read(H5T_NATIVE_DOUBLE, &v)) return;
+      out[key] = v;
+      return;
     }
     case H5T_STRING: {
       Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
@@ -65,21 +71,23 @@ std::optional<ParameterValue> scalar_value(hid_t type, hssize_t count, ReadFn re
       if (H5Tis_variable_str(type) > 0) {
         H5Tset_size(memtype.get(), H5T_VARIABLE);
         char* s = nullptr;
-        if (!read(memtype.get(), &s)) return std::nullopt;
+        if (!read(memtype.get(), &s)) return;
         std::string text = s != nullptr ? s : "";
         H5free_memory(s);
-        return ParameterValue{text};
+        out[key] = text;
+        return;
       }
       const std::size_t size = H5Tget_size(type);
       H5Tset_size(memtype.get(), size);
       std::vector<char> buffer(size + 1, '\0');
-      if (!read(memtype.get(), buffer.data())) return std::nullopt;
+      if (!read(memtype.get(), buffer.data())) return;
       std::string text(buffer.data());
       while (!text.empty() && text.back() == ' ') text.pop_back();
-      return ParameterValue{text};
+      out[key] = text;
+      return;
     }
     default:
-      return std::nullopt;
+      return;
   }
 }
 
@@ -96,10 +104,10 @@ void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
     name.resize(static_cast<std::size_t>(std::max<ssize_t>(size, 0)));
     Handle type = type_handle(H5Aget_type(attr.get()));
     Handle space = space_handle(H5Aget_space(attr.get()));
-    auto value = scalar_value(
+    store_scalar(
         type.get(), H5Sget_simple_extent_npoints(space.get()),
-        [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; });
-    if (value) out[prefix + name] = *value;
+        [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; }, out,
+        prefix + name);
   }
 }
 
@@ -116,12 +124,12 @@ void read_group(hid_t group, const std::string& prefix, Parameters& out) {
         Handle dataset = open_dataset(group, name);
         Handle type = type_handle(H5Dget_type(dataset.get()));
         Handle space = space_handle(H5Dget_space(dataset.get()));
-        auto value = scalar_value(type.get(), H5Sget_simple_extent_npoints(space.get()),
-                                  [&](hid_t memtype, void* buffer) {
-                                    return H5Dread(dataset.get(), memtype, H5S_ALL, H5S_ALL,
-                                                   H5P_DEFAULT, buffer) >= 0;
-                                  });
-        if (value) out[prefix + name] = *value;
+        store_scalar(
+            type.get(), H5Sget_simple_extent_npoints(space.get()),
+            [&](hid_t memtype, void* buffer) {
+              return H5Dread(dataset.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >= 0;
+            },
+            out, prefix + name);
         break;
       }
       default:
