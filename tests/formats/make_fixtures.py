@@ -260,6 +260,15 @@ def main(argv):
     subprocess.run([h5repack, sample, repacked], check=True)
     mdanalysis_readback(out_dir, sample, "mda_sample.txt")
     mdanalysis_readback(out_dir, repacked, "mda_repacked.txt")
+    # A trajectory named *.h5 needs the format spelled out (MDAnalysis picks readers by suffix).
+    import MDAnalysis as mda
+    plain = os.path.join(out_dir, "sample_copy.h5")
+    shutil.copyfile(sample, plain)
+    with h5py.File(sample, "r") as f:
+        frames, n = f["particles/disks/position/value"].shape[:2]
+    u = mda.Universe(plain, format="H5MD", topology_format="MINIMAL", n_atoms=n,
+                     convert_units=False)
+    assert len(u.trajectory) == frames, (len(u.trajectory), frames)
     print("fixtures written to", out_dir)
     return 0
 
