@@ -24,10 +24,12 @@ install(TARGETS gran-sim RUNTIME DESTINATION bin)
 target_sources(gran_sim PRIVATE
   src/accelerated_bath.cpp
   src/engine_accelerated.cpp
+  src/simulation_accelerated.cpp
   src/boltzmann_bath.cpp
   src/kick_calibration.cpp
   src/parabolic_contact.cpp
   src/steady_state.cpp
+  src/temperature_report.cpp
   src/white_noise_bath.cpp
   src/white_noise_calibration.cpp
 )

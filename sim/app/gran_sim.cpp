@@ -88,6 +88,11 @@ int main(int argc, char** argv) {
   RunControl control;
   control.interrupt = &interrupt_signal;
   if (!session.quiet && ::isatty(STDERR_FILENO) != 0) control.progress = print_progress;
+  if (!session.quiet) {
+    control.message = [progress = static_cast<bool>(control.progress)](const std::string& line) {
+      std::cerr << (progress ? "\r\x1b[K" : "") << "gran-sim: " << line << '\n';
+    };
+  }
   install_signal_handlers();
 
   try {

@@ -22,6 +22,27 @@ inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
                  "white-noise, accelerated, boltzmann")
       ->check(CLI::IsMember({"none", "white-noise", "accelerated", "boltzmann"}))
       ->capture_default_str();
+  app.add_option("--kick", forcing.kick,
+                 "white-noise: after every collision two other random particles each get a "
+                 "kick of this speed dv [v0] in a random direction (or give "
+                 "--target-temperature)");
+  app.add_option("--target-temperature", forcing.target_temperature,
+                 "white-noise: choose dv for this steady temperature [m v0^2]: mean-field "
+                 "estimate, then short calibration runs of the same system until the steady "
+                 "T is within 3 %; the chosen dv is stored as forcing/kick");
+  app.add_flag("--remove-drift", forcing.remove_drift,
+               "white-noise: make the two kicks of each collision equal and opposite, so the "
+               "total momentum is conserved and the centre of mass does not drift (off by "
+               "default: independent directions, V_cm random-walks; analyses subtract it)");
+  app.add_option("--acceleration", forcing.acceleration,
+                 "accelerated: magnitude a [v0^2/sigma] of every particle's constant "
+                 "acceleration; its direction is redrawn for both partners after a collision");
+  app.add_option("--bath-particles", forcing.bath_particles,
+                 "boltzmann: number K of random particles given a fresh velocity after every "
+                 "collision")
+      ->capture_default_str();
+  app.add_option("--bath-temperature", forcing.bath_temperature,
+                 "boltzmann: temperature T_b [m v0^2] of the Maxwell-Boltzmann bath");
 }
 
 inline void add_run_options(CLI::App& app, SimConfig& c) {

@@ -62,7 +62,7 @@ std::unique_ptr<Forcing> make_forcing(const ForcingConfig& config) {
           "--forcing white-noise: needs --kick DV or --target-temperature T (calibrated first)");
     }
     return std::make_unique<WhiteNoiseBath>(config.kick, config.remove_drift,
-                                            config.target_temperature);
+                                            config.calibrated_temperature);
   }
   if (config.model == "accelerated") {
     return std::make_unique<AcceleratedBath>(config.acceleration);

@@ -1,6 +1,5 @@
 #include "gran/sim/kick_calibration.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -55,7 +54,7 @@ KickCalibration calibrate_kick(double target_temperature, double tolerance, doub
   }
   KickCalibration result;
   double kick = initial_kick;
-  double exponent = 2.0;  // T ~ dv^2 in mean field
+  constexpr std::size_t memory = 3;  // runs averaged into the next correction
   for (int run = 0; run < max_runs; ++run) {
     CalibrationRun measured = measure(kick);
     measured.kick = kick;
@@ -70,16 +69,15 @@ KickCalibration calibrate_kick(double target_temperature, double tolerance, doub
       break;
     }
     if (!(measured.temperature > 0.0)) break;  // nothing to correct from
-    if (result.runs.size() >= 2) {
-      const CalibrationRun& previous = result.runs[result.runs.size() - 2];
-      const double d_log_kick = std::log(kick / previous.kick);
-      if (std::abs(d_log_kick) > 1e-3 && previous.temperature > 0.0) {
-        // Keep the refitted exponent in a sane range: noise in T must not send dv wild.
-        exponent = std::clamp(std::log(measured.temperature / previous.temperature) / d_log_kick,
-                              1.0, 3.0);
-      }
+    // T = c dv^2: the geometric mean of c over the last few runs averages their noise.
+    double log_c = 0.0;
+    const std::size_t first = result.runs.size() > memory ? result.runs.size() - memory : 0;
+    for (std::size_t k = first; k < result.runs.size(); ++k) {
+      const CalibrationRun& r = result.runs[k];
+      log_c += std::log(r.temperature / (r.kick * r.kick));
     }
-    kick *= std::pow(target_temperature / measured.temperature, 1.0 / exponent);
+    log_c /= static_cast<double>(result.runs.size() - first);
+    kick = std::sqrt(target_temperature / std::exp(log_c));
   }
   return result;
 }

@@ -8,9 +8,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "accelerated_driver.hpp"
 #include "driver.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/sim/motion.hpp"
+#include "gran/sim/white_noise_calibration.hpp"
+#include "temperature_report.hpp"
 
 namespace gran::sim {
 
@@ -61,13 +64,18 @@ driver::RunPlan make_plan(const SimConfig& config, Forcing& forcing) {
   return plan;
 }
 
-template <class Run>
-RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic) {
-  if (plan.forcing->uses_acceleration()) {
-    throw SimulationError("--forcing " + plan.forcing->name() +
-                          ": accelerated (parabolic) motion is not built into this gran-sim");
-  }
+template <class Run, class RunAccelerated>
+RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
+                    RunAccelerated&& run_accelerated) {
+  if (plan.forcing->uses_acceleration()) return run_accelerated(plan);
   return run_ballistic(plan);
+}
+
+void report_temperature(const RunSummary& summary, const std::filesystem::path& output,
+                        const RunControl& control) {
+  if (!control.message || summary.interrupted_by != 0) return;
+  const std::string line = temperature_report(output);
+  if (!line.empty()) control.message(line);
 }
 
 }  // namespace
@@ -119,7 +127,7 @@ SystemSize validate(const SimConfig& config) {
   }
   (void)Restitution(parse_restitution_model(config.restitution), config.epsilon, config.beta,
                     config.v0);
-  (void)make_forcing(config.forcing);
+  validate_forcing(config.forcing);
   if (!(config.frame_interval > 0.0) || !std::isfinite(config.frame_interval)) {
     throw std::invalid_argument("--frame-interval: expected a positive time, found " +
                                 number(config.frame_interval));
@@ -235,16 +243,39 @@ formats::Parameters run_parameters(const RunPlan& plan, const Forcing& forcing) 
 }  // namespace driver
 
 RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
-  const std::unique_ptr<Forcing> forcing = make_forcing(config.forcing);
-  const driver::RunPlan plan = make_plan(config, *forcing);
-  return dispatch(
-      plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); });
+  // --target-temperature: calibrate the white-noise kick for this system first.
+  const SystemSize size = validate(config);
+  SimConfig resolved = config;
+  resolved.forcing =
+      resolve_white_noise_kick(config.forcing, static_cast<std::size_t>(size.particles), size.box,
+                               Restitution(parse_restitution_model(config.restitution),
+                                           config.epsilon, config.beta, config.v0),
+                               config.seed, control.message);
+  const std::unique_ptr<Forcing> forcing = make_forcing(resolved.forcing);
+  const driver::RunPlan plan = make_plan(resolved, *forcing);
+  const RunSummary summary = dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); },
+      [&](const driver::RunPlan& p) { return driver::run_fresh_accelerated(p, control); });
+  report_temperature(summary, config.output, control);
+  return summary;
 }
 
 RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
                              const RunControl& control) {
   SimConfig c = config;
   if (c.output.empty()) c.output = path;
+  if (c.forcing.model == "white-noise" && c.forcing.kick == 0.0) {
+    // --target-temperature: the kick calibrated by the fresh run is in /parameters.
+    formats::TrajectoryReader reader(path);
+    const auto kick = reader.parameter(std::string(formats::parameter_keys::forcing_kick));
+    if (!kick || !std::holds_alternative<double>(*kick)) {
+      throw formats::FormatError(path.string(), "/parameters/forcing/kick",
+                                 "expected the calibrated white-noise kick (float64), found none");
+    }
+    c.forcing.kick = std::get<double>(*kick);
+    c.forcing.calibrated_temperature = c.forcing.target_temperature;
+    c.forcing.target_temperature = 0.0;
+  }
   const std::unique_ptr<Forcing> forcing = make_forcing(c.forcing);
   driver::RunPlan plan = make_plan(c, *forcing);
   plan.resume_path = path;
@@ -256,8 +287,11 @@ RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig&
       plan.log_stride = std::get<std::int64_t>(*stored);
     }
   }
-  return dispatch(
-      plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); });
+  const RunSummary summary = dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); },
+      [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
+  report_temperature(summary, c.output, control);
+  return summary;
 }
 
 std::string stored_config(const std::filesystem::path& path) {

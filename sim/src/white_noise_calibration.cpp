@@ -99,6 +99,8 @@ ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t partic
     log(line);
   }
   forcing.kick = result.kick;
+  forcing.calibrated_temperature = forcing.target_temperature;
+  forcing.target_temperature = 0.0;
   return forcing;
 }
 

@@ -63,7 +63,7 @@ TEST(KickCalibration, ConvergesOnAPowerLawThatIsNotTheMeanField) {
   // 1 % in T is 1 % / 2.2 in dv.
   const double exact = std::pow(target / 1.4, 1.0 / 2.2);
   EXPECT_NEAR(result.kick, exact, 0.01 / 2.2 * exact);
-  EXPECT_LE(calls, 4);  // the refitted exponent makes this a secant iteration
+  EXPECT_LE(calls, 6);  // the T ~ dv^2 correction is off only by dv^0.2
   EXPECT_EQ(result.runs.size(), static_cast<std::size_t>(calls));
 }
 

@@ -18,6 +18,9 @@ struct ForcingConfig {
   bool remove_drift = false;
   /// white-noise: requested steady temperature [m v0^2]; 0 = not given.
   double target_temperature = 0.0;
+  /// white-noise: the target temperature the kick was calibrated for [m v0^2], set (with
+  /// kick, and target_temperature cleared) by resolve_white_noise_kick; recorded only.
+  double calibrated_temperature = 0.0;
   double acceleration = 0.0;        ///< accelerated: a [v0^2/sigma]
   std::int64_t bath_particles = 1;  ///< boltzmann: K particles redrawn per collision
   double bath_temperature = 0.0;    ///< boltzmann: T_b [m v0^2]

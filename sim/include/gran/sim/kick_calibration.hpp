@@ -8,8 +8,9 @@
 //    weighted by u^2.
 // 2. Velocity correlations make the real dissipation smaller, so the steady temperature comes
 //    out higher than the mean field says. Short calibration runs measure the steady T(dv) and
-//    correct dv on the power law T ~ dv^alpha (alpha = 2 in mean field, refitted from the last
-//    two runs) until |T - target| <= tolerance * target.
+//    correct dv on the mean-field scaling T = c dv^2, with c averaged (geometrically) over the
+//    last three runs so that one noisy run cannot throw dv far off, until
+//    |T - target| <= tolerance * target.
 
 #include <functional>
 #include <vector>

@@ -84,6 +84,9 @@ struct RunControl {
   const volatile std::sig_atomic_t* interrupt = nullptr;
   /// Called about once a second of wall time (and never if empty).
   std::function<void(const Progress&)> progress;
+  /// One-line notes for the user (never if empty): the kick calibration of
+  /// --target-temperature, and when the recorded temperature stops drifting.
+  std::function<void(const std::string&)> message;
 };
 
 struct RunSummary {

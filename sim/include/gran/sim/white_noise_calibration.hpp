@@ -28,11 +28,13 @@ struct WhiteNoiseCalibrationConfig {
   bool remove_drift = false;
   std::uint64_t seed = 0;
   double target_temperature = 0.0;  ///< [m v0^2]
-  /// Stop when |T - target| <= tolerance * target (default 3 %: a few times the statistical
-  /// error of a short run at N ~ 1000, well below the paper's 28-32 spread across box sizes).
+  /// Stop when |T - target| <= tolerance * target. Default 3 %: about twice the run-to-run
+  /// scatter of the steady T of a calibration run at N = 500 (measured: 1.5-2 %, about twice
+  /// the block error a single run reports, as T relaxes slowly), and well below the paper's
+  /// 28-32 spread across box sizes.
   double tolerance = 0.03;
   std::int64_t equilibrate = 100;  ///< collisions per particle before measuring, each run
-  std::int64_t measure = 300;      ///< collisions per particle measured, each run
+  std::int64_t measure = 800;      ///< collisions per particle measured, each run
   int frames = 30;                 ///< intervals the measurement is cut into
   int max_runs = 6;
 };
@@ -43,9 +45,10 @@ KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& co
 
 /// For `--forcing white-noise --target-temperature T` without --kick: calibrates dv for this
 /// system (N, L, restitution, drift removal, seed) with the default run sizes, reports each run
-/// through `log` (if set), and returns `forcing` with kick set to the chosen dv (target kept,
-/// so both are recorded). Any other configuration is returned unchanged. If the calibration
-/// does not reach its tolerance, the closest run's dv is used and `log` says so.
+/// through `log` (if set), and returns `forcing` with kick set to the chosen dv and the target
+/// moved to calibrated_temperature (both are recorded in /parameters). Any other configuration is
+/// returned unchanged. If the calibration does not reach its tolerance, the closest run's dv is
+/// used and `log` says so.
 ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t particles, double box,
                                        const Restitution& restitution, std::uint64_t seed,
                                        const std::function<void(const std::string&)>& log = {});
