@@ -4,3 +4,8 @@ add_executable(test_sim_kernels test_sim_kernels.cpp)
 target_link_libraries(test_sim_kernels PRIVATE gran::sim GTest::gtest_main gran::warnings
   gran::tuning)
 gtest_discover_tests(test_sim_kernels DISCOVERY_TIMEOUT 30)
+
+add_executable(test_sim_elastic test_sim_elastic.cpp)
+target_link_libraries(test_sim_elastic PRIVATE gran::sim GTest::gtest_main gran::warnings
+  gran::tuning)
+gtest_discover_tests(test_sim_elastic DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
