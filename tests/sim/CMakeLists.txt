@@ -1,17 +1,19 @@
-# Tests of gran::sim.
+# Tests of gran::sim (issue 3). Each physics check runs in well under a minute in Release.
 
-add_executable(test_parabolic_contact test_parabolic_contact.cpp)
-target_link_libraries(test_parabolic_contact PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
-gtest_discover_tests(test_parabolic_contact)
+add_executable(test_sim_kernels test_sim_kernels.cpp)
+target_link_libraries(test_sim_kernels PRIVATE gran::sim GTest::gtest_main gran::warnings
+  gran::tuning)
+gtest_discover_tests(test_sim_kernels DISCOVERY_TIMEOUT 30)
 
-add_executable(test_forcing_baths test_forcing_baths.cpp)
-target_link_libraries(test_forcing_baths PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
-gtest_discover_tests(test_forcing_baths)
+add_executable(test_sim_elastic test_sim_elastic.cpp)
+target_link_libraries(test_sim_elastic PRIVATE gran::sim GTest::gtest_main gran::warnings
+  gran::tuning)
+gtest_discover_tests(test_sim_elastic DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
-add_executable(test_forcing_calibration test_forcing_calibration.cpp)
-target_link_libraries(test_forcing_calibration PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
-gtest_discover_tests(test_forcing_calibration)
-
-add_executable(test_forcing_engine test_forcing_engine.cpp)
-target_link_libraries(test_forcing_engine PRIVATE gran::sim GTest::gtest_main gran::warnings gran::tuning)
-gtest_discover_tests(test_forcing_engine)
+# Heat baths and parabolic flights (issue 4).
+foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine)
+  add_executable(test_${name} test_${name}.cpp)
+  target_link_libraries(test_${name} PRIVATE gran::sim GTest::gtest_main gran::warnings
+    gran::tuning)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+endforeach()
