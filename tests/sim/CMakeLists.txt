@@ -11,7 +11,7 @@ target_link_libraries(test_sim_elastic PRIVATE gran::sim GTest::gtest_main gran:
 gtest_discover_tests(test_sim_elastic DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # Heat baths and parabolic flights (issue 4).
-foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine)
+foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine forcing_runs)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE gran::sim GTest::gtest_main gran::warnings
     gran::tuning)
