@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <variant>
 #include <vector>
@@ -14,6 +15,13 @@
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/sim/simulation.hpp"
 #include "sim_test_support.hpp"
+
+namespace gran::sim {
+/// Readable test parameters in ctest names.
+inline void PrintTo(const ForcingConfig& config, std::ostream* out) {
+  *out << config.model << (config.remove_drift ? " (drift removed)" : "");
+}
+}  // namespace gran::sim
 
 namespace {
 
