@@ -9,3 +9,15 @@ add_executable(test_sim_elastic test_sim_elastic.cpp)
 target_link_libraries(test_sim_elastic PRIVATE gran::sim GTest::gtest_main gran::warnings
   gran::tuning)
 gtest_discover_tests(test_sim_elastic DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+add_executable(test_sim_cooling test_sim_cooling.cpp)
+target_link_libraries(test_sim_cooling PRIVATE gran::sim GTest::gtest_main gran::warnings
+  gran::tuning)
+gtest_discover_tests(test_sim_cooling DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+add_executable(test_sim_run test_sim_run.cpp)
+target_link_libraries(test_sim_run PRIVATE gran::formats GTest::gtest_main gran::warnings
+  gran::tuning)
+target_compile_definitions(test_sim_run PRIVATE GRAN_SIM_EXE="$<TARGET_FILE:gran-sim>")
+add_dependencies(test_sim_run gran-sim)
+gtest_discover_tests(test_sim_run DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
