@@ -19,3 +19,12 @@ target_link_libraries(gran_sim
 add_executable(gran-sim app/gran_sim.cpp)
 target_link_libraries(gran-sim PRIVATE gran::sim CLI11::CLI11 gran::warnings gran::tuning)
 install(TARGETS gran-sim RUNTIME DESTINATION bin)
+
+if(GRAN_BUILD_BENCHMARKS)
+  # Prints collisions/s, bytes/particle and output cost; `cmake --build --preset release
+  # --target sim-bench` runs it.
+  add_executable(gran-sim-bench bench/sim_bench.cpp)
+  target_link_libraries(gran-sim-bench PRIVATE gran::sim gran::warnings gran::tuning)
+  add_custom_target(sim-bench COMMAND gran-sim-bench USES_TERMINAL
+    COMMENT "gran-sim engine benchmark (nu = 0.5, N = 1762 .. 112768)")
+endif()
