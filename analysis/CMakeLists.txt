@@ -20,6 +20,8 @@ target_link_libraries(gran_analysis
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
+  app/info_command.cpp
+  app/validate_command.cpp
   app/corr_command.cpp
   app/collisions_command.cpp
 )
