@@ -39,7 +39,7 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
     throw formats::FormatError(
         file, "/events/collisions",
         "expected a collision log, found none; record one by running gran-sim with "
-        "--collision-log (e.g. --collision-log all, or every k-th collision)");
+        "--collision-log all (or K for every K-th collision, or auto for about 1e6 records)");
   }
   const std::size_t n = info.collision_count;
   if (n == 0) {

@@ -50,3 +50,22 @@ foreach(figure corr collisions)
       ${corr_smoke} ${figure} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
   set_tests_properties(${figure}_plot_smoke PROPERTIES FIXTURES_REQUIRED corr_smoke_${figure})
 endforeach()
+
+# End to end on a real gran-sim run: elastic disks at nu = 0.5, N = 1000, 40 frames 2 sigma/v0
+# apart (about 14 collisions per particle between frames, so frames are independent), every
+# collision logged (~3e5). The run takes a few seconds; the checks are in the gtest.
+if(TARGET gran-sim)
+  set(corr_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/corr_elastic_run.h5)
+  add_test(NAME corr_elastic_run
+    COMMAND $<TARGET_FILE:gran-sim> --particles 1000 --packing 0.5 --restitution elastic
+      --forcing none --frames 42 --frame-interval 2.0 --equilibrate 20 --seed 11
+      --collision-log all --quiet -o ${corr_elastic_run})
+  set_tests_properties(corr_elastic_run PROPERTIES FIXTURES_SETUP corr_elastic)
+  add_executable(corr_elastic_e2e_test corr_elastic_e2e_test.cpp)
+  target_link_libraries(corr_elastic_e2e_test PRIVATE gran::analysis ${HDF5_C_LIBRARIES}
+    GTest::gtest_main gran::warnings gran::tuning)
+  target_include_directories(corr_elastic_e2e_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(corr_elastic_e2e_test PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
+  gtest_discover_tests(corr_elastic_e2e_test DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED corr_elastic)
+endif()
