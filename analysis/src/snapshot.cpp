@@ -82,11 +82,15 @@ Kind kind_of(const std::filesystem::path& path) {
                               "'");
 }
 
+/// Cairo reports a file it cannot create or write through the surface status; that is a bad
+/// -o path (std::invalid_argument), anything else an internal failure.
 void check(cairo_status_t status, const std::filesystem::path& path) {
-  if (status != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(path.string() +
-                             ": cannot draw the snapshot: " + cairo_status_to_string(status));
+  if (status == CAIRO_STATUS_SUCCESS) return;
+  const std::string what = cairo_status_to_string(status);
+  if (status == CAIRO_STATUS_WRITE_ERROR || status == CAIRO_STATUS_FILE_NOT_FOUND) {
+    throw std::invalid_argument("-o " + path.string() + ": cannot write the image (" + what + ")");
   }
+  throw std::runtime_error(path.string() + ": cannot draw the snapshot: " + what);
 }
 
 bool has_colour_bar(SnapshotColor color) {

@@ -7,7 +7,8 @@ gtest_discover_tests(test_flow_field)
 add_executable(test_snapshot test_snapshot.cpp)
 target_link_libraries(test_snapshot PRIVATE gran::analysis PkgConfig::CAIRO GTest::gtest_main
   gran::warnings gran::tuning)
-gtest_discover_tests(test_snapshot)
+set(fontconfig_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
+gtest_discover_tests(test_snapshot PROPERTIES ENVIRONMENT "${fontconfig_lsan}")
 
 add_executable(test_vortex_run test_vortex_run.cpp)
 target_link_libraries(test_vortex_run PRIVATE gran::analysis GTest::gtest_main gran::warnings
@@ -48,7 +49,7 @@ add_test(NAME snapshot_smoke
   COMMAND $<TARGET_FILE:gran-analyze> snapshot ${vortex_smoke}/flow.h5 --frame 3 --color speed
     -o ${vortex_smoke}/snapshot.svg)
 set_tests_properties(snapshot_smoke PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
-  PASS_REGULAR_EXPRESSION "frame 3 .*snapshot.svg")
+  PASS_REGULAR_EXPRESSION "frame 3 .*snapshot.svg" ENVIRONMENT "${fontconfig_lsan}")
 # Exit codes: bad data 3, bad usage 2, each with a message naming the problem.
 add_test(NAME vortex_cli_missing_file
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/none.h5 -o ${vortex_smoke}/x.h5; test $? -eq 3")

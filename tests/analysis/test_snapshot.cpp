@@ -185,6 +185,14 @@ TEST(Snapshot, RejectsBadInputWithClearMessages) {
   no_velocity.velocity.clear();
   EXPECT_THROW(render_snapshot(no_velocity, {}, dir.path() / "x.png"), std::invalid_argument);
   EXPECT_FALSE(fs::exists(dir.path() / "x.png"));
+  for (const char* name : {"no/such/dir/x.png", "no/such/dir/x.svg", "no/such/dir/x.pdf"}) {
+    try {
+      render_snapshot(four_disks(), {}, dir.path() / name);
+      FAIL() << "expected std::invalid_argument for " << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("no/such/dir"), std::string::npos) << e.what();
+    }
+  }
   EXPECT_EQ(parse_snapshot_color("speed"), SnapshotColor::speed);
   EXPECT_EQ(to_string(SnapshotColor::sign_vx), "sign-vx");
 }

@@ -42,7 +42,8 @@ struct SnapshotImage {
 
 /// Draws `frame` into `path`, whose extension picks the format (.png, .svg, .pdf); any other
 /// extension throws std::invalid_argument naming the path. Throws std::invalid_argument for a
-/// frame without velocities or a bad option, std::runtime_error if Cairo cannot write the file.
+/// frame without velocities, a bad option or a file that cannot be written, std::runtime_error
+/// if Cairo fails otherwise.
 SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotOptions& options,
                               const std::filesystem::path& path);
 
