@@ -18,6 +18,8 @@ target_link_libraries(gran_analysis
 
 add_executable(gran-analyze
   app/gran_analyze.cpp
+  app/info_command.cpp
+  app/validate_command.cpp
   app/snapshot_command.cpp
   app/vortex_command.cpp
 )

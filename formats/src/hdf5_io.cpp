@@ -46,13 +46,26 @@ std::string join(const std::string& base, const std::string& name) {
   return base + "/" + name;
 }
 
+namespace {
+// Access properties of files gran writes: no metadata / small-data aggregation blocks, so every
+// allocation goes to the end of the file and a flush never hands back space that a later frame
+// reuses (see data-schema/README.md, "Crash safety").
+Handle writer_access() {
+  Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_meta_block_size(fapl.get(), 0);
+  H5Pset_small_data_block_size(fapl.get(), 0);
+  return fapl;
+}
+}  // namespace
+
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
   // Earliest file format on purpose: no superblock consistency flags that a killed writer would
   // leave set (see data-schema/README.md, "Crash safety"). Creation-order tracking and virtual
   // datasets still get the object-header versions they need.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
-  Handle file = file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT));
+  Handle file =
+      file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), writer_access().get()));
   if (!file) {
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
@@ -73,8 +86,8 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     throw FormatError(path.string(), "/",
                       "expected an HDF5 file, found no HDF5 signature (not an HDF5 file)");
   }
-  Handle file =
-      file_handle(H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT));
+  Handle file = file_handle(writable ? H5Fopen(path.c_str(), H5F_ACC_RDWR, writer_access().get())
+                                     : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!file) {
     throw FormatError(path.string(), "/",
                       std::string("expected a readable HDF5 file, found one HDF5 cannot open "
@@ -255,6 +268,43 @@ void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void*
   }
 }
 
+bool row_is_readable(hid_t dataset, hsize_t row) {
+  const std::vector<hsize_t> dims = shape_of(dataset);
+  if (dims.empty() || row >= dims[0]) return false;
+  // A chunk that was never written reads as the fill value without an error: for datasets
+  // chunked one row per chunk, an unallocated chunk means the row was never written.
+  Handle dcpl = plist_handle(H5Dget_create_plist(dataset));
+  if (H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
+    std::vector<hsize_t> chunk(dims.size());
+    H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+    if (chunk[0] == 1) {
+      std::vector<hsize_t> offset(dims.size(), 0);
+      offset[0] = row;
+      unsigned filter_mask = 0;
+      haddr_t address = HADDR_UNDEF;
+      hsize_t size = 0;
+      if (H5Dget_chunk_info_by_coord(dataset, offset.data(), &filter_mask, &address, &size) < 0 ||
+          address == HADDR_UNDEF) {
+        return false;
+      }
+    }
+  }
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = row;
+  block[0] = 1;
+  std::size_t count = 1;
+  for (const hsize_t d : block) count *= static_cast<std::size_t>(d);
+  Handle file_space = space_handle(H5Dget_space(dataset));
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
+                      nullptr);
+  Handle mem_space =
+      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  std::vector<double> scratch(count);
+  return H5Dread(dataset, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                 scratch.data()) >= 0;
+}
+
 void read_all(hid_t dataset, hid_t memtype, void* buffer) {
   if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) {
     fail(dataset, "expected readable numeric data, found data HDF5 cannot read or convert (" +
@@ -289,6 +339,29 @@ std::vector<std::int64_t> read_int64s(hid_t dataset) {
   std::vector<std::int64_t> values(element_count(dataset));
   if (!values.empty()) read_all(dataset, H5T_NATIVE_INT64, values.data());
   return values;
+}
+
+namespace {
+template <typename T>
+std::vector<T> read_series(hid_t dataset, hid_t memtype) {
+  require_numeric(dataset);
+  const std::vector<hsize_t> dims = shape_of(dataset);
+  if (dims.size() != 1) fail(dataset, "expected shape [F], found " + describe_shape(dims));
+  std::vector<T> values(static_cast<std::size_t>(dims[0]));
+  if (values.empty()) return values;
+  if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0) return values;
+  values.pop_back();
+  read_rows(dataset, memtype, 0, values.size(), values.data());
+  return values;
+}
+}  // namespace
+
+std::vector<double> read_series_doubles(hid_t dataset) {
+  return read_series<double>(dataset, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<std::int64_t> read_series_int64s(hid_t dataset) {
+  return read_series<std::int64_t>(dataset, H5T_NATIVE_INT64);
 }
 
 bool has_attribute(hid_t object, const std::string& name) {
