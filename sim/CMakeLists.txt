@@ -19,3 +19,20 @@ target_link_libraries(gran_sim
 add_executable(gran-sim app/gran_sim.cpp)
 target_link_libraries(gran-sim PRIVATE gran::sim CLI11::CLI11 gran::warnings gran::tuning)
 install(TARGETS gran-sim RUNTIME DESTINATION bin)
+
+# Heat baths and parabolic flights (issue 4).
+target_sources(gran_sim PRIVATE
+  src/accelerated_bath.cpp
+  src/engine_accelerated.cpp
+  src/boltzmann_bath.cpp
+  src/kick_calibration.cpp
+  src/parabolic_contact.cpp
+  src/steady_state.cpp
+  src/white_noise_bath.cpp
+  src/white_noise_calibration.cpp
+)
+
+if(GRAN_BUILD_BENCHMARKS)
+  add_executable(gran-bench-forcing bench/forcing_bench.cpp)
+  target_link_libraries(gran-bench-forcing PRIVATE gran::sim gran::warnings gran::tuning)
+endif()
