@@ -61,3 +61,31 @@ add_test(NAME snapshot_cli_bad_frame
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> snapshot ${vortex_smoke}/flow.h5 --frame 99 -o ${vortex_smoke}/x.png 2>&1; test $? -eq 2")
 set_tests_properties(snapshot_cli_bad_frame PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
   PASS_REGULAR_EXPRESSION "flow.h5: --frame 99")
+
+# End to end with the real simulator (paper Fig. 4): white noise at T ~ 1.05 against elastic
+# disks, nu = 0.5, N = 1762, 40 frames each (a few seconds). Thresholds and their reasons are in
+# check_vortex_e2e.py.
+if(TARGET gran-sim)
+  set(vortex_e2e ${CMAKE_CURRENT_BINARY_DIR}/vortex_e2e)
+  add_test(NAME vortex_e2e_directory COMMAND ${CMAKE_COMMAND} -E make_directory ${vortex_e2e})
+  set_tests_properties(vortex_e2e_directory PROPERTIES FIXTURES_SETUP vortex_e2e_directory)
+  add_test(NAME vortex_e2e_white_noise
+    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution paper
+      --forcing white-noise --kick 0.63 --initial-temperature 1.05 --equilibrate 200
+      --frames 40 --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/white_noise.h5)
+  add_test(NAME vortex_e2e_elastic
+    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution elastic
+      --forcing none --initial-temperature 1.05 --equilibrate 100 --frames 40
+      --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/elastic.h5)
+  set_tests_properties(vortex_e2e_white_noise vortex_e2e_elastic PROPERTIES
+    FIXTURES_REQUIRED vortex_e2e_directory FIXTURES_SETUP vortex_e2e_runs TIMEOUT 120)
+  add_test(NAME vortex_e2e_analyze
+    COMMAND $<TARGET_FILE:gran-analyze> vortex ${vortex_e2e}/white_noise.h5
+      ${vortex_e2e}/elastic.h5 --lag 0 0.7 -o ${vortex_e2e}/vortex.h5)
+  set_tests_properties(vortex_e2e_analyze PROPERTIES FIXTURES_REQUIRED vortex_e2e_runs
+    FIXTURES_SETUP vortex_e2e_result)
+  add_test(NAME vortex_e2e_inelastic_vs_elastic
+    COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vortex_e2e.py ${vortex_e2e}/vortex.h5)
+  set_tests_properties(vortex_e2e_inelastic_vs_elastic PROPERTIES
+    FIXTURES_REQUIRED vortex_e2e_result PASS_REGULAR_EXPRESSION "vortex end-to-end: passed")
+endif()

@@ -12,7 +12,12 @@ N = 1762 with 1 sigma bins, so:
   40 frames of 1762 disks (0.006 in a 100-frame trial), so the ratio must stay below 0.04;
 - the inelastic ratio must be at least 5 times the elastic one (paper: 25);
 - the inelastic field must have its two counter-rotating vortices, one on each side:
-  upper centre at y > 0 with psi > 0, lower centre at y < 0 with psi < 0.
+  upper centre at y > 0 with psi > 0, lower centre at y < 0 with psi < 0;
+- the second lag (0.7 sigma/v0) of the elastic run, in mean collision times from the file's
+  collision counts, must match the Enskog rate at nu = 0.5, omega = 7.010 sqrt(T) with
+  T = 1.05 exactly (elastic and unforced: T stays at the initial value): 5.03 within 3 %
+  (about 5e5 collisions make the measured rate good to 0.2 %; 3 % allows for finite-N and
+  the elastic G being measured, not assumed).
 """
 import sys
 
@@ -22,6 +27,7 @@ import h5py
 def main(path):
     failures = []
     with h5py.File(path, "r") as f:
+        lag_collisions = f["/run1/summary/lag_collision_times"][1]
         wn = {k: f["/run0/summary"][k][0] for k in f["/run0/summary"]}
         el = {k: f["/run1/summary"][k][0] for k in f["/run1/summary"]}
     print(f"white noise: ratio {wn['ratio']:.4f} +- {wn['ratio_error']:.4f}, origin speed "
@@ -39,6 +45,10 @@ def main(path):
         failures.append("no counter-clockwise vortex above the particle")
     if not (wn["lower_vortex_y"] < 0 and wn["lower_vortex_stream_function"] < 0):
         failures.append("no clockwise vortex below the particle")
+    expected = 0.7 * 7.010 * 1.05 ** 0.5
+    print(f"elastic lag 0.7 sigma/v0 = {lag_collisions:.3f} collision times (Enskog {expected:.3f})")
+    if not abs(lag_collisions - expected) < 0.03 * expected:
+        failures.append(f"lag in collision times {lag_collisions:.3f}, expected {expected:.3f} +- 3 %")
     for failure in failures:
         print("FAIL:", failure)
     print("vortex end-to-end:", "failed" if failures else "passed")
