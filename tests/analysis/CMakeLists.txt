@@ -94,9 +94,6 @@ if(TARGET gran-sim)
       ${pressure_e2e}/cooling)
   set_tests_properties(pressure.e2e.cooling_check PROPERTIES FIXTURES_REQUIRED pressure_cooling_run)
 endif()
-include(GoogleTest)
-
-# Python checks (MDAnalysis, h5py) run with ${GRAN_PYTHON}, set at the top level.
 
 # corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement.
 foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
