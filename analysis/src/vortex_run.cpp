@@ -24,6 +24,12 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t default_frames = 100;
 
+std::string number(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
 struct OriginSelection {
   std::vector<std::size_t> indices;
   std::string text;  ///< as start:stop:step
@@ -87,13 +93,12 @@ std::vector<LagPlan> plan_lags(const VortexConfig& config, double interval,
   std::vector<LagPlan> plans;
   for (double tau : lags) {
     if (!(tau >= 0.0) || !std::isfinite(tau)) {
-      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
-                                  std::to_string(tau));
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " + number(tau));
     }
     LagPlan plan{tau, 0, 0.0};
     if (tau > 0.0) {
       if (!std::isfinite(interval)) {
-        throw std::invalid_argument(file + ": --lag " + std::to_string(tau) +
+        throw std::invalid_argument(file + ": --lag " + number(tau) +
                                     ": the file has a single frame");
       }
       plan.frames = static_cast<std::size_t>(std::llround(tau / interval));
@@ -324,7 +329,7 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
   std::vector<SummaryRow> rows;
   for (std::size_t k = 0; k < lags.size(); ++k) {
     if (fields[k].frame_sums().empty()) {
-      throw std::invalid_argument(path.string() + ": --lag " + std::to_string(lags[k].requested) +
+      throw std::invalid_argument(path.string() + ": --lag " + number(lags[k].requested) +
                                   ": no selected origin frame has a frame " +
                                   std::to_string(lags[k].frames) + " frames later (the file has " +
                                   std::to_string(reader.frame_count()) + " frames)");
@@ -367,8 +372,7 @@ formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summ
   if (config.frames) FrameRange::parse(*config.frames);
   for (double tau : config.lags) {
     if (!(tau >= 0.0) || !std::isfinite(tau)) {
-      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
-                                  std::to_string(tau));
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " + number(tau));
     }
   }
 
