@@ -17,7 +17,11 @@ N = 1762 with 1 sigma bins, so:
   collision counts, must match the Enskog rate at nu = 0.5, omega = 7.010 sqrt(T) with
   T = 1.05 exactly (elastic and unforced: T stays at the initial value): 5.03 within 3 %
   (about 5e5 collisions make the measured rate good to 0.2 %; 3 % allows for finite-N and
-  the elastic G being measured, not assumed).
+  the elastic G being measured, not assumed);
+- Alder-Wainwright (paper eq. 7): for elastic disks the structure appears only at t' > t. At
+  the 0.7 sigma/v0 (5 collision times) lag the elastic field's longest vector must be at least
+  3 times its equal-time (noise) value (trial run: 0.074 against 0.013, noise ~0.01) and carry
+  the same counter-rotating pair (psi > 0 above the particle).
 """
 import sys
 
@@ -28,6 +32,7 @@ def main(path):
     failures = []
     with h5py.File(path, "r") as f:
         lag_collisions = f["/run1/summary/lag_collision_times"][1]
+        lagged = {k: f["/run1/summary"][k][1] for k in f["/run1/summary"]}
         wn = {k: f["/run0/summary"][k][0] for k in f["/run0/summary"]}
         el = {k: f["/run1/summary"][k][0] for k in f["/run1/summary"]}
     print(f"white noise: ratio {wn['ratio']:.4f} +- {wn['ratio_error']:.4f}, origin speed "
@@ -49,6 +54,13 @@ def main(path):
     print(f"elastic lag 0.7 sigma/v0 = {lag_collisions:.3f} collision times (Enskog {expected:.3f})")
     if not abs(lag_collisions - expected) < 0.03 * expected:
         failures.append(f"lag in collision times {lag_collisions:.3f}, expected {expected:.3f} +- 3 %")
+    print(f"elastic at lag 0.7: longest {lagged['longest']:.4f} (equal time {el['longest']:.4f}), "
+          f"upper vortex ({lagged['upper_vortex_x']:.2f}, {lagged['upper_vortex_y']:.2f}) psi "
+          f"{lagged['upper_vortex_stream_function']:.4f}")
+    if not lagged["longest"] > 3 * el["longest"]:
+        failures.append("no Alder-Wainwright structure in the lagged elastic field")
+    if not (lagged["upper_vortex_y"] > 0 and lagged["upper_vortex_stream_function"] > 0):
+        failures.append("the lagged elastic field has no counter-clockwise vortex above the particle")
     for failure in failures:
         print("FAIL:", failure)
     print("vortex end-to-end:", "failed" if failures else "passed")
