@@ -9,8 +9,12 @@ second row with that region enlarged and rescaled (Fig. 5), boxed in the first r
 centres found by gran-analyze are marked. Optional colour underlay: vorticity or stream
 function.
 
-Usage: gran-plot vortex RESULT.h5... -o OUT.png [--run run0] [--lag 0] [--labels A B ...]
+Usage: gran-plot vortex RESULT.h5... -o OUT.png [--run run0 ...] [--lag 0] [--labels A B ...]
        [--closeup X0 X1 Y0 Y1] [--background none|vorticity|stream_function]
+
+Panels: one per (file, run). --run takes one group for every file or one per file; without
+--run, a single file contributes every run it holds (e.g. the four runs of Fig. 4 analysed by
+one `gran-analyze vortex` call) and several files their run0.
 """
 import argparse
 
@@ -24,7 +28,7 @@ def parse(argv):
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("results", nargs="+", help="gran-analyze vortex result files (.h5)")
     p.add_argument("-o", "--output", required=True, help="figure file: .png, .pdf or .svg")
-    p.add_argument("--run", default="run0", help="table group in each file (default run0)")
+    p.add_argument("--run", nargs="+", help="table group(s): one for all files or one per file")
     p.add_argument("--lag", type=int, default=0, help="lag table index: lag0, lag1, ... (default 0)")
     p.add_argument("--labels", nargs="+", help="panel titles, one per file (default: file names)")
     p.add_argument("--closeup", nargs=4, type=float, metavar=("X0", "X1", "Y0", "Y1"),
@@ -32,6 +36,21 @@ def parse(argv):
     p.add_argument("--background", choices=["none", "vorticity", "stream_function"],
                    default="none", help="colour map under the arrows (default none)")
     return p.parse_args(argv)
+
+
+def panel_runs(args):
+    """(file, run) per panel, or an exit code for a bad --run."""
+    if args.run is None:
+        if len(args.results) == 1:
+            with open_result(FIGURE, args.results[0], "vortex") as f:
+                runs = sorted((k for k in f if k.startswith("run")), key=lambda k: int(k[3:]))
+            return [(args.results[0], run) for run in runs]
+        return [(path, "run0") for path in args.results]
+    if len(args.run) == 1:
+        return [(path, args.run[0]) for path in args.results]
+    if len(args.run) != len(args.results):
+        return fail(FIGURE, f"--run: expected 1 or {len(args.results)} groups, found {len(args.run)}", 2)
+    return list(zip(args.results, args.run))
 
 
 def load(path, run, lag):
@@ -101,15 +120,19 @@ def main(argv):
     from matplotlib.patches import Rectangle
 
     args = parse(argv)
-    if args.labels and len(args.labels) != len(args.results):
-        return fail(FIGURE, f"--labels: expected {len(args.results)} labels, found {len(args.labels)}", 2)
     if args.closeup and (args.closeup[0] >= args.closeup[1] or args.closeup[2] >= args.closeup[3]):
         return fail(FIGURE, "--closeup: expected X0 < X1 and Y0 < Y1", 2)
-    panels = [load(path, args.run, args.lag) for path in args.results]
+    pairs = panel_runs(args)
+    if isinstance(pairs, int):
+        return pairs
+    panels = [load(path, run, args.lag) for path, run in pairs]
+    if args.labels and len(args.labels) != len(panels):
+        return fail(FIGURE, f"--labels: expected {len(panels)} labels, found {len(args.labels)}", 2)
     rows = 2 if args.closeup else 1
     cols = len(panels)
     fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 4.4 * rows), squeeze=False)
     longest_full = []
+    longest_zoom = []
     for k, (data, attrs, centres) in enumerate(panels):
         label = args.labels[k] if args.labels else str(attrs["source_file"]).split("/")[-1]
         longest = draw(axes[0][k], data, attrs, centres, None, args.background)
@@ -124,10 +147,12 @@ def main(argv):
             x0, x1, y0, y1 = args.closeup
             axes[0][k].add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, ec="tab:blue"))
             zoomed = draw(axes[1][k], data, attrs, centres, args.closeup, args.background)
+            longest_zoom.append(zoomed)
             axes[1][k].set_title(f"close-up: longest = {zoomed / origin:.3g} of origin", fontsize=10)
-    if args.closeup and len(longest_full) > 1 and min(longest_full) > 0:
-        fig.suptitle("longest vectors relative to the first panel: " +
-                     ", ".join(f"{v / longest_full[0]:.2g}" for v in longest_full), fontsize=9)
+    if args.closeup and len(longest_zoom) > 1 and min(longest_zoom) > 0:
+        # The paper's Fig. 5: the inelastic close-up's longest vector is 9x the elastic one.
+        fig.suptitle("close-up longest vectors relative to the first panel: " +
+                     ", ".join(f"{v / longest_zoom[0]:.2g}" for v in longest_zoom), fontsize=9)
     fig.tight_layout()
     fig.savefig(args.output, dpi=150)
     plt.close(fig)
