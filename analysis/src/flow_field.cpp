@@ -180,6 +180,40 @@ struct HotLoop {
   }
 };
 
+/// True if every one of `blocks` equal blocks of consecutive entries (as block_ratio cuts
+/// them) has a positive sum.
+bool every_block_has(std::span<const double> counts, std::size_t blocks) {
+  if (blocks < 2) return true;
+  const std::size_t length = counts.size() / blocks;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    double in_block = 0.0;
+    for (std::size_t f = k * length; f < (k + 1) * length; ++f) in_block += counts[f];
+    if (!(in_block > 0.0)) return false;
+  }
+  return true;
+}
+
+/// The longest off-origin vector of the eq. 6 field, its error and its ratio to the origin.
+void locate_longest(FlowFieldResult& r) {
+  r.longest = nan;
+  r.longest_error = nan;
+  for (std::size_t b = 0; b < r.grid.bins(); ++b) {
+    if (b == r.grid.origin_index()) continue;
+    const double length = std::hypot(r.u_x[b], r.u_y[b]);
+    if (std::isfinite(length) && !(length <= r.longest)) {
+      r.longest = length;
+      r.longest_index = b;
+    }
+  }
+  if (std::isfinite(r.longest) && r.longest > 0.0) {
+    const std::size_t b = r.longest_index;
+    r.longest_error = std::hypot(r.u_x[b] * r.u_x_error[b], r.u_y[b] * r.u_y_error[b]) / r.longest;
+  }
+  r.ratio = r.longest / r.origin.mean;
+  r.ratio_error =
+      std::abs(r.ratio) * std::hypot(r.longest_error / r.longest, r.origin.error / r.origin.mean);
+}
+
 void check_frame(const formats::Frame& frame, const char* which) {
   if (frame.velocity.size() != frame.size()) {
     throw std::invalid_argument(std::string("flow field: the ") + which +
@@ -403,15 +437,7 @@ FlowFieldResult FlowField::result(std::size_t error_blocks) const {
     r.mean_x[b] = found ? all.sum_x[b] / all.count[b] : nan;
     r.mean_y[b] = found ? all.sum_y[b] / all.count[b] : nan;
     // A block without any neighbour in this bin has no ratio: no error bar then.
-    bool every_block_found = found;
-    if (found && blocks >= 2) {
-      const std::size_t length = frames / blocks;
-      for (std::size_t k = 0; k < blocks && every_block_found; ++k) {
-        double in_block = 0.0;
-        for (std::size_t f = k * length; f < (k + 1) * length; ++f) in_block += series_n[f];
-        every_block_found = in_block > 0.0;
-      }
-    }
+    const bool every_block_found = found && every_block_has(series_n, blocks);
     r.mean_x_error[b] = every_block_found ? error_of(series_x, series_n) : nan;
     r.mean_y_error[b] = every_block_found ? error_of(series_y, series_n) : nan;
   }
@@ -430,23 +456,7 @@ FlowFieldResult FlowField::result(std::size_t error_blocks) const {
     r.origin_perpendicular = {nan, nan, blocks};
   }
 
-  r.longest = nan;
-  r.longest_error = nan;
-  for (std::size_t b = 0; b < n_bins; ++b) {
-    if (b == grid_.origin_index()) continue;
-    const double length = std::hypot(r.u_x[b], r.u_y[b]);
-    if (std::isfinite(length) && !(length <= r.longest)) {
-      r.longest = length;
-      r.longest_index = b;
-    }
-  }
-  if (std::isfinite(r.longest) && r.longest > 0.0) {
-    const std::size_t b = r.longest_index;
-    r.longest_error = std::hypot(r.u_x[b] * r.u_x_error[b], r.u_y[b] * r.u_y_error[b]) / r.longest;
-  }
-  r.ratio = r.longest / r.origin.mean;
-  r.ratio_error =
-      std::abs(r.ratio) * std::hypot(r.longest_error / r.longest, r.origin.error / r.origin.mean);
+  locate_longest(r);
   return r;
 }
 
