@@ -11,13 +11,16 @@ configure_file(src/trajectory_schema.cpp.in
 
 add_library(gran_formats
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
+  src/hdf5_attributes.cpp
   src/hdf5_io.cpp
   src/parameters_io.cpp
   src/result_writer.cpp
   src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp
+  src/trajectory_reader_layout.cpp
   src/trajectory_writer.cpp
+  src/trajectory_writer_layout.cpp
   src/validation.cpp
 )
 add_library(gran::formats ALIAS gran_formats)
