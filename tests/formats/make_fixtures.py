@@ -174,6 +174,40 @@ def scalar_time(out_dir, rng):
                 np.tile([3.0, 3.0], (F, 1)), pos, vel)
 
 
+def two_groups(out_dir, rng):
+    """Two particles groups: the first in name order has dimension 3, the second dimension 2;
+    the reader must prefer the 2D one."""
+    F, N = 2, 3
+    path = os.path.join(out_dir, "foreign_two_groups.h5md")
+    with h5py.File(path, "w") as f:
+        f.create_group("h5md").attrs["version"] = np.array([1, 1], dtype=np.int32)
+        for name, dim in (("a_solvent3d", 3), ("b_disks2d", 2)):
+            g = f.create_group(f"particles/{name}")
+            box = g.create_group("box")
+            box.attrs["dimension"] = dim
+            box.attrs["boundary"] = ["periodic"] * dim
+            box["edges"] = np.full(dim, 4.0)
+            element(g, "position", rng.uniform(0, 4.0, (F, N, dim)), np.arange(F), np.arange(F) * 1.0)
+
+
+def check_attributes(sample):
+    """Round trip of the attributes the C++ reader has no accessor for."""
+    with h5py.File(sample, "r") as f:
+        value = f["observables/kinetic_energy/value"]
+        assert value.attrs["gran_unit"] == "m v0^2", dict(value.attrs)
+        assert value.attrs["description"] == "total kinetic energy", dict(value.attrs)
+        assert "unit" not in value.attrs
+        assert list(f["h5md"].attrs["version"]) == [1, 1]
+        assert list(f["h5md/modules/gran"].attrs["version"]) == [1, 0]
+        assert f["particles/disks/box"].attrs["dimension"] == 2
+        assert list(f["particles/disks/box"].attrs["boundary"]) == ["periodic", "periodic"]
+        assert list(f["particles"]) == ["trajectory", "disks"]
+        assert f["particles/trajectory/position/value"].is_virtual
+        assert f["particles/disks/position/value"].compression == "gzip"
+        assert f["particles/disks/position/value"].shuffle
+        assert f["particles/disks/position/value"].chunks[0] == 1
+
+
 def bad_inputs(out_dir, sample):
     """Copies of the gran sample, each broken in one way."""
     def copy(name):
@@ -249,6 +283,8 @@ def main(argv):
     mdanalysis_written(out_dir, rng)
     quasi2d_fixed_matrix(out_dir, rng)
     scalar_time(out_dir, rng)
+    two_groups(out_dir, rng)
+    check_attributes(sample)
     bad_inputs(out_dir, sample)
 
     # h5dump and h5repack accept our files; MDAnalysis reads the view before and after.

@@ -108,6 +108,14 @@ TEST(ForeignFiles, FixedIntervalStepAndTime) {
   EXPECT_EQ(reader.read_frame(3).step, 5 + 3 * 10);
 }
 
+TEST(ForeignFiles, PrefersTheTwoDimensionalGroup) {
+  const TrajectoryReader reader(fixture("foreign_two_groups.h5md"));
+  EXPECT_EQ(reader.info().particles_group, "/particles/b_disks2d");
+  EXPECT_EQ(reader.info().file_dimension, 2);
+  EXPECT_FALSE(reader.info().has_velocity);
+  EXPECT_EQ(reader.read_frame(1).size(), 3U);
+}
+
 TEST(SchemaVersion, OlderAndNewerMinorAreAccepted) {
   EXPECT_EQ(TrajectoryReader(fixture("compat_older_schema.h5md")).info().schema_version, "0.9");
   EXPECT_EQ(TrajectoryReader(fixture("compat_newer_minor.h5md")).info().schema_version, "1.7");
