@@ -49,7 +49,7 @@ def main(argv):
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"numpy/scipy cKDTree: r_max = {r_max:.1f} sigma: {seconds:.3f} s/frame wall, "
           f"{cpu:.3f} s CPU, "
-          f"{npairs:.3g} pairs, {seconds / npairs * 1e9:.1f} ns/pair, peak RSS {peak:.0f} MiB")
+          f"{npairs:.3g} pairs, {cpu / npairs * 1e9:.1f} ns/pair (CPU), peak RSS {peak:.0f} MiB")
     print(f"numpy/scipy cKDTree: full box (r_max = L/2) extrapolated by pair count "
           f"({full_pairs:.3g} pairs): {cpu / npairs * full_pairs:.0f} s CPU/frame, "
           f"~{full_pairs * 16 / 2**30:.0f} GiB of pair indices (not run)")
