@@ -108,12 +108,14 @@ TEST(CorrFile, BadInputsGiveClearErrors) {
   config.inputs = {dir / "novel.h5"};
   std::string m = message([&] { run_corr(config, summary); });
   EXPECT_NE(m.find("FormatError: " + (dir / "novel.h5").string()), std::string::npos) << m;
-  EXPECT_NE(m.find("velocity"), std::string::npos) << m;
+  EXPECT_NE(m.find("/particles/disks/velocity"), std::string::npos) << m;
 
   config.inputs = {dir / "empty.h5"};
   m = message([&] { run_corr(config, summary); });
   EXPECT_NE(m.find("FormatError: " + (dir / "empty.h5").string()), std::string::npos) << m;
-  EXPECT_NE(m.find("found 0"), std::string::npos) << m;
+  EXPECT_NE(m.find("/particles/disks/position: expected at least one frame, found 0"),
+            std::string::npos)
+      << m;
 
   config.inputs = {dir / "good.h5"};
   config.frames = "2:10";

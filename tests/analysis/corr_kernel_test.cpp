@@ -139,7 +139,8 @@ TEST(CorrKernel, IndependentVelocitiesGiveZero) {
       EXPECT_NEAR(par[b], 0.0, tol) << to_string(method) << " bin " << b;
       EXPECT_NEAR(perp[b], 0.0, tol) << to_string(method) << " bin " << b;
     }
-    for (double t : corr.temperatures()) EXPECT_NEAR(t, 1.0, 0.06);  // 1 +- 5/sqrt(2N)
+    // Per frame T is the mean of N values |v|^2/2 ~ Exp(1): standard deviation 1/sqrt(N).
+    for (double t : corr.temperatures()) EXPECT_NEAR(t, 1.0, 5.0 / std::sqrt(double(n)));
   }
 }
 
