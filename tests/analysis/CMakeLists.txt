@@ -11,12 +11,13 @@ foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
 endforeach()
 
 # corr and collisions on synthetic trajectory files, through the drivers and the command line.
-foreach(name corr_file_test collisions_file_test)
+foreach(name corr_file_test collisions_file_test result_schema_test)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE gran::analysis ${HDF5_C_LIBRARIES} GTest::gtest_main
     gran::warnings gran::tuning)
   target_include_directories(${name} SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
-  target_compile_definitions(${name} PRIVATE GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>")
+  target_compile_definitions(${name} PRIVATE GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>"
+    GRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} gran-analyze)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
