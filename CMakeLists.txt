@@ -20,9 +20,15 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # gran-analyze snapshot (PNG/SVG/PDF)
 find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)
 # Debian's interpreter: it sees python3-mdanalysis, -h5py, -numpy and -matplotlib.
 set(GRAN_PYTHON /usr/bin/python3 CACHE FILEPATH "Python used by gran-plot and the Python tests")
+
+# All programs land in <build>/bin (gran-sim, gran-analyze, and links to the Python tools).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(formats)
 add_subdirectory(sim)

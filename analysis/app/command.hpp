@@ -19,7 +19,10 @@ enum ExitCode : int {
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
+void add_pressure_command(CLI::App& app);
 void add_corr_command(CLI::App& app);
 void add_collisions_command(CLI::App& app);
+void add_vortex_command(CLI::App& app);
+void add_snapshot_command(CLI::App& app);
 
 }  // namespace gran::analysis::app

@@ -20,8 +20,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   add_info_command(app);
   add_validate_command(app);
+  add_pressure_command(app);
   add_corr_command(app);
   add_collisions_command(app);
+  add_vortex_command(app);
+  add_snapshot_command(app);
 
   std::string subcommand = "gran-analyze";
   try {

@@ -1,7 +1,99 @@
 # Tests of gran::analysis.
-include(GoogleTest)
 
-# Python checks (MDAnalysis, h5py) run with ${GRAN_PYTHON}, set at the top level.
+# pressure (issue 6): kernel, fit and fit-range tests on synthetic data.
+add_executable(pressure_kernel_test pressure/pressure_kernel_test.cpp pressure/log_fit_test.cpp)
+target_link_libraries(pressure_kernel_test PRIVATE gran::analysis GTest::gtest_main
+  gran::warnings gran::tuning)
+gtest_discover_tests(pressure_kernel_test TEST_PREFIX "pressure.")
+
+# pressure: the file driver on trajectories written with formats::TrajectoryWriter.
+add_executable(pressure_file_test pressure/pressure_run_test.cpp)
+target_link_libraries(pressure_file_test PRIVATE gran::analysis gran::formats GTest::gtest_main
+  gran::warnings gran::tuning)
+gtest_discover_tests(pressure_file_test TEST_PREFIX "pressure.")
+
+# pressure on the command line: four synthetic runs with G = 1.3 - 0.04 log2(L/26.3) (1 %
+# scatter per interval), analysed and fitted, written as .h5 and .csv, checked against
+# data-schema/results/pressure.tsv, drawn by gran-plot; bad input gives the right exit codes.
+add_executable(write_pressure_trajectory pressure/write_pressure_trajectory.cpp)
+target_link_libraries(write_pressure_trajectory PRIVATE gran::formats gran::warnings gran::tuning)
+set(pressure_dir ${CMAKE_CURRENT_BINARY_DIR}/pressure_cli)
+file(MAKE_DIRECTORY ${pressure_dir})
+set(pressure_check ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pressure/check_pressure_result.py)
+set(pressure_runs)
+foreach(box 26.3 52.6 105.2 210.4)
+  add_test(NAME pressure.cli.trajectory_L${box}
+    COMMAND ${GRAN_PYTHON} -c
+      "import math, subprocess, sys; L = float(sys.argv[2]); subprocess.run([sys.argv[1], sys.argv[3], sys.argv[2], repr(1.3 - 0.04 * math.log2(L / 26.3)), str(int(L * 10))], check=True)"
+      $<TARGET_FILE:write_pressure_trajectory> ${box} ${pressure_dir}/L${box}.h5)
+  set_tests_properties(pressure.cli.trajectory_L${box} PROPERTIES
+    FIXTURES_SETUP pressure_cli_trajectories)
+  list(APPEND pressure_runs ${pressure_dir}/L${box}.h5)
+endforeach()
+add_test(NAME pressure.cli.analyze
+  COMMAND gran-analyze pressure ${pressure_runs} --fit --fit-range all --fit-range largest=3
+    -o ${pressure_dir}/pressure.h5)
+add_test(NAME pressure.cli.analyze_csv
+  COMMAND gran-analyze pressure ${pressure_runs} --skip 10 --fit -o ${pressure_dir}/pressure.csv)
+set_tests_properties(pressure.cli.analyze pressure.cli.analyze_csv PROPERTIES
+  FIXTURES_REQUIRED pressure_cli_trajectories FIXTURES_SETUP pressure_cli_results
+  PASS_REGULAR_EXPRESSION "fit 'all' \\(4 runs, L0 = 26.3\\).*paper \\(L0 = 52 sigma\\)")
+add_test(NAME pressure.cli.fit_check
+  COMMAND ${pressure_check} fit ${pressure_dir}/pressure.h5 1.3 -0.04)
+add_test(NAME pressure.cli.schema
+  COMMAND ${pressure_check} schema ${pressure_dir}/pressure.h5
+    ${PROJECT_SOURCE_DIR}/data-schema/results/pressure.tsv)
+add_test(NAME pressure.cli.errors
+  COMMAND ${pressure_check} cli $<TARGET_FILE:gran-analyze> ${pressure_dir}/L26.3.h5
+    ${pressure_dir}/errors)
+add_test(NAME pressure.cli.archived_schema
+  COMMAND ${pressure_check} archive $<TARGET_FILE:gran-analyze> ${pressure_dir}/L52.6.h5
+    ${pressure_dir}/archive)
+add_test(NAME pressure.plot
+  COMMAND ${pressure_check} plot ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot
+    ${pressure_dir}/pressure.h5 ${pressure_dir}/fig2.png)
+set_tests_properties(pressure.cli.fit_check pressure.cli.schema pressure.cli.errors
+  pressure.cli.archived_schema pressure.plot
+  PROPERTIES FIXTURES_REQUIRED "pressure_cli_trajectories;pressure_cli_results")
+
+# Foreign H5MD files (the LAMMPS and MDAnalysis layouts of tests/formats) lack the observables.
+set(pressure_foreign ${PROJECT_BINARY_DIR}/tests/formats/fixtures)
+add_test(NAME pressure.cli.foreign
+  COMMAND ${pressure_check} foreign $<TARGET_FILE:gran-analyze>
+    ${pressure_foreign}/foreign_lammps.h5md ${pressure_foreign}/foreign_mdanalysis.h5md)
+set_tests_properties(pressure.cli.foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures)
+
+# pressure end to end: an elastic run at nu = 0.5 must give Kolafa & Rottner's G = 1.55318.
+# N = 1024 (finite-size effects below 1e-3), 200 frames of 2 sigma/v0: about 1.4e6 collisions
+# at T = 1, so the error of G is about 1.3 / sqrt(1.4e6) = 0.1 % (the check needs < 0.5 %).
+if(TARGET gran-sim)
+  set(pressure_e2e ${CMAKE_CURRENT_BINARY_DIR}/pressure_e2e)
+  file(MAKE_DIRECTORY ${pressure_e2e})
+  add_test(NAME pressure.e2e.elastic_sim
+    COMMAND gran-sim --particles 1024 --packing 0.5 --restitution elastic --forcing none
+      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 --collision-log none --quiet
+      -o ${pressure_e2e}/elastic.h5)
+  set_tests_properties(pressure.e2e.elastic_sim PROPERTIES FIXTURES_SETUP pressure_elastic_run)
+  add_test(NAME pressure.e2e.elastic_analyze
+    COMMAND gran-analyze pressure ${pressure_e2e}/elastic.h5 -o ${pressure_e2e}/pressure.h5)
+  set_tests_properties(pressure.e2e.elastic_analyze PROPERTIES
+    FIXTURES_REQUIRED pressure_elastic_run FIXTURES_SETUP pressure_elastic_result)
+  add_test(NAME pressure.e2e.elastic_check
+    COMMAND ${pressure_check} elastic ${pressure_e2e}/pressure.h5)
+  set_tests_properties(pressure.e2e.elastic_check PROPERTIES
+    FIXTURES_REQUIRED "pressure_elastic_run;pressure_elastic_result")
+  # Undriven with the paper's e(u): a cooling gas. No steady state for the automatic detection;
+  # with --skip 0 the virial G and the cross-check G_u agree (every impulse is m (1+e) u / 2).
+  add_test(NAME pressure.e2e.cooling_sim
+    COMMAND gran-sim --particles 256 --packing 0.5 --restitution paper --forcing none
+      --frames 100 --frame-interval 1 --equilibrate 5 --seed 63 --collision-log none --quiet
+      -o ${pressure_e2e}/cooling.h5)
+  set_tests_properties(pressure.e2e.cooling_sim PROPERTIES FIXTURES_SETUP pressure_cooling_run)
+  add_test(NAME pressure.e2e.cooling_check
+    COMMAND ${pressure_check} cooling $<TARGET_FILE:gran-analyze> ${pressure_e2e}/cooling.h5
+      ${pressure_e2e}/cooling)
+  set_tests_properties(pressure.e2e.cooling_check PROPERTIES FIXTURES_REQUIRED pressure_cooling_run)
+endif()
 
 # corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement.
 foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
@@ -51,6 +143,67 @@ foreach(figure corr collisions)
       ${corr_smoke} ${figure} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
   set_tests_properties(${figure}_plot_smoke PROPERTIES FIXTURES_REQUIRED corr_smoke_${figure})
 endforeach()
+add_executable(test_flow_field test_flow_field.cpp)
+target_link_libraries(test_flow_field PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
+gtest_discover_tests(test_flow_field)
+
+add_executable(test_snapshot test_snapshot.cpp)
+target_link_libraries(test_snapshot PRIVATE gran::analysis PkgConfig::CAIRO GTest::gtest_main
+  gran::warnings gran::tuning)
+set(fontconfig_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
+gtest_discover_tests(test_snapshot PROPERTIES ENVIRONMENT "${fontconfig_lsan}")
+
+add_executable(test_vortex_run test_vortex_run.cpp)
+target_link_libraries(test_vortex_run PRIVATE gran::analysis GTest::gtest_main gran::warnings
+  gran::tuning)
+gtest_discover_tests(test_vortex_run DISCOVERY_TIMEOUT 30)
+
+# vortex and snapshot through the command line, the result schema and the figure, on a small
+# synthetic trajectory (random divergence-free flow plus noise; write_vortex_trajectory.cpp).
+add_executable(write_vortex_trajectory write_vortex_trajectory.cpp)
+target_link_libraries(write_vortex_trajectory PRIVATE gran::formats gran::warnings gran::tuning)
+set(vortex_smoke ${CMAKE_CURRENT_BINARY_DIR}/vortex_smoke)
+add_test(NAME vortex_smoke_trajectory
+  COMMAND $<TARGET_FILE:write_vortex_trajectory> ${vortex_smoke}/flow.h5 1500 50 12)
+set_tests_properties(vortex_smoke_trajectory PROPERTIES FIXTURES_SETUP vortex_smoke_file)
+add_test(NAME vortex_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 8 --bin 0.5
+    --lag 0 1 -o ${vortex_smoke}/vortex.h5)
+# The summary must report the origin speed and the ratio.
+set_tests_properties(vortex_smoke_analyze PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  FIXTURES_SETUP vortex_smoke_result
+  PASS_REGULAR_EXPRESSION "origin speed [0-9.]+ \\+- [0-9.e-]+ v0, longest off-origin vector .* ratio [0-9.]+")
+add_test(NAME vortex_smoke_csv
+  COMMAND $<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 5 -o
+    ${vortex_smoke}/vortex.csv)
+set_tests_properties(vortex_smoke_csv PROPERTIES FIXTURES_REQUIRED vortex_smoke_file)
+add_test(NAME vortex_result_schema
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vortex_schema.py
+    ${PROJECT_SOURCE_DIR}/data-schema/results/vortex.tsv ${vortex_smoke}/vortex.h5 1 2)
+set_tests_properties(vortex_result_schema PROPERTIES FIXTURES_REQUIRED vortex_smoke_result
+  PASS_REGULAR_EXPRESSION " 0 problems against ")
+# The figure (quiver panels, close-up, vorticity underlay): must exist and exceed 20 kB.
+add_test(NAME vortex_plot_smoke
+  COMMAND ${GRAN_PYTHON} -c
+    "import subprocess, os, sys; d = sys.argv[1]; out = os.path.join(d, 'vortex.png'); subprocess.run([sys.argv[2], 'vortex', os.path.join(d, 'vortex.h5'), os.path.join(d, 'vortex.h5'), '--labels', 'lag 0', 'copy', '--closeup', '0', '4', '0', '4', '--background', 'vorticity', '-o', out], check=True); sys.exit(0 if os.path.getsize(out) > 20000 else 1)"
+    ${vortex_smoke} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
+set_tests_properties(vortex_plot_smoke PROPERTIES FIXTURES_REQUIRED vortex_smoke_result)
+add_test(NAME snapshot_smoke
+  COMMAND $<TARGET_FILE:gran-analyze> snapshot ${vortex_smoke}/flow.h5 --frame 3 --color speed
+    -o ${vortex_smoke}/snapshot.svg)
+set_tests_properties(snapshot_smoke PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "frame 3 .*snapshot.svg" ENVIRONMENT "${fontconfig_lsan}")
+# Exit codes: bad data 3, bad usage 2, each with a message naming the problem.
+add_test(NAME vortex_cli_missing_file
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/none.h5 -o ${vortex_smoke}/x.h5; test $? -eq 3")
+add_test(NAME vortex_cli_bad_extent
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 30 -o ${vortex_smoke}/x.h5 2>&1; test $? -eq 2")
+set_tests_properties(vortex_cli_bad_extent PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "flow.h5: --extent 30")
+add_test(NAME snapshot_cli_bad_frame
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> snapshot ${vortex_smoke}/flow.h5 --frame 99 -o ${vortex_smoke}/x.png 2>&1; test $? -eq 2")
+set_tests_properties(snapshot_cli_bad_frame PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "flow.h5: --frame 99")
 
 # End to end on a real gran-sim run: elastic disks at nu = 0.5, N = 1000, 40 frames 2 sigma/v0
 # apart (about 14 collisions per particle between frames, so frames are independent), every
@@ -69,4 +222,30 @@ if(TARGET gran-sim)
   target_compile_definitions(corr_elastic_e2e_test PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
   gtest_discover_tests(corr_elastic_e2e_test DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED corr_elastic)
+# End to end with the real simulator (paper Fig. 4): white noise at T ~ 1.05 against elastic
+# disks, nu = 0.5, N = 1762, 40 frames each (a few seconds). Thresholds and their reasons are in
+# check_vortex_e2e.py.
+if(TARGET gran-sim)
+  set(vortex_e2e ${CMAKE_CURRENT_BINARY_DIR}/vortex_e2e)
+  add_test(NAME vortex_e2e_directory COMMAND ${CMAKE_COMMAND} -E make_directory ${vortex_e2e})
+  set_tests_properties(vortex_e2e_directory PROPERTIES FIXTURES_SETUP vortex_e2e_directory)
+  add_test(NAME vortex_e2e_white_noise
+    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution paper
+      --forcing white-noise --kick 0.63 --initial-temperature 1.05 --equilibrate 200
+      --frames 40 --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/white_noise.h5)
+  add_test(NAME vortex_e2e_elastic
+    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution elastic
+      --forcing none --initial-temperature 1.05 --equilibrate 100 --frames 40
+      --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/elastic.h5)
+  set_tests_properties(vortex_e2e_white_noise vortex_e2e_elastic PROPERTIES
+    FIXTURES_REQUIRED vortex_e2e_directory FIXTURES_SETUP vortex_e2e_runs TIMEOUT 120)
+  add_test(NAME vortex_e2e_analyze
+    COMMAND $<TARGET_FILE:gran-analyze> vortex ${vortex_e2e}/white_noise.h5
+      ${vortex_e2e}/elastic.h5 --lag 0 0.7 -o ${vortex_e2e}/vortex.h5)
+  set_tests_properties(vortex_e2e_analyze PROPERTIES FIXTURES_REQUIRED vortex_e2e_runs
+    FIXTURES_SETUP vortex_e2e_result)
+  add_test(NAME vortex_e2e_inelastic_vs_elastic
+    COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vortex_e2e.py ${vortex_e2e}/vortex.h5)
+  set_tests_properties(vortex_e2e_inelastic_vs_elastic PROPERTIES
+    FIXTURES_REQUIRED vortex_e2e_result PASS_REGULAR_EXPRESSION "vortex end-to-end: passed")
 endif()
