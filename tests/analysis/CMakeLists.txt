@@ -222,6 +222,8 @@ if(TARGET gran-sim)
   target_compile_definitions(corr_elastic_e2e_test PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
   gtest_discover_tests(corr_elastic_e2e_test DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED corr_elastic)
+endif()
+
 # End to end with the real simulator (paper Fig. 4): white noise at T ~ 1.05 against elastic
 # disks, nu = 0.5, N = 1762, 40 frames each (a few seconds). Thresholds and their reasons are in
 # check_vortex_e2e.py.
