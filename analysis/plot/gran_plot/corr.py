@@ -54,7 +54,10 @@ def main(argv):
         for ax, which in zip(axes, ("par", "perp")):
             y = c[which + suffix]
             err = c[which + suffix + "_error"]
-            keep = np.isfinite(y)
+            # Bins that hold less than one pair per frame on average are noise, not a
+            # correlation: e.g. the bin just below sigma, reached only by pairs caught in
+            # contact within a rounding error.
+            keep = np.isfinite(y) & (c["pairs"] >= 1.0)
             ax.errorbar(r[keep], y[keep], yerr=None if args.no_errors else np.where(
                 np.isfinite(err[keep]), err[keep], 0.0), marker=MARKERS[k % len(MARKERS)],
                 markersize=4, linestyle="-", linewidth=0.6, capsize=0, label=run["label"])
