@@ -113,7 +113,7 @@ template <class Motion>
 void Engine<Motion>::run_until(double t) {
   std::int64_t events = 0;
   const std::int64_t first = stats_.collisions;
-  while (calendar_.top().time <= t) {
+  while (calendar_.next_time() <= t) {
     process_next();
     if (progress_ && (++events & ((1 << 18) - 1)) == 0) progress_(stats_.collisions - first, now_);
   }
@@ -126,7 +126,7 @@ double Engine<Motion>::run_collisions(std::int64_t count) {
   const std::int64_t target = first + count;
   std::int64_t events = 0;
   while (stats_.collisions < target) {
-    if (!std::isfinite(calendar_.top().time)) {
+    if (!std::isfinite(calendar_.next_time())) {
       throw SimulationError("no further events: every particle is at rest");
     }
     process_next();
@@ -139,7 +139,7 @@ double Engine<Motion>::run_collisions(std::int64_t count) {
 
 template <class Motion>
 void Engine<Motion>::process_next() {
-  const EventCalendar::Entry& top = calendar_.top();
+  const EventCalendar::Entry top = calendar_.top();
   now_ = top.time;
   const std::int32_t i = top.index;
   const Event& ev = events_[static_cast<std::size_t>(i)];

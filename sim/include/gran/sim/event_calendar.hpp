@@ -1,9 +1,13 @@
 #pragma once
-// The event calendar: a complete binary tournament tree over the particles, one scheduled
-// event per particle. Each node holds the earliest (time, particle) of its subtree, so the
-// next event is the root and rescheduling one particle walks one leaf-to-root path, stopping
-// as soon as a node does not change. Nodes are 16 bytes and siblings adjacent, which keeps the
-// walk in few cache lines. Ties break towards the lower node (deterministic).
+// The event calendar: one scheduled event time per particle in an 8-ary min-tree. Level 0
+// holds the particles' times, each node above the minimum of its 8 children - one cache line
+// of 8 doubles, reduced with independent comparisons. Rescheduling a particle recomputes one
+// line per level and stops at the first level whose minimum does not change; the next event
+// is found by descending from the root to the leftmost child equal to its parent. For
+// N = 112768 that is 6 levels and about 9 bytes per particle (the whole calendar stays in L2),
+// against 17 levels and 32 bytes for the binary tournament tree of (time, index) nodes it
+// replaced (same speed measured at N = 1762 and 112768, 23 bytes per particle less). Ties go
+// to the lowest index (deterministic).
 
 #include <cstdint>
 #include <limits>
@@ -16,7 +20,6 @@ class EventCalendar {
   struct Entry {
     double time;         ///< sigma/v0 on the engine's local clock
     std::int32_t index;  ///< particle
-    std::int32_t pad;
   };
 
   explicit EventCalendar(std::size_t count = 0) { reset(count); }
@@ -24,44 +27,67 @@ class EventCalendar {
   /// All times +infinity.
   void reset(std::size_t count) {
     n_ = count;
-    nodes_.assign(2 * count, Entry{std::numeric_limits<double>::infinity(), 0, 0});
-    for (std::size_t i = 0; i < count; ++i) nodes_[count + i].index = static_cast<std::int32_t>(i);
-    rebuild();
+    offset_.clear();
+    std::size_t total = 0;
+    std::size_t size = count;
+    do {
+      const std::size_t padded = (size + arity - 1) / arity * arity;
+      offset_.push_back(total);
+      total += padded;
+      size = padded / arity;
+    } while (size > 1);
+    offset_.push_back(total);  // the root
+    total += 1;
+    time_.assign(total, infinity);
   }
 
-  /// Sets the leaf time of particle i without updating the tree (call rebuild() after a batch).
-  void set_unsorted(std::size_t i, double time) { nodes_[n_ + i].time = time; }
-
-  /// Recomputes every internal node, O(N).
-  void rebuild() {
-    for (std::size_t k = n_ - 1; k >= 1 && k < n_; --k) nodes_[k] = earlier(2 * k);
-  }
-
-  /// Reschedules particle i at `time`, O(log N).
+  /// Reschedules particle i at `time`, O(log_8 N).
   void update(std::size_t i, double time) {
-    std::size_t k = n_ + i;
-    nodes_[k].time = time;
-    while (k > 1) {
-      k >>= 1;
-      const Entry& best = earlier(2 * k);
-      if (nodes_[k].index == best.index && nodes_[k].time == best.time) break;
-      nodes_[k] = best;
+    double* t = time_.data();
+    t[i] = time;
+    const std::size_t levels = offset_.size() - 1;
+    for (std::size_t level = 0; level < levels; ++level) {
+      const double* group = t + offset_[level] + (i & ~(arity - 1));
+      const double a = group[0] < group[1] ? group[0] : group[1];
+      const double b = group[2] < group[3] ? group[2] : group[3];
+      const double c = group[4] < group[5] ? group[4] : group[5];
+      const double d = group[6] < group[7] ? group[6] : group[7];
+      const double ab = a < b ? a : b;
+      const double cd = c < d ? c : d;
+      const double m = ab < cd ? ab : cd;
+      i /= arity;
+      double& parent = t[offset_[level + 1] + i];
+      if (parent == m) return;
+      parent = m;
     }
   }
 
-  /// The earliest event (time, particle).
-  /// Precondition: at least one particle. (With one particle the root is its leaf.)
-  [[nodiscard]] const Entry& top() const { return nodes_[1]; }
-  [[nodiscard]] double time_of(std::size_t i) const { return nodes_[n_ + i].time; }
-  [[nodiscard]] std::size_t memory_bytes() const { return nodes_.capacity() * sizeof(Entry); }
+  /// The earliest event (time, particle): the leftmost leaf holding the root's time.
+  [[nodiscard]] Entry top() const {
+    const double* t = time_.data();
+    const double best = t[offset_.back()];
+    std::size_t i = 0;
+    for (std::size_t level = offset_.size() - 1; level-- > 0;) {
+      const double* group = t + offset_[level] + i * arity;
+      std::size_t k = 0;
+      while (k + 1 < arity && group[k] != best) ++k;
+      i = i * arity + k;
+    }
+    return {best, static_cast<std::int32_t>(i)};
+  }
+
+  /// The earliest time alone (the root), O(1).
+  [[nodiscard]] double next_time() const { return time_[offset_.back()]; }
+
+  [[nodiscard]] double time_of(std::size_t i) const { return time_[i]; }
+  [[nodiscard]] std::size_t memory_bytes() const { return time_.capacity() * sizeof(double); }
 
  private:
-  /// The earlier of siblings left = nodes_[k], right = nodes_[k + 1].
-  [[nodiscard]] const Entry& earlier(std::size_t left) const {
-    return nodes_[left + 1].time < nodes_[left].time ? nodes_[left + 1] : nodes_[left];
-  }
+  static constexpr std::size_t arity = 8;
+  static constexpr double infinity = std::numeric_limits<double>::infinity();
   std::size_t n_ = 0;
-  std::vector<Entry> nodes_;
+  std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root
+  std::vector<double> time_;
 };
 
 }  // namespace gran::sim
