@@ -35,6 +35,16 @@ target_sources(gran_sim PRIVATE
 )
 
 if(GRAN_BUILD_BENCHMARKS)
+  # Prints collisions/s, bytes/particle and output cost; `cmake --build --preset release
+  # --target sim-bench` runs it.
+  add_executable(gran-sim-bench bench/sim_bench.cpp)
+  target_link_libraries(gran-sim-bench PRIVATE gran::sim gran::warnings gran::tuning)
+  add_custom_target(sim-bench COMMAND gran-sim-bench USES_TERMINAL
+    COMMENT "gran-sim engine benchmark (nu = 0.5, N = 1762 .. 112768)")
+  # The three heat baths at N = 1762 and 112768 (issue 4); sim-bench runs it too.
   add_executable(gran-bench-forcing bench/forcing_bench.cpp)
   target_link_libraries(gran-bench-forcing PRIVATE gran::sim gran::warnings gran::tuning)
+  add_custom_target(forcing-bench COMMAND gran-bench-forcing USES_TERMINAL
+    COMMENT "heat-bath benchmark (white noise, Boltzmann, accelerated; nu = 0.5)")
+  add_dependencies(sim-bench forcing-bench)
 endif()
