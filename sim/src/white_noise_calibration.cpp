@@ -49,7 +49,9 @@ CalibrationRun white_noise_steady_temperature(const WhiteNoiseCalibrationConfig&
   return {kick, steady.mean, steady.error};
 }
 
-KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& config) {
+KickCalibration calibrate_white_noise_kick(
+    const WhiteNoiseCalibrationConfig& config,
+    const std::function<void(int, const CalibrationRun&)>& on_run) {
   if (config.particles < 4) {
     throw std::invalid_argument("--forcing white-noise: needs at least 4 particles");
   }
@@ -65,7 +67,12 @@ KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& co
   int run = 0;
   return calibrate_kick(
       config.target_temperature, config.tolerance, initial,
-      [&](double kick) { return white_noise_steady_temperature(config, kick, run++); },
+      [&](double kick) {
+        const CalibrationRun measured = white_noise_steady_temperature(config, kick, run);
+        if (on_run) on_run(run, measured);
+        ++run;
+        return measured;
+      },
       config.max_runs);
 }
 
@@ -83,16 +90,17 @@ ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t partic
   config.remove_drift = forcing.remove_drift;
   config.seed = seed;
   config.target_temperature = forcing.target_temperature;
-  const KickCalibration result = calibrate_white_noise_kick(config);
+  char line[200];
+  const auto report_run = [&](int run, const CalibrationRun& measured) {
+    if (!log) return;
+    std::snprintf(line, sizeof line,
+                  "calibration run %d: kick dv = %.6g, steady T = %.6g +- %.2g (target %.6g)",
+                  run + 1, measured.kick, measured.temperature, measured.error,
+                  config.target_temperature);
+    log(line);
+  };
+  const KickCalibration result = calibrate_white_noise_kick(config, report_run);
   if (log) {
-    char line[200];
-    for (std::size_t k = 0; k < result.runs.size(); ++k) {
-      const CalibrationRun& run = result.runs[k];
-      std::snprintf(line, sizeof line,
-                    "calibration run %zu: kick dv = %.6g, steady T = %.6g +- %.2g (target %.6g)",
-                    k + 1, run.kick, run.temperature, run.error, config.target_temperature);
-      log(line);
-    }
     std::snprintf(line, sizeof line, "%s: kick dv = %.6g (steady T %.6g, tolerance %.0f %%)",
                   result.converged ? "calibrated" : "calibration did not converge, using closest",
                   result.kick, result.temperature, 100.0 * config.tolerance);

@@ -39,9 +39,12 @@ struct WhiteNoiseCalibrationConfig {
   int max_runs = 6;
 };
 
-/// Runs the calibration. Throws std::invalid_argument for bad settings (naming the option) and
+/// Runs the calibration, calling `on_run` (if set) with each run's number (from 0) and result
+/// as it completes. Throws std::invalid_argument for bad settings (naming the option) and
 /// SimulationError if a run fails.
-KickCalibration calibrate_white_noise_kick(const WhiteNoiseCalibrationConfig& config);
+KickCalibration calibrate_white_noise_kick(
+    const WhiteNoiseCalibrationConfig& config,
+    const std::function<void(int, const CalibrationRun&)>& on_run = {});
 
 /// For `--forcing white-noise --target-temperature T` without --kick: calibrates dv for this
 /// system (N, L, restitution, drift removal, seed) with the default run sizes, reports each run
