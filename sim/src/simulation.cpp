@@ -250,7 +250,7 @@ RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
       resolve_white_noise_kick(config.forcing, static_cast<std::size_t>(size.particles), size.box,
                                Restitution(parse_restitution_model(config.restitution),
                                            config.epsilon, config.beta, config.v0),
-                               config.seed, control.message);
+                               config.seed, control.message, control.interrupt);
   const std::unique_ptr<Forcing> forcing = make_forcing(resolved.forcing);
   const driver::RunPlan plan = make_plan(resolved, *forcing);
   const RunSummary summary = dispatch(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -39,6 +40,9 @@ CalibrationRun white_noise_steady_temperature(const WhiteNoiseCalibrationConfig&
   SteadyStateDetector detector;
   const std::int64_t per_frame = std::max<std::int64_t>(1, config.measure * n / 2 / config.frames);
   for (int f = 0; f < config.frames; ++f) {
+    if (config.interrupt != nullptr && *config.interrupt != 0) {
+      return {kick, std::numeric_limits<double>::quiet_NaN(), 0.0};  // stops calibrate_kick
+    }
     engine.reset_tally();
     engine.run_collisions(per_frame);
     const IntervalTally& tally = engine.tally();
@@ -78,7 +82,8 @@ KickCalibration calibrate_white_noise_kick(
 
 ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t particles, double box,
                                        const Restitution& restitution, std::uint64_t seed,
-                                       const std::function<void(const std::string&)>& log) {
+                                       const std::function<void(const std::string&)>& log,
+                                       const volatile std::sig_atomic_t* interrupt) {
   if (forcing.model != "white-noise" || forcing.kick != 0.0 ||
       !(forcing.target_temperature > 0.0)) {
     return forcing;
@@ -90,9 +95,10 @@ ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t partic
   config.remove_drift = forcing.remove_drift;
   config.seed = seed;
   config.target_temperature = forcing.target_temperature;
+  config.interrupt = interrupt;
   char line[200];
   const auto report_run = [&](int run, const CalibrationRun& measured) {
-    if (!log) return;
+    if (!log || !(measured.temperature > 0.0)) return;
     std::snprintf(line, sizeof line,
                   "calibration run %d: kick dv = %.6g, steady T = %.6g +- %.2g (target %.6g)",
                   run + 1, measured.kick, measured.temperature, measured.error,
@@ -100,7 +106,7 @@ ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t partic
     log(line);
   };
   const KickCalibration result = calibrate_white_noise_kick(config, report_run);
-  if (log) {
+  if (log && !(interrupt != nullptr && *interrupt != 0)) {
     std::snprintf(line, sizeof line, "%s: kick dv = %.6g (steady T %.6g, tolerance %.0f %%)",
                   result.converged ? "calibrated" : "calibration did not converge, using closest",
                   result.kick, result.temperature, 100.0 * config.tolerance);

@@ -10,6 +10,7 @@
 // block error are the run's result. Run k draws its lattice and kicks from streams of the seed
 // mixed with k, so calibration never touches the production run's random numbers.
 
+#include <csignal>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -37,6 +38,9 @@ struct WhiteNoiseCalibrationConfig {
   std::int64_t measure = 800;      ///< collisions per particle measured, each run
   int frames = 30;                 ///< intervals the measurement is cut into
   int max_runs = 6;
+  /// Non-zero when a signal asked to stop: the current run ends at its next frame and the
+  /// calibration stops (the caller's run then notices the signal too).
+  const volatile std::sig_atomic_t* interrupt = nullptr;
 };
 
 /// Runs the calibration, calling `on_run` (if set) with each run's number (from 0) and result
@@ -54,7 +58,8 @@ KickCalibration calibrate_white_noise_kick(
 /// used and `log` says so.
 ForcingConfig resolve_white_noise_kick(ForcingConfig forcing, std::size_t particles, double box,
                                        const Restitution& restitution, std::uint64_t seed,
-                                       const std::function<void(const std::string&)>& log = {});
+                                       const std::function<void(const std::string&)>& log = {},
+                                       const volatile std::sig_atomic_t* interrupt = nullptr);
 
 /// One calibration run with kick dv (run number `run` selects its random streams).
 CalibrationRun white_noise_steady_temperature(const WhiteNoiseCalibrationConfig& config,
