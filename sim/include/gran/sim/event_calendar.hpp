@@ -9,6 +9,7 @@
 // replaced (same speed measured at N = 1762 and 112768, 23 bytes per particle less). Ties go
 // to the lowest index (deterministic).
 
+#include <bit>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -69,9 +70,9 @@ class EventCalendar {
     std::size_t i = 0;
     for (std::size_t level = offset_.size() - 1; level-- > 0;) {
       const double* group = t + offset_[level] + i * arity;
-      std::size_t k = 0;
-      while (k + 1 < arity && group[k] != best) ++k;
-      i = i * arity + k;
+      unsigned equal = 0;  // branch-free: which children hold the minimum
+      for (unsigned k = 0; k < arity; ++k) equal |= static_cast<unsigned>(group[k] == best) << k;
+      i = i * arity + static_cast<std::size_t>(std::countr_zero(equal | (1U << (arity - 1))));
     }
     return {best, static_cast<std::int32_t>(i)};
   }
