@@ -29,3 +29,32 @@ def open_result(figure, path, kind):
         f.close()
         raise SystemExit(fail(figure, f"{path}: /gran_result: expected kind '{kind}', found {found!r}"))
     return f
+
+
+FIGURE_EXTENSIONS = (".png", ".pdf", ".svg")
+
+
+def bad_figure_output(figure, output):
+    """The exit code for an -o that matplotlib is not asked to write here, else None."""
+    if output.lower().endswith(FIGURE_EXTENSIONS):
+        return None
+    return fail(figure, f"-o {output}: expected a .png, .pdf or .svg file", 2)
+
+
+def read_run_tables(figure, paths, kind, table, label):
+    """Every run<k>/<table> group of every `kind` result file, in file then run order.
+
+    Returns dicts with "label" (label(group attrs)) and "columns" (name -> array); runs
+    without the table are skipped."""
+    runs = []
+    for path in paths:
+        with open_result(figure, path, kind) as f:
+            for name in sorted(k for k in f.keys() if k != "gran_result"):
+                if table not in f[name]:
+                    continue
+                g = f[name][table]
+                runs.append({
+                    "label": label(g.attrs),
+                    "columns": {k: g[k][()] for k in g.keys()},
+                })
+    return runs

@@ -7,25 +7,9 @@ second panel for the normal approach speed u.
 """
 import argparse
 
-from ._common import fail, open_result
+from ._common import bad_figure_output, fail, read_run_tables
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
-
-
-def read_tables(paths):
-    runs = []
-    for path in paths:
-        f = open_result("collisions", path, "collisions")
-        with f:
-            for name in sorted(k for k in f.keys() if k != "gran_result"):
-                if "collisions" not in f[name]:
-                    continue
-                g = f[name]["collisions"]
-                runs.append({
-                    "label": f"L = {g.attrs['box_x']:.4g} σ, H = {g.attrs['hellinger_vc']:.3f}",
-                    "columns": {k: g[k][()] for k in g.keys()},
-                })
-    return runs
 
 
 def main(argv):
@@ -37,9 +21,11 @@ def main(argv):
                         help="add a panel for the approach speed u")
     parser.add_argument("--logy", action="store_true", help="logarithmic probability axis")
     args = parser.parse_args(argv)
-    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
-        return fail("collisions", f"-o {args.output}: expected .png, .pdf or .svg", 2)
-    runs = read_tables(args.results)
+    bad = bad_figure_output("collisions", args.output)
+    if bad is not None:
+        return bad
+    runs = read_run_tables("collisions", args.results, "collisions", "collisions",
+                           lambda a: f"L = {a['box_x']:.4g} σ, H = {a['hellinger_vc']:.3f}")
     if not runs:
         return fail("collisions", "no run<k>/collisions table in " + ", ".join(args.results))
 

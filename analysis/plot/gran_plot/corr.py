@@ -6,26 +6,9 @@ divided by T unless --raw.
 """
 import argparse
 
-from ._common import fail, open_result
+from ._common import bad_figure_output, fail, read_run_tables
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
-
-
-def read_tables(paths):
-    runs = []
-    for path in paths:
-        f = open_result("corr", path, "corr")
-        with f:
-            for name in sorted(k for k in f.keys() if k != "gran_result"):
-                if "correlation" not in f[name]:
-                    continue
-                g = f[name]["correlation"]
-                runs.append({
-                    "label": f"L = {g.attrs['box_x']:.4g} σ",
-                    "columns": {k: g[k][()] for k in g.keys()},
-                    "source": f"{path}:/{name}/correlation",
-                })
-    return runs
 
 
 def main(argv):
@@ -37,9 +20,11 @@ def main(argv):
     parser.add_argument("--logx", action="store_true", help="logarithmic r axis")
     parser.add_argument("--no-errors", action="store_true", help="omit the error bars")
     args = parser.parse_args(argv)
-    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
-        return fail("corr", f"-o {args.output}: expected .png, .pdf or .svg", 2)
-    runs = read_tables(args.results)
+    bad = bad_figure_output("corr", args.output)
+    if bad is not None:
+        return bad
+    runs = read_run_tables("corr", args.results, "corr", "correlation",
+                           lambda a: f"L = {a['box_x']:.4g} σ")
     if not runs:
         return fail("corr", "no run<k>/correlation table in " + ", ".join(args.results))
 

@@ -7,7 +7,7 @@ the elastic hard-disk value G = 1.55318 at nu = 0.5.
 """
 import argparse
 
-from gran_plot._common import fail, open_result
+from gran_plot._common import bad_figure_output, fail, open_result
 
 FIGURE = "pressure"
 ELASTIC_G = 1.55318
@@ -55,8 +55,9 @@ def main(argv):
                         help="also draw G_omega, the estimate from the collision rate (open symbols)")
     parser.add_argument("--title", default=None, help="figure title")
     args = parser.parse_args(argv)
-    if not args.output.lower().endswith((".png", ".pdf", ".svg")):
-        return fail(FIGURE, f"-o {args.output}: expected a .png, .pdf or .svg file", 2)
+    bad = bad_figure_output(FIGURE, args.output)
+    if bad is not None:
+        return bad
 
     import matplotlib.pyplot as plt
     import numpy as np

@@ -18,7 +18,7 @@ one `gran-analyze vortex` call) and several files their run0.
 """
 import argparse
 
-from gran_plot._common import fail, open_result
+from gran_plot._common import bad_figure_output, fail, open_result
 
 FIGURE = "vortex"
 
@@ -120,6 +120,9 @@ def main(argv):
     from matplotlib.patches import Rectangle
 
     args = parse(argv)
+    bad = bad_figure_output(FIGURE, args.output)
+    if bad is not None:
+        return bad
     if args.closeup and (args.closeup[0] >= args.closeup[1] or args.closeup[2] >= args.closeup[3]):
         return fail(FIGURE, "--closeup: expected X0 < X1 and Y0 < Y1", 2)
     pairs = panel_runs(args)
