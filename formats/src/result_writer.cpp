@@ -60,7 +60,15 @@ void check_tables(const std::filesystem::path& path, const ResultSet& results) {
 
 void write_hdf5(const std::filesystem::path& temporary, const std::filesystem::path& shown,
                 const ResultSet& results) {
-  Handle file = detail::create_file(temporary);
+  // create_file names the file it was given; the user should see -o, not the temporary name.
+  Handle file = [&] {
+    try {
+      return detail::create_file(temporary);
+    } catch (const FormatError&) {
+      throw FormatError(shown.string(), "/",
+                        "expected a writable location, found that the file cannot be created");
+    }
+  }();
   Handle root = detail::create_group(file.get(), "/gran_result");
   detail::write_string_attribute(root.get(), "kind", results.kind);
   detail::write_string_attribute(root.get(), "schema_version", schema_version());
