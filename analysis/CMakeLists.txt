@@ -14,6 +14,7 @@ add_library(gran_analysis
   src/velocity_correlation.cpp
   src/collision_distribution.cpp
   src/output_path.cpp
+  src/provenance.cpp
   src/corr_run.cpp
   src/collisions_run.cpp
   src/flow_field.cpp

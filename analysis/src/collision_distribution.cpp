@@ -2,20 +2,15 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 }  // namespace
 
@@ -39,18 +34,18 @@ CollisionDistribution::CollisionDistribution(const CollisionDistributionParams& 
     : params_(params) {
   if (!(params_.temperature > 0.0) || !std::isfinite(params_.temperature)) {
     throw std::invalid_argument("collisions: expected a positive temperature, found " +
-                                number(params_.temperature));
+                                detail::number_text(params_.temperature));
   }
   if (!(params_.bin_width > 0.0) || !std::isfinite(params_.bin_width)) {
     throw std::invalid_argument("--bin-width: expected a positive width, found " +
-                                number(params_.bin_width));
+                                detail::number_text(params_.bin_width));
   }
   if (!(params_.x_max > params_.bin_width) || !std::isfinite(params_.x_max) ||
       params_.x_max / params_.bin_width > 1e6) {
     throw std::invalid_argument(
         "--xmax: expected a value above the bin width and below 1e6 bins, "
         "found " +
-        number(params_.x_max));
+        detail::number_text(params_.x_max));
   }
   bins_ = static_cast<std::size_t>(std::ceil(params_.x_max / params_.bin_width - 1e-9));
 }

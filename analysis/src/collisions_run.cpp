@@ -13,12 +13,12 @@
 #include "gran/analysis/block_average.hpp"
 #include "gran/analysis/collision_distribution.hpp"
 #include "gran/analysis/output_path.hpp"
+#include "gran/analysis/provenance.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
-#include "gran/formats/version.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -195,19 +195,11 @@ void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
     throw std::invalid_argument("collisions: expected at least one FILE");
   }
   if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
-  check_output_extension(config.output);
+  check_output_path(config.output);
   CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
   formats::ResultSet results;
   results.kind = "collisions";
-  std::string inputs;
-  for (const auto& p : config.inputs) {
-    if (!inputs.empty()) inputs += ' ';
-    inputs += p.string();
-  }
-  results.provenance = {{"command_line", config.command_line},
-                        {"inputs", inputs},
-                        {"software_version", std::string(formats::software_version)},
-                        {"git_commit", std::string(formats::git_commit)}};
+  results.provenance = result_provenance(config.command_line, config.inputs);
   for (std::size_t k = 0; k < config.inputs.size(); ++k) {
     results.tables.push_back(analyse_file(config, config.inputs[k], k, summary));
   }

@@ -8,27 +8,21 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "gran/analysis/block_average.hpp"
 #include "gran/analysis/frame_range.hpp"
 #include "gran/analysis/output_path.hpp"
+#include "gran/analysis/provenance.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
-#include "gran/formats/version.hpp"
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 formats::ResultColumn column(std::string name, std::string unit, std::string meaning,
                              std::vector<double> values) {
@@ -80,7 +74,8 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
   const double r_max = config.r_max.value_or(half_box);
   if (r_max > half_box * (1.0 + 1e-12)) {
     throw std::invalid_argument("--rmax: expected at most half the box of " + file + ", " +
-                                number(half_box) + " sigma, found " + number(r_max));
+                                detail::number_text(half_box) + " sigma, found " +
+                                detail::number_text(r_max));
   }
 
   VelocityCorrelationParams params;
@@ -206,18 +201,10 @@ void run_corr(const CorrConfig& config, std::ostream& summary) {
   if (config.inputs.empty()) throw std::invalid_argument("corr: expected at least one FILE");
   if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
   FrameRange::parse(config.frames);  // a malformed --frames fails before any file is read
-  check_output_extension(config.output);
+  check_output_path(config.output);
   formats::ResultSet results;
   results.kind = "corr";
-  std::string inputs;
-  for (const auto& p : config.inputs) {
-    if (!inputs.empty()) inputs += ' ';
-    inputs += p.string();
-  }
-  results.provenance = {{"command_line", config.command_line},
-                        {"inputs", inputs},
-                        {"software_version", std::string(formats::software_version)},
-                        {"git_commit", std::string(formats::git_commit)}};
+  results.provenance = result_provenance(config.command_line, config.inputs);
   for (std::size_t k = 0; k < config.inputs.size(); ++k) {
     results.tables.push_back(analyse_file(config, config.inputs[k], k, summary));
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <variant>
 
+#include "gran/analysis/output_path.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
@@ -223,11 +224,7 @@ PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
     throw std::invalid_argument("--blocks: expected at least 2, found " +
                                 std::to_string(options.blocks));
   }
-  const auto extension = options.output.extension();
-  if (extension != ".h5" && extension != ".csv") {
-    throw std::invalid_argument("-o: expected a .h5 or .csv file, found '" +
-                                options.output.string() + "'");
-  }
+  check_output_path(options.output);
 
   PressureReport report;
   for (const auto& input : options.inputs) {

@@ -31,6 +31,10 @@ SnapshotImage run_snapshot(const SnapshotConfig& config, std::ostream& summary) 
     throw formats::FormatError(config.input.string(), info.particles_group + "/velocity",
                                "expected velocities to colour the disks by, found none");
   }
+  if (reader.frame_count() == 0) {
+    throw formats::FormatError(config.input.string(), info.particles_group + "/position",
+                               "expected at least one frame, found 0");
+  }
   const std::vector<std::size_t> index = [&] {
     try {
       return range.indices(reader.frame_count());

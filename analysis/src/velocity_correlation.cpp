@@ -3,17 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
+
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
-
-std::string number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 void add_into(CorrelationSums& into, const CorrelationSums& from, std::size_t first_bin,
               std::size_t end_bin) {
@@ -60,15 +55,17 @@ double default_grid_spacing(double dr) {
 VelocityCorrelation::VelocityCorrelation(const VelocityCorrelationParams& params)
     : params_(params) {
   if (!(params_.dr > 0.0) || !std::isfinite(params_.dr)) {
-    throw std::invalid_argument("--dr: expected a positive bin width, found " + number(params_.dr));
+    throw std::invalid_argument("--dr: expected a positive bin width, found " +
+                                detail::number_text(params_.dr));
   }
   if (!(params_.r_max > 0.0) || !std::isfinite(params_.r_max)) {
     throw std::invalid_argument("--rmax: expected a positive radius, found " +
-                                number(params_.r_max));
+                                detail::number_text(params_.r_max));
   }
   if (params_.r_max / params_.dr > 1e7) {
-    throw std::invalid_argument("--dr: " + number(params_.dr) + " makes more than 1e7 bins up to " +
-                                number(params_.r_max));
+    throw std::invalid_argument("--dr: " + detail::number_text(params_.dr) +
+                                " makes more than 1e7 bins up to " +
+                                detail::number_text(params_.r_max));
   }
   if (params_.grid_spacing < 0.0 || !std::isfinite(params_.grid_spacing)) {
     throw std::invalid_argument("correlation: grid spacing must be positive (or 0 for default)");
@@ -97,8 +94,9 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
   if (frame.size() < 2) throw std::invalid_argument("correlation: a frame needs two particles");
   const double half_box = 0.5 * std::min(frame.box.x(), frame.box.y());
   if (params_.r_max > half_box * (1.0 + 1e-12)) {
-    throw std::invalid_argument("--rmax: expected at most half the box, " + number(half_box) +
-                                " sigma, found " + number(params_.r_max));
+    throw std::invalid_argument("--rmax: expected at most half the box, " +
+                                detail::number_text(half_box) + " sigma, found " +
+                                detail::number_text(params_.r_max));
   }
 
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();

@@ -12,11 +12,13 @@
 
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/frame_range.hpp"
+#include "gran/analysis/output_path.hpp"
+#include "gran/analysis/provenance.hpp"
 #include "gran/analysis/vortex_structure.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_reader.hpp"
-#include "gran/formats/version.hpp"
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -24,20 +26,20 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t default_frames = 100;
 
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
 struct OriginSelection {
   std::vector<std::size_t> indices;
   std::string text;  ///< as start:stop:step
 };
 
-OriginSelection origin_frames(const VortexConfig& config, std::size_t frame_count) {
-  if (config.frames)
-    return {FrameRange::parse(*config.frames).indices(frame_count), *config.frames};
+OriginSelection origin_frames(const VortexConfig& config, std::size_t frame_count,
+                              const std::string& file) {
+  if (config.frames) {
+    try {
+      return {FrameRange::parse(*config.frames).indices(frame_count), *config.frames};
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(file + ": " + e.what());
+    }
+  }
   const std::size_t step =
       std::max<std::size_t>(1, (frame_count + default_frames - 1) / default_frames);
   const std::string text = "0:" + std::to_string(frame_count) + ":" + std::to_string(step);
@@ -93,12 +95,13 @@ std::vector<LagPlan> plan_lags(const VortexConfig& config, double interval,
   std::vector<LagPlan> plans;
   for (double tau : lags) {
     if (!(tau >= 0.0) || !std::isfinite(tau)) {
-      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " + number(tau));
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
+                                  detail::number_text(tau));
     }
     LagPlan plan{tau, 0, 0.0};
     if (tau > 0.0) {
       if (!std::isfinite(interval)) {
-        throw std::invalid_argument(file + ": --lag " + number(tau) +
+        throw std::invalid_argument(file + ": --lag " + detail::number_text(tau) +
                                     ": the file has a single frame");
       }
       plan.frames = static_cast<std::size_t>(std::llround(tau / interval));
@@ -284,12 +287,16 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
     throw formats::FormatError(path.string(), info.particles_group + "/velocity",
                                "expected velocities, found none");
   }
+  if (reader.frame_count() == 0) {
+    throw formats::FormatError(path.string(), info.particles_group + "/position",
+                               "expected at least one frame, found 0");
+  }
   const bool need_lags =
       std::any_of(config.lags.begin(), config.lags.end(), [](double tau) { return tau > 0.0; });
   const double interval = frame_interval(reader, need_lags);
   const double collision_time = mean_collision_time(reader);
   const std::vector<LagPlan> lags = plan_lags(config, interval, path.string());
-  const OriginSelection selection = origin_frames(config, reader.frame_count());
+  const OriginSelection selection = origin_frames(config, reader.frame_count(), path.string());
   const std::vector<std::size_t>& origins = selection.indices;
 
   const FlowFieldOptions options{config.extent, config.bin, !config.lab_frame, config.threads};
@@ -329,10 +336,10 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
   std::vector<SummaryRow> rows;
   for (std::size_t k = 0; k < lags.size(); ++k) {
     if (fields[k].frame_sums().empty()) {
-      throw std::invalid_argument(path.string() + ": --lag " + number(lags[k].requested) +
-                                  ": no selected origin frame has a frame " +
-                                  std::to_string(lags[k].frames) + " frames later (the file has " +
-                                  std::to_string(reader.frame_count()) + " frames)");
+      throw std::invalid_argument(
+          path.string() + ": --lag " + detail::number_text(lags[k].requested) +
+          ": no selected origin frame has a frame " + std::to_string(lags[k].frames) +
+          " frames later (the file has " + std::to_string(reader.frame_count()) + " frames)");
     }
     SummaryRow row;
     row.lag = lags[k];
@@ -372,21 +379,14 @@ formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summ
   if (config.frames) FrameRange::parse(*config.frames);
   for (double tau : config.lags) {
     if (!(tau >= 0.0) || !std::isfinite(tau)) {
-      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " + number(tau));
+      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
+                                  detail::number_text(tau));
     }
   }
 
   formats::ResultSet results;
   results.kind = "vortex";
-  results.provenance = {{"command_line", config.command_line},
-                        {"software_version", std::string(formats::software_version)},
-                        {"git_commit", std::string(formats::git_commit)}};
-  std::string inputs;
-  for (const auto& input : config.inputs) {
-    if (!inputs.empty()) inputs.push_back(' ');
-    inputs.append(input.string());
-  }
-  results.provenance["inputs"] = inputs;
+  results.provenance = result_provenance(config.command_line, config.inputs);
   for (std::size_t run = 0; run < config.inputs.size(); ++run) {
     analyse_file(config, run, results, summary);
   }
@@ -394,6 +394,7 @@ formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summ
 }
 
 void run_vortex(const VortexConfig& config, std::ostream& summary) {
+  check_output_path(config.output);  // before any file is read
   const formats::ResultSet results = compute_vortex(config, summary);
   formats::write_results(config.output, results);
   summary << "gran-analyze vortex: wrote " << config.output.string() << '\n';

@@ -204,6 +204,20 @@ add_test(NAME snapshot_cli_bad_frame
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> snapshot ${vortex_smoke}/flow.h5 --frame 99 -o ${vortex_smoke}/x.png 2>&1; test $? -eq 2")
 set_tests_properties(snapshot_cli_bad_frame PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
   PASS_REGULAR_EXPRESSION "flow.h5: --frame 99")
+add_test(NAME vortex_cli_frames_outside_file
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 5 --frames 5:2 -o ${vortex_smoke}/x.h5 2>&1; test $? -eq 2")
+set_tests_properties(vortex_cli_frames_outside_file PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "flow.h5: --frames 5:2")
+# A bad -o fails before any file is read: wrong extension, missing directory.
+add_test(NAME vortex_cli_bad_output_extension
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 5 -o ${vortex_smoke}/x.txt 2>&1; test $? -eq 2")
+set_tests_properties(vortex_cli_bad_output_extension PROPERTIES FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "-o: expected a file name ending in .h5 .*x.txt")
+add_test(NAME vortex_cli_missing_output_directory
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 5 -o ${vortex_smoke}/no_such_dir/x.h5 2>&1; test $? -eq 2")
+set_tests_properties(vortex_cli_missing_output_directory PROPERTIES
+  FIXTURES_REQUIRED vortex_smoke_file
+  PASS_REGULAR_EXPRESSION "no_such_dir/x.h5: expected an existing directory")
 
 # End to end on a real gran-sim run: elastic disks at nu = 0.5, N = 1000, 40 frames 2 sigma/v0
 # apart (about 14 collisions per particle between frames, so frames are independent), every

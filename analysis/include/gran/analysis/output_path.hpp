@@ -6,7 +6,8 @@
 namespace gran::analysis {
 
 /// Throws std::invalid_argument naming -o unless `path` ends in .h5 or .csv (what
-/// formats::write_results accepts).
-void check_output_extension(const std::filesystem::path& path);
+/// formats::write_results accepts) and its directory exists, so that a bad -o fails before
+/// any work rather than after it.
+void check_output_path(const std::filesystem::path& path);
 
 }  // namespace gran::analysis
