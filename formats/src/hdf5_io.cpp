@@ -215,14 +215,13 @@ std::size_t type_size_of(hid_t dataset) {
   return H5Tget_size(type.get());
 }
 
-std::string describe_type(hid_t dataset) {
-  Handle type = type_handle(H5Dget_type(dataset));
-  const std::size_t bits = 8 * H5Tget_size(type.get());
-  switch (H5Tget_class(type.get())) {
+std::string describe_datatype(hid_t type) {
+  const std::size_t bits = 8 * H5Tget_size(type);
+  switch (H5Tget_class(type)) {
     case H5T_FLOAT:
       return "float" + std::to_string(bits);
     case H5T_INTEGER:
-      return (H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
+      return (H5Tget_sign(type) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
     case H5T_STRING:
       return "string";
     case H5T_COMPOUND:
@@ -232,6 +231,11 @@ std::string describe_type(hid_t dataset) {
     default:
       return "another type";
   }
+}
+
+std::string describe_type(hid_t dataset) {
+  Handle type = type_handle(H5Dget_type(dataset));
+  return describe_datatype(type.get());
 }
 
 std::string describe_shape(const std::vector<hsize_t>& shape) {

@@ -46,7 +46,8 @@ std::vector<std::string> children(hid_t group);
 std::vector<hsize_t> shape_of(hid_t dataset);
 H5T_class_t type_class_of(hid_t dataset);
 std::size_t type_size_of(hid_t dataset);
-std::string describe_type(hid_t dataset);  ///< e.g. "float32", "int64", "string", "compound"
+std::string describe_datatype(hid_t type);  ///< e.g. "float32", "int64", "string", "compound"
+std::string describe_type(hid_t dataset);   ///< describe_datatype of the dataset's type
 std::string describe_shape(const std::vector<hsize_t>& shape);  ///< e.g. "[10][4][2]" or "scalar"
 
 /// Reads rows [first, first + count) along dimension 0 (all of the trailing dimensions),

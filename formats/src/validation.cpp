@@ -143,17 +143,7 @@ bool matches(const std::string& pattern, const std::string& path, bool free_form
 
 std::string describe_attribute_type(hid_t attr) {
   Handle type = detail::type_handle(H5Aget_type(attr));
-  const std::size_t bits = 8 * H5Tget_size(type.get());
-  switch (H5Tget_class(type.get())) {
-    case H5T_FLOAT:
-      return "float" + std::to_string(bits);
-    case H5T_INTEGER:
-      return (H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(bits);
-    case H5T_STRING:
-      return "string";
-    default:
-      return "another type";
-  }
+  return detail::describe_datatype(type.get());
 }
 
 std::vector<hsize_t> attribute_shape(hid_t attr) {
