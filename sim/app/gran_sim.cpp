@@ -1,6 +1,6 @@
 // gran-sim: event-driven simulation of inelastic hard disks. Thin: CLI11 -> SimConfig -> one
-// library call; main maps exceptions to exit codes (2 usage, 3 bad file, 1 other, 128 + signal
-// when stopped by SIGINT/SIGTERM after closing the file cleanly).
+// library call; main maps exceptions to exit codes (2 usage, 3 bad file, 1 other, 4 inelastic
+// collapse, 128 + signal when stopped by SIGINT/SIGTERM after closing the file cleanly).
 
 #include <unistd.h>
 
@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
       "frames at fixed time intervals, per-interval observables and a checkpoint per frame.\n"
       "Example: gran-sim --particles 1762 --packing 0.5 --restitution paper --forcing none \\\n"
       "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5"};
+  cli.footer(
+      "Exit codes: 0 done, 1 other error, 2 bad option, 3 bad file, 4 inelastic collapse (the\n"
+      "simulated time stopped advancing; the finished frames are kept), 128 + signal when\n"
+      "stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones are\n"
+      "kept; continue with --resume FILE).");
   cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   SimConfig config;
@@ -120,9 +125,25 @@ int main(int argc, char** argv) {
       summary = run_simulation(config, control);
     }
     if (control.progress) std::fputc('\n', stderr);
+    if (!summary.collapse.empty()) {
+      std::cerr << "gran-sim: error: " << summary.collapse << "; ";
+      if (summary.frames_written == 0) {
+        std::cerr << "no file was written\n";
+      } else {
+        std::cerr << summary.frames_written << " finished frames kept in "
+                  << (session.resume.empty() ? config.output.string() : session.resume) << '\n';
+      }
+      return 4;
+    }
     if (summary.interrupted_by != 0) {
-      std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by << " after "
-                << summary.frames_written << " frames; resume with --resume\n";
+      if (summary.frames_written == 0) {
+        std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by
+                  << " before frame 0 was written; no file was written\n";
+      } else {
+        std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by << " after "
+                  << summary.frames_written << " frames; continue with --resume "
+                  << (session.resume.empty() ? config.output.string() : session.resume) << '\n';
+      }
       return 128 + summary.interrupted_by;
     }
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -104,6 +105,83 @@ std::vector<std::uint64_t> make_checkpoint(const Engine<Motion>& engine, const R
   return words;
 }
 
+/// Thrown out of the engine's progress callback to abandon the frame in progress.
+struct FrameAbandoned {
+  int signal = 0;        ///< the interrupting signal, or 0
+  std::string collapse;  ///< non-empty: the inelastic-collapse message
+};
+
+inline std::string collapse_message(const RunPlan& plan, const std::string& where, double time,
+                                    std::int64_t events, double span) {
+  auto g = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return std::string(text);
+  };
+  const SimConfig& c = plan.config;
+  std::string restitution = "--restitution " + c.restitution;
+  if (c.restitution == "constant") {
+    restitution += " --epsilon " + g(c.epsilon);
+  } else if (c.restitution == "paper") {
+    restitution += " --epsilon " + g(c.epsilon) + " --beta " + g(c.beta) + " --v0 " + g(c.v0);
+  }
+  return "inelastic collapse " + where + g(time) + " sigma/v0: " + std::to_string(events) +
+         " events while the clock advanced by less than " + g(span) + " sigma/v0 (" + restitution +
+         "); the velocity-dependent e(u) of the paper (--restitution paper) removes collapse";
+}
+
+/// The in-frame checks, called from the engine's progress callback (every 2^18 events, see
+/// Engine::set_progress): a signal, and inelastic collapse (infinitely many collisions in
+/// finite time, e.g. a constant e well below 1 without forcing), which shows as a clock that
+/// stops advancing - with collisions piling up at one instant, or with rounding-level grazing
+/// contacts re-predicted forever. Criterion: more than min(4000 N, 4e8) events while the local
+/// clock advances by less than 1e-9 of the frame interval since the last point at which it had
+/// advanced by at least that much. A healthy gas needs ~2 K / (N w) for K collisions (w the
+/// per-particle collision rate) and has at most a few tens of events (crossings, stale
+/// predictions) per collision even when dilute: 4000 N events cover at least ~50 mean free
+/// times (4e8 events at N = 1e7 still ~1), so the criterion could fire only for a frame
+/// interval above ~1e9 mean free times, far beyond any real run; a collapse trips it within
+/// about a second.
+class CollapseWatch {
+ public:
+  static constexpr std::int64_t callback_events = std::int64_t{1} << 18;
+
+  /// `where` precedes the time in the message (for time since the start of equilibration).
+  explicit CollapseWatch(const RunPlan& plan, std::string where = "at t = ")
+      : plan_(&plan),
+        where_(std::move(where)),
+        span_(1e-9 * plan.config.frame_interval),
+        limit_events_(std::min<std::int64_t>(4000 * plan.size.particles, 400'000'000)) {}
+
+  void restart() {
+    anchor_time_ = 0.0;
+    calls_ = 0;
+  }
+
+  /// Throws FrameAbandoned on a signal or a collapse; `offset` + `t` is the run's time.
+  void check(const RunControl& control, double offset, double t) {
+    if (control.interrupt != nullptr && *control.interrupt != 0) {
+      throw FrameAbandoned{static_cast<int>(*control.interrupt), {}};
+    }
+    ++calls_;
+    if (t - anchor_time_ >= span_) {
+      anchor_time_ = t;
+      calls_ = 0;
+    } else if (calls_ * callback_events > limit_events_) {
+      throw FrameAbandoned{
+          0, collapse_message(*plan_, where_, offset + t, calls_ * callback_events, span_)};
+    }
+  }
+
+ private:
+  const RunPlan* plan_;
+  std::string where_;
+  double span_;
+  std::int64_t limit_events_;
+  double anchor_time_ = 0.0;
+  std::int64_t calls_ = 0;
+};
+
 /// Runs the frame loop; `setup` is the fresh or restored state, `first_frame` the index of the
 /// next frame to write (0 for a fresh run), `writer` already open.
 template <class Motion>
@@ -141,15 +219,27 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
     }
     control.progress(p);
   };
+  CollapseWatch watch(plan);
+  bool abandoned_frame = false;
   std::int64_t k = first_frame;
   for (;; ++k) {
     if (k > 0) {
-      const std::int64_t before = engine.statistics().collisions;
-      engine.set_progress([&, before](std::int64_t c, double t) {
+      watch.restart();
+      // The interrupt flag and the collapse criterion are checked in the engine's callback,
+      // so neither costs anything per event; leaving run_until by an exception abandons the
+      // frame in progress (the engine is discarded, the file keeps the finished frames).
+      engine.set_progress([&](std::int64_t c, double t) {
+        watch.check(control, static_cast<double>(k - 1) * dt, t);
         report(k, t, c);
-        (void)before;
       });
-      engine.run_until(dt);
+      try {
+        engine.run_until(dt);
+      } catch (const FrameAbandoned& abandoned) {
+        summary.interrupted_by = abandoned.signal;
+        summary.collapse = abandoned.collapse;
+        abandoned_frame = true;
+        break;
+      }
       collisions += engine.tally().collisions;
       auto log = engine.take_collision_log();
       const double offset = static_cast<double>(k - 1) * dt;
@@ -173,7 +263,8 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
     }
   }
   writer.close();
-  summary.frames_written = k + 1;
+  // Frame k is in the file unless it was abandoned.
+  summary.frames_written = abandoned_frame ? k : k + 1;
   summary.collisions = collisions;
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   summary.collisions_per_second =
@@ -208,9 +299,20 @@ RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
       std::llround(plan.config.equilibrate * static_cast<double>(n) / 2.0));
   const std::int64_t chunk = std::max<std::int64_t>(5 * static_cast<std::int64_t>(n), 1);
   const auto start = std::chrono::steady_clock::now();
+  CollapseWatch watch(plan, "while equilibrating at t = ");
+  double elapsed = 0.0;  // equilibration time before this chunk, sigma/v0
+  engine.set_progress([&](std::int64_t, double t) { watch.check(control, elapsed, t); });
   for (std::int64_t done = 0; done < total;) {
     const std::int64_t count = std::min(chunk, total - done);
-    engine.run_collisions(count);
+    watch.restart();
+    try {
+      elapsed += engine.run_collisions(count);
+    } catch (const FrameAbandoned& abandoned) {
+      RunSummary summary;
+      summary.interrupted_by = abandoned.signal;
+      summary.collapse = abandoned.collapse;
+      return summary;
+    }
     done += count;
     if (control.interrupt != nullptr && *control.interrupt != 0) {
       RunSummary summary;

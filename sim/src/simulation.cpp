@@ -73,7 +73,7 @@ RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
 
 void report_temperature(const RunSummary& summary, const std::filesystem::path& output,
                         const RunControl& control) {
-  if (!control.message || summary.interrupted_by != 0) return;
+  if (!control.message || summary.interrupted_by != 0 || !summary.collapse.empty()) return;
   const std::string line = temperature_report(output);
   if (!line.empty()) control.message(line);
 }

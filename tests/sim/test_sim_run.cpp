@@ -1,6 +1,7 @@
 // gran-sim end to end: determinism, bit-for-bit --resume (also of a SIGKILLed run), clean stop
 // on SIGTERM, and refusal of bad parameters before any work. Runs the real gran-sim binary.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -55,10 +56,14 @@ std::vector<std::string> with(std::vector<std::string> args, const std::vector<s
   return args;
 }
 
-/// Starts gran-sim in the background; returns its pid.
-pid_t spawn_gran_sim(const std::vector<std::string>& args) {
+/// Starts gran-sim in the background (stderr to `err` if given); returns its pid.
+pid_t spawn_gran_sim(const std::vector<std::string>& args, const std::filesystem::path& err = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (!err.empty()) {
+      const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0 || ::dup2(fd, STDERR_FILENO) < 0) ::_exit(126);
+    }
     std::vector<char*> argv;
     std::string exe = GRAN_SIM_EXE;
     argv.push_back(exe.data());
@@ -172,7 +177,7 @@ TEST(GranSim, KilledRunIsReadableAndResumable) {
   expect_same_trajectory(whole, killed);
 }
 
-TEST(GranSim, SigtermFinishesTheFrameAndExits143) {
+TEST(GranSim, SigtermClosesTheFileAndExits143) {
   test::TempDir dir;
   const auto file = dir / "term.h5";
   const pid_t pid =
@@ -186,6 +191,110 @@ TEST(GranSim, SigtermFinishesTheFrameAndExits143) {
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   EXPECT_TRUE(formats::validate_trajectory(file).empty());
   EXPECT_GE(formats::TrajectoryReader(file).frame_count(), 1U);
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Waits for `pid` at most `limit`; kills it (SIGKILL) if it is still running then, so a
+/// regression fails the test instead of hanging it. Returns the wait status and the time taken.
+std::pair<int, double> wait_at_most(pid_t pid, std::chrono::seconds limit) {
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() - start > limit) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return {status, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
+/// Every frame of `file` complete: N finite positions and velocities.
+void expect_complete_frames(const std::filesystem::path& file, std::size_t n) {
+  EXPECT_TRUE(formats::validate_trajectory(file).empty());
+  const formats::TrajectoryReader reader(file);
+  for (std::size_t f = 0; f < reader.frame_count(); ++f) {
+    const formats::Frame frame = reader.read_frame(f);
+    ASSERT_EQ(frame.position.size(), n) << "frame " << f;
+    ASSERT_EQ(frame.velocity.size(), n) << "frame " << f;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_TRUE(frame.position[i].allFinite() && frame.velocity[i].allFinite())
+          << "frame " << f << " particle " << i;
+    }
+  }
+}
+
+/// A gas that collapses inelastically: constant e = 0.3 without forcing.
+std::vector<std::string> collapse_args(const std::filesystem::path& file) {
+  return {"--particles",   "400", "--packing", "0.5",  "--restitution", "constant",
+          "--epsilon",     "0.3", "--forcing", "none", "--frames",      "1000",
+          "--equilibrate", "10",  "--seed",    "3",    "--quiet",       "-o",
+          file.string()};
+}
+
+TEST(GranSim, InelasticCollapseIsReportedWithExit4) {
+  test::TempDir dir;
+  const auto file = dir / "collapse.h5";
+  const pid_t pid = spawn_gran_sim(collapse_args(file), dir / "err");
+  ASSERT_GT(pid, 0);
+  // Detection takes min(1000 N, 1e8) = 4e5 collisions after the clock stalls: well under a
+  // second; 60 s only bounds a regression (before the fix this run never ended).
+  const auto [status, seconds] = wait_at_most(pid, std::chrono::seconds(60));
+  ASSERT_TRUE(WIFEXITED(status)) << "still running after " << seconds << " s";
+  const std::string err = read_text(dir / "err");
+  EXPECT_EQ(WEXITSTATUS(status), 4) << err;
+  EXPECT_LT(seconds, 20.0);
+  EXPECT_NE(err.find("inelastic collapse"), std::string::npos) << err;
+  EXPECT_NE(err.find("--restitution constant --epsilon 0.3"), std::string::npos) << err;
+  EXPECT_NE(err.find("--restitution paper"), std::string::npos) << err;
+  expect_complete_frames(file, 400);
+  const formats::TrajectoryReader reader(file);
+  EXPECT_GE(reader.frame_count(), 1U);
+  EXPECT_LT(reader.frame_count(), 1000U);
+}
+
+TEST(GranSim, SigtermInsideALongFrameStopsAtOnce) {
+  // Frame 1 would need 1e6 sigma/v0 (hours): only the in-frame check can stop this run.
+  test::TempDir dir;
+  const auto file = dir / "long.h5";
+  const pid_t pid =
+      spawn_gran_sim(with(run_args("1e6"), {"--frames", "3", "-o", file.string()}), dir / "err");
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const auto [status, seconds] = wait_at_most(pid, std::chrono::seconds(30));
+  ASSERT_TRUE(WIFEXITED(status)) << "still running " << seconds << " s after SIGTERM";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  // The check runs every 2^18 events (well under 0.1 s here); 2 s allows for a loaded machine.
+  EXPECT_LT(seconds, 2.0);
+  expect_complete_frames(file, 600);
+  EXPECT_EQ(formats::TrajectoryReader(file).frame_count(), 1U);  // frame 1 was discarded
+  EXPECT_NE(read_text(dir / "err").find("--resume " + file.string()), std::string::npos);
+}
+
+TEST(GranSim, SigtermBeforeFrameZeroSaysNoFileWasWritten) {
+  test::TempDir dir;
+  const auto file = dir / "never.h5";
+  // Equilibration for 1e9 collisions per particle: interrupted long before frame 0.
+  const pid_t pid =
+      spawn_gran_sim(with(run_args(), {"--equilibrate", "1e9", "-o", file.string()}), dir / "err");
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const auto [status, seconds] = wait_at_most(pid, std::chrono::seconds(30));
+  ASSERT_TRUE(WIFEXITED(status)) << "still running " << seconds << " s after SIGTERM";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_FALSE(std::filesystem::exists(file));
+  const std::string err = read_text(dir / "err");
+  EXPECT_NE(err.find("no file was written"), std::string::npos) << err;
+  EXPECT_EQ(err.find("--resume"), std::string::npos) << err;
 }
 
 TEST(GranSim, RefusesBadParametersBeforeAnyWork) {

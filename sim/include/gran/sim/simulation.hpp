@@ -80,7 +80,8 @@ struct Progress {
 };
 
 struct RunControl {
-  /// Non-zero when a signal asked to stop: the run finishes the current frame and returns.
+  /// Non-zero when a signal asked to stop: the run abandons the frame in progress (checked
+  /// every 2^18 engine events) and returns with the finished frames in the file.
   const volatile std::sig_atomic_t* interrupt = nullptr;
   /// Called about once a second of wall time (and never if empty).
   std::function<void(const Progress&)> progress;
@@ -95,7 +96,9 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double collisions_per_second = 0.0;  ///< over this call's recorded part
   int interrupted_by = 0;              ///< the signal number if stopped by one, else 0
-  std::size_t engine_bytes = 0;        ///< heap memory of the engine
+  std::string collapse;          ///< non-empty: stopped by inelastic collapse (the message); the
+                                 ///< frame in progress was discarded, the finished ones are kept
+  std::size_t engine_bytes = 0;  ///< heap memory of the engine
 };
 
 /// A fresh run of `config` into config.output.
