@@ -261,11 +261,15 @@ TEST(GranSim, InelasticCollapseIsReportedWithExit4) {
 }
 
 TEST(GranSim, SigtermInsideALongFrameStopsAtOnce) {
-  // Frame 1 would need 1e6 sigma/v0 (hours): only the in-frame check can stop this run.
+  // An elastic gas (its temperature stays 1) whose frame 1 needs 1e5 sigma/v0, i.e. about 1e9
+  // collisions (minutes): only the in-frame check can stop this run in time.
   test::TempDir dir;
   const auto file = dir / "long.h5";
   const pid_t pid =
-      spawn_gran_sim(with(run_args("1e6"), {"--frames", "3", "-o", file.string()}), dir / "err");
+      spawn_gran_sim({"--particles", "600", "--packing", "0.5", "--restitution", "elastic",
+                      "--forcing", "none", "--frame-interval", "1e5", "--equilibrate", "20",
+                      "--frames", "3", "--quiet", "-o", file.string()},
+                     dir / "err");
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::seconds(2));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
@@ -284,7 +288,9 @@ TEST(GranSim, SigtermBeforeFrameZeroSaysNoFileWasWritten) {
   const auto file = dir / "never.h5";
   // Equilibration for 1e9 collisions per particle: interrupted long before frame 0.
   const pid_t pid =
-      spawn_gran_sim(with(run_args(), {"--equilibrate", "1e9", "-o", file.string()}), dir / "err");
+      spawn_gran_sim({"--particles", "600", "--packing", "0.5", "--restitution", "paper",
+                      "--forcing", "none", "--equilibrate", "1e9", "--quiet", "-o", file.string()},
+                     dir / "err");
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::seconds(1));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
