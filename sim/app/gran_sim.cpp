@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
       "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5"};
   cli.footer(
       "Exit codes: 0 done, 1 other error, 2 bad option, 3 bad file, 4 inelastic collapse (the\n"
-      "simulated time stopped advancing; the finished frames are kept), 128 + signal when\n"
-      "stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones are\n"
-      "kept; continue with --resume FILE).");
+      "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
+      "when stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones\n"
+      "are kept; continue with --resume FILE).");
   cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   SimConfig config;
