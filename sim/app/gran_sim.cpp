@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       "sigma/v0, temperature in m v0^2 per degree of freedom. Writes an H5MD trajectory with\n"
       "frames at fixed time intervals, per-interval observables and a checkpoint per frame.\n"
       "Example: gran-sim --particles 1762 --packing 0.5 --restitution paper --forcing none \\\n"
-      "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5"};
+      "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5md"};
   cli.footer(
       "Exit codes: 0 done, 1 other error, 2 bad option, 3 bad file, 4 inelastic collapse (the\n"
       "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
