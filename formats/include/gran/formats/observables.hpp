@@ -33,8 +33,8 @@ inline constexpr Spec interval_sum_approach_speed{
     "interval_sum_approach_speed", "v0", "sum over collisions of the normal approach speed u"};
 inline constexpr Spec interval_sum_restitution_approach_speed{
     "interval_sum_restitution_approach_speed", "v0", "sum over collisions of e(u) * u"};
-inline constexpr Spec interval_sum_virial{
-    "interval_sum_virial", "m v0 sigma", "sum over collisions of sigma * |dp| (virial pressure)"};
+inline constexpr Spec interval_sum_virial{"interval_sum_virial", "m v0 sigma",
+                                          "sum over collisions of sigma * |dp| (virial pressure)"};
 inline constexpr Spec interval_sum_relative_speed_squared{
     "interval_sum_relative_speed_squared", "v0^2",
     "sum over collisions of |v_1 - v_2|^2 before the collision"};

@@ -11,22 +11,26 @@ inline constexpr std::string_view box = "box";                            ///< L
 inline constexpr std::string_view packing_fraction = "packing_fraction";  ///< nu, actual
 inline constexpr std::string_view diameter = "diameter";                  ///< sigma [sigma] = 1
 inline constexpr std::string_view mass = "mass";                          ///< m [m] = 1
-inline constexpr std::string_view restitution_model = "restitution/model";  ///< paper|constant|elastic
+inline constexpr std::string_view restitution_model =
+    "restitution/model";  ///< paper|constant|elastic
 inline constexpr std::string_view restitution_epsilon = "restitution/epsilon";  ///< e for u >= v0
 inline constexpr std::string_view restitution_beta = "restitution/beta";
 inline constexpr std::string_view restitution_v0 = "restitution/v0";  ///< [v0]
-inline constexpr std::string_view forcing_model = "forcing/model";  ///< none|white-noise|accelerated|boltzmann
-inline constexpr std::string_view forcing_kick = "forcing/kick";    ///< dv [v0]
-inline constexpr std::string_view forcing_acceleration = "forcing/acceleration";  ///< a [v0^2/sigma]
-inline constexpr std::string_view forcing_bath_temperature = "forcing/bath_temperature";  ///< [m v0^2]
+inline constexpr std::string_view forcing_model =
+    "forcing/model";  ///< none|white-noise|accelerated|boltzmann
+inline constexpr std::string_view forcing_kick = "forcing/kick";  ///< dv [v0]
+inline constexpr std::string_view forcing_acceleration =
+    "forcing/acceleration";  ///< a [v0^2/sigma]
+inline constexpr std::string_view forcing_bath_temperature =
+    "forcing/bath_temperature";                                                       ///< [m v0^2]
 inline constexpr std::string_view forcing_bath_particles = "forcing/bath_particles";  ///< K (int)
-inline constexpr std::string_view forcing_remove_drift = "forcing/remove_drift";  ///< 0|1 (int)
+inline constexpr std::string_view forcing_remove_drift = "forcing/remove_drift";      ///< 0|1 (int)
 /// --target-temperature T [m v0^2] the kick was calibrated for (absent if dv was given)
 inline constexpr std::string_view forcing_target_temperature = "forcing/target_temperature";
 inline constexpr std::string_view initial_temperature = "initial_temperature";  ///< T0 [m v0^2]
-inline constexpr std::string_view equilibrate = "equilibrate";  ///< collisions per particle
+inline constexpr std::string_view equilibrate = "equilibrate";        ///< collisions per particle
 inline constexpr std::string_view frame_interval = "frame_interval";  ///< [sigma/v0]
-inline constexpr std::string_view seed = "seed";  ///< int
+inline constexpr std::string_view seed = "seed";                      ///< int
 inline constexpr std::string_view collision_log_every = "collision_log/every";  ///< 0 = none
 inline constexpr std::string_view software_version = "software/version";
 inline constexpr std::string_view software_git_commit = "software/git_commit";

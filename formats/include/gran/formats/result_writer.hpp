@@ -31,7 +31,7 @@ struct ResultTable {
 };
 
 struct ResultSet {
-  std::string kind;  ///< analysis name: "corr", "collisions", "pressure", "vortex", ...
+  std::string kind;       ///< analysis name: "corr", "collisions", "pressure", "vortex", ...
   Parameters provenance;  ///< command line, inputs, software version
   std::vector<ResultTable> tables;
 };

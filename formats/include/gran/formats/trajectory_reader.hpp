@@ -18,21 +18,21 @@ namespace gran::formats {
 
 struct TrajectoryInfo {
   std::filesystem::path path;
-  std::string h5md_version;    ///< e.g. "1.1"
-  std::string schema_version;  ///< gran module version, empty for foreign files
-  std::string creator;         ///< creator name and version
-  std::string particles_group; ///< e.g. "/particles/disks"
-  int file_dimension = 2;      ///< 2, or 3 for quasi-2D files read with z dropped
+  std::string h5md_version;     ///< e.g. "1.1"
+  std::string schema_version;   ///< gran module version, empty for foreign files
+  std::string creator;          ///< creator name and version
+  std::string particles_group;  ///< e.g. "/particles/disks"
+  int file_dimension = 2;       ///< 2, or 3 for quasi-2D files read with z dropped
   std::size_t particle_count = 0;
   std::size_t frame_count = 0;
-  double first_time = 0.0;  ///< sigma / v0
-  double last_time = 0.0;   ///< sigma / v0
+  double first_time = 0.0;              ///< sigma / v0
+  double last_time = 0.0;               ///< sigma / v0
   Eigen::Vector2d first_box{0.0, 0.0};  ///< sigma
   bool box_is_constant = true;
   bool has_velocity = false;
   bool has_image = false;
-  double diameter = 1.0;  ///< sigma (1 when the file does not record it)
-  std::size_t collision_count = 0;  ///< rows in /events/collisions (0 if absent)
+  double diameter = 1.0;              ///< sigma (1 when the file does not record it)
+  std::size_t collision_count = 0;    ///< rows in /events/collisions (0 if absent)
   std::vector<std::string> warnings;  ///< e.g. quasi-2D conversion, float32 time
 };
 

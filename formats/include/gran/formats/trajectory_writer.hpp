@@ -33,7 +33,7 @@ struct TrajectoryHeader {
   std::string creator_name = "gran";
   std::string creator_version;  ///< software version and git commit
   std::string author_name = "gran user";
-  bool collision_log = false;  ///< create the extendible /events/collisions table
+  bool collision_log = false;        ///< create the extendible /events/collisions table
   std::size_t checkpoint_words = 0;  ///< width of the per-frame /checkpoint/state series
 };
 
