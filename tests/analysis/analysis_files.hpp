@@ -12,32 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "../common/temp_dir.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_writer.hpp"
 
 namespace gran::analysis::test {
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device device;
-    path_ = std::filesystem::temp_directory_path() /
-            ("gran-corr-test-" + std::to_string(device()) + std::to_string(device()));
-    std::filesystem::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  [[nodiscard]] std::filesystem::path operator/(const std::string& name) const {
-    return path_ / name;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using gran::test_support::TempDir;
 
 /// A header declaring every observable gran-sim writes, optionally with a collision log.
 inline formats::TrajectoryHeader header(std::size_t n, double box, bool collision_log) {

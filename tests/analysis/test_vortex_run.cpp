@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/temp_dir.hpp"
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/vortex_run.hpp"
 #include "gran/formats/error.hpp"
@@ -22,25 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() /
-            ("gran-vortex-test-" + std::to_string(device()) + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using gran::test_support::TempDir;
 
 constexpr std::size_t particles = 400;
 constexpr double box = 30.0;

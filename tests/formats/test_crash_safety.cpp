@@ -15,9 +15,9 @@
 #include <string>
 #include <thread>
 
+#include "../common/temp_dir.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "sample_trajectory.hpp"
-#include "temp_dir.hpp"
 
 extern char** environ;
 
@@ -123,7 +123,7 @@ void expect_frames_intact(const std::filesystem::path& path, std::size_t reporte
 }
 
 TEST(CrashSafety, KilledWriterLeavesEveryCompletedFrame) {
-  testing::TempDir dir;
+  test_support::TempDir dir;
   std::mt19937 rng(20261212);  // fixed seed: the kill moments are reproducible up to timing
   std::uniform_int_distribution<int> delay_ms(0, 150);
   // GRAN_CRASH_KILLS=500 turns this into the stress measurement quoted in data-schema/README.md.
@@ -143,7 +143,7 @@ TEST(CrashSafety, KilledWriterLeavesEveryCompletedFrame) {
 }
 
 TEST(CrashSafety, KilledFileCanBeReopenedAndKilledAgain) {
-  testing::TempDir dir;
+  test_support::TempDir dir;
   const auto path = dir / "resumed.h5md";
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> delay_ms(0, 100);

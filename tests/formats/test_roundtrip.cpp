@@ -7,20 +7,20 @@
 #include <fstream>
 #include <sstream>
 
+#include "../common/temp_dir.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/trajectory_writer.hpp"
 #include "gran/formats/validation.hpp"
 #include "sample_trajectory.hpp"
-#include "temp_dir.hpp"
 
 namespace gran::formats {
 namespace {
 
+using test_support::TempDir;
 using testing::sample_frame;
 using testing::sample_header;
-using testing::TempDir;
 
 constexpr std::size_t n = 7;
 constexpr double box = 12.5;

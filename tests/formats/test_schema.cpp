@@ -7,12 +7,12 @@
 #include <map>
 #include <sstream>
 
+#include "../common/temp_dir.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/trajectory_writer.hpp"
 #include "gran/formats/validation.hpp"
 #include "sample_trajectory.hpp"
-#include "temp_dir.hpp"
 
 namespace gran::formats {
 namespace {
@@ -69,7 +69,7 @@ TEST(Schema, ObservablesMatchObservablesHeader) {
 TEST(Schema, FreshFileMatchesTsvObjectForObject) {
   // validate_trajectory reports both a documented required object that is missing and an
   // object of the file that the TSV does not document, so an empty list means they agree.
-  testing::TempDir dir;
+  test_support::TempDir dir;
   const auto path = dir / "full.h5md";
   TrajectoryHeader header = testing::sample_header(4);
   header.observables.clear();
@@ -94,7 +94,7 @@ TEST(Schema, FreshFileMatchesTsvObjectForObject) {
 }
 
 TEST(Schema, ValidatorReportsUnreadableFileAtRoot) {
-  testing::TempDir dir;
+  test_support::TempDir dir;
   const auto problems = validate_trajectory(dir / "absent.h5md");
   ASSERT_EQ(problems.size(), 1U);
   EXPECT_EQ(problems[0].hdf5_path, "/");

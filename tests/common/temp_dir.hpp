@@ -1,19 +1,20 @@
 #pragma once
 // A fresh directory under the system temp dir, removed with everything in it at scope exit.
+// Shared by the tests of every part (tests/formats, tests/analysis).
 
 #include <filesystem>
 #include <random>
 #include <string>
 #include <system_error>
 
-namespace gran::formats::testing {
+namespace gran::test_support {
 
 class TempDir {
  public:
   TempDir() {
     std::random_device device;
     path_ = std::filesystem::temp_directory_path() /
-            ("gran-formats-test-" + std::to_string(device()) + std::to_string(device()));
+            ("gran-test-" + std::to_string(device()) + std::to_string(device()));
     std::filesystem::create_directories(path_);
   }
   TempDir(const TempDir&) = delete;
@@ -31,4 +32,4 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-}  // namespace gran::formats::testing
+}  // namespace gran::test_support
