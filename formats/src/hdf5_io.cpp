@@ -249,6 +249,34 @@ std::string describe_shape(const std::vector<hsize_t>& shape) {
   return text;
 }
 
+namespace {
+
+/// Rows [first, first + count) of a dataset of shape `dims` (all other axes whole): the file
+/// selection and a matching memory space, shared by read_rows and append_rows.
+struct RowSelection {
+  Handle file;
+  Handle memory;
+};
+
+RowSelection select_rows(hid_t dataset, const std::vector<hsize_t>& dims, hsize_t first,
+                         hsize_t count) {
+  std::vector<hsize_t> start(dims.size(), 0);
+  std::vector<hsize_t> block = dims;
+  start[0] = first;
+  block[0] = count;
+  Handle file_space = space_handle(H5Dget_space(dataset));
+  if (H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
+                          nullptr) < 0) {
+    fail(dataset, "expected rows " + std::to_string(first) + ".." +
+                      std::to_string(first + count - 1) + " to be selectable, found HDF5 refused");
+  }
+  Handle mem_space =
+      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
+  return {std::move(file_space), std::move(mem_space)};
+}
+
+}  // namespace
+
 void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void* buffer) {
   if (count == 0) return;
   const std::vector<hsize_t> dims = shape_of(dataset);
@@ -256,16 +284,8 @@ void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void*
     fail(dataset, "expected at least " + std::to_string(first + count) + " rows, found " +
                       (dims.empty() ? std::string("a scalar") : std::to_string(dims[0])));
   }
-  std::vector<hsize_t> start(dims.size(), 0);
-  std::vector<hsize_t> block = dims;
-  start[0] = first;
-  block[0] = count;
-  Handle file_space = space_handle(H5Dget_space(dataset));
-  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
-                      nullptr);
-  Handle mem_space =
-      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
-  if (H5Dread(dataset, memtype, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer) < 0) {
+  const RowSelection rows = select_rows(dataset, dims, first, count);
+  if (H5Dread(dataset, memtype, rows.memory.get(), rows.file.get(), H5P_DEFAULT, buffer) < 0) {
     fail(dataset, "expected readable rows " + std::to_string(first) + ".." +
                       std::to_string(first + count - 1) +
                       ", found data HDF5 cannot read or convert (damaged file or wrong type)");
@@ -428,16 +448,8 @@ void append_rows(hid_t dataset, hid_t memtype, const void* buffer, hsize_t count
   if (H5Dset_extent(dataset, dims.data()) < 0) {
     fail(dataset, "expected an extendible dataset, found that its extent cannot change");
   }
-  std::vector<hsize_t> start(dims.size(), 0);
-  std::vector<hsize_t> block = dims;
-  start[0] = first;
-  block[0] = count;
-  Handle file_space = space_handle(H5Dget_space(dataset));
-  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, block.data(),
-                      nullptr);
-  Handle mem_space =
-      space_handle(H5Screate_simple(static_cast<int>(block.size()), block.data(), nullptr));
-  if (H5Dwrite(dataset, memtype, mem_space.get(), file_space.get(), H5P_DEFAULT, buffer) < 0) {
+  const RowSelection rows = select_rows(dataset, dims, first, count);
+  if (H5Dwrite(dataset, memtype, rows.memory.get(), rows.file.get(), H5P_DEFAULT, buffer) < 0) {
     fail(dataset, "expected to write rows, found that HDF5 refused (disk full or file closed?)");
   }
 }
