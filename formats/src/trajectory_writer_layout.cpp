@@ -113,6 +113,16 @@ void create_primary(hid_t file, const TrajectoryHeader& header) {
   }
 }
 
+/// Creates the float64 virtual dataset `target` (intermediate groups too) whose mappings are
+/// already set in `dcpl`.
+static void create_virtual_dataset(hid_t file, const std::string& target, hid_t space, hid_t dcpl) {
+  Handle lcpl = detail::plist_handle(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle dataset = detail::dataset_handle(
+      H5Dcreate2(file, target.c_str(), H5T_IEEE_F64LE, space, lcpl.get(), dcpl, H5P_DEFAULT));
+  if (!dataset) detail::fail(file, target, "expected to create a virtual dataset, found refusal");
+}
+
 /// A 3D virtual dataset [F][n][3] over a 2D source [F][n][2]; z stays at the fill value 0.
 static void create_vector_view(hid_t file, const std::string& target, const std::string& source,
                                hsize_t n) {
@@ -135,11 +145,7 @@ static void create_vector_view(hid_t file, const std::string& target, const std:
     H5Sselect_hyperslab(sspace.get(), H5S_SELECT_SET, start, stride, count, block);
     H5Pset_virtual(dcpl.get(), vspace.get(), ".", source.c_str(), sspace.get());
   }
-  Handle lcpl = detail::plist_handle(H5Pcreate(H5P_LINK_CREATE));
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle dataset = detail::dataset_handle(H5Dcreate2(
-      file, target.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
-  if (!dataset) detail::fail(file, target, "expected to create a virtual dataset, found refusal");
+  create_virtual_dataset(file, target, space.get(), dcpl.get());
 }
 
 /// [F][3][3] = diag(Lx, Ly, Lx) over the primary edges [F][2]. Lz only has to be positive for
@@ -167,11 +173,7 @@ static void create_box_view(hid_t file, const std::string& target, const std::st
     H5Sselect_hyperslab(sspace.get(), H5S_SELECT_SET, sstart, sone, scount, sone);
     H5Pset_virtual(dcpl.get(), vspace.get(), ".", source.c_str(), sspace.get());
   }
-  Handle lcpl = detail::plist_handle(H5Pcreate(H5P_LINK_CREATE));
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  Handle dataset = detail::dataset_handle(H5Dcreate2(
-      file, target.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
-  if (!dataset) detail::fail(file, target, "expected to create a virtual dataset, found refusal");
+  create_virtual_dataset(file, target, space.get(), dcpl.get());
 }
 
 /// Fills /particles/trajectory (created, with its box attributes, before the primary group): the
