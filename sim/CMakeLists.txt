@@ -15,6 +15,9 @@ target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(gran_sim
   PUBLIC gran::formats Eigen3::Eigen
   PRIVATE gran::warnings gran::tuning)
+# sqrt without the errno call path, so the engine's contact-time scan stays branch-free (the
+# engine never reads errno; results are unchanged: sqrt is correctly rounded either way).
+set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_executable(gran-sim app/gran_sim.cpp)
 target_link_libraries(gran-sim PRIVATE gran::sim CLI11::CLI11 gran::warnings gran::tuning)

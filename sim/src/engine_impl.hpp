@@ -310,6 +310,61 @@ template <class Motion>
 }
 
 template <class Motion>
+void Engine<Motion>::scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
+                                std::int32_t& partner) const {
+  // Straight flights, cells of capacity 4: all four member slots of every cell are copied and
+  // the count advanced, so there is one loop over the candidates instead of a short loop of
+  // unpredictable length per cell, and the contact time is computed without branches (a
+  // receding pair, a miss and particle i itself come out as +infinity). Same root and same
+  // candidate order as scan_cell, so the same event.
+  constexpr int capacity = 4;
+  std::int32_t index[9 * capacity];
+  std::uint8_t image[9 * capacity];
+  int n = 0;
+  for (int c = 0; c < count; ++c) {
+    const std::int32_t* members = grid_.members(cells[c].cell);
+    for (int k = 0; k < capacity; ++k) {
+      index[n + k] = members[k];
+      image[n + k] = static_cast<std::uint8_t>(c);
+    }
+    n += grid_.count(cells[c].cell);
+  }
+  // Pass 1, cheap and branch-free: which candidates approach and meet (about one in four);
+  // their numbers are packed to the front. Pass 2 takes the square root and the division
+  // for those alone.
+  const Particle& a = hot_[static_cast<std::size_t>(i)];
+  double gap[9 * capacity], approach[9 * capacity], discriminant[9 * capacity];
+  int hits = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::int32_t j = index[k];
+    const Particle& b = hot_[static_cast<std::size_t>(j)];
+    const ScanCell& cell = cells[image[k]];
+    const double dx = Motion::x_at(b, now_) - cell.x;
+    const double dy = Motion::y_at(b, now_) - cell.y;
+    const double dvx = b.vx - a.vx;
+    const double dvy = b.vy - a.vy;
+    const double u = dx * dvx + dy * dvy;
+    const double c = dx * dx + dy * dy - 1.0;  // sigma = 1
+    const double d = u * u - (dvx * dvx + dvy * dvy) * c;
+    index[hits] = j;
+    gap[hits] = c;
+    approach[hits] = u;
+    discriminant[hits] = d;
+    hits += static_cast<int>(u < 0.0) & static_cast<int>(d > 0.0);
+  }
+  double local_best = best;
+  std::int32_t local_partner = partner;
+  for (int k = 0; k < hits; ++k) {
+    const double root = gap[k] / (-approach[k] + std::sqrt(discriminant[k]));
+    const double t = root > 0.0 ? root : 0.0;
+    local_partner = t < local_best ? index[k] : local_partner;
+    local_best = t < local_best ? t : local_best;
+  }
+  best = local_best;
+  partner = local_partner;
+}
+
+template <class Motion>
 void Engine<Motion>::predict(std::int32_t i) {
   Particle& a = hot_[static_cast<std::size_t>(i)];
   Motion::advance(a, now_);
@@ -320,11 +375,23 @@ void Engine<Motion>::predict(std::int32_t i) {
   const int cy = engine_detail::cell_y(a.cell);
   double best = infinite_time;
   std::int32_t partner = -1;
-  for (int ky = 0; ky < 3; ++ky) {
-    const int row = grid_.neighbour(cy, ky);
-    const double sy = grid_.shift(cy, ky);
-    for (int kx = 0; kx < 3; ++kx) {
-      scan_cell(i, grid_.neighbour(cx, kx), row, grid_.shift(cx, kx), sy, best, partner, horizon);
+  if (batched_scan()) {
+    const int m = grid_.cells_per_side();
+    ScanCell cells[9];
+    for (int ky = 0; ky < 3; ++ky) {
+      for (int kx = 0; kx < 3; ++kx) {
+        cells[3 * ky + kx] = {grid_.neighbour(cy, ky) * m + grid_.neighbour(cx, kx),
+                              a.x - grid_.shift(cx, kx), a.y - grid_.shift(cy, ky)};
+      }
+    }
+    scan_batch(i, cells, 9, best, partner);
+  } else {
+    for (int ky = 0; ky < 3; ++ky) {
+      const int row = grid_.neighbour(cy, ky);
+      const double sy = grid_.shift(cy, ky);
+      for (int kx = 0; kx < 3; ++kx) {
+        scan_cell(i, grid_.neighbour(cx, kx), row, grid_.shift(cx, kx), sy, best, partner, horizon);
+      }
     }
   }
   ev.partner = partner;
@@ -343,7 +410,17 @@ void Engine<Motion>::predict_after_crossing(std::int32_t i, int axis, int direct
   const int k_new = direction > 0 ? 2 : 0;  // the newly adjacent column or row
   double best = ev.t_collision - now_;
   std::int32_t partner = -1;
-  if (axis == 0) {
+  if (batched_scan()) {
+    const int m = grid_.cells_per_side();
+    ScanCell cells[3];
+    for (int k = 0; k < 3; ++k) {
+      const int kx = axis == 0 ? k_new : k;
+      const int ky = axis == 0 ? k : k_new;
+      cells[k] = {grid_.neighbour(cy, ky) * m + grid_.neighbour(cx, kx), a.x - grid_.shift(cx, kx),
+                  a.y - grid_.shift(cy, ky)};
+    }
+    scan_batch(i, cells, 3, best, partner);
+  } else if (axis == 0) {
     const int column = grid_.neighbour(cx, k_new);
     const double sx = grid_.shift(cx, k_new);
     for (int ky = 0; ky < 3; ++ky) {

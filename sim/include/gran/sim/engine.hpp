@@ -157,6 +157,15 @@ class Engine final : private ForcingContext {
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void scan_cell(std::int32_t i, int column, int row, double shift_x, double shift_y, double& best,
                  std::int32_t& partner, double horizon) const;
+  /// One cell of a batched scan: its index and the scanning particle's position shifted to
+  /// the cell's periodic image.
+  struct ScanCell {
+    int cell;
+    double x, y;
+  };
+  [[nodiscard]] bool batched_scan() const { return !Motion::accelerated && grid_.capacity() == 4; }
+  void scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
+                  std::int32_t& partner) const;
   void set_crossing(std::int32_t i, Event& event) const;
   void schedule(std::int32_t i);
   void mark_changed(std::int32_t i);
