@@ -265,15 +265,10 @@ void Engine<Motion>::set_crossing(std::int32_t i, Event& event) const {
       Motion::cell_exit(a.x, a.vx, Motion::ax(a), grid_.lower(cx), grid_.lower(cx + 1));
   const AxisExit ey =
       Motion::cell_exit(a.y, a.vy, Motion::ay(a), grid_.lower(cy), grid_.lower(cy + 1));
-  if (ex.time <= ey.time) {
-    event.t_crossing = now_ + ex.time;
-    event.crossing_axis = 0;
-    event.crossing_direction = static_cast<std::int8_t>(ex.direction);
-  } else {
-    event.t_crossing = now_ + ey.time;
-    event.crossing_axis = 1;
-    event.crossing_direction = static_cast<std::int8_t>(ey.direction);
-  }
+  const bool x_first = ex.time <= ey.time;  // a coin flip: select, do not branch
+  event.t_crossing = now_ + select(x_first, ex.time, ey.time);
+  event.crossing_axis = x_first ? 0 : 1;
+  event.crossing_direction = static_cast<std::int8_t>(x_first ? ex.direction : ey.direction);
 }
 
 template <class Motion>

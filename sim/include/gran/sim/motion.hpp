@@ -19,6 +19,8 @@
 //                                when and through which wall a coordinate leaves [lower, upper].
 // Position at time t: r(t) = r + v (t - t0) + a (t - t0)^2 / 2, t0 = the particle's clock.
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -53,18 +55,20 @@ inline double ballistic_contact_time(double dx, double dy, double dvx, double dv
   return t > 0.0 ? t : 0.0;
 }
 
+/// a if `take_a`, else b, without a branch (compilers turn a ternary on doubles into a jump,
+/// and the hot loops feed these selections coin-flip conditions).
+inline double select(bool take_a, double a, double b) {
+  const std::uint64_t keep_a = 0U - static_cast<std::uint64_t>(take_a);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & keep_a) |
+                               (std::bit_cast<std::uint64_t>(b) & ~keep_a));
+}
+
 /// Exit of x(t) = x + v t from [lower, upper] (ballistic). A coordinate a rounding error
-/// outside the wall it moves towards leaves now (t = 0).
+/// outside the wall it moves towards leaves now (t = 0). Branch-free.
 inline AxisExit ballistic_cell_exit(double x, double v, double lower, double upper) {
-  if (v > 0.0) {
-    const double t = (upper - x) / v;
-    return {t > 0.0 ? t : 0.0, +1};
-  }
-  if (v < 0.0) {
-    const double t = (lower - x) / v;
-    return {t > 0.0 ? t : 0.0, -1};
-  }
-  return {};
+  const bool up = v > 0.0;
+  const double t = ((up ? upper : lower) - x) / v;  // +-inf or NaN for v = 0: not selected
+  return {select(v != 0.0, std::max(t, 0.0), infinite_time), up ? +1 : (v < 0.0 ? -1 : 0)};
 }
 
 /// Straight flights (no forcing, white noise, Boltzmann bath).
