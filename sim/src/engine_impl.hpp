@@ -261,6 +261,15 @@ void Engine<Motion>::set_crossing(std::int32_t i, Event& event) const {
   const Particle& a = hot_[static_cast<std::size_t>(i)];
   const int cx = engine_detail::cell_x(a.cell);
   const int cy = engine_detail::cell_y(a.cell);
+  if constexpr (!Motion::accelerated) {
+    const CellCrossing first =
+        ballistic_first_exit(a.x, a.y, a.vx, a.vy, grid_.lower(cx), grid_.lower(cx + 1),
+                             grid_.lower(cy), grid_.lower(cy + 1));
+    event.t_crossing = now_ + first.time;
+    event.crossing_axis = static_cast<std::int8_t>(first.axis);
+    event.crossing_direction = static_cast<std::int8_t>(first.direction);
+    return;
+  }
   const AxisExit ex =
       Motion::cell_exit(a.x, a.vx, Motion::ax(a), grid_.lower(cx), grid_.lower(cx + 1));
   const AxisExit ey =

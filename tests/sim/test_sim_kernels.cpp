@@ -94,6 +94,34 @@ TEST(CellExit, BallisticWalls) {
   EXPECT_EQ(ballistic_cell_exit(1.0 + 1e-16, 0.5, 0.0, 1.0).time, 0.0);
 }
 
+TEST(CellExit, FirstExitOfBothAxesAgreesWithOneAxisAtATime) {
+  // The two-lane exit used by the engine against two calls of the one-axis form: the same
+  // time (to the sign of a zero), axis and direction, including resting axes, starts a
+  // rounding error outside the cell and exact ties.
+  Rng rng(17, RngStream::initial_state);
+  const double speeds[] = {0.0, 0.5, -0.5};
+  for (int k = 0; k < 20000; ++k) {
+    const double lower_x = 3.0, upper_x = 4.01, lower_y = 7.0, upper_y = 8.01;
+    double x = lower_x + (upper_x - lower_x) * rng.uniform();
+    double y = lower_y + (upper_y - lower_y) * rng.uniform();
+    double vx = rng.normal(), vy = rng.normal();
+    if (k % 10 == 0) vx = speeds[k % 3];
+    if (k % 10 == 1) vy = speeds[k % 3];
+    if (k % 10 == 2) x = std::nextafter(upper_x, 10.0);
+    if (k % 10 == 3) y = std::nextafter(lower_y, 0.0);
+    if (k % 10 == 4) x = lower_x + (y - lower_y), vx = vy;  // a tie between the axes
+    const AxisExit ex = ballistic_cell_exit(x, vx, lower_x, upper_x);
+    const AxisExit ey = ballistic_cell_exit(y, vy, lower_y, upper_y);
+    const CellCrossing first =
+        ballistic_first_exit(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
+    const AxisExit& expected = ex.time <= ey.time ? ex : ey;
+    ASSERT_EQ(first.time, expected.time) << "case " << k;
+    ASSERT_EQ(first.axis, ex.time <= ey.time ? 0 : 1) << "case " << k;
+    ASSERT_EQ(first.direction, expected.direction) << "case " << k;
+  }
+  EXPECT_TRUE(std::isinf(ballistic_first_exit(3.5, 7.5, 0.0, 0.0, 3.0, 4.0, 7.0, 8.0).time));
+}
+
 TEST(CollisionRule, ConservesMomentumAndLosesTheStatedEnergy) {
   Rng rng(5, RngStream::initial_state);
   const Restitution paper(RestitutionModel::paper, 0.7, 0.75, 1.0);
@@ -150,13 +178,20 @@ TEST(EventCalendar, TopIsTheEarliestAfterRandomUpdates) {
     EventCalendar calendar(n);
     std::vector<double> times(n, INFINITY);
     Rng rng(n, RngStream::initial_state);
-    for (int k = 0; k < 20000; ++k) {
-      const std::size_t i = rng.below(n);
-      times[i] = rng.uniform() < 0.05 ? INFINITY : rng.uniform();
+    for (int k = 0; k < 40000; ++k) {
+      // Half the updates reschedule the earliest particle, as the event loop does; in the
+      // second half times come from 10 values, so ties are common.
+      const std::size_t i =
+          rng.uniform() < 0.5 ? static_cast<std::size_t>(calendar.top().index) : rng.below(n);
+      const double u = rng.uniform();
+      times[i] = rng.uniform() < 0.05 ? INFINITY : (k < 20000 ? u : std::floor(10.0 * u) / 10.0);
       calendar.update(i, times[i]);
-      const auto best = std::min_element(times.begin(), times.end());
+      const auto best = std::min_element(times.begin(), times.end());  // the first, on ties
       ASSERT_EQ(calendar.top().time, *best);
-      ASSERT_EQ(times[static_cast<std::size_t>(calendar.top().index)], *best);
+      if (std::isfinite(*best)) {
+        ASSERT_EQ(static_cast<std::size_t>(calendar.top().index), best - times.begin())
+            << "ties go to the lowest index";
+      }
     }
   }
 }

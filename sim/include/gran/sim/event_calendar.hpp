@@ -42,24 +42,28 @@ class EventCalendar {
     time_.assign(total, infinity);
   }
 
-  /// Reschedules particle i at `time`, O(log_8 N).
+  /// Reschedules particle i at `time`, O(log_8 N). A node is recomputed from its 8 children
+  /// only when the child that changed held its minimum and got later; otherwise the new
+  /// minimum is known from the comparison with the node (earlier: it is the child's value;
+  /// later, and it was not the minimum: nothing changes), which is the common case.
   void update(std::size_t i, double time) {
     double* t = time_.data();
+    double old = t[i];
     t[i] = time;
     const std::size_t levels = offset_.size() - 1;
     for (std::size_t level = 0; level < levels; ++level) {
-      const double* group = t + offset_[level] + (i & ~(arity - 1));
-      const double a = group[0] < group[1] ? group[0] : group[1];
-      const double b = group[2] < group[3] ? group[2] : group[3];
-      const double c = group[4] < group[5] ? group[4] : group[5];
-      const double d = group[6] < group[7] ? group[6] : group[7];
-      const double ab = a < b ? a : b;
-      const double cd = c < d ? c : d;
-      const double m = ab < cd ? ab : cd;
+      const std::size_t group = i & ~(arity - 1);
       i /= arity;
       double& parent = t[offset_[level + 1] + i];
-      if (parent == m) return;
+      double m = time;
+      if (!(time < parent)) {
+        if (old != parent) return;
+        m = minimum(t + offset_[level] + group);
+        if (m == parent) return;
+      }
+      old = parent;
       parent = m;
+      time = m;
     }
   }
 
@@ -85,6 +89,17 @@ class EventCalendar {
 
  private:
   static constexpr std::size_t arity = 8;
+
+  /// The smallest of 8 children, with independent comparisons.
+  static double minimum(const double* group) {
+    const double a = group[0] < group[1] ? group[0] : group[1];
+    const double b = group[2] < group[3] ? group[2] : group[3];
+    const double c = group[4] < group[5] ? group[4] : group[5];
+    const double d = group[6] < group[7] ? group[6] : group[7];
+    const double ab = a < b ? a : b;
+    const double cd = c < d ? c : d;
+    return ab < cd ? ab : cd;
+  }
   static constexpr double infinity = std::numeric_limits<double>::infinity();
   std::size_t n_ = 0;
   std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root

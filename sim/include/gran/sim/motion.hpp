@@ -25,6 +25,10 @@
 #include <cstdint>
 #include <limits>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace gran::sim {
 
 inline constexpr double infinite_time = std::numeric_limits<double>::infinity();
@@ -69,6 +73,41 @@ inline AxisExit ballistic_cell_exit(double x, double v, double lower, double upp
   const bool up = v > 0.0;
   const double t = ((up ? upper : lower) - x) / v;  // +-inf or NaN for v = 0: not selected
   return {select(v != 0.0, std::max(t, 0.0), infinite_time), up ? +1 : (v < 0.0 ? -1 : 0)};
+}
+
+/// The first wall a straight flight from (x, y) with velocity (vx, vy) crosses in the cell
+/// [lower_x, upper_x] x [lower_y, upper_y]: time from now (as ballistic_cell_exit), axis
+/// (0 = x, 1 = y; x on a tie) and direction. Both axes in one pair of SSE2 lanes, without
+/// branches: the event loop calls this for every prediction and crossing.
+struct CellCrossing {
+  double time = infinite_time;
+  int axis = 0;
+  int direction = 0;
+};
+inline CellCrossing ballistic_first_exit(double x, double y, double vx, double vy, double lower_x,
+                                         double upper_x, double lower_y, double upper_y) {
+#ifdef __SSE2__
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d v = _mm_set_pd(vy, vx);  // lane 0 = x
+  const __m128d up = _mm_cmpgt_pd(v, zero);
+  const __m128d down = _mm_cmplt_pd(v, zero);
+  const __m128d wall = _mm_or_pd(_mm_and_pd(up, _mm_set_pd(upper_y, upper_x)),
+                                 _mm_andnot_pd(up, _mm_set_pd(lower_y, lower_x)));
+  const __m128d t = _mm_max_pd(_mm_div_pd(_mm_sub_pd(wall, _mm_set_pd(y, x)), v), zero);
+  const __m128d moving = _mm_or_pd(up, down);  // v = 0 never leaves: +infinity
+  const __m128d exit =
+      _mm_or_pd(_mm_and_pd(moving, t), _mm_andnot_pd(moving, _mm_set1_pd(infinite_time)));
+  const double tx = _mm_cvtsd_f64(exit);
+  const double ty = _mm_cvtsd_f64(_mm_unpackhi_pd(exit, exit));
+  const int axis = tx <= ty ? 0 : 1;
+  const int direction = ((_mm_movemask_pd(up) >> axis) & 1) - ((_mm_movemask_pd(down) >> axis) & 1);
+  return {std::min(tx, ty), axis, direction};
+#else
+  const AxisExit ex = ballistic_cell_exit(x, vx, lower_x, upper_x);
+  const AxisExit ey = ballistic_cell_exit(y, vy, lower_y, upper_y);
+  return ex.time <= ey.time ? CellCrossing{ex.time, 0, ex.direction}
+                            : CellCrossing{ey.time, 1, ey.direction};
+#endif
 }
 
 /// Straight flights (no forcing, white noise, Boltzmann bath).
