@@ -35,6 +35,8 @@ struct Result {
   double collisions_per_second;
   double bytes_per_particle;
   double temperature;
+  double stale_per_collision;      ///< events popped for a partner that has changed since
+  double crossings_per_collision;  ///< cell-wall crossings
 };
 
 template <class Motion>
@@ -54,18 +56,28 @@ Result measure(Forcing& bath, std::size_t n, double t0, std::int64_t collisions,
   engine.run_collisions(static_cast<std::int64_t>(10 * n));
   engine.reset_tally();
   // CPU time of this process: on the shared 2-core machine wall time measures the neighbours.
+  const EngineStatistics before = engine.statistics();
   const std::clock_t start = std::clock();
   engine.run_collisions(collisions);
   const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+  const EngineStatistics after = engine.statistics();
   const IntervalTally& tally = engine.tally();
+  const auto per_collision = [&](std::int64_t count) {
+    return static_cast<double>(count) / static_cast<double>(collisions);
+  };
   return {static_cast<double>(collisions) / seconds,
           static_cast<double>(engine.memory_bytes()) / static_cast<double>(n),
-          tally.thermal_energy_integral / tally.duration / static_cast<double>(n)};
+          tally.thermal_energy_integral / tally.duration / static_cast<double>(n),
+          per_collision(after.stale_events - before.stale_events),
+          per_collision(after.cell_crossings - before.cell_crossings)};
 }
 
 void print(const char* bath, std::size_t n, const Result& r) {
-  std::printf("%-12s N = %6zu  %9.3g collisions/s  %5.0f bytes/particle  mean T = %.3g\n", bath, n,
-              r.collisions_per_second, r.bytes_per_particle, r.temperature);
+  std::printf(
+      "%-12s N = %6zu  %9.3g collisions/s  %5.0f bytes/particle  mean T = %.3g  "
+      "stale/coll %.2f  crossings/coll %.2f\n",
+      bath, n, r.collisions_per_second, r.bytes_per_particle, r.temperature, r.stale_per_collision,
+      r.crossings_per_collision);
   std::fflush(stdout);
 }
 

@@ -14,6 +14,10 @@
 #include <limits>
 #include <vector>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace gran::sim {
 
 class EventCalendar {
@@ -73,9 +77,7 @@ class EventCalendar {
     const double best = t[offset_.back()];
     std::size_t i = 0;
     for (std::size_t level = offset_.size() - 1; level-- > 0;) {
-      const double* group = t + offset_[level] + i * arity;
-      unsigned equal = 0;  // branch-free: which children hold the minimum
-      for (unsigned k = 0; k < arity; ++k) equal |= static_cast<unsigned>(group[k] == best) << k;
+      const unsigned equal = holding(t + offset_[level] + i * arity, best);
       i = i * arity + static_cast<std::size_t>(std::countr_zero(equal | (1U << (arity - 1))));
     }
     return {best, static_cast<std::int32_t>(i)};
@@ -89,6 +91,21 @@ class EventCalendar {
 
  private:
   static constexpr std::size_t arity = 8;
+
+  /// Bit k set if group[k] == value, for the 8 children of a node; branch-free.
+  static unsigned holding(const double* group, double value) {
+    unsigned bits = 0;
+#ifdef __SSE2__
+    const __m128d v = _mm_set1_pd(value);
+    for (unsigned k = 0; k < arity; k += 2) {
+      const __m128d equal = _mm_cmpeq_pd(_mm_loadu_pd(group + k), v);
+      bits |= static_cast<unsigned>(_mm_movemask_pd(equal)) << k;
+    }
+#else
+    for (unsigned k = 0; k < arity; ++k) bits |= static_cast<unsigned>(group[k] == value) << k;
+#endif
+    return bits;
+  }
 
   /// The smallest of 8 children, with independent comparisons.
   static double minimum(const double* group) {
