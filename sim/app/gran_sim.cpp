@@ -146,6 +146,15 @@ int main(int argc, char** argv) {
       }
       return 128 + summary.interrupted_by;
     }
+    if (!session.quiet) {
+      const std::string file = session.resume.empty() ? config.output.string() : session.resume;
+      std::fprintf(stderr,
+                   "gran-sim: done: %lld frames in %s, %lld collisions since frame 0; %.1f s of "
+                   "wall time, %.3g collisions/s while recording\n",
+                   static_cast<long long>(summary.frames_written), file.c_str(),
+                   static_cast<long long>(summary.collisions), summary.wall_seconds,
+                   summary.collisions_per_second);
+    }
   } catch (const CLI::ParseError& e) {
     std::cerr << "gran-sim: error: --resume " << session.resume
               << ": stored configuration: " << e.what() << '\n';
