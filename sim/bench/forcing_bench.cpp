@@ -1,7 +1,8 @@
 // Collisions per second of the event-driven engine driven by each heat bath, at nu = 0.5 with
 // the paper's restitution, for N = 1762 and 112768 (issue 4). Prints figures; asserts nothing.
 //
-//   gran-bench-forcing [--quick]
+//   gran-bench-forcing [--quick] [BATH ...]     BATH: none white-noise boltzmann accelerated
+//                                               (default: all four)
 //
 // Each case (paper restitution; the undriven reference is elastic): lattice start at the bath's
 // rough steady temperature, 20 collisions per particle to melt and settle (untimed), then a timed
@@ -18,6 +19,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "gran/sim/accelerated_bath.hpp"
 #include "gran/sim/accelerated_motion.hpp"
@@ -84,23 +86,42 @@ void print(const char* bath, std::size_t n, const Result& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::string_view(argv[1]) == "--quick";
+  bool quick = false;
+  std::vector<std::string_view> baths;
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view arg = argv[k];
+    if (arg == "--quick") {
+      quick = true;
+    } else if (arg == "none" || arg == "white-noise" || arg == "boltzmann" ||
+               arg == "accelerated") {
+      baths.push_back(arg);
+    } else {
+      std::fprintf(stderr,
+                   "gran-bench-forcing: unknown argument '%s' (expected --quick or a bath: none, "
+                   "white-noise, boltzmann, accelerated)\n",
+                   argv[k]);
+      return 2;
+    }
+  }
+  const auto wanted = [&](std::string_view bath) {
+    return baths.empty() || std::find(baths.begin(), baths.end(), bath) != baths.end();
+  };
   for (const std::size_t n : {std::size_t{1762}, std::size_t{112768}}) {
     const std::int64_t base =
         quick ? 200000 : std::max<std::int64_t>(2000000, 20 * static_cast<std::int64_t>(n));
-    {
+    if (wanted("none")) {
       NoForcing bath;  // the undriven elastic engine, for comparison
       print("none/elastic", n, measure<Ballistic>(bath, n, 2.3, base, RestitutionModel::elastic));
     }
-    {
+    if (wanted("white-noise")) {
       WhiteNoiseBath bath(1.0);  // steady T ~ 2.3
       print("white-noise", n, measure<Ballistic>(bath, n, 2.3, base));
     }
-    {
+    if (wanted("boltzmann")) {
       BoltzmannBath bath(1, 1.0);
       print("boltzmann", n, measure<Ballistic>(bath, n, 0.5, base));
     }
-    {
+    if (wanted("accelerated")) {
       AcceleratedBath bath(1.0);  // steady T ~ 0.3
       print("accelerated", n, measure<Accelerated>(bath, n, 0.3, base / 4));
     }

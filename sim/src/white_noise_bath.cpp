@@ -63,12 +63,12 @@ void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::si
   std::sort(e, e + 3);
   const std::size_t k2 = nth_not_excluded(rng.below(n - 3), {e[0], e[1], e[2]});
 
-  const double phi1 = rng.angle();
-  const Eigen::Vector2d kick1 = kick_ * Eigen::Vector2d{std::cos(phi1), std::sin(phi1)};
+  const auto [c1, s1] = rng.direction();
+  const Eigen::Vector2d kick1 = kick_ * Eigen::Vector2d{c1, s1};
   Eigen::Vector2d kick2 = -kick1;
   if (!remove_drift_) {
-    const double phi2 = rng.angle();
-    kick2 = kick_ * Eigen::Vector2d{std::cos(phi2), std::sin(phi2)};
+    const auto [c2, s2] = rng.direction();
+    kick2 = kick_ * Eigen::Vector2d{c2, s2};
   }
   ctx.add_injected_energy(kick_particle(ctx, k1, kick1) + kick_particle(ctx, k2, kick2));
 }

@@ -63,6 +63,21 @@ class Rng {
   /// Uniform angle in [0, 2 pi).
   double angle() { return 2.0 * std::numbers::pi * uniform(); }
 
+  /// Uniformly distributed direction (cos phi, sin phi), without trigonometry: a point
+  /// uniform in the unit disk (rejection from the square, 4/pi tries on average), scaled to
+  /// the circle. About three times faster than sincos of angle().
+  std::array<double, 2> direction() {
+    for (;;) {
+      const double x = 2.0 * uniform() - 1.0;
+      const double y = 2.0 * uniform() - 1.0;
+      const double r2 = x * x + y * y;
+      if (r2 <= 1.0 && r2 > 1e-200) {
+        const double inverse_r = 1.0 / std::sqrt(r2);
+        return {x * inverse_r, y * inverse_r};
+      }
+    }
+  }
+
   [[nodiscard]] const State& state() const { return state_; }
   void set_state(const State& state) { state_ = state; }
 
