@@ -11,6 +11,7 @@
 
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_reader.hpp"
+#include "gran/sim/cell_grid.hpp"
 #include "gran/sim/simulation.hpp"
 #include "sim_test_support.hpp"
 
@@ -166,6 +167,53 @@ TEST_F(ElasticDisks, CollisionSpeedsFollowPvc) {
   EXPECT_LT(test::ks_statistic(speeds, cdf), test::ks_critical_0_1_percent);
   const double mean = sum / static_cast<double>(speeds.size());
   EXPECT_NEAR(mean / (4.0 * std::sqrt(temperature / std::numbers::pi)), 1.0, 0.005);
+}
+
+TEST(DiluteElasticDisks, VirialMatchesTheVirialSeriesWithLargeCells) {
+  // nu = 0.05, N = 1000: the cells are wider than sqrt(2) sigma, so the engine takes its
+  // general neighbour scan (the nu = 0.5 tests above run the batched one). Reference: the
+  // virial series of hard disks, Z = 1 + 2 nu + 3.1280 nu^2 + 4.2579 nu^3 + 5.3369 nu^4
+  // + 6.3626 nu^5 = 1.108387 (the next terms add < 1e-6). About 1.2e6 collisions; error bar
+  // from 20 blocks of 10 frames (each frame ~6000 collisions).
+  const std::size_t n = 1000;
+  const double nu = 0.05;
+  const double box = std::sqrt(static_cast<double>(n) * std::numbers::pi / (4.0 * nu));
+  ASSERT_GT(CellGrid(box, n, 1.0).capacity(), 4) << "the test must exercise the general scan";
+  test::TempDir dir("DiluteElasticDisks");
+  SimConfig c;
+  c.particles = static_cast<std::int64_t>(n);
+  c.packing = nu;
+  c.restitution = "elastic";
+  c.frames = 201;
+  c.frame_interval = 50.0;
+  c.equilibrate = 20.0;
+  c.seed = 5;
+  c.output = dir / "dilute.h5";
+  const RunSummary summary = run_simulation(c);
+  ASSERT_GE(summary.collisions, 1'000'000);
+  formats::TrajectoryReader reader(c.output);
+  const auto values = [&](const obs::Spec& spec) {
+    std::vector<double> v = reader.observable(std::string(spec.name));
+    v.erase(v.begin());
+    return v;
+  };
+  const auto virial = values(obs::interval_sum_virial);
+  const auto thermal = values(obs::interval_thermal_energy_integral);
+  const auto duration = values(obs::interval_duration);
+  std::vector<double> z;
+  for (std::size_t k = 0; k < virial.size(); ++k) {
+    const double temperature = thermal[k] / (static_cast<double>(n) * duration[k]);
+    z.push_back(1.0 + virial[k] / (2.0 * duration[k] * static_cast<double>(n) * temperature));
+  }
+  const test::MeanError result = test::block_average(z, 20);
+  const double reference = 1.108387;
+  std::printf("dilute Z = %.5f +- %.5f (virial series 1.108387)\n", result.mean, result.error);
+  // Within 3 standard errors (0.3 % false alarms) and 0.3 %; the error bar is small enough
+  // (measured 1.1e-4, 0.1 % of Z - 1) for the check to see a wrong contact time or a lost pair.
+  EXPECT_LT(std::abs(result.mean - reference), 3.0 * result.error)
+      << "Z = " << result.mean << " +- " << result.error;
+  EXPECT_LT(std::abs(result.mean / reference - 1.0), 0.003);
+  EXPECT_LT(result.error, 0.001);
 }
 
 }  // namespace
