@@ -1,10 +1,14 @@
 // gran-sim-bench: collisions per second, memory per particle and the cost of output of the
 // event-driven engine at nu = 0.5, elastic and paper restitution, N = 1762 * 4^k. Prints
-// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle, default 40]
-//   [N ...]. Rates are per CPU second of this process (std::clock) and per wall second.
+// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle] [N ...]; without
+// a count (or with 0), max(40 per particle, 4e6 in all) are timed, so the small systems run long
+// enough
+// (~1 s) to measure. Rates are per CPU second of this process (std::clock) and per wall
+// second.
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,7 +53,9 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
   engine.run_collisions(static_cast<std::int64_t>(10 * n));  // melt the lattice
 
   const EngineStatistics before = engine.statistics();
-  const auto count = static_cast<std::int64_t>(per_particle * static_cast<double>(n) / 2.0);
+  const auto count = per_particle > 0.0
+                         ? static_cast<std::int64_t>(per_particle * static_cast<double>(n) / 2.0)
+                         : std::max<std::int64_t>(20 * static_cast<std::int64_t>(n), 4'000'000);
   const Timer timer;
   engine.run_collisions(count);
   const double cpu = timer.cpu_seconds();
@@ -103,12 +109,18 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double per_particle = argc > 1 ? std::stod(argv[1]) : 40.0;
+  const double per_particle = argc > 1 ? std::stod(argv[1]) : 0.0;  // 0: automatic
   std::vector<std::size_t> sizes;
   for (int k = 2; k < argc; ++k) sizes.push_back(static_cast<std::size_t>(std::stoul(argv[k])));
   if (sizes.empty()) sizes = {1762, 7048, 28192, 112768};
-  std::printf("gran-sim-bench: nu = 0.5, %.0f collisions per particle timed, single thread\n",
-              per_particle);
+  if (per_particle > 0.0) {
+    std::printf("gran-sim-bench: nu = 0.5, %g collisions per particle timed, single thread\n",
+                per_particle);
+  } else {
+    std::printf(
+        "gran-sim-bench: nu = 0.5, max(40 per particle, 4e6) collisions timed, single "
+        "thread\n");
+  }
   for (const std::size_t n : sizes) {
     bench(n, Restitution(), "elastic", per_particle);
     bench(n, Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0), "paper", per_particle);
