@@ -1,10 +1,9 @@
 // gran-sim-bench: collisions per second, memory per particle and the cost of output of the
 // event-driven engine at nu = 0.5, elastic and paper restitution, N = 1762 * 4^k. Prints
-// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle] [N ...]; without
-// a count (or with 0), max(40 per particle, 4e6 in all) are timed, so the small systems run long
-// enough
-// (~1 s) to measure. Rates are per CPU second of this process (std::clock) and per wall
-// second.
+// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle] [N ...]; without a
+// count (or with 0), max(40 per particle, 4e6 in all) are timed, so that the small systems run
+// long enough (about a second) to measure. Rates are per CPU second of this process
+// (std::clock) and per wall second.
 
 #include <unistd.h>
 
