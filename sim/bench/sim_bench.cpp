@@ -1,9 +1,9 @@
 // gran-sim-bench: collisions per second, memory per particle and the cost of output of the
 // event-driven engine at nu = 0.5, elastic and paper restitution, N = 1762 * 4^k. Prints
-// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle] [N ...]; without a
-// count (or with 0), max(40 per particle, 4e6 in all) are timed, so that the small systems run
-// long enough (about a second) to measure. Rates are per CPU second of this process
-// (std::clock) and per wall second.
+// figures; asserts nothing. Usage: gran-sim-bench [collisions per particle, default 40]
+// [N ...]. Each gas is melted from a lattice (20 collisions per particle, untimed), then run
+// for the given collisions per particle, from fresh gases until 4e6 collisions are timed (about
+// a second). Rates are per CPU second of this process (std::clock) and per wall second.
 
 #include <unistd.h>
 
@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,29 +40,43 @@ struct Timer {
   }
 };
 
-void bench(std::size_t n, const Restitution& restitution, const char* label, double per_particle) {
+/// A melted gas of n disks at nu = 0.5 (lattice start, T0 = 1, 20 collisions per particle).
+std::unique_ptr<Engine<Ballistic>> melted_gas(std::size_t n, const Restitution& restitution,
+                                              Forcing& forcing, std::uint64_t seed) {
   const double box = std::sqrt(static_cast<double>(n) * std::numbers::pi / (4.0 * 0.5));
-  Rng rng(1, RngStream::initial_state);
+  Rng rng(seed, RngStream::initial_state);
   InitialState lattice = make_lattice_state(n, box, 1.0, rng);
   EngineSetup setup;
   setup.box = box;
   setup.restitution = restitution;
   setup.position = std::move(lattice.position);
   setup.velocity = std::move(lattice.velocity);
-  NoForcing forcing;
-  Engine<Ballistic> engine(setup, forcing);
-  engine.run_collisions(static_cast<std::int64_t>(10 * n));  // melt the lattice
+  auto engine = std::make_unique<Engine<Ballistic>>(setup, forcing);
+  engine->run_collisions(static_cast<std::int64_t>(10 * n));
+  return engine;
+}
 
-  const EngineStatistics before = engine.statistics();
-  const auto count = per_particle > 0.0
-                         ? static_cast<std::int64_t>(per_particle * static_cast<double>(n) / 2.0)
-                         : std::max<std::int64_t>(20 * static_cast<std::int64_t>(n), 4'000'000);
-  const Timer timer;
-  engine.run_collisions(count);
-  const double cpu = timer.cpu_seconds();
-  const double wall = timer.wall_seconds();
-  const EngineStatistics after = engine.statistics();
-  const auto collisions = static_cast<double>(after.collisions - before.collisions);
+void bench(std::size_t n, const Restitution& restitution, const char* label, double per_particle) {
+  // Timed: per_particle collisions per particle after melting, repeated from fresh gases until
+  // 4e6 collisions are timed (an undriven inelastic gas cools and clusters, so a single long
+  // run would measure a different state for every N).
+  const auto count = static_cast<std::int64_t>(per_particle * static_cast<double>(n) / 2.0);
+  const std::int64_t repeats = std::max<std::int64_t>(1, (4'000'000 + count - 1) / count);
+  NoForcing forcing;
+  std::unique_ptr<Engine<Ballistic>> engine;
+  double cpu = 0.0, wall = 0.0, collisions = 0.0, crossings = 0.0, stale = 0.0;
+  for (std::int64_t r = 0; r < repeats; ++r) {
+    engine = melted_gas(n, restitution, forcing, static_cast<std::uint64_t>(1 + r));
+    const EngineStatistics before = engine->statistics();
+    const Timer timer;
+    engine->run_collisions(count);
+    cpu += timer.cpu_seconds();
+    wall += timer.wall_seconds();
+    const EngineStatistics after = engine->statistics();
+    collisions += static_cast<double>(after.collisions - before.collisions);
+    crossings += static_cast<double>(after.cell_crossings - before.cell_crossings);
+    stale += static_cast<double>(after.stale_events - before.stale_events);
+  }
 
   // Output per frame: synchronise + rebuild (run_until(0)), then frame fill + H5MD write.
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
@@ -81,10 +97,10 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
     constexpr int frames = 10;
     for (int f = 0; f < frames; ++f) {
       const Timer sync;
-      engine.run_until(0.0);
+      engine->run_until(0.0);
       sync_seconds += sync.wall_seconds() / frames;
       const Timer write;
-      engine.fill_frame(frame);
+      engine->fill_frame(frame);
       frame.step = f;
       frame.time = f;
       writer.write_frame(frame, values, words);
@@ -98,28 +114,37 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
       "crossings/coll %.3f  stale/coll %.3f  sync %.2f ms/frame  write %.2f ms/frame "
       "(= %.0f collisions)\n",
       label, n, collisions / cpu, collisions / wall,
-      static_cast<double>(engine.memory_bytes()) / static_cast<double>(n),
-      static_cast<double>(after.cell_crossings - before.cell_crossings) / collisions,
-      static_cast<double>(after.stale_events - before.stale_events) / collisions,
-      1e3 * sync_seconds, 1e3 * write_seconds, (sync_seconds + write_seconds) * collisions / cpu);
+      static_cast<double>(engine->memory_bytes()) / static_cast<double>(n), crossings / collisions,
+      stale / collisions, 1e3 * sync_seconds, 1e3 * write_seconds,
+      (sync_seconds + write_seconds) * collisions / cpu);
   std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double per_particle = argc > 1 ? std::stod(argv[1]) : 0.0;  // 0: automatic
+  double per_particle = 40.0;
   std::vector<std::size_t> sizes;
-  for (int k = 2; k < argc; ++k) sizes.push_back(static_cast<std::size_t>(std::stoul(argv[k])));
-  if (sizes.empty()) sizes = {1762, 7048, 28192, 112768};
-  if (per_particle > 0.0) {
-    std::printf("gran-sim-bench: nu = 0.5, %g collisions per particle timed, single thread\n",
-                per_particle);
-  } else {
-    std::printf(
-        "gran-sim-bench: nu = 0.5, max(40 per particle, 4e6) collisions timed, single "
-        "thread\n");
+  try {
+    if (argc > 1) per_particle = std::stod(argv[1]);
+    for (int k = 2; k < argc; ++k) {
+      sizes.push_back(static_cast<std::size_t>(std::stoul(argv[k])));
+      if (sizes.back() < 16) throw std::invalid_argument(argv[k]);
+    }
+  } catch (const std::logic_error&) {
+    per_particle = -1.0;
   }
+  if (!(per_particle > 0.0)) {
+    std::fprintf(stderr,
+                 "gran-sim-bench: usage: gran-sim-bench [collisions per particle > 0] [N >= 16 "
+                 "...]\n");
+    return 2;
+  }
+  if (sizes.empty()) sizes = {1762, 7048, 28192, 112768};
+  std::printf(
+      "gran-sim-bench: nu = 0.5, %g collisions per particle after melting, from fresh gases until "
+      "4e6 are timed; single thread\n",
+      per_particle);
   for (const std::size_t n : sizes) {
     bench(n, Restitution(), "elastic", per_particle);
     bench(n, Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0), "paper", per_particle);
