@@ -128,8 +128,9 @@ int main(int argc, char** argv) {
   try {
     if (argc > 1) per_particle = std::stod(argv[1]);
     for (int k = 2; k < argc; ++k) {
-      sizes.push_back(static_cast<std::size_t>(std::stoul(argv[k])));
-      if (sizes.back() < 16) throw std::invalid_argument(argv[k]);
+      const long long n = std::stoll(argv[k]);
+      if (n < 16) throw std::invalid_argument(argv[k]);
+      sizes.push_back(static_cast<std::size_t>(n));
     }
   } catch (const std::logic_error&) {
     per_particle = -1.0;
