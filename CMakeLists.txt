@@ -13,7 +13,6 @@ option(GRAN_BUILD_TESTS "Build the test suite" ON)
 option(GRAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 include(cmake/GranBuildOptions.cmake)
-include(cmake/GranVersion.cmake)
 
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

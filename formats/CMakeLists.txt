@@ -9,7 +9,16 @@ file(READ ${GRAN_TRAJECTORY_SCHEMA} GRAN_TRAJECTORY_TSV)
 configure_file(src/trajectory_schema.cpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp @ONLY)
 
+# The git commit, taken at every build (the file changes only when the commit does).
+set(GRAN_GIT_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(gran_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${GRAN_GIT_COMMIT_CPP}
+    -P ${PROJECT_SOURCE_DIR}/cmake/GranGitCommit.cmake
+  BYPRODUCTS ${GRAN_GIT_COMMIT_CPP}
+  VERBATIM)
+
 add_library(gran_formats
+  ${GRAN_GIT_COMMIT_CPP}
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
   src/hdf5_attributes.cpp
   src/hdf5_io.cpp
@@ -24,6 +33,7 @@ add_library(gran_formats
   src/validation.cpp
 )
 add_library(gran::formats ALIAS gran_formats)
+add_dependencies(gran_formats gran_git_commit)
 target_include_directories(gran_formats PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
