@@ -275,7 +275,7 @@ void Engine<Motion>::set_crossing(std::int32_t i, Event& event) const {
   const AxisExit ey =
       Motion::cell_exit(a.y, a.vy, Motion::ay(a), grid_.lower(cy), grid_.lower(cy + 1));
   const bool x_first = ex.time <= ey.time;  // a coin flip: select, do not branch
-  event.t_crossing = now_ + select(x_first, ex.time, ey.time);
+  event.t_crossing = now_ + branchless_select(x_first, ex.time, ey.time);
   event.crossing_axis = x_first ? 0 : 1;
   event.crossing_direction = static_cast<std::int8_t>(x_first ? ex.direction : ey.direction);
 }

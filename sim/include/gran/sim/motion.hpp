@@ -61,7 +61,7 @@ inline double ballistic_contact_time(double dx, double dy, double dvx, double dv
 
 /// a if `take_a`, else b, without a branch (compilers turn a ternary on doubles into a jump,
 /// and the hot loops feed these selections coin-flip conditions).
-inline double select(bool take_a, double a, double b) {
+inline double branchless_select(bool take_a, double a, double b) {
   const std::uint64_t keep_a = 0U - static_cast<std::uint64_t>(take_a);
   return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & keep_a) |
                                (std::bit_cast<std::uint64_t>(b) & ~keep_a));
@@ -72,7 +72,8 @@ inline double select(bool take_a, double a, double b) {
 inline AxisExit ballistic_cell_exit(double x, double v, double lower, double upper) {
   const bool up = v > 0.0;
   const double t = ((up ? upper : lower) - x) / v;  // +-inf or NaN for v = 0: not selected
-  return {select(v != 0.0, std::max(t, 0.0), infinite_time), up ? +1 : (v < 0.0 ? -1 : 0)};
+  return {branchless_select(v != 0.0, std::max(t, 0.0), infinite_time),
+          up ? +1 : (v < 0.0 ? -1 : 0)};
 }
 
 /// The first wall a straight flight from (x, y) with velocity (vx, vy) crosses in the cell
