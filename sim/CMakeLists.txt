@@ -15,8 +15,8 @@ target_include_directories(gran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(gran_sim
   PUBLIC gran::formats Eigen3::Eigen
   PRIVATE gran::warnings gran::tuning)
-# sqrt without the errno call path, so the engine's contact-time scan stays branch-free (the
-# engine never reads errno; results are unchanged: sqrt is correctly rounded either way).
+# sqrt as the bare instruction, without the errno check and call after it, in the neighbour
+# scan (the engine never reads errno; results are unchanged: sqrt is correctly rounded).
 set_source_files_properties(src/engine.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_executable(gran-sim app/gran_sim.cpp)

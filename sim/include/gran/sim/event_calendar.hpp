@@ -1,9 +1,11 @@
 #pragma once
 // The event calendar: one scheduled event time per particle in an 8-ary min-tree. Level 0
 // holds the particles' times, each node above the minimum of its 8 children - one cache line
-// of 8 doubles, reduced with independent comparisons. Rescheduling a particle recomputes one
-// line per level and stops at the first level whose minimum does not change; the next event
-// is found by descending from the root to the leftmost child equal to its parent. For
+// of 8 doubles, reduced with independent comparisons. Rescheduling a particle walks up from
+// its leaf and recomputes a node from its 8 children only when the changed child held the
+// minimum and got later (otherwise one comparison settles it); it stops at the first node
+// that does not change. The next event is found by descending from the root to the leftmost
+// child equal to its parent (SSE2 compares, 4 per level). For
 // N = 112768 that is 6 levels and about 9 bytes per particle (the whole calendar stays in L2),
 // against 17 levels and 32 bytes for the binary tournament tree of (time, index) nodes it
 // replaced (same speed measured at N = 1762 and 112768, 23 bytes per particle less). Ties go
