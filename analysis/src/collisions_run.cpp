@@ -197,15 +197,12 @@ void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
   if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
   check_output_path(config.output);
   CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
-  formats::ResultSet results;
-  results.kind = "collisions";
-  results.provenance = result_provenance(config.command_line, config.inputs);
-  for (std::size_t k = 0; k < config.inputs.size(); ++k) {
-    results.tables.push_back(analyse_file(config, config.inputs[k], k, summary));
-  }
-  formats::write_results(config.output, results);
-  summary << "wrote " << config.output.string() << " (" << results.tables.size()
-          << " table(s) run<k>/collisions)\n";
+  write_per_input_results(
+      "collisions", config.command_line, config.inputs, config.output, "collisions",
+      [&](const std::filesystem::path& path, std::size_t k) {
+        return analyse_file(config, path, k, summary);
+      },
+      summary);
 }
 
 }  // namespace gran::analysis

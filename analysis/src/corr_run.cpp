@@ -202,15 +202,12 @@ void run_corr(const CorrConfig& config, std::ostream& summary) {
   if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
   FrameRange::parse(config.frames);  // a malformed --frames fails before any file is read
   check_output_path(config.output);
-  formats::ResultSet results;
-  results.kind = "corr";
-  results.provenance = result_provenance(config.command_line, config.inputs);
-  for (std::size_t k = 0; k < config.inputs.size(); ++k) {
-    results.tables.push_back(analyse_file(config, config.inputs[k], k, summary));
-  }
-  formats::write_results(config.output, results);
-  summary << "wrote " << config.output.string() << " (" << results.tables.size()
-          << " table(s) run<k>/correlation)\n";
+  write_per_input_results(
+      "corr", config.command_line, config.inputs, config.output, "correlation",
+      [&](const std::filesystem::path& path, std::size_t k) {
+        return analyse_file(config, path, k, summary);
+      },
+      summary);
 }
 
 }  // namespace gran::analysis
