@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gran/sim/error.hpp"
+#include "gran/sim/motion.hpp"
 
 namespace gran::sim {
 
@@ -13,10 +14,11 @@ CellGrid::CellGrid(double box, std::size_t particles, double sigma) : box_(box) 
   const int by_size = static_cast<int>(std::floor(box / sigma));
   const int by_count =
       static_cast<int>(std::floor(2.0 * std::sqrt(static_cast<double>(particles))));
-  m_ = std::max(3, std::min(by_size, by_count));
-  if (by_size < 3 || m_ > 65535) {
+  // At most CellPlace::max_cells_per_side (32767) per side: wider cells are still correct.
+  m_ = std::max(3, std::min({by_size, by_count, CellPlace::max_cells_per_side}));
+  if (by_size < 3) {
     throw SimulationError("box side " + std::to_string(box) +
-                          " sigma: expected between 3 and 65535 cells of side >= sigma");
+                          " sigma: expected at least 3 cells of side >= sigma");
   }
   w_ = box / m_;
   inverse_w_ = m_ / box;

@@ -122,6 +122,34 @@ TEST(CellExit, FirstExitOfBothAxesAgreesWithOneAxisAtATime) {
   EXPECT_TRUE(std::isinf(ballistic_first_exit(3.5, 7.5, 0.0, 0.0, 3.0, 4.0, 7.0, 8.0).time));
 }
 
+TEST(CellPlace, CellAndExitAreSetIndependently) {
+  // The engine writes the exit with every prediction and the cell with every crossing; each
+  // must leave the other untouched, over the whole range of columns and rows.
+  static_assert(sizeof(CellPlace) == 4);
+  const int m = CellPlace::max_cells_per_side;
+  const int columns[] = {0, 1, 2, 12345, m - 1, m};
+  for (const int column : columns) {
+    for (const int row : columns) {
+      for (int axis = 0; axis < 2; ++axis) {
+        for (const int direction : {-1, 1}) {
+          CellPlace place;
+          place.set_exit(axis, direction);
+          place.set_cell(column, row);
+          ASSERT_EQ(place.column(), column);
+          ASSERT_EQ(place.row(), row);
+          ASSERT_EQ(place.exit_axis(), axis);
+          ASSERT_EQ(place.exit_direction(), direction);
+          place.set_exit(1 - axis, -direction);
+          ASSERT_EQ(place.column(), column);
+          ASSERT_EQ(place.row(), row);
+          ASSERT_EQ(place.exit_axis(), 1 - axis);
+          ASSERT_EQ(place.exit_direction(), -direction);
+        }
+      }
+    }
+  }
+}
+
 TEST(CollisionRule, ConservesMomentumAndLosesTheStatedEnergy) {
   Rng rng(5, RngStream::initial_state);
   const Restitution paper(RestitutionModel::paper, 0.7, 0.75, 1.0);

@@ -26,8 +26,8 @@ struct Accelerated {
     double vx, vy;          ///< velocity at t, v0
     double t;               ///< local clock, sigma/v0
     std::uint32_t counter;  ///< velocity/acceleration changes since the frame
-    std::int32_t cell;      ///< cell index
-    double ax, ay;          ///< constant acceleration, v0^2/sigma
+    CellPlace cell;
+    double ax, ay;  ///< constant acceleration, v0^2/sigma
   };
   static constexpr bool accelerated = true;
   static constexpr bool partial_rescan_on_crossing = false;

@@ -4,11 +4,12 @@
 //
 // Design (see also ARCHITECTURE in sim/README.md):
 //  - Hot data: one compact record per particle (Motion::Particle: position, velocity, local
-//    clock, change counter, cell) - particles are brought to the current time lazily, only when
-//    an event involves them.
+//    clock, change counter, cell; then its event) - particles are brought to the current time
+//    lazily, only when an event involves them.
 //  - One scheduled event per particle: its earliest predicted collision (partner + the
 //    partner's change counter at prediction, which invalidates it if the partner changed) or
-//    its next cell-wall crossing, kept in a tournament tree (EventCalendar).
+//    its next cell-wall crossing, whichever comes first; the times are kept in an 8-ary
+//    min-tree (EventCalendar).
 //  - Cell crossings keep the cell lists exact; with straight flights only the three newly
 //    adjacent cells are scanned after a crossing (the stored candidate stays a valid bound).
 //  - Internally particles are numbered in cell order (re-sorted at every synchronisation) for
@@ -131,14 +132,17 @@ class Engine final : private ForcingContext {
 
  private:
   using Particle = typename Motion::Particle;
-  struct Event {
+  /// A particle and its one scheduled event. The calendar holds the event's time, the
+  /// earlier of the candidate collision and the next cell crossing (whose wall is in
+  /// Particle::cell), so a calendar time other than t_collision is a crossing. For straight
+  /// flights the record is one 64-byte cache line: popping an event reads its particle and
+  /// event together, and a prediction writes the line it has just read.
+  struct alignas(sizeof(Particle) == 48 ? 64 : alignof(Particle)) Record : Particle {
     double t_collision;  ///< local time of the candidate collision (+inf if none)
-    double t_crossing;   ///< local time of the next cell-wall crossing
     std::int32_t partner;
     std::uint32_t partner_counter;
-    std::int8_t crossing_axis;       ///< 0 = x, 1 = y
-    std::int8_t crossing_direction;  ///< -1, +1
   };
+  static_assert(Motion::accelerated || sizeof(Record) == 64, "one cache line per particle");
 
   // ForcingContext
   [[nodiscard]] std::size_t particle_count() const override { return hot_.size(); }
@@ -166,8 +170,9 @@ class Engine final : private ForcingContext {
   [[nodiscard]] bool batched_scan() const { return !Motion::accelerated && grid_.capacity() == 4; }
   void scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
                   std::int32_t& partner) const;
-  void set_crossing(std::int32_t i, Event& event) const;
-  void schedule(std::int32_t i);
+  /// Sets particle i's exit wall and returns the local time of its next cell crossing.
+  double set_crossing(std::int32_t i);
+  void schedule(std::int32_t i, double t_crossing);
   void mark_changed(std::int32_t i);
   void repredict_changed(std::int32_t i, std::int32_t j);
   void synchronise(double t);
@@ -182,9 +187,8 @@ class Engine final : private ForcingContext {
   CellGrid grid_;
   Restitution restitution_;
   Forcing* forcing_;
-  std::vector<Particle> hot_;
-  std::vector<Event> events_;
-  std::vector<Eigen::Vector2i> image_;  ///< by internal index, like hot_ and events_
+  std::vector<Record> hot_;
+  std::vector<Eigen::Vector2i> image_;  ///< by internal index, like hot_
   std::vector<std::int32_t> id_;        ///< particle id of internal index k
   std::vector<std::int32_t> slot_;      ///< internal index of particle id
   EventCalendar calendar_;

@@ -33,6 +33,36 @@ namespace gran::sim {
 
 inline constexpr double infinite_time = std::numeric_limits<double>::infinity();
 
+/// Where a particle sits in the cell grid and through which wall it leaves its cell next
+/// (set by the engine with each prediction), packed into 4 bytes so that a straight-flight
+/// particle and its scheduled event fill one 64-byte cache line.
+class CellPlace {
+ public:
+  static constexpr int max_cells_per_side = (1 << 15) - 1;
+
+  [[nodiscard]] int column() const { return static_cast<int>(bits_ & mask); }
+  [[nodiscard]] int row() const { return static_cast<int>((bits_ >> 15) & mask); }
+  /// 0: the next crossing is through an x wall, 1: through a y wall.
+  [[nodiscard]] int exit_axis() const { return static_cast<int>((bits_ >> 30) & 1U); }
+  /// +1: through the upper wall, -1: the lower.
+  [[nodiscard]] int exit_direction() const { return (bits_ >> 31) != 0U ? 1 : -1; }
+
+  /// Column and row in [0, max_cells_per_side]; the exit is kept.
+  void set_cell(int column, int row) {
+    bits_ = (bits_ & ~(mask | mask << 15)) | static_cast<std::uint32_t>(column) |
+            static_cast<std::uint32_t>(row) << 15;
+  }
+  /// Axis 0 or 1, direction -1 or +1.
+  void set_exit(int axis, int direction) {
+    bits_ = (bits_ & (mask | mask << 15)) | static_cast<std::uint32_t>(axis) << 30 |
+            static_cast<std::uint32_t>(direction > 0) << 31;
+  }
+
+ private:
+  static constexpr std::uint32_t mask = 0x7FFF;
+  std::uint32_t bits_ = 0;
+};
+
 /// Result of a per-axis cell-wall exit computation.
 struct AxisExit {
   double time = infinite_time;  ///< from now, sigma/v0; +infinity if never
@@ -113,13 +143,13 @@ inline CellCrossing ballistic_first_exit(double x, double y, double vx, double v
 
 /// Straight flights (no forcing, white noise, Boltzmann bath).
 struct Ballistic {
-  /// 48 bytes: the data one event touches.
+  /// 48 bytes: the state one event touches (the engine appends its event, 16 bytes).
   struct Particle {
     double x, y;            ///< position at t, sigma (unwrapped within the cell grid)
     double vx, vy;          ///< velocity, v0
     double t;               ///< local clock, sigma/v0
     std::uint32_t counter;  ///< velocity changes since the frame; invalidates events
-    std::int32_t cell;      ///< cell index
+    CellPlace cell;
   };
   static constexpr bool accelerated = false;
   static constexpr bool partial_rescan_on_crossing = true;
