@@ -194,8 +194,7 @@ void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
                                             id_[static_cast<std::size_t>(j)], out.approach_speed,
                                             std::sqrt(g2), out.restitution, out.impulse});
   }
-  forcing_->after_collision(*this, static_cast<std::size_t>(id_[static_cast<std::size_t>(i)]),
-                            static_cast<std::size_t>(id_[static_cast<std::size_t>(j)]));
+  forcing_->after_collision(*this, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
   predict(i);
   predict(j);
   if (!changed_.empty()) repredict_changed(i, j);
@@ -452,14 +451,14 @@ void Engine<Motion>::repredict_changed(std::int32_t i, std::int32_t j) {
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::velocity(std::size_t i) {
-  Particle& p = hot_[internal(i)];
+  Particle& p = hot_[forcing_index(i)];
   Motion::advance(p, now_);
   return {p.vx, p.vy};
 }
 
 template <class Motion>
 void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
-  Particle& p = hot_[internal(i)];
+  Particle& p = hot_[forcing_index(i)];
   Motion::advance(p, now_);
   roll_aggregates(now_);
   const double dvx = v.x() - p.vx;
@@ -470,12 +469,12 @@ void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
   p.vx = v.x();
   p.vy = v.y();
   ++p.counter;
-  mark_changed(slot_[i]);
+  mark_changed(static_cast<std::int32_t>(i));
 }
 
 template <class Motion>
 Eigen::Vector2d Engine<Motion>::acceleration(std::size_t i) const {
-  const Particle& p = hot_[internal(i)];
+  const Particle& p = hot_[forcing_index(i)];
   return {Motion::ax(p), Motion::ay(p)};
 }
 
@@ -488,7 +487,7 @@ void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc)
         "the forcing set an acceleration, but the engine runs ballistic motion (the forcing "
         "must report uses_acceleration())");
   } else {
-    Particle& p = hot_[internal(i)];
+    Particle& p = hot_[forcing_index(i)];
     Motion::advance(p, now_);
     roll_aggregates(now_);
     kinetic_rate_ += (acc.x() - p.ax) * p.vx + (acc.y() - p.ay) * p.vy;
@@ -497,7 +496,7 @@ void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc)
     p.ax = acc.x();
     p.ay = acc.y();
     ++p.counter;
-    mark_changed(slot_[i]);
+    mark_changed(static_cast<std::int32_t>(i));
   }
 }
 

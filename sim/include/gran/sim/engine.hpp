@@ -13,7 +13,8 @@
 //  - Cell crossings keep the cell lists exact; with straight flights only the three newly
 //    adjacent cells are scanned after a crossing (the stored candidate stays a valid bound).
 //  - Internally particles are numbered in cell order (re-sorted at every synchronisation) for
-//    memory locality; every public function and the Forcing see the particle ids.
+//    memory locality; every public function sees the particle ids, the Forcing the internal
+//    numbers (forcing.hpp).
 //  - At every synchronisation (output frame, end of equilibration) all particles are brought to
 //    the same time, positions are wrapped into [0, L) (image counters updated), the clock is
 //    re-based to 0, the cell lists are rebuilt in index order and every event is predicted
@@ -25,10 +26,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "gran/formats/frame.hpp"
 #include "gran/sim/cell_grid.hpp"
+#include "gran/sim/error.hpp"
 #include "gran/sim/event_calendar.hpp"
 #include "gran/sim/forcing.hpp"
 #include "gran/sim/random.hpp"
@@ -182,6 +185,14 @@ class Engine final : private ForcingContext {
 
   [[nodiscard]] std::size_t internal(std::size_t id) const {
     return static_cast<std::size_t>(slot_.at(id));
+  }
+  /// The bath's particle numbers are the internal ones (see ForcingContext); checked.
+  [[nodiscard]] std::size_t forcing_index(std::size_t i) const {
+    if (i >= hot_.size()) {
+      throw SimulationError("the forcing named particle " + std::to_string(i) + " of " +
+                            std::to_string(hot_.size()));
+    }
+    return i;
   }
 
   CellGrid grid_;

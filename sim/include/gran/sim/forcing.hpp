@@ -15,6 +15,11 @@
 //
 // Rules for a bath:
 //   - Change particles only through ForcingContext; never keep the context beyond the call.
+//   - Particle numbers (i, j and the i of ForcingContext) are the engine's internal numbering:
+//     0 ... N-1 in cell order, renewed at every synchronisation (output frame), not the ids of
+//     the output file. Use them within a call, never keep them: a bath picks particles by
+//     their number uniformly at random, or takes the numbers it is given, which are the same
+//     particles in any numbering. (The engine saves a memory access per kick that way.)
 //   - Draw random numbers only from ctx.rng() (the run's RngStream::forcing stream, whose state
 //     the engine checkpoints every frame), so runs are reproducible and resumable bit for bit.
 //   - Book every energy change you cause with ctx.add_injected_energy() (it goes to the
