@@ -6,7 +6,8 @@
 // minimum and got later (otherwise one comparison settles it); it stops at the first node
 // that does not change. The next event is found by descending from the root to the leftmost
 // child equal to its parent (SSE2 compares, 4 per level). For
-// N = 112768 that is 6 levels and about 9 bytes per particle (the whole calendar stays in L2),
+// N = 112768 that is 6 levels and about 9 bytes per particle (1 MB, as large as L2, so the
+// lowest two levels miss: about 4 of the 27 L2 misses per collision under cachegrind),
 // against 17 levels and 32 bytes for the binary tournament tree of (time, index) nodes it
 // replaced (same speed measured at N = 1762 and 112768, 23 bytes per particle less). Ties go
 // to the lowest index (deterministic).
@@ -15,6 +16,8 @@
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#include "gran/sim/huge_page_allocator.hpp"
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -122,7 +125,7 @@ class EventCalendar {
   static constexpr double infinity = std::numeric_limits<double>::infinity();
   std::size_t n_ = 0;
   std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root
-  std::vector<double> time_;
+  HugePageVector<double> time_;
 };
 
 }  // namespace gran::sim
