@@ -1,6 +1,5 @@
 #include "gran/sim/white_noise_bath.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,13 +17,6 @@ double kick_particle(ForcingContext& ctx, std::size_t k, const Eigen::Vector2d& 
 }
 
 }  // namespace
-
-std::size_t nth_not_excluded(std::size_t k, std::initializer_list<std::size_t> excluded) {
-  for (std::size_t e : excluded) {
-    if (k >= e) ++k;
-  }
-  return k;
-}
 
 WhiteNoiseBath::WhiteNoiseBath(double kick, bool remove_drift, double target_temperature)
     : kick_(kick), remove_drift_(remove_drift), target_temperature_(target_temperature) {
@@ -55,13 +47,10 @@ void WhiteNoiseBath::start(ForcingContext& ctx) {
 void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) {
   const std::size_t n = ctx.particle_count();
   Rng& rng = ctx.rng();
-  const std::size_t lo = std::min(i, j);
-  const std::size_t hi = std::max(i, j);
-  const std::size_t k1 = nth_not_excluded(rng.below(n - 2), {lo, hi});
-  // k2 uniform among the N - 3 particles other than i, j and k1 (exclusions sorted).
-  std::size_t e[3] = {lo, hi, k1};
-  std::sort(e, e + 3);
-  const std::size_t k2 = nth_not_excluded(rng.below(n - 3), {e[0], e[1], e[2]});
+  std::size_t k1 = rng.below(n);
+  while (k1 == i || k1 == j) k1 = rng.below(n);
+  std::size_t k2 = rng.below(n);
+  while (k2 == i || k2 == j || k2 == k1) k2 = rng.below(n);
 
   const auto [c1, s1] = rng.direction();
   const Eigen::Vector2d kick1 = kick_ * Eigen::Vector2d{c1, s1};

@@ -64,15 +64,6 @@ constexpr double chi2_999_dof7 = 24.3;
 // ---------------------------------------------------------------------------------------------
 // White noise
 
-TEST(NthNotExcluded, SkipsTheExcludedInOrder) {
-  // Others of {0..5} without {1, 3}: 0, 2, 4, 5.
-  EXPECT_EQ(gran::sim::nth_not_excluded(0, {1, 3}), 0u);
-  EXPECT_EQ(gran::sim::nth_not_excluded(1, {1, 3}), 2u);
-  EXPECT_EQ(gran::sim::nth_not_excluded(2, {1, 3}), 4u);
-  EXPECT_EQ(gran::sim::nth_not_excluded(3, {1, 3}), 5u);
-  EXPECT_EQ(gran::sim::nth_not_excluded(0, {0, 1, 2}), 3u);
-}
-
 TEST(WhiteNoiseBath, KicksTwoDistinctOthersByExactlyDv) {
   ArrayForcingContext ctx(12, 1);
   thermalise(ctx, 1.0, 2);

@@ -2,6 +2,8 @@
 // `--forcing white-noise`: after every collision (i, j), two other particles k1 != k2, chosen
 // uniformly among the N - 2 that did not collide, each get v += dv r_hat with a fixed kick
 // speed dv and a uniformly random direction r_hat (physics.md, "Forcing").
+// k1 and k2 are drawn uniformly from all N and drawn again while they hit i, j or each other
+// (probability about 5/N per collision).
 //
 // The kicks change the total momentum, so the centre of mass performs a random walk; the
 // analyses subtract each frame's mean velocity. With remove_drift (--remove-drift, off by
@@ -14,7 +16,6 @@
 // per kick (mean m dv^2 / 2, as the cross term averages to zero). Needs N >= 4.
 
 #include <cstddef>
-#include <initializer_list>
 #include <string>
 
 #include "gran/sim/forcing.hpp"
@@ -42,10 +43,5 @@ class WhiteNoiseBath final : public Forcing {
   bool remove_drift_;
   double target_temperature_;  ///< [m v0^2], 0 = none
 };
-
-/// The k-th (0-based) of the integers in [0, n) that are not in `excluded`, for `excluded`
-/// sorted ascending and distinct, k < n - excluded.size(). The uniform choice among "the
-/// others" without rejection loops.
-std::size_t nth_not_excluded(std::size_t k, std::initializer_list<std::size_t> excluded);
 
 }  // namespace gran::sim
