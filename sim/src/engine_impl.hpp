@@ -593,7 +593,7 @@ void Engine<Motion>::rebuild() {
     ++start[static_cast<std::size_t>(cell_of[id]) + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
-  HugePageVector<Record> hot(n);
+  std::vector<Record> hot(n);
   std::vector<Eigen::Vector2i> image(n);
   grid_.clear();
   for (std::size_t id = 0; id < n; ++id) {

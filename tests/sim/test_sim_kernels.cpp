@@ -5,14 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <vector>
 
 #include "gran/sim/collision_rule.hpp"
 #include "gran/sim/engine.hpp"
 #include "gran/sim/error.hpp"
 #include "gran/sim/event_calendar.hpp"
-#include "gran/sim/huge_page_allocator.hpp"
 #include "gran/sim/motion.hpp"
 #include "gran/sim/random.hpp"
 #include "gran/sim/restitution.hpp"
@@ -150,23 +148,6 @@ TEST(CellPlace, CellAndExitAreSetIndependently) {
       }
     }
   }
-}
-
-TEST(HugePageAllocator, AlignsLargeArraysToHugePagesAndKeepsContents) {
-  // 1 MB and more: 2 MB aligned (what the kernel needs to back it with huge pages); smaller:
-  // cache-line aligned. Growth through the allocator keeps the values.
-  HugePageVector<double> large(std::size_t{1} << 17);  // exactly 1 MB
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % (std::uintptr_t{2} << 20), 0U);
-  HugePageVector<std::int32_t> small(100);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % 64, 0U);
-  for (std::size_t k = 0; k < small.size(); ++k) small[k] = static_cast<std::int32_t>(k);
-  small.resize(std::size_t{1} << 20);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % (std::uintptr_t{2} << 20), 0U);
-  for (std::size_t k = 0; k < 100; ++k) ASSERT_EQ(small[k], static_cast<std::int32_t>(k));
-  EXPECT_EQ(small.back(), 0);
-  HugePageVector<double> empty;
-  empty.reserve(0);
-  EXPECT_TRUE(empty.empty());
 }
 
 TEST(CollisionRule, ConservesMomentumAndLosesTheStatedEnergy) {

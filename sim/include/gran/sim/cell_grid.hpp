@@ -9,8 +9,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "gran/sim/huge_page_allocator.hpp"
-
 namespace gran::sim {
 
 class CellGrid {
@@ -55,7 +53,7 @@ class CellGrid {
   std::vector<double> walls_;
   std::vector<int> neighbour_;
   std::vector<double> shift_;
-  HugePageVector<std::int32_t> slots_;
+  std::vector<std::int32_t> slots_;
   std::vector<std::uint8_t> count_;
 };
 

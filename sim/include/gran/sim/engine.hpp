@@ -34,7 +34,6 @@
 #include "gran/sim/error.hpp"
 #include "gran/sim/event_calendar.hpp"
 #include "gran/sim/forcing.hpp"
-#include "gran/sim/huge_page_allocator.hpp"
 #include "gran/sim/random.hpp"
 #include "gran/sim/restitution.hpp"
 
@@ -199,7 +198,7 @@ class Engine final : private ForcingContext {
   CellGrid grid_;
   Restitution restitution_;
   Forcing* forcing_;
-  HugePageVector<Record> hot_;
+  std::vector<Record> hot_;
   std::vector<Eigen::Vector2i> image_;  ///< by internal index, like hot_
   std::vector<std::int32_t> id_;        ///< particle id of internal index k
   std::vector<std::int32_t> slot_;      ///< internal index of particle id

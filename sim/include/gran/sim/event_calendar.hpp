@@ -17,8 +17,6 @@
 #include <limits>
 #include <vector>
 
-#include "gran/sim/huge_page_allocator.hpp"
-
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
@@ -125,7 +123,7 @@ class EventCalendar {
   static constexpr double infinity = std::numeric_limits<double>::infinity();
   std::size_t n_ = 0;
   std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root
-  HugePageVector<double> time_;
+  std::vector<double> time_;
 };
 
 }  // namespace gran::sim
