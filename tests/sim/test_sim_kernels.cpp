@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
+#include "gran/sim/cache_aligned.hpp"
 #include "gran/sim/collision_rule.hpp"
 #include "gran/sim/engine.hpp"
 #include "gran/sim/error.hpp"
@@ -147,6 +149,21 @@ TEST(CellPlace, CellAndExitAreSetIndependently) {
         }
       }
     }
+  }
+}
+
+TEST(CacheAlignedVector, StartsOnACacheLineAtEverySize) {
+  // The calendar's groups of 8 children must each be one 64-byte line: its storage must start
+  // on a line boundary, small or large (std::allocator gives 16 bytes; for blocks of about a
+  // megabyte and more glibc returns page + 16), and growth keeps the values.
+  for (const std::size_t n :
+       {std::size_t{1}, std::size_t{9}, std::size_t{1000}, std::size_t{1} << 18}) {
+    CacheAlignedVector<double> v(n, 1.5);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % 64, 0U) << n;
+    v.resize(3 * n + 5, 2.5);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % 64, 0U) << n;
+    EXPECT_EQ(v[n - 1], 1.5);
+    EXPECT_EQ(v.back(), 2.5);
   }
 }
 

@@ -1,21 +1,25 @@
 #pragma once
 // The event calendar: one scheduled event time per particle in an 8-ary min-tree. Level 0
 // holds the particles' times, each node above the minimum of its 8 children - one cache line
-// of 8 doubles, reduced with independent comparisons. Rescheduling a particle walks up from
-// its leaf and recomputes a node from its 8 children only when the changed child held the
-// minimum and got later (otherwise one comparison settles it); it stops at the first node
-// that does not change. The next event is found by descending from the root to the leftmost
-// child equal to its parent (SSE2 compares, 4 per level). For
-// N = 112768 that is 6 levels and about 9 bytes per particle (1 MB, as large as L2, so the
-// lowest two levels miss: about 4 of the 27 L2 misses per collision under cachegrind),
-// against 17 levels and 32 bytes for the binary tournament tree of (time, index) nodes it
-// replaced (same speed measured at N = 1762 and 112768, 23 bytes per particle less). Ties go
-// to the lowest index (deterministic).
+// of 8 doubles (the storage is cache-line aligned; with the 16 bytes std::vector gives, every
+// group straddled two lines: 10 % more L1 and 6 % more L2 misses under cachegrind, for
+// gran-bench-forcing --quick none), reduced with independent comparisons. Rescheduling a
+// particle walks up from its leaf and recomputes a node from its 8 children only when the
+// changed child held the minimum and got later (otherwise one comparison settles it); it stops
+// at the first node that does not change. The next event is found by descending from the root
+// to the leftmost child equal to its parent (SSE2 compares, 4 per level). For N = 112768 that
+// is 6 levels and about 9 bytes per particle (1 MB, as large as L2, so the lowest two levels
+// miss: about 4 of the 27 L2 misses per collision under cachegrind), against 17 levels and 32
+// bytes for the binary tournament tree of (time, index) nodes it replaced (same speed measured
+// at N = 1762 and 112768, 23 bytes per particle less). Ties go to the lowest index
+// (deterministic).
 
 #include <bit>
 #include <cstdint>
 #include <limits>
 #include <vector>
+
+#include "gran/sim/cache_aligned.hpp"
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -123,7 +127,7 @@ class EventCalendar {
   static constexpr double infinity = std::numeric_limits<double>::infinity();
   std::size_t n_ = 0;
   std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root
-  std::vector<double> time_;
+  CacheAlignedVector<double> time_;  ///< each group of 8 children is one cache line
 };
 
 }  // namespace gran::sim
