@@ -242,10 +242,8 @@ void Engine<Motion>::process_crossing(std::int32_t i) {
 }
 
 template <class Motion>
-double Engine<Motion>::set_crossing(std::int32_t i) {
+double Engine<Motion>::set_crossing(std::int32_t i, int cx, int cy) {
   Record& a = hot_[static_cast<std::size_t>(i)];
-  const int cx = a.cell.column();
-  const int cy = a.cell.row();
   if constexpr (!Motion::accelerated) {
     const CellCrossing first =
         ballistic_first_exit(a.x, a.y, a.vx, a.vy, grid_.lower(cx), grid_.lower(cx + 1),
@@ -356,9 +354,9 @@ template <class Motion>
 void Engine<Motion>::predict(std::int32_t i) {
   Record& a = hot_[static_cast<std::size_t>(i)];
   Motion::advance(a, now_);
-  const int cx = a.cell.column();  // before set_crossing writes the exit into a.cell (measured:
-  const int cy = a.cell.row();     // reading them after costs 15 % at N = 1762)
-  const double t_crossing = set_crossing(i);
+  const int cx = a.cell.column();
+  const int cy = a.cell.row();
+  const double t_crossing = set_crossing(i, cx, cy);
   const double horizon = Motion::partial_rescan_on_crossing ? infinite_time : t_crossing - now_;
   double best = infinite_time;
   std::int32_t partner = -1;
@@ -390,9 +388,9 @@ void Engine<Motion>::predict(std::int32_t i) {
 template <class Motion>
 void Engine<Motion>::predict_after_crossing(std::int32_t i, int axis, int direction) {
   Record& a = hot_[static_cast<std::size_t>(i)];
-  const int cx = a.cell.column();  // before set_crossing, as in predict
+  const int cx = a.cell.column();
   const int cy = a.cell.row();
-  const double t_crossing = set_crossing(i);
+  const double t_crossing = set_crossing(i, cx, cy);
   const int k_new = direction > 0 ? 2 : 0;  // the newly adjacent column or row
   double best = a.t_collision - now_;
   std::int32_t partner = -1;

@@ -5,7 +5,6 @@
 // descent and update.
 
 #include <cstddef>
-#include <cstdlib>
 #include <limits>
 #include <new>
 #include <vector>

@@ -173,8 +173,10 @@ class Engine final : private ForcingContext {
   [[nodiscard]] bool batched_scan() const { return !Motion::accelerated && grid_.capacity() == 4; }
   void scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
                   std::int32_t& partner) const;
-  /// Sets particle i's exit wall and returns the local time of its next cell crossing.
-  double set_crossing(std::int32_t i);
+  /// Sets particle i's exit wall from its cell (cx, cy) and returns the local time of its next
+  /// cell crossing. The caller passes the cell it has read: reading a.cell again after the
+  /// exit is written into the same word made the scan wait on that store (-15 % at N = 1762).
+  double set_crossing(std::int32_t i, int cx, int cy);
   void schedule(std::int32_t i, double t_crossing);
   void mark_changed(std::int32_t i);
   void repredict_changed(std::int32_t i, std::int32_t j);
