@@ -82,6 +82,8 @@ Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
     slot_[i] = static_cast<std::int32_t>(i);
   }
   calendar_.reset(n);
+  look_ahead_ = setup.look_ahead == LookAhead::on ||
+                (setup.look_ahead == LookAhead::automatic && n > look_ahead_threshold);
   rebuild();
   check_overlaps();
 }
@@ -126,7 +128,17 @@ double Engine<Motion>::run_collisions(std::int64_t count) {
 
 template <class Motion>
 void Engine<Motion>::process_next() {
-  const EventCalendar::Entry top = calendar_.top();
+  // A collision predicted by both partners is in the calendar twice, a few rounding errors
+  // of the clock apart (1e-13 at |x| ~ L ~ 400); the look-ahead skips the second entry, which
+  // this collision replaces. Events of different particles are 1e-6 apart at N = 1e5.
+  constexpr double partner_gap = 1e-9;
+  EventCalendar::Entry top;
+  if (look_ahead_) {
+    top = calendar_.top(runner_, partner_gap);
+    calendar_.start_search(runner_);
+  } else {
+    top = calendar_.top();
+  }
   now_ = top.time;
   const std::int32_t i = top.index;
   const Record& a = hot_[static_cast<std::size_t>(i)];
@@ -137,10 +149,38 @@ void Engine<Motion>::process_next() {
   const std::int32_t j = a.partner;
   if (hot_[static_cast<std::size_t>(j)].counter != a.partner_counter) {
     ++stats_.stale_events;
+    look_ahead();
     predict(i);
+    look_ahead();
+    look_ahead();
     return;
   }
   process_collision(i, j);
+}
+
+template <class Motion>
+void Engine<Motion>::look_ahead() {
+  if (!(runner_.time < infinite_time)) return;
+  if (runner_.level > 0) {
+    if (calendar_.step_down(runner_) && runner_.level == 0) {
+      __builtin_prefetch(&hot_[runner_.node]);
+    }
+    return;
+  }
+  prefetch_neighbourhood(hot_[runner_.node]);
+  runner_.time = infinite_time;
+}
+
+template <class Motion>
+void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
+  const int m = grid_.cells_per_side();
+  const int cx = a.cell.column();
+  const int cy = a.cell.row();
+  for (int ky = 0; ky < 3; ++ky) {
+    const int row = grid_.neighbour(cy, ky) * m;
+    __builtin_prefetch(grid_.members(row + grid_.neighbour(cx, 0)));
+    __builtin_prefetch(grid_.members(row + grid_.neighbour(cx, 2)));
+  }
 }
 
 template <class Motion>
@@ -149,6 +189,7 @@ void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
   Particle& b = hot_[static_cast<std::size_t>(j)];
   Motion::advance(a, now_);
   Motion::advance(b, now_);
+  look_ahead();
   const double box = grid_.box();
   double dx = b.x - a.x;
   double dy = b.y - a.y;
@@ -196,7 +237,9 @@ void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
   }
   forcing_->after_collision(*this, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
   predict(i);
+  look_ahead();
   predict(j);
+  look_ahead();
   if (!changed_.empty()) repredict_changed(i, j);
 }
 
@@ -234,11 +277,14 @@ void Engine<Motion>::process_crossing(std::int32_t i) {
   a.cell.set_cell(cx, cy);
   grid_.insert(cy * m + cx, i);
   ++stats_.cell_crossings;
+  look_ahead();
   if constexpr (Motion::partial_rescan_on_crossing) {
     predict_after_crossing(i, axis, direction);
   } else {
     predict(i);
   }
+  look_ahead();
+  look_ahead();
 }
 
 template <class Motion>

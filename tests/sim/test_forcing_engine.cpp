@@ -265,6 +265,31 @@ void expect_deterministic_and_resumable(Forcing& bath_a, Forcing& bath_b, Forcin
   EXPECT_GT(a.statistics().collisions, 1000);
 }
 
+TEST(LookAhead, ChangesTheSpeedOnlyNeverTheTrajectory) {
+  // The look-ahead only prefetches: with it on and off, N = 17000 (above the threshold, where
+  // it is on by default) undriven and white-noise runs reach bit-identical states, with no
+  // overlaps at any synchronisation.
+  for (const bool driven : {false, true}) {
+    EngineSetup on = lattice_setup(17000, 0.5, 2.0, paper, 47);
+    on.check_overlaps = true;
+    EngineSetup off = on;
+    on.look_ahead = LookAhead::on;
+    off.look_ahead = LookAhead::off;
+    WhiteNoiseBath bath_on(1.0), bath_off(1.0);
+    NoForcing none_on, none_off;
+    Engine<Ballistic> a(on, driven ? static_cast<Forcing&>(bath_on) : none_on);
+    Engine<Ballistic> b(off, driven ? static_cast<Forcing&>(bath_off) : none_off);
+    a.start_forcing();
+    b.start_forcing();
+    for (int f = 0; f < 3; ++f) {
+      a.run_collisions(17000);
+      b.run_collisions(17000);
+    }
+    expect_same_state(a, b);
+    EXPECT_EQ(a.statistics().cell_crossings, b.statistics().cell_crossings);
+  }
+}
+
 TEST(ForcingDeterminism, WhiteNoise) {
   WhiteNoiseBath a(1.0), b(1.0), c(1.0);
   expect_deterministic_and_resumable<Ballistic>(a, b, c, paper);

@@ -241,6 +241,64 @@ TEST(EventCalendar, TopIsTheEarliestAfterRandomUpdates) {
   }
 }
 
+TEST(EventCalendar, RunnerUpSearchFindsTheNextEventOrGivesUp) {
+  // The look-ahead's search (Engine::look_ahead): from top(runner, gap), stepping down must
+  // reach the particle with the earliest time later than the top's by more than `gap`, and
+  // must give up, not land elsewhere, when that particle is rescheduled mid-search.
+  constexpr double gap = 1e-9;
+  for (const std::size_t n : {2UL, 9UL, 64UL, 1000UL, 40000UL}) {
+    EventCalendar calendar(n);
+    std::vector<double> times(n);
+    Rng rng(n, RngStream::initial_state);
+    for (std::size_t i = 0; i < n; ++i) {
+      times[i] = rng.uniform();
+      calendar.update(i, times[i]);
+    }
+    for (int trial = 0; trial < 200; ++trial) {
+      const auto first = static_cast<std::size_t>(calendar.top().index);
+      // Half the trials give the earliest particle a partner entry a rounding error later, in
+      // its own group of 8 (the engine numbers particles in cell order, so partners are
+      // close; a partner in another subtree would hide that subtree from the search).
+      const std::size_t partner = first ^ 1U;
+      const bool with_partner = partner < n && trial % 2 == 1;
+      if (with_partner) calendar.update(partner, times[first] + 1e-13);
+      EventCalendar::RunnerUp runner;
+      const EventCalendar::Entry top = calendar.top(runner, gap);
+      ASSERT_EQ(top.index, calendar.top().index);
+      std::size_t expected = n;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double t = with_partner && i == partner ? times[first] + 1e-13 : times[i];
+        if (t > top.time + gap && (expected == n || t < times[expected])) expected = i;
+      }
+      if (expected == n) {  // n = 2 with a partner: nobody else
+        ASSERT_TRUE(std::isinf(runner.time));
+      } else {
+        EventCalendar::RunnerUp search = runner;
+        calendar.start_search(search);
+        for (int step = 0; step < 16 && search.level > 0; ++step) {
+          ASSERT_TRUE(calendar.step_down(search));
+        }
+        ASSERT_EQ(search.node, expected) << "n = " << n << ", trial " << trial;
+        ASSERT_EQ(search.time, times[expected]);
+      }
+      if (expected < n && runner.level > 0) {
+        // Rescheduled before the search reaches it: every step either still finds the time
+        // or gives up; none lands on another particle.
+        calendar.update(expected, times[expected] + 0.5);
+        EventCalendar::RunnerUp stale = runner;
+        calendar.start_search(stale);
+        for (int step = 0; step < 16 && stale.level > 0 && calendar.step_down(stale); ++step) {
+        }
+        EXPECT_TRUE(std::isinf(stale.time)) << "n = " << n << ", trial " << trial;
+        calendar.update(expected, times[expected]);
+      }
+      if (with_partner) calendar.update(partner, times[partner]);
+      times[first] += 1.0;  // the event loop's usual move: the earliest particle gets later
+      calendar.update(first, times[first]);
+    }
+  }
+}
+
 // Two disks that meet across the periodic boundary (edge or corner), in a box big enough for
 // a 10 x 10 cell grid (resting filler disks in the middle keep N large enough).
 struct PairAcross {

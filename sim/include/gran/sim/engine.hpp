@@ -61,6 +61,14 @@ struct EngineStatistics {
   std::int64_t synchronisations = 0;
 };
 
+/// Whether the engine prefetches the data of the event after the one it is processing (see
+/// Engine::look_ahead). It changes speed only, never the trajectory.
+enum class LookAhead {
+  automatic,  ///< on when the particle records outgrow a 1 MB L2 cache (N > 16384)
+  on,
+  off,
+};
+
 /// The initial or restored state of a run.
 struct EngineSetup {
   double box = 0.0;  ///< L, sigma
@@ -74,6 +82,7 @@ struct EngineSetup {
   std::int64_t collision_log_every = 0;       ///< log every k-th collision; 0 = none
   std::int64_t collision_log_phase = 0;       ///< collisions counted before (for resume)
   bool check_overlaps = false;                ///< check every pair at each synchronisation
+  LookAhead look_ahead = LookAhead::automatic;
 };
 
 template <class Motion>
@@ -160,6 +169,18 @@ class Engine final : private ForcingContext {
   void process_next();
   void process_collision(std::int32_t i, std::int32_t j);
   void process_crossing(std::int32_t i);
+  /// Software pipelining of the next event, for large N where every event waits on a chain
+  /// of cache misses (calendar leaf, record, cell slots, neighbours). The pop also finds the
+  /// runner-up event (EventCalendar::RunnerUp), right 99.9 % of the time at N = 112768, and
+  /// each call takes one step towards it, prefetching what the next step reads: the
+  /// calendar's lowest levels, then the runner-up's record, then its 9 cells' slots. The
+  /// calls sit between the current event's own misses, so the next event starts with its
+  /// data in cache. Reads only; a wrong guess costs a few loads.
+  void look_ahead();
+  void prefetch_neighbourhood(const Record& a) const;
+  /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N; below it the look-ahead
+  /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-15 % (N = 112768).
+  static constexpr std::size_t look_ahead_threshold = 16384;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
   void scan_cell(std::int32_t i, int column, int row, double shift_x, double shift_y, double& best,
@@ -205,6 +226,8 @@ class Engine final : private ForcingContext {
   std::vector<std::int32_t> id_;        ///< particle id of internal index k
   std::vector<std::int32_t> slot_;      ///< internal index of particle id
   EventCalendar calendar_;
+  EventCalendar::RunnerUp runner_;  ///< the look-ahead's guess at the next event
+  bool look_ahead_ = false;
   Rng rng_;
   double now_ = 0.0;
   double half_box_ = 0.0;

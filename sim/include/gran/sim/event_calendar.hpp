@@ -79,15 +79,58 @@ class EventCalendar {
   }
 
   /// The earliest event (time, particle): the leftmost leaf holding the root's time.
-  [[nodiscard]] Entry top() const {
-    const double* t = time_.data();
-    const double best = t[offset_.back()];
-    std::size_t i = 0;
-    for (std::size_t level = offset_.size() - 1; level-- > 0;) {
-      const unsigned equal = holding(t + offset_[level] + i * arity, best);
-      i = i * arity + static_cast<std::size_t>(std::countr_zero(equal | (1U << (arity - 1))));
+  [[nodiscard]] Entry top() const { return descend_to_top<false>(nullptr); }
+
+  /// A search for the event after the earliest, run a step at a time so that its cache misses
+  /// overlap the work on the current event (see Engine::look_ahead). Only a guess, used for
+  /// prefetching: the calendar changes between steps, and a step that no longer finds the
+  /// time gives up.
+  struct RunnerUp {
+    double time = infinity;
+    std::size_t level = 0;  ///< the node holding `time` is at this level (0: a particle)
+    std::size_t node = 0;
+  };
+
+  /// top(), and in `runner` the node holding the earliest time later than the top's by more
+  /// than `gap` among the siblings on the way down (a collision predicted by both partners
+  /// is in the calendar twice, at nearly the same time; the gap skips the partner, whose
+  /// event the collision will replace). +inf if there is none.
+  [[nodiscard]] Entry top(RunnerUp& runner, double gap) const {
+    runner = RunnerUp{};
+    return descend_to_top<true>(&runner, gap);
+  }
+
+  /// One step of the runner-up's search: reads the children of its node (prefetched by the
+  /// step before) and moves to the one holding its time, then prefetches the children of
+  /// that one. Returns false, leaving `runner.time` = +inf, when the time has gone.
+  bool step_down(RunnerUp& runner) const {
+    const double* group = time_.data() + offset_[runner.level - 1] + runner.node * arity;
+    const unsigned equal = holding(group, runner.time);
+    if (equal == 0) {
+      runner.time = infinity;
+      return false;
     }
-    return {best, static_cast<std::int32_t>(i)};
+    runner.node = runner.node * arity + static_cast<std::size_t>(std::countr_zero(equal));
+    --runner.level;
+    prefetch_below(runner);
+    return true;
+  }
+
+  /// Takes the runner-up's search through the levels small enough to stay in L1 (16 kB:
+  /// all but the lowest two at N = 112768) at once, then prefetches the group it reads next.
+  void start_search(RunnerUp& runner) const {
+    constexpr std::size_t cached = 2048;  // doubles
+    while (runner.level > 0 && offset_[runner.level] - offset_[runner.level - 1] <= cached &&
+           step_down(runner)) {
+    }
+    prefetch_below(runner);
+  }
+
+  /// Prefetches the children of the runner-up's node (nothing at a particle).
+  void prefetch_below(const RunnerUp& runner) const {
+    if (runner.level > 0) {
+      __builtin_prefetch(time_.data() + offset_[runner.level - 1] + runner.node * arity);
+    }
   }
 
   /// The earliest time alone (the root), O(1).
@@ -98,6 +141,49 @@ class EventCalendar {
 
  private:
   static constexpr std::size_t arity = 8;
+
+  template <bool track>
+  [[nodiscard]] Entry descend_to_top(RunnerUp* runner, double gap = 0.0) const {
+    const double* t = time_.data();
+    const double best = t[offset_.back()];
+    const double threshold = best + gap;
+    std::size_t i = 0;
+    for (std::size_t level = offset_.size() - 1; level-- > 0;) {
+      const double* group = t + offset_[level] + i * arity;
+      if constexpr (track) {
+        const double later = minimum_above(group, threshold);
+        if (later < runner->time) {
+          runner->time = later;
+          runner->level = level;
+          runner->node =
+              i * arity + static_cast<std::size_t>(std::countr_zero(holding(group, later)));
+        }
+      }
+      const unsigned equal = holding(group, best);
+      i = i * arity + static_cast<std::size_t>(std::countr_zero(equal | (1U << (arity - 1))));
+    }
+    return {best, static_cast<std::int32_t>(i)};
+  }
+
+  /// The smallest of 8 children above `threshold` (+inf if none).
+  static double minimum_above(const double* group, double threshold) {
+#ifdef __SSE2__
+    const __m128d floor = _mm_set1_pd(threshold);
+    const __m128d none = _mm_set1_pd(infinity);
+    __m128d m = none;
+    for (unsigned k = 0; k < arity; k += 2) {
+      const __m128d v = _mm_loadu_pd(group + k);
+      const __m128d above = _mm_cmpgt_pd(v, floor);
+      m = _mm_min_pd(m, _mm_or_pd(_mm_and_pd(above, v), _mm_andnot_pd(above, none)));
+    }
+    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
+    return _mm_cvtsd_f64(m);
+#else
+    double m = infinity;
+    for (unsigned k = 0; k < arity; ++k) m = group[k] > threshold && group[k] < m ? group[k] : m;
+    return m;
+#endif
+  }
 
   /// Bit k set if group[k] == value, for the 8 children of a node; branch-free.
   static unsigned holding(const double* group, double value) {
