@@ -4,6 +4,8 @@
 // [N ...]. Each gas is melted from a lattice (20 collisions per particle, untimed), then run
 // for the given collisions per particle, from fresh gases until 4e6 collisions are timed (about
 // a second). Rates are per CPU second of this process (std::clock) and per wall second.
+// GRAN_LOOK_AHEAD=on|off forces the engine's look-ahead (default: automatic, on above
+// N = 16384), to re-measure where it pays on another machine.
 
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -40,6 +43,16 @@ struct Timer {
   }
 };
 
+/// The engine's look-ahead as GRAN_LOOK_AHEAD asks: on, off, or unset/auto for automatic.
+LookAhead look_ahead_from_environment() {
+  const char* value = std::getenv("GRAN_LOOK_AHEAD");
+  const std::string mode = value == nullptr ? "auto" : value;
+  if (mode == "on") return LookAhead::on;
+  if (mode == "off") return LookAhead::off;
+  if (mode == "auto") return LookAhead::automatic;
+  throw std::invalid_argument("GRAN_LOOK_AHEAD: expected on, off or auto, found '" + mode + "'");
+}
+
 /// A melted gas of n disks at nu = 0.5 (lattice start, T0 = 1, 20 collisions per particle).
 std::unique_ptr<Engine<Ballistic>> melted_gas(std::size_t n, const Restitution& restitution,
                                               Forcing& forcing, std::uint64_t seed) {
@@ -51,6 +64,7 @@ std::unique_ptr<Engine<Ballistic>> melted_gas(std::size_t n, const Restitution& 
   setup.restitution = restitution;
   setup.position = std::move(lattice.position);
   setup.velocity = std::move(lattice.velocity);
+  setup.look_ahead = look_ahead_from_environment();
   auto engine = std::make_unique<Engine<Ballistic>>(setup, forcing);
   engine->run_collisions(static_cast<std::int64_t>(10 * n));
   return engine;
@@ -142,10 +156,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sizes.empty()) sizes = {1762, 7048, 28192, 112768};
+  try {
+    (void)look_ahead_from_environment();
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "gran-sim-bench: %s\n", e.what());
+    return 2;
+  }
+  const char* look_ahead = std::getenv("GRAN_LOOK_AHEAD");
   std::printf(
       "gran-sim-bench: nu = 0.5, %g collisions per particle after melting, from fresh gases until "
-      "4e6 are timed; single thread\n",
-      per_particle);
+      "4e6 are timed; single thread; look-ahead %s\n",
+      per_particle, look_ahead == nullptr ? "auto (on for N > 16384)" : look_ahead);
   for (const std::size_t n : sizes) {
     bench(n, Restitution(), "elastic", per_particle);
     bench(n, Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0), "paper", per_particle);
