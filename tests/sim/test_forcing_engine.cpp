@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "gran/sim/accelerated_bath.hpp"
@@ -266,11 +267,12 @@ void expect_deterministic_and_resumable(Forcing& bath_a, Forcing& bath_b, Forcin
 }
 
 TEST(LookAhead, ChangesTheSpeedOnlyNeverTheTrajectory) {
-  // The look-ahead only prefetches: with it on and off, N = 17000 (above the threshold, where
-  // it is on by default) undriven and white-noise runs reach bit-identical states, with no
-  // overlaps at any synchronisation.
-  for (const bool driven : {false, true}) {
-    EngineSetup on = lattice_setup(17000, 0.5, 2.0, paper, 47);
+  // The look-ahead only prefetches: with it on and off, undriven and white-noise runs reach
+  // bit-identical states, with no overlaps at any synchronisation. N = 17000 is above the
+  // threshold, where it is on by default; N = 300 has a calendar of three levels.
+  for (const auto& [n, driven] : {std::pair{300UL, false}, std::pair{300UL, true},
+                                  std::pair{17000UL, false}, std::pair{17000UL, true}}) {
+    EngineSetup on = lattice_setup(n, 0.5, 2.0, paper, 47);
     on.check_overlaps = true;
     EngineSetup off = on;
     on.look_ahead = LookAhead::on;
@@ -282,8 +284,8 @@ TEST(LookAhead, ChangesTheSpeedOnlyNeverTheTrajectory) {
     a.start_forcing();
     b.start_forcing();
     for (int f = 0; f < 3; ++f) {
-      a.run_collisions(17000);
-      b.run_collisions(17000);
+      a.run_collisions(static_cast<std::int64_t>(n));
+      b.run_collisions(static_cast<std::int64_t>(n));
     }
     expect_same_state(a, b);
     EXPECT_EQ(a.statistics().cell_crossings, b.statistics().cell_crossings);
