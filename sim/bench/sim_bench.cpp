@@ -55,7 +55,8 @@ LookAhead look_ahead_from_environment() {
 
 /// A melted gas of n disks at nu = 0.5 (lattice start, T0 = 1, 20 collisions per particle).
 std::unique_ptr<Engine<Ballistic>> melted_gas(std::size_t n, const Restitution& restitution,
-                                              Forcing& forcing, std::uint64_t seed) {
+                                              Forcing& forcing, std::uint64_t seed,
+                                              LookAhead look_ahead) {
   const double box = std::sqrt(static_cast<double>(n) * std::numbers::pi / (4.0 * 0.5));
   Rng rng(seed, RngStream::initial_state);
   InitialState lattice = make_lattice_state(n, box, 1.0, rng);
@@ -64,13 +65,14 @@ std::unique_ptr<Engine<Ballistic>> melted_gas(std::size_t n, const Restitution& 
   setup.restitution = restitution;
   setup.position = std::move(lattice.position);
   setup.velocity = std::move(lattice.velocity);
-  setup.look_ahead = look_ahead_from_environment();
+  setup.look_ahead = look_ahead;
   auto engine = std::make_unique<Engine<Ballistic>>(setup, forcing);
   engine->run_collisions(static_cast<std::int64_t>(10 * n));
   return engine;
 }
 
-void bench(std::size_t n, const Restitution& restitution, const char* label, double per_particle) {
+void bench(std::size_t n, const Restitution& restitution, const char* label, double per_particle,
+           LookAhead look_ahead) {
   // Timed: per_particle collisions per particle after melting, repeated from fresh gases until
   // 4e6 collisions are timed (an undriven inelastic gas cools and clusters, so a single long
   // run would measure a different state for every N).
@@ -80,7 +82,7 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
   std::unique_ptr<Engine<Ballistic>> engine;
   double cpu = 0.0, wall = 0.0, collisions = 0.0, crossings = 0.0, stale = 0.0;
   for (std::int64_t r = 0; r < repeats; ++r) {
-    engine = melted_gas(n, restitution, forcing, static_cast<std::uint64_t>(1 + r));
+    engine = melted_gas(n, restitution, forcing, static_cast<std::uint64_t>(1 + r), look_ahead);
     const EngineStatistics before = engine->statistics();
     const Timer timer;
     engine->run_collisions(count);
@@ -156,20 +158,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (sizes.empty()) sizes = {1762, 7048, 28192, 112768};
+  LookAhead look_ahead = LookAhead::automatic;
   try {
-    (void)look_ahead_from_environment();
+    look_ahead = look_ahead_from_environment();
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "gran-sim-bench: %s\n", e.what());
     return 2;
   }
-  const char* look_ahead = std::getenv("GRAN_LOOK_AHEAD");
   std::printf(
       "gran-sim-bench: nu = 0.5, %g collisions per particle after melting, from fresh gases until "
       "4e6 are timed; single thread; look-ahead %s\n",
-      per_particle, look_ahead == nullptr ? "auto (on for N > 16384)" : look_ahead);
+      per_particle,
+      look_ahead == LookAhead::on    ? "on"
+      : look_ahead == LookAhead::off ? "off"
+                                     : "auto (on for N > 16384)");
   for (const std::size_t n : sizes) {
-    bench(n, Restitution(), "elastic", per_particle);
-    bench(n, Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0), "paper", per_particle);
+    bench(n, Restitution(), "elastic", per_particle, look_ahead);
+    bench(n, Restitution(RestitutionModel::paper, 0.7, 0.75, 1.0), "paper", per_particle,
+          look_ahead);
   }
   return 0;
 }

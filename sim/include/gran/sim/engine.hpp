@@ -177,9 +177,12 @@ class Engine final : private ForcingContext {
   /// calls sit between the current event's own misses, so the next event starts with its
   /// data in cache. Reads only; a wrong guess costs a few loads.
   void look_ahead();
+  /// Prefetches the slots of particle a's 9 cells: per row of 3, the first and the last cell
+  /// (16 bytes each, so a row spans one or two lines; at the box edge the middle is left out).
   void prefetch_neighbourhood(const Record& a) const;
   /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N; below it the look-ahead
-  /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-15 % (N = 112768).
+  /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-25 % (N = 112768, the more
+  /// the busier the host).
   static constexpr std::size_t look_ahead_threshold = 16384;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
