@@ -86,8 +86,18 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     throw FormatError(path.string(), "/",
                       "expected an HDF5 file, found no HDF5 signature (not an HDF5 file)");
   }
-  Handle file = file_handle(writable ? H5Fopen(path.c_str(), H5F_ACC_RDWR, writer_access().get())
-                                     : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  // A writer killed inside H5Fflush can leave objects it rewrote in place pointing past the
+  // end of allocation (EOA) that the superblock last recorded, which makes completed frames
+  // unreadable ("addr overflow"; see data-schema/README.md, "Crash safety"). Readers open with
+  // SWMR_READ, which checks addresses against the end of the file instead; a writer first
+  // moves the EOA to the end of the file, as `h5clear --increment 0` would.
+  Handle file = file_handle(
+      writable ? H5Fopen(path.c_str(), H5F_ACC_RDWR, writer_access().get())
+               : H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT));
+  if (file && writable && H5Fincrement_filesize(file.get(), 0) < 0) {
+    throw FormatError(path.string(), "/",
+                      "expected to extend the file's allocation to its end, found an HDF5 error");
+  }
   if (!file) {
     throw FormatError(path.string(), "/",
                       std::string("expected a readable HDF5 file, found one HDF5 cannot open "
