@@ -10,8 +10,9 @@ add_executable(gran_crash_writer crash_writer.cpp)
 target_link_libraries(gran_crash_writer PRIVATE gran::formats gran::warnings gran::tuning)
 
 add_executable(test_formats_crash_safety test_crash_safety.cpp)
-target_link_libraries(test_formats_crash_safety PRIVATE gran::formats GTest::gtest_main
-  gran::warnings gran::tuning)
+target_link_libraries(test_formats_crash_safety PRIVATE gran::formats ${HDF5_C_LIBRARIES}
+  GTest::gtest_main gran::warnings gran::tuning)
+target_include_directories(test_formats_crash_safety SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_formats_crash_safety PRIVATE
   GRAN_CRASH_WRITER="$<TARGET_FILE:gran_crash_writer>")
 add_dependencies(test_formats_crash_safety gran_crash_writer)

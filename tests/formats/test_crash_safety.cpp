@@ -3,20 +3,25 @@
 // The writer is tests/formats/crash_writer.cpp, run as a child process.
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "../common/temp_dir.hpp"
 #include "gran/formats/trajectory_reader.hpp"
+#include "gran/formats/trajectory_writer.hpp"
 #include "sample_trajectory.hpp"
 
 extern char** environ;
@@ -159,6 +164,87 @@ TEST(CrashSafety, KilledFileCanBeReopenedAndKilledAgain) {
                  ", reported " + std::to_string(reported));
     expect_frames_intact(path, reported);
   }
+}
+
+/// Writes frames [first, last) as crash_writer does.
+void write_sample_frames(TrajectoryWriter& writer, std::size_t first, std::size_t last) {
+  for (std::size_t k = first; k < last; ++k) {
+    const double t = 0.5 * static_cast<double>(k) + 0.125;
+    std::vector<CollisionRecord> records(5, {t - 0.01, 0, 1, 0.5, 0.75, 0.9, 0.475});
+    writer.append_collisions(records);
+    const double observables[2] = {static_cast<double>(k), static_cast<double>(5 * k)};
+    const std::uint64_t state[3] = {k, k * k, k + 7};
+    writer.write_frame(testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k), t,
+                                             static_cast<std::uint32_t>(k + 1)),
+                       observables, state);
+  }
+}
+
+TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
+  // A writer killed inside H5Fflush can leave the superblock's end of allocation (EOA) below
+  // metadata it has already rewritten (seen in the kill test: "addr overflow ... eoa = ...").
+  // Made here deterministically: 6 frames, then the EOA of the earliest-format superblock
+  // (8 bytes at offset 40) set to where the last frame's position chunk starts. Plain
+  // read-only HDF5 then fails on the positions; TrajectoryReader reads all 6 frames, and
+  // reopen() continues the file.
+  test_support::TempDir dir;
+  const auto path = dir / "stale.h5md";
+  {
+    TrajectoryWriter writer = TrajectoryWriter::create(path, testing::sample_header(n));
+    write_sample_frames(writer, 0, 6);
+    writer.close();
+  }
+  // The last frame's position chunk: the new EOA ends just before it.
+  haddr_t chunk = HADDR_UNDEF;
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(file, "/particles/disks/position/value", H5P_DEFAULT);
+    const hsize_t offset[3] = {5, 0, 0};
+    unsigned filter_mask = 0;
+    hsize_t bytes = 0;
+    H5Dget_chunk_info_by_coord(d, offset, &filter_mask, &chunk, &bytes);
+    H5Dclose(d);
+    H5Fclose(file);
+  }
+  ASSERT_NE(chunk, HADDR_UNDEF);
+  const std::uint64_t size = std::filesystem::file_size(path);
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(f, nullptr);
+    std::uint64_t eoa = 0;
+    ASSERT_EQ(std::fseek(f, 40, SEEK_SET), 0);
+    ASSERT_EQ(std::fread(&eoa, sizeof eoa, 1, f), 1U);
+    ASSERT_EQ(eoa, size) << "expected the earliest superblock format, EOA at offset 40";
+    eoa = chunk;
+    ASSERT_EQ(std::fseek(f, 40, SEEK_SET), 0);
+    ASSERT_EQ(std::fwrite(&eoa, sizeof eoa, 1, f), 1U);
+    std::fclose(f);
+  }
+  {
+    // The damage is real: HDF5's default read-only open cannot read the last frame.
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    bool readable = false;
+    if (file >= 0) {
+      const hid_t d = H5Dopen2(file, "/particles/disks/position/value", H5P_DEFAULT);
+      if (d >= 0) {
+        std::vector<double> all(6 * 2 * n);
+        readable = H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, all.data()) >= 0;
+        H5Dclose(d);
+      }
+      H5Fclose(file);
+    }
+    ASSERT_FALSE(readable) << "the shortened EOA did not hide anything; the test proves nothing";
+  }
+  expect_frames_intact(path, 6);
+  EXPECT_EQ(TrajectoryReader(path).frame_count(), 6U);
+  {
+    TrajectoryWriter writer = TrajectoryWriter::reopen(path, 6);
+    write_sample_frames(writer, 6, 9);
+    writer.close();
+  }
+  expect_frames_intact(path, 9);
+  EXPECT_EQ(TrajectoryReader(path).frame_count(), 9U);
 }
 
 }  // namespace
