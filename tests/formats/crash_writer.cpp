@@ -24,15 +24,7 @@ int main(int argc, char** argv) {
         argc == 6 ? TrajectoryWriter::reopen(path, std::stoul(argv[5]))
                   : TrajectoryWriter::create(path, gran::formats::testing::sample_header(n));
     for (std::size_t k = writer.frames_written(); k < frames; ++k) {
-      const double t = 0.5 * static_cast<double>(k) + 0.125;
-      const auto frame = gran::formats::testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k),
-                                                              t, static_cast<std::uint32_t>(k + 1));
-      std::vector<gran::formats::CollisionRecord> records(5,
-                                                          {t - 0.01, 0, 1, 0.5, 0.75, 0.9, 0.475});
-      writer.append_collisions(records);
-      const double observables[2] = {static_cast<double>(k), static_cast<double>(5 * k)};
-      const std::uint64_t state[3] = {k, k * k, k + 7};
-      writer.write_frame(frame, observables, state);
+      gran::formats::testing::write_crash_frame(writer, n, k);
       std::printf("frame %zu\n", k + 1);
       std::fflush(stdout);
     }

@@ -45,4 +45,19 @@ inline TrajectoryHeader sample_header(std::size_t n) {
   return h;
 }
 
+/// Frame k as the crash tests write it (tests/formats/crash_writer.cpp and
+/// test_crash_safety.cpp, which checks every frame against these values): 5 logged collisions,
+/// sample_frame(n, 12.5, k, t = k / 2 + 1/8, seed k + 1), observables {k, 5 k}, checkpoint
+/// {k, k^2, k + 7}.
+inline void write_crash_frame(TrajectoryWriter& writer, std::size_t n, std::size_t k) {
+  const double t = 0.5 * static_cast<double>(k) + 0.125;
+  const std::vector<CollisionRecord> records(5, {t - 0.01, 0, 1, 0.5, 0.75, 0.9, 0.475});
+  writer.append_collisions(records);
+  const double observables[2] = {static_cast<double>(k), static_cast<double>(5 * k)};
+  const std::uint64_t state[3] = {k, k * k, k + 7};
+  writer.write_frame(
+      sample_frame(n, 12.5, static_cast<std::int64_t>(k), t, static_cast<std::uint32_t>(k + 1)),
+      observables, state);
+}
+
 }  // namespace gran::formats::testing

@@ -166,20 +166,6 @@ TEST(CrashSafety, KilledFileCanBeReopenedAndKilledAgain) {
   }
 }
 
-/// Writes frames [first, last) as crash_writer does.
-void write_sample_frames(TrajectoryWriter& writer, std::size_t first, std::size_t last) {
-  for (std::size_t k = first; k < last; ++k) {
-    const double t = 0.5 * static_cast<double>(k) + 0.125;
-    std::vector<CollisionRecord> records(5, {t - 0.01, 0, 1, 0.5, 0.75, 0.9, 0.475});
-    writer.append_collisions(records);
-    const double observables[2] = {static_cast<double>(k), static_cast<double>(5 * k)};
-    const std::uint64_t state[3] = {k, k * k, k + 7};
-    writer.write_frame(testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k), t,
-                                             static_cast<std::uint32_t>(k + 1)),
-                       observables, state);
-  }
-}
-
 TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
   // A writer killed inside H5Fflush can leave the superblock's end of allocation (EOA) below
   // metadata it has already rewritten (seen in the kill test: "addr overflow ... eoa = ...").
@@ -191,7 +177,7 @@ TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
   const auto path = dir / "stale.h5md";
   {
     TrajectoryWriter writer = TrajectoryWriter::create(path, testing::sample_header(n));
-    write_sample_frames(writer, 0, 6);
+    for (std::size_t k = 0; k < 6; ++k) testing::write_crash_frame(writer, n, k);
     writer.close();
   }
   // The last frame's position chunk: the new EOA ends just before it.
@@ -240,7 +226,7 @@ TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
   EXPECT_EQ(TrajectoryReader(path).frame_count(), 6U);
   {
     TrajectoryWriter writer = TrajectoryWriter::reopen(path, 6);
-    write_sample_frames(writer, 6, 9);
+    for (std::size_t k = 6; k < 9; ++k) testing::write_crash_frame(writer, n, k);
     writer.close();
   }
   expect_frames_intact(path, 9);
