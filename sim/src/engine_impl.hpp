@@ -13,6 +13,7 @@
 #include "gran/sim/engine.hpp"
 #include "gran/sim/error.hpp"
 #include "gran/sim/motion.hpp"
+#include "gran/sim/prefetch.hpp"
 
 namespace gran::sim {
 
@@ -82,10 +83,16 @@ Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
     slot_[i] = static_cast<std::int32_t>(i);
   }
   calendar_.reset(n);
-  look_ahead_ = setup.look_ahead == LookAhead::on ||
-                (setup.look_ahead == LookAhead::automatic && n > look_ahead_threshold);
+  set_look_ahead(setup.look_ahead);
   rebuild();
   check_overlaps();
+}
+
+template <class Motion>
+void Engine<Motion>::set_look_ahead(LookAhead mode) {
+  look_ahead_ =
+      mode == LookAhead::on || (mode == LookAhead::automatic && hot_.size() > look_ahead_threshold);
+  runner_ = EventCalendar::RunnerUp{};
 }
 
 template <class Motion>
@@ -163,7 +170,7 @@ void Engine<Motion>::look_ahead() {
   if (!(runner_.time < infinite_time)) return;
   if (runner_.level > 0) {
     if (calendar_.step_down(runner_) && runner_.level == 0) {
-      __builtin_prefetch(&hot_[runner_.node]);
+      prefetch(&hot_[runner_.node]);
     }
     return;
   }
@@ -178,8 +185,42 @@ void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
   const int cy = a.cell.row();
   for (int ky = 0; ky < 3; ++ky) {
     const int row = grid_.neighbour(cy, ky) * m;
-    __builtin_prefetch(grid_.members(row + grid_.neighbour(cx, 0)));
-    __builtin_prefetch(grid_.members(row + grid_.neighbour(cx, 2)));
+    prefetch(grid_.members(row + grid_.neighbour(cx, 0)));
+    prefetch(grid_.members(row + grid_.neighbour(cx, 2)));
+    prefetch(grid_.count_address(row + cx));
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::prefetch_neighbours(const Record& a) const {
+  const int m = grid_.cells_per_side();
+  const int cx = a.cell.column();
+  const int cy = a.cell.row();
+  for (int ky = 0; ky < 3; ++ky) {
+    const int row = grid_.neighbour(cy, ky) * m;
+    for (int kx = 0; kx < 3; ++kx) {
+      const int cell = row + grid_.neighbour(cx, kx);
+      const std::int32_t* members = grid_.members(cell);
+      for (int k = 0; k < grid_.count(cell); ++k) {
+        prefetch(&hot_[static_cast<std::size_t>(members[k])]);
+      }
+    }
+  }
+}
+
+template <class Motion>
+void Engine<Motion>::anticipate(std::span<const std::size_t> particles, int collisions_ahead) {
+  for (const std::size_t k : particles) {
+    if (k >= hot_.size()) continue;
+    const Record& a = hot_[k];
+    if (collisions_ahead >= 3) {
+      prefetch(&a);
+      calendar_.prefetch_leaf(k);
+    } else if (collisions_ahead == 2) {
+      prefetch_neighbourhood(a);
+    } else {
+      prefetch_neighbours(a);
+    }
   }
 }
 

@@ -44,22 +44,33 @@ void WhiteNoiseBath::start(ForcingContext& ctx) {
   }
 }
 
-void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) {
-  const std::size_t n = ctx.particle_count();
-  Rng& rng = ctx.rng();
-  std::size_t k1 = rng.below(n);
+WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t i,
+                                           std::size_t j) const {
+  Kicks kicks;
+  std::size_t& k1 = kicks.particles[0];
+  std::size_t& k2 = kicks.particles[1];
+  k1 = rng.below(n);
   while (k1 == i || k1 == j) k1 = rng.below(n);
-  std::size_t k2 = rng.below(n);
+  k2 = rng.below(n);
   while (k2 == i || k2 == j || k2 == k1) k2 = rng.below(n);
 
   const auto [c1, s1] = rng.direction();
-  const Eigen::Vector2d kick1 = kick_ * Eigen::Vector2d{c1, s1};
-  Eigen::Vector2d kick2 = -kick1;
+  kicks.first = kick_ * Eigen::Vector2d{c1, s1};
+  kicks.second = -kicks.first;
   if (!remove_drift_) {
     const auto [c2, s2] = rng.direction();
-    kick2 = kick_ * Eigen::Vector2d{c2, s2};
+    kicks.second = kick_ * Eigen::Vector2d{c2, s2};
   }
-  ctx.add_injected_energy(kick_particle(ctx, k1, kick1) + kick_particle(ctx, k2, kick2));
+  return kicks;
+}
+
+void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) {
+  const std::size_t n = ctx.particle_count();
+  // n is no particle: the forecast cannot know the colliders of collisions to come.
+  forecast_.step(ctx, [&](Rng& rng) { return draw(rng, n, n, n).particles; });
+  const Kicks kicks = draw(ctx.rng(), n, i, j);
+  ctx.add_injected_energy(kick_particle(ctx, kicks.particles[0], kicks.first) +
+                          kick_particle(ctx, kicks.particles[1], kicks.second));
 }
 
 }  // namespace gran::sim

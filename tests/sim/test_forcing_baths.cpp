@@ -201,6 +201,61 @@ TEST(WhiteNoiseBath, SameSeedSameKicks) {
   EXPECT_EQ(a.random.state(), b.random.state());
 }
 
+TEST(WhiteNoiseBath, ForetellsWhomItWillKickWithoutChangingTheKicks) {
+  // The hints (ParticleForecast) come from a copy of the stream: the kicks must be the same
+  // with and without them, also at N = 6 where nearly every collision draws again to avoid a
+  // collider. At N = 1000 a hint d collisions ahead is wrong only if one of the d + 1
+  // collisions it spans drew again (probability about 5/N each): about 2 % for d = 3. 95 %
+  // right leaves room for that (a binomial spread of 0.1 %) and fails any misaligned forecast
+  // (about 0.1 % right).
+  for (const std::size_t n : {std::size_t{6}, std::size_t{1000}}) {
+    for (const bool remove_drift : {false, true}) {
+      SCOPED_TRACE("N = " + std::to_string(n) + (remove_drift ? ", remove drift" : ""));
+      ArrayForcingContext hinted(n, 13);
+      ArrayForcingContext plain(n, 13);
+      hinted.takes_hints = true;
+      WhiteNoiseBath hinted_bath(0.5, remove_drift);
+      WhiteNoiseBath plain_bath(0.5, remove_drift);
+      constexpr std::size_t collisions = 20000;
+      std::vector<std::set<std::size_t>> kicked(collisions);
+      std::vector<std::vector<ArrayForcingContext::Hint>> hints(collisions);
+      for (std::size_t c = 0; c < collisions; ++c) {
+        const std::size_t i = c % n;
+        const std::size_t j = (7 * c + 3) % n == i ? (i + 1) % n : (7 * c + 3) % n;
+        hinted.touched.clear();
+        hinted.hints.clear();
+        hinted_bath.after_collision(hinted, i, j);
+        plain_bath.after_collision(plain, i, j);
+        kicked[c] = hinted.touched;
+        hints[c] = hinted.hints;
+      }
+      EXPECT_EQ(hinted.velocities, plain.velocities);
+      EXPECT_EQ(hinted.random.state(), plain.random.state());
+      EXPECT_DOUBLE_EQ(hinted.injected, plain.injected);
+      if (n < 1000) continue;
+      std::vector<double> given(4, 0.0);
+      std::vector<double> right(4, 0.0);
+      for (std::size_t c = 0; c < collisions; ++c) {
+        ASSERT_EQ(hints[c].size(), 3u);
+        for (const auto& hint : hints[c]) {
+          const auto d = static_cast<std::size_t>(hint.collisions_ahead);
+          ASSERT_TRUE(d >= 1 && d <= 3) << d;
+          if (c + d >= collisions) continue;
+          given[d] += 1.0;
+          right[d] += hint.particles == kicked[c + d] ? 1.0 : 0.0;
+        }
+      }
+      for (std::size_t d = 1; d <= 3; ++d) {
+        EXPECT_GT(right[d], 0.95 * given[d]) << d << " collisions ahead";
+      }
+    }
+  }
+  ArrayForcingContext deaf(10, 1);  // an engine that takes no hints gets none
+  WhiteNoiseBath bath(1.0);
+  bath.after_collision(deaf, 0, 1);
+  EXPECT_TRUE(deaf.hints.empty());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Accelerated
 

@@ -37,6 +37,10 @@ class CellGrid {
 
   [[nodiscard]] int capacity() const { return capacity_; }
   [[nodiscard]] int count(int cell) const { return count_[static_cast<std::size_t>(cell)]; }
+  /// Where count(cell) is stored (for prefetching).
+  [[nodiscard]] const std::uint8_t* count_address(int cell) const {
+    return &count_[static_cast<std::size_t>(cell)];
+  }
   [[nodiscard]] const std::int32_t* members(int cell) const {
     return &slots_[static_cast<std::size_t>(cell * capacity_)];
   }

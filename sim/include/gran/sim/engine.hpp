@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,8 @@ struct EngineStatistics {
 };
 
 /// Whether the engine prefetches the data of the event after the one it is processing (see
-/// Engine::look_ahead). It changes speed only, never the trajectory.
+/// Engine::look_ahead), and takes a bath's hints at the particles it will kick (see
+/// ForcingContext::anticipate). It changes speed only, never the trajectory.
 enum class LookAhead {
   automatic,  ///< on when the particle records outgrow a 1 MB L2 cache (N > 16384)
   on,
@@ -104,6 +106,9 @@ class Engine final : private ForcingContext {
   /// The tally since the last reset (each synchronisation closes the interval's duration).
   [[nodiscard]] const IntervalTally& tally() const { return tally_; }
   void reset_tally() { tally_ = IntervalTally{}; }
+  /// Switches the look-ahead (EngineSetup::look_ahead) from the next event on, for benchmarks
+  /// that compare it on and off in alternating slices of one run. Speed only.
+  void set_look_ahead(LookAhead mode);
   [[nodiscard]] const EngineStatistics& statistics() const { return stats_; }
 
   /// The synchronised state (valid right after construction, run_until, run_collisions).
@@ -165,6 +170,11 @@ class Engine final : private ForcingContext {
   void set_acceleration(std::size_t i, const Eigen::Vector2d& a) override;
   Rng& rng() override { return rng_; }
   void add_injected_energy(double energy) override { tally_.energy_injected += energy; }
+  [[nodiscard]] bool anticipates() const override { return look_ahead_; }
+  /// Fetches one link of each hinted particle's chain, the farther the collision the earlier
+  /// the link: 3 (or more) collisions ahead its record and calendar leaf, 2 its cells' slots
+  /// and counts, 1 its neighbours' records. Each link reads what the one before fetched.
+  void anticipate(std::span<const std::size_t> particles, int collisions_ahead) override;
 
   void process_next();
   void process_collision(std::int32_t i, std::int32_t j);
@@ -177,9 +187,13 @@ class Engine final : private ForcingContext {
   /// calls sit between the current event's own misses, so the next event starts with its
   /// data in cache. Reads only; a wrong guess costs a few loads.
   void look_ahead();
-  /// Prefetches the slots of particle a's 9 cells: per row of 3, the first and the last cell
-  /// (16 bytes each, so a row spans one or two lines; at the box edge the middle is left out).
+  /// Prefetches the slots and counts of particle a's 9 cells: per row of 3, the slots of the
+  /// first and the last cell (16 bytes each, so a row spans one or two lines; at the box edge
+  /// the middle is left out) and the middle cell's count (3 bytes a row, in one line but
+  /// rarely).
   void prefetch_neighbourhood(const Record& a) const;
+  /// Prefetches the records of the particles in a's 9 cells (reads their slots and counts).
+  void prefetch_neighbours(const Record& a) const;
   /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N; below it the look-ahead
   /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-25 % (N = 112768, the more
   /// the busier the host).

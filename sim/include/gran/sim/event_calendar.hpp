@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "gran/sim/cache_aligned.hpp"
+#include "gran/sim/prefetch.hpp"
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -129,8 +130,14 @@ class EventCalendar {
   /// Prefetches the children of the runner-up's node (nothing at a particle).
   void prefetch_below(const RunnerUp& runner) const {
     if (runner.level > 0) {
-      __builtin_prefetch(time_.data() + offset_[runner.level - 1] + runner.node * arity);
+      prefetch(time_.data() + offset_[runner.level - 1] + runner.node * arity);
     }
+  }
+
+  /// Prefetches the two lowest groups on particle i's way up (update's likely misses).
+  void prefetch_leaf(std::size_t i) const {
+    prefetch(time_.data() + i);
+    if (offset_.size() > 2) prefetch(time_.data() + offset_[1] + i / arity);
   }
 
   /// The earliest time alone (the root), O(1).

@@ -69,6 +69,17 @@ class ForcingContext {
 
   /// Adds energy put into the system to the current interval's injected energy, m v0^2.
   virtual void add_injected_energy(double energy) = 0;
+
+  /// Whether the engine takes anticipate() hints: only when its data outgrow the caches
+  /// (large N). A bath may skip the work of forecasting otherwise.
+  [[nodiscard]] virtual bool anticipates() const { return false; }
+  /// A hint, never a change: the bath will probably change `particles` `collisions_ahead`
+  /// collisions from now (1, 2, 3; see ParticleForecast). The engine fetches a step of their
+  /// data per collision so that it is in cache by then. Numbers out of range are ignored.
+  virtual void anticipate(std::span<const std::size_t> particles, int collisions_ahead) {
+    (void)particles;
+    (void)collisions_ahead;
+  }
 };
 
 /// A heat bath. `NoForcing` below is the `--forcing none` implementation.

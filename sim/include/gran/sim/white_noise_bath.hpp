@@ -14,11 +14,16 @@
 //
 // The energy booked is the exact change of kinetic energy, m (|v + dv r_hat|^2 - |v|^2) / 2
 // per kick (mean m dv^2 / 2, as the cross term averages to zero). Needs N >= 4.
+//
+// At large N the bath tells the engine which particles it will kick three collisions ahead
+// (ParticleForecast), so that their data is in cache when the kicks come.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <string>
 
 #include "gran/sim/forcing.hpp"
+#include "gran/sim/particle_forecast.hpp"
 
 namespace gran::sim {
 
@@ -39,9 +44,18 @@ class WhiteNoiseBath final : public Forcing {
   [[nodiscard]] bool remove_drift() const { return remove_drift_; }
 
  private:
+  /// One collision's draws: the two particles and their velocity changes.
+  struct Kicks {
+    ParticleForecast<2>::Particles particles;
+    Eigen::Vector2d first, second;
+  };
+  /// Draws the kicks of a collision of i and j (no particle is avoided if i, j >= n).
+  Kicks draw(Rng& rng, std::size_t n, std::size_t i, std::size_t j) const;
+
   double kick_;  ///< dv [v0]
   bool remove_drift_;
   double target_temperature_;  ///< [m v0^2], 0 = none
+  ParticleForecast<2> forecast_;
 };
 
 }  // namespace gran::sim
