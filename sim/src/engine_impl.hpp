@@ -168,21 +168,48 @@ void Engine<Motion>::process_next() {
 template <class Motion>
 void Engine<Motion>::look_ahead() {
   if (!(runner_.time < infinite_time)) return;
-  if (runner_.level > 0) {
-    if (calendar_.step_down(runner_) && runner_.level == 0) {
-      prefetch(&hot_[runner_.node]);
+  if (runner_.level > 1) {
+    if (calendar_.step_down(runner_) && runner_.level == 1) {
+      // The 8 records below: one of them is the runner-up's (8 adjacent lines).
+      const std::size_t first = runner_.node * EventCalendar::arity;
+      const std::size_t end = std::min(first + EventCalendar::arity, hot_.size());
+      for (std::size_t k = first; k < end; ++k) prefetch(&hot_[k]);
     }
     return;
   }
-  prefetch_neighbourhood(hot_[runner_.node]);
+  if (runner_.level == 1) {
+    if (calendar_.step_down(runner_)) {
+      const auto [cx, cy] = scanned_cell(hot_[runner_.node], runner_.time);
+      prefetch_neighbourhood(cx, cy);
+    }
+    return;
+  }
+  const auto [cx, cy] = scanned_cell(hot_[runner_.node], runner_.time);
+  prefetch_neighbours(cx, cy);
   runner_.time = infinite_time;
 }
 
 template <class Motion>
-void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
+std::pair<int, int> Engine<Motion>::scanned_cell(const Record& a, double time) const {
+  if (a.t_collision == time) return {a.cell.column(), a.cell.row()};
+  // A crossing: the cells around the one it enters (which include the one it leaves).
   const int m = grid_.cells_per_side();
-  const int cx = a.cell.column();
-  const int cy = a.cell.row();
+  int cx = a.cell.column();
+  int cy = a.cell.row();
+  int& c = a.cell.exit_axis() == 0 ? cx : cy;
+  c += a.cell.exit_direction();
+  c = c < 0 ? m - 1 : (c == m ? 0 : c);
+  return {cx, cy};
+}
+
+template <class Motion>
+void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
+  prefetch_neighbourhood(a.cell.column(), a.cell.row());
+}
+
+template <class Motion>
+void Engine<Motion>::prefetch_neighbourhood(int cx, int cy) const {
+  const int m = grid_.cells_per_side();
   for (int ky = 0; ky < 3; ++ky) {
     const int row = grid_.neighbour(cy, ky) * m;
     prefetch(grid_.members(row + grid_.neighbour(cx, 0)));
@@ -193,9 +220,12 @@ void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
 
 template <class Motion>
 void Engine<Motion>::prefetch_neighbours(const Record& a) const {
+  prefetch_neighbours(a.cell.column(), a.cell.row());
+}
+
+template <class Motion>
+void Engine<Motion>::prefetch_neighbours(int cx, int cy) const {
   const int m = grid_.cells_per_side();
-  const int cx = a.cell.column();
-  const int cy = a.cell.row();
   for (int ky = 0; ky < 3; ++ky) {
     const int row = grid_.neighbour(cy, ky) * m;
     for (int kx = 0; kx < 3; ++kx) {

@@ -28,6 +28,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gran/formats/frame.hpp"
@@ -180,20 +181,27 @@ class Engine final : private ForcingContext {
   void process_collision(std::int32_t i, std::int32_t j);
   void process_crossing(std::int32_t i);
   /// Software pipelining of the next event, for large N where every event waits on a chain
-  /// of cache misses (calendar leaf, record, cell slots, neighbours). The pop also finds the
-  /// runner-up event (EventCalendar::RunnerUp), right 99.9 % of the time at N = 112768, and
-  /// each call takes one step towards it, prefetching what the next step reads: the
-  /// calendar's lowest levels, then the runner-up's record, then its 9 cells' slots. The
-  /// calls sit between the current event's own misses, so the next event starts with its
-  /// data in cache. Reads only; a wrong guess costs a few loads.
+  /// of cache misses (calendar levels 1 and 0, record, cell slots, neighbours' records). The
+  /// pop also finds the runner-up event (EventCalendar::RunnerUp), right 99.9 % of the time at
+  /// N = 112768, and each of the three calls per event takes one step towards it, reading what
+  /// the step before prefetched: (1) calendar level 1, then the level-0 group and the 8
+  /// records below it; (2) level 0, then the slots and counts of the 9 cells its event scans
+  /// (around the cell it enters, for a crossing); (3) those slots, then the records of the
+  /// particles in them. The calls sit between the current event's own misses, so the next
+  /// event starts with its data in cache. Reads only; a wrong guess costs a few loads.
   void look_ahead();
   /// Prefetches the slots and counts of particle a's 9 cells: per row of 3, the slots of the
   /// first and the last cell (16 bytes each, so a row spans one or two lines; at the box edge
   /// the middle is left out) and the middle cell's count (3 bytes a row, in one line but
   /// rarely).
   void prefetch_neighbourhood(const Record& a) const;
+  void prefetch_neighbourhood(int cx, int cy) const;
   /// Prefetches the records of the particles in a's 9 cells (reads their slots and counts).
   void prefetch_neighbours(const Record& a) const;
+  void prefetch_neighbours(int cx, int cy) const;
+  /// The cell (column, row) around which particle a's event at `time` scans: its own for a
+  /// collision, the one it enters for a cell crossing.
+  [[nodiscard]] std::pair<int, int> scanned_cell(const Record& a, double time) const;
   /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N; below it the look-ahead
   /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-25 % (N = 112768, the more
   /// the busier the host).

@@ -140,6 +140,9 @@ class EventCalendar {
     if (offset_.size() > 2) prefetch(time_.data() + offset_[1] + i / arity);
   }
 
+  /// Children per node: node g of level 1 is the minimum of particles 8 g ... 8 g + 7.
+  static constexpr std::size_t arity = 8;
+
   /// The earliest time alone (the root), O(1).
   [[nodiscard]] double next_time() const { return time_[offset_.back()]; }
 
@@ -147,8 +150,6 @@ class EventCalendar {
   [[nodiscard]] std::size_t memory_bytes() const { return time_.capacity() * sizeof(double); }
 
  private:
-  static constexpr std::size_t arity = 8;
-
   template <bool track>
   [[nodiscard]] Entry descend_to_top(RunnerUp* runner, double gap = 0.0) const {
     const double* t = time_.data();
