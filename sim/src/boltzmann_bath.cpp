@@ -21,6 +21,8 @@ BoltzmannBath::BoltzmannBath(std::int64_t bath_particles, double bath_temperatur
   }
   bath_particles_ = static_cast<std::size_t>(bath_particles);
   chosen_.reserve(bath_particles_);
+  picked_.reserve(bath_particles_);
+  velocities_.reserve(bath_particles_);
 }
 
 formats::Parameters BoltzmannBath::parameters() const {
@@ -37,9 +39,8 @@ void BoltzmannBath::start(ForcingContext& ctx) {
   }
 }
 
-void BoltzmannBath::after_collision(ForcingContext& ctx, std::size_t /*i*/, std::size_t /*j*/) {
-  const std::size_t n = ctx.particle_count();
-  Rng& rng = ctx.rng();
+void BoltzmannBath::draw(Rng& rng, std::size_t n, std::vector<std::size_t>& particles,
+                         std::vector<Eigen::Vector2d>* velocities) {
   const double speed_scale = std::sqrt(bath_temperature_);  // m = 1
   chosen_.clear();
   for (std::size_t picked = 0; picked < bath_particles_; ++picked) {
@@ -49,12 +50,25 @@ void BoltzmannBath::after_collision(ForcingContext& ctx, std::size_t /*i*/, std:
       if (k >= c) ++k;
     }
     chosen_.insert(std::upper_bound(chosen_.begin(), chosen_.end(), k), k);
-    const Eigen::Vector2d before = ctx.velocity(k);
+    particles.push_back(k);
     const double vx = speed_scale * rng.normal();
     const double vy = speed_scale * rng.normal();
-    const Eigen::Vector2d after{vx, vy};
-    ctx.set_velocity(k, after);
-    ctx.add_injected_energy(0.5 * (after.squaredNorm() - before.squaredNorm()));
+    if (velocities != nullptr) velocities->emplace_back(vx, vy);
+  }
+}
+
+void BoltzmannBath::after_collision(ForcingContext& ctx, std::size_t /*i*/, std::size_t /*j*/) {
+  const std::size_t n = ctx.particle_count();
+  forecast_.step(ctx, [&](Rng& rng, std::vector<std::size_t>& particles) {
+    draw(rng, n, particles, nullptr);
+  });
+  picked_.clear();
+  velocities_.clear();
+  draw(ctx.rng(), n, picked_, &velocities_);
+  for (std::size_t p = 0; p < picked_.size(); ++p) {
+    const Eigen::Vector2d before = ctx.velocity(picked_[p]);
+    ctx.set_velocity(picked_[p], velocities_[p]);
+    ctx.add_injected_energy(0.5 * (velocities_[p].squaredNorm() - before.squaredNorm()));
   }
 }
 

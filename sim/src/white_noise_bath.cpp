@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "gran/formats/parameter_keys.hpp"
 
@@ -67,7 +68,10 @@ WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t 
 void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) {
   const std::size_t n = ctx.particle_count();
   // n is no particle: the forecast cannot know the colliders of collisions to come.
-  forecast_.step(ctx, [&](Rng& rng) { return draw(rng, n, n, n).particles; });
+  forecast_.step(ctx, [&](Rng& rng, std::vector<std::size_t>& particles) {
+    const Kicks kicks = draw(rng, n, n, n);
+    particles.assign(kicks.particles.begin(), kicks.particles.end());
+  });
   const Kicks kicks = draw(ctx.rng(), n, i, j);
   ctx.add_injected_energy(kick_particle(ctx, kicks.particles[0], kicks.first) +
                           kick_particle(ctx, kicks.particles[1], kicks.second));

@@ -201,53 +201,64 @@ TEST(WhiteNoiseBath, SameSeedSameKicks) {
   EXPECT_EQ(a.random.state(), b.random.state());
 }
 
+/// Runs two copies of a bath side by side, one whose context takes hints (ParticleForecast)
+/// and one whose does not, with the same colliders: the changes must be the same (the hints
+/// come from a copy of the stream). Returns, for d = 1, 2, 3, the fraction of hints d
+/// collisions ahead that named exactly the particles changed then.
+std::vector<double> check_forecast(gran::sim::Forcing& hinted_bath, gran::sim::Forcing& plain_bath,
+                                   std::size_t n) {
+  ArrayForcingContext hinted(n, 13);
+  ArrayForcingContext plain(n, 13);
+  hinted.takes_hints = true;
+  constexpr std::size_t collisions = 20000;
+  std::vector<std::set<std::size_t>> changed(collisions);
+  std::vector<std::vector<ArrayForcingContext::Hint>> hints(collisions);
+  for (std::size_t c = 0; c < collisions; ++c) {
+    const std::size_t i = c % n;
+    const std::size_t j = (7 * c + 3) % n == i ? (i + 1) % n : (7 * c + 3) % n;
+    hinted.touched.clear();
+    hinted.hints.clear();
+    hinted_bath.after_collision(hinted, i, j);
+    plain_bath.after_collision(plain, i, j);
+    changed[c] = hinted.touched;
+    hints[c] = hinted.hints;
+  }
+  EXPECT_EQ(hinted.velocities, plain.velocities);
+  EXPECT_EQ(hinted.random.state(), plain.random.state());
+  EXPECT_DOUBLE_EQ(hinted.injected, plain.injected);
+  std::vector<double> given(4, 0.0);
+  std::vector<double> right(4, 0.0);
+  for (std::size_t c = 0; c < collisions; ++c) {
+    EXPECT_EQ(hints[c].size(), 3u);
+    for (const auto& hint : hints[c]) {
+      const auto d = static_cast<std::size_t>(hint.collisions_ahead);
+      if (d < 1 || d > 3) {
+        ADD_FAILURE() << "a hint " << d << " collisions ahead";
+        return {};
+      }
+      if (c + d >= collisions) continue;
+      given[d] += 1.0;
+      right[d] += hint.particles == changed[c + d] ? 1.0 : 0.0;
+    }
+  }
+  return {right[1] / given[1], right[2] / given[2], right[3] / given[3]};
+}
+
 TEST(WhiteNoiseBath, ForetellsWhomItWillKickWithoutChangingTheKicks) {
-  // The hints (ParticleForecast) come from a copy of the stream: the kicks must be the same
-  // with and without them, also at N = 6 where nearly every collision draws again to avoid a
-  // collider. At N = 1000 a hint d collisions ahead is wrong only if one of the d + 1
-  // collisions it spans drew again (probability about 5/N each): about 2 % for d = 3. 95 %
-  // right leaves room for that (a binomial spread of 0.1 %) and fails any misaligned forecast
-  // (about 0.1 % right).
+  // The kicks must be the same with and without hints, also at N = 6, where nearly every
+  // collision draws again to avoid a collider. At N = 1000 a hint d collisions ahead is wrong
+  // only if one of the d + 1 collisions it spans drew again (probability about 5/N each):
+  // about 2 % for d = 3. 95 % right leaves room for that (a binomial spread of 0.1 %) and
+  // fails any misaligned forecast (about 0.1 % right).
   for (const std::size_t n : {std::size_t{6}, std::size_t{1000}}) {
     for (const bool remove_drift : {false, true}) {
       SCOPED_TRACE("N = " + std::to_string(n) + (remove_drift ? ", remove drift" : ""));
-      ArrayForcingContext hinted(n, 13);
-      ArrayForcingContext plain(n, 13);
-      hinted.takes_hints = true;
-      WhiteNoiseBath hinted_bath(0.5, remove_drift);
-      WhiteNoiseBath plain_bath(0.5, remove_drift);
-      constexpr std::size_t collisions = 20000;
-      std::vector<std::set<std::size_t>> kicked(collisions);
-      std::vector<std::vector<ArrayForcingContext::Hint>> hints(collisions);
-      for (std::size_t c = 0; c < collisions; ++c) {
-        const std::size_t i = c % n;
-        const std::size_t j = (7 * c + 3) % n == i ? (i + 1) % n : (7 * c + 3) % n;
-        hinted.touched.clear();
-        hinted.hints.clear();
-        hinted_bath.after_collision(hinted, i, j);
-        plain_bath.after_collision(plain, i, j);
-        kicked[c] = hinted.touched;
-        hints[c] = hinted.hints;
-      }
-      EXPECT_EQ(hinted.velocities, plain.velocities);
-      EXPECT_EQ(hinted.random.state(), plain.random.state());
-      EXPECT_DOUBLE_EQ(hinted.injected, plain.injected);
+      WhiteNoiseBath hinted(0.5, remove_drift);
+      WhiteNoiseBath plain(0.5, remove_drift);
+      const std::vector<double> right = check_forecast(hinted, plain, n);
+      ASSERT_EQ(right.size(), 3u);
       if (n < 1000) continue;
-      std::vector<double> given(4, 0.0);
-      std::vector<double> right(4, 0.0);
-      for (std::size_t c = 0; c < collisions; ++c) {
-        ASSERT_EQ(hints[c].size(), 3u);
-        for (const auto& hint : hints[c]) {
-          const auto d = static_cast<std::size_t>(hint.collisions_ahead);
-          ASSERT_TRUE(d >= 1 && d <= 3) << d;
-          if (c + d >= collisions) continue;
-          given[d] += 1.0;
-          right[d] += hint.particles == kicked[c + d] ? 1.0 : 0.0;
-        }
-      }
-      for (std::size_t d = 1; d <= 3; ++d) {
-        EXPECT_GT(right[d], 0.95 * given[d]) << d << " collisions ahead";
-      }
+      for (std::size_t d = 1; d <= 3; ++d) EXPECT_GT(right[d - 1], 0.95) << d << " ahead";
     }
   }
   ArrayForcingContext deaf(10, 1);  // an engine that takes no hints gets none
@@ -358,6 +369,19 @@ TEST(BoltzmannBath, ChoosesParticlesUniformly) {
     for (std::size_t k : ctx.touched) counts[k] += 1.0;
   }
   EXPECT_LT(chi_square_uniform(counts), chi2_999_dof7);
+}
+
+TEST(BoltzmannBath, ForetellsWhomItWillRedrawWithoutChangingTheRedraws) {
+  // The bath never avoids a particle, so its forecast is exact: every hint right, for K = 1
+  // and for K = 3 (distinct picks), with the same velocities as without hints.
+  for (const std::int64_t k : {std::int64_t{1}, std::int64_t{3}}) {
+    SCOPED_TRACE("K = " + std::to_string(k));
+    BoltzmannBath hinted(k, 1.5);
+    BoltzmannBath plain(k, 1.5);
+    const std::vector<double> right = check_forecast(hinted, plain, 500);
+    ASSERT_EQ(right.size(), 3u);
+    for (std::size_t d = 1; d <= 3; ++d) EXPECT_EQ(right[d - 1], 1.0) << d << " ahead";
+  }
 }
 
 TEST(BoltzmannBath, ParametersAndBadInput) {

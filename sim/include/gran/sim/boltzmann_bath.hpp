@@ -4,13 +4,18 @@
 // Maxwell-Boltzmann distribution at the bath temperature T_b (--bath-temperature TB): each
 // component Gaussian with variance T_b / m (physics.md, "Forcing"). The energy booked is the
 // exact change of kinetic energy of each redrawn particle.
+//
+// At large N the bath tells the engine which particles it will redraw three collisions ahead
+// (ParticleForecast), so that their data is in cache when the redraws come.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "gran/sim/forcing.hpp"
+#include "gran/sim/particle_forecast.hpp"
 
 namespace gran::sim {
 
@@ -30,9 +35,17 @@ class BoltzmannBath final : public Forcing {
   [[nodiscard]] double bath_temperature() const { return bath_temperature_; }
 
  private:
-  std::size_t bath_particles_;       ///< K
-  double bath_temperature_;          ///< T_b [m v0^2]
-  std::vector<std::size_t> chosen_;  ///< scratch: this collision's picks, ascending
+  /// One collision's draws: the K particles in the order picked, and their new velocities
+  /// (left out if `velocities` is null; the draws are the same).
+  void draw(Rng& rng, std::size_t n, std::vector<std::size_t>& particles,
+            std::vector<Eigen::Vector2d>* velocities);
+
+  std::size_t bath_particles_;               ///< K
+  double bath_temperature_;                  ///< T_b [m v0^2]
+  std::vector<std::size_t> chosen_;          ///< scratch of draw: the picks so far, ascending
+  std::vector<std::size_t> picked_;          ///< scratch: this collision's picks, in order
+  std::vector<Eigen::Vector2d> velocities_;  ///< scratch: their new velocities
+  ParticleForecast forecast_;
 };
 
 }  // namespace gran::sim

@@ -17,24 +17,24 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "gran/sim/forcing.hpp"
 #include "gran/sim/random.hpp"
 
 namespace gran::sim {
 
-/// The forecast for a bath that changes `Count` particles per collision.
-template <std::size_t Count>
+/// The forecast for a bath that changes a few particles per collision.
 class ParticleForecast {
  public:
   /// Collisions foreseen: one per link of the chain (record, slots, neighbours).
-  static constexpr int depth = 3;
-  using Particles = std::array<std::size_t, Count>;
+  static constexpr std::size_t depth = 3;
 
-  /// Call at the start of Forcing::after_collision, before the bath's own draws. `draw(rng)`
-  /// must make exactly the draws the bath makes for one collision when no particle is to be
-  /// avoided, and return the particles it picks. Hints the particles of the next `depth`
-  /// collisions to the engine; does nothing if the engine takes no hints.
+  /// Call at the start of Forcing::after_collision, before the bath's own draws.
+  /// `draw(rng, particles)` must make exactly the draws the bath makes for one collision when
+  /// no particle is to be avoided, and put the particles it picks in `particles` (cleared
+  /// first). Hints the particles of the next `depth` collisions to the engine; does nothing
+  /// if the engine takes no hints.
   template <class Draw>
   void step(ForcingContext& ctx, Draw&& draw) {
     if (!ctx.anticipates()) return;
@@ -53,13 +53,15 @@ class ParticleForecast {
  private:
   struct Foreseen {
     Rng::State start{};  ///< the stream's state before the collision's draws (all zero: none)
-    Particles particles{};
+    std::vector<std::size_t> particles;
   };
 
   template <class Draw>
   void foresee(std::size_t slot, Draw& draw) {
-    foreseen_[slot].start = shadow_.state();
-    foreseen_[slot].particles = draw(shadow_);
+    Foreseen& f = foreseen_[slot];
+    f.start = shadow_.state();
+    f.particles.clear();
+    draw(shadow_, f.particles);
   }
 
   std::array<Foreseen, depth> foreseen_{};  ///< a ring; next_ is the coming collision

@@ -19,6 +19,7 @@
 // (ParticleForecast), so that their data is in cache when the kicks come.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <string>
 
@@ -46,7 +47,7 @@ class WhiteNoiseBath final : public Forcing {
  private:
   /// One collision's draws: the two particles and their velocity changes.
   struct Kicks {
-    ParticleForecast<2>::Particles particles;
+    std::array<std::size_t, 2> particles;
     Eigen::Vector2d first, second;
   };
   /// Draws the kicks of a collision of i and j (no particle is avoided if i, j >= n).
@@ -55,7 +56,7 @@ class WhiteNoiseBath final : public Forcing {
   double kick_;  ///< dv [v0]
   bool remove_drift_;
   double target_temperature_;  ///< [m v0^2], 0 = none
-  ParticleForecast<2> forecast_;
+  ParticleForecast forecast_;
 };
 
 }  // namespace gran::sim
