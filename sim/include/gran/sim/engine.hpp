@@ -202,9 +202,10 @@ class Engine final : private ForcingContext {
   /// The cell (column, row) around which particle a's event at `time` scans: its own for a
   /// collision, the one it enters for a cell crossing.
   [[nodiscard]] std::pair<int, int> scanned_cell(const Record& a, double time) const;
-  /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N; below it the look-ahead
-  /// costs 4 % (N = 7048), above it it gains 8 % (N = 28192) and 8-25 % (N = 112768, the more
-  /// the busier the host).
+  /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N. Measured with
+  /// gran-bench-forcing --paired (undriven / white noise): below it the look-ahead costs
+  /// 10-16 % / 18-25 % (N = 7048-16000), above it it gains 30 % / 23 % (N = 28192) and a
+  /// factor 1.9 / 2.2 (N = 112768).
   static constexpr std::size_t look_ahead_threshold = 16384;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
