@@ -203,11 +203,6 @@ std::pair<int, int> Engine<Motion>::scanned_cell(const Record& a, double time) c
 }
 
 template <class Motion>
-void Engine<Motion>::prefetch_neighbourhood(const Record& a) const {
-  prefetch_neighbourhood(a.cell.column(), a.cell.row());
-}
-
-template <class Motion>
 void Engine<Motion>::prefetch_neighbourhood(int cx, int cy) const {
   const int m = grid_.cells_per_side();
   for (int ky = 0; ky < 3; ++ky) {
@@ -216,11 +211,6 @@ void Engine<Motion>::prefetch_neighbourhood(int cx, int cy) const {
     prefetch(grid_.members(row + grid_.neighbour(cx, 2)));
     prefetch(grid_.count_address(row + cx));
   }
-}
-
-template <class Motion>
-void Engine<Motion>::prefetch_neighbours(const Record& a) const {
-  prefetch_neighbours(a.cell.column(), a.cell.row());
 }
 
 template <class Motion>
@@ -247,9 +237,9 @@ void Engine<Motion>::anticipate(std::span<const std::size_t> particles, int coll
       prefetch(&a);
       calendar_.prefetch_leaf(k);
     } else if (collisions_ahead == 2) {
-      prefetch_neighbourhood(a);
+      prefetch_neighbourhood(a.cell.column(), a.cell.row());
     } else {
-      prefetch_neighbours(a);
+      prefetch_neighbours(a.cell.column(), a.cell.row());
     }
   }
 }

@@ -190,14 +190,13 @@ class Engine final : private ForcingContext {
   /// particles in them. The calls sit between the current event's own misses, so the next
   /// event starts with its data in cache. Reads only; a wrong guess costs a few loads.
   void look_ahead();
-  /// Prefetches the slots and counts of particle a's 9 cells: per row of 3, the slots of the
-  /// first and the last cell (16 bytes each, so a row spans one or two lines; at the box edge
-  /// the middle is left out) and the middle cell's count (3 bytes a row, in one line but
-  /// rarely).
-  void prefetch_neighbourhood(const Record& a) const;
+  /// Prefetches the slots and counts of the 9 cells around cell (cx, cy): per row of 3, the
+  /// slots of the first and the last cell (16 bytes each, so a row spans one or two lines; at
+  /// the box edge the middle is left out) and the middle cell's count (3 bytes a row, in one
+  /// line but rarely).
   void prefetch_neighbourhood(int cx, int cy) const;
-  /// Prefetches the records of the particles in a's 9 cells (reads their slots and counts).
-  void prefetch_neighbours(const Record& a) const;
+  /// Prefetches the records of the particles in the 9 cells around cell (cx, cy) (reads their
+  /// slots and counts).
   void prefetch_neighbours(int cx, int cy) const;
   /// The cell (column, row) around which particle a's event at `time` scans: its own for a
   /// collision, the one it enters for a cell crossing.
