@@ -247,8 +247,9 @@ std::vector<double> check_forecast(gran::sim::Forcing& hinted_bath, gran::sim::F
 TEST(WhiteNoiseBath, ForetellsWhomItWillKickWithoutChangingTheKicks) {
   // The kicks must be the same with and without hints, also at N = 6, where nearly every
   // collision draws again to avoid a collider. At N = 1000 a hint d collisions ahead is wrong
-  // only if one of the d + 1 collisions it spans drew again (probability about 5/N each):
-  // about 2 % for d = 3. 95 % right leaves room for that (a binomial spread of 0.1 %) and
+  // only if one of the d + 1 collisions it spans drew again to avoid a collider (probability
+  // about 4/N each; the redraw of k2 == k1 is foreseen, as it depends on the stream alone):
+  // about 1.6 % for d = 3. 95 % right leaves room for that (a binomial spread of 0.1 %) and
   // fails any misaligned forecast (about 0.1 % right).
   for (const std::size_t n : {std::size_t{6}, std::size_t{1000}}) {
     for (const bool remove_drift : {false, true}) {
