@@ -193,12 +193,10 @@ template <class Motion>
 std::pair<int, int> Engine<Motion>::scanned_cell(const Record& a, double time) const {
   if (a.t_collision == time) return {a.cell.column(), a.cell.row()};
   // A crossing: the cells around the one it enters (which include the one it leaves).
-  const int m = grid_.cells_per_side();
   int cx = a.cell.column();
   int cy = a.cell.row();
   int& c = a.cell.exit_axis() == 0 ? cx : cy;
-  c += a.cell.exit_direction();
-  c = c < 0 ? m - 1 : (c == m ? 0 : c);
+  c = grid_.neighbour(c, a.cell.exit_direction() > 0 ? 2 : 0);
   return {cx, cy};
 }
 
