@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "gran/sim/collision_rule.hpp"
@@ -213,16 +214,30 @@ void Engine<Motion>::prefetch_neighbourhood(int cx, int cy) const {
 
 template <class Motion>
 void Engine<Motion>::prefetch_neighbours(int cx, int cy) const {
-  const int m = grid_.cells_per_side();
-  for (int ky = 0; ky < 3; ++ky) {
-    const int row = grid_.neighbour(cy, ky) * m;
-    for (int kx = 0; kx < 3; ++kx) {
-      const int cell = row + grid_.neighbour(cx, kx);
-      const std::int32_t* members = grid_.members(cell);
-      for (int k = 0; k < grid_.count(cell); ++k) {
-        prefetch(&hot_[static_cast<std::size_t>(members[k])]);
+  // Every slot of the 9 cells, used or not: a slot beyond its cell's count is masked to
+  // particle 0, whose line soon stays in L1. The loop over the counts it replaces, a short
+  // loop of unpredictable length per cell, kept missing the branch predictor (1.10-1.17 with
+  // the look-ahead on, N = 112768, both undriven and white noise; unrolled for capacity 4,
+  // against a loop over a run-time capacity, 1.06-1.19).
+  const auto fetch = [this, cx, cy](auto capacity) {
+    const int m = grid_.cells_per_side();
+    for (int ky = 0; ky < 3; ++ky) {
+      const int row = grid_.neighbour(cy, ky) * m;
+      for (int kx = 0; kx < 3; ++kx) {
+        const int cell = row + grid_.neighbour(cx, kx);
+        const std::int32_t* members = grid_.members(cell);
+        const int n = grid_.count(cell);
+        for (int k = 0; k < capacity; ++k) {
+          const std::size_t used = 0U - static_cast<std::size_t>(k < n);
+          prefetch(&hot_[static_cast<std::size_t>(members[k]) & used]);
+        }
       }
     }
+  };
+  if (grid_.capacity() == 4) {
+    fetch(std::integral_constant<int, 4>{});  // cells of side below 1.41 sigma: the usual
+  } else {
+    fetch(grid_.capacity());
   }
 }
 
