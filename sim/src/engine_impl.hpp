@@ -216,9 +216,9 @@ template <class Motion>
 void Engine<Motion>::prefetch_neighbours(int cx, int cy) const {
   // Every slot of the 9 cells, used or not: a slot beyond its cell's count is masked to
   // particle 0, whose line soon stays in L1. The loop over the counts it replaces, a short
-  // loop of unpredictable length per cell, kept missing the branch predictor (1.10-1.17 with
-  // the look-ahead on, N = 112768, both undriven and white noise; unrolled for capacity 4,
-  // against a loop over a run-time capacity, 1.06-1.19).
+  // loop of unpredictable length per cell, kept missing the branch predictor (without it the
+  // engine runs 1.10-1.17 times as fast at N = 112768 undriven, 1.10-1.12 with white noise;
+  // unrolled for capacity 4, 1.06-1.19 times as fast as over the run-time capacity).
   const auto fetch = [this, cx, cy](auto capacity) {
     const int m = grid_.cells_per_side();
     for (int ky = 0; ky < 3; ++ky) {
