@@ -204,7 +204,8 @@ class Engine final : private ForcingContext {
   /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N. Measured with
   /// gran-bench-forcing --paired (undriven / white noise): below it the look-ahead costs
   /// 10-16 % / 18-25 % (N = 7048-16000), above it it gains 30 % / 23 % (N = 28192) and a
-  /// factor 1.9 / 2.2 (N = 112768).
+  /// factor 1.9 / 2.2 (N = 112768). Re-measured after the branch-free neighbours' step, in a
+  /// loaded spell: 6-20 % lost below, 1.05 / 1.00 at N = 28192 (sim/README.md).
   static constexpr std::size_t look_ahead_threshold = 16384;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
