@@ -1,4 +1,4 @@
-# gran::sim and gran-sim: the event-driven engine (issue 3). The baths (issue 4) add their
+# gran::sim and gran-sim: the event-driven engine. The heat baths and parabolic flights add their
 # sources to gran_sim.
 
 add_library(gran_sim
@@ -23,7 +23,7 @@ add_executable(gran-sim app/gran_sim.cpp)
 target_link_libraries(gran-sim PRIVATE gran::sim CLI11::CLI11 gran::warnings gran::tuning)
 install(TARGETS gran-sim RUNTIME DESTINATION bin)
 
-# Heat baths and parabolic flights (issue 4).
+# Heat baths and parabolic flights.
 target_sources(gran_sim PRIVATE
   src/accelerated_bath.cpp
   src/engine_accelerated.cpp
@@ -44,7 +44,7 @@ if(GRAN_BUILD_BENCHMARKS)
   target_link_libraries(gran-sim-bench PRIVATE gran::sim gran::warnings gran::tuning)
   add_custom_target(sim-bench COMMAND gran-sim-bench USES_TERMINAL
     COMMENT "gran-sim engine benchmark (nu = 0.5, N = 1762 .. 112768)")
-  # The three heat baths at N = 1762 and 112768 (issue 4); sim-bench runs it too.
+  # The three heat baths at N = 1762 and 112768; sim-bench runs it too.
   add_executable(gran-bench-forcing bench/forcing_bench.cpp)
   target_link_libraries(gran-bench-forcing PRIVATE gran::sim gran::warnings gran::tuning)
   add_custom_target(forcing-bench COMMAND gran-bench-forcing USES_TERMINAL

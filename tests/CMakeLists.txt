@@ -6,7 +6,7 @@ add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(analysis)
 
-# Issue 8: the quick version of the paper's study, end to end (gran-sim -> gran-analyze ->
+# The quick version of the paper's study, end to end (gran-sim -> gran-analyze ->
 # gran-plot -> report.md). gran-paper exits non-zero if a run or an analysis fails or if the
 # report's sanity checks fail: G below the elastic value in every box, <v1par v2par> positive
 # at contact, the white-noise flow-field ratio at least 5x the elastic one.

@@ -1,9 +1,9 @@
-# Benchmarks: print figures, assert nothing. Run: build/release/analysis/bench/corr_bench
+# Benchmarks: print figures, assert nothing. Run: build/release/bin/corr_bench
 #   --script analysis/bench/corr_bench_numpy.py
 add_executable(corr_bench corr_bench.cpp)
 target_link_libraries(corr_bench PRIVATE gran::analysis gran::warnings gran::tuning)
 
-# vortex (issue 7): seconds per frame of the flow field at N = 112768.
+# vortex: seconds per frame of the flow field at N = 112768.
 find_package(benchmark REQUIRED)
 add_executable(bench_flow_field bench_flow_field.cpp)
 target_link_libraries(bench_flow_field PRIVATE gran::analysis benchmark::benchmark

@@ -31,7 +31,7 @@ TEST(MeanFieldKick, ConstantRestitutionIsExact) {
 }
 
 TEST(MeanFieldKick, PaperRestitutionMatchesPhysicsReference) {
-  // physics.md: (1 - e^2)_eff = 0.508 at T = 1.05 and 0.510 at T = 30, quoted to 3 decimals;
+  // docs/physics.md: (1 - e^2)_eff = 0.508 at T = 1.05 and 0.510 at T = 30, quoted to 3 decimals;
   // dv ~ 0.73 and ~ 3.9.
   EXPECT_NEAR(effective_inelasticity(1.05, paper_restitution), 0.508, 1e-3);
   EXPECT_NEAR(effective_inelasticity(30.0, paper_restitution), 0.510, 1e-3);

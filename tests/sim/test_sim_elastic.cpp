@@ -1,6 +1,6 @@
 // Acceptance physics of the engine: elastic hard disks at nu = 0.5 (N = 1762, one run of about
 // 5e6 collisions through the real run driver and H5MD writer, read back with the reader).
-// Reference values: shared/reference/physics.md.
+// Reference values and their sources: docs/physics.md, section 11.
 
 #include <gtest/gtest.h>
 

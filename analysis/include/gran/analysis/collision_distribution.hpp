@@ -3,7 +3,7 @@
 // speed v_c = |v1 - v2| and the normal approach speed u = (v1 - v2) . k at collision, both
 // scaled by sqrt(T), as normalised histograms of x = v / sqrt(T) with block error bars (blocks
 // of consecutive collisions, i.e. blocks in time), the elastic molecular-chaos curves
-// (physics.md), the moments <v_c^2>/T (elastic 6) and <u^2>/T (elastic 4), and the Hellinger
+// (docs/physics.md), the moments <v_c^2>/T (elastic 6) and <u^2>/T (elastic 4), and the Hellinger
 // distance between each histogram and its elastic curve.
 //
 // Hellinger distance H = sqrt(1 - sum_b sqrt(p_b q_b)), with p_b the fraction of logged

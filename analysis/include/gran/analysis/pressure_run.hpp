@@ -19,7 +19,7 @@
 
 namespace gran::analysis {
 
-/// Reference values printed and stored beside the measurement (physics.md, paper Fig. 2).
+/// Reference values printed and stored beside the measurement (docs/physics.md, paper Fig. 2).
 namespace pressure_reference {
 inline constexpr double elastic_g = 1.55318;  ///< hard disks at nu = 0.5, Kolafa & Rottner 2006
 inline constexpr double elastic_z = 4.10636;

@@ -1,7 +1,7 @@
 #pragma once
-// Parabolic flights for the "accelerated" (air-table) bath of issue 4: the Accelerated motion
+// Parabolic flights for the "accelerated" (air-table) bath: the Accelerated motion
 // policy (see motion.hpp for what a policy provides). The root finding - the pair contact
-// quartic and the cell-wall quadratic - is gran/sim/parabolic_contact.hpp (issue 4); this file
+// quartic and the cell-wall quadratic - is gran/sim/parabolic_contact.hpp; this file
 // is only the hook that plugs it into the engine.
 //
 // Differences from Ballistic that the engine relies on:

@@ -1,5 +1,5 @@
 #pragma once
-// From the --forcing options to a Forcing object. Issue 4 adds its baths' fields here and the
+// From the --forcing options to a Forcing object. Each bath has its fields here and the
 // matching cases in src/forcing_factory.cpp; gran-sim registers the options.
 
 #include <cstdint>

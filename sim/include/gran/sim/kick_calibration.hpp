@@ -1,7 +1,7 @@
 #pragma once
 // Choosing the white-noise kick dv for a requested steady temperature (--target-temperature).
 //
-// 1. Mean field (physics.md, "Choosing the kick"): two kicks per collision put in m dv^2 per
+// 1. Mean field (docs/physics.md, "Choosing the kick"): two kicks per collision put in m dv^2 per
 //    collision on average, a collision dissipates m (1 - e^2)_eff <u^2>_coll / 4 with
 //    <u^2>_coll = 4T, so dv = sqrt((1 - e^2)_eff T). (1 - e^2)_eff is averaged over the
 //    Maxwellian distribution of approach speeds at collisions, P(u) = (u / 2T) exp(-u^2 / 4T),

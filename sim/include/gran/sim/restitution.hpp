@@ -1,7 +1,7 @@
 #pragma once
 // Coefficient of normal restitution e(u) as a function of the approach speed u (v0 units).
 // Paper eq. 1: e(u) = 1 - B u^beta for u < v0, e = epsilon for u >= v0, B = (1 - epsilon)
-// v0^-beta; also a constant e and the elastic case. See shared/reference/physics.md.
+// v0^-beta; also a constant e and the elastic case. See docs/physics.md.
 
 #include <cmath>
 #include <string>
