@@ -51,3 +51,12 @@ if(GRAN_BUILD_BENCHMARKS)
     COMMENT "heat-bath benchmark (white noise, Boltzmann, accelerated; nu = 0.5)")
   add_dependencies(sim-bench forcing-bench)
 endif()
+
+# The run driver: checkpoint codec, --resume option merge, the option table (CLI11) it shares
+# with gran-sim.
+target_sources(gran_sim PRIVATE
+  src/checkpoint.cpp
+  src/driver.cpp
+  src/resume.cpp
+)
+target_link_libraries(gran_sim PUBLIC CLI11::CLI11)

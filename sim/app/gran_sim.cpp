@@ -1,22 +1,28 @@
-// gran-sim: event-driven simulation of inelastic hard disks. Thin: CLI11 -> SimConfig -> one
-// library call; main maps exceptions to exit codes (2 usage, 3 bad file, 1 other, 4 inelastic
-// collapse, 128 + signal when stopped by SIGINT/SIGTERM after closing the file cleanly).
+// gran-sim: event-driven simulation of inelastic hard disks. Thin: CLI11 -> SimConfig (or a
+// ResumeRequest) -> one library call; main maps the outcome and exceptions to exit codes.
 
 #include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 
 #include "gran/formats/error.hpp"
 #include "gran/formats/version.hpp"
-#include "gran/sim/error.hpp"
+#include "gran/sim/options.hpp"
+#include "gran/sim/resume.hpp"
 #include "gran/sim/simulation.hpp"
-#include "options.hpp"
 
 namespace {
+
+// gran-sim's exit codes (the --help footer describes them).
+constexpr int exit_done = 0;
+constexpr int exit_other_error = 1;
+constexpr int exit_bad_option = 2;
+constexpr int exit_bad_file = 3;
+constexpr int exit_collapse = 4;
+constexpr int exit_signal_base = 128;  // + the signal number
 
 volatile std::sig_atomic_t interrupt_signal = 0;
 extern "C" void on_signal(int signal) {
@@ -71,69 +77,67 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 other error, 2 bad option, 3 bad file, 4 inelastic collapse (the\n"
       "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
       "when stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones\n"
-      "are kept; continue with --resume FILE).");
+      "are kept; continue with --resume FILE).\n"
+      "A .partial file beside the output is what a gran-sim killed before frame 0 left; the\n"
+      "next fresh run to that output removes it and says so.");
   cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   SimConfig config;
-  app::SessionOptions session;
-  app::add_run_options(cli, config);
+  std::string resume;
+  bool quiet = false;
+  const std::vector<CLI::Option*> run_options = add_run_options(cli, config);
   cli.set_config("--config", "", "read options from a TOML file (command line wins)");
-  cli.add_option("--resume", session.resume,
-                 "continue FILE from its last complete frame with its stored parameters (a new "
-                 "--frames / --duration / --collisions-per-particle extends the run); "
-                 "bit-for-bit the uninterrupted run");
-  cli.add_flag("-q,--quiet", session.quiet, "no progress on stderr");
+  cli.add_option("--resume", resume,
+                 "continue FILE from its last complete frame with its stored parameters, bit for "
+                 "bit the uninterrupted run. A new --frames / --duration / "
+                 "--collisions-per-particle beyond the file's last frame extends the run; one "
+                 "the file has reached does nothing (said on stderr), one it is past is refused. "
+                 "Any other option must repeat the stored value (--check-overlaps may be added)");
+  cli.add_flag("-q,--quiet", quiet, "no progress or notes on stderr");
 
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? 0 : 2;
+    return cli.exit(e) == 0 ? exit_done : exit_bad_option;
   }
 
   RunControl control;
   control.interrupt = &interrupt_signal;
-  if (!session.quiet && ::isatty(STDERR_FILENO) != 0) control.progress = print_progress;
-  if (!session.quiet) {
+  if (!quiet && ::isatty(STDERR_FILENO) != 0) control.progress = print_progress;
+  if (!quiet) {
     control.message = [progress = static_cast<bool>(control.progress)](const std::string& line) {
       std::cerr << (progress ? "\r\x1b[K" : "") << "gran-sim: " << line << '\n';
     };
   }
   install_signal_handlers();
 
+  config.command_line = join_command_line(argc, argv);
+  const std::string file = resume.empty() ? config.output.string() : resume;
   try {
     RunSummary summary;
-    if (!session.resume.empty()) {
-      // The stored configuration, re-read with the same option table; stops given now win.
-      SimConfig stored;
-      CLI::App reparse;
-      app::add_run_options(reparse, stored);
-      std::istringstream text(stored_config(session.resume));
-      reparse.parse_from_stream(text);
-      if (cli.count("--frames") + cli.count("--duration") + cli.count("--collisions-per-particle") >
-          0) {
-        stored.frames = config.frames;
-        stored.duration = config.duration;
-        stored.collisions_per_particle = config.collisions_per_particle;
-      }
-      stored.output = session.resume;
-      stored.check_overlaps = stored.check_overlaps || config.check_overlaps;
-      stored.command_line = join_command_line(argc, argv);
-      summary = resume_simulation(session.resume, stored, control);
-    } else {
-      config.command_line = join_command_line(argc, argv);
+    if (resume.empty()) {
       config.config_text = cli.config_to_str(true, false);
       summary = run_simulation(config, control);
+    } else {
+      ResumeRequest request{resume, config, {}};
+      for (const CLI::Option* option : run_options) {
+        if (option->count() > 0) request.given_options.push_back(option->get_name());
+      }
+      summary = resume_simulation(request, control);
     }
     if (control.progress) std::fputc('\n', stderr);
+    if (!summary.nothing_to_do.empty()) {
+      std::cerr << "gran-sim: " << summary.nothing_to_do << '\n';
+      return exit_done;
+    }
     if (!summary.collapse.empty()) {
       std::cerr << "gran-sim: error: " << summary.collapse << "; ";
       if (summary.frames_written == 0) {
         std::cerr << "no file was written\n";
       } else {
-        std::cerr << summary.frames_written << " finished frames kept in "
-                  << (session.resume.empty() ? config.output.string() : session.resume) << '\n';
+        std::cerr << summary.frames_written << " finished frames kept in " << file << '\n';
       }
-      return 4;
+      return exit_collapse;
     }
     if (summary.interrupted_by != 0) {
       if (summary.frames_written == 0) {
@@ -141,13 +145,11 @@ int main(int argc, char** argv) {
                   << " before frame 0 was written; no file was written\n";
       } else {
         std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by << " after "
-                  << summary.frames_written << " frames; continue with --resume "
-                  << (session.resume.empty() ? config.output.string() : session.resume) << '\n';
+                  << summary.frames_written << " frames; continue with --resume " << file << '\n';
       }
-      return 128 + summary.interrupted_by;
+      return exit_signal_base + summary.interrupted_by;
     }
-    if (!session.quiet) {
-      const std::string file = session.resume.empty() ? config.output.string() : session.resume;
+    if (!quiet) {
       std::fprintf(stderr,
                    "gran-sim: done: %lld frames in %s, %lld collisions since frame 0; %.1f s of "
                    "wall time, %.3g collisions/s while recording\n",
@@ -155,19 +157,15 @@ int main(int argc, char** argv) {
                    static_cast<long long>(summary.collisions), summary.wall_seconds,
                    summary.collisions_per_second);
     }
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "gran-sim: error: --resume " << session.resume
-              << ": stored configuration: " << e.what() << '\n';
-    return 3;
   } catch (const std::invalid_argument& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return 2;
+    return exit_bad_option;
   } catch (const gran::formats::FormatError& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return 3;
+    return exit_bad_file;
   } catch (const std::exception& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return 1;
+    return exit_other_error;
   }
-  return 0;
+  return exit_done;
 }

@@ -15,25 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
-#include "gran/formats/parameter_keys.hpp"
-#include "gran/formats/resume_records.hpp"
-#include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/trajectory_writer.hpp"
 #include "gran/formats/version.hpp"
+#include "gran/sim/checkpoint.hpp"
 #include "gran/sim/engine.hpp"
-#include "gran/sim/error.hpp"
-#include "gran/sim/initial_state.hpp"
 #include "gran/sim/simulation.hpp"
 
 namespace gran::sim::driver {
-
-/// Layout of the per-frame checkpoint words.
-inline constexpr std::uint64_t checkpoint_magic = 0x6772616e2d636b31ULL;  // "gran-ck1"
-inline constexpr std::size_t checkpoint_fixed_words = 3 + Rng::state_words;
-// [0] magic, [1] collisions since frame 0, [2] collision-log phase, [3..6] forcing RNG,
-// then Forcing::state_words(), then 2 N acceleration bit patterns (accelerated motion only).
 
 /// Everything the frame loop needs that does not depend on the motion policy.
 struct RunPlan {
@@ -49,11 +38,40 @@ struct RunPlan {
 formats::Parameters run_parameters(const RunPlan& plan, const Forcing& forcing);
 std::vector<formats::ObservableDeclaration> observable_declarations();
 
-template <class Motion>
-std::size_t checkpoint_words(const RunPlan& plan) {
-  return checkpoint_fixed_words + plan.forcing->state_words() +
-         (Motion::accelerated ? 2 * static_cast<std::size_t>(plan.size.particles) : 0);
-}
+/// The checkpoint sizes of this run under a motion policy with or without accelerations.
+CheckpointShape checkpoint_shape(const RunPlan& plan, bool accelerated);
+
+/// What a run starts from: the lattice of a fresh run, or the last frame and checkpoint of a
+/// resumed one.
+struct StartState {
+  std::vector<Eigen::Vector2d> position;
+  std::vector<Eigen::Vector2d> velocity;
+  std::vector<Eigen::Vector2i> image;  ///< empty: all zero
+  Checkpoint checkpoint;
+  std::int64_t collision_log_every = 0;  ///< 0 while a fresh run equilibrates
+};
+
+/// The lattice at T0 and the seeded forcing stream of a fresh run.
+StartState lattice_start(const RunPlan& plan);
+
+/// The engine setup of every run, fresh or resumed.
+EngineSetup engine_setup(const RunPlan& plan, StartState start);
+
+/// Where a resume continues: the file's last frame, or why there is nothing to do.
+struct ResumePoint {
+  std::size_t frames = 0;   ///< frames in the file
+  std::size_t resumes = 0;  ///< continuations recorded before this one
+  StartState start;
+  std::string nothing_to_do;  ///< non-empty: the file already ends at the stop (why)
+};
+
+/// Reads the resume point of plan.resume_path and tells control.message what the resume
+/// does. Throws formats::FormatError for a file that does not fit the stored run, and
+/// std::invalid_argument naming the stop option for a stop the file is already past.
+ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunControl& control);
+
+/// Refuses (std::invalid_argument naming -o) an existing output without --overwrite.
+void check_new_output(const SimConfig& config);
 
 template <class Motion>
 std::vector<double> frame_observables(const Engine<Motion>& engine) {
@@ -86,25 +104,19 @@ std::vector<double> frame_observables(const Engine<Motion>& engine) {
 }
 
 template <class Motion>
-std::vector<std::uint64_t> make_checkpoint(const Engine<Motion>& engine, const RunPlan& plan,
-                                           std::int64_t collisions) {
-  std::vector<std::uint64_t> words(checkpoint_words<Motion>(plan), 0);
-  words[0] = checkpoint_magic;
-  words[1] = static_cast<std::uint64_t>(collisions);
-  words[2] = static_cast<std::uint64_t>(engine.collision_log_phase());
-  const Rng::State& rng = engine.forcing_rng().state();
-  std::copy(rng.begin(), rng.end(), words.begin() + 3);
-  const std::size_t extra = plan.forcing->state_words();
-  plan.forcing->save_state(std::span<std::uint64_t>(words).subspan(checkpoint_fixed_words, extra));
+Checkpoint checkpoint_of(const Engine<Motion>& engine, const Forcing& forcing,
+                         std::int64_t collisions) {
+  Checkpoint c;
+  c.collisions = collisions;
+  c.collision_log_phase = engine.collision_log_phase();
+  c.forcing_rng = engine.forcing_rng().state();
+  c.forcing_state.resize(forcing.state_words());
+  forcing.save_state(c.forcing_state);
   if constexpr (Motion::accelerated) {
-    std::size_t w = checkpoint_fixed_words + extra;
-    for (std::size_t i = 0; i < engine.size(); ++i) {
-      const Eigen::Vector2d a = engine.acceleration_of(i);
-      words[w++] = std::bit_cast<std::uint64_t>(a.x());
-      words[w++] = std::bit_cast<std::uint64_t>(a.y());
-    }
+    c.acceleration.reserve(engine.size());
+    for (std::size_t i = 0; i < engine.size(); ++i) c.acceleration.push_back(engine.acceleration_of(i));
   }
-  return words;
+  return c;
 }
 
 /// Thrown out of the engine's progress callback to abandon the frame in progress.
@@ -113,24 +125,8 @@ struct FrameAbandoned {
   std::string collapse;  ///< non-empty: the inelastic-collapse message
 };
 
-inline std::string collapse_message(const RunPlan& plan, const std::string& where, double time,
-                                    std::int64_t events, double span) {
-  auto g = [](double x) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", x);
-    return std::string(text);
-  };
-  const SimConfig& c = plan.config;
-  std::string restitution = "--restitution " + c.restitution;
-  if (c.restitution == "constant") {
-    restitution += " --epsilon " + g(c.epsilon);
-  } else if (c.restitution == "paper") {
-    restitution += " --epsilon " + g(c.epsilon) + " --beta " + g(c.beta) + " --v0 " + g(c.v0);
-  }
-  return "inelastic collapse " + where + g(time) + " sigma/v0: " + std::to_string(events) +
-         " events while the clock advanced by less than " + g(span) + " sigma/v0 (" + restitution +
-         "); the velocity-dependent e(u) of the paper (--restitution paper) removes collapse";
-}
+std::string collapse_message(const RunPlan& plan, const std::string& where, double time,
+                             std::int64_t events, double span);
 
 /// The in-frame checks, called from the engine's progress callback (every 2^18 events, see
 /// Engine::set_progress): a signal, and inelastic collapse (infinitely many collisions in
@@ -260,8 +256,7 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
     frame.time = static_cast<double>(k) * dt;
     engine.fill_frame(frame);
     const std::vector<double> values = frame_observables(engine);
-    const std::vector<std::uint64_t> words = make_checkpoint(engine, plan, collisions);
-    writer.write_frame(frame, values, words);
+    writer.write_frame(frame, values, checkpoint_of(engine, *plan.forcing, collisions).encode());
     engine.reset_tally();
     if (at_stop(plan, k + 1, collisions)) break;
     if (control.interrupt != nullptr && *control.interrupt != 0) {
@@ -282,29 +277,16 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
   return summary;
 }
 
-/// A fresh run: lattice, forcing start, equilibration, then frames from 0.
+/// Equilibrates a fresh engine for plan.config.equilibrate collisions per particle; returns
+/// the summary of a run stopped by a signal or a collapse meanwhile.
 template <class Motion>
-RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
-  const auto n = static_cast<std::size_t>(plan.size.particles);
-  Rng initial(plan.config.seed, RngStream::initial_state);
-  InitialState state =
-      make_lattice_state(n, plan.size.box, plan.config.initial_temperature, initial);
-  EngineSetup setup;
-  setup.box = plan.size.box;
-  setup.restitution = Restitution(parse_restitution_model(plan.config.restitution),
-                                  plan.config.epsilon, plan.config.beta, plan.config.v0);
-  setup.position = std::move(state.position);
-  setup.velocity = std::move(state.velocity);
-  setup.forcing_rng = Rng(plan.config.seed, RngStream::forcing).state();
-  setup.collision_log_every = 0;  // nothing is logged while equilibrating
-  setup.check_overlaps = plan.config.check_overlaps;
-  Engine<Motion> engine(std::move(setup), *plan.forcing);
-  engine.start_forcing();
-
-  // Equilibrate in chunks of 10 collisions per particle so a signal is noticed.
+std::optional<RunSummary> equilibrate(Engine<Motion>& engine, const RunPlan& plan,
+                                      const RunControl& control) {
+  // In chunks of 10 collisions per particle so a signal is noticed.
+  const auto n = static_cast<std::int64_t>(plan.size.particles);
   const auto total = static_cast<std::int64_t>(
       std::llround(plan.config.equilibrate * static_cast<double>(n) / 2.0));
-  const std::int64_t chunk = std::max<std::int64_t>(5 * static_cast<std::int64_t>(n), 1);
+  const std::int64_t chunk = std::max<std::int64_t>(5 * n, 1);
   const auto start = std::chrono::steady_clock::now();
   CollapseWatch watch(plan, "while equilibrating at t = ");
   double elapsed = 0.0;  // equilibration time before this chunk, sigma/v0
@@ -338,20 +320,30 @@ RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
       control.progress(p);
     }
   }
+  return std::nullopt;
+}
+
+/// A fresh run: lattice, forcing start, equilibration, then frames from 0.
+template <class Motion>
+RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
+  Engine<Motion> engine(engine_setup(plan, lattice_start(plan)), *plan.forcing);
+  engine.start_forcing();
+  if (std::optional<RunSummary> stopped = equilibrate(engine, plan, control)) return *stopped;
   engine.reset_tally();
 
   // Recording starts from the equilibrated state: logging from here on, images from zero.
   engine.start_recording(plan.log_stride);
 
   formats::TrajectoryHeader header;
-  header.particle_count = n;
+  header.particle_count = static_cast<std::size_t>(plan.size.particles);
   header.observables = observable_declarations();
   header.parameters = run_parameters(plan, *plan.forcing);
   header.creator_name = "gran-sim";
   header.creator_version =
       std::string(formats::software_version) + " (" + formats::git_commit + ")";
   header.collision_log = plan.log_stride > 0;
-  header.checkpoint_words = checkpoint_words<Motion>(plan);
+  header.checkpoint_words = checkpoint_shape(plan, Motion::accelerated).words();
+  check_new_output(plan.config);  // again: the file may have appeared while equilibrating
   formats::TrajectoryWriter writer = formats::TrajectoryWriter::create(plan.config.output, header);
   return run_frames(engine, writer, plan, 0, 0, control);
 }
@@ -359,93 +351,27 @@ RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
 /// The record of continuation number `resumes` + 1, which writes frames from `first_frame` on:
 /// who continued the run, how and when (the frames before it are the fresh run's, named by
 /// /h5md/creator, or the earlier continuations').
-inline formats::Parameters resume_record(const RunPlan& plan, std::size_t resumes,
-                                         std::size_t first_frame) {
-  const std::string k = formats::resume_prefix(resumes + 1);
-  char date[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return {
-      {k + "first_frame", static_cast<std::int64_t>(first_frame)},
-      {k + "software", std::string(formats::software_version) + " (" + formats::git_commit + ")"},
-      {k + "command_line", plan.config.command_line},
-      {k + "date", std::string(date)},
-      {k + "stop/frames", plan.frames_total},
-      {k + "stop/collisions_per_particle", plan.config.collisions_per_particle}};
-}
+formats::Parameters resume_record(const RunPlan& plan, std::size_t resumes,
+                                  std::size_t first_frame);
 
 /// Continues the run in plan.resume_path from its last complete frame.
 template <class Motion>
 RunSummary run_resumed(const RunPlan& plan, const RunControl& control) {
-  const std::filesystem::path& path = *plan.resume_path;
-  const auto n = static_cast<std::size_t>(plan.size.particles);
-  formats::Frame frame;
-  std::vector<std::uint64_t> words;
-  std::size_t frames = 0;
-  std::size_t resumes = 0;
-  {
-    formats::TrajectoryReader reader(path);
-    frames = reader.frame_count();
-    resumes = formats::resume_count(reader.parameters());
-    if (frames == 0)
-      throw formats::FormatError(path.string(), "/particles",
-                                 "expected at least one frame, found 0");
-    if (reader.info().particle_count != n) {
-      throw formats::FormatError(path.string(), "/particles",
-                                 "expected " + std::to_string(n) +
-                                     " particles (from its stored config), found " +
-                                     std::to_string(reader.info().particle_count));
-    }
-    frame = reader.read_frame(frames - 1);
-    words = reader.checkpoint(frames - 1);
-  }
-  const std::size_t expected = checkpoint_words<Motion>(plan);
-  if (words.size() != expected || words[0] != checkpoint_magic) {
-    throw formats::FormatError(path.string(), "/checkpoint/state",
-                               "expected a gran-sim checkpoint of " + std::to_string(expected) +
-                                   " words, found " + std::to_string(words.size()));
-  }
-  if (frame.velocity.size() != n || frame.image.size() != n) {
-    throw formats::FormatError(path.string(), "/particles",
-                               "expected velocities and images to resume from");
-  }
-  EngineSetup setup;
-  setup.box = plan.size.box;
-  setup.restitution = Restitution(parse_restitution_model(plan.config.restitution),
-                                  plan.config.epsilon, plan.config.beta, plan.config.v0);
-  setup.position = frame.position;
-  setup.velocity = frame.velocity;
-  setup.image = frame.image;
-  Rng::State rng{};
-  std::copy(words.begin() + 3, words.begin() + 3 + Rng::state_words, rng.begin());
-  setup.forcing_rng = rng;
-  setup.collision_log_every = plan.log_stride;
-  setup.collision_log_phase = static_cast<std::int64_t>(words[2]);
-  setup.check_overlaps = plan.config.check_overlaps;
-  const std::size_t extra = plan.forcing->state_words();
-  plan.forcing->restore_state(
-      std::span<const std::uint64_t>(words).subspan(checkpoint_fixed_words, extra));
-  if constexpr (Motion::accelerated) {
-    std::size_t w = checkpoint_fixed_words + extra;
-    for (std::size_t i = 0; i < n; ++i, w += 2) {
-      setup.acceleration.emplace_back(std::bit_cast<double>(words[w]),
-                                      std::bit_cast<double>(words[w + 1]));
-    }
-  }
-  Engine<Motion> engine(std::move(setup), *plan.forcing);
-  formats::TrajectoryWriter writer = formats::TrajectoryWriter::reopen(path, frames);
-  const auto collisions = static_cast<std::int64_t>(words[1]);
-  if (at_stop(plan, static_cast<std::int64_t>(frames), collisions)) {  // nothing to write
-    writer.close();
+  ResumePoint point = read_resume_point(plan, Motion::accelerated, control);
+  const auto frames = static_cast<std::int64_t>(point.frames);
+  const std::int64_t collisions = point.start.checkpoint.collisions;
+  if (!point.nothing_to_do.empty()) {
     RunSummary summary;
-    summary.frames_written = static_cast<std::int64_t>(frames);
+    summary.frames_written = frames;
     summary.collisions = collisions;
+    summary.nothing_to_do = point.nothing_to_do;
     return summary;
   }
-  writer.add_parameters(resume_record(plan, resumes, frames));
-  return run_frames(engine, writer, plan, static_cast<std::int64_t>(frames), collisions, control);
+  plan.forcing->restore_state(point.start.checkpoint.forcing_state);
+  Engine<Motion> engine(engine_setup(plan, std::move(point.start)), *plan.forcing);
+  formats::TrajectoryWriter writer = formats::TrajectoryWriter::reopen(*plan.resume_path, point.frames);
+  writer.add_parameters(resume_record(plan, point.resumes, point.frames));
+  return run_frames(engine, writer, plan, frames, collisions, control);
 }
 
 }  // namespace gran::sim::driver

@@ -11,6 +11,8 @@
 #include "accelerated_driver.hpp"
 #include "driver.hpp"
 #include "gran/formats/error.hpp"
+#include "gran/formats/parameter_keys.hpp"
+#include "gran/formats/trajectory_reader.hpp"
 #include "gran/sim/motion.hpp"
 #include "gran/sim/white_noise_calibration.hpp"
 #include "temperature_report.hpp"
@@ -69,6 +71,31 @@ RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
                     RunAccelerated&& run_accelerated) {
   if (plan.forcing->uses_acceleration()) return run_accelerated(plan);
   return run_ballistic(plan);
+}
+
+/// What a fresh run checks beyond validate(): a seed the file holds exactly, and an output it
+/// may write. A `.partial` beside the output is what a gran-sim killed while creating that
+/// file left (the file is built under that name and renamed before frame 0): it is removed.
+void prepare_fresh_run(const SimConfig& config, const RunControl& control) {
+  if (config.seed > max_seed) {
+    throw std::invalid_argument("--seed: expected an integer 0 .. " + std::to_string(max_seed) +
+                                " (2^63 - 1), found " + std::to_string(config.seed));
+  }
+  driver::check_new_output(config);
+  std::filesystem::path partial = config.output;
+  partial += ".partial";
+  std::error_code ec;
+  if (!std::filesystem::exists(partial, ec)) return;
+  if (!std::filesystem::is_regular_file(partial, ec) || !std::filesystem::remove(partial, ec)) {
+    throw std::invalid_argument("-o " + config.output.string() + ": cannot remove " +
+                                partial.string() + ", left by a gran-sim killed before frame 0" +
+                                (ec ? " (" + ec.message() + ")" : std::string()) +
+                                "; remove it by hand");
+  }
+  if (control.message) {
+    control.message("removed " + partial.string() +
+                    ", left by a gran-sim killed before frame 0 of " + config.output.string());
+  }
 }
 
 void report_temperature(const RunSummary& summary, const std::filesystem::path& output,
@@ -198,53 +225,10 @@ std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& siz
   return k;
 }
 
-namespace driver {
-
-std::vector<formats::ObservableDeclaration> observable_declarations() {
-  std::vector<formats::ObservableDeclaration> out;
-  for (const auto& spec : formats::observables::all) {
-    out.push_back({std::string(spec.name), std::string(spec.unit), std::string(spec.meaning)});
-  }
-  return out;
-}
-
-formats::Parameters run_parameters(const RunPlan& plan, const Forcing& forcing) {
-  namespace key = formats::parameter_keys;
-  const SimConfig& c = plan.config;
-  formats::Parameters p = forcing.parameters();
-  auto put = [&](std::string_view k, formats::ParameterValue v) {
-    p[std::string(k)] = std::move(v);
-  };
-  put(key::particles, plan.size.particles);
-  put(key::box, plan.size.box);
-  put(key::packing_fraction, plan.size.packing);
-  put(key::diameter, 1.0);
-  put(key::mass, 1.0);
-  put(key::restitution_model, c.restitution);
-  put(key::restitution_epsilon, c.epsilon);
-  put(key::restitution_beta, c.beta);
-  put(key::restitution_v0, c.v0);
-  put(key::forcing_model, forcing.name());
-  put(key::initial_temperature, c.initial_temperature);
-  put(key::equilibrate, c.equilibrate);
-  put(key::frame_interval, c.frame_interval);
-  put(key::seed, static_cast<std::int64_t>(c.seed));
-  put(key::collision_log_every, plan.log_stride);
-  put(key::software_version, std::string(formats::software_version));
-  put(key::software_git_commit, std::string(formats::git_commit));
-  put(key::command_line, c.command_line);
-  put(key::config, c.config_text);
-  // Stop criterion (extra keys of the free-form tree).
-  put("stop/frames", plan.frames_total);
-  put("stop/collisions_per_particle", c.collisions_per_particle);
-  return p;
-}
-
-}  // namespace driver
-
 RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
   // --target-temperature: calibrate the white-noise kick for this system first.
   const SystemSize size = validate(config);
+  prepare_fresh_run(config, control);
   SimConfig resolved = config;
   resolved.forcing =
       resolve_white_noise_kick(config.forcing, static_cast<std::size_t>(size.particles), size.box,
@@ -292,16 +276,6 @@ RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig&
       [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
   report_temperature(summary, c.output, control);
   return summary;
-}
-
-std::string stored_config(const std::filesystem::path& path) {
-  formats::TrajectoryReader reader(path);
-  const auto value = reader.parameter(std::string(formats::parameter_keys::config));
-  if (!value || !std::holds_alternative<std::string>(*value)) {
-    throw formats::FormatError(path.string(), "/parameters/config",
-                               "expected the gran-sim configuration (string), found none");
-  }
-  return std::get<std::string>(*value);
 }
 
 }  // namespace gran::sim

@@ -17,6 +17,9 @@
 
 namespace gran::sim {
 
+/// The largest seed: /parameters/seed is an int64, so every seed it can hold exactly.
+inline constexpr std::uint64_t max_seed = (std::uint64_t{1} << 63) - 1;
+
 struct SimConfig {
   // System: exactly one of particles / box (the other follows from packing).
   std::int64_t particles = 0;  ///< N; 0 = derive from box and packing
@@ -38,10 +41,11 @@ struct SimConfig {
   double frame_interval = 1.0;         ///< sigma/v0, > 0
   double equilibrate = 100.0;          ///< collisions per particle before frame 0, >= 0
 
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;  ///< 0 .. max_seed
   double initial_temperature = 1.0;  ///< T0, m v0^2, > 0
 
   std::filesystem::path output;        ///< the trajectory file (.h5)
+  bool overwrite = false;              ///< a fresh run may replace an existing output file
   std::string collision_log = "auto";  ///< auto | none | all | k (every k-th collision)
 #ifdef NDEBUG
   bool check_overlaps = false;
@@ -99,19 +103,21 @@ struct RunSummary {
   std::string collapse;          ///< non-empty: stopped by inelastic collapse (the message); the
                                  ///< frame in progress was discarded, the finished ones are kept
   std::size_t engine_bytes = 0;  ///< heap memory of the engine
+  std::string nothing_to_do;     ///< non-empty: a resume found the file at its stop and wrote
+                                 ///< nothing (the message says so and how to extend the run)
 };
 
-/// A fresh run of `config` into config.output.
+/// A fresh run of `config` into config.output. Refuses (std::invalid_argument naming the
+/// option) a seed above max_seed and an existing output without config.overwrite; removes a
+/// `.partial` of the output left by a gran-sim killed before frame 0 and says so.
 RunSummary run_simulation(const SimConfig& config, const RunControl& control = {});
 
 /// Continues the run stored in `path` from its last complete frame. `config` must be the
-/// stored configuration (see stored_config), optionally with a changed stop; the result is
-/// bit-for-bit what the uninterrupted run would have written.
+/// stored configuration (see stored_run in resume.hpp), optionally with a changed stop; the
+/// result is bit-for-bit what the uninterrupted run would have written. A stop the file has
+/// reached writes nothing (RunSummary::nothing_to_do); one it is past is refused
+/// (std::invalid_argument naming the stop option).
 RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
                              const RunControl& control = {});
-
-/// The effective configuration (TOML text) stored in a gran-sim trajectory, for resuming.
-/// Throws formats::FormatError naming the file if it has none.
-std::string stored_config(const std::filesystem::path& path);
 
 }  // namespace gran::sim

@@ -1,20 +1,47 @@
 #pragma once
-// gran-sim's command-line / config-file options (CLI11). Shared by the fresh-run parse and the
-// re-parse of a stored configuration for --resume, so both read the same names. Issue 4 adds
-// its bath options in add_forcing_options.
+// gran-sim's run options (CLI11): the one table that the command line, a --config file and the
+// re-read of a stored configuration for --resume (resume.hpp) all go through, so the three read
+// the same names.
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "gran/sim/simulation.hpp"
 
-namespace gran::sim::app {
+namespace gran::sim {
 
-/// Options that are not part of the stored run configuration.
-struct SessionOptions {
-  std::string resume;
-  bool quiet = false;
-};
+/// Name of the validators that only a new command line gets: a stored configuration was
+/// accepted by the gran-sim that wrote it and is read back as it is.
+inline constexpr const char* new_run_check = "new-run";
+
+/// --seed: a decimal integer 0 .. 2^63 - 1, the range /parameters/seed (int64) holds exactly.
+inline CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        const std::string max = std::to_string(max_seed);
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        const bool canonical = digits && (text.size() == 1 || text[0] != '0');
+        if (!canonical || text.size() > max.size() || (text.size() == max.size() && text > max)) {
+          return "expected an integer 0 .. " + max + " (2^63 - 1), found '" + text + "'";
+        }
+        return {};
+      },
+      "0 .. 2^63-1", new_run_check);
+}
+
+/// A stop: a positive number (0 is refused rather than taken as "not given").
+inline CLI::Validator positive_stop_check() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        double x = 0.0;
+        if (!CLI::detail::lexical_cast(text, x) || !(x > 0.0)) {
+          return "expected a positive number, found '" + text + "'";
+        }
+        return {};
+      },
+      "> 0", new_run_check);
+}
 
 inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
   app.add_option("--forcing", forcing.model,
@@ -45,7 +72,10 @@ inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
                  "boltzmann: temperature T_b [m v0^2] of the Maxwell-Boltzmann bath");
 }
 
-inline void add_run_options(CLI::App& app, SimConfig& c) {
+/// Adds every option of SimConfig to `app`; returns them (the options a --resume compares with
+/// the stored run are those of this list that were given).
+inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
+  const auto first = app.get_options().size();
   app.add_option("--particles", c.particles, "number of disks N (or give --box)");
   app.add_option("--box", c.box,
                  "periodic square box side L [sigma] (or give --particles; N is "
@@ -64,22 +94,31 @@ inline void add_run_options(CLI::App& app, SimConfig& c) {
   app.add_option("--v0", c.v0, "velocity scale of e(u) [v0 units], > 0")->capture_default_str();
   add_forcing_options(app, c.forcing);
   app.add_option("--frames", c.frames,
-                 "stop after this many frames, frame 0 at t = 0 included (default 100 if no "
-                 "other stop is given)");
-  app.add_option("--duration", c.duration, "stop after this simulated time [sigma/v0]");
+                 "stop after this many frames, frame 0 at t = 0 included, >= 1 (default 100 if "
+                 "no other stop is given)")
+      ->check(positive_stop_check());
+  app.add_option("--duration", c.duration, "stop after this simulated time [sigma/v0], > 0")
+      ->check(positive_stop_check());
   app.add_option("--collisions-per-particle", c.collisions_per_particle,
-                 "stop at the first frame after this many collisions per particle (2 C / N)");
+                 "stop at the first frame after this many collisions per particle (2 C / N), > 0")
+      ->check(positive_stop_check());
   app.add_option("--frame-interval", c.frame_interval, "time between frames [sigma/v0]")
       ->capture_default_str();
   app.add_option("--equilibrate", c.equilibrate,
                  "collisions per particle (2 C / N) run from the lattice start before frame 0")
       ->capture_default_str();
-  app.add_option("--seed", c.seed, "seed of every random stream (initial state, forcing)")
+  app.add_option("--seed", c.seed,
+                 "seed of every random stream (initial state, forcing), an integer 0 .. "
+                 "9223372036854775807 (2^63 - 1)")
+      ->check(seed_check())
       ->capture_default_str();
   app.add_option("--initial-temperature", c.initial_temperature,
                  "initial temperature T0 per degree of freedom [m v0^2], > 0")
       ->capture_default_str();
-  app.add_option("-o,--output", c.output, "trajectory file to write (H5MD, .h5)");
+  app.add_option("-o,--output", c.output,
+                 "trajectory file to write (H5MD, .h5); an existing one is refused unless "
+                 "--overwrite is given");
+  app.add_flag("--overwrite", c.overwrite, "replace an existing -o file");
   app.add_option("--collision-log", c.collision_log,
                  "per-collision log in /events/collisions: none, all, k (every k-th), or auto = "
                  "every k-th with k chosen for about 1e6 records (48 bytes each) from the "
@@ -87,6 +126,8 @@ inline void add_run_options(CLI::App& app, SimConfig& c) {
       ->capture_default_str();
   app.add_flag("--check-overlaps", c.check_overlaps,
                "check every pair for overlaps at each frame (always on in Debug builds)");
+  const std::vector<CLI::Option*> all = app.get_options();
+  return {all.begin() + static_cast<std::ptrdiff_t>(first), all.end()};
 }
 
-}  // namespace gran::sim::app
+}  // namespace gran::sim
