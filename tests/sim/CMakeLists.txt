@@ -29,3 +29,17 @@ foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine 
     gran::tuning)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The run driver: checkpoint codec, --resume option merge, gran-sim's parameters.
+foreach(name sim_checkpoint sim_resume)
+  add_executable(test_${name} test_${name}.cpp)
+  target_link_libraries(test_${name} PRIVATE gran::sim GTest::gtest_main gran::warnings
+    gran::tuning)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
+endforeach()
+add_executable(test_sim_cli test_sim_cli.cpp)
+target_link_libraries(test_sim_cli PRIVATE gran::formats GTest::gtest_main gran::warnings
+  gran::tuning)
+target_compile_definitions(test_sim_cli PRIVATE GRAN_SIM_EXE="$<TARGET_FILE:gran-sim>")
+add_dependencies(test_sim_cli gran-sim)
+gtest_discover_tests(test_sim_cli DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -1,27 +1,27 @@
 // gran-sim end to end: determinism, bit-for-bit --resume (also of a SIGKILLed run), clean stop
 // on SIGTERM, and refusal of bad parameters before any work. Runs the real gran-sim binary.
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/validation.hpp"
+#include "gran_sim_process.hpp"
 #include "sim_test_support.hpp"
 
 namespace gran::sim {
 namespace {
+
+using test::expect_same_trajectory;
+using test::read_text;
+using test::Result;
+using test::run_gran_sim;
+using test::same_bits;
+using test::spawn_gran_sim;
+using test::wait_at_most;
+using test::with;
 
 /// A small paper-restitution run (N = 600, nu = 0.5) that logs every 3rd collision.
 std::vector<std::string> run_args(const std::string& interval = "0.5",
@@ -29,80 +29,6 @@ std::vector<std::string> run_args(const std::string& interval = "0.5",
   return {"--particles", "600",  "--packing",        "0.5",    "--restitution", "paper",
           "--forcing",   "none", "--frame-interval", interval, "--equilibrate", "20",
           "--seed",      seed,   "--collision-log",  "3",      "--quiet"};
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string error_output;
-};
-
-/// Runs gran-sim with `args`, waits, returns the exit code and stderr.
-Result run_gran_sim(const std::vector<std::string>& args, const std::filesystem::path& err) {
-  std::string command = GRAN_SIM_EXE;
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " 2> '" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.error_output = s.str();
-  return r;
-}
-
-std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
-  args.insert(args.end(), more.begin(), more.end());
-  return args;
-}
-
-/// Starts gran-sim in the background (stderr to `err` if given); returns its pid.
-pid_t spawn_gran_sim(const std::vector<std::string>& args, const std::filesystem::path& err = {}) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!err.empty()) {
-      const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0 || ::dup2(fd, STDERR_FILENO) < 0) ::_exit(126);
-    }
-    std::vector<char*> argv;
-    std::string exe = GRAN_SIM_EXE;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-/// Every frame, observable, collision record and checkpoint bit-identical.
-void expect_same_trajectory(const std::filesystem::path& a, const std::filesystem::path& b) {
-  const formats::TrajectoryReader ra(a), rb(b);
-  ASSERT_EQ(ra.frame_count(), rb.frame_count());
-  EXPECT_TRUE(same_bits(ra.times(), rb.times()));
-  for (std::size_t f = 0; f < ra.frame_count(); ++f) {
-    const formats::Frame fa = ra.read_frame(f), fb = rb.read_frame(f);
-    ASSERT_TRUE(same_bits(fa.position, fb.position)) << "positions of frame " << f;
-    ASSERT_TRUE(same_bits(fa.velocity, fb.velocity)) << "velocities of frame " << f;
-    ASSERT_TRUE(same_bits(fa.image, fb.image)) << "images of frame " << f;
-    ASSERT_TRUE(same_bits(ra.checkpoint(f), rb.checkpoint(f))) << "checkpoint of frame " << f;
-  }
-  ASSERT_EQ(ra.observable_names(), rb.observable_names());
-  for (const auto& name : ra.observable_names()) {
-    EXPECT_TRUE(same_bits(ra.observable(name), rb.observable(name))) << name;
-  }
-  const auto ca = ra.read_collisions(), cb = rb.read_collisions();
-  ASSERT_EQ(ca.size(), cb.size());
-  for (std::size_t k = 0; k < ca.size(); ++k) {
-    ASSERT_EQ(std::memcmp(&ca[k], &cb[k], sizeof(formats::CollisionRecord)), 0) << "record " << k;
-  }
 }
 
 TEST(GranSim, SameSeedGivesBitIdenticalFiles) {
@@ -253,29 +179,6 @@ TEST(GranSim, SigtermClosesTheFileAndExits143) {
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   EXPECT_TRUE(formats::validate_trajectory(file).empty());
   EXPECT_GE(formats::TrajectoryReader(file).frame_count(), 1U);
-}
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// Waits for `pid` at most `limit`; kills it (SIGKILL) if it is still running then, so a
-/// regression fails the test instead of hanging it. Returns the wait status and the time taken.
-std::pair<int, double> wait_at_most(pid_t pid, std::chrono::seconds limit) {
-  const auto start = std::chrono::steady_clock::now();
-  int status = 0;
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() - start > limit) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return {status, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
 }
 
 /// Every frame of `file` complete: N finite positions and velocities.
