@@ -37,9 +37,5 @@ foreach(name sim_checkpoint sim_resume)
     gran::tuning)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
-add_executable(test_sim_cli test_sim_cli.cpp)
-target_link_libraries(test_sim_cli PRIVATE gran::formats GTest::gtest_main gran::warnings
-  gran::tuning)
-target_compile_definitions(test_sim_cli PRIVATE GRAN_SIM_EXE="$<TARGET_FILE:gran-sim>")
-add_dependencies(test_sim_cli gran-sim)
-gtest_discover_tests(test_sim_cli DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+# gran-sim's parameters, run like test_sim_run's cases.
+target_sources(test_sim_run PRIVATE test_sim_cli.cpp)

@@ -16,31 +16,22 @@ namespace gran::sim {
 inline constexpr const char* new_run_check = "new-run";
 
 /// --seed: a decimal integer 0 .. 2^63 - 1, the range /parameters/seed (int64) holds exactly.
-inline CLI::Validator seed_check() {
-  return CLI::Validator(
-      [](const std::string& text) -> std::string {
-        const std::string max = std::to_string(max_seed);
-        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-        const bool canonical = digits && (text.size() == 1 || text[0] != '0');
-        if (!canonical || text.size() > max.size() || (text.size() == max.size() && text > max)) {
-          return "expected an integer 0 .. " + max + " (2^63 - 1), found '" + text + "'";
-        }
-        return {};
-      },
-      "0 .. 2^63-1", new_run_check);
+/// Returns what is wrong with `text`, or "".
+inline std::string seed_problem(const std::string& text) {
+  const std::string max = std::to_string(max_seed);
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  const bool canonical = digits && (text.size() == 1 || text[0] != '0');  // no octal, no hex
+  if (canonical && (text.size() < max.size() || (text.size() == max.size() && text <= max))) {
+    return {};
+  }
+  return "expected an integer 0 .. " + max + " (2^63 - 1), found '" + text + "'";
 }
 
 /// A stop: a positive number (0 is refused rather than taken as "not given").
-inline CLI::Validator positive_stop_check() {
-  return CLI::Validator(
-      [](const std::string& text) -> std::string {
-        double x = 0.0;
-        if (!CLI::detail::lexical_cast(text, x) || !(x > 0.0)) {
-          return "expected a positive number, found '" + text + "'";
-        }
-        return {};
-      },
-      "> 0", new_run_check);
+inline std::string stop_problem(const std::string& text) {
+  double x = 0.0;
+  if (CLI::detail::lexical_cast(text, x) && x > 0.0) return {};
+  return "expected a positive number, found '" + text + "'";
 }
 
 inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
@@ -96,12 +87,12 @@ inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
   app.add_option("--frames", c.frames,
                  "stop after this many frames, frame 0 at t = 0 included, >= 1 (default 100 if "
                  "no other stop is given)")
-      ->check(positive_stop_check());
+      ->check(CLI::Validator(stop_problem, "> 0", new_run_check));
   app.add_option("--duration", c.duration, "stop after this simulated time [sigma/v0], > 0")
-      ->check(positive_stop_check());
+      ->check(CLI::Validator(stop_problem, "> 0", new_run_check));
   app.add_option("--collisions-per-particle", c.collisions_per_particle,
                  "stop at the first frame after this many collisions per particle (2 C / N), > 0")
-      ->check(positive_stop_check());
+      ->check(CLI::Validator(stop_problem, "> 0", new_run_check));
   app.add_option("--frame-interval", c.frame_interval, "time between frames [sigma/v0]")
       ->capture_default_str();
   app.add_option("--equilibrate", c.equilibrate,
@@ -110,7 +101,7 @@ inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
   app.add_option("--seed", c.seed,
                  "seed of every random stream (initial state, forcing), an integer 0 .. "
                  "9223372036854775807 (2^63 - 1)")
-      ->check(seed_check())
+      ->check(CLI::Validator(seed_problem, "0 .. 2^63-1", new_run_check))
       ->capture_default_str();
   app.add_option("--initial-temperature", c.initial_temperature,
                  "initial temperature T0 per degree of freedom [m v0^2], > 0")
