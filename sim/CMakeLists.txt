@@ -53,10 +53,11 @@ if(GRAN_BUILD_BENCHMARKS)
 endif()
 
 # The run driver: checkpoint codec, --resume option merge, the option table (CLI11) it shares
-# with gran-sim.
+# with gran-sim, and what gran-sim reports.
 target_sources(gran_sim PRIVATE
   src/checkpoint.cpp
   src/driver.cpp
   src/resume.cpp
+  src/run_report.cpp
 )
 target_link_libraries(gran_sim PUBLIC CLI11::CLI11)

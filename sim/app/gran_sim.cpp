@@ -12,6 +12,7 @@
 #include "gran/formats/version.hpp"
 #include "gran/sim/options.hpp"
 #include "gran/sim/resume.hpp"
+#include "gran/sim/run_report.hpp"
 #include "gran/sim/simulation.hpp"
 
 namespace {
@@ -38,18 +39,7 @@ void install_signal_handlers() {
 }
 
 void print_progress(const gran::sim::Progress& p) {
-  if (p.equilibrating) {
-    std::fprintf(stderr, "\requilibrating: %lld collisions, %.3g collisions/s, ETA %.0f s      ",
-                 static_cast<long long>(p.collisions), p.collisions_per_second, p.eta_seconds);
-  } else {
-    std::fprintf(stderr, "\rframe %lld%s%s, t = %.6g, %.3g collisions/s, ETA %s      ",
-                 static_cast<long long>(p.frame), p.frames_total > 0 ? "/" : "",
-                 p.frames_total > 0 ? std::to_string(p.frames_total).c_str() : "", p.time,
-                 p.collisions_per_second,
-                 p.eta_seconds >= 0.0
-                     ? (std::to_string(static_cast<long long>(p.eta_seconds)) + " s").c_str()
-                     : "?");
-  }
+  std::fprintf(stderr, "\r%s      ", gran::sim::progress_line(p).c_str());
   std::fflush(stderr);
 }
 
@@ -126,37 +116,12 @@ int main(int argc, char** argv) {
       summary = resume_simulation(request, control);
     }
     if (control.progress) std::fputc('\n', stderr);
-    if (!summary.nothing_to_do.empty()) {
-      std::cerr << "gran-sim: " << summary.nothing_to_do << '\n';
-      return exit_done;
+    // Said even under --quiet unless the run simply did what was asked.
+    if (!quiet || !finished(summary) || !summary.nothing_to_do.empty()) {
+      std::cerr << "gran-sim: " << outcome_line(summary, file) << '\n';
     }
-    if (!summary.collapse.empty()) {
-      std::cerr << "gran-sim: error: " << summary.collapse << "; ";
-      if (summary.frames_written == 0) {
-        std::cerr << "no file was written\n";
-      } else {
-        std::cerr << summary.frames_written << " finished frames kept in " << file << '\n';
-      }
-      return exit_collapse;
-    }
-    if (summary.interrupted_by != 0) {
-      if (summary.frames_written == 0) {
-        std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by
-                  << " before frame 0 was written; no file was written\n";
-      } else {
-        std::cerr << "gran-sim: stopped by signal " << summary.interrupted_by << " after "
-                  << summary.frames_written << " frames; continue with --resume " << file << '\n';
-      }
-      return exit_signal_base + summary.interrupted_by;
-    }
-    if (!quiet) {
-      std::fprintf(stderr,
-                   "gran-sim: done: %lld frames in %s, %lld collisions since frame 0; %.1f s of "
-                   "wall time, %.3g collisions/s while recording\n",
-                   static_cast<long long>(summary.frames_written), file.c_str(),
-                   static_cast<long long>(summary.collisions), summary.wall_seconds,
-                   summary.collisions_per_second);
-    }
+    if (!summary.collapse.empty()) return exit_collapse;
+    if (summary.interrupted_by != 0) return exit_signal_base + summary.interrupted_by;
   } catch (const std::invalid_argument& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
     return exit_bad_option;

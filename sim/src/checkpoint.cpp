@@ -50,9 +50,8 @@ std::vector<std::uint64_t> Checkpoint::encode() const {
   return words;
 }
 
-Checkpoint Checkpoint::decode(std::span<const std::uint64_t> words,
-                              const CheckpointShape& expected, const std::string& file,
-                              std::size_t frame) {
+Checkpoint Checkpoint::decode(std::span<const std::uint64_t> words, const CheckpointShape& expected,
+                              const std::string& file, std::size_t frame) {
   const std::string row = "frame " + std::to_string(frame) + ": ";
   auto fail = [&](const std::string& what) {
     throw formats::FormatError(file, dataset, row + what);
@@ -68,17 +67,17 @@ Checkpoint Checkpoint::decode(std::span<const std::uint64_t> words,
          std::string(1, digit) + "' (written by another gran-sim; resume it with that one)");
   }
   if (words.size() != expected.words()) {
-    fail("expected " + std::to_string(expected.words()) + " words (" +
-         std::to_string(fixed_words) + " + " + std::to_string(expected.forcing_words) +
-         " of the forcing + 2 x " + std::to_string(expected.accelerations) +
-         " accelerations), found " + std::to_string(words.size()));
+    fail("expected " + std::to_string(expected.words()) + " words (" + std::to_string(fixed_words) +
+         " + " + std::to_string(expected.forcing_words) + " of the forcing + 2 x " +
+         std::to_string(expected.accelerations) + " accelerations), found " +
+         std::to_string(words.size()));
   }
   Checkpoint c;
   c.collisions = static_cast<std::int64_t>(words[1]);
   c.collision_log_phase = static_cast<std::int64_t>(words[2]);
   if (c.collisions < 0 || c.collision_log_phase < 0) {
-    fail("expected non-negative collision counts, found " + std::to_string(c.collisions) +
-         " and " + std::to_string(c.collision_log_phase));
+    fail("expected non-negative collision counts, found " + std::to_string(c.collisions) + " and " +
+         std::to_string(c.collision_log_phase));
   }
   std::copy_n(words.begin() + 3, Rng::state_words, c.forcing_rng.begin());
   if (std::all_of(c.forcing_rng.begin(), c.forcing_rng.end(), [](auto w) { return w == 0; })) {

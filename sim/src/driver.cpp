@@ -1,9 +1,10 @@
 // The parts of the frame loop (driver.hpp) that do not depend on the motion policy.
 
+#include "driver.hpp"
+
 #include <ctime>
 #include <stdexcept>
 
-#include "driver.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/parameter_keys.hpp"
 #include "gran/formats/resume_records.hpp"
@@ -86,7 +87,8 @@ void check_new_output(const SimConfig& config) {
   if (!config.overwrite && std::filesystem::exists(config.output, ec)) {
     throw std::invalid_argument("-o " + config.output.string() +
                                 ": the file exists; give --overwrite to replace it, --resume " +
-                                config.output.string() + " to continue the run in it, or "
+                                config.output.string() +
+                                " to continue the run in it, or "
                                 "another -o");
   }
 }
@@ -107,8 +109,7 @@ EngineSetup engine_setup(const RunPlan& plan, StartState start) {
   const SimConfig& c = plan.config;
   EngineSetup setup;
   setup.box = plan.size.box;
-  setup.restitution =
-      Restitution(parse_restitution_model(c.restitution), c.epsilon, c.beta, c.v0);
+  setup.restitution = Restitution(parse_restitution_model(c.restitution), c.epsilon, c.beta, c.v0);
   setup.position = std::move(start.position);
   setup.velocity = std::move(start.velocity);
   setup.image = std::move(start.image);
@@ -142,8 +143,7 @@ ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunCo
   const CheckpointShape shape = checkpoint_shape(plan, accelerated);
   point.start.checkpoint = Checkpoint::decode(reader.checkpoint(last), shape, file, last);
   if (frame.velocity.size() != n || frame.image.size() != n) {
-    throw formats::FormatError(file, "/particles",
-                               "expected velocities and images to resume from");
+    throw formats::FormatError(file, "/particles", "expected velocities and images to resume from");
   }
   point.start.position = std::move(frame.position);
   point.start.velocity = std::move(frame.velocity);
@@ -155,11 +155,13 @@ ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunCo
   if (at_stop(plan, frames, point.start.checkpoint.collisions)) {
     // Past the stop if the run would have ended before the file's last frame.
     if (frames >= 2 &&
-        at_stop(plan, frames - 1,
-                Checkpoint::decode(reader.checkpoint(last - 1), shape, file, last - 1).collisions)) {
+        at_stop(
+            plan, frames - 1,
+            Checkpoint::decode(reader.checkpoint(last - 1), shape, file, last - 1).collisions)) {
       throw std::invalid_argument(stop + ": " + file + " already holds " + std::to_string(frames) +
                                   " frames, more than this stop gives, and a resume only "
-                                  "appends; give more than " + std::to_string(frames) +
+                                  "appends; give more than " +
+                                  std::to_string(frames) +
                                   " frames (or a later --duration / --collisions-per-particle) "
                                   "to extend the run");
     }
@@ -175,8 +177,8 @@ ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunCo
                          (plan.frames_total == 0 &&
                           before.collisions_per_particle != plan.config.collisions_per_particle);
     const double t = static_cast<double>(last) * plan.config.frame_interval;
-    std::string what = "resuming " + file + " after frame " + std::to_string(last) + " (t = " +
-                       g(t) + " sigma/v0) up to " + stop;
+    std::string what = "resuming " + file + " after frame " + std::to_string(last) +
+                       " (t = " + g(t) + " sigma/v0) up to " + stop;
     if (plan.frames_total > 0) {
       what += ": " + std::to_string(plan.frames_total - frames) + " more frames, to t = " +
               g(static_cast<double>(plan.frames_total - 1) * plan.config.frame_interval) +

@@ -3,14 +3,9 @@
 // resume_simulation after validation. A template so the accelerated bath can instantiate it
 // for Engine<Accelerated> from its own .cpp (with engine_impl.hpp).
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,7 +109,8 @@ Checkpoint checkpoint_of(const Engine<Motion>& engine, const Forcing& forcing,
   forcing.save_state(c.forcing_state);
   if constexpr (Motion::accelerated) {
     c.acceleration.reserve(engine.size());
-    for (std::size_t i = 0; i < engine.size(); ++i) c.acceleration.push_back(engine.acceleration_of(i));
+    for (std::size_t i = 0; i < engine.size(); ++i)
+      c.acceleration.push_back(engine.acceleration_of(i));
   }
   return c;
 }
@@ -369,7 +365,8 @@ RunSummary run_resumed(const RunPlan& plan, const RunControl& control) {
   }
   plan.forcing->restore_state(point.start.checkpoint.forcing_state);
   Engine<Motion> engine(engine_setup(plan, std::move(point.start)), *plan.forcing);
-  formats::TrajectoryWriter writer = formats::TrajectoryWriter::reopen(*plan.resume_path, point.frames);
+  formats::TrajectoryWriter writer =
+      formats::TrajectoryWriter::reopen(*plan.resume_path, point.frames);
   writer.add_parameters(resume_record(plan, point.resumes, point.frames));
   return run_frames(engine, writer, plan, frames, collisions, control);
 }

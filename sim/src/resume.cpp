@@ -77,8 +77,7 @@ const std::vector<OptionRule>& option_rules() {
       {"--frame-interval", Rule::must_match, [](C c) { return exact(c.frame_interval); }},
       {"--equilibrate", Rule::must_match, [](C c) { return exact(c.equilibrate); }},
       {"--seed", Rule::must_match, [](C c) { return std::to_string(c.seed); }},
-      {"--initial-temperature", Rule::must_match,
-       [](C c) { return exact(c.initial_temperature); }},
+      {"--initial-temperature", Rule::must_match, [](C c) { return exact(c.initial_temperature); }},
       {"--collision-log", Rule::must_match, [](C c) { return c.collision_log; }},
       {"--frames", Rule::stop, nullptr},
       {"--duration", Rule::stop, nullptr},
@@ -131,9 +130,9 @@ SimConfig parse_stored_config(const std::string& text, const std::string& file) 
   try {
     reparse.parse_from_stream(in);
   } catch (const CLI::ParseError& e) {
-    throw formats::FormatError(file, "/parameters/config",
-                               std::string("expected a gran-sim configuration, found: ") +
-                                   e.what());
+    throw formats::FormatError(
+        file, "/parameters/config",
+        std::string("expected a gran-sim configuration, found: ") + e.what());
   }
   return stored;
 }
@@ -173,7 +172,8 @@ SimConfig merge_resume_options(const SimConfig& stored, const ResumeRequest& req
           throw std::invalid_argument(
               name + " " + now + ": the run in " + file +
               (then.empty() ? " was set up without " + name : " has " + name + " " + then) +
-              "; leave " + name + " out to continue that run, or start a new run without "
+              "; leave " + name +
+              " out to continue that run, or start a new run without "
               "--resume");
         }
         break;
@@ -187,8 +187,9 @@ SimConfig merge_resume_options(const SimConfig& stored, const ResumeRequest& req
       case Rule::output:
         if (std::filesystem::absolute(given.output).lexically_normal() !=
             std::filesystem::absolute(request.file).lexically_normal()) {
-          throw std::invalid_argument("-o " + given.output.string() + ": --resume continues the run in " +
-                                      file + " and writes nowhere else; leave -o out");
+          throw std::invalid_argument("-o " + given.output.string() +
+                                      ": --resume continues the run in " + file +
+                                      " and writes nowhere else; leave -o out");
         }
         break;
       case Rule::fresh_only:

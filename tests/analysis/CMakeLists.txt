@@ -70,7 +70,7 @@ if(TARGET gran-sim)
   set(pressure_e2e ${CMAKE_CURRENT_BINARY_DIR}/pressure_e2e)
   file(MAKE_DIRECTORY ${pressure_e2e})
   add_test(NAME pressure.e2e.elastic_sim
-    COMMAND gran-sim --particles 1024 --packing 0.5 --restitution elastic --forcing none
+    COMMAND gran-sim --overwrite --particles 1024 --packing 0.5 --restitution elastic --forcing none
       --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 --collision-log none --quiet
       -o ${pressure_e2e}/elastic.h5)
   set_tests_properties(pressure.e2e.elastic_sim PROPERTIES FIXTURES_SETUP pressure_elastic_run)
@@ -85,7 +85,7 @@ if(TARGET gran-sim)
   # Undriven with the paper's e(u): a cooling gas. No steady state for the automatic detection;
   # with --skip 0 the virial G and the cross-check G_u agree (every impulse is m (1+e) u / 2).
   add_test(NAME pressure.e2e.cooling_sim
-    COMMAND gran-sim --particles 256 --packing 0.5 --restitution paper --forcing none
+    COMMAND gran-sim --overwrite --particles 256 --packing 0.5 --restitution paper --forcing none
       --frames 100 --frame-interval 1 --equilibrate 5 --seed 63 --collision-log none --quiet
       -o ${pressure_e2e}/cooling.h5)
   set_tests_properties(pressure.e2e.cooling_sim PROPERTIES FIXTURES_SETUP pressure_cooling_run)
@@ -225,7 +225,7 @@ set_tests_properties(vortex_cli_missing_output_directory PROPERTIES
 if(TARGET gran-sim)
   set(corr_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/corr_elastic_run.h5)
   add_test(NAME corr_elastic_run
-    COMMAND $<TARGET_FILE:gran-sim> --particles 1000 --packing 0.5 --restitution elastic
+    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 1000 --packing 0.5 --restitution elastic
       --forcing none --frames 42 --frame-interval 2.0 --equilibrate 20 --seed 11
       --collision-log all --quiet -o ${corr_elastic_run})
   set_tests_properties(corr_elastic_run PROPERTIES FIXTURES_SETUP corr_elastic)
@@ -246,11 +246,11 @@ if(TARGET gran-sim)
   add_test(NAME vortex_e2e_directory COMMAND ${CMAKE_COMMAND} -E make_directory ${vortex_e2e})
   set_tests_properties(vortex_e2e_directory PROPERTIES FIXTURES_SETUP vortex_e2e_directory)
   add_test(NAME vortex_e2e_white_noise
-    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution paper
+    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 1762 --packing 0.5 --restitution paper
       --forcing white-noise --kick 0.63 --initial-temperature 1.05 --equilibrate 200
       --frames 40 --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/white_noise.h5)
   add_test(NAME vortex_e2e_elastic
-    COMMAND $<TARGET_FILE:gran-sim> --particles 1762 --packing 0.5 --restitution elastic
+    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 1762 --packing 0.5 --restitution elastic
       --forcing none --initial-temperature 1.05 --equilibrate 100 --frames 40
       --frame-interval 0.7 --seed 7 --quiet -o ${vortex_e2e}/elastic.h5)
   set_tests_properties(vortex_e2e_white_noise vortex_e2e_elastic PROPERTIES

@@ -44,13 +44,15 @@ inline Result run_gran_sim(const std::vector<std::string>& args, const std::file
   return r;
 }
 
-inline std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+inline std::vector<std::string> with(std::vector<std::string> args,
+                                     const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
 
 /// Starts gran-sim in the background (stderr to `err` if given); returns its pid.
-inline pid_t spawn_gran_sim(const std::vector<std::string>& args, const std::filesystem::path& err = {}) {
+inline pid_t spawn_gran_sim(const std::vector<std::string>& args,
+                            const std::filesystem::path& err = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!err.empty()) {

@@ -27,7 +27,7 @@ using test::with;
 /// A run of a second or less: N = 200, 4 frames.
 std::vector<std::string> small_run(const std::filesystem::path& out,
                                    const std::string& seed = "11") {
-  return {"--particles", "200", "--packing",       "0.5", "--equilibrate", "5", "--seed", seed,
+  return {"--particles", "200", "--packing",       "0.5", "--equilibrate", "5",  "--seed",    seed,
           "--frames",    "4",   "--collision-log", "all", "--quiet",       "-o", out.string()};
 }
 
@@ -58,8 +58,7 @@ TEST(GranSimCli, AnExistingOutputIsRefusedUnlessOverwriteIsGiven) {
     EXPECT_EQ(bytes_of(file), before);
   }
   ASSERT_EQ(::chmod(file.c_str(), 0644), 0);
-  const Result r =
-      run_gran_sim(with(small_run(file, "12"), {"--overwrite"}), dir / "err");
+  const Result r = run_gran_sim(with(small_run(file, "12"), {"--overwrite"}), dir / "err");
   EXPECT_EQ(r.exit_code, 0) << r.error_output;
   EXPECT_NE(bytes_of(file), before);
   EXPECT_EQ(std::get<std::int64_t>(*formats::TrajectoryReader(file).parameter("seed")), 12);
@@ -68,9 +67,8 @@ TEST(GranSimCli, AnExistingOutputIsRefusedUnlessOverwriteIsGiven) {
 TEST(GranSimCli, SeedsOutsideZeroTo2Pow63Minus1AreRefused) {
   test::TempDir dir;
   const auto file = dir / "run.h5";
-  for (const std::string seed :
-       {"-1", "99999999999999999999999", "9223372036854775808", "18446744073709551615", "0x10",
-        "010", "1.5", ""}) {
+  for (const std::string seed : {"-1", "99999999999999999999999", "9223372036854775808",
+                                 "18446744073709551615", "0x10", "010", "1.5", ""}) {
     const Result r = run_gran_sim(small_run(file, seed), dir / "err");
     EXPECT_EQ(r.exit_code, 2) << seed << ": " << r.error_output;
     EXPECT_NE(r.error_output.find("--seed"), std::string::npos) << r.error_output;
@@ -103,8 +101,8 @@ TEST(GranSimCli, ResumeRefusesOptionsThatContradictTheStoredRun) {
   ASSERT_EQ(run_gran_sim(small_run(file), dir / "err").exit_code, 0);
   const std::string before = bytes_of(file);
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--particles", "300"}, "--particles 300: the run in " + file.string() +
-                                   " has --particles 200"},
+      {{"--particles", "300"},
+       "--particles 300: the run in " + file.string() + " has --particles 200"},
       {{"--packing", "0.4"}, "--packing 0.4: the run in " + file.string() + " has --packing 0.5"},
       {{"--seed", "12"}, "--seed 12: the run in " + file.string() + " has --seed 11"},
       {{"--restitution", "elastic"}, "has --restitution paper"},
@@ -143,8 +141,8 @@ TEST(GranSimCli, ResumeSaysWhatAnExtensionDoesAndRefusesAStopTheFileIsPast) {
       << past.error_output;
   EXPECT_NE(past.error_output.find("give more than 4 frames"), std::string::npos);
   // At the stop: nothing to do, said even under --quiet.
-  for (const std::vector<std::string>& stop : {std::vector<std::string>{"--frames", "4"},
-                                             std::vector<std::string>{}}) {
+  for (const std::vector<std::string>& stop :
+       {std::vector<std::string>{"--frames", "4"}, std::vector<std::string>{}}) {
     const Result at = run_gran_sim(with({"--resume", file.string(), "--quiet"}, stop), dir / "err");
     EXPECT_EQ(at.exit_code, 0) << at.error_output;
     EXPECT_NE(at.error_output.find("nothing to do: " + file.string() +

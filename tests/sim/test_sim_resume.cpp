@@ -70,13 +70,11 @@ TEST(ResumeOptions, ContradictionsAreRefusedNamingTheOptionAndTheStoredValue) {
       {"--packing", [](SimConfig& c) { c.packing = 0.4; },
        "--packing 0.4: the run in run.h5 has --packing 0.5"},
       {"--seed", [](SimConfig& c) { c.seed = 7; }, "--seed 7: the run in run.h5 has --seed 42"},
-      {"--restitution", [](SimConfig& c) { c.restitution = "elastic"; },
-       "has --restitution paper"},
+      {"--restitution", [](SimConfig& c) { c.restitution = "elastic"; }, "has --restitution paper"},
       {"--epsilon", [](SimConfig& c) { c.epsilon = 0.9; }, "has --epsilon 0.7"},
       {"--forcing", [](SimConfig& c) { c.forcing.model = "white-noise"; }, "has --forcing none"},
       {"--kick", [](SimConfig& c) { c.forcing.kick = 0.1; }, "set up without --kick"},
-      {"--frame-interval", [](SimConfig& c) { c.frame_interval = 0.5; },
-       "has --frame-interval 1"},
+      {"--frame-interval", [](SimConfig& c) { c.frame_interval = 0.5; }, "has --frame-interval 1"},
       {"--equilibrate", [](SimConfig& c) { c.equilibrate = 10; }, "has --equilibrate 100"},
       {"--initial-temperature", [](SimConfig& c) { c.initial_temperature = 2; },
        "has --initial-temperature 1"},
@@ -146,8 +144,7 @@ TEST(ResumeOptions, StoredTextsOfEarlierVersionsAreReadAsWritten) {
 }
 
 TEST(ResumeOptions, TheLatestCompleteStopIsTheStoredOne) {
-  formats::Parameters p = {{"stop/frames", std::int64_t{5}},
-                           {"stop/collisions_per_particle", 0.0}};
+  formats::Parameters p = {{"stop/frames", std::int64_t{5}}, {"stop/collisions_per_particle", 0.0}};
   StoredStop stop = latest_stop(p, "f.h5");
   EXPECT_EQ(stop.frames, 5);
   p["resume/1/stop/frames"] = std::int64_t{0};

@@ -41,7 +41,7 @@ struct SimConfig {
   double frame_interval = 1.0;         ///< sigma/v0, > 0
   double equilibrate = 100.0;          ///< collisions per particle before frame 0, >= 0
 
-  std::uint64_t seed = 1;  ///< 0 .. max_seed
+  std::uint64_t seed = 1;            ///< 0 .. max_seed
   double initial_temperature = 1.0;  ///< T0, m v0^2, > 0
 
   std::filesystem::path output;        ///< the trajectory file (.h5)
