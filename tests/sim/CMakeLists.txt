@@ -29,3 +29,13 @@ foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine 
     gran::tuning)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The run driver: checkpoint codec, --resume option merge, gran-sim's parameters.
+foreach(name sim_checkpoint sim_resume)
+  add_executable(test_${name} test_${name}.cpp)
+  target_link_libraries(test_${name} PRIVATE gran::sim GTest::gtest_main gran::warnings
+    gran::tuning)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
+endforeach()
+# gran-sim's parameters, run like test_sim_run's cases.
+target_sources(test_sim_run PRIVATE test_sim_cli.cpp)
