@@ -15,6 +15,8 @@ add_library(gran_analysis
   src/collision_distribution.cpp
   src/output_path.cpp
   src/provenance.cpp
+  src/trajectory_pass.cpp
+  src/info.cpp
   src/corr_run.cpp
   src/collisions_run.cpp
   src/flow_field.cpp

@@ -1,7 +1,6 @@
 // gran-analyze collisions: collision-velocity distributions from the collision log.
 
 #include <iostream>
-#include <sstream>
 
 #include "command.hpp"
 #include "gran/analysis/collisions_run.hpp"
@@ -28,14 +27,8 @@ void add_collisions_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "time blocks of consecutive collisions for the error bars")
       ->capture_default_str();
-  sub->callback([config]() {
-    // The effective invocation, every option spelled out (stored in the result's provenance).
-    std::ostringstream line;
-    line << "gran-analyze collisions";
-    for (const auto& f : config->inputs) line << ' ' << f.string();
-    line << " -o " << config->output.string() << " --bin-width " << config->bin_width << " --xmax "
-         << config->x_max << " --blocks " << config->blocks;
-    config->command_line = line.str();
+  sub->callback([config, sub]() {
+    config->command_line = formats::effective_command_line(*sub);
     run_collisions(*config, std::cout);
   });
 }

@@ -2,19 +2,14 @@
 // Each gran-analyze subcommand lives in its own <name>_command.cpp and registers itself on the
 // top-level CLI11 app through one add_*_command function. The callback parses options into a
 // config struct and makes one library call; errors propagate as exceptions and main maps them
-// to exit codes (exit_codes below).
+// to exit codes (gran/formats/exit_code.hpp). The provenance's command line comes from the
+// parsed subcommand (gran/formats/command_line.hpp).
 
 #include <CLI/CLI.hpp>
 
-namespace gran::analysis::app {
+#include "gran/formats/command_line.hpp"
 
-/// Exit codes shared by every gran-analyze subcommand.
-enum ExitCode : int {
-  exit_ok = 0,
-  exit_internal_error = 1,
-  exit_usage = 2,     ///< bad command line or parameter value
-  exit_bad_data = 3,  ///< an input file does not hold what is needed, or fails validation
-};
+namespace gran::analysis::app {
 
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_info_command(CLI::App& app);

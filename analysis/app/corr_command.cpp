@@ -1,7 +1,6 @@
 // gran-analyze corr: velocity correlation functions <v1par v2par>(r), <v1perp v2perp>(r).
 
 #include <iostream>
-#include <sstream>
 
 #include "command.hpp"
 #include "gran/analysis/corr_run.hpp"
@@ -42,15 +41,7 @@ void add_corr_command(CLI::App& app) {
   sub->callback([config, method, r_max, sub]() {
     config->method = parse_correlation_method(*method);
     if (sub->count("--rmax") > 0) config->r_max = *r_max;
-    // The effective invocation, every option spelled out (stored in the result's provenance).
-    std::ostringstream line;
-    line << "gran-analyze corr";
-    for (const auto& f : config->inputs) line << ' ' << f.string();
-    line << " -o " << config->output.string() << " --dr " << config->dr;
-    if (config->r_max) line << " --rmax " << *config->r_max;
-    line << " --frames " << config->frames << " --method " << *method
-         << (config->lab_frame ? " --lab-frame" : "") << " --blocks " << config->blocks;
-    config->command_line = line.str();
+    config->command_line = formats::effective_command_line(*sub);
     run_corr(*config, std::cout);
   });
 }

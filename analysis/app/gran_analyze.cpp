@@ -7,10 +7,13 @@
 
 #include "command.hpp"
 #include "gran/formats/error.hpp"
+#include "gran/formats/exit_code.hpp"
 #include "gran/formats/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
+  using gran::formats::ExitCode;
+  using gran::formats::exit_status;
   CLI::App app{
       "gran-analyze: analyses of gran trajectory files (H5MD).\n"
       "Units throughout: lengths in sigma (disk diameter), velocities in v0, time in sigma/v0,\n"
@@ -30,19 +33,19 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? exit_ok : exit_usage;
+    return exit_status(app.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
   } catch (const gran::formats::FormatError& e) {
     for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
     std::cerr << subcommand << ": error: " << e.what() << '\n';
-    return exit_bad_data;
+    return exit_status(ExitCode::bad_data);
   } catch (const std::invalid_argument& e) {
     for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
     std::cerr << subcommand << ": error: " << e.what() << '\n';
-    return exit_usage;
+    return exit_status(ExitCode::usage);
   } catch (const std::exception& e) {
     for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
     std::cerr << subcommand << ": internal error: " << e.what() << '\n';
-    return exit_internal_error;
+    return exit_status(ExitCode::internal_error);
   }
-  return exit_ok;
+  return exit_status(ExitCode::ok);
 }

@@ -1,4 +1,4 @@
-// gran-analyze pressure: options -> PressureOptions -> run_pressure
+// gran-analyze pressure: options -> PressureConfig -> run_pressure
 // (analysis/src/pressure_run.cpp).
 
 #include <iostream>
@@ -10,7 +10,7 @@
 namespace gran::analysis::app {
 
 void add_pressure_command(CLI::App& app) {
-  auto options = std::make_shared<PressureOptions>();
+  auto options = std::make_shared<PressureConfig>();
   auto skip = std::make_shared<double>(0.0);
   auto l0_value = std::make_shared<double>(0.0);
   auto* sub = app.add_subcommand(
@@ -48,9 +48,10 @@ void add_pressure_command(CLI::App& app) {
           ->needs(fit)
           ->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", options->output, "result file, .h5 (HDF5) or .csv")->required();
-  sub->callback([options, skip, skip_option, l0_value, l0] {
+  sub->callback([options, skip, skip_option, l0_value, l0, sub] {
     options->skip = skip_option->count() > 0 ? std::optional<double>(*skip) : std::nullopt;
     options->l0 = l0->count() > 0 ? std::optional<double>(*l0_value) : std::nullopt;
+    options->command_line = formats::effective_command_line(*sub);
     run_pressure(*options, std::cout);
   });
 }

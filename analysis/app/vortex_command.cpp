@@ -2,7 +2,6 @@
 
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "command.hpp"
 #include "gran/analysis/vortex_run.hpp"
@@ -36,23 +35,11 @@ void add_vortex_command(CLI::App& app) {
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
   sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
   sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
-  sub->callback([config, inputs, output, frames] {
+  sub->callback([config, inputs, output, frames, sub] {
     config->inputs.assign(inputs->begin(), inputs->end());
     config->output = *output;
     if (!frames->empty()) config->frames = *frames;
-    std::ostringstream line;
-    line << "gran-analyze vortex";
-    for (const auto& f : *inputs) line << ' ' << f;
-    line << " --extent " << config->extent << " --bin " << config->bin;
-    if (!config->lags.empty()) {
-      line << " --lag";
-      for (double tau : config->lags) line << ' ' << tau;
-    }
-    if (config->frames) line << " --frames " << *config->frames;
-    if (config->lab_frame) line << " --lab-frame";
-    if (config->threads != 1) line << " --threads " << config->threads;
-    line << " -o " << *output;
-    config->command_line = line.str();
+    config->command_line = formats::effective_command_line(*sub);
     run_vortex(*config, std::cout);
   });
 }

@@ -25,7 +25,7 @@ namespace {
 
 using gran::analysis::CorrelationMethod;
 using gran::analysis::VelocityCorrelation;
-using gran::analysis::VelocityCorrelationParams;
+using gran::analysis::VelocityCorrelationConfig;
 
 double peak_rss_mib() {
   rusage usage{};
@@ -67,7 +67,7 @@ double cpu_seconds() {
 /// is shared (a busy machine inflates wall time, not CPU time).
 double cpu_per_frame = 0.0;
 
-double seconds_per_frame(const gran::formats::Frame& frame, VelocityCorrelationParams params,
+double seconds_per_frame(const gran::formats::Frame& frame, VelocityCorrelationConfig params,
                          int repeats, std::string* method_used = nullptr, double* spacing = nullptr,
                          bool warm_up = true) {
   VelocityCorrelation corr(params);
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   std::printf("corr benchmark: N = %zu, L = %.1f sigma, one synthetic frame\n", n, box);
   std::printf("peak RSS after making the frame: %.0f MiB\n", peak_rss_mib());
 
-  VelocityCorrelationParams params;
+  VelocityCorrelationConfig params;
   params.dr = dr;
   params.r_max = box / 2;
   params.grid_spacing = grid;

@@ -33,20 +33,39 @@ MeanError block_average(std::span<const double> values, std::size_t blocks) {
   return block_ratio(values, std::vector<double>(ones, 1.0), blocks);
 }
 
+std::vector<BlockRange> blocks_within(std::span<const std::size_t> series_lengths,
+                                      std::size_t blocks) {
+  std::vector<BlockRange> ranges;
+  std::size_t offset = 0;
+  for (std::size_t samples : series_lengths) {
+    check_blocks(samples, blocks);
+    const std::size_t length = samples / blocks;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      ranges.push_back({offset + b * length, offset + (b + 1) * length});
+    }
+    offset += samples;
+  }
+  return ranges;
+}
+
 MeanError block_ratio(std::span<const double> numerator, std::span<const double> denominator,
                       std::size_t blocks) {
+  const std::size_t samples = numerator.size();
+  return block_ratio(numerator, denominator, blocks_within({&samples, 1}, blocks));
+}
+
+MeanError block_ratio(std::span<const double> numerator, std::span<const double> denominator,
+                      std::span<const BlockRange> blocks) {
   if (numerator.size() != denominator.size()) {
     throw std::invalid_argument("block ratio: numerator and denominator differ in length");
   }
-  check_blocks(numerator.size(), blocks);
-  const std::size_t length = numerator.size() / blocks;
   std::vector<double> ratios;
   double total_num = 0.0;
   double total_den = 0.0;
-  for (std::size_t b = 0; b < blocks; ++b) {
+  for (const BlockRange& block : blocks) {
     double num = 0.0;
     double den = 0.0;
-    for (std::size_t k = b * length; k < (b + 1) * length; ++k) {
+    for (std::size_t k = block.begin; k < block.end; ++k) {
       num += numerator[k];
       den += denominator[k];
     }

@@ -30,7 +30,7 @@ double elastic_approach_speed_cdf(double x) {
   return x <= 0.0 ? 0.0 : -std::expm1(-x * x / 4.0);
 }
 
-CollisionDistribution::CollisionDistribution(const CollisionDistributionParams& params)
+CollisionDistribution::CollisionDistribution(const CollisionDistributionConfig& params)
     : params_(params) {
   if (!(params_.temperature > 0.0) || !std::isfinite(params_.temperature)) {
     throw std::invalid_argument("collisions: expected a positive temperature, found " +
@@ -83,11 +83,23 @@ void CollisionDistribution::accumulate(std::span<const formats::CollisionRecord>
   }
   collisions_ += block.size();
   blocks_.push_back(std::move(b));
+  if (series_.empty()) series_.push_back(0);
+  ++series_.back();
 }
 
 void CollisionDistribution::reset() {
   blocks_.clear();
+  series_.clear();
   collisions_ = 0;
+}
+
+void CollisionDistribution::append(const CollisionDistribution& other) {
+  if (other.bins_ != bins_ || other.params_.bin_width != params_.bin_width) {
+    throw std::invalid_argument("collisions: cannot append a distribution with other bins");
+  }
+  blocks_.insert(blocks_.end(), other.blocks_.begin(), other.blocks_.end());
+  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  collisions_ += other.collisions_;
 }
 
 CollisionDistribution::Histogram CollisionDistribution::histogram(

@@ -1,40 +1,44 @@
-// gran-analyze collisions driver: files, time window, temperature, blocks, output.
+// gran-analyze collisions on the shared trajectory pass: per file, the collision log in time
+// blocks through CollisionDistribution, with T over the same window from the observables.
 
 #include "gran/analysis/collisions_run.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <limits>
 #include <ostream>
 #include <stdexcept>
 #include <string>
 
 #include "gran/analysis/block_average.hpp"
 #include "gran/analysis/collision_distribution.hpp"
-#include "gran/analysis/output_path.hpp"
-#include "gran/analysis/provenance.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
-#include "gran/formats/result_writer.hpp"
-#include "gran/formats/trajectory_reader.hpp"
 
 namespace gran::analysis {
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+class CollisionsAnalysis final : public FileAnalysis {
+ public:
+  explicit CollisionsAnalysis(const CollisionsConfig& config) : config_(config) {
+    if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
+    CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
+  }
 
-formats::ResultColumn column(std::string name, std::string unit, std::string meaning,
-                             std::vector<double> values) {
-  return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
-}
+  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                            std::ostream& summary) const override;
 
-formats::ResultTable analyse_file(const CollisionsConfig& config, const std::filesystem::path& path,
-                                  std::size_t index, std::ostream& summary) {
-  const formats::TrajectoryReader reader(path);
-  const formats::TrajectoryInfo& info = reader.info();
-  const std::string file = path.string();
+ private:
+  const CollisionsConfig& config_;
+};
+
+std::vector<formats::ResultTable> CollisionsAnalysis::analyze(const TrajectoryInput& input,
+                                                              std::ostream& summary) const {
+  const CollisionsConfig& config = config_;
+  const formats::TrajectoryReader& reader = input.reader();
+  const formats::TrajectoryInfo& info = input.info();
+  const std::string& file = input.file();
   if (!reader.has_collision_log()) {
     throw formats::FormatError(
         file, "/events/collisions",
@@ -46,12 +50,7 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
     throw formats::FormatError(file, "/events/collisions",
                                "expected at least one logged collision, found 0");
   }
-  if (info.frame_count < 2) {
-    throw formats::FormatError(file, info.particles_group + "/position",
-                               "expected at least two frames (T is averaged over frame "
-                               "intervals), found " +
-                                   std::to_string(info.frame_count));
-  }
+  input.require_frames(2, "T is averaged over frame intervals");
   const double t_first = reader.read_collisions(0, 1).front().time;
   const double t_last = reader.read_collisions(n - 1, n).front().time;
   const FrameWindow window = frame_window(reader.times(), t_first, t_last);
@@ -113,28 +112,25 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
   const std::string err = "standard error from " + std::to_string(blocks) +
                           " time blocks of consecutive logged collisions (NaN below 2)";
   formats::ResultTable table;
-  table.name = "run" + std::to_string(index) + "/collisions";
+  table.name = input.table_name("collisions");
   table.columns = {
-      column("x", "1", "bin centre in v / sqrt(T)", x),
-      column("x_lower", "1", "bin lower edge (inclusive), v / sqrt(T)", x_lo),
-      column("x_upper", "1", "bin upper edge (exclusive), v / sqrt(T)", x_hi),
-      column("p_vc", "1", "probability density of v_c / sqrt(T), v_c = |v1 - v2| at collision",
-             vc.density),
-      column("p_vc_error", "1", "error of p_vc: " + err, vc.error),
-      column("p_vc_elastic", "1",
+      {"x", "1", "bin centre in v / sqrt(T)", x},
+      {"x_lower", "1", "bin lower edge (inclusive), v / sqrt(T)", x_lo},
+      {"x_upper", "1", "bin upper edge (exclusive), v / sqrt(T)", x_hi},
+      {"p_vc", "1", "probability density of v_c / sqrt(T), v_c = |v1 - v2| at collision",
+             vc.density},
+      {"p_vc_error", "1", "error of p_vc: " + err, vc.error},
+      {"p_vc_elastic", "1",
              "elastic molecular chaos x^2 exp(-x^2/4) / (2 sqrt(pi)), averaged over the bin",
-             vc.elastic),
-      column("p_u", "1", "probability density of u / sqrt(T), u = (v1 - v2).k at collision",
-             u.density),
-      column("p_u_error", "1", "error of p_u: " + err, u.error),
-      column("p_u_elastic", "1", "elastic molecular chaos (x/2) exp(-x^2/4), averaged over the bin",
-             u.elastic),
+             vc.elastic},
+      {"p_u", "1", "probability density of u / sqrt(T), u = (v1 - v2).k at collision",
+             u.density},
+      {"p_u_error", "1", "error of p_u: " + err, u.error},
+      {"p_u_elastic", "1", "elastic molecular chaos (x/2) exp(-x^2/4), averaged over the bin",
+             u.elastic},
   };
-  table.attributes = {
-      {"source_file", file},
-      {"particles", static_cast<std::int64_t>(info.particle_count)},
-      {"box_x", info.first_box.x()},
-      {"box_y", info.first_box.y()},
+  table.attributes = input.source_attributes();
+  table.attributes.merge(formats::Parameters{
       {"collisions_used", static_cast<std::int64_t>(n)},
       {"first_time", t_first},
       {"last_time", t_last},
@@ -155,7 +151,7 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
       {"bin_width", config.bin_width},
       {"x_max", config.x_max},
       {"blocks", static_cast<std::int64_t>(blocks)},
-  };
+  });
   if (const auto every =
           reader.parameter(std::string(formats::parameter_keys::collision_log_every))) {
     table.attributes["collision_log_every"] = *every;
@@ -168,7 +164,7 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
                 file.c_str(), info.particle_count, info.first_box.x(), n, temperature, vc2.mean,
                 vc2.error, u2.mean, u2.error, vc.hellinger, u.hellinger);
   summary << line;
-  return table;
+  return {std::move(table)};
 }
 
 }  // namespace
@@ -191,18 +187,8 @@ FrameWindow frame_window(const std::vector<double>& times, double t_first, doubl
 }
 
 void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
-  if (config.inputs.empty()) {
-    throw std::invalid_argument("collisions: expected at least one FILE");
-  }
-  if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
-  check_output_path(config.output);
-  CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
-  write_per_input_results(
-      "collisions", config.command_line, config.inputs, config.output, "collisions",
-      [&](const std::filesystem::path& path, std::size_t k) {
-        return analyse_file(config, path, k, summary);
-      },
-      summary);
+  const CollisionsAnalysis analysis(config);
+  run_pass(analysis, {"collisions", config.inputs, config.output, config.command_line}, summary);
 }
 
 }  // namespace gran::analysis

@@ -180,14 +180,12 @@ struct HotLoop {
   }
 };
 
-/// True if every one of `blocks` equal blocks of consecutive entries (as block_ratio cuts
-/// them) has a positive sum.
-bool every_block_has(std::span<const double> counts, std::size_t blocks) {
-  if (blocks < 2) return true;
-  const std::size_t length = counts.size() / blocks;
-  for (std::size_t k = 0; k < blocks; ++k) {
+/// True if every block of `blocks` (at least two) has a positive sum of `counts`.
+bool every_block_has(std::span<const double> counts, std::span<const BlockRange> blocks) {
+  if (blocks.size() < 2) return true;
+  for (const BlockRange& block : blocks) {
     double in_block = 0.0;
-    for (std::size_t f = k * length; f < (k + 1) * length; ++f) in_block += counts[f];
+    for (std::size_t f = block.begin; f < block.end; ++f) in_block += counts[f];
     if (!(in_block > 0.0)) return false;
   }
   return true;
@@ -229,7 +227,7 @@ void check_frame(const formats::Frame& frame, const char* which) {
 
 }  // namespace
 
-FlowField::FlowField(const FlowFieldOptions& options) : options_(options) {
+FlowField::FlowField(const FlowFieldConfig& options) : options_(options) {
   if (!(options.extent > 0.0) || !std::isfinite(options.extent)) {
     throw std::invalid_argument("--extent: expected a positive half-width in sigma, found " +
                                 number(options.extent));
@@ -253,6 +251,24 @@ FlowField::FlowField(const FlowFieldOptions& options) : options_(options) {
   grid_.half_bins = static_cast<int>(half_bins);
 }
 
+void FlowField::check_box(const Eigen::Vector2d& box) const {
+  const double reach = grid_.half_width() * std::sqrt(2.0);
+  const double shorter = box.minCoeff();
+  if (!(reach < 0.5 * shorter)) {
+    throw std::invalid_argument(
+        "--extent " + number(options_.extent) + ": the grid's half-diagonal " + number(reach) +
+        " sigma must be below half the box edge, " + number(0.5 * shorter) + " sigma");
+  }
+}
+
+void FlowField::append(const FlowField& other) {
+  if (other.grid_.bin != grid_.bin || other.grid_.half_bins != grid_.half_bins) {
+    throw std::invalid_argument("flow field: cannot append a field on a different grid");
+  }
+  sums_.insert(sums_.end(), other.sums_.begin(), other.sums_.end());
+  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+}
+
 void FlowField::accumulate(const formats::Frame& frame) {
   accumulate(frame, frame);
 }
@@ -268,13 +284,9 @@ void FlowField::accumulate(const formats::Frame& origin, const formats::Frame& l
   if ((origin.box - later.box).cwiseAbs().maxCoeff() > 1e-9 * origin.box.maxCoeff()) {
     throw std::invalid_argument("flow field: origin and later frames have different boxes");
   }
+  check_box(origin.box);
   const double reach = grid_.half_width() * std::sqrt(2.0);
   const double shorter = origin.box.minCoeff();
-  if (!(reach < 0.5 * shorter)) {
-    throw std::invalid_argument(
-        "--extent " + number(options_.extent) + ": the grid's half-diagonal " + number(reach) +
-        " sigma must be below half the box edge, " + number(0.5 * shorter) + " sigma");
-  }
 
   const Eigen::Vector2d origin_mean =
       options_.subtract_mean_velocity ? mean_velocity(origin) : Eigen::Vector2d::Zero();
@@ -365,6 +377,8 @@ void FlowField::accumulate(const formats::Frame& origin, const formats::Frame& l
     sums.origin_y += part.origin_y;
   }
   sums_.push_back(std::move(sums));
+  if (series_.empty()) series_.push_back(0);
+  ++series_.back();
 }
 
 FlowFieldSums FlowField::total() const {
@@ -393,7 +407,9 @@ FlowFieldResult FlowField::result(std::size_t error_blocks) const {
   const FlowFieldSums all = total();
   const std::size_t n_bins = grid_.bins();
   const std::size_t frames = sums_.size();
-  const std::size_t blocks = std::max<std::size_t>(1, std::min(error_blocks, frames));
+  const std::size_t shortest = *std::min_element(series_.begin(), series_.end());
+  const std::size_t blocks = std::max<std::size_t>(1, std::min(error_blocks, shortest));
+  const std::vector<BlockRange> ranges = blocks_within(series_, blocks);
 
   FlowFieldResult r;
   r.grid = grid_;
@@ -417,8 +433,8 @@ FlowFieldResult FlowField::result(std::size_t error_blocks) const {
   std::vector<double> series_y(frames);
   std::vector<double> series_n(frames);
   for (std::size_t f = 0; f < frames; ++f) centres[f] = sums_[f].centres;
-  const auto error_of = [blocks](std::span<const double> num, std::span<const double> den) {
-    return blocks < 2 ? nan : block_ratio(num, den, blocks).error;
+  const auto error_of = [&ranges](std::span<const double> num, std::span<const double> den) {
+    return ranges.size() < 2 ? nan : block_ratio(num, den, ranges).error;
   };
   const double norm = all.centres * grid_.bin * grid_.bin * all.density;
   for (std::size_t b = 0; b < n_bins; ++b) {
@@ -437,7 +453,7 @@ FlowFieldResult FlowField::result(std::size_t error_blocks) const {
     r.mean_x[b] = found ? all.sum_x[b] / all.count[b] : nan;
     r.mean_y[b] = found ? all.sum_y[b] / all.count[b] : nan;
     // A block without any neighbour in this bin has no ratio: no error bar then.
-    const bool every_block_found = found && every_block_has(series_n, blocks);
+    const bool every_block_found = found && every_block_has(series_n, ranges);
     r.mean_x_error[b] = every_block_found ? error_of(series_x, series_n) : nan;
     r.mean_y_error[b] = every_block_found ? error_of(series_y, series_n) : nan;
   }

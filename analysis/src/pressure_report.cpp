@@ -8,7 +8,7 @@
 #include <string>
 
 #include "gran/analysis/pressure_run.hpp"
-#include "gran/formats/version.hpp"
+#include "gran/analysis/provenance.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
@@ -257,34 +257,12 @@ std::string fit_line(double a, double b) {
   return buffer;
 }
 
-/// The effective invocation, every option spelled out.
-std::string effective_command_line(const PressureOptions& options) {
-  std::ostringstream line;
-  line << "gran-analyze pressure";
-  for (const auto& input : options.inputs) line << ' ' << input.string();
-  if (options.skip) line << " --skip " << number_text(*options.skip);
-  line << " --blocks " << options.blocks;
-  if (options.fit) line << " --fit";
-  for (const auto& range : options.fit_ranges) line << " --fit-range " << range;
-  if (options.l0) line << " --l0 " << number_text(*options.l0);
-  line << " -o " << options.output.string();
-  return line.str();
-}
-
 }  // namespace
 
-formats::ResultSet pressure_results(const PressureReport& report, const PressureOptions& options) {
+formats::ResultSet pressure_results(const PressureReport& report, const PressureConfig& options) {
   formats::ResultSet set;
   set.kind = "pressure";
-  set.provenance["command_line"] = effective_command_line(options);
-  set.provenance["software/version"] = std::string(formats::software_version);
-  set.provenance["software/git_commit"] = std::string(formats::git_commit);
-  std::string inputs;
-  for (const auto& input : options.inputs) {
-    if (!inputs.empty()) inputs += ' ';
-    inputs += input.string();
-  }
-  set.provenance["inputs"] = inputs;
+  set.provenance = result_provenance(options.command_line, options.inputs);
   set.provenance["skip"] = options.skip ? std::to_string(*options.skip) : std::string("automatic");
   set.provenance["blocks"] = static_cast<std::int64_t>(options.blocks);
   set.tables.push_back(runs_table(report.runs, options.blocks));
@@ -296,7 +274,7 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
   return set;
 }
 
-void print_pressure_report(const PressureReport& report, const PressureOptions& options,
+void print_pressure_report(const PressureReport& report, const PressureConfig& options,
                            std::ostream& out) {
   out << "gran-analyze pressure: " << report.runs.size() << " run"
       << (report.runs.size() == 1 ? "" : "s") << ", errors are one standard error from "

@@ -12,10 +12,10 @@
 #include <variant>
 
 #include "gran/analysis/output_path.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
-#include "gran/formats/trajectory_reader.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
@@ -104,18 +104,15 @@ std::size_t frame_after(const std::vector<double>& times, double skip, const std
 
 PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
                                   std::size_t blocks) {
-  const formats::TrajectoryReader reader(path);
-  const formats::TrajectoryInfo& info = reader.info();
-  const std::string file = path.string();
+  const TrajectoryInput input(path, 0);
+  const formats::TrajectoryReader& reader = input.reader();
+  const formats::TrajectoryInfo& info = input.info();
+  const std::string& file = input.file();
   if (!info.box_is_constant) {
     throw formats::FormatError(file, info.particles_group + "/box/edges",
                                "expected a constant box, found one that changes between frames");
   }
-  if (info.frame_count < 2) {
-    throw formats::FormatError(
-        file, info.particles_group + "/position",
-        "expected at least two frames, found " + std::to_string(info.frame_count));
-  }
+  input.require_frames(2);
   const auto series = read_series(reader);
   const std::vector<double>& times = reader.times();
 
@@ -183,7 +180,7 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
 }
 
 std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
-                                           const PressureOptions& options) {
+                                           const PressureConfig& options) {
   std::vector<PressureFit> fits;
   if (!options.fit) return fits;
   std::vector<double> boxes;
@@ -212,7 +209,7 @@ std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
   return fits;
 }
 
-PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
+PressureReport run_pressure(const PressureConfig& options, std::ostream& out) {
   if (options.inputs.empty()) throw std::invalid_argument("pressure: no input files");
   // Options are checked before any file is read.
   for (const auto& spec : options.fit_ranges) (void)FitRange::parse(spec);

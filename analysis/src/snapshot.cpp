@@ -97,7 +97,7 @@ bool has_colour_bar(SnapshotColor color) {
   return color != SnapshotColor::sign_vx;
 }
 
-int colour_bar_pixels(const SnapshotOptions& options) {
+int colour_bar_pixels(const SnapshotRenderConfig& options) {
   return has_colour_bar(options.color) ? std::max(90, options.box_pixels / 5) : 0;
 }
 
@@ -121,7 +121,7 @@ std::string format_value(double value) {
   return text;
 }
 
-void draw_colour_bar(cairo_t* cr, const SnapshotOptions& options, const SnapshotImage& image) {
+void draw_colour_bar(cairo_t* cr, const SnapshotRenderConfig& options, const SnapshotImage& image) {
   const double panel = colour_bar_pixels(options);
   const double x0 = options.box_pixels + 0.15 * panel;
   const double bar_width = std::max(8.0, 0.18 * panel);
@@ -193,7 +193,7 @@ std::string to_string(SnapshotColor color) {
   return "";
 }
 
-SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotOptions& options) {
+SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotRenderConfig& options) {
   if (options.box_pixels < 16 || options.box_pixels > 20000) {
     throw std::invalid_argument("snapshot: the box width must be 16 to 20000 pixels, found " +
                                 std::to_string(options.box_pixels));
@@ -211,7 +211,7 @@ SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotOption
   return image;
 }
 
-SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotOptions& options,
+SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotRenderConfig& options,
                               const std::filesystem::path& path) {
   const Kind kind = kind_of(path);
   SnapshotImage image = snapshot_geometry(frame.box, options);

@@ -10,7 +10,7 @@
 namespace gran::analysis {
 
 SnapshotImage run_snapshot(const SnapshotConfig& config, std::ostream& summary) {
-  SnapshotOptions options;
+  SnapshotRenderConfig options;
   options.color = parse_snapshot_color(config.color);
   options.box_pixels = config.width;
   if (config.frame.find(':') != std::string::npos) {

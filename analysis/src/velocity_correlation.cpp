@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gran/analysis/block_average.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
@@ -52,7 +53,7 @@ double default_grid_spacing(double dr) {
   return std::min(0.5 * dr, 0.25);
 }
 
-VelocityCorrelation::VelocityCorrelation(const VelocityCorrelationParams& params)
+VelocityCorrelation::VelocityCorrelation(const VelocityCorrelationConfig& params)
     : params_(params) {
   if (!(params_.dr > 0.0) || !std::isfinite(params_.dr)) {
     throw std::invalid_argument("--dr: expected a positive bin width, found " +
@@ -146,11 +147,14 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
   grid_spacing_used_ = std::max(spacing.x(), spacing.y());
   per_frame_.push_back(std::move(sums));
   temperatures_.push_back(temperature);
+  if (series_.empty()) series_.push_back(0);
+  ++series_.back();
 }
 
 void VelocityCorrelation::reset() {
   per_frame_.clear();
   temperatures_.clear();
+  series_.clear();
   method_used_.clear();
   grid_spacing_used_ = 0.0;
 }
@@ -159,6 +163,82 @@ CorrelationSums VelocityCorrelation::totals() const {
   CorrelationSums total(bins_);
   for (const auto& f : per_frame_) add_into(total, f, 0, bins_);
   return total;
+}
+
+void VelocityCorrelation::append(const VelocityCorrelation& other) {
+  if (other.bins_ != bins_ || other.params_.dr != params_.dr) {
+    throw std::invalid_argument("velocity correlation: cannot append " +
+                                std::to_string(other.bins_) + " bins of width " +
+                                detail::number_text(other.params_.dr) + " to " +
+                                std::to_string(bins_) + " of width " +
+                                detail::number_text(params_.dr));
+  }
+  per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
+  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(),
+                       other.temperatures_.end());
+  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  method_used_ = other.method_used_;
+  grid_spacing_used_ = other.grid_spacing_used_;
+}
+
+CorrelationResult VelocityCorrelation::result(std::size_t blocks) const {
+  if (per_frame_.empty()) throw std::logic_error("velocity correlation: result() before any frame");
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t frames = per_frame_.size();
+  CorrelationResult r;
+  r.frames = frames;
+  r.blocks = std::min(blocks, *std::min_element(series_.begin(), series_.end()));
+  const std::vector<BlockRange> ranges =
+      r.blocks >= 1 ? blocks_within(series_, r.blocks) : std::vector<BlockRange>{};
+
+  // One bin's per-frame series: numerator and pair count; value from all frames, error from
+  // the spread of the per-block ratios.
+  std::vector<double> pairs(frames);
+  std::vector<double> numerator(frames);
+  const auto ratio_of = [&](std::vector<double>& value, std::vector<double>& error,
+                            std::size_t bin, auto per_frame) {
+    double num = 0.0;
+    double den = 0.0;
+    for (std::size_t f = 0; f < frames; ++f) {
+      numerator[f] = per_frame(f);
+      num += numerator[f];
+      den += pairs[f];
+    }
+    value[bin] = den > 0.0 ? num / den : nan;
+    error[bin] = r.blocks >= 2 && den > 0.0 ? block_ratio(numerator, pairs, ranges).error : nan;
+  };
+  for (auto* column : {&r.r, &r.r_lower, &r.r_upper, &r.pairs, &r.par, &r.par_error, &r.perp,
+                       &r.perp_error, &r.par_over_t, &r.par_over_t_error, &r.perp_over_t,
+                       &r.perp_over_t_error}) {
+    column->assign(bins_, nan);
+  }
+  const auto over_t = [this](std::size_t f, double value) {
+    const double t = temperatures_[f];
+    return t > 0.0 ? value / t : nan;
+  };
+  for (std::size_t b = 0; b < bins_; ++b) {
+    r.r_lower[b] = bin_lower(b);
+    r.r_upper[b] = bin_upper(b);
+    r.r[b] = 0.5 * (r.r_lower[b] + r.r_upper[b]);
+    double total = 0.0;
+    for (std::size_t f = 0; f < frames; ++f) {
+      pairs[f] = per_frame_[f].pairs[b];
+      total += pairs[f];
+    }
+    r.pairs[b] = total / static_cast<double>(frames);
+    ratio_of(r.par, r.par_error, b, [&](std::size_t f) { return per_frame_[f].par[b]; });
+    ratio_of(r.perp, r.perp_error, b, [&](std::size_t f) { return per_frame_[f].perp[b]; });
+    ratio_of(r.par_over_t, r.par_over_t_error, b,
+             [&](std::size_t f) { return over_t(f, per_frame_[f].par[b]); });
+    ratio_of(r.perp_over_t, r.perp_over_t_error, b,
+             [&](std::size_t f) { return over_t(f, per_frame_[f].perp[b]); });
+  }
+  const std::vector<double> ones(frames, 1.0);
+  r.temperature_error = block_ratio(temperatures_, ones, ranges).error;
+  double t_all = 0.0;
+  for (double t : temperatures_) t_all += t;
+  r.temperature = t_all / static_cast<double>(frames);
+  return r;
 }
 
 std::vector<double> VelocityCorrelation::par() const {

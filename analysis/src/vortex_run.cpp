@@ -5,46 +5,22 @@
 #include <cstdint>
 #include <iomanip>
 #include <limits>
-#include <map>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "gran/analysis/flow_field.hpp"
-#include "gran/analysis/frame_range.hpp"
-#include "gran/analysis/output_path.hpp"
-#include "gran/analysis/provenance.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 #include "gran/analysis/vortex_structure.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
-#include "gran/formats/trajectory_reader.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t default_frames = 100;
-
-struct OriginSelection {
-  std::vector<std::size_t> indices;
-  std::string text;  ///< as start:stop:step
-};
-
-OriginSelection origin_frames(const VortexConfig& config, std::size_t frame_count,
-                              const std::string& file) {
-  if (config.frames) {
-    try {
-      return {FrameRange::parse(*config.frames).indices(frame_count), *config.frames};
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(file + ": " + e.what());
-    }
-  }
-  const std::size_t step =
-      std::max<std::size_t>(1, (frame_count + default_frames - 1) / default_frames);
-  const std::string text = "0:" + std::to_string(frame_count) + ":" + std::to_string(step);
-  return {FrameRange::parse(text).indices(frame_count), text + " (default)"};
-}
+constexpr std::size_t default_frames = 100;  ///< origin frames spread over a file without --frames
 
 /// The frame interval, sigma/v0; lags need equally spaced frames (checked to 1e-6).
 double frame_interval(const formats::TrajectoryReader& reader, bool need_lags) {
@@ -112,11 +88,6 @@ std::vector<LagPlan> plan_lags(const VortexConfig& config, double interval,
   return plans;
 }
 
-formats::ResultColumn column(std::string name, std::string unit, std::string meaning,
-                             std::vector<double> values) {
-  return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
-}
-
 formats::ResultTable field_table(const std::string& name, const formats::Parameters& common,
                                  const FlowFieldResult& r, const VortexStructure& v) {
   formats::ResultTable table;
@@ -132,23 +103,23 @@ formats::ResultTable field_table(const std::string& name, const formats::Paramet
     }
   }
   table.columns = {
-      column("x", "sigma", "bin centre along the centre particle's velocity", x),
-      column("y", "sigma", "bin centre, perpendicular (left of the motion is +y)", y),
-      column("count", "1", "neighbours binned, over all centres and origin frames", r.count),
-      column("pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)",
-             r.pair_distribution),
-      column("u_x", "v0", "eq. 6 field: sum of rotated neighbour velocities / centres, x", r.u_x),
-      column("u_y", "v0", "eq. 6 field, y", r.u_y),
-      column("u_x_error", "v0", "block-average standard error of u_x", r.u_x_error),
-      column("u_y_error", "v0", "block-average standard error of u_y", r.u_y_error),
-      column("mean_x", "v0", "conditional mean velocity of a neighbour in the bin, x (NaN: empty)",
-             r.mean_x),
-      column("mean_y", "v0", "conditional mean velocity of a neighbour in the bin, y", r.mean_y),
-      column("mean_x_error", "v0", "block-average standard error of mean_x", r.mean_x_error),
-      column("mean_y_error", "v0", "block-average standard error of mean_y", r.mean_y_error),
-      column("vorticity", "v0/sigma", "d u_y/dx - d u_x/dy of the eq. 6 field", v.vorticity),
-      column("stream_function", "v0 sigma", "psi with u = (dpsi/dy, -dpsi/dx), psi = 0 outside",
-             v.stream_function),
+      {"x", "sigma", "bin centre along the centre particle's velocity", x},
+      {"y", "sigma", "bin centre, perpendicular (left of the motion is +y)", y},
+      {"count", "1", "neighbours binned, over all centres and origin frames", r.count},
+      {"pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)",
+             r.pair_distribution},
+      {"u_x", "v0", "eq. 6 field: sum of rotated neighbour velocities / centres, x", r.u_x},
+      {"u_y", "v0", "eq. 6 field, y", r.u_y},
+      {"u_x_error", "v0", "block-average standard error of u_x", r.u_x_error},
+      {"u_y_error", "v0", "block-average standard error of u_y", r.u_y_error},
+      {"mean_x", "v0", "conditional mean velocity of a neighbour in the bin, x (NaN: empty)",
+             r.mean_x},
+      {"mean_y", "v0", "conditional mean velocity of a neighbour in the bin, y", r.mean_y},
+      {"mean_x_error", "v0", "block-average standard error of mean_x", r.mean_x_error},
+      {"mean_y_error", "v0", "block-average standard error of mean_y", r.mean_y_error},
+      {"vorticity", "v0/sigma", "d u_y/dx - d u_x/dy of the eq. 6 field", v.vorticity},
+      {"stream_function", "v0 sigma", "psi with u = (dpsi/dy, -dpsi/dx), psi = 0 outside",
+             v.stream_function},
   };
   return table;
 }
@@ -173,57 +144,57 @@ formats::ResultTable summary_table(const std::string& name, const formats::Param
   const auto centre_x = [](const VortexCentre& c) { return c.found ? c.x : nan; };
   const auto centre_y = [](const VortexCentre& c) { return c.found ? c.y : nan; };
   table.columns = {
-      column("lag_requested", "sigma/v0", "lag asked for with --lag",
-             series([](const SummaryRow& r) { return r.lag.requested; })),
-      column("lag_frames", "1", "lag in whole frame intervals (the requested lag, rounded)",
-             series([](const SummaryRow& r) { return static_cast<double>(r.lag.frames); })),
-      column("lag_time", "sigma/v0", "lag used: lag_frames * frame interval",
-             series([](const SummaryRow& r) { return r.lag.time; })),
-      column("lag_collision_times", "1", "lag_time / mean collision time (NaN: unknown)",
-             series([](const SummaryRow& r) { return r.lag_collision_times; })),
-      column("origins", "1", "origin frames averaged",
-             series([](const SummaryRow& r) { return static_cast<double>(r.result.frames); })),
-      column("origin_speed", "v0",
+      {"lag_requested", "sigma/v0", "lag asked for with --lag",
+             series([](const SummaryRow& r) { return r.lag.requested; })},
+      {"lag_frames", "1", "lag in whole frame intervals (the requested lag, rounded)",
+             series([](const SummaryRow& r) { return static_cast<double>(r.lag.frames); })},
+      {"lag_time", "sigma/v0", "lag used: lag_frames * frame interval",
+             series([](const SummaryRow& r) { return r.lag.time; })},
+      {"lag_collision_times", "1", "lag_time / mean collision time (NaN: unknown)",
+             series([](const SummaryRow& r) { return r.lag_collision_times; })},
+      {"origins", "1", "origin frames averaged",
+             series([](const SummaryRow& r) { return static_cast<double>(r.result.frames); })},
+      {"origin_speed", "v0",
              "origin value: mean own rotated velocity at t', x (= <|v_i|> at lag 0)",
-             series([](const SummaryRow& r) { return r.result.origin.mean; })),
-      column("origin_speed_error", "v0", "block-average standard error of origin_speed",
-             series([](const SummaryRow& r) { return r.result.origin.error; })),
-      column("origin_perpendicular", "v0", "mean own rotated velocity at t', y (0 by symmetry)",
-             series([](const SummaryRow& r) { return r.result.origin_perpendicular.mean; })),
-      column("longest", "v0", "longest off-origin vector |u| of the eq. 6 field",
-             series([](const SummaryRow& r) { return r.result.longest; })),
-      column("longest_error", "v0", "standard error of longest",
-             series([](const SummaryRow& r) { return r.result.longest_error; })),
-      column("longest_x", "sigma", "bin centre of the longest vector, x",
+             series([](const SummaryRow& r) { return r.result.origin.mean; })},
+      {"origin_speed_error", "v0", "block-average standard error of origin_speed",
+             series([](const SummaryRow& r) { return r.result.origin.error; })},
+      {"origin_perpendicular", "v0", "mean own rotated velocity at t', y (0 by symmetry)",
+             series([](const SummaryRow& r) { return r.result.origin_perpendicular.mean; })},
+      {"longest", "v0", "longest off-origin vector |u| of the eq. 6 field",
+             series([](const SummaryRow& r) { return r.result.longest; })},
+      {"longest_error", "v0", "standard error of longest",
+             series([](const SummaryRow& r) { return r.result.longest_error; })},
+      {"longest_x", "sigma", "bin centre of the longest vector, x",
              series([](const SummaryRow& r) {
                return r.result.grid.centre(static_cast<int>(r.result.longest_index) %
                                            r.result.grid.side());
-             })),
-      column("longest_y", "sigma", "bin centre of the longest vector, y",
+             })},
+      {"longest_y", "sigma", "bin centre of the longest vector, y",
              series([](const SummaryRow& r) {
                return r.result.grid.centre(static_cast<int>(r.result.longest_index) /
                                            r.result.grid.side());
-             })),
-      column("ratio", "1", "longest / origin_speed (paper: 0.2, 0.27, 0.008, 0.008)",
-             series([](const SummaryRow& r) { return r.result.ratio; })),
-      column("ratio_error", "1", "standard error of ratio",
-             series([](const SummaryRow& r) { return r.result.ratio_error; })),
-      column("upper_vortex_x", "sigma", "centre of the vortex at y > 0 (stream-function extremum)",
-             series([&](const SummaryRow& r) { return centre_x(r.vortices.upper); })),
-      column("upper_vortex_y", "sigma", "same, y",
-             series([&](const SummaryRow& r) { return centre_y(r.vortices.upper); })),
-      column("upper_vortex_stream_function", "v0 sigma", "psi there (> 0: counter-clockwise)",
-             series([](const SummaryRow& r) { return r.vortices.upper.stream_function; })),
-      column("upper_vortex_vorticity", "v0/sigma", "vorticity in that bin",
-             series([](const SummaryRow& r) { return r.vortices.upper.vorticity; })),
-      column("lower_vortex_x", "sigma", "centre of the vortex at y < 0",
-             series([&](const SummaryRow& r) { return centre_x(r.vortices.lower); })),
-      column("lower_vortex_y", "sigma", "same, y",
-             series([&](const SummaryRow& r) { return centre_y(r.vortices.lower); })),
-      column("lower_vortex_stream_function", "v0 sigma", "psi there (< 0: clockwise)",
-             series([](const SummaryRow& r) { return r.vortices.lower.stream_function; })),
-      column("lower_vortex_vorticity", "v0/sigma", "vorticity in that bin",
-             series([](const SummaryRow& r) { return r.vortices.lower.vorticity; })),
+             })},
+      {"ratio", "1", "longest / origin_speed (paper: 0.2, 0.27, 0.008, 0.008)",
+             series([](const SummaryRow& r) { return r.result.ratio; })},
+      {"ratio_error", "1", "standard error of ratio",
+             series([](const SummaryRow& r) { return r.result.ratio_error; })},
+      {"upper_vortex_x", "sigma", "centre of the vortex at y > 0 (stream-function extremum)",
+             series([&](const SummaryRow& r) { return centre_x(r.vortices.upper); })},
+      {"upper_vortex_y", "sigma", "same, y",
+             series([&](const SummaryRow& r) { return centre_y(r.vortices.upper); })},
+      {"upper_vortex_stream_function", "v0 sigma", "psi there (> 0: counter-clockwise)",
+             series([](const SummaryRow& r) { return r.vortices.upper.stream_function; })},
+      {"upper_vortex_vorticity", "v0/sigma", "vorticity in that bin",
+             series([](const SummaryRow& r) { return r.vortices.upper.vorticity; })},
+      {"lower_vortex_x", "sigma", "centre of the vortex at y < 0",
+             series([&](const SummaryRow& r) { return centre_x(r.vortices.lower); })},
+      {"lower_vortex_y", "sigma", "same, y",
+             series([&](const SummaryRow& r) { return centre_y(r.vortices.lower); })},
+      {"lower_vortex_stream_function", "v0 sigma", "psi there (< 0: clockwise)",
+             series([](const SummaryRow& r) { return r.vortices.lower.stream_function; })},
+      {"lower_vortex_vorticity", "v0/sigma", "vorticity in that bin",
+             series([](const SummaryRow& r) { return r.vortices.lower.vorticity; })},
   };
   return table;
 }
@@ -260,69 +231,66 @@ void print_summary(std::ostream& out, const std::string& file, std::size_t parti
   }
 }
 
-/// Reads frames on demand and keeps the ones still needed by a later origin.
-class FrameCache {
+class VortexAnalysis final : public FileAnalysis {
  public:
-  explicit FrameCache(const formats::TrajectoryReader& reader) : reader_(reader) {}
-  const formats::Frame& get(std::size_t index) {
-    auto it = frames_.find(index);
-    if (it == frames_.end()) it = frames_.emplace(index, reader_.read_frame(index)).first;
-    return it->second;
+  explicit VortexAnalysis(const VortexConfig& config)
+      : config_(config),
+        frames_(config.frames ? FrameSelection(*config.frames)
+                              : FrameSelection::spread(default_frames)),
+        options_{config.extent, config.bin, !config.lab_frame, config.threads} {
+    if (config.error_blocks < 1) throw std::invalid_argument("vortex: error blocks must be >= 1");
+    if (config.threads < 1 || config.threads > 256) {
+      throw std::invalid_argument("--threads: expected 1 to 256, found " +
+                                  std::to_string(config.threads));
+    }
+    FlowField check(options_);  // validates --extent and --bin
+    for (double tau : config.lags) {
+      if (!(tau >= 0.0) || !std::isfinite(tau)) {
+        throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
+                                    detail::number_text(tau));
+      }
+    }
   }
-  void forget_before(std::size_t index) {
-    frames_.erase(frames_.begin(), frames_.lower_bound(index));
-  }
+
+  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                            std::ostream& summary) const override;
 
  private:
-  const formats::TrajectoryReader& reader_;
-  std::map<std::size_t, formats::Frame> frames_;
+  const VortexConfig& config_;
+  FrameSelection frames_;
+  FlowFieldConfig options_;
 };
 
-void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSet& results,
-                  std::ostream& summary) {
-  const std::filesystem::path& path = config.inputs[run];
-  const formats::TrajectoryReader reader(path);
-  const formats::TrajectoryInfo& info = reader.info();
-  if (!info.has_velocity) {
-    throw formats::FormatError(path.string(), info.particles_group + "/velocity",
-                               "expected velocities, found none");
-  }
-  if (reader.frame_count() == 0) {
-    throw formats::FormatError(path.string(), info.particles_group + "/position",
-                               "expected at least one frame, found 0");
-  }
+std::vector<formats::ResultTable> VortexAnalysis::analyze(const TrajectoryInput& input,
+                                                          std::ostream& summary) const {
+  const VortexConfig& config = config_;
+  const formats::TrajectoryReader& reader = input.reader();
+  const formats::TrajectoryInfo& info = input.info();
+  input.require_velocities();
+  input.require_frames(1);
   const bool need_lags =
       std::any_of(config.lags.begin(), config.lags.end(), [](double tau) { return tau > 0.0; });
   const double interval = frame_interval(reader, need_lags);
   const double collision_time = mean_collision_time(reader);
-  const std::vector<LagPlan> lags = plan_lags(config, interval, path.string());
-  const OriginSelection selection = origin_frames(config, reader.frame_count(), path.string());
-  const std::vector<std::size_t>& origins = selection.indices;
+  const std::vector<LagPlan> lags = plan_lags(config, interval, input.file());
+  const std::vector<std::size_t> origins = frames_.indices(input);
 
-  const FlowFieldOptions options{config.extent, config.bin, !config.lab_frame, config.threads};
-  std::vector<FlowField> fields(lags.size(), FlowField(options));
-  FrameCache cache(reader);
-  for (std::size_t origin : origins) {
-    const formats::Frame& now = cache.get(origin);
+  std::vector<FlowField> fields(lags.size(), FlowField(options_));
+  try {
+    fields.front().check_box(info.first_box);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(input.file() + ": " + e.what());
+  }
+  for_each_frame(input, origins, [&](std::size_t origin, FrameCache& cache) {
     for (std::size_t k = 0; k < lags.size(); ++k) {
       const std::size_t later = origin + lags[k].frames;
-      if (later >= reader.frame_count()) continue;
-      try {
-        fields[k].accumulate(now, cache.get(later));
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(path.string() + ": " + e.what());
-      }
+      if (later < reader.frame_count()) fields[k].accumulate(cache.get(origin), cache.get(later));
     }
-    cache.forget_before(origin + 1);
-  }
+  });
 
-  const std::string prefix = "run" + std::to_string(run);
-  formats::Parameters common{
-      {"source_file", path.string()},
-      {"particles", static_cast<std::int64_t>(info.particle_count)},
-      {"box_x", info.first_box.x()},
-      {"box_y", info.first_box.y()},
-      {"frame_selection", selection.text},
+  formats::Parameters common = input.source_attributes();
+  common.merge(formats::Parameters{
+      {"frame_selection", config.frames ? *config.frames : frames_.text(input)},
       {"frame_interval", interval},
       {"mean_collision_time", collision_time},
       {"extent", config.extent},
@@ -331,13 +299,14 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
       {"grid_half_width", fields.front().grid().half_width()},
       {"lab_frame", static_cast<std::int64_t>(config.lab_frame ? 1 : 0)},
       {"blocks", static_cast<std::int64_t>(config.error_blocks)},
-  };
+  });
 
+  std::vector<formats::ResultTable> tables;
   std::vector<SummaryRow> rows;
   for (std::size_t k = 0; k < lags.size(); ++k) {
     if (fields[k].frame_sums().empty()) {
       throw std::invalid_argument(
-          path.string() + ": --lag " + detail::number_text(lags[k].requested) +
+          input.file() + ": --lag " + detail::number_text(lags[k].requested) +
           ": no selected origin frame has a frame " + std::to_string(lags[k].frames) +
           " frames later (the file has " + std::to_string(reader.frame_count()) + " frames)");
     }
@@ -358,46 +327,26 @@ void analyse_file(const VortexConfig& config, std::size_t run, formats::ResultSe
     attributes["origin_speed_error"] = row.result.origin.error;
     attributes["ratio"] = row.result.ratio;
     attributes["ratio_error"] = row.result.ratio_error;
-    results.tables.push_back(
-        field_table(prefix + "/lag" + std::to_string(k), attributes, row.result, row.vortices));
+    tables.push_back(field_table(input.table_name("lag" + std::to_string(k)), attributes,
+                                 row.result, row.vortices));
     rows.push_back(std::move(row));
   }
-  results.tables.push_back(summary_table(prefix + "/summary", common, rows));
-  print_summary(summary, path.string(), info.particle_count, info.first_box, rows);
+  tables.push_back(summary_table(input.table_name("summary"), common, rows));
+  print_summary(summary, input.file(), info.particle_count, info.first_box, rows);
+  return tables;
 }
 
 }  // namespace
 
 formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
-  if (config.inputs.empty()) throw std::invalid_argument("vortex: expected at least one FILE");
-  if (config.error_blocks < 1) throw std::invalid_argument("vortex: error blocks must be >= 1");
-  if (config.threads < 1 || config.threads > 256) {
-    throw std::invalid_argument("--threads: expected 1 to 256, found " +
-                                std::to_string(config.threads));
-  }
-  FlowField check(FlowFieldOptions{config.extent, config.bin, !config.lab_frame});  // validates
-  if (config.frames) FrameRange::parse(*config.frames);
-  for (double tau : config.lags) {
-    if (!(tau >= 0.0) || !std::isfinite(tau)) {
-      throw std::invalid_argument("--lag: expected lags >= 0 in sigma/v0, found " +
-                                  detail::number_text(tau));
-    }
-  }
-
-  formats::ResultSet results;
-  results.kind = "vortex";
-  results.provenance = result_provenance(config.command_line, config.inputs);
-  for (std::size_t run = 0; run < config.inputs.size(); ++run) {
-    analyse_file(config, run, results, summary);
-  }
-  return results;
+  const VortexAnalysis analysis(config);
+  return analyze_files(analysis, {"vortex", config.inputs, config.output, config.command_line},
+                       summary);
 }
 
 void run_vortex(const VortexConfig& config, std::ostream& summary) {
-  check_output_path(config.output);  // before any file is read
-  const formats::ResultSet results = compute_vortex(config, summary);
-  formats::write_results(config.output, results);
-  summary << "gran-analyze vortex: wrote " << config.output.string() << '\n';
+  const VortexAnalysis analysis(config);
+  run_pass(analysis, {"vortex", config.inputs, config.output, config.command_line}, summary);
 }
 
 }  // namespace gran::analysis

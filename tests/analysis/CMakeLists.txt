@@ -13,7 +13,7 @@ target_link_libraries(pressure_file_test PRIVATE gran::analysis gran::formats GT
 gtest_discover_tests(pressure_file_test TEST_PREFIX "pressure.")
 
 # pressure on the command line: four synthetic runs with G = 1.3 - 0.04 log2(L/26.3) (1 %
-# scatter per interval), analysed and fitted, written as .h5 and .csv, checked against
+# scatter per interval), analyzed and fitted, written as .h5 and .csv, checked against
 # data-schema/results/pressure.tsv, drawn by gran-plot; bad input gives the right exit codes.
 add_executable(write_pressure_trajectory pressure/write_pressure_trajectory.cpp)
 target_link_libraries(write_pressure_trajectory PRIVATE gran::formats gran::warnings gran::tuning)

@@ -60,7 +60,7 @@ TEST(CorrFile, SeveralFilesGiveOneTableEach) {
   EXPECT_EQ(t0.attributes.at("method"), "exact");      // auto, r_max = 10 <= exact_up_to
   EXPECT_EQ(t1.attributes.at("method"), "exact+fft");  // auto, r_max = 14
 
-  VelocityCorrelationParams p;
+  VelocityCorrelationConfig p;
   p.dr = 0.5;
   p.r_max = 10.0;
   VelocityCorrelation corr(p);

@@ -14,9 +14,9 @@ namespace {
 using test::brute_force;
 using test::random_positions;
 
-VelocityCorrelationParams params(double dr, double r_max, CorrelationMethod method,
+VelocityCorrelationConfig params(double dr, double r_max, CorrelationMethod method,
                                  bool lab_frame = false) {
-  VelocityCorrelationParams p;
+  VelocityCorrelationConfig p;
   p.dr = dr;
   p.r_max = r_max;
   p.method = method;

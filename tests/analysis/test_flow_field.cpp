@@ -92,7 +92,7 @@ TEST(FlowGrid, BinsAreCentredOnTheOrigin) {
 }
 
 TEST(FlowField, RejectsBadOptionsNamingTheOption) {
-  const auto message_of = [](FlowFieldOptions options) {
+  const auto message_of = [](FlowFieldConfig options) {
     try {
       FlowField field(options);
     } catch (const std::invalid_argument& e) {

@@ -70,7 +70,7 @@ formats::Frame four_disks() {
 TEST(Snapshot, SignOfVxIsBlackOrWhiteAtTheDiskCentres) {
   TempDir dir;
   const fs::path out = dir.path() / "frame.png";
-  const SnapshotOptions options{.color = SnapshotColor::sign_vx, .box_pixels = 400};
+  const SnapshotRenderConfig options{.color = SnapshotColor::sign_vx, .box_pixels = 400};
   const SnapshotImage image = render_snapshot(four_disks(), options, out);
   const Png png(out);
   EXPECT_EQ(png.width(), 400);   // the box only: no colour bar
@@ -99,7 +99,7 @@ TEST(Snapshot, ColourMapsAddAColourBarAndUseTheMapEnds) {
   TempDir dir;
   const fs::path out = dir.path() / "speed.png";
   formats::Frame frame = four_disks();
-  const SnapshotOptions options{.color = SnapshotColor::vx, .box_pixels = 400};
+  const SnapshotRenderConfig options{.color = SnapshotColor::vx, .box_pixels = 400};
   const SnapshotImage image = render_snapshot(frame, options, out);
   const Png png(out);
   EXPECT_EQ(png.width(), 400 + 90);  // colour bar panel max(90, 400 / 5)

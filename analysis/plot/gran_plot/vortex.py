@@ -13,7 +13,7 @@ Usage: gran-plot vortex RESULT.h5... -o OUT.png [--run run0 ...] [--lag 0] [--la
        [--closeup X0 X1 Y0 Y1] [--background none|vorticity|stream_function]
 
 Panels: one per (file, run). --run takes one group for every file or one per file; without
---run, a single file contributes every run it holds (e.g. the four runs of Fig. 4 analysed by
+--run, a single file contributes every run it holds (e.g. the four runs of Fig. 4 analyzed by
 one `gran-analyze vortex` call) and several files their run0.
 """
 import argparse

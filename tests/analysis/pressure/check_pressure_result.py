@@ -18,7 +18,7 @@
       the file and /observables/interval_duration
   check_pressure_result.py cooling GRAN_ANALYZE TRAJECTORY.h5 WORKDIR
       an undriven inelastic (cooling) run: the automatic transient detection refuses it, with
-      --skip 0 it is analysed and the virial G equals the cross-check G_u
+      --skip 0 it is analyzed and the virial G equals the cross-check G_u
   check_pressure_result.py plot GRAN_PLOT RESULT.h5 OUT.png
       gran-plot pressure draws a non-trivial image
 """

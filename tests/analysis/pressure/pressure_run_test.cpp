@@ -265,7 +265,7 @@ TEST(PressureRunCommand, SeveralRunsFitAndOutputFiles) {
     inputs.push_back(dir / ("L" + std::to_string(i) + ".h5"));
     spec.write(inputs.back());
   }
-  PressureOptions options;
+  PressureConfig options;
   options.inputs = {inputs[2], inputs[0], inputs[1]};  // order of the files does not matter
   options.skip = 0.0;
   options.fit = true;
@@ -343,7 +343,7 @@ TEST(PressureRunCommand, DegenerateFitsAndBadOptionsAreRefused) {
   spec.write(dir / "a.h5");
   spec.seed = 2;
   spec.write(dir / "b.h5");
-  PressureOptions options;
+  PressureConfig options;
   options.skip = 0.0;
   options.fit = true;
   options.output = dir / "out.h5";

@@ -15,6 +15,21 @@ struct MeanError {
   std::size_t blocks = 0;
 };
 
+/// A block of consecutive samples, [begin, end) in a series.
+struct BlockRange {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+};
+
+/// `blocks` equal blocks of consecutive samples within each of several series laid end to end
+/// (lengths `series_lengths`), a tail shorter than one block dropped in each. One series gives
+/// the blocks block_average and block_ratio cut; several (one per seed of a state) give blocks
+/// that never straddle two series, so the spread of all of them combines the scatter within
+/// each series with the scatter between series. Throws std::invalid_argument if a series is
+/// shorter than `blocks` or blocks < 1.
+std::vector<BlockRange> blocks_within(std::span<const std::size_t> series_lengths,
+                                      std::size_t blocks);
+
 /// Plain block average of `values` with `blocks` equal blocks (a tail of fewer than one block
 /// length is dropped). Throws std::invalid_argument if values.size() < blocks or blocks < 1.
 MeanError block_average(std::span<const double> values, std::size_t blocks);
@@ -24,6 +39,10 @@ MeanError block_average(std::span<const double> values, std::size_t blocks);
 /// the spread of the per-block ratios. Same preconditions as block_average.
 MeanError block_ratio(std::span<const double> numerator, std::span<const double> denominator,
                       std::size_t blocks);
+
+/// block_ratio over the given blocks (from blocks_within).
+MeanError block_ratio(std::span<const double> numerator, std::span<const double> denominator,
+                      std::span<const BlockRange> blocks);
 
 /// Whether a block-averaged standard error is free of the bias that correlations between
 /// neighbouring blocks leave in it: `error` from blocks of `length` samples out of `samples`,

@@ -30,7 +30,7 @@ double elastic_approach_speed_density(double x);
 /// Its cumulative distribution: 1 - exp(-x^2/4).
 double elastic_approach_speed_cdf(double x);
 
-struct CollisionDistributionParams {
+struct CollisionDistributionConfig {
   double temperature = 0.0;  ///< T of the same time window, m v0^2; > 0
   double bin_width = 0.1;    ///< histogram bin width in x = v / sqrt(T), dimensionless; > 0
   double x_max = 8.0;        ///< upper edge of the last bin in x; > bin_width
@@ -39,11 +39,18 @@ struct CollisionDistributionParams {
 class CollisionDistribution {
  public:
   /// Throws std::invalid_argument naming the parameter.
-  explicit CollisionDistribution(const CollisionDistributionParams& params);
+  explicit CollisionDistribution(const CollisionDistributionConfig& params);
 
-  /// Adds one block of consecutive collisions (one time block for the error bars).
+  /// Adds one block of consecutive collisions (one time block for the error bars: a sample in
+  /// the sense of compute.hpp is a block).
   void accumulate(std::span<const formats::CollisionRecord> block);
   void reset();
+  /// Adds the blocks of `other` (same bins; its own temperature scaled them) as a further
+  /// series. Throws std::invalid_argument if the bins differ.
+  void append(const CollisionDistribution& other);
+  [[nodiscard]] std::size_t samples() const { return blocks_.size(); }
+  /// Blocks per series, in order (one series unless append() was called).
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
 
   struct Histogram {
     std::vector<double> density;  ///< probability density in x per bin, 1
@@ -54,7 +61,7 @@ class CollisionDistribution {
     double hellinger = 0.0;          ///< distance from the elastic curve (see above)
   };
 
-  [[nodiscard]] const CollisionDistributionParams& params() const { return params_; }
+  [[nodiscard]] const CollisionDistributionConfig& params() const { return params_; }
   [[nodiscard]] std::size_t bins() const { return bins_; }
   [[nodiscard]] double bin_lower(std::size_t bin) const;
   [[nodiscard]] double bin_upper(std::size_t bin) const;
@@ -79,10 +86,11 @@ class CollisionDistribution {
                                     double (*cdf)(double)) const;
   [[nodiscard]] MeanError block_mean(double Block::*sum) const;
 
-  CollisionDistributionParams params_;
+  CollisionDistributionConfig params_;
   std::size_t bins_ = 0;
   std::size_t collisions_ = 0;
   std::vector<Block> blocks_;
+  std::vector<std::size_t> series_;
 };
 
 }  // namespace gran::analysis

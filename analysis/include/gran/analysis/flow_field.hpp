@@ -19,6 +19,7 @@
 // accumulate() keeps the sums of every call separately, so error bars can be made from block
 // averages over origin frames (block_average.hpp).
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
@@ -27,7 +28,7 @@
 
 namespace gran::analysis {
 
-struct FlowFieldOptions {
+struct FlowFieldConfig {
   double extent = 10.0;  ///< R: half-width of the grid to the outermost bin centre, sigma, > 0
   double bin = 1.0;      ///< B: side of a square bin, sigma, > 0 and <= R
   bool subtract_mean_velocity = true;  ///< velocities relative to each frame's mean velocity
@@ -91,7 +92,7 @@ class FlowField {
  public:
   /// Throws std::invalid_argument naming --extent or --bin for non-positive or inconsistent
   /// values.
-  explicit FlowField(const FlowFieldOptions& options);
+  explicit FlowField(const FlowFieldConfig& options);
 
   /// Adds the equal-time field of one frame (eq. 5). Throws std::invalid_argument if the frame
   /// has no velocities or the grid does not fit in the box (its half-diagonal must stay below
@@ -103,24 +104,37 @@ class FlowField {
   /// and box.
   void accumulate(const formats::Frame& origin, const formats::Frame& later);
 
-  void reset() { sums_.clear(); }
+  void reset() {
+    sums_.clear();
+    series_.clear();
+  }
+  /// Adds the origin frames of `other` (same grid) as a further series (compute.hpp). Throws
+  /// std::invalid_argument if the grids differ.
+  void append(const FlowField& other);
+  /// Throws std::invalid_argument naming --extent if the grid does not fit in `box` (its
+  /// half-diagonal must stay below half the shorter box edge, so no neighbour is seen twice).
+  void check_box(const Eigen::Vector2d& box) const;
 
-  [[nodiscard]] const FlowFieldOptions& options() const { return options_; }
+  [[nodiscard]] const FlowFieldConfig& options() const { return options_; }
   [[nodiscard]] const FlowGrid& grid() const { return grid_; }
   /// One entry per accumulate() call, in call order.
   [[nodiscard]] const std::vector<FlowFieldSums>& frame_sums() const { return sums_; }
+  [[nodiscard]] std::size_t samples() const { return sums_.size(); }
+  /// Origin frames per series, in order (one series unless append() was called).
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
   /// The sums over every accumulate() call so far.
   [[nodiscard]] FlowFieldSums total() const;
 
   /// Averages over every accumulate() call so far; error bars from `error_blocks` blocks of
-  /// consecutive calls (fewer if there are fewer calls). Throws std::logic_error before the
+  /// consecutive calls within each series (fewer if a series has fewer calls). Throws std::logic_error before the
   /// first accumulate().
   [[nodiscard]] FlowFieldResult result(std::size_t error_blocks = 10) const;
 
  private:
-  FlowFieldOptions options_;
+  FlowFieldConfig options_;
   FlowGrid grid_;
   std::vector<FlowFieldSums> sums_;
+  std::vector<std::size_t> series_;
 };
 
 }  // namespace gran::analysis

@@ -30,7 +30,7 @@ inline constexpr double paper_largest3_a = 1.295;  ///< fit to the three largest
 inline constexpr double paper_largest3_b = -0.038;
 }  // namespace pressure_reference
 
-struct PressureOptions {
+struct PressureConfig {
   std::vector<std::filesystem::path> inputs;
   /// Time discarded from the start of each run, sigma / v0, counted from its first frame;
   /// nullopt: automatic detection (detect_transient).
@@ -40,9 +40,10 @@ struct PressureOptions {
   std::vector<std::string> fit_ranges;  ///< FitRange specifications; empty with fit: {"all"}
   std::optional<double> l0;             ///< sigma; nullopt: the smallest L among the runs
   std::filesystem::path output;         ///< .h5 or .csv
+  std::string command_line;             ///< the effective invocation (provenance)
 };
 
-/// One input file analysed.
+/// One input file analyzed.
 struct PressureRun {
   std::filesystem::path source;
   std::string schema_version;  ///< of the input file; empty for foreign files
@@ -70,7 +71,7 @@ struct PressureReport {
   std::vector<PressureFit> fits;
 };
 
-/// Analyses one file. Throws formats::FormatError if the file lacks an observable this needs
+/// Analyzes one file. Throws formats::FormatError if the file lacks an observable this needs
 /// (naming the dataset), holds inconsistent or negative interval sums, or never reaches a
 /// steady state; std::invalid_argument for options the file cannot satisfy (--skip beyond the
 /// end, too few frames for the blocks).
@@ -79,16 +80,16 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
 
 /// Fits G over the runs for every range in options (none unless options.fit).
 std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
-                                           const PressureOptions& options);
+                                           const PressureConfig& options);
 
 /// The result file's content (data-schema/results/pressure.md).
-formats::ResultSet pressure_results(const PressureReport& report, const PressureOptions& options);
+formats::ResultSet pressure_results(const PressureReport& report, const PressureConfig& options);
 
 /// Human summary: one line per run, the fits beside the paper's and the elastic reference.
-void print_pressure_report(const PressureReport& report, const PressureOptions& options,
+void print_pressure_report(const PressureReport& report, const PressureConfig& options,
                            std::ostream& out);
 
-/// The whole subcommand: analyse every input, fit, write options.output, print the summary.
-PressureReport run_pressure(const PressureOptions& options, std::ostream& out);
+/// The whole subcommand: analyze every input, fit, write options.output, print the summary.
+PressureReport run_pressure(const PressureConfig& options, std::ostream& out);
 
 }  // namespace gran::analysis

@@ -23,7 +23,7 @@ enum class SnapshotColor { sign_vx, vx, vy, speed };
 SnapshotColor parse_snapshot_color(const std::string& text);
 [[nodiscard]] std::string to_string(SnapshotColor color);
 
-struct SnapshotOptions {
+struct SnapshotRenderConfig {
   SnapshotColor color = SnapshotColor::sign_vx;
   int box_pixels = 800;   ///< width of the box in the image, pixels (points for SVG/PDF), >= 16
   double diameter = 1.0;  ///< disk diameter, sigma
@@ -38,13 +38,13 @@ struct SnapshotImage {
 
 /// The pixel size of the picture of a box, without drawing it.
 [[nodiscard]] SnapshotImage snapshot_geometry(const Eigen::Vector2d& box,
-                                              const SnapshotOptions& options);
+                                              const SnapshotRenderConfig& options);
 
 /// Draws `frame` into `path`, whose extension picks the format (.png, .svg, .pdf); any other
 /// extension throws std::invalid_argument naming the path. Throws std::invalid_argument for a
 /// frame without velocities, a bad option or a file that cannot be written, std::runtime_error
 /// if Cairo fails otherwise.
-SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotOptions& options,
+SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotRenderConfig& options,
                               const std::filesystem::path& path);
 
 }  // namespace gran::analysis

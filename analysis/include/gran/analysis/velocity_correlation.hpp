@@ -6,9 +6,10 @@
 // p = k rotated by 90 degrees. Bins are [b dr, (b+1) dr) for b = 0 .. ceil(r_max/dr) - 1, the
 // last one clipped at r_max; pairs at r >= r_max are left out.
 //
-// A freud-style compute object: the constructor validates the parameters, accumulate() adds one
-// frame's sums of products and pair counts per bin (kept per frame, so the driver can form
-// block averages), results are read on demand, reset() clears.
+// A compute object (compute.hpp): the constructor validates the parameters, accumulate() adds
+// one frame's sums of products and pair counts per bin (kept per frame), result() forms the
+// averages with block-average error bars from them, append() adds another object's frames as a
+// further series (an ensemble of seeds), reset() clears.
 //
 // Two methods, both exact in what they sum, differing in how a pair is placed:
 //  - exact: every pair within r_max through cell lists, placed by its true separation;
@@ -41,7 +42,7 @@ enum class CorrelationMethod { automatic, exact, fft };
 CorrelationMethod parse_correlation_method(const std::string& text);
 std::string to_string(CorrelationMethod method);
 
-struct VelocityCorrelationParams {
+struct VelocityCorrelationConfig {
   double dr = 0.5;     ///< bin width, sigma; > 0
   double r_max = 0.0;  ///< outer edge of the last bin, sigma; > 0 and <= min(Lx, Ly) / 2
   CorrelationMethod method = CorrelationMethod::automatic;
@@ -102,21 +103,50 @@ class FftCorrelator {
   std::unique_ptr<Workspace> workspace_;
 };
 
+/// The averaged functions per bin (NaN where a bin has no pair), with block-average errors
+/// (NaN below 2 blocks).
+struct CorrelationResult {
+  std::vector<double> r;        ///< bin centre, sigma
+  std::vector<double> r_lower;  ///< bin lower edge (inclusive), sigma
+  std::vector<double> r_upper;  ///< bin upper edge (exclusive), sigma
+  std::vector<double> pairs;    ///< mean number of pairs per frame in the bin
+  std::vector<double> par, par_error;    ///< <v1par v2par>, v0^2
+  std::vector<double> perp, perp_error;  ///< <v1perp v2perp>, v0^2
+  /// The same with each frame's products divided by that frame's temperature, 1.
+  std::vector<double> par_over_t, par_over_t_error;
+  std::vector<double> perp_over_t, perp_over_t_error;
+  double temperature = 0.0;  ///< mean over frames of the frame temperature, m v0^2
+  double temperature_error = 0.0;
+  std::size_t frames = 0;  ///< frames accumulated
+  std::size_t blocks = 0;  ///< blocks per series behind the errors
+};
+
 class VelocityCorrelation {
  public:
   /// Throws std::invalid_argument naming the option (--dr, --rmax) for a bad parameter.
-  explicit VelocityCorrelation(const VelocityCorrelationParams& params);
+  explicit VelocityCorrelation(const VelocityCorrelationConfig& params);
 
   /// Adds one frame. Throws std::invalid_argument if the frame has no velocities, has
   /// velocities of the wrong length, or if r_max > min(Lx, Ly) / 2.
   void accumulate(const formats::Frame& frame);
   void reset();
+  /// Adds the frames of `other` (same parameters) as a further series: blocks never straddle
+  /// two series. Throws std::invalid_argument if the bins differ.
+  void append(const VelocityCorrelation& other);
 
-  [[nodiscard]] const VelocityCorrelationParams& params() const { return params_; }
+  /// Averages over every frame; errors from min(blocks, frames per series) blocks of
+  /// consecutive frames within each series (blocks_within). Throws std::logic_error before the
+  /// first frame.
+  [[nodiscard]] CorrelationResult result(std::size_t blocks) const;
+
+  [[nodiscard]] const VelocityCorrelationConfig& params() const { return params_; }
   [[nodiscard]] std::size_t bins() const { return bins_; }
   [[nodiscard]] double bin_lower(std::size_t bin) const;  ///< sigma
   [[nodiscard]] double bin_upper(std::size_t bin) const;  ///< sigma
   [[nodiscard]] std::size_t frames() const { return per_frame_.size(); }
+  [[nodiscard]] std::size_t samples() const { return per_frame_.size(); }
+  /// Frames per series, in order (one series unless append() was called).
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
 
   /// Per-frame sums, in the order the frames were accumulated.
   [[nodiscard]] const std::vector<CorrelationSums>& per_frame() const { return per_frame_; }
@@ -135,10 +165,11 @@ class VelocityCorrelation {
   [[nodiscard]] double grid_spacing_used() const { return grid_spacing_used_; }
 
  private:
-  VelocityCorrelationParams params_;
+  VelocityCorrelationConfig params_;
   std::size_t bins_ = 0;
   std::vector<CorrelationSums> per_frame_;
   std::vector<double> temperatures_;
+  std::vector<std::size_t> series_;
   std::string method_used_;
   double grid_spacing_used_ = 0.0;
   FftCorrelator fft_;

@@ -1,0 +1,127 @@
+#pragma once
+// The pass over trajectory files that every gran-analyze analysis shares: open and check each
+// input, select its frames (the --frames text parsed once, before any file is read), read them
+// in order with the file and the frame named in any error, give every table the same source
+// attributes, write one result file with its provenance and say so. An analysis plugs in as a
+// FileAnalysis; its calculation is a compute object (compute.hpp) that takes plain frames and
+// never needs this pass.
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gran/analysis/frame_range.hpp"
+#include "gran/formats/parameters.hpp"
+#include "gran/formats/result_writer.hpp"
+#include "gran/formats/trajectory_reader.hpp"
+
+namespace gran::analysis {
+
+/// One input file, opened; run() is its position among the inputs (tables run<k>/...).
+class TrajectoryInput {
+ public:
+  /// Throws formats::FormatError if the file cannot be read.
+  TrajectoryInput(const std::filesystem::path& path, std::size_t run);
+
+  [[nodiscard]] const formats::TrajectoryReader& reader() const { return reader_; }
+  [[nodiscard]] const formats::TrajectoryInfo& info() const { return reader_.info(); }
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] std::size_t run() const { return run_; }
+  /// "run<k>/<table>".
+  [[nodiscard]] std::string table_name(const std::string& table) const;
+
+  /// Throws formats::FormatError on <particles>/position ("expected at least one frame (why),
+  /// found 0") if the file has fewer than `minimum` frames (1 or 2).
+  void require_frames(std::size_t minimum, const std::string& why = {}) const;
+  /// Throws formats::FormatError on <particles>/velocity ("expected velocities why, found
+  /// none") if the file has none.
+  void require_velocities(const std::string& why = {}) const;
+
+  /// The attributes every table of this input carries: source_file, particles, box_x, box_y.
+  [[nodiscard]] formats::Parameters source_attributes() const;
+
+ private:
+  formats::TrajectoryReader reader_;
+  std::string file_;
+  std::size_t run_;
+};
+
+/// A --frames selection: parsed once (malformed text fails before any file is read), then
+/// resolved against each file.
+class FrameSelection {
+ public:
+  /// `text` as start:stop:step (frame_range.hpp). Throws std::invalid_argument naming --frames.
+  explicit FrameSelection(const std::string& text);
+  /// About `count` frames spread over each file: every ceil(F / count)-th from the first.
+  static FrameSelection spread(std::size_t count);
+
+  /// The selected frame indices of `input`, in increasing order. Throws std::invalid_argument
+  /// "file: --frames ...: ..." if the selection is empty or reaches outside the file.
+  [[nodiscard]] std::vector<std::size_t> indices(const TrajectoryInput& input) const;
+  /// The selection as stored in the tables: start:stop:step, or "0:F:S (default)" for spread.
+  [[nodiscard]] std::string text(const TrajectoryInput& input) const;
+
+ private:
+  std::optional<FrameRange> range_;
+  std::size_t spread_ = 0;
+};
+
+/// frames_used, frame_selection, first_frame, last_frame, first_time and last_time of the
+/// frames `frames` (non-empty) of `input`.
+[[nodiscard]] formats::Parameters frame_attributes(const TrajectoryInput& input,
+                                                   const FrameSelection& selection,
+                                                   std::span<const std::size_t> frames);
+
+/// Reads the frames of one file on demand and keeps those a later call may still need (a
+/// lagged analysis reads frame f + lag while at origin f).
+class FrameCache {
+ public:
+  explicit FrameCache(const formats::TrajectoryReader& reader) : reader_(reader) {}
+  const formats::Frame& get(std::size_t index);
+  void forget_before(std::size_t index);
+
+ private:
+  const formats::TrajectoryReader& reader_;
+  std::map<std::size_t, formats::Frame> frames_;
+};
+
+/// Calls visit(frame index, cache) for every frame of `frames` in order, dropping the cached
+/// frames before each index once it is done. A std::invalid_argument thrown by visit comes out
+/// as "file: frame k: what".
+void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> frames,
+                    const std::function<void(std::size_t, FrameCache&)>& visit);
+
+/// One analysis of trajectory files: the tables of one input at a time.
+class FileAnalysis {
+ public:
+  virtual ~FileAnalysis() = default;
+  /// The tables of `input` (named input.table_name(...)); a human summary on `summary`.
+  virtual std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                                    std::ostream& summary) const = 0;
+};
+
+/// What the pass writes where.
+struct PassConfig {
+  std::string kind;                           ///< /gran_result kind, e.g. "corr"
+  std::vector<std::filesystem::path> inputs;  ///< at least one
+  std::filesystem::path output;               ///< .h5 or .csv, checked before any file is read
+  std::string command_line;                   ///< the effective invocation (provenance)
+};
+
+/// Every input through `analysis`, in order, into one result set with the provenance (nothing
+/// written). Throws std::invalid_argument without inputs.
+[[nodiscard]] formats::ResultSet analyze_files(const FileAnalysis& analysis,
+                                               const PassConfig& pass, std::ostream& summary);
+
+/// Checks pass.output (before any file is read), analyze_files, writes pass.output and says so
+/// on `summary`.
+void run_pass(const FileAnalysis& analysis, const PassConfig& pass, std::ostream& summary);
+
+}  // namespace gran::analysis

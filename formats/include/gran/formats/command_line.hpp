@@ -1,0 +1,62 @@
+#pragma once
+// The effective command line of a CLI11 program, stored as provenance by gran-analyze and
+// gran-sim: every option spelled out, given or defaulted, so that the line reproduces the run.
+// It walks the options as CLI11's config_to_str does, but renders them as a command line.
+// Header-only so that the gran::formats library does not depend on CLI11: only programs that
+// link CLI11 include it.
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gran::formats {
+
+namespace detail {
+
+/// `text` single-quoted for a POSIX shell unless it is made only of characters that need none.
+inline std::string shell_word(const std::string& text) {
+  const bool plain = !text.empty() && text.find_first_not_of(
+                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                          "0123456789_./:=+-,@%") == std::string::npos;
+  if (plain) return text;
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+}  // namespace detail
+
+/// The invocation of `app` after parsing: the program's name (without its directory), the
+/// names of the subcommands down to `app`, then `app`'s options in the order they were
+/// declared. Positional values as given; flags when set; every other option with its values as
+/// given, else with the default CLI11 captured (options without either are left out), one
+/// `--name value` per value. Help and version flags are left out.
+inline std::string effective_command_line(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* a = &app; a != nullptr; a = a->get_parent()) names.push_back(a->get_name());
+  std::string line = std::filesystem::path(names.back()).filename().string();
+  for (auto it = names.rbegin() + 1; it != names.rend(); ++it) line += ' ' + *it;
+  const auto options = app.get_options([&app](const CLI::Option* opt) {
+    return opt != app.get_help_ptr() && opt != app.get_help_all_ptr() &&
+           opt != app.get_version_ptr();
+  });
+  for (const CLI::Option* opt : options) {
+    if (opt->get_positional() && !opt->nonpositional()) {
+      for (const std::string& value : opt->results()) line += ' ' + detail::shell_word(value);
+      continue;
+    }
+    const std::string name = opt->get_lnames().empty() ? "-" + opt->get_snames().front()
+                                                       : "--" + opt->get_lnames().front();
+    if (opt->get_type_size_max() == 0) {  // a flag
+      if (opt->count() > 0) line += ' ' + name;
+      continue;
+    }
+    std::vector<std::string> values = opt->results();
+    if (values.empty() && !opt->get_default_str().empty()) values = {opt->get_default_str()};
+    for (const std::string& value : values) line += ' ' + name + ' ' + detail::shell_word(value);
+  }
+  return line;
+}
+
+}  // namespace gran::formats
