@@ -48,7 +48,7 @@ inline std::string effective_command_line(const CLI::App& app) {
     }
     const std::string name = opt->get_lnames().empty() ? "-" + opt->get_snames().front()
                                                        : "--" + opt->get_lnames().front();
-    if (opt->get_type_size_max() == 0) {  // a flag
+    if (opt->get_expected_max() == 0) {  // a flag
       if (opt->count() > 0) line += ' ' + name;
       continue;
     }
