@@ -16,10 +16,8 @@ void add_collisions_command(CLI::App& app) {
       "temperature of the same window (paper Fig. 3), with the elastic molecular-chaos curves,\n"
       "<v_c^2>/T (elastic 6), <u^2>/T (elastic 4) and the Hellinger distance from the elastic\n"
       "curve. One result table per FILE (run0, run1, ...).");
-  sub->add_option("FILE", config->inputs, "trajectory files with a collision log")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", config->output, "result file: .h5 (HDF5) or .csv")->required();
+  add_inputs_and_output(*sub, config->inputs, config->output,
+                        "trajectory files with a collision log");
   sub->add_option("--bin-width", config->bin_width, "histogram bin width in v / sqrt(T)")
       ->capture_default_str();
   sub->add_option("--xmax", config->x_max, "upper edge of the last bin in v / sqrt(T)")

@@ -6,10 +6,29 @@
 // parsed subcommand (gran/formats/command_line.hpp).
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "gran/formats/command_line.hpp"
 
 namespace gran::analysis::app {
+
+/// The positional trajectory files (which must exist) and the -o result file of an analysis.
+inline void add_inputs_and_output(CLI::App& sub, std::vector<std::filesystem::path>& inputs,
+                                  std::filesystem::path& output, const std::string& inputs_help) {
+  sub.add_option("FILE", inputs, inputs_help)->required()->check(CLI::ExistingFile);
+  sub.add_option("-o,--output", output, "result file: .h5 (HDF5) or .csv")->required();
+}
+
+/// A subcommand that takes trajectory files and nothing else, e.g. info and validate.
+inline CLI::App* add_files_subcommand(CLI::App& app, const std::string& name,
+                                      const std::string& description,
+                                      std::vector<std::string>& files) {
+  CLI::App* sub = app.add_subcommand(name, description);
+  sub->add_option("files", files, "trajectory files (H5MD)")->required();
+  return sub;
+}
 
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_info_command(CLI::App& app);

@@ -16,10 +16,8 @@ void add_corr_command(CLI::App& app) {
       "Velocity correlation functions <v1par v2par>(r) and <v1perp v2perp>(r) (paper eqs. 2-3,\n"
       "Fig. 1) over all pairs, binned in r, averaged over the selected frames, with block-average\n"
       "error bars; also divided by T. One result table per FILE (run0, run1, ...).");
-  sub->add_option("FILE", config->inputs, "trajectory files (H5MD), one result table each")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", config->output, "result file: .h5 (HDF5) or .csv")->required();
+  add_inputs_and_output(*sub, config->inputs, config->output,
+                        "trajectory files (H5MD), one result table each");
   sub->add_option("--dr", config->dr, "bin width [sigma]")->capture_default_str();
   sub->add_option("--rmax", *r_max,
                   "outer edge of the last bin [sigma]; default (and maximum) half the box, L/2");

@@ -12,11 +12,11 @@ namespace gran::analysis::app {
 
 void add_info_command(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
-  CLI::App* sub = app.add_subcommand(
-      "info",
+  CLI::App* sub = add_files_subcommand(
+      app, "info",
       "Print a summary of trajectory files: format, producer, N, box, packing fraction, "
-      "frames and time range, forcing, restitution, logged collisions.");
-  sub->add_option("files", *files, "trajectory files (H5MD)")->required();
+      "frames and time range, forcing, restitution, logged collisions.",
+      *files);
   sub->callback([files] {
     for (const std::string& file : *files) print_info(file, std::cout);
   });

@@ -13,11 +13,11 @@ namespace gran::analysis::app {
 
 void add_validate_command(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
-  CLI::App* sub = app.add_subcommand(
-      "validate",
+  CLI::App* sub = add_files_subcommand(
+      app, "validate",
       "Check trajectory files against data-schema/trajectory.tsv and read every frame; list "
-      "every problem as `file: /hdf5/path: expected X, found Y`. Exit 3 if any file has one.");
-  sub->add_option("files", *files, "trajectory files (H5MD)")->required();
+      "every problem as `file: /hdf5/path: expected X, found Y`. Exit 3 if any file has one.",
+      *files);
   sub->callback([files] {
     std::size_t bad_files = 0;
     std::size_t total = 0;

@@ -32,14 +32,8 @@ double elastic_approach_speed_cdf(double x) {
 
 CollisionDistribution::CollisionDistribution(const CollisionDistributionConfig& params)
     : params_(params) {
-  if (!(params_.temperature > 0.0) || !std::isfinite(params_.temperature)) {
-    throw std::invalid_argument("collisions: expected a positive temperature, found " +
-                                detail::number_text(params_.temperature));
-  }
-  if (!(params_.bin_width > 0.0) || !std::isfinite(params_.bin_width)) {
-    throw std::invalid_argument("--bin-width: expected a positive width, found " +
-                                detail::number_text(params_.bin_width));
-  }
+  detail::require_positive(params_.temperature, "collisions", "temperature");
+  detail::require_positive(params_.bin_width, "--bin-width", "width");
   if (!(params_.x_max > params_.bin_width) || !std::isfinite(params_.x_max) ||
       params_.x_max / params_.bin_width > 1e6) {
     throw std::invalid_argument(

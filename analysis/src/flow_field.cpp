@@ -8,17 +8,14 @@
 #include <string>
 #include <thread>
 
+#include "number_text.hpp"
+
 namespace gran::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-std::string number(double value) {
-  std::string text = std::to_string(value);
-  text.erase(text.find_last_not_of('0') + 1);
-  if (!text.empty() && text.back() == '.') text.pop_back();
-  return text;
-}
+using detail::number_text;
 
 Eigen::Vector2d mean_velocity(const formats::Frame& frame) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -228,24 +225,18 @@ void check_frame(const formats::Frame& frame, const char* which) {
 }  // namespace
 
 FlowField::FlowField(const FlowFieldConfig& options) : options_(options) {
-  if (!(options.extent > 0.0) || !std::isfinite(options.extent)) {
-    throw std::invalid_argument("--extent: expected a positive half-width in sigma, found " +
-                                number(options.extent));
-  }
-  if (!(options.bin > 0.0) || !std::isfinite(options.bin)) {
-    throw std::invalid_argument("--bin: expected a positive bin size in sigma, found " +
-                                number(options.bin));
-  }
+  detail::require_positive(options.extent, "--extent", "half-width in sigma");
+  detail::require_positive(options.bin, "--bin", "bin size in sigma");
   if (options.bin > options.extent) {
-    throw std::invalid_argument("--bin " + number(options.bin) +
-                                ": expected at most the --extent " + number(options.extent));
+    throw std::invalid_argument("--bin " + number_text(options.bin) +
+                                ": expected at most the --extent " + number_text(options.extent));
   }
   const double half_bins = std::floor(options.extent / options.bin * (1.0 + 1e-12));
   if (half_bins > 2000.0) {
     throw std::invalid_argument(
         "--extent / --bin: at most 2000 bins on each side of the origin, "
         "found " +
-        number(half_bins));
+        number_text(half_bins));
   }
   grid_.bin = options.bin;
   grid_.half_bins = static_cast<int>(half_bins);
@@ -256,8 +247,8 @@ void FlowField::check_box(const Eigen::Vector2d& box) const {
   const double shorter = box.minCoeff();
   if (!(reach < 0.5 * shorter)) {
     throw std::invalid_argument(
-        "--extent " + number(options_.extent) + ": the grid's half-diagonal " + number(reach) +
-        " sigma must be below half the box edge, " + number(0.5 * shorter) + " sigma");
+        "--extent " + number_text(options_.extent) + ": the grid's half-diagonal " + number_text(reach) +
+        " sigma must be below half the box edge, " + number_text(0.5 * shorter) + " sigma");
   }
 }
 

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "number_text.hpp"
+
 namespace gran::analysis {
 namespace {
 
@@ -170,27 +172,22 @@ double value_of(SnapshotColor color, const Eigen::Vector2d& v) {
 
 }  // namespace
 
+namespace {
+
+constexpr std::pair<SnapshotColor, std::string_view> color_names[] = {
+    {SnapshotColor::sign_vx, "sign-vx"},
+    {SnapshotColor::vx, "vx"},
+    {SnapshotColor::vy, "vy"},
+    {SnapshotColor::speed, "speed"}};
+
+}  // namespace
+
 SnapshotColor parse_snapshot_color(const std::string& text) {
-  if (text == "sign-vx") return SnapshotColor::sign_vx;
-  if (text == "vx") return SnapshotColor::vx;
-  if (text == "vy") return SnapshotColor::vy;
-  if (text == "speed") return SnapshotColor::speed;
-  throw std::invalid_argument("--color: expected one of sign-vx, vx, vy, speed, found '" + text +
-                              "'");
+  return detail::parse_name<SnapshotColor>(color_names, text, "--color");
 }
 
 std::string to_string(SnapshotColor color) {
-  switch (color) {
-    case SnapshotColor::sign_vx:
-      return "sign-vx";
-    case SnapshotColor::vx:
-      return "vx";
-    case SnapshotColor::vy:
-      return "vy";
-    case SnapshotColor::speed:
-      return "speed";
-  }
-  return "";
+  return detail::name_of<SnapshotColor>(color_names, color);
 }
 
 SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotRenderConfig& options) {

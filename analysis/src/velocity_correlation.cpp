@@ -30,23 +30,21 @@ std::vector<double> ratio(const std::vector<double>& num, const std::vector<doub
 
 }  // namespace
 
+namespace {
+
+constexpr std::pair<CorrelationMethod, std::string_view> method_names[] = {
+    {CorrelationMethod::automatic, "auto"},
+    {CorrelationMethod::exact, "exact"},
+    {CorrelationMethod::fft, "fft"}};
+
+}  // namespace
+
 CorrelationMethod parse_correlation_method(const std::string& text) {
-  if (text == "auto") return CorrelationMethod::automatic;
-  if (text == "exact") return CorrelationMethod::exact;
-  if (text == "fft") return CorrelationMethod::fft;
-  throw std::invalid_argument("--method: expected auto, exact or fft, found '" + text + "'");
+  return detail::parse_name<CorrelationMethod>(method_names, text, "--method");
 }
 
 std::string to_string(CorrelationMethod method) {
-  switch (method) {
-    case CorrelationMethod::automatic:
-      return "auto";
-    case CorrelationMethod::exact:
-      return "exact";
-    case CorrelationMethod::fft:
-      return "fft";
-  }
-  return "auto";
+  return detail::name_of<CorrelationMethod>(method_names, method);
 }
 
 double default_grid_spacing(double dr) {
@@ -55,14 +53,8 @@ double default_grid_spacing(double dr) {
 
 VelocityCorrelation::VelocityCorrelation(const VelocityCorrelationConfig& params)
     : params_(params) {
-  if (!(params_.dr > 0.0) || !std::isfinite(params_.dr)) {
-    throw std::invalid_argument("--dr: expected a positive bin width, found " +
-                                detail::number_text(params_.dr));
-  }
-  if (!(params_.r_max > 0.0) || !std::isfinite(params_.r_max)) {
-    throw std::invalid_argument("--rmax: expected a positive radius, found " +
-                                detail::number_text(params_.r_max));
-  }
+  detail::require_positive(params_.dr, "--dr", "bin width");
+  detail::require_positive(params_.r_max, "--rmax", "radius");
   if (params_.r_max / params_.dr > 1e7) {
     throw std::invalid_argument("--dr: " + detail::number_text(params_.dr) +
                                 " makes more than 1e7 bins up to " +

@@ -1,16 +1,30 @@
-# Tests of gran::analysis.
+# Tests of gran::analysis. Test programs are named test_<thing>, built from test_<thing>.cpp.
 
-# pressure (issue 6): kernel, fit and fit-range tests on synthetic data.
-add_executable(pressure_kernel_test pressure/pressure_kernel_test.cpp pressure/log_fit_test.cpp)
-target_link_libraries(pressure_kernel_test PRIVATE gran::analysis GTest::gtest_main
-  gran::warnings gran::tuning)
-gtest_discover_tests(pressure_kernel_test TEST_PREFIX "pressure.")
+# A gtest program `name` from the sources after it, linked to gran::analysis. Tests that drive
+# gran-analyze through the command line (DRIVES_CLI) get its path as GRAN_ANALYZE, the source
+# tree as GRAN_SOURCE_DIR and the HDF5 C API for inspecting result files.
+function(gran_analysis_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "DRIVES_CLI" "" "SOURCES;DISCOVER")
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE gran::analysis GTest::gtest_main gran::warnings
+    gran::tuning)
+  if(arg_DRIVES_CLI)
+    target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES})
+    target_include_directories(${name} SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+    target_compile_definitions(${name} PRIVATE GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>"
+      GRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${name} gran-analyze)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${arg_DISCOVER})
+endfunction()
 
-# pressure: the file driver on trajectories written with formats::TrajectoryWriter.
-add_executable(pressure_file_test pressure/pressure_run_test.cpp)
-target_link_libraries(pressure_file_test PRIVATE gran::analysis gran::formats GTest::gtest_main
-  gran::warnings gran::tuning)
-gtest_discover_tests(pressure_file_test TEST_PREFIX "pressure.")
+# pressure: kernel, fit and fit-range tests on synthetic data; the file driver on trajectories
+# written with formats::TrajectoryWriter.
+gran_analysis_test(test_pressure_kernel
+  SOURCES pressure/test_pressure_kernel.cpp pressure/test_log_fit.cpp
+  DISCOVER TEST_PREFIX "pressure.")
+gran_analysis_test(test_pressure_run SOURCES pressure/test_pressure_run.cpp
+  DISCOVER TEST_PREFIX "pressure.")
 
 # pressure on the command line: four synthetic runs with G = 1.3 - 0.04 log2(L/26.3) (1 %
 # scatter per interval), analyzed and fitted, written as .h5 and .csv, checked against
@@ -95,23 +109,13 @@ if(TARGET gran-sim)
   set_tests_properties(pressure.e2e.cooling_check PROPERTIES FIXTURES_REQUIRED pressure_cooling_run)
 endif()
 
-# corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement.
-foreach(name corr_kernel_test corr_fft_test collisions_kernel_test)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+# corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement;
+# then on synthetic trajectory files, through the drivers and the command line.
+foreach(thing corr_kernel corr_fft collisions_kernel)
+  gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp)
 endforeach()
-
-# corr and collisions on synthetic trajectory files, through the drivers and the command line.
-foreach(name corr_file_test collisions_file_test result_schema_test)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE gran::analysis ${HDF5_C_LIBRARIES} GTest::gtest_main
-    gran::warnings gran::tuning)
-  target_include_directories(${name} SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
-  target_compile_definitions(${name} PRIVATE GRAN_ANALYZE="$<TARGET_FILE:gran-analyze>"
-    GRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} gran-analyze)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+foreach(thing corr_file collisions_file result_schema)
+  gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp DRIVES_CLI)
 endforeach()
 
 # Command line and gran-plot smoke tests on small synthetic trajectories (two box sizes).
@@ -143,20 +147,12 @@ foreach(figure corr collisions)
       ${corr_smoke} ${figure} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
   set_tests_properties(${figure}_plot_smoke PROPERTIES FIXTURES_REQUIRED corr_smoke_${figure})
 endforeach()
-add_executable(test_flow_field test_flow_field.cpp)
-target_link_libraries(test_flow_field PRIVATE gran::analysis GTest::gtest_main gran::warnings gran::tuning)
-gtest_discover_tests(test_flow_field)
-
-add_executable(test_snapshot test_snapshot.cpp)
-target_link_libraries(test_snapshot PRIVATE gran::analysis PkgConfig::CAIRO GTest::gtest_main
-  gran::warnings gran::tuning)
+gran_analysis_test(test_flow_field SOURCES test_flow_field.cpp)
 set(fontconfig_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
-gtest_discover_tests(test_snapshot PROPERTIES ENVIRONMENT "${fontconfig_lsan}")
-
-add_executable(test_vortex_run test_vortex_run.cpp)
-target_link_libraries(test_vortex_run PRIVATE gran::analysis GTest::gtest_main gran::warnings
-  gran::tuning)
-gtest_discover_tests(test_vortex_run DISCOVERY_TIMEOUT 30)
+gran_analysis_test(test_snapshot SOURCES test_snapshot.cpp
+  DISCOVER PROPERTIES ENVIRONMENT "${fontconfig_lsan}")
+target_link_libraries(test_snapshot PRIVATE PkgConfig::CAIRO)
+gran_analysis_test(test_vortex_run SOURCES test_vortex_run.cpp)
 
 # vortex and snapshot through the command line, the result schema and the figure, on a small
 # synthetic trajectory (random divergence-free flow plus noise; write_vortex_trajectory.cpp).
@@ -229,13 +225,9 @@ if(TARGET gran-sim)
       --forcing none --frames 42 --frame-interval 2.0 --equilibrate 20 --seed 11
       --collision-log all --quiet -o ${corr_elastic_run})
   set_tests_properties(corr_elastic_run PROPERTIES FIXTURES_SETUP corr_elastic)
-  add_executable(corr_elastic_e2e_test corr_elastic_e2e_test.cpp)
-  target_link_libraries(corr_elastic_e2e_test PRIVATE gran::analysis ${HDF5_C_LIBRARIES}
-    GTest::gtest_main gran::warnings gran::tuning)
-  target_include_directories(corr_elastic_e2e_test SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
-  target_compile_definitions(corr_elastic_e2e_test PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
-  gtest_discover_tests(corr_elastic_e2e_test DISCOVERY_TIMEOUT 60
-    PROPERTIES FIXTURES_REQUIRED corr_elastic)
+  gran_analysis_test(test_corr_elastic_e2e SOURCES test_corr_elastic_e2e.cpp DRIVES_CLI
+    DISCOVER PROPERTIES FIXTURES_REQUIRED corr_elastic)
+  target_compile_definitions(test_corr_elastic_e2e PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
 endif()
 
 # End to end with the real simulator (paper Fig. 4): white noise at T ~ 1.05 against elastic

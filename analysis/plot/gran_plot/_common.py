@@ -1,9 +1,19 @@
 """Shared helpers for gran-plot figure modules."""
+import argparse
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")  # files only; no display needed
+
+
+def figure_parser(figure, doc):
+    """The argparse parser of `gran-plot FIGURE`: result files of gran-analyze FIGURE and -o."""
+    parser = argparse.ArgumentParser(prog=f"gran-plot {figure}", description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", nargs="+", help=f"gran-analyze {figure} result files (.h5)")
+    parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf or .svg)")
+    return parser
 
 
 def fail(figure, message, code=3):
@@ -57,4 +67,17 @@ def read_run_tables(figure, paths, kind, table, label):
                     "label": label(g.attrs),
                     "columns": {k: g[k][()] for k in g.keys()},
                 })
+    return runs
+
+
+def run_tables_for_figure(figure, args, table, label):
+    """read_run_tables for a figure of `gran-analyze FIGURE` results after checking args.output.
+
+    Raises SystemExit with the exit code (2: bad -o, 3: no such table) on failure."""
+    bad = bad_figure_output(figure, args.output)
+    if bad is not None:
+        raise SystemExit(bad)
+    runs = read_run_tables(figure, args.results, figure, table, label)
+    if not runs:
+        raise SystemExit(fail(figure, f"no run<k>/{table} table in " + ", ".join(args.results)))
     return runs

@@ -5,29 +5,20 @@ points, labelled by its box size, with the elastic molecular-chaos curve
 P(v_c/sqrt(T)) = x^2 exp(-x^2/4) / (2 sqrt(pi)) drawn as a solid line. --approach adds a
 second panel for the normal approach speed u.
 """
-import argparse
 
-from ._common import bad_figure_output, fail, read_run_tables
+from ._common import figure_parser, run_tables_for_figure
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
 
 def main(argv):
-    parser = argparse.ArgumentParser(prog="gran-plot collisions", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("results", nargs="+", help="gran-analyze collisions result files (.h5)")
-    parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf, .svg)")
+    parser = figure_parser("collisions", __doc__)
     parser.add_argument("--approach", action="store_true",
                         help="add a panel for the approach speed u")
     parser.add_argument("--logy", action="store_true", help="logarithmic probability axis")
     args = parser.parse_args(argv)
-    bad = bad_figure_output("collisions", args.output)
-    if bad is not None:
-        return bad
-    runs = read_run_tables("collisions", args.results, "collisions", "collisions",
-                           lambda a: f"L = {a['box_x']:.4g} σ, H = {a['hellinger_vc']:.3f}")
-    if not runs:
-        return fail("collisions", "no run<k>/collisions table in " + ", ".join(args.results))
+    runs = run_tables_for_figure("collisions", args, "collisions",
+                                 lambda a: f"L = {a['box_x']:.4g} σ, H = {a['hellinger_vc']:.3f}")
 
     import matplotlib.pyplot as plt
     import numpy as np

@@ -4,29 +4,20 @@ Input: gran-analyze corr result files (.h5). Every table run<k>/correlation of e
 one curve, labelled by its box size. Left panel <v1par v2par>, right panel <v1perp v2perp>,
 divided by T unless --raw.
 """
-import argparse
 
-from ._common import bad_figure_output, fail, read_run_tables
+from ._common import figure_parser, run_tables_for_figure
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
 
 def main(argv):
-    parser = argparse.ArgumentParser(prog="gran-plot corr", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("results", nargs="+", help="gran-analyze corr result files (.h5)")
-    parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf, .svg)")
+    parser = figure_parser("corr", __doc__)
     parser.add_argument("--raw", action="store_true", help="plot in v0^2 instead of divided by T")
     parser.add_argument("--logx", action="store_true", help="logarithmic r axis")
     parser.add_argument("--no-errors", action="store_true", help="omit the error bars")
     args = parser.parse_args(argv)
-    bad = bad_figure_output("corr", args.output)
-    if bad is not None:
-        return bad
-    runs = read_run_tables("corr", args.results, "corr", "correlation",
-                           lambda a: f"L = {a['box_x']:.4g} σ")
-    if not runs:
-        return fail("corr", "no run<k>/correlation table in " + ", ".join(args.results))
+    runs = run_tables_for_figure("corr", args, "correlation",
+                                 lambda a: f"L = {a['box_x']:.4g} σ")
 
     import matplotlib.pyplot as plt
     import numpy as np

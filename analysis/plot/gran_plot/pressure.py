@@ -5,9 +5,8 @@ stored in /fit (one line per fit range), the paper's two fits (L0 = 52 sigma: do
 boxes, G = 1.3 - 0.04 log2(L/L0); solid grey, three largest, G = 1.295 - 0.038 log2(L/L0)) and
 the elastic hard-disk value G = 1.55318 at nu = 0.5.
 """
-import argparse
 
-from gran_plot._common import bad_figure_output, fail, open_result
+from gran_plot._common import bad_figure_output, fail, figure_parser, open_result
 
 FIGURE = "pressure"
 ELASTIC_G = 1.55318
@@ -46,10 +45,7 @@ def read(paths):
 
 
 def main(argv):
-    parser = argparse.ArgumentParser(prog="gran-plot pressure", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("results", nargs="+", help="gran-analyze pressure result files (.h5)")
-    parser.add_argument("-o", "--output", required=True, help="image file (.png, .pdf or .svg)")
+    parser = figure_parser("pressure", __doc__)
     parser.add_argument("--no-paper", action="store_true", help="leave out the paper's fit lines")
     parser.add_argument("--g-omega", action="store_true",
                         help="also draw G_omega, the estimate from the collision rate (open symbols)")

@@ -16,18 +16,14 @@ Panels: one per (file, run). --run takes one group for every file or one per fil
 --run, a single file contributes every run it holds (e.g. the four runs of Fig. 4 analyzed by
 one `gran-analyze vortex` call) and several files their run0.
 """
-import argparse
 
-from gran_plot._common import bad_figure_output, fail, open_result
+from gran_plot._common import bad_figure_output, fail, figure_parser, open_result
 
 FIGURE = "vortex"
 
 
 def parse(argv):
-    p = argparse.ArgumentParser(prog="gran-plot vortex", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("results", nargs="+", help="gran-analyze vortex result files (.h5)")
-    p.add_argument("-o", "--output", required=True, help="figure file: .png, .pdf or .svg")
+    p = figure_parser("vortex", __doc__)
     p.add_argument("--run", nargs="+", help="table group(s): one for all files or one per file")
     p.add_argument("--lag", type=int, default=0, help="lag table index: lag0, lag1, ... (default 0)")
     p.add_argument("--labels", nargs="+", help="panel titles, one per file (default: file names)")

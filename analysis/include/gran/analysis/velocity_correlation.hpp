@@ -58,7 +58,7 @@ struct VelocityCorrelationConfig {
 
 /// Default FFT grid spacing for a bin width dr (sigma): dr / 2, at most 0.25 sigma. With it the
 /// FFT and exact results agree within 1e-2 T at r >= 6 sigma (4-frame averages of a strongly
-/// correlated field), the tolerance tests/analysis/corr_fft_test.cpp enforces (see there).
+/// correlated field), the tolerance tests/analysis/test_corr_fft.cpp enforces (see there).
 double default_grid_spacing(double dr);
 
 /// One frame's sums per bin. Pair counts count unordered pairs {i, j}, i != j, once.
