@@ -109,9 +109,10 @@ if(TARGET gran-sim)
   set_tests_properties(pressure.e2e.cooling_check PROPERTIES FIXTURES_REQUIRED pressure_cooling_run)
 endif()
 
-# corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement;
-# then on synthetic trajectory files, through the drivers and the command line.
-foreach(thing corr_kernel corr_fft collisions_kernel)
+# corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement,
+# blocks within each seed of an ensemble; then on synthetic trajectory files, through the
+# drivers and the command line.
+foreach(thing corr_kernel corr_fft collisions_kernel ensemble_blocks)
   gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp)
 endforeach()
 foreach(thing corr_file collisions_file result_schema)
