@@ -118,16 +118,16 @@ std::vector<formats::ResultTable> CollisionsAnalysis::analyze(const TrajectoryIn
       {"x_lower", "1", "bin lower edge (inclusive), v / sqrt(T)", x_lo},
       {"x_upper", "1", "bin upper edge (exclusive), v / sqrt(T)", x_hi},
       {"p_vc", "1", "probability density of v_c / sqrt(T), v_c = |v1 - v2| at collision",
-             vc.density},
+       vc.density},
       {"p_vc_error", "1", "error of p_vc: " + err, vc.error},
       {"p_vc_elastic", "1",
-             "elastic molecular chaos x^2 exp(-x^2/4) / (2 sqrt(pi)), averaged over the bin",
-             vc.elastic},
+       "elastic molecular chaos x^2 exp(-x^2/4) / (2 sqrt(pi)), averaged over the bin",
+       vc.elastic},
       {"p_u", "1", "probability density of u / sqrt(T), u = (v1 - v2).k at collision",
-             u.density},
+       u.density},
       {"p_u_error", "1", "error of p_u: " + err, u.error},
       {"p_u_elastic", "1", "elastic molecular chaos (x/2) exp(-x^2/4), averaged over the bin",
-             u.elastic},
+       u.elastic},
   };
   table.attributes = input.source_attributes();
   table.attributes.merge(formats::Parameters{

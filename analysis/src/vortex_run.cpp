@@ -107,19 +107,19 @@ formats::ResultTable field_table(const std::string& name, const formats::Paramet
       {"y", "sigma", "bin centre, perpendicular (left of the motion is +y)", y},
       {"count", "1", "neighbours binned, over all centres and origin frames", r.count},
       {"pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)",
-             r.pair_distribution},
+       r.pair_distribution},
       {"u_x", "v0", "eq. 6 field: sum of rotated neighbour velocities / centres, x", r.u_x},
       {"u_y", "v0", "eq. 6 field, y", r.u_y},
       {"u_x_error", "v0", "block-average standard error of u_x", r.u_x_error},
       {"u_y_error", "v0", "block-average standard error of u_y", r.u_y_error},
       {"mean_x", "v0", "conditional mean velocity of a neighbour in the bin, x (NaN: empty)",
-             r.mean_x},
+       r.mean_x},
       {"mean_y", "v0", "conditional mean velocity of a neighbour in the bin, y", r.mean_y},
       {"mean_x_error", "v0", "block-average standard error of mean_x", r.mean_x_error},
       {"mean_y_error", "v0", "block-average standard error of mean_y", r.mean_y_error},
       {"vorticity", "v0/sigma", "d u_y/dx - d u_x/dy of the eq. 6 field", v.vorticity},
       {"stream_function", "v0 sigma", "psi with u = (dpsi/dy, -dpsi/dx), psi = 0 outside",
-             v.stream_function},
+       v.stream_function},
   };
   return table;
 }
@@ -145,56 +145,56 @@ formats::ResultTable summary_table(const std::string& name, const formats::Param
   const auto centre_y = [](const VortexCentre& c) { return c.found ? c.y : nan; };
   table.columns = {
       {"lag_requested", "sigma/v0", "lag asked for with --lag",
-             series([](const SummaryRow& r) { return r.lag.requested; })},
+       series([](const SummaryRow& r) { return r.lag.requested; })},
       {"lag_frames", "1", "lag in whole frame intervals (the requested lag, rounded)",
-             series([](const SummaryRow& r) { return static_cast<double>(r.lag.frames); })},
+       series([](const SummaryRow& r) { return static_cast<double>(r.lag.frames); })},
       {"lag_time", "sigma/v0", "lag used: lag_frames * frame interval",
-             series([](const SummaryRow& r) { return r.lag.time; })},
+       series([](const SummaryRow& r) { return r.lag.time; })},
       {"lag_collision_times", "1", "lag_time / mean collision time (NaN: unknown)",
-             series([](const SummaryRow& r) { return r.lag_collision_times; })},
+       series([](const SummaryRow& r) { return r.lag_collision_times; })},
       {"origins", "1", "origin frames averaged",
-             series([](const SummaryRow& r) { return static_cast<double>(r.result.frames); })},
+       series([](const SummaryRow& r) { return static_cast<double>(r.result.frames); })},
       {"origin_speed", "v0",
-             "origin value: mean own rotated velocity at t', x (= <|v_i|> at lag 0)",
-             series([](const SummaryRow& r) { return r.result.origin.mean; })},
+       "origin value: mean own rotated velocity at t', x (= <|v_i|> at lag 0)",
+       series([](const SummaryRow& r) { return r.result.origin.mean; })},
       {"origin_speed_error", "v0", "block-average standard error of origin_speed",
-             series([](const SummaryRow& r) { return r.result.origin.error; })},
+       series([](const SummaryRow& r) { return r.result.origin.error; })},
       {"origin_perpendicular", "v0", "mean own rotated velocity at t', y (0 by symmetry)",
-             series([](const SummaryRow& r) { return r.result.origin_perpendicular.mean; })},
+       series([](const SummaryRow& r) { return r.result.origin_perpendicular.mean; })},
       {"longest", "v0", "longest off-origin vector |u| of the eq. 6 field",
-             series([](const SummaryRow& r) { return r.result.longest; })},
+       series([](const SummaryRow& r) { return r.result.longest; })},
       {"longest_error", "v0", "standard error of longest",
-             series([](const SummaryRow& r) { return r.result.longest_error; })},
+       series([](const SummaryRow& r) { return r.result.longest_error; })},
       {"longest_x", "sigma", "bin centre of the longest vector, x",
-             series([](const SummaryRow& r) {
-               return r.result.grid.centre(static_cast<int>(r.result.longest_index) %
-                                           r.result.grid.side());
-             })},
+       series([](const SummaryRow& r) {
+         return r.result.grid.centre(static_cast<int>(r.result.longest_index) %
+                                     r.result.grid.side());
+       })},
       {"longest_y", "sigma", "bin centre of the longest vector, y",
-             series([](const SummaryRow& r) {
-               return r.result.grid.centre(static_cast<int>(r.result.longest_index) /
-                                           r.result.grid.side());
-             })},
+       series([](const SummaryRow& r) {
+         return r.result.grid.centre(static_cast<int>(r.result.longest_index) /
+                                     r.result.grid.side());
+       })},
       {"ratio", "1", "longest / origin_speed (paper: 0.2, 0.27, 0.008, 0.008)",
-             series([](const SummaryRow& r) { return r.result.ratio; })},
+       series([](const SummaryRow& r) { return r.result.ratio; })},
       {"ratio_error", "1", "standard error of ratio",
-             series([](const SummaryRow& r) { return r.result.ratio_error; })},
+       series([](const SummaryRow& r) { return r.result.ratio_error; })},
       {"upper_vortex_x", "sigma", "centre of the vortex at y > 0 (stream-function extremum)",
-             series([&](const SummaryRow& r) { return centre_x(r.vortices.upper); })},
+       series([&](const SummaryRow& r) { return centre_x(r.vortices.upper); })},
       {"upper_vortex_y", "sigma", "same, y",
-             series([&](const SummaryRow& r) { return centre_y(r.vortices.upper); })},
+       series([&](const SummaryRow& r) { return centre_y(r.vortices.upper); })},
       {"upper_vortex_stream_function", "v0 sigma", "psi there (> 0: counter-clockwise)",
-             series([](const SummaryRow& r) { return r.vortices.upper.stream_function; })},
+       series([](const SummaryRow& r) { return r.vortices.upper.stream_function; })},
       {"upper_vortex_vorticity", "v0/sigma", "vorticity in that bin",
-             series([](const SummaryRow& r) { return r.vortices.upper.vorticity; })},
+       series([](const SummaryRow& r) { return r.vortices.upper.vorticity; })},
       {"lower_vortex_x", "sigma", "centre of the vortex at y < 0",
-             series([&](const SummaryRow& r) { return centre_x(r.vortices.lower); })},
+       series([&](const SummaryRow& r) { return centre_x(r.vortices.lower); })},
       {"lower_vortex_y", "sigma", "same, y",
-             series([&](const SummaryRow& r) { return centre_y(r.vortices.lower); })},
+       series([&](const SummaryRow& r) { return centre_y(r.vortices.lower); })},
       {"lower_vortex_stream_function", "v0 sigma", "psi there (< 0: clockwise)",
-             series([](const SummaryRow& r) { return r.vortices.lower.stream_function; })},
+       series([](const SummaryRow& r) { return r.vortices.lower.stream_function; })},
       {"lower_vortex_vorticity", "v0/sigma", "vorticity in that bin",
-             series([](const SummaryRow& r) { return r.vortices.lower.vorticity; })},
+       series([](const SummaryRow& r) { return r.vortices.lower.vorticity; })},
   };
   return table;
 }
