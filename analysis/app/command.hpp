@@ -2,19 +2,33 @@
 // Each gran-analyze subcommand lives in its own <name>_command.cpp and registers itself on the
 // top-level CLI11 app through one add_*_command function. The callback parses options into a
 // config struct and makes one library call; errors propagate as exceptions and main maps them
-// to exit codes (exit_codes below).
+// to exit codes (gran/formats/exit_code.hpp). The provenance's command line comes from the
+// parsed subcommand (gran/formats/command_line.hpp).
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gran/formats/command_line.hpp"
 
 namespace gran::analysis::app {
 
-/// Exit codes shared by every gran-analyze subcommand.
-enum ExitCode : int {
-  exit_ok = 0,
-  exit_internal_error = 1,
-  exit_usage = 2,     ///< bad command line or parameter value
-  exit_bad_data = 3,  ///< an input file does not hold what is needed, or fails validation
-};
+/// The positional trajectory files (which must exist) and the -o result file of an analysis.
+inline void add_inputs_and_output(CLI::App& sub, std::vector<std::filesystem::path>& inputs,
+                                  std::filesystem::path& output, const std::string& inputs_help) {
+  sub.add_option("FILE", inputs, inputs_help)->required()->check(CLI::ExistingFile);
+  sub.add_option("-o,--output", output, "result file: .h5 (HDF5) or .csv")->required();
+}
+
+/// A subcommand that takes trajectory files and nothing else, e.g. info and validate.
+inline CLI::App* add_files_subcommand(CLI::App& app, const std::string& name,
+                                      const std::string& description,
+                                      std::vector<std::string>& files) {
+  CLI::App* sub = app.add_subcommand(name, description);
+  sub->add_option("files", files, "trajectory files (H5MD)")->required();
+  return sub;
+}
 
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_info_command(CLI::App& app);

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "number_text.hpp"
+
 namespace gran::analysis {
 namespace {
 
@@ -97,7 +99,7 @@ bool has_colour_bar(SnapshotColor color) {
   return color != SnapshotColor::sign_vx;
 }
 
-int colour_bar_pixels(const SnapshotOptions& options) {
+int colour_bar_pixels(const SnapshotRenderConfig& options) {
   return has_colour_bar(options.color) ? std::max(90, options.box_pixels / 5) : 0;
 }
 
@@ -121,7 +123,7 @@ std::string format_value(double value) {
   return text;
 }
 
-void draw_colour_bar(cairo_t* cr, const SnapshotOptions& options, const SnapshotImage& image) {
+void draw_colour_bar(cairo_t* cr, const SnapshotRenderConfig& options, const SnapshotImage& image) {
   const double panel = colour_bar_pixels(options);
   const double x0 = options.box_pixels + 0.15 * panel;
   const double bar_width = std::max(8.0, 0.18 * panel);
@@ -170,30 +172,25 @@ double value_of(SnapshotColor color, const Eigen::Vector2d& v) {
 
 }  // namespace
 
+namespace {
+
+constexpr std::pair<SnapshotColor, std::string_view> color_names[] = {
+    {SnapshotColor::sign_vx, "sign-vx"},
+    {SnapshotColor::vx, "vx"},
+    {SnapshotColor::vy, "vy"},
+    {SnapshotColor::speed, "speed"}};
+
+}  // namespace
+
 SnapshotColor parse_snapshot_color(const std::string& text) {
-  if (text == "sign-vx") return SnapshotColor::sign_vx;
-  if (text == "vx") return SnapshotColor::vx;
-  if (text == "vy") return SnapshotColor::vy;
-  if (text == "speed") return SnapshotColor::speed;
-  throw std::invalid_argument("--color: expected one of sign-vx, vx, vy, speed, found '" + text +
-                              "'");
+  return detail::parse_name<SnapshotColor>(color_names, text, "--color");
 }
 
 std::string to_string(SnapshotColor color) {
-  switch (color) {
-    case SnapshotColor::sign_vx:
-      return "sign-vx";
-    case SnapshotColor::vx:
-      return "vx";
-    case SnapshotColor::vy:
-      return "vy";
-    case SnapshotColor::speed:
-      return "speed";
-  }
-  return "";
+  return detail::name_of<SnapshotColor>(color_names, color);
 }
 
-SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotOptions& options) {
+SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotRenderConfig& options) {
   if (options.box_pixels < 16 || options.box_pixels > 20000) {
     throw std::invalid_argument("snapshot: the box width must be 16 to 20000 pixels, found " +
                                 std::to_string(options.box_pixels));
@@ -211,7 +208,7 @@ SnapshotImage snapshot_geometry(const Eigen::Vector2d& box, const SnapshotOption
   return image;
 }
 
-SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotOptions& options,
+SnapshotImage render_snapshot(const formats::Frame& frame, const SnapshotRenderConfig& options,
                               const std::filesystem::path& path) {
   const Kind kind = kind_of(path);
   SnapshotImage image = snapshot_geometry(frame.box, options);
