@@ -12,6 +12,9 @@ add_library(gran_analysis
   src/correlation_exact.cpp
   src/correlation_fft.cpp
   src/velocity_correlation.cpp
+  src/structure_factor.cpp
+  src/structure_factor_gridded.cpp
+  src/structure_factor_hankel.cpp
   src/collision_distribution.cpp
   src/output_path.cpp
   src/provenance.cpp

@@ -265,3 +265,10 @@ if(TARGET gran-sim)
   set_tests_properties(vortex_e2e_inelastic_vs_elastic PROPERTIES
     FIXTURES_REQUIRED vortex_e2e_result PASS_REGULAR_EXPRESSION "vortex end-to-end: passed")
 endif()
+
+# structure: velocity structure factors on synthetic frames (analytic limits, direct vs
+# gridded, the Hankel relations).
+add_executable(test_structure_factor test_structure_factor.cpp)
+target_link_libraries(test_structure_factor PRIVATE gran::analysis GTest::gtest_main
+  gran::warnings gran::tuning)
+gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
