@@ -8,3 +8,9 @@ find_package(benchmark REQUIRED)
 add_executable(bench_flow_field bench_flow_field.cpp)
 target_link_libraries(bench_flow_field PRIVATE gran::analysis benchmark::benchmark
   gran::warnings gran::tuning)
+
+# structure: seconds per frame of the velocity structure factors at N = 112768, k_max = 2 pi,
+# against a numpy direct sum in the same run. Run: build/release/analysis/bench/structure_bench
+#   --script analysis/bench/structure_bench_numpy.py
+add_executable(structure_bench structure_bench.cpp)
+target_link_libraries(structure_bench PRIVATE gran::analysis gran::warnings gran::tuning)

@@ -12,6 +12,12 @@
 
 namespace gran::analysis::detail {
 
+/// |k| scaled up by 1 + 1e-9 before it is compared with a bin edge or k_max: the default bin
+/// width 2 pi / L puts every wave vector of integer |n| exactly on an edge, where rounding
+/// would otherwise pick the bin. So a wave vector on an edge belongs to the bin above it, and
+/// one on k_max is left out.
+inline double edge_scaled(double k) { return k * (1.0 + 1e-9); }
+
 /// Wave vectors k = (nx qx, ny qy), q = 2 pi / L, with 0 < |k| < k_max in the half plane
 /// ny > 0 or (ny = 0, nx > 0), as rows of fixed ny: nx from first_nx[ny] to -first_nx[ny]
 /// for ny > 0 (row 0: 1 .. nx_max_row0).
@@ -25,12 +31,12 @@ struct HalfPlane {
   HalfPlane(const Eigen::Vector2d& box, double k_max)
       : qx(2.0 * std::numbers::pi / box.x()), qy(2.0 * std::numbers::pi / box.y()) {
     ny_max = static_cast<int>(std::ceil(k_max / qy));
-    while (ny_max > 0 && static_cast<double>(ny_max) * qy >= k_max) --ny_max;
+    while (ny_max > 0 && edge_scaled(static_cast<double>(ny_max) * qy) >= k_max) --ny_max;
     row_nx.assign(static_cast<std::size_t>(ny_max) + 1, -1);
     for (int ny = 0; ny <= ny_max; ++ny) {
       const double ky = ny * qy;
       int n = static_cast<int>(std::ceil(std::sqrt(std::max(0.0, k_max * k_max - ky * ky)) / qx));
-      while (n >= 0 && std::hypot(n * qx, ky) >= k_max) --n;
+      while (n >= 0 && edge_scaled(std::hypot(n * qx, ky)) >= k_max) --n;
       row_nx[static_cast<std::size_t>(ny)] = n;
       nx_max = std::max(nx_max, n);
       count += ny == 0 ? static_cast<std::size_t>(std::max(n, 0))
@@ -53,8 +59,8 @@ struct Binner {
   void add(double kx, double ky, double xr, double xi, double yr, double yi) const {
     const double k2 = kx * kx + ky * ky;
     const double k = std::sqrt(k2);
-    const auto bin = static_cast<std::size_t>(k * inv_dk);
-    if (bin >= sums->bins()) return;  // rounding at the k_max edge
+    const auto bin = static_cast<std::size_t>(edge_scaled(k) * inv_dk);
+    if (bin >= sums->bins()) return;
     const double par_r = kx * xr + ky * yr;
     const double par_i = kx * xi + ky * yi;
     const double perp_r = kx * yr - ky * xr;

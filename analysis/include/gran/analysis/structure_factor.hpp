@@ -4,7 +4,8 @@
 // p = k/|k| rotated by +90 degrees, for the wave vectors of the periodic box,
 // k = 2 pi (nx / Lx, ny / Ly) with integer nx, ny, k != 0. Results are binned in |k|: bin b
 // holds the wave vectors with b dk <= |k| < (b+1) dk, b = 0 .. ceil(k_max/dk) - 1, the last bin
-// clipped at k_max (exclusive). Per frame and bin the sums over the bin's wave vectors and
+// clipped at k_max (exclusive); a wave vector within 1e-9 relative of an edge counts as on it
+// (the default dk = 2 pi / L puts every |n| integer on an edge). Per frame and bin the sums over the bin's wave vectors and
 // their number are kept, so a driver can form block averages over frames; each frame's
 // temperature is kept beside them so S / T can be averaged frame by frame (as corr does).
 //
