@@ -272,3 +272,21 @@ add_executable(test_structure_factor test_structure_factor.cpp)
 target_link_libraries(test_structure_factor PRIVATE gran::analysis GTest::gtest_main
   gran::warnings gran::tuning)
 gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
+
+# structure end to end: elastic disks at nu = 0.5, N = 400 (L = 25 sigma), 102 frames 2 sigma/v0
+# apart (the first two skipped), no collision log. The run takes a few seconds.
+if(TARGET gran-sim)
+  set(structure_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/structure_elastic_run.h5)
+  add_test(NAME structure_elastic_run
+    COMMAND $<TARGET_FILE:gran-sim> --particles 400 --packing 0.5 --restitution elastic
+      --forcing none --frames 102 --frame-interval 2.0 --equilibrate 20 --seed 23
+      --collision-log none --quiet -o ${structure_elastic_run})
+  set_tests_properties(structure_elastic_run PROPERTIES FIXTURES_SETUP structure_elastic)
+  add_executable(test_structure_factor_elastic test_structure_factor_elastic.cpp)
+  target_link_libraries(test_structure_factor_elastic PRIVATE gran::analysis GTest::gtest_main
+    gran::warnings gran::tuning)
+  target_compile_definitions(test_structure_factor_elastic PRIVATE
+    GRAN_STRUCTURE_ELASTIC_RUN="${structure_elastic_run}")
+  gtest_discover_tests(test_structure_factor_elastic DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED structure_elastic)
+endif()
