@@ -15,6 +15,7 @@ add_library(gran_analysis
   src/structure_factor.cpp
   src/structure_factor_gridded.cpp
   src/structure_factor_hankel.cpp
+  src/structure_factor_table.cpp
   src/collision_distribution.cpp
   src/output_path.cpp
   src/provenance.cpp

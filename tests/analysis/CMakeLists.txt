@@ -267,10 +267,11 @@ if(TARGET gran-sim)
 endif()
 
 # structure: velocity structure factors on synthetic frames (analytic limits, direct vs
-# gridded, the Hankel relations).
+# gridded, the Hankel relations, the result table against data-schema/results/structure.tsv).
 add_executable(test_structure_factor test_structure_factor.cpp)
 target_link_libraries(test_structure_factor PRIVATE gran::analysis GTest::gtest_main
   gran::warnings gran::tuning)
+target_compile_definitions(test_structure_factor PRIVATE GRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
 
 # structure end to end: elastic disks at nu = 0.5, N = 400 (L = 25 sigma), 102 frames 2 sigma/v0

@@ -8,12 +8,17 @@
 
 #include <cmath>
 #include <complex>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 #include "gran/analysis/structure_factor_hankel.hpp"
+#include "gran/analysis/structure_factor_table.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -275,6 +280,57 @@ TEST(StructureFactorHankel, GaussianCorrelationsTransformAnalytically) {
   }
   EXPECT_THROW(structure_from_correlation(lo, hi, pairs, par, {}, n, temperature, k),
                std::invalid_argument);
+}
+
+// data-schema/results/structure.tsv against structure_factor_table: every column and every
+// computation attribute of the table is listed with its unit, and every listed dataset is a
+// column; the attributes describing the input file are the driver's.
+TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
+  std::ifstream in(std::string(GRAN_SOURCE_DIR) + "/data-schema/results/structure.tsv");
+  ASSERT_TRUE(in.good());
+  std::map<std::string, std::string> datasets;    // name -> unit
+  std::map<std::string, std::string> attributes;  // name -> unit
+  std::string line;
+  const std::string table_path = "/{run}/structure";
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, '\t')) f.push_back(field);
+    ASSERT_EQ(f.size(), 7u) << line;
+    if (f[0].rfind(table_path + "/", 0) == 0 && f[1] == "dataset") {
+      datasets[f[0].substr(table_path.size() + 1)] = f[4];
+    } else if (f[0].rfind(table_path + "@", 0) == 0) {
+      attributes[f[0].substr(table_path.size() + 1)] = f[4];
+    }
+  }
+  StructureFactorParams params;
+  params.dk = default_dk({20.0, 20.0});
+  params.method = StructureFactorMethod::gridded;
+  StructureFactor sf(params);
+  for (unsigned f = 0; f < 4; ++f) sf.accumulate(random_frame(300, {20.0, 20.0}, 1.0, 40 + f));
+  const formats::ResultTable table = structure_factor_table(sf, 2);
+  std::set<std::string> columns;
+  for (const auto& c : table.columns) {
+    columns.insert(c.name);
+    ASSERT_TRUE(datasets.count(c.name)) << c.name << " is not in structure.tsv";
+    EXPECT_EQ(datasets.at(c.name), c.unit) << c.name;
+    EXPECT_EQ(c.values.size(), sf.bins()) << c.name;
+  }
+  for (const auto& [name, unit] : datasets) EXPECT_TRUE(columns.count(name)) << name;
+  const std::set<std::string> from_driver{"source_file", "particles",       "box_x",
+                                          "box_y",       "frames_used",     "frame_selection",
+                                          "first_frame", "last_frame",      "first_time",
+                                          "last_time"};
+  for (const auto& [name, value] : table.attributes) {
+    EXPECT_TRUE(attributes.count(name)) << name << " is not in structure.tsv";
+  }
+  for (const auto& [name, unit] : attributes) {
+    EXPECT_TRUE(from_driver.count(name) + table.attributes.count(name) == 1) << name;
+  }
+  EXPECT_EQ(std::get<std::string>(table.attributes.at("method")), "gridded");
+  EXPECT_GT(std::get<std::int64_t>(table.attributes.at("grid_x")), 0);
 }
 
 void expect_invalid(const StructureFactorParams& params, const std::string& needle) {
