@@ -8,19 +8,22 @@
 // Usage: structure_bench [--python PYTHON] [--script structure_bench_numpy.py] [--rounds R]
 //                        [--subset-kmax K] [--oversampling S] [--window W]
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "gran/analysis/structure_factor.hpp"
 
@@ -39,30 +42,26 @@ gran::formats::Frame bench_frame(std::size_t n, double box, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> thermal(0.0, 1.0);
   std::uniform_real_distribution<double> shift(-0.12, 0.12);
+  const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double spacing = box / static_cast<double>(columns);
+  const double q = 2.0 * pi / box;
+  const auto site = [&](std::size_t index) {
+    return spacing * (static_cast<double>(index) + 0.5) + shift(rng);
+  };
   gran::formats::Frame frame;
   frame.box = {box, box};
-  const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
-  const double a = box / static_cast<double>(columns);
-  const double q = 2.0 * pi / box;
+  frame.position.resize(n);
+  frame.velocity.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d r{a * (static_cast<double>(i % columns) + 0.5) + shift(rng),
-                            a * (static_cast<double>(i / columns) + 0.5) + shift(rng)};
-    frame.position.push_back(r);
-    const Eigen::Vector2d waves{2.0 * std::sin(q * r.y()) + std::cos(3.0 * q * r.x()),
-                                std::sin(2.0 * q * r.x() + 1.0)};
-    frame.velocity.push_back(waves + Eigen::Vector2d{thermal(rng), thermal(rng)});
+    auto& r = frame.position[i];
+    r = {site(i % columns), site(i / columns)};
+    frame.velocity[i] = {2.0 * std::sin(q * r.y()) + std::cos(3.0 * q * r.x()) + thermal(rng),
+                         std::sin(2.0 * q * r.x() + 1.0) + thermal(rng)};
   }
   return frame;
 }
 
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  const auto seconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
-  };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Timing {
   double wall = 0.0;  ///< s
@@ -105,25 +104,22 @@ int main(int argc, char** argv) {
   int rounds = 3;
   double subset_modes = 16.0;  // subset k_max in units of 2 pi / L
   StructureFactorParams params;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--python" && a + 1 < argc) {
-      python = argv[++a];
-    } else if (arg == "--script" && a + 1 < argc) {
-      script = argv[++a];
-    } else if (arg == "--rounds" && a + 1 < argc) {
-      rounds = std::stoi(argv[++a]);
-    } else if (arg == "--subset-kmax" && a + 1 < argc) {
-      subset_modes = std::stod(argv[++a]);
-    } else if (arg == "--oversampling" && a + 1 < argc) {
-      params.oversampling = std::stod(argv[++a]);
-    } else if (arg == "--window" && a + 1 < argc) {
-      params.window_width = std::stoi(argv[++a]);
-    } else {
+  const std::map<std::string, std::function<void(const std::string&)>> options{
+      {"--python", [&](const std::string& v) { python = v; }},
+      {"--script", [&](const std::string& v) { script = v; }},
+      {"--rounds", [&](const std::string& v) { rounds = std::stoi(v); }},
+      {"--subset-kmax", [&](const std::string& v) { subset_modes = std::stod(v); }},
+      {"--oversampling", [&](const std::string& v) { params.oversampling = std::stod(v); }},
+      {"--window", [&](const std::string& v) { params.window_width = std::stoi(v); }},
+  };
+  for (int a = 1; a < argc; a += 2) {
+    const auto option = options.find(argv[a]);
+    if (option == options.end() || a + 1 >= argc) {
       std::cerr << "usage: structure_bench [--python PY] [--script structure_bench_numpy.py] "
                    "[--rounds R] [--subset-kmax MODES] [--oversampling S] [--window W]\n";
       return 2;
     }
+    option->second(argv[a + 1]);
   }
   const std::size_t n = 112768;
   const double box = 420.8;
@@ -147,13 +143,17 @@ int main(int argc, char** argv) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("gran_structure_bench_" + std::to_string(getpid()));
   if (!script.empty()) {
-    std::filesystem::create_directories(dir);
-    std::ofstream out(dir / "frame.f64", std::ios::binary);
+    // The frame as float64 rows x, y, vx, vy.
+    std::vector<double> rows;
+    rows.reserve(4 * n);
     for (std::size_t i = 0; i < n; ++i) {
-      const double row[4] = {frame.position[i].x(), frame.position[i].y(), frame.velocity[i].x(),
-                             frame.velocity[i].y()};
-      out.write(reinterpret_cast<const char*>(row), sizeof row);
+      rows.insert(rows.end(), {frame.position[i].x(), frame.position[i].y(),
+                               frame.velocity[i].x(), frame.velocity[i].y()});
     }
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "frame.f64", std::ios::binary)
+        .write(reinterpret_cast<const char*>(rows.data()),
+               static_cast<std::streamsize>(rows.size() * sizeof(double)));
   }
   for (int round = 0; round < rounds; ++round) {
     const Timing g = time_frame(gridded, frame);

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -295,9 +294,10 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, '\t')) f.push_back(field);
+    for (std::size_t from = 0, tab = 0; tab != std::string::npos; from = tab + 1) {
+      tab = line.find('\t', from);
+      f.push_back(line.substr(from, tab == std::string::npos ? tab : tab - from));
+    }
     ASSERT_EQ(f.size(), 7u) << line;
     if (f[0].rfind(table_path + "/", 0) == 0 && f[1] == "dataset") {
       datasets[f[0].substr(table_path.size() + 1)] = f[4];
