@@ -214,22 +214,22 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
                                  std::span<const Eigen::Vector2d> position,
                                  std::span<const Eigen::Vector2d> velocity) {
   detail::check_structure_input(box, position.size(), velocity.size(), params_.dk, params_.k_max);
-  // The largest grid the gridded method may need, checked before any allocation.
-  const double modes = 2.0 * params_.oversampling * params_.k_max / (2.0 * std::numbers::pi);
-  if (modes * box.x() * modes * box.y() > 4e9) {
-    throw std::invalid_argument("--kmax: " + detail::number_text(params_.k_max) +
-                                " needs more than 4e9 grid points in a box of " +
-                                detail::number_text(box.x()) + " x " +
-                                detail::number_text(box.y()) + " sigma");
-  }
-  std::vector<Eigen::Vector2d> v;
-  const double temperature = prepare_velocities(velocity, params_.lab_frame, v);
   bool direct = params_.method == StructureFactorMethod::direct;
   if (params_.method == StructureFactorMethod::automatic) {
     const detail::HalfPlane plane(box, params_.k_max);
     direct = static_cast<double>(position.size()) * static_cast<double>(plane.count) <=
              params_.direct_up_to;
   }
+  // The gridded method's grid (32 bytes a point), checked before any allocation.
+  const double modes = 2.0 * params_.oversampling * params_.k_max / (2.0 * std::numbers::pi);
+  if (!direct && modes * box.x() * modes * box.y() > 5e8) {
+    throw std::invalid_argument("--kmax: " + detail::number_text(params_.k_max) +
+                                " needs a grid of more than 5e8 points (16 GB) in a box of " +
+                                detail::number_text(box.x()) + " x " +
+                                detail::number_text(box.y()) + " sigma");
+  }
+  std::vector<Eigen::Vector2d> v;
+  const double temperature = prepare_velocities(velocity, params_.lab_frame, v);
   if (direct) {
     per_frame_.push_back(structure_sums_direct(box, position, v, params_.dk, params_.k_max));
     method_used_ = "direct";

@@ -201,7 +201,7 @@ TEST(StructureFactorPhysics, GaussianVelocitiesGiveTemperatureAtEveryK) {
 // Tests over F = 40 frames: S_perp within 5 standard deviations (P = 6e-7); S_par / (A^2 / 4)
 // between 0.4 and 2 (the mean of 40 Exp(1) values: by the Chernoff bound outside with
 // P < (2/e)^40 + (0.4 e^0.6)^40 < 1e-5; the transverse signal, N / 2 times larger, must not
-// leak into it).
+// leak into it). The gridded method must agree within 1e-3 as elsewhere.
 TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
   const std::size_t n = 4096;
   const double length = 64.0;
@@ -213,6 +213,9 @@ TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
   params.k_max = 2.0 * q;
   params.lab_frame = true;
   StructureFactor sf(params);
+  StructureFactorParams gridded_params = params;
+  gridded_params.method = StructureFactorMethod::gridded;
+  StructureFactor gridded(gridded_params);
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> unit(0.0, length);
   for (std::size_t f = 0; f < frames; ++f) {
@@ -224,6 +227,7 @@ TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
       frame.velocity.emplace_back(amplitude * std::sin(q * r.y()), 0.0);
     }
     sf.accumulate(frame);
+    gridded.accumulate(frame);
   }
   const StructureFactorResult r = sf.result(10);
   const std::size_t bin = 4;
@@ -240,6 +244,12 @@ TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
   EXPECT_NEAR(r.s_perp[bin].mean, perp_expected, 5.0 * perp_sigma);
   EXPECT_GT(r.s_par[bin].mean / (a2 / 4.0), 0.4);
   EXPECT_LT(r.s_par[bin].mean / (a2 / 4.0), 2.0);
+  // The gridded method on the same frames (a grid of a few points per axis), where one
+  // component is N / 2 times the other: the same within 1e-3.
+  const StructureFactorResult g = gridded.result(10);
+  EXPECT_EQ(gridded.method_used(), "gridded");
+  EXPECT_NEAR(g.s_perp[bin].mean, r.s_perp[bin].mean, 1e-3 * r.s_perp[bin].mean);
+  EXPECT_NEAR(g.s_par[bin].mean, r.s_par[bin].mean, 1e-3 * r.s_par[bin].mean);
 }
 
 // Gaussian correlations C_par + C_perp = 2 c e^{-r^2 / 2l^2} and C_par - C_perp =
@@ -396,6 +406,18 @@ TEST(StructureFactorParams, BadFramesAreRejected) {
   formats::Frame bad_box = f;
   bad_box.box = {0.0, 10.0};
   EXPECT_THROW(sf.accumulate(bad_box), std::invalid_argument);
+  StructureFactorParams huge = p;
+  huge.k_max = 5000.0;  // 2 x 2 x 5000 / 2 pi x 10 sigma = 31831 points per axis
+  huge.method = StructureFactorMethod::gridded;
+  StructureFactor too_fine(huge);
+  try {
+    too_fine.accumulate(f);
+    FAIL() << "expected the grid size to be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--kmax: 5000 needs a grid of more than 5e8 points"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_EQ(sf.frames(), 0u);
   EXPECT_THROW(static_cast<void>(sf.result(1)), std::invalid_argument);
   sf.accumulate(f);

@@ -5,9 +5,10 @@
 // k = 2 pi (nx / Lx, ny / Ly) with integer nx, ny, k != 0. Results are binned in |k|: bin b
 // holds the wave vectors with b dk <= |k| < (b+1) dk, b = 0 .. ceil(k_max/dk) - 1, the last bin
 // clipped at k_max (exclusive); a wave vector within 1e-9 relative of an edge counts as on it
-// (the default dk = 2 pi / L puts every |n| integer on an edge). Per frame and bin the sums over the bin's wave vectors and
-// their number are kept, so a driver can form block averages over frames; each frame's
-// temperature is kept beside them so S / T can be averaged frame by frame (as corr does).
+// (the default dk = 2 pi / L puts every integer |n| on an edge). Per frame and bin the sums
+// over the bin's wave vectors and their number are kept, so a driver can form block averages
+// over frames; each frame's temperature is kept beside them so S / T can be averaged frame by
+// frame (as corr does).
 //
 // k and -k give the same |.|^2 (the velocities are real). Only the half plane ny > 0, or
 // ny = 0 and nx > 0, is computed, and each of its wave vectors enters both the sum and the
@@ -22,7 +23,9 @@
 //    is divided by the window's Fourier transform (computed by quadrature of the truncated
 //    window, so the only error left is aliasing of modes beyond the grid). The grid has
 //    M >= oversampling x 2 nmax points per axis, nmax = k_max L / 2 pi, rounded up to a size
-//    with small prime factors. O(N window_width^2 + M^2 log M).
+//    with prime factors 2, 3, 5, 7 only. O(N window_width^2 + M^2 log M). With the defaults
+//    (oversampling 2, width 6) it agrees with the direct sum within 1e-3 relative in every
+//    bin up to k = 2 pi (tests/analysis/test_structure_factor.cpp).
 //  - automatic: direct when N x (half-plane wave vectors) <= direct_up_to, gridded otherwise.
 
 #include <Eigen/Core>
@@ -125,8 +128,8 @@ struct StructureFactorResult {
 
 class StructureFactor {
  public:
-  /// Throws std::invalid_argument naming the parameter (--dk, --kmax, --method's oversampling
-  /// and window width) for a bad value.
+  /// Throws std::invalid_argument naming the parameter (--dk, --kmax, oversampling, window
+  /// width, direct_up_to) for a bad value.
   explicit StructureFactor(const StructureFactorParams& params);
 
   /// Adds one frame. Throws std::invalid_argument if the frame has no velocities or velocities
