@@ -1,0 +1,174 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: >
+  A gran study: calibrations, state points run with gran-sim (each with one or more seeds),
+  gran-analyze analyses of them, gran-plot figures and a report. Names (the keys of
+  calibrations, runs, analyses and figures) become file names.
+type: object
+additionalProperties: false
+required: [study, runs]
+patternProperties:
+  "^x-": {description: "free for YAML anchors (x-common: &common ...), not read"}
+properties:
+  study:
+    type: string
+    minLength: 1
+    description: the study's name, quoted in the report
+  calibrations:
+    type: object
+    default: {}
+    propertyNames: {$ref: "#/definitions/name"}
+    additionalProperties: {$ref: "#/definitions/calibration"}
+  runs:
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/definitions/name"}
+    additionalProperties: {$ref: "#/definitions/run"}
+  analyses:
+    type: object
+    default: {}
+    propertyNames: {$ref: "#/definitions/name"}
+    additionalProperties: {$ref: "#/definitions/analysis"}
+  figures:
+    type: object
+    default: {}
+    propertyNames: {$ref: "#/definitions/name"}
+    additionalProperties: {$ref: "#/definitions/figure"}
+  report: {$ref: "#/definitions/report", default: {kind: none}}
+  resources: {$ref: "#/definitions/resources", default: {}}
+
+definitions:
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"
+
+  calibrated:
+    description: the value a calibration of this name found
+    type: object
+    additionalProperties: false
+    required: [calibrated]
+    properties:
+      calibrated: {type: string}
+
+  positive: {type: number, exclusiveMinimum: 0}
+
+  sim:
+    description: gran-sim options (gran-sim --help), without --seed and -o, which the workflow sets
+    type: object
+    additionalProperties: false
+    properties:
+      particles: {type: integer, minimum: 2}
+      box: {$ref: "#/definitions/positive"}
+      packing: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.9069}
+      restitution: {enum: [paper, constant, elastic]}
+      epsilon: {type: number, minimum: 0, maximum: 1}
+      beta: {$ref: "#/definitions/positive"}
+      v0: {$ref: "#/definitions/positive"}
+      forcing: {enum: [none, white-noise, accelerated, boltzmann]}
+      kick: {oneOf: [{$ref: "#/definitions/positive"}, {$ref: "#/definitions/calibrated"}]}
+      target-temperature: {$ref: "#/definitions/positive"}
+      remove-drift: {type: boolean}
+      acceleration: {oneOf: [{$ref: "#/definitions/positive"}, {$ref: "#/definitions/calibrated"}]}
+      bath-particles: {type: integer, minimum: 1}
+      bath-temperature: {oneOf: [{$ref: "#/definitions/positive"}, {$ref: "#/definitions/calibrated"}]}
+      frames: {type: integer, minimum: 1}
+      duration: {$ref: "#/definitions/positive"}
+      collisions-per-particle: {$ref: "#/definitions/positive"}
+      frame-interval: {$ref: "#/definitions/positive"}
+      equilibrate: {type: number, minimum: 0}
+      initial-temperature: {$ref: "#/definitions/positive"}
+      collision-log: {type: [string, integer]}
+      check-overlaps: {type: boolean}
+
+  seed: {type: integer, minimum: 0, maximum: 4294967295}
+
+  run:
+    description: >
+      A state point: gran-sim options and `seeds` independent runs with the seeds
+      seed, seed + 1, ..., seed + seeds - 1.
+    type: object
+    additionalProperties: false
+    required: [seed, sim]
+    properties:
+      seed: {$ref: "#/definitions/seed"}
+      seeds: {type: integer, minimum: 1, default: 1}
+      sim: {$ref: "#/definitions/sim"}
+
+  calibration:
+    description: >
+      kick: a white-noise run with target-temperature in `sim`; its value is the kick gran-sim
+      settled on (parameters/forcing/kick). search: runs of `sim` with `option` set, starting
+      at `start`, corrected as value *= (target / T)^(1 / slope) until the steady T (second
+      half of the run) is within `tolerance` of `target`, at most `trials` runs.
+    type: object
+    additionalProperties: false
+    required: [method, seed, sim]
+    properties:
+      method: {enum: [kick, search]}
+      seed: {$ref: "#/definitions/seed"}
+      sim: {$ref: "#/definitions/sim"}
+      option: {enum: [acceleration, bath-temperature, kick]}
+      start: {$ref: "#/definitions/positive"}
+      target: {$ref: "#/definitions/positive"}
+      slope: {$ref: "#/definitions/positive", default: 1.0}
+      trials: {type: integer, minimum: 1, default: 4}
+      tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.02}
+
+  options:
+    description: further command-line words, after the input files
+    type: array
+    items: {type: [string, number]}
+    default: []
+
+  analysis:
+    description: >
+      gran-analyze COMMAND on every file of the listed state points (all seeds; with
+      --ensemble when a state point has more than one); snapshot draws figures/NAME.png,
+      the others write results/NAME.h5.
+    type: object
+    additionalProperties: false
+    required: [command, runs]
+    properties:
+      command: {enum: [corr, collisions, pressure, vortex, snapshot]}
+      runs: {type: array, minItems: 1, items: {type: string}}
+      options: {$ref: "#/definitions/options", default: []}
+
+  figure:
+    description: gran-plot COMMAND on the listed analyses' result files, drawn to figures/NAME.png
+    type: object
+    additionalProperties: false
+    required: [command, results]
+    properties:
+      command: {enum: [corr, collisions, pressure, vortex]}
+      results: {type: array, minItems: 1, items: {type: string}}
+      options: {$ref: "#/definitions/options", default: []}
+
+  report:
+    description: >
+      paper: report.md beside the paper's numbers (needs the analyses corr, collisions,
+      pressure, elastic-pressure, vortex-white-noise, vortex-accelerated, vortex-boltzmann,
+      vortex-elastic, the flow-* runs and the `kick` calibration). flow-sweep: summary.md,
+      summary.tsv and figures/flow-ratio.png, the flow-field ratio of the vortex `analyses`
+      against the gran-sim option `parameter`, beside `reference`. none: no report.
+    type: object
+    additionalProperties: false
+    required: [kind]
+    properties:
+      kind: {enum: [paper, flow-sweep, none]}
+      kick: {type: string}
+      analyses: {type: array, minItems: 1, items: {type: string}}
+      parameter: {type: string}
+      reference: {$ref: "#/definitions/positive"}
+      reference_label: {type: string, default: paper}
+
+  resources:
+    description: >
+      What the rules' resources (cores, memory, time limit on a cluster) are estimated from.
+    type: object
+    additionalProperties: false
+    properties:
+      collisions_per_second: {$ref: "#/definitions/positive", default: 2.0e+5}
+      analysis_seconds_per_particle_frame: {$ref: "#/definitions/positive", default: 2.0e-5}
+      bytes_per_particle: {$ref: "#/definitions/positive", default: 4096}
+      time_safety_factor: {type: number, minimum: 1, default: 3}
+      minimum_minutes: {type: integer, minimum: 1, default: 5}
+      minimum_mb: {type: integer, minimum: 1, default: 500}

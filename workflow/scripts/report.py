@@ -1,0 +1,225 @@
+"""Rule report: report.md of the paper's study, our numbers beside those of Bizon, Shattuck,
+Swift & Swinney, *Velocity correlations in driven two-dimensional granular media* (1999): the
+box-size study (T, Z, G, the fit of G(L), collision velocities, correlations at contact), the
+elastic hard-disk check, the flow-field ratios, the run times and the sanity checks. The
+check_report rule fails the workflow when a sanity check fails (the report is kept).
+
+Units: lengths sigma, velocities v0, time sigma/v0, temperature m v0^2."""
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, snakemake.scriptdir)
+from results import calibration_times, collisions_and_particles, run_times, steady_temperature  # noqa: E402
+import study as study_config  # noqa: E402
+
+ELASTIC_Z = 4.10636
+ELASTIC_G = 1.55318
+PAPER_FITS = {"all": (1.3, -0.04), "largest=3": (1.295, -0.038)}
+PAPER_FLOW_RATIOS = {"white-noise": 0.2, "accelerated": 0.27, "boltzmann": 0.008, "elastic": 0.008}
+PAPER_T = {52.6: 28.0, 420.8: 32.0}
+SHORT_RUN = 1e4  # collisions per particle below which box-to-box differences in G are noise
+
+
+def option_value(options, name, default):
+    words = [str(o) for o in options]
+    return float(words[words.index(name) + 1]) if name in words else default
+
+
+def attr(obj, name):
+    value = obj.attrs[name]
+    if isinstance(value, bytes):
+        return value.decode()
+    return value.item() if hasattr(value, "item") else value
+
+
+def fmt(value, error=None, digits=4):
+    if error is None or not math.isfinite(error):
+        return f"{value:.{digits}g}"
+    return f"{value:.{digits}g} ± {error:.2g}"
+
+
+def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
+    """The report's comparison with the paper in words, from this study's numbers."""
+    out = []
+    lengths = ", ".join(f"{length:.0f}" for length in box_lengths)
+    out.append(f"- Run length: the paper does not give its run lengths; ours are {lengths} collisions per "
+               "particle (equilibration included, per seed) for the boxes, smallest first (Run times below).")
+    if min(box_lengths) < SHORT_RUN:
+        out.append("  Box-to-box differences in G of a few 0.01 need long runs: the quick study is a smoke "
+                   "test of the pipeline, not a measurement.")
+    if fits:
+        for k, name in enumerate(fit_names):
+            pa, pb = PAPER_FITS.get(name, (float("nan"), float("nan")))
+            out.append(f"- Fit '{name}': a is {(fits['a'][k] - pa) / fits['a_error'][k]:+.1f} and b "
+                       f"{(fits['b'][k] - pb) / fits['b_error'][k]:+.1f} of our standard errors from the paper's "
+                       f"values (the paper quotes none), chi^2/dof = {fits['chi2_per_dof'][k]:.2g}.")
+    unconverged = [f"{box:.1f}" for box, ok in zip(runs["L"], runs.get("G_error_converged", [])) if ok == 0]
+    if unconverged:
+        out.append(f"- Error bars: in the box{'es' if len(unconverged) > 1 else ''} L = "
+                   f"{', '.join(unconverged)} G's error bar (marked * above) has not converged by the blocking check of gran-analyze "
+                   "pressure (data-schema/results/pressure.md): the blocks are short for the correlation time of "
+                   "the slow long-wavelength flows, which grows with the box, so it is too small and "
+                   "the fits' chi^2/dof overstates the misfit. Longer runs of those boxes would give honest ones "
+                   "(the result file's run<i>/blocking table shows how the errors grow with the block length).")
+    t_first, t_last = runs["T"][0], runs["T"][-1]
+    out.append(f"- Temperature: with one kick for all boxes the paper's T rises from 28 to 32 between L = 52.6 "
+               f"and 420.8; ours rises from {t_first:.3g} to {t_last:.3g} over the boxes of this study. It rises "
+               "for the reason the paper gives: in larger boxes the velocities of colliding pairs are more "
+               "correlated, they approach more slowly relative to T (<v_c^2>/T in the table), and each "
+               "collision dissipates less; the size of the rise depends on forcing details the paper leaves "
+               "to its reference.")
+    out.append("- Forcing details: the paper defers the bath rules to Bizon et al., PRE 60, 4340 (1999); we use "
+               "the project's definitions (shared/reference/physics.md): two kicks of fixed magnitude per "
+               "collision to other randomly chosen particles; one re-drawn Maxwellian particle per collision; "
+               "acceleration directions re-drawn after every collision. The bath constants for T = 1.05 were "
+               "calibrated by short runs (calibration/*/trials.tsv).")
+    words = []
+    for bath, paper in PAPER_FLOW_RATIOS.items():
+        ours = ratios[bath][0]
+        words.append(f"{bath} {ours:.3g} (paper {paper:g})")
+    out.append("- Flow-field ratios: " + ", ".join(words) + ". They depend on the grid bin "
+               f"({flow_bin:g} sigma here) and on how many frames are averaged: the elastic ratio is set by noise "
+               "and falls as frames are added, and the Boltzmann bath's ratio depends on how many particles it "
+               "re-draws per collision. The paper states neither, so only the ordering (white noise and "
+               "accelerated far above Boltzmann and elastic) is a like-for-like comparison.")
+    out.append("")
+    return out
+
+
+def write_report(config, inputs, output):
+    """Writes report.md, our numbers beside the paper's."""
+    import h5py
+    import numpy as np
+    results = dict(inputs.items())
+    kick = float(open(inputs.kick).read())
+    kick_particles = config["calibrations"][config["report"]["kick"]]["sim"]["particles"]
+    runs_of = {name: [f"runs/{name}/seed{s}.h5md" for s in study_config.seeds(point)]
+               for name, point in config["runs"].items()}
+    vortex_options = config["analyses"]["vortex-white-noise"]["options"]
+    flow_bin = option_value(vortex_options, "--bin", float("nan"))
+    flow_extent = option_value(vortex_options, "--extent", float("nan"))
+    lines = [f"# gran report ({config['study']} study)", "",
+             f"Produced by the gran workflow (workflow/Snakefile) on {time.strftime('%Y-%m-%d %H:%M')}. "
+             "Paper: Bizon, Shattuck, Swift & Swinney, *Velocity correlations in driven two-dimensional granular "
+             "media* (1999). Units: sigma, v0, m. Error bars are one standard error from block averages.", ""]
+    failed = []
+
+    with h5py.File(results["pressure"], "r") as f:
+        runs = {k: f["runs"][k][()] for k in f["runs"].keys()}
+        fits = {k: f["fit"][k][()] for k in f["fit"].keys()} if "fit" in f else None
+        fit_names = [attr(f["fit"], f"range_{i}") for i in range(len(fits["a"]))] if fits else []
+    with h5py.File(results["collisions"], "r") as f:
+        hellinger = [attr(f[f"run{i}/collisions"], "hellinger_vc") for i in range(len(runs["L"]))]
+        vc2 = [(attr(f[f"run{i}/collisions"], "vc2_over_T"), attr(f[f"run{i}/collisions"], "vc2_over_T_error"))
+               for i in range(len(runs["L"]))]
+    contact = []
+    with h5py.File(results["corr"], "r") as f:
+        for i in range(len(runs["L"])):
+            table = f[f"run{i}/correlation"]
+            # The contact bin: the first whose lower edge is at sigma (a pair caught exactly in
+            # contact can sit a rounding error below sigma and land in the bin before).
+            lower, par, perp = table["r_lower"][()], table["par_over_T"][()], table["perp_over_T"][()]
+            first = int(np.argmax(lower >= 1.0 - 1e-9))
+            contact.append((lower[first], par[first], perp[first]))
+
+    lines += ["## 1. Box-size study (white noise, nu = 0.5, T ~ 30)", "",
+              f"One kick magnitude dv = {kick:.4g} v0 for every box (calibrated for T = 30 at N = "
+              f"{kick_particles}), as the paper's T varies between boxes.", "",
+              "| L (sigma) | N | T (ours) | T (paper) | Z | G | G_omega | <v_c^2>/T (elastic 6) | "
+              "distance from elastic P(v_c) | par/T, perp/T at contact |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    def mark(i):
+        """* after an error bar that the blocking check finds not converged."""
+        return "*" if "G_error_converged" in runs and runs["G_error_converged"][i] == 0 else ""
+
+    for i, box in enumerate(runs["L"]):
+        paper_t = next((f"{t:g}" for b, t in PAPER_T.items() if abs(b - box) < 1), "~30")
+        lines.append(f"| {box:.1f} | {int(runs['N'][i])} | {fmt(runs['T'][i], runs['T_error'][i])} | {paper_t} | "
+                     f"{fmt(runs['Z'][i], runs['Z_error'][i])} | {fmt(runs['G'][i], runs['G_error'][i])}{mark(i)} | "
+                     f"{fmt(runs['G_omega'][i], runs['G_omega_error'][i])} | {fmt(*vc2[i])} | "
+                     f"{hellinger[i]:.4f} | {contact[i][1]:.3f}, {contact[i][2]:.3f} |")
+    lines += ["", "The distance from the elastic curve is the Hellinger distance between the measured "
+              "P(v_c/sqrt(T)) and the molecular-chaos curve (0 = identical; see data-schema/results/collisions.md).", ""]
+    if fits:
+        lines += ["### Fit G = a + b log2(L/L0), L0 = 52 sigma", "",
+                  "| runs | a (ours) | b (ours) | chi^2/dof | a (paper) | b (paper) |", "|---|---|---|---|---|---|"]
+        for k, name in enumerate(fit_names):
+            pa, pb = PAPER_FITS.get(name, (float("nan"), float("nan")))
+            lines.append(f"| {name} | {fmt(fits['a'][k], fits['a_error'][k])} | {fmt(fits['b'][k], fits['b_error'][k])} | "
+                         f"{fits['chi2_per_dof'][k]:.3g} | {pa:g} | {pb:g} |")
+        lines.append("")
+    if not np.all(runs["G"] < ELASTIC_G):
+        failed.append("G below the elastic value in every box")
+    if not all(par > 0 for _, par, _ in contact):
+        failed.append("velocity correlation <v1par v2par> positive at contact in every box")
+
+    with h5py.File(results["elastic-pressure"], "r") as f:
+        z, z_err, g, g_err = (f["runs"][k][0] for k in ("Z", "Z_error", "G", "G_error"))
+    lines += ["## 2. Elastic hard disks at nu = 0.5", "",
+              "| | ours | reference (Kolafa & Rottner 2006) | deviation |", "|---|---|---|---|",
+              f"| Z = P/(nT) | {fmt(z, z_err, 6)} | {ELASTIC_Z} | {(z - ELASTIC_Z) / z_err:+.1f} sigma |",
+              f"| G | {fmt(g, g_err, 6)} | {ELASTIC_G} | {(g - ELASTIC_G) / g_err:+.1f} sigma |", ""]
+
+    lines += ["## 3. Flow field around a particle (nu = 0.5, T = 1.05)", "",
+              "Ratio of the longest off-origin vector to the origin (central) vector at lag 0 "
+              f"(grid bin {flow_bin:g} sigma, extent {flow_extent:g} sigma). For the Alder-Wainwright "
+              "lags the longest off-origin vector of the lagged field is given relative to the "
+              "lag-0 origin vector (the initial velocity), as in Alder & Wainwright.", "",
+              "| bath | T | ratio (ours, lag 0) | ratio (paper) | lagged: lag (sigma/v0, collision times): ratio |",
+              "|---|---|---|---|---|"]
+    ratios = {}
+    for bath, paper_ratio in PAPER_FLOW_RATIOS.items():
+        with h5py.File(results[f"vortex-{bath}"], "r") as f:
+            lags = sorted((k for k in f["run0"].keys() if k.startswith("lag")), key=lambda k: int(k[3:]))
+            tables = [f[f"run0/{k}"] for k in lags]
+            origin = attr(tables[0], "origin_speed")
+            ratios[bath] = (attr(tables[0], "ratio"), attr(tables[0], "ratio_error"))
+            lagged = []
+            for table in tables[1:]:
+                x, y = table["x"][()], table["y"][()]
+                speed = np.hypot(table["u_x"][()], table["u_y"][()])
+                speed[(np.abs(x) < 1e-9) & (np.abs(y) < 1e-9)] = 0.0  # the origin bin
+                lagged.append(f"{attr(table, 'lag_time'):g} ({attr(table, 'lag_collision_times'):.2g}): "
+                              f"{np.nanmax(speed) / origin:.3g}")
+        files = runs_of[f"flow-{bath}"]
+        temperature = sum(steady_temperature(p) for p in files) / len(files)
+        lines.append(f"| {bath} | {temperature:.3g} | {fmt(*ratios[bath], 3)} | {paper_ratio} | {', '.join(lagged)} |")
+    lines.append("")
+    if not ratios["white-noise"][0] > 5 * ratios["elastic"][0]:
+        failed.append("white-noise flow-field ratio well above (5x) the elastic one")
+
+    rows = run_times(inputs.runs) + calibration_times()
+    timed = [r[3] for r in rows if r[3] is not None]
+    lines += ["## Run times", "",
+              f"gran-sim wall time per run on this machine ({os.cpu_count()} cores; Snakemake runs jobs "
+              f"side by side up to its --cores), {sum(timed) / 60:.1f} min summed over runs. Collisions "
+              "include equilibration. Runs from benchmarks/runs/, calibration trials from "
+              "calibration/*/trials.tsv.", "",
+              "| run | N | collisions | wall time (s) | collisions/s |", "|---|---|---|---|---|"]
+    for name, n, collisions, seconds in rows:
+        wall = f"{seconds:.1f}" if seconds is not None else "-"
+        rate = f"{collisions / seconds:.3g}" if seconds else "-"
+        lines.append(f"| {name} | {n} | {collisions:.3g} | {wall} | {rate} |")
+    lines.append("")
+
+    lines += ["## Figures", ""] + [f"- `{path}`" for path in results.values()
+                                   if isinstance(path, str) and path.startswith("figures/")]
+    lines += ["", "## Where our numbers differ from the paper's, and why", ""]
+    box_lengths = []
+    for name in config["analyses"]["pressure"]["runs"]:
+        counts = [2 * collisions / n for n, collisions in map(collisions_and_particles, runs_of[name])]
+        box_lengths.append(sum(counts) / len(counts))
+    lines += differences(box_lengths, runs, fits, fit_names, ratios, flow_bin)
+    lines += ["## Sanity checks", ""] + [f"- {'FAILED' if c in failed else 'ok'}: {c}" for c in (
+        "G below the elastic value in every box",
+        "velocity correlation <v1par v2par> positive at contact in every box",
+        "white-noise flow-field ratio well above (5x) the elastic one")]
+    with open(output, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+write_report(snakemake.config, snakemake.input, snakemake.output[0])
+
+

@@ -1,0 +1,61 @@
+"""status.md, written at the end of every invocation of the workflow (its onsuccess and onerror
+handlers): every job of the study with its output and whether it is made, failed or not run.
+
+A job failed when its output is missing but its log exists (the job started: Snakemake
+removes the output of a failed job and keeps its log); it was not run when neither exists
+(one of its inputs failed, or the invocation stopped first)."""
+import os
+
+
+def jobs(config, run_files):
+    """(kind, name, output, log) of every job the config defines."""
+    out = []
+    for name in config["calibrations"]:
+        out.append(("calibration", name, f"calibration/{name}.value", f"logs/calibration/{name}.log"))
+    for point, spec in config["runs"].items():
+        for path in run_files(point):
+            seed = os.path.basename(path)[:-len(".h5md")]
+            out.append(("run", f"{point} {seed}", path, f"logs/runs/{point}/{seed}.log"))
+    for name, analysis in config["analyses"].items():
+        output = f"figures/{name}.png" if analysis["command"] == "snapshot" else f"results/{name}.h5"
+        out.append(("analysis", name, output, f"logs/analyses/{name}.log"))
+    for name in config["figures"]:
+        out.append(("figure", name, f"figures/{name}.png", f"logs/figures/{name}.log"))
+    kind = config["report"]["kind"]
+    if kind == "paper":
+        out.append(("report", "report", "report.md", "logs/report.log"))
+    elif kind == "flow-sweep":
+        out.append(("report", "summary", "summary.md", "logs/summary.log"))
+    return out
+
+
+def last_line(path):
+    with open(path, errors="replace") as f:
+        lines = [line.strip() for line in f if line.strip()]
+    return lines[-1] if lines else "(empty log)"
+
+
+def write(path, config, run_files, success):
+    """Writes status.md; returns one line per failed job."""
+    rows, failures = [], []
+    for kind, name, output, log in jobs(config, run_files):
+        if os.path.exists(output):
+            state = "done"
+        elif os.path.exists(log):
+            state = "FAILED"
+            failures.append(f"{kind} {name}: {log}: {last_line(log)}")
+        else:
+            state = "not run"
+        rows.append(f"| {kind} | {name} | {state} | `{output}` | `{log}` |")
+    lines = [f"# Status of study {config['study']}", "",
+             "Every job of the study after the last invocation of the workflow, which "
+             + ("finished." if success else "stopped with errors."), ""]
+    if failures:
+        lines += ["## Failed", ""] + [f"- {line}" for line in failures] + [""]
+    not_run = sum("| not run |" in row for row in rows)
+    if not_run:
+        lines += [f"{not_run} job(s) not run: an input of theirs failed or is missing.", ""]
+    lines += ["| job | name | state | output | log |", "|---|---|---|---|---|", *rows]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return failures
