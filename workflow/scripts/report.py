@@ -47,7 +47,7 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
     out.append(f"- Run length: the paper does not give its run lengths; ours are {lengths} collisions per "
                "particle (equilibration included, per seed) for the boxes, smallest first (Run times below).")
     if min(box_lengths) < SHORT_RUN:
-        out.append("  Box-to-box differences in G of a few 0.01 need long runs: the quick study is a smoke "
+        out.append("  Box-to-box differences in G of a few 0.01 need long runs: a study this short is a smoke "
                    "test of the pipeline, not a measurement.")
     if fits:
         for k, name in enumerate(fit_names):
@@ -100,6 +100,7 @@ def write_report(config, inputs, output):
     vortex_options = config["analyses"]["vortex-white-noise"]["options"]
     flow_bin = option_value(vortex_options, "--bin", float("nan"))
     flow_extent = option_value(vortex_options, "--extent", float("nan"))
+    l0 = option_value(config["analyses"]["pressure"]["options"], "--l0", float("nan"))
     lines = [f"# gran report ({config['study']} study)", "",
              f"Produced by the gran workflow (workflow/Snakefile) on {time.strftime('%Y-%m-%d %H:%M')}. "
              "Paper: Bizon, Shattuck, Swift & Swinney, *Velocity correlations in driven two-dimensional granular "
@@ -143,7 +144,7 @@ def write_report(config, inputs, output):
     lines += ["", "The distance from the elastic curve is the Hellinger distance between the measured "
               "P(v_c/sqrt(T)) and the molecular-chaos curve (0 = identical; see data-schema/results/collisions.md).", ""]
     if fits:
-        lines += ["### Fit G = a + b log2(L/L0), L0 = 52 sigma", "",
+        lines += [f"### Fit G = a + b log2(L/L0), L0 = {l0:g} sigma", "",
                   "| runs | a (ours) | b (ours) | chi^2/dof | a (paper) | b (paper) |", "|---|---|---|---|---|---|"]
         for k, name in enumerate(fit_names):
             pa, pb = PAPER_FITS.get(name, (float("nan"), float("nan")))
