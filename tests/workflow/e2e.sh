@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The workflow end to end on tiny configs: the paper report (every rule: calibrations, runs,
+# analyses, snapshot, figures, report) and a sweep summary; then a second invocation has
+# nothing to do (Snakemake's up-to-date check replaces the old restart bookkeeping).
+source "$(dirname "$0")/lib.sh"
+TESTS="$SRC/tests/workflow"
+
+gran_snakemake --configfile "$TESTS/tiny-paper.yaml" --cores 2 --keep-going --directory "$WORK/paper" report.md
+for section in "## 1. Box-size study" "### Fit G = a + b log2(L/L0)" "## 2. Elastic hard disks" \
+               "## 3. Flow field around a particle" "## Run times" "## Sanity checks"; do
+  grep -qF "$section" "$WORK/paper/report.md" || fail "report.md has no section '$section'"
+done
+for fig in fig1 fig2 fig4 snapshot-white-noise; do
+  [[ -s "$WORK/paper/figures/$fig.png" ]] || fail "figures/$fig.png missing"
+done
+grep -q "| run | box-a seed100 | done |" "$WORK/paper/status.md" || fail "status.md does not list box-a as done"
+! grep -q "FAILED" "$WORK/paper/status.md" || fail "status.md lists a failure"
+
+gran_snakemake --configfile "$TESTS/tiny-sweep.yaml" --cores 2 --keep-going --directory "$WORK/sweep"
+[[ -s "$WORK/sweep/figures/flow-ratio.png" ]] || fail "sweep figure missing"
+grep -q "^| 1 | 1 |" "$WORK/sweep/summary.md" || fail "summary.md has no row for K = 1 with 1 seed"
+grep -q "^| 4 | 1 |" "$WORK/sweep/summary.md" || fail "summary.md has no row for K = 4 with 1 seed"
+[[ $(wc -l < "$WORK/sweep/summary.tsv") -eq 3 ]] || fail "summary.tsv should have a header and 2 rows"
+
+again=$(gran_snakemake --configfile "$TESTS/tiny-sweep.yaml" --cores 2 --directory "$WORK/sweep" -n 2>&1)
+grep -q "Nothing to be done" <<<"$again" || fail "a second invocation would redo jobs: $again"
+echo "ok"

@@ -1,0 +1,84 @@
+# The paper's study (Bizon et al. 1999): the white-noise box-size study in the paper's four
+# boxes (L = 52.6 ... 420.8, N = 1762 ... 112768), the elastic hard-disk check and the four
+# flow-field runs at T = 1.05. Like the paper, the largest box runs half as many collisions per
+# particle as the next one.
+#
+# The largest box is two seeds of half its length each (300 frames each, 600 in all, as one
+# run of 600 frames would give): its single run was most of the study's wall time while the
+# other core idled; as two independent runs the halves go side by side. Each half pays the
+# equilibration again (2000 of its about 1.45e4 collisions per particle), about 7 % more
+# collisions for the box, for two statistically independent samples whose spread is an
+# error estimate that does not rest on the blocking of one run (whose errors do not converge
+# in this box). The analyses of the box study then get the files with --ensemble.
+study: full
+
+x-common: &common {packing: 0.5, restitution: paper}
+x-box: &box
+  <<: *common
+  forcing: white-noise
+  kick: {calibrated: kick-T30}
+  initial-temperature: 30
+  equilibrate: 2000
+  frame-interval: 1.0
+  collision-log: auto
+x-flow: &flow {<<: *common, particles: 28192, initial-temperature: 1.05, equilibrate: 3000, frames: 200,
+               frame-interval: 0.5}
+x-short: &short {<<: *common, particles: 1762, initial-temperature: 1.05, equilibrate: 100, frames: 20,
+                 frame-interval: 1}
+x-lags: &vortex [--extent, 10, --bin, 1, --lag, 0.0, 0.5, 1.0, 2.0, 4.0]
+
+calibrations:
+  # one kick for every box, found for T = 30 in the smallest one (the paper's T varies 28-32)
+  kick-T30:
+    method: kick
+    target: 30
+    seed: 11
+    sim: {<<: *common, particles: 1762, forcing: white-noise, target-temperature: 30,
+          initial-temperature: 30, equilibrate: 50, frames: 2, frame-interval: 1}
+  acceleration:
+    {method: search, option: acceleration, start: 1.0, target: 1.05, slope: 1.0, seed: 21,
+     sim: {<<: *short, forcing: accelerated}}
+  bath-temperature:
+    {method: search, option: bath-temperature, start: 1.5, target: 1.05, slope: 1.0, seed: 22,
+     sim: {<<: *short, forcing: boltzmann}}
+
+runs:
+  box-L52.6: {seed: 100, sim: {<<: *box, particles: 1762, frames: 1200}}
+  box-L105.2: {seed: 101, sim: {<<: *box, particles: 7048, frames: 1200}}
+  box-L210.4: {seed: 102, sim: {<<: *box, particles: 28192, frames: 1200}}
+  box-L420.8: {seed: 103, seeds: 2, sim: {<<: *box, particles: 112768, frames: 300}}
+  flow-white-noise: {seed: 201, sim: {<<: *flow, forcing: white-noise, target-temperature: 1.05}}
+  flow-accelerated: {seed: 202, sim: {<<: *flow, forcing: accelerated, acceleration: {calibrated: acceleration}}}
+  flow-boltzmann: {seed: 203, sim: {<<: *flow, forcing: boltzmann, bath-temperature: {calibrated: bath-temperature}}}
+  flow-elastic: {seed: 204, sim: {<<: *flow, restitution: elastic, forcing: none}}
+  elastic-check:
+    {seed: 301, sim: {<<: *common, particles: 4096, restitution: elastic, forcing: none, equilibrate: 50,
+                      frames: 400, frame-interval: 1}}
+
+x-boxes: &boxes [box-L52.6, box-L105.2, box-L210.4, box-L420.8]
+analyses:
+  corr: {command: corr, runs: *boxes}
+  collisions: {command: collisions, runs: *boxes}
+  pressure: {command: pressure, runs: *boxes, options: [--fit, --fit-range, all, --fit-range, largest=3, --l0, 52]}
+  elastic-pressure: {command: pressure, runs: [elastic-check]}
+  vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
+  vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
+  vortex-boltzmann: {command: vortex, runs: [flow-boltzmann], options: *vortex}
+  vortex-elastic: {command: vortex, runs: [flow-elastic], options: *vortex}
+  fig6-snapshot-white-noise: {command: snapshot, runs: [flow-white-noise], options: [--frame, -1]}
+  fig6-snapshot-elastic: {command: snapshot, runs: [flow-elastic], options: [--frame, -1]}
+
+figures:
+  fig1-correlations: {command: corr, results: [corr]}
+  fig2-G-vs-L: {command: pressure, results: [pressure]}
+  fig3-collision-velocities: {command: collisions, results: [collisions]}
+  fig4-flow-fields:
+    command: vortex
+    results: [vortex-white-noise, vortex-accelerated, vortex-boltzmann, vortex-elastic]
+    options: [--labels, white-noise, accelerated, boltzmann, elastic]
+  fig5-close-up:
+    command: vortex
+    results: [vortex-white-noise, vortex-elastic]
+    options: [--labels, white noise, elastic, --closeup, 0, 5, 0, 5, --background, vorticity]
+
+report: {kind: paper, kick: kick-T30}
