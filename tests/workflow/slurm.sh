@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# The workflow on a real SLURM cluster: starts a one-node SLURM (Debian's munge, slurmctld,
+# slurmd; as root, no systemd, everything in a temporary directory, loopback only), runs the
+# tiny sweep through workflow/profiles/slurm, and checks that every trajectory is
+# bit-identical (h5diff of /particles and /observables) to the same sweep run locally. The
+# daemons this script started are stopped by their pids, also when it fails. A cluster that
+# does not start is a failure, not a skip.
+source "$(dirname "$0")/lib.sh"
+CONFIG="$SRC/tests/workflow/tiny-sweep.yaml"
+
+[[ $(id -u) -eq 0 ]] || fail "needs root (munged runs as user munge, the SLURM daemons as root)"
+for program in /usr/sbin/munged /usr/sbin/slurmctld /usr/sbin/slurmd sbatch squeue scontrol h5diff; do
+  command -v "$program" > /dev/null || fail "$program missing (bash .ci/install-deps installs it)"
+done
+[[ -r /etc/munge/munge.key ]] || fail "/etc/munge/munge.key missing (the munge package creates it)"
+
+# The cluster's files: in /tmp, because munged refuses a socket below directories others
+# could write or it cannot reach (the build tree may be either).
+D=$(mktemp -d /tmp/gran-slurm.XXXXXX)
+chmod 755 "$D"
+mkdir -p "$D/munge" "$D/state" "$D/spool"
+chown munge:munge "$D/munge"
+chmod 755 "$D/munge"
+PIDS=()
+
+stop_cluster() {
+  local code=$?
+  set +e
+  if [[ -n ${SLURM_CONF:-} ]] && [[ -f "$D/slurmctld.pid" ]]; then
+    squeue --noheader --format=%i 2> /dev/null | xargs -r scancel 2> /dev/null
+  fi
+  for pidfile in "$D/slurmd.pid" "$D/slurmctld.pid" "$D/munge/munged.pid"; do
+    [[ -s $pidfile ]] && PIDS+=("$(cat "$pidfile")")
+  done
+  for pid in "${PIDS[@]}"; do
+    kill "$pid" 2> /dev/null
+  done
+  for pid in "${PIDS[@]}"; do  # wait for each to go, then insist
+    for _ in $(seq 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.1; done
+    kill -0 "$pid" 2> /dev/null && kill -9 "$pid" 2> /dev/null
+  done
+  if [[ $code -ne 0 ]]; then
+    for log in "$D/slurmctld.log" "$D/slurmd.log" "$D/munge/munged.log"; do
+      [[ -f $log ]] && { echo "--- $log (tail)"; tail -n 20 "$log"; }
+    done
+  fi
+  rm -rf "$D"
+  exit $code
+}
+trap stop_cluster EXIT
+
+# Two free loopback ports for slurmctld and slurmd, away from SLURM's defaults (6817/6818).
+read -r CTLD_PORT SLURMD_PORT < <(/usr/bin/python3 -c '
+import random, socket
+ports = []
+while len(ports) < 2:
+    port = random.randrange(30000, 40000)
+    with socket.socket() as s:
+        try:
+            s.bind(("127.0.0.1", port))
+        except OSError:
+            continue
+    if port not in ports:
+        ports.append(port)
+print(*ports)')
+
+su -s /bin/sh munge -c "/usr/sbin/munged --socket=$D/munge/munge.socket --pid-file=$D/munge/munged.pid \
+  --log-file=$D/munge/munged.log --seed-file=$D/munge/munged.seed" || fail "munged did not start"
+munge --socket="$D/munge/munge.socket" -n | unmunge --socket="$D/munge/munge.socket" | grep -q "STATUS: *Success" \
+  || fail "munge does not authenticate"
+
+NODE=$(hostname)
+MEMORY=$(awk '/MemTotal/ {m = int($2 / 1024 * 0.8); print (m < 8000 ? m : 8000)}' /proc/meminfo)
+cat > "$D/slurm.conf" <<EOF
+ClusterName=gran-test
+SlurmctldHost=$NODE(127.0.0.1)
+SlurmctldPort=$CTLD_PORT
+SlurmdPort=$SLURMD_PORT
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$D/munge/munge.socket
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation=$D/state
+SlurmdSpoolDir=$D/spool
+SlurmctldLogFile=$D/slurmctld.log
+SlurmdLogFile=$D/slurmd.log
+SlurmctldPidFile=$D/slurmctld.pid
+SlurmdPidFile=$D/slurmd.pid
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+MpiDefault=none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+MinJobAge=600
+NodeName=$NODE NodeAddr=127.0.0.1 CPUs=2 RealMemory=$MEMORY State=UNKNOWN
+PartitionName=main Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
+EOF
+export SLURM_CONF="$D/slurm.conf"
+/usr/sbin/slurmctld || fail "slurmctld did not start"
+/usr/sbin/slurmd -N "$NODE" || fail "slurmd did not start"
+for _ in $(seq 60); do
+  [[ $(sinfo --noheader --format=%t 2> /dev/null) == idle ]] && break
+  sleep 0.5
+done
+[[ $(sinfo --noheader --format=%t) == idle ]] || fail "the node is not idle: $(sinfo 2>&1)"
+echo "one-node SLURM up: node $NODE, ports $CTLD_PORT/$SLURMD_PORT"
+
+gran_snakemake --configfile "$CONFIG" --cores 2 --directory "$WORK/local" > "$WORK/local.out" 2>&1 \
+  || fail "local run failed: $(tail -n 30 "$WORK/local.out")"
+gran_snakemake --configfile "$CONFIG" --profile "$SRC/workflow/profiles/slurm" --jobs 2 --cores 1 \
+  --directory "$WORK/cluster" > "$WORK/cluster.out" 2>&1 \
+  || fail "run through the SLURM profile failed: $(tail -n 40 "$WORK/cluster.out")"
+
+# Every job but the local rules ran as a SLURM job, and finished as one.
+submitted=$(grep -c "^Submitted job .* with external jobid" "$WORK/cluster.out" || true)
+expected=$(( $(ls "$WORK"/local/calibration/*.value "$WORK"/local/runs/*/*.h5md "$WORK"/local/results/*.h5 | wc -l) ))
+[[ $submitted -ge 5 && $submitted -eq $expected ]] \
+  || fail "$submitted jobs went to SLURM, expected $expected: $(cat "$WORK/cluster.out")"
+[[ $(ls "$WORK/cluster/logs/slurm" | wc -l) -eq $submitted ]] || fail "a SLURM job wrote no output file"
+
+compared=0
+while IFS= read -r file; do
+  relative=${file#"$WORK/local/"}
+  [[ -f "$WORK/cluster/$relative" ]] || fail "$relative: not made on the cluster"
+  for group in /particles /observables; do
+    h5diff -q "$file" "$WORK/cluster/$relative" "$group" "$group" \
+      || fail "$relative: $group differs between the local and the SLURM run"
+  done
+  compared=$((compared + 1))
+done < <(find "$WORK/local/runs" "$WORK/local/calibration" -name '*.h5md' | sort)
+[[ $compared -ge 5 ]] || fail "only $compared trajectories compared"
+for value in "$WORK"/local/calibration/*.value; do
+  cmp -s "$value" "$WORK/cluster/calibration/$(basename "$value")" || fail "$(basename "$value") differs"
+done
+cmp -s "$WORK/local/summary.tsv" "$WORK/cluster/summary.tsv" || fail "summary.tsv differs"
+echo "ok: $submitted SLURM jobs, $compared trajectories bit-identical to the local run"
