@@ -27,7 +27,7 @@ def query(args):
 
 
 def state(job):
-    out = query(["scontrol", "show", "job", "--oneliner", job])
+    out = query(["scontrol", "--oneliner", "show", "job", job])
     if out:
         for field in out.split():
             if field.startswith("JobState="):
