@@ -6,20 +6,28 @@ stores it as parameters/forcing/kick. search: T is taken to scale as value**slop
 answer (accelerated: T ~ a, Boltzmann bath: T ~ T_b); the value is corrected until the steady
 T is within the tolerance, at most `trials` runs. Every trial's file, value, T and wall time
 are kept in calibration/NAME/ (trials.tsv), which the report quotes."""
+import argparse
+import json
 import os
 import subprocess
 import sys
 import time
 
-sys.path.insert(0, snakemake.scriptdir)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import study  # noqa: E402
 from results import read_parameter, steady_temperature  # noqa: E402
 
-name = snakemake.wildcards.calibration
-calibration = snakemake.config["calibrations"][name]
+parser = argparse.ArgumentParser(description=__doc__)
+parser.add_argument("--name", required=True, help="the calibration's name in the config")
+parser.add_argument("--spec", required=True, help="the calibration's config entry, as JSON")
+parser.add_argument("--output", required=True)
+parser.add_argument("--log", required=True)
+args = parser.parse_args()
+name = args.name
+calibration = json.loads(args.spec)
 trial_dir = os.path.join("calibration", name)
 os.makedirs(trial_dir, exist_ok=True)
-log = open(snakemake.log[0], "w")
+log = open(args.log, "w")
 
 
 def run(option_value, trial):
@@ -33,7 +41,7 @@ def run(option_value, trial):
     start = time.time()
     code = subprocess.call(args, stdout=log, stderr=subprocess.STDOUT)
     if code != 0:
-        sys.exit(f"calibration {name}: gran-sim failed (exit {code}); see {snakemake.log[0]}")
+        sys.exit(f"calibration {name}: gran-sim failed (exit {code}); see {args.log}")
     return path, time.time() - start
 
 
@@ -60,6 +68,6 @@ with open(os.path.join(trial_dir, "trials.tsv"), "w") as f:
     f.write("trial\tvalue\tT\tseconds\tfile\n")
     for row in rows:
         f.write("%d\t%s\t%.6g\t%.2f\t%s\n" % row)
-with open(snakemake.output[0], "w") as f:
+with open(args.output, "w") as f:
     f.write(text + "\n")
 log.write(f"value: {text}\n")
