@@ -30,3 +30,5 @@ check packing 'runs: {boltzmann-K4: {sim: {packing: 0.95}}}' \
 check negative-seeds 'runs: {elastic: {seeds: -2}}' "config: runs: elastic: seeds: -2 is less than the minimum of 1"
 check unknown-calibration 'runs: {boltzmann-K1: {sim: {bath-temperature: {calibrated: bath-K9}}}}' \
   "runs: boltzmann-K1: sim: bath-temperature: no calibration named 'bath-K9'"
+check name-clash 'runs: {boltzmann_K1: {seed: 1, sim: {particles: 100}}}' \
+  "config: runs: boltzmann_K1: too like 'boltzmann-K1'"
