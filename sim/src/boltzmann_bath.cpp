@@ -40,7 +40,7 @@ void BoltzmannBath::start(ForcingContext& ctx) {
 }
 
 void BoltzmannBath::draw(Rng& rng, std::size_t n, std::vector<std::size_t>& particles,
-                         std::vector<Eigen::Vector2d>* velocities) {
+                         std::vector<Eigen::Vector2d>* velocities) const {
   const double speed_scale = std::sqrt(bath_temperature_);  // m = 1
   chosen_.clear();
   for (std::size_t picked = 0; picked < bath_particles_; ++picked) {
@@ -58,18 +58,21 @@ void BoltzmannBath::draw(Rng& rng, std::size_t n, std::vector<std::size_t>& part
 }
 
 void BoltzmannBath::after_collision(ForcingContext& ctx, std::size_t /*i*/, std::size_t /*j*/) {
-  const std::size_t n = ctx.particle_count();
-  forecast_.step(ctx, [&](Rng& rng, std::vector<std::size_t>& particles) {
-    draw(rng, n, particles, nullptr);
-  });
   picked_.clear();
   velocities_.clear();
-  draw(ctx.rng(), n, picked_, &velocities_);
+  draw(ctx.rng(), ctx.particle_count(), picked_, &velocities_);
   for (std::size_t p = 0; p < picked_.size(); ++p) {
     const Eigen::Vector2d before = ctx.velocity(picked_[p]);
     ctx.set_velocity(picked_[p], velocities_[p]);
     ctx.add_injected_energy(0.5 * (velocities_[p].squaredNorm() - before.squaredNorm()));
   }
+}
+
+bool BoltzmannBath::next_touched(Rng& rng, std::size_t n,
+                                 std::vector<std::size_t>& touched) const {
+  touched.clear();
+  draw(rng, n, touched, nullptr);
+  return true;
 }
 
 }  // namespace gran::sim

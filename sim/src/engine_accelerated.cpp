@@ -1,4 +1,4 @@
-// Engine<Accelerated>: parabolic flights for the accelerated heat bath (issue 4).
+// Engine<Accelerated>: parabolic flights for the accelerated heat bath.
 #include "engine_impl.hpp"
 #include "gran/sim/accelerated_motion.hpp"
 

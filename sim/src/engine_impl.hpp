@@ -7,18 +7,15 @@
 #include <cmath>
 #include <sstream>
 #include <string>
-#include <type_traits>
-#include <utility>
 
 #include "gran/sim/collision_rule.hpp"
 #include "gran/sim/engine.hpp"
 #include "gran/sim/error.hpp"
 #include "gran/sim/motion.hpp"
-#include "gran/sim/prefetch.hpp"
 
 namespace gran::sim {
 
-template <class Motion>
+template <MotionPolicy Motion>
 Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
     : restitution_(setup.restitution),
       forcing_(&forcing),
@@ -89,14 +86,13 @@ Engine<Motion>::Engine(EngineSetup setup, Forcing& forcing)
   check_overlaps();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::set_look_ahead(LookAhead mode) {
-  look_ahead_ =
-      mode == LookAhead::on || (mode == LookAhead::automatic && hot_.size() > look_ahead_threshold);
-  runner_ = EventCalendar::RunnerUp{};
+  look_ahead_.enable(mode == LookAhead::on ||
+                     (mode == LookAhead::automatic && hot_.size() > look_ahead_threshold));
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::start_forcing() {
   in_start_ = true;
   now_ = 0.0;
@@ -106,7 +102,7 @@ void Engine<Motion>::start_forcing() {
   rebuild();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::run_until(double t) {
   std::int64_t events = 0;
   const std::int64_t first = stats_.collisions;
@@ -117,7 +113,7 @@ void Engine<Motion>::run_until(double t) {
   synchronise(t);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 double Engine<Motion>::run_collisions(std::int64_t count) {
   const std::int64_t first = stats_.collisions;
   const std::int64_t target = first + count;
@@ -134,19 +130,9 @@ double Engine<Motion>::run_collisions(std::int64_t count) {
   return t;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::process_next() {
-  // A collision predicted by both partners is in the calendar twice, a few rounding errors
-  // of the clock apart (1e-13 at |x| ~ L ~ 400); the look-ahead skips the second entry, which
-  // this collision replaces. Events of different particles are 1e-6 apart at N = 1e5.
-  constexpr double partner_gap = 1e-9;
-  EventCalendar::Entry top;
-  if (look_ahead_) {
-    top = calendar_.top(runner_, partner_gap);
-    calendar_.start_search(runner_);
-  } else {
-    top = calendar_.top();
-  }
+  const EventCalendar::Entry top = look_ahead_.on_pop();
   now_ = top.time;
   const std::int32_t i = top.index;
   const Record& a = hot_[static_cast<std::size_t>(i)];
@@ -157,113 +143,22 @@ void Engine<Motion>::process_next() {
   const std::int32_t j = a.partner;
   if (hot_[static_cast<std::size_t>(j)].counter != a.partner_counter) {
     ++stats_.stale_events;
-    look_ahead();
+    look_ahead_.on_stale();
     predict(i);
-    look_ahead();
-    look_ahead();
+    look_ahead_.on_predicted();
+    look_ahead_.on_event_end();
     return;
   }
   process_collision(i, j);
 }
 
-template <class Motion>
-void Engine<Motion>::look_ahead() {
-  if (!(runner_.time < infinite_time)) return;
-  if (runner_.level > 1) {
-    if (calendar_.step_down(runner_) && runner_.level == 1) {
-      // The 8 records below: one of them is the runner-up's (8 adjacent lines).
-      const std::size_t first = runner_.node * EventCalendar::arity;
-      const std::size_t end = std::min(first + EventCalendar::arity, hot_.size());
-      for (std::size_t k = first; k < end; ++k) prefetch(&hot_[k]);
-    }
-    return;
-  }
-  if (runner_.level == 1) {
-    if (calendar_.step_down(runner_)) {
-      const auto [cx, cy] = scanned_cell(hot_[runner_.node], runner_.time);
-      prefetch_neighbourhood(cx, cy);
-    }
-    return;
-  }
-  const auto [cx, cy] = scanned_cell(hot_[runner_.node], runner_.time);
-  prefetch_neighbours(cx, cy);
-  runner_.time = infinite_time;
-}
-
-template <class Motion>
-std::pair<int, int> Engine<Motion>::scanned_cell(const Record& a, double time) const {
-  if (a.t_collision == time) return {a.cell.column(), a.cell.row()};
-  // A crossing: the cells around the one it enters (which include the one it leaves).
-  int cx = a.cell.column();
-  int cy = a.cell.row();
-  int& c = a.cell.exit_axis() == 0 ? cx : cy;
-  c = grid_.neighbour(c, a.cell.exit_direction() > 0 ? 2 : 0);
-  return {cx, cy};
-}
-
-template <class Motion>
-void Engine<Motion>::prefetch_neighbourhood(int cx, int cy) const {
-  const int m = grid_.cells_per_side();
-  for (int ky = 0; ky < 3; ++ky) {
-    const int row = grid_.neighbour(cy, ky) * m;
-    prefetch(grid_.members(row + grid_.neighbour(cx, 0)));
-    prefetch(grid_.members(row + grid_.neighbour(cx, 2)));
-    prefetch(grid_.count_address(row + cx));
-  }
-}
-
-template <class Motion>
-void Engine<Motion>::prefetch_neighbours(int cx, int cy) const {
-  // Every slot of the 9 cells, used or not: a slot beyond its cell's count is masked to
-  // particle 0, whose line soon stays in L1. The loop over the counts it replaces, a short
-  // loop of unpredictable length per cell, kept missing the branch predictor (without it the
-  // engine runs 1.10-1.17 times as fast at N = 112768 undriven, 1.10-1.12 with white noise;
-  // unrolled for capacity 4, 1.06-1.19 times as fast as over the run-time capacity).
-  const auto fetch = [this, cx, cy](auto capacity) {
-    const int m = grid_.cells_per_side();
-    for (int ky = 0; ky < 3; ++ky) {
-      const int row = grid_.neighbour(cy, ky) * m;
-      for (int kx = 0; kx < 3; ++kx) {
-        const int cell = row + grid_.neighbour(cx, kx);
-        const std::int32_t* members = grid_.members(cell);
-        const int n = grid_.count(cell);
-        for (int k = 0; k < capacity; ++k) {
-          const std::size_t used = 0U - static_cast<std::size_t>(k < n);
-          prefetch(&hot_[static_cast<std::size_t>(members[k]) & used]);
-        }
-      }
-    }
-  };
-  if (grid_.capacity() == 4) {
-    fetch(std::integral_constant<int, 4>{});  // cells of side below 1.41 sigma: the usual
-  } else {
-    fetch(grid_.capacity());
-  }
-}
-
-template <class Motion>
-void Engine<Motion>::anticipate(std::span<const std::size_t> particles, int collisions_ahead) {
-  for (const std::size_t k : particles) {
-    if (k >= hot_.size()) continue;
-    const Record& a = hot_[k];
-    if (collisions_ahead >= 3) {
-      prefetch(&a);
-      calendar_.prefetch_leaf(k);
-    } else if (collisions_ahead == 2) {
-      prefetch_neighbourhood(a.cell.column(), a.cell.row());
-    } else {
-      prefetch_neighbours(a.cell.column(), a.cell.row());
-    }
-  }
-}
-
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
   Particle& a = hot_[static_cast<std::size_t>(i)];
   Particle& b = hot_[static_cast<std::size_t>(j)];
   Motion::advance(a, now_);
   Motion::advance(b, now_);
-  look_ahead();
+  look_ahead_.on_collision();
   const double box = grid_.box();
   double dx = b.x - a.x;
   double dy = b.y - a.y;
@@ -309,15 +204,16 @@ void Engine<Motion>::process_collision(std::int32_t i, std::int32_t j) {
                                             id_[static_cast<std::size_t>(j)], out.approach_speed,
                                             std::sqrt(g2), out.restitution, out.impulse});
   }
+  look_ahead_.on_forcing(*forcing_, rng_);
   forcing_->after_collision(*this, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
   predict(i);
-  look_ahead();
+  look_ahead_.on_predicted();
   predict(j);
-  look_ahead();
+  look_ahead_.on_predicted();
   if (!changed_.empty()) repredict_changed(i, j);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::process_crossing(std::int32_t i) {
   Record& a = hot_[static_cast<std::size_t>(i)];
   Motion::advance(a, now_);
@@ -351,17 +247,17 @@ void Engine<Motion>::process_crossing(std::int32_t i) {
   a.cell.set_cell(cx, cy);
   grid_.insert(cy * m + cx, i);
   ++stats_.cell_crossings;
-  look_ahead();
+  look_ahead_.on_crossing();
   if constexpr (Motion::partial_rescan_on_crossing) {
     predict_after_crossing(i, axis, direction);
   } else {
     predict(i);
   }
-  look_ahead();
-  look_ahead();
+  look_ahead_.on_predicted();
+  look_ahead_.on_event_end();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 double Engine<Motion>::set_crossing(std::int32_t i, int cx, int cy) {
   Record& a = hot_[static_cast<std::size_t>(i)];
   if constexpr (!Motion::accelerated) {
@@ -380,7 +276,7 @@ double Engine<Motion>::set_crossing(std::int32_t i, int cx, int cy) {
   return now_ + branchless_select(x_first, ex.time, ey.time);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 [[gnu::always_inline]] inline void Engine<Motion>::scan_cell(std::int32_t i, int column, int row,
                                                              double shift_x, double shift_y,
                                                              double& best, std::int32_t& partner,
@@ -413,12 +309,11 @@ template <class Motion>
   partner = local_partner;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
                                 std::int32_t& partner) const {
   // Straight flights, cells of capacity 4. Written for the branch predictor, which the plain
-  // loop of scan_cell keeps missing (measured: 2.07e6 -> 2.89e6 collisions/s at N = 1762):
-  // all four member slots of every cell are copied and the count advanced, so there is one
+  // loop of scan_cell keeps missing: all four member slots of every cell are copied and the count advanced, so there is one
   // loop over the candidates instead of a short loop of unpredictable length per cell; a
   // branch-free first pass keeps the pairs that approach and meet (particle i itself does
   // not: its relative velocity is zero), and only those pay for the root. Same root and
@@ -470,7 +365,7 @@ void Engine<Motion>::scan_batch(std::int32_t i, const ScanCell* cells, int count
   partner = local_partner;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::predict(std::int32_t i) {
   Record& a = hot_[static_cast<std::size_t>(i)];
   Motion::advance(a, now_);
@@ -505,7 +400,7 @@ void Engine<Motion>::predict(std::int32_t i) {
   schedule(i, t_crossing);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::predict_after_crossing(std::int32_t i, int axis, int direction) {
   Record& a = hot_[static_cast<std::size_t>(i)];
   const int cx = a.cell.column();
@@ -547,19 +442,19 @@ void Engine<Motion>::predict_after_crossing(std::int32_t i, int axis, int direct
   schedule(i, t_crossing);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::schedule(std::int32_t i, double t_crossing) {
   const Record& a = hot_[static_cast<std::size_t>(i)];
   calendar_.update(static_cast<std::size_t>(i), std::min(a.t_collision, t_crossing));
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::mark_changed(std::int32_t i) {
   if (in_start_) return;  // start_forcing() rebuilds everything afterwards
   if (std::find(changed_.begin(), changed_.end(), i) == changed_.end()) changed_.push_back(i);
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::repredict_changed(std::int32_t i, std::int32_t j) {
   for (const std::int32_t k : changed_) {
     if (k != i && k != j) predict(k);
@@ -567,14 +462,14 @@ void Engine<Motion>::repredict_changed(std::int32_t i, std::int32_t j) {
   changed_.clear();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 Eigen::Vector2d Engine<Motion>::velocity(std::size_t i) {
   Particle& p = hot_[forcing_index(i)];
   Motion::advance(p, now_);
   return {p.vx, p.vy};
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
   Particle& p = hot_[forcing_index(i)];
   Motion::advance(p, now_);
@@ -590,13 +485,13 @@ void Engine<Motion>::set_velocity(std::size_t i, const Eigen::Vector2d& v) {
   mark_changed(static_cast<std::int32_t>(i));
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 Eigen::Vector2d Engine<Motion>::acceleration(std::size_t i) const {
   const Particle& p = hot_[forcing_index(i)];
   return {Motion::ax(p), Motion::ay(p)};
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc) {
   if constexpr (!Motion::accelerated) {
     (void)i;
@@ -618,7 +513,7 @@ void Engine<Motion>::set_acceleration(std::size_t i, const Eigen::Vector2d& acc)
   }
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::roll_aggregates(double t) {
   const double tau = t - aggregate_time_;
   const double inverse_2n = 0.5 / static_cast<double>(hot_.size());
@@ -641,7 +536,7 @@ void Engine<Motion>::roll_aggregates(double t) {
   aggregate_time_ = t;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::recompute_aggregates() {
   kinetic_ = 0.0;
   kinetic_rate_ = 0.0;
@@ -660,7 +555,7 @@ void Engine<Motion>::recompute_aggregates() {
   aggregate_time_ = now_;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::synchronise(double t) {
   now_ = t;
   roll_aggregates(t);
@@ -694,7 +589,7 @@ void Engine<Motion>::synchronise(double t) {
   if (check_overlaps_) check_overlaps();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::rebuild() {
   // Re-number the particles internally in cell order (row-major cells, then particle id), so
   // neighbours are close in memory and in the calendar. A pure function of the state.
@@ -735,7 +630,7 @@ void Engine<Motion>::rebuild() {
   recompute_aggregates();
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::check_overlaps() const {
   // All clocks are equal after a synchronisation; compare positions directly.
   constexpr double tolerance = 1e-9;
@@ -770,25 +665,25 @@ void Engine<Motion>::check_overlaps() const {
   }
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 Eigen::Vector2d Engine<Motion>::position(std::size_t i) const {
   const Particle& p = hot_[internal(i)];
   return {p.x, p.y};
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 Eigen::Vector2d Engine<Motion>::velocity_of(std::size_t i) const {
   const Particle& p = hot_[internal(i)];
   return {p.vx, p.vy};
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 Eigen::Vector2d Engine<Motion>::acceleration_of(std::size_t i) const {
   const Particle& p = hot_[internal(i)];
   return {Motion::ax(p), Motion::ay(p)};
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 void Engine<Motion>::fill_frame(formats::Frame& frame) const {
   const std::size_t n = hot_.size();
   frame.box = Eigen::Vector2d{grid_.box(), grid_.box()};
@@ -803,14 +698,14 @@ void Engine<Motion>::fill_frame(formats::Frame& frame) const {
   }
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 std::vector<formats::CollisionRecord> Engine<Motion>::take_collision_log() {
   std::vector<formats::CollisionRecord> out;
   out.swap(log_);
   return out;
 }
 
-template <class Motion>
+template <MotionPolicy Motion>
 std::size_t Engine<Motion>::memory_bytes() const {
   return hot_.capacity() * sizeof(Record) + image_.capacity() * sizeof(Eigen::Vector2i) +
          (id_.capacity() + slot_.capacity()) * 4 + calendar_.memory_bytes() + grid_.memory_bytes();

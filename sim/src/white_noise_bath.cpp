@@ -45,19 +45,14 @@ void WhiteNoiseBath::start(ForcingContext& ctx) {
   }
 }
 
-std::array<std::size_t, 2> WhiteNoiseBath::draw_particles(Rng& rng, std::size_t n, std::size_t i,
-                                                          std::size_t j) {
+WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t i,
+                                           std::size_t j) const {
+  Kicks kicks;
   std::size_t k1 = rng.below(n);
   while (k1 == i || k1 == j) k1 = rng.below(n);
   std::size_t k2 = rng.below(n);
   while (k2 == i || k2 == j || k2 == k1) k2 = rng.below(n);
-  return {k1, k2};
-}
-
-WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t i,
-                                           std::size_t j) const {
-  Kicks kicks;
-  kicks.particles = draw_particles(rng, n, i, j);
+  kicks.particles = {k1, k2};
   const auto [c1, s1] = rng.direction();
   kicks.first = kick_ * Eigen::Vector2d{c1, s1};
   kicks.second = -kicks.first;
@@ -69,18 +64,16 @@ WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t 
 }
 
 void WhiteNoiseBath::after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) {
-  const std::size_t n = ctx.particle_count();
-  // n is no particle: the forecast cannot know the colliders of collisions to come.
-  // The forecast needs the particles only: the directions' draws are made, not computed.
-  forecast_.step(ctx, [&](Rng& rng, std::vector<std::size_t>& particles) {
-    const auto foreseen = draw_particles(rng, n, n, n);
-    particles.assign(foreseen.begin(), foreseen.end());
-    rng.skip_direction();
-    if (!remove_drift_) rng.skip_direction();
-  });
-  const Kicks kicks = draw(ctx.rng(), n, i, j);
+  const Kicks kicks = draw(ctx.rng(), ctx.particle_count(), i, j);
   ctx.add_injected_energy(kick_particle(ctx, kicks.particles[0], kicks.first) +
                           kick_particle(ctx, kicks.particles[1], kicks.second));
+}
+
+bool WhiteNoiseBath::next_touched(Rng& rng, std::size_t n,
+                                  std::vector<std::size_t>& touched) const {
+  const Kicks kicks = draw(rng, n, n, n);  // n is no particle: no collider to avoid
+  touched.assign(kicks.particles.begin(), kicks.particles.end());
+  return true;
 }
 
 }  // namespace gran::sim

@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <set>
-#include <span>
 #include <vector>
 
 #include "gran/sim/forcing.hpp"
@@ -36,10 +35,6 @@ class ArrayForcingContext final : public ForcingContext {
   }
   Rng& rng() override { return random; }
   void add_injected_energy(double energy) override { injected += energy; }
-  [[nodiscard]] bool anticipates() const override { return takes_hints; }
-  void anticipate(std::span<const std::size_t> particles, int collisions_ahead) override {
-    hints.push_back({collisions_ahead, std::set<std::size_t>(particles.begin(), particles.end())});
-  }
 
   [[nodiscard]] double kinetic_energy() const {
     double sum = 0.0;
@@ -57,12 +52,6 @@ class ArrayForcingContext final : public ForcingContext {
   Rng random;
   double injected = 0.0;
   std::set<std::size_t> touched;
-  bool takes_hints = false;
-  struct Hint {
-    int collisions_ahead;
-    std::set<std::size_t> particles;
-  };
-  std::vector<Hint> hints;  ///< every anticipate() call, in order
 };
 
 }  // namespace gran::sim::testing

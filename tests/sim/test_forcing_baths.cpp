@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "gran/sim/accelerated_bath.hpp"
 #include "gran/sim/boltzmann_bath.hpp"
 #include "gran/sim/forcing_factory.hpp"
+#include "gran/sim/particle_forecast.hpp"
 #include "gran/sim/white_noise_bath.hpp"
 
 namespace {
@@ -201,27 +203,35 @@ TEST(WhiteNoiseBath, SameSeedSameKicks) {
   EXPECT_EQ(a.random.state(), b.random.state());
 }
 
-/// Runs two copies of a bath side by side, one whose context takes hints (ParticleForecast)
-/// and one whose does not, with the same colliders: the changes must be the same (the hints
-/// come from a copy of the stream). Returns, for d = 1, 2, 3, the fraction of hints d
-/// collisions ahead that named exactly the particles changed then.
+/// Runs two copies of a bath side by side with the same colliders, one with a
+/// ParticleForecast before every collision as the engine's look-ahead runs it, one without:
+/// the changes must be the same (the forecast draws from a copy of the stream). Returns, for
+/// d = 1, 2, 3, the fraction of hints d collisions ahead that named exactly the particles
+/// changed then.
 std::vector<double> check_forecast(gran::sim::Forcing& hinted_bath, gran::sim::Forcing& plain_bath,
                                    std::size_t n) {
+  struct Hint {
+    int collisions_ahead;
+    std::set<std::size_t> particles;
+  };
   ArrayForcingContext hinted(n, 13);
   ArrayForcingContext plain(n, 13);
-  hinted.takes_hints = true;
+  gran::sim::ParticleForecast forecast;
   constexpr std::size_t collisions = 20000;
   std::vector<std::set<std::size_t>> changed(collisions);
-  std::vector<std::vector<ArrayForcingContext::Hint>> hints(collisions);
+  std::vector<std::vector<Hint>> hints(collisions);
   for (std::size_t c = 0; c < collisions; ++c) {
     const std::size_t i = c % n;
     const std::size_t j = (7 * c + 3) % n == i ? (i + 1) % n : (7 * c + 3) % n;
     hinted.touched.clear();
-    hinted.hints.clear();
+    forecast.step(hinted_bath, n, hinted.rng(),
+                  [&](std::span<const std::size_t> particles, int collisions_ahead) {
+                    hints[c].push_back(
+                        {collisions_ahead, std::set<std::size_t>(particles.begin(), particles.end())});
+                  });
     hinted_bath.after_collision(hinted, i, j);
     plain_bath.after_collision(plain, i, j);
     changed[c] = hinted.touched;
-    hints[c] = hinted.hints;
   }
   EXPECT_EQ(hinted.velocities, plain.velocities);
   EXPECT_EQ(hinted.random.state(), plain.random.state());
@@ -244,6 +254,60 @@ std::vector<double> check_forecast(gran::sim::Forcing& hinted_bath, gran::sim::F
   return {right[1] / given[1], right[2] / given[2], right[3] / given[3]};
 }
 
+/// next_touched() on a copy of the stream against the collision itself, for `collisions`
+/// collisions of (i, j) = (c mod n, c + 1 mod n): it must name exactly the particles changed
+/// and leave the copy where the collision leaves the stream - for a bath that avoids the
+/// colliders, whenever the forecast names neither (the bath then has none to avoid). Returns
+/// how many collisions were compared.
+std::size_t check_next_touched(gran::sim::Forcing& bath, std::size_t n, std::size_t collisions,
+                               bool avoids_colliders) {
+  ArrayForcingContext ctx(n, 21);
+  std::size_t compared = 0;
+  for (std::size_t c = 0; c < collisions; ++c) {
+    const std::size_t i = c % n;
+    const std::size_t j = (c + 1) % n;
+    gran::sim::Rng copy = ctx.rng();
+    std::vector<std::size_t> touched{n};  // cleared by next_touched
+    EXPECT_TRUE(bath.next_touched(copy, n, touched));
+    ctx.touched.clear();
+    bath.after_collision(ctx, i, j);
+    if (avoids_colliders && (std::find(touched.begin(), touched.end(), i) != touched.end() ||
+                             std::find(touched.begin(), touched.end(), j) != touched.end())) {
+      continue;
+    }
+    ++compared;
+    EXPECT_EQ(std::set<std::size_t>(touched.begin(), touched.end()), ctx.touched) << c;
+    EXPECT_EQ(copy.state(), ctx.random.state()) << c;
+  }
+  return compared;
+}
+
+TEST(Forcing, NextTouchedMakesTheDrawsOfTheCollision) {
+  // At N = 50 about one collision in 12 has a white-noise draw hit a collider; the rest must
+  // all agree, and at least 80 % are compared (binomial mean 92 %, spread 1 %).
+  for (const bool remove_drift : {false, true}) {
+    SCOPED_TRACE(remove_drift ? "white noise, remove drift" : "white noise");
+    WhiteNoiseBath bath(0.5, remove_drift);
+    EXPECT_GT(check_next_touched(bath, 50, 2000, true), 1600u);
+  }
+  for (const std::int64_t k : {std::int64_t{1}, std::int64_t{3}}) {
+    SCOPED_TRACE("Boltzmann, K = " + std::to_string(k));
+    BoltzmannBath bath(k, 1.5);
+    EXPECT_EQ(check_next_touched(bath, 50, 2000, false), 2000u);  // it avoids nobody
+  }
+  // Baths that change the colliders alone forecast nothing and draw nothing.
+  AcceleratedBath accelerated(1.0);
+  gran::sim::NoForcing none;
+  for (const gran::sim::Forcing* bath : {static_cast<const gran::sim::Forcing*>(&accelerated),
+                                         static_cast<const gran::sim::Forcing*>(&none)}) {
+    gran::sim::Rng rng(5, gran::sim::RngStream::forcing);
+    const auto before = rng.state();
+    std::vector<std::size_t> touched;
+    EXPECT_FALSE(bath->next_touched(rng, 10, touched)) << bath->name();
+    EXPECT_EQ(rng.state(), before) << bath->name();
+  }
+}
+
 TEST(WhiteNoiseBath, ForetellsWhomItWillKickWithoutChangingTheKicks) {
   // The kicks must be the same with and without hints, also at N = 6, where nearly every
   // collision draws again to avoid a collider. At N = 1000 a hint d collisions ahead is wrong
@@ -262,10 +326,16 @@ TEST(WhiteNoiseBath, ForetellsWhomItWillKickWithoutChangingTheKicks) {
       for (std::size_t d = 1; d <= 3; ++d) EXPECT_GT(right[d - 1], 0.95) << d << " ahead";
     }
   }
-  ArrayForcingContext deaf(10, 1);  // an engine that takes no hints gets none
-  WhiteNoiseBath bath(1.0);
-  bath.after_collision(deaf, 0, 1);
-  EXPECT_TRUE(deaf.hints.empty());
+  // A bath that changes the colliders alone gets no forecast.
+  AcceleratedBath accelerated(1.0);
+  ArrayForcingContext ctx(10, 1);
+  gran::sim::ParticleForecast forecast;
+  int hints = 0;
+  for (int c = 0; c < 5; ++c) {
+    forecast.step(accelerated, 10, ctx.rng(), [&](std::span<const std::size_t>, int) { ++hints; });
+    accelerated.after_collision(ctx, 0, 1);
+  }
+  EXPECT_EQ(hints, 0);
 }
 
 // ---------------------------------------------------------------------------------------------

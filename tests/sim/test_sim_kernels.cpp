@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -124,6 +125,46 @@ TEST(CellExit, FirstExitOfBothAxesAgreesWithOneAxisAtATime) {
   EXPECT_TRUE(std::isinf(ballistic_first_exit(3.5, 7.5, 0.0, 0.0, 3.0, 4.0, 7.0, 8.0).time));
 }
 
+TEST(CellExit, PortableFirstExitIsTheSse2OneBitForBit) {
+  // The engine takes the SSE2 form where the compiler offers SSE2 and the portable one
+  // elsewhere: both must give the same time (compared with ==, so +0 and -0 are one time:
+  // both start a flight now), axis and direction, on the cases of the test above.
+#ifndef __SSE2__
+  GTEST_SKIP() << "no SSE2 form in this build";
+#else
+  Rng rng(18, RngStream::initial_state);
+  const double speeds[] = {0.0, 0.5, -0.5};
+  for (int k = 0; k < 20000; ++k) {
+    const double lower_x = 3.0, upper_x = 4.01, lower_y = 7.0, upper_y = 8.01;
+    double x = lower_x + (upper_x - lower_x) * rng.uniform();
+    double y = lower_y + (upper_y - lower_y) * rng.uniform();
+    double vx = rng.normal(), vy = rng.normal();
+    if (k % 10 == 0) vx = speeds[k % 3];
+    if (k % 10 == 1) vy = speeds[k % 3];
+    if (k % 10 == 2) x = std::nextafter(upper_x, 10.0);
+    if (k % 10 == 3) y = std::nextafter(lower_y, 0.0);
+    if (k % 10 == 4) x = lower_x + (y - lower_y), vx = vy;
+    if (k % 10 == 5) vx = vy = 0.0;
+    const CellCrossing simd =
+        ballistic_first_exit_sse2(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
+    const CellCrossing portable =
+        ballistic_first_exit_scalar(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
+    ASSERT_EQ(simd.time, portable.time) << "case " << k;
+    ASSERT_EQ(simd.axis, portable.axis) << "case " << k;
+    ASSERT_EQ(simd.direction, portable.direction) << "case " << k;
+  }
+#endif
+}
+
+/// A policy that lacks cell_exit: the concept must reject it (Ballistic and Accelerated are
+/// asserted to satisfy it where they are defined).
+struct WithoutCellExit : Ballistic {
+  static void cell_exit() = delete;
+};
+static_assert(MotionPolicy<Ballistic>);
+static_assert(!MotionPolicy<WithoutCellExit>);
+static_assert(!MotionPolicy<int>);
+
 TEST(CellPlace, CellAndExitAreSetIndependently) {
   // The engine writes the exit with every prediction and the cell with every crossing; each
   // must leave the other untouched, over the whole range of columns and rows.
@@ -241,8 +282,41 @@ TEST(EventCalendar, TopIsTheEarliestAfterRandomUpdates) {
   }
 }
 
+TEST(EventCalendar, PortableGroupKernelsAreTheSse2OnesBitForBit) {
+  // The descent's two kernels over one group of 8 times, SSE2 against the portable form:
+  // the same minimum above the threshold (bit for bit: no arithmetic, only selection) and the
+  // same mask of equal children, with ties, +infinity (an idle particle) and thresholds below,
+  // at and above every child.
+#ifndef __SSE2__
+  GTEST_SKIP() << "no SSE2 form in this build";
+#else
+  Rng rng(19, RngStream::initial_state);
+  CacheAlignedVector<double> group(8);
+  for (int trial = 0; trial < 20000; ++trial) {
+    for (double& t : group) {
+      const double u = rng.uniform();
+      t = u < 0.1 ? INFINITY : (trial % 2 == 0 ? u : std::floor(4.0 * u) / 4.0);
+    }
+    const double pick = group[rng.below(8)];
+    const double thresholds[] = {-1.0, pick, std::nextafter(pick, 0.0), rng.uniform(), INFINITY};
+    for (const double threshold : thresholds) {
+      const double simd = EventCalendar::minimum_above_sse2(group.data(), threshold);
+      const double portable = EventCalendar::minimum_above_scalar(group.data(), threshold);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(simd), std::bit_cast<std::uint64_t>(portable))
+          << "trial " << trial << ", threshold " << threshold;
+      ASSERT_EQ(EventCalendar::holding_sse2(group.data(), threshold),
+                EventCalendar::holding_scalar(group.data(), threshold))
+          << "trial " << trial << ", value " << threshold;
+    }
+    ASSERT_EQ(EventCalendar::holding_sse2(group.data(), pick),
+              EventCalendar::holding_scalar(group.data(), pick));
+    ASSERT_NE(EventCalendar::holding_scalar(group.data(), pick), 0U);
+  }
+#endif
+}
+
 TEST(EventCalendar, RunnerUpSearchFindsTheNextEventOrGivesUp) {
-  // The look-ahead's search (Engine::look_ahead): from top(runner, gap), stepping down must
+  // The look-ahead's search (EventLookAhead): from top(runner, gap), stepping down must
   // reach the particle with the earliest time later than the top's by more than `gap`, and
   // must give up, not land elsewhere, when that particle is rescheduled mid-search.
   constexpr double gap = 1e-9;

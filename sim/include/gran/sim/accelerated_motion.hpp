@@ -1,8 +1,7 @@
 #pragma once
-// Parabolic flights for the "accelerated" (air-table) bath of issue 4: the Accelerated motion
-// policy (see motion.hpp for what a policy provides). The root finding - the pair contact
-// quartic and the cell-wall quadratic - is gran/sim/parabolic_contact.hpp (issue 4); this file
-// is only the hook that plugs it into the engine.
+// Parabolic flights for the "accelerated" (air-table) bath: the Accelerated motion policy
+// (the concept MotionPolicy of motion.hpp). The root finding - the pair contact quartic and the
+// cell-wall quadratic - is gran/sim/parabolic_contact.hpp; this file plugs it into the engine.
 //
 // Differences from Ballistic that the engine relies on:
 //  - contact_time needs a finite horizon, so candidates are predicted only up to the
@@ -63,5 +62,6 @@ struct Accelerated {
     return {exit.time, exit.direction};
   }
 };
+static_assert(MotionPolicy<Accelerated>);
 
 }  // namespace gran::sim

@@ -4,9 +4,6 @@
 // Maxwell-Boltzmann distribution at the bath temperature T_b (--bath-temperature TB): each
 // component Gaussian with variance T_b / m (physics.md, "Forcing"). The energy booked is the
 // exact change of kinetic energy of each redrawn particle.
-//
-// At large N the bath tells the engine which particles it will redraw three collisions ahead
-// (ParticleForecast), so that their data is in cache when the redraws come.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -15,7 +12,6 @@
 #include <vector>
 
 #include "gran/sim/forcing.hpp"
-#include "gran/sim/particle_forecast.hpp"
 
 namespace gran::sim {
 
@@ -30,22 +26,25 @@ class BoltzmannBath final : public Forcing {
   /// Checks K <= N.
   void start(ForcingContext& ctx) override;
   void after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) override;
+  /// The K particles of draw().
+  [[nodiscard]] bool next_touched(Rng& rng, std::size_t n,
+                                  std::vector<std::size_t>& touched) const override;
 
   [[nodiscard]] std::size_t bath_particles() const { return bath_particles_; }
   [[nodiscard]] double bath_temperature() const { return bath_temperature_; }
 
  private:
-  /// One collision's draws: the K particles in the order picked, and their new velocities
-  /// (left out if `velocities` is null; the draws are the same).
+  /// One collision's draws, those of after_collision and next_touched: the K particles in
+  /// the order picked, appended to `particles`, and their new velocities (left out if
+  /// `velocities` is null; the draws are the same).
   void draw(Rng& rng, std::size_t n, std::vector<std::size_t>& particles,
-            std::vector<Eigen::Vector2d>* velocities);
+            std::vector<Eigen::Vector2d>* velocities) const;
 
   std::size_t bath_particles_;               ///< K
   double bath_temperature_;                  ///< T_b [m v0^2]
-  std::vector<std::size_t> chosen_;          ///< scratch of draw: the picks so far, ascending
+  mutable std::vector<std::size_t> chosen_;  ///< scratch of draw: the picks so far, ascending
   std::vector<std::size_t> picked_;          ///< scratch: this collision's picks, in order
   std::vector<Eigen::Vector2d> velocities_;  ///< scratch: their new velocities
-  ParticleForecast forecast_;
 };
 
 }  // namespace gran::sim

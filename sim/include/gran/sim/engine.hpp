@@ -26,7 +26,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
-#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,7 +34,9 @@
 #include "gran/sim/cell_grid.hpp"
 #include "gran/sim/error.hpp"
 #include "gran/sim/event_calendar.hpp"
+#include "gran/sim/event_look_ahead.hpp"
 #include "gran/sim/forcing.hpp"
+#include "gran/sim/motion.hpp"
 #include "gran/sim/random.hpp"
 #include "gran/sim/restitution.hpp"
 
@@ -63,9 +64,8 @@ struct EngineStatistics {
   std::int64_t synchronisations = 0;
 };
 
-/// Whether the engine prefetches the data of the event after the one it is processing (see
-/// Engine::look_ahead), and takes a bath's hints at the particles it will kick (see
-/// ForcingContext::anticipate). It changes speed only, never the trajectory.
+/// Whether the engine prefetches the data of the coming events and of the particles the bath
+/// will change (EventLookAhead). It changes speed only, never the trajectory.
 enum class LookAhead {
   automatic,  ///< on when the particle records outgrow a 1 MB L2 cache (N > 16384)
   on,
@@ -88,11 +88,14 @@ struct EngineSetup {
   LookAhead look_ahead = LookAhead::automatic;
 };
 
-template <class Motion>
+template <MotionPolicy Motion>
 class Engine final : private ForcingContext {
  public:
   /// Throws SimulationError for inconsistent input or overlapping disks (always checked here).
   Engine(EngineSetup setup, Forcing& forcing);
+  /// The look-ahead holds references to the engine's own members.
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
 
   /// Calls forcing.start() (fresh runs only) and re-predicts everything.
   void start_forcing();
@@ -171,41 +174,13 @@ class Engine final : private ForcingContext {
   void set_acceleration(std::size_t i, const Eigen::Vector2d& a) override;
   Rng& rng() override { return rng_; }
   void add_injected_energy(double energy) override { tally_.energy_injected += energy; }
-  [[nodiscard]] bool anticipates() const override { return look_ahead_; }
-  /// Fetches one link of each hinted particle's chain, the farther the collision the earlier
-  /// the link: 3 (or more) collisions ahead its record and calendar leaf, 2 its cells' slots
-  /// and counts, 1 its neighbours' records. Each link reads what the one before fetched.
-  void anticipate(std::span<const std::size_t> particles, int collisions_ahead) override;
 
   void process_next();
   void process_collision(std::int32_t i, std::int32_t j);
   void process_crossing(std::int32_t i);
-  /// Software pipelining of the next event, for large N where every event waits on a chain
-  /// of cache misses (calendar levels 1 and 0, record, cell slots, neighbours' records). The
-  /// pop also finds the runner-up event (EventCalendar::RunnerUp), right 99.9 % of the time at
-  /// N = 112768, and each of the three calls per event takes one step towards it, reading what
-  /// the step before prefetched: (1) calendar level 1, then the level-0 group and the 8
-  /// records below it; (2) level 0, then the slots and counts of the 9 cells its event scans
-  /// (around the cell it enters, for a crossing); (3) those slots, then the records of the
-  /// particles in them. The calls sit between the current event's own misses, so the next
-  /// event starts with its data in cache. Reads only; a wrong guess costs a few loads.
-  void look_ahead();
-  /// Prefetches the slots and counts of the 9 cells around cell (cx, cy): per row of 3, the
-  /// slots of the first and the last cell (16 bytes each, so a row spans one or two lines; at
-  /// the box edge the middle is left out) and the middle cell's count (3 bytes a row, in one
-  /// line but rarely).
-  void prefetch_neighbourhood(int cx, int cy) const;
-  /// Prefetches the records of the particles in the 9 cells around cell (cx, cy) (reads their
-  /// slots and counts).
-  void prefetch_neighbours(int cx, int cy) const;
-  /// The cell (column, row) around which particle a's event at `time` scans: its own for a
-  /// collision, the one it enters for a cell crossing.
-  [[nodiscard]] std::pair<int, int> scanned_cell(const Record& a, double time) const;
-  /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N. Measured with
-  /// gran-bench-forcing --paired (undriven / white noise): below it the look-ahead costs
-  /// 10-16 % / 18-25 % (N = 7048-16000), above it it gains 30 % / 23 % (N = 28192) and a
-  /// factor 1.9 / 2.2 (N = 112768). Re-measured after the branch-free neighbours' step, in a
-  /// loaded spell: 6-20 % lost below, 1.05 / 1.00 at N = 28192 (sim/README.md).
+  /// Particle records of 64 bytes outgrow a 1 MB L2 cache above this N: below it the
+  /// look-ahead's extra work costs more than the misses it saves (measured with
+  /// gran-bench-forcing --paired).
   static constexpr std::size_t look_ahead_threshold = 16384;
   void predict(std::int32_t i);
   void predict_after_crossing(std::int32_t i, int axis, int direction);
@@ -222,7 +197,7 @@ class Engine final : private ForcingContext {
                   std::int32_t& partner) const;
   /// Sets particle i's exit wall from its cell (cx, cy) and returns the local time of its next
   /// cell crossing. The caller passes the cell it has read: reading a.cell again after the
-  /// exit is written into the same word made the scan wait on that store (-15 % at N = 1762).
+  /// exit is written into the same word would make the scan wait on that store.
   double set_crossing(std::int32_t i, int cx, int cy);
   void schedule(std::int32_t i, double t_crossing);
   void mark_changed(std::int32_t i);
@@ -252,8 +227,7 @@ class Engine final : private ForcingContext {
   std::vector<std::int32_t> id_;        ///< particle id of internal index k
   std::vector<std::int32_t> slot_;      ///< internal index of particle id
   EventCalendar calendar_;
-  EventCalendar::RunnerUp runner_;  ///< the look-ahead's guess at the next event
-  bool look_ahead_ = false;
+  EventLookAhead<Record> look_ahead_{hot_, grid_, calendar_};
   Rng rng_;
   double now_ = 0.0;
   double half_box_ = 0.0;

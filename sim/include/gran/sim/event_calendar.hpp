@@ -1,18 +1,13 @@
 #pragma once
 // The event calendar: one scheduled event time per particle in an 8-ary min-tree. Level 0
 // holds the particles' times, each node above the minimum of its 8 children - one cache line
-// of 8 doubles (the storage is cache-line aligned; with the 16 bytes std::vector gives, every
-// group straddled two lines: 10 % more L1 and 6 % more L2 misses under cachegrind, for
-// gran-bench-forcing --quick none), reduced with independent comparisons. Rescheduling a
-// particle walks up from its leaf and recomputes a node from its 8 children only when the
-// changed child held the minimum and got later (otherwise one comparison settles it); it stops
-// at the first node that does not change. The next event is found by descending from the root
-// to the leftmost child equal to its parent (SSE2 compares, 4 per level). For N = 112768 that
-// is 6 levels and about 9 bytes per particle (1 MB, as large as L2, so the lowest two levels
-// miss: about 4 of the 27 L2 misses per collision under cachegrind), against 17 levels and 32
-// bytes for the binary tournament tree of (time, index) nodes it replaced (same speed measured
-// at N = 1762 and 112768, 23 bytes per particle less). Ties go to the lowest index
-// (deterministic).
+// of 8 doubles (the storage is cache-line aligned, so no group straddles two lines), reduced
+// with independent comparisons. Rescheduling a particle walks up from its leaf and recomputes
+// a node from its 8 children only when the changed child held the minimum and got later
+// (otherwise one comparison settles it); it stops at the first node that does not change. The
+// next event is found by descending from the root to the leftmost child equal to its parent
+// (SSE2 compares, 4 per level, where available). For N = 112768 that is 6 levels and about 9
+// bytes per particle. Ties go to the lowest index (deterministic).
 
 #include <bit>
 #include <cstdint>
@@ -39,7 +34,6 @@ class EventCalendar {
 
   /// All times +infinity.
   void reset(std::size_t count) {
-    n_ = count;
     offset_.clear();
     std::size_t total = 0;
     std::size_t size = count;
@@ -146,8 +140,59 @@ class EventCalendar {
   /// The earliest time alone (the root), O(1).
   [[nodiscard]] double next_time() const { return time_[offset_.back()]; }
 
-  [[nodiscard]] double time_of(std::size_t i) const { return time_[i]; }
   [[nodiscard]] std::size_t memory_bytes() const { return time_.capacity() * sizeof(double); }
+
+  /// The smallest of the 8 doubles at `group` above `threshold` (+inf if none), and bit k set
+  /// if group[k] == value: the descent's kernels, in SSE2 where available; the portable forms
+  /// are the reference the SSE2 forms are tested against.
+  static double minimum_above(const double* group, double threshold) {
+#ifdef __SSE2__
+    return minimum_above_sse2(group, threshold);
+#else
+    return minimum_above_scalar(group, threshold);
+#endif
+  }
+  static unsigned holding(const double* group, double value) {
+#ifdef __SSE2__
+    return holding_sse2(group, value);
+#else
+    return holding_scalar(group, value);
+#endif
+  }
+  static double minimum_above_scalar(const double* group, double threshold) {
+    double m = infinity;
+    for (unsigned k = 0; k < arity; ++k) m = group[k] > threshold && group[k] < m ? group[k] : m;
+    return m;
+  }
+  static unsigned holding_scalar(const double* group, double value) {
+    unsigned bits = 0;
+    for (unsigned k = 0; k < arity; ++k) bits |= static_cast<unsigned>(group[k] == value) << k;
+    return bits;
+  }
+#ifdef __SSE2__
+  static double minimum_above_sse2(const double* group, double threshold) {
+    const __m128d floor = _mm_set1_pd(threshold);
+    const __m128d none = _mm_set1_pd(infinity);
+    __m128d m = none;
+    for (unsigned k = 0; k < arity; k += 2) {
+      const __m128d v = _mm_loadu_pd(group + k);
+      const __m128d above = _mm_cmpgt_pd(v, floor);
+      m = _mm_min_pd(m, _mm_or_pd(_mm_and_pd(above, v), _mm_andnot_pd(above, none)));
+    }
+    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
+    return _mm_cvtsd_f64(m);
+  }
+  static unsigned holding_sse2(const double* group, double value) {
+    unsigned bits = 0;
+    const __m128d v = _mm_set1_pd(value);
+    for (unsigned k = 0; k < arity; k += 2) {
+      const __m128d equal = _mm_cmpeq_pd(_mm_loadu_pd(group + k), v);
+      bits |= static_cast<unsigned>(_mm_movemask_pd(equal)) << k;
+    }
+    return bits;
+  }
+#endif
+
 
  private:
   template <bool track>
@@ -173,41 +218,6 @@ class EventCalendar {
     return {best, static_cast<std::int32_t>(i)};
   }
 
-  /// The smallest of 8 children above `threshold` (+inf if none).
-  static double minimum_above(const double* group, double threshold) {
-#ifdef __SSE2__
-    const __m128d floor = _mm_set1_pd(threshold);
-    const __m128d none = _mm_set1_pd(infinity);
-    __m128d m = none;
-    for (unsigned k = 0; k < arity; k += 2) {
-      const __m128d v = _mm_loadu_pd(group + k);
-      const __m128d above = _mm_cmpgt_pd(v, floor);
-      m = _mm_min_pd(m, _mm_or_pd(_mm_and_pd(above, v), _mm_andnot_pd(above, none)));
-    }
-    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
-    return _mm_cvtsd_f64(m);
-#else
-    double m = infinity;
-    for (unsigned k = 0; k < arity; ++k) m = group[k] > threshold && group[k] < m ? group[k] : m;
-    return m;
-#endif
-  }
-
-  /// Bit k set if group[k] == value, for the 8 children of a node; branch-free.
-  static unsigned holding(const double* group, double value) {
-    unsigned bits = 0;
-#ifdef __SSE2__
-    const __m128d v = _mm_set1_pd(value);
-    for (unsigned k = 0; k < arity; k += 2) {
-      const __m128d equal = _mm_cmpeq_pd(_mm_loadu_pd(group + k), v);
-      bits |= static_cast<unsigned>(_mm_movemask_pd(equal)) << k;
-    }
-#else
-    for (unsigned k = 0; k < arity; ++k) bits |= static_cast<unsigned>(group[k] == value) << k;
-#endif
-    return bits;
-  }
-
   /// The smallest of 8 children, with independent comparisons.
   static double minimum(const double* group) {
     const double a = group[0] < group[1] ? group[0] : group[1];
@@ -219,7 +229,6 @@ class EventCalendar {
     return ab < cd ? ab : cd;
   }
   static constexpr double infinity = std::numeric_limits<double>::infinity();
-  std::size_t n_ = 0;
   std::vector<std::size_t> offset_;  ///< start of each level in time_; the last is the root
   CacheAlignedVector<double> time_;  ///< each group of 8 children is one cache line
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The extension point for heat baths (issue 4): what the engine calls, and what a bath may do.
+// The extension point for heat baths: what the engine calls, and what a bath may do.
 //
 // Call sequence (engine side, all times in sigma/v0 on the engine's local clock, which is
 // re-based to 0 at every output frame):
@@ -29,12 +29,15 @@
 //     only books the velocity jumps it makes.
 //   - Any state beyond the RNG and the accelerations (rarely needed) goes through
 //     state_words() / save_state() / restore_state(), stored in the frame checkpoint.
+//   - A bath that changes particles other than the colliders says which through
+//     next_touched(), computed by the same drawing function as after_collision's draws.
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "gran/formats/parameters.hpp"
 #include "gran/sim/random.hpp"
@@ -70,16 +73,6 @@ class ForcingContext {
   /// Adds energy put into the system to the current interval's injected energy, m v0^2.
   virtual void add_injected_energy(double energy) = 0;
 
-  /// Whether the engine takes anticipate() hints: only when its data outgrow the caches
-  /// (large N). A bath may skip the work of forecasting otherwise.
-  [[nodiscard]] virtual bool anticipates() const { return false; }
-  /// A hint, never a change: the bath will probably change `particles` `collisions_ahead`
-  /// collisions from now (1, 2, 3; see ParticleForecast). The engine fetches a step of their
-  /// data per collision so that it is in cache by then. Numbers out of range are ignored.
-  virtual void anticipate(std::span<const std::size_t> particles, int collisions_ahead) {
-    (void)particles;
-    (void)collisions_ahead;
-  }
 };
 
 /// A heat bath. `NoForcing` below is the `--forcing none` implementation.
@@ -103,6 +96,22 @@ class Forcing {
 
   /// After every collision of particles i and j (i != j).
   virtual void after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) = 0;
+
+  /// Whom the next after_collision() will change besides the colliders, for the engine's
+  /// look-ahead (particle_forecast.hpp): makes on `rng` exactly the draws after_collision
+  /// makes when the forcing stream is in rng's state and no drawn particle has to be avoided
+  /// as a collider, and puts the particles it would change in `touched` (cleared first), of
+  /// n = ctx.particle_count(). A bath implements both with one drawing function, so that they
+  /// cannot drift apart. The engine calls it on copies of the stream only: it cannot change a
+  /// trajectory. Returns false, drawing nothing, if the bath changes no particle but the
+  /// colliders (the default); the answer must not change during a run.
+  [[nodiscard]] virtual bool next_touched(Rng& rng, std::size_t n,
+                                          std::vector<std::size_t>& touched) const {
+    (void)rng;
+    (void)n;
+    (void)touched;
+    return false;
+  }
 
   /// Extra checkpoint words this bath needs (0 for memoryless baths). Constant during a run.
   [[nodiscard]] virtual std::size_t state_words() const { return 0; }

@@ -1,29 +1,16 @@
 #pragma once
 // Trajectory propagation between events, as a compile-time policy of the engine, so the
-// ballistic hot loop pays nothing for parabolas.
-//
-// A policy P provides:
-//   P::Particle                  the hot per-particle record (state at the local clock t);
-//   P::accelerated               true if particles carry constant accelerations;
-//   P::partial_rescan_on_crossing
-//                                true if, after a cell crossing, scanning only the newly
-//                                adjacent cells is enough (the stored collision candidate is
-//                                kept). Needs candidates predicted without a horizon.
-//   P::advance(p, t)             brings p to time t (t >= p.t);
-//   P::position_at / velocity_at the state at time t without changing p;
-//   P::contact_time(dr, dv, da, sigma, horizon)
-//                                first approaching contact of a pair in [0, horizon] counted
-//                                from now, +infinity if none; dr = r2 - r1 etc. at now
-//                                (a contact after horizon may be reported or not);
-//   P::cell_exit(x, v, a, lower, upper)
-//                                when and through which wall a coordinate leaves [lower, upper].
+// ballistic hot loop pays nothing for parabolas. What a policy provides is the concept
+// MotionPolicy below; Ballistic (here) and Accelerated (accelerated_motion.hpp) satisfy it.
 // Position at time t: r(t) = r + v (t - t0) + a (t - t0)^2 / 2, t0 = the particle's clock.
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -69,7 +56,7 @@ struct AxisExit {
   int direction = 0;            ///< -1 lower wall, +1 upper wall, 0 never
 };
 
-/// First contact of two disks on straight lines, stable root (STYLE.md):
+/// First contact of two disks on straight lines, in the form that does not cancel:
 ///   t = (r^2 - sigma^2) / (-b + sqrt(b^2 - v^2 (r^2 - sigma^2))),  b = dr.dv < 0.
 /// A pair that already touches or overlaps by rounding and approaches collides now (t = 0).
 /// +infinity if the pair is receding or misses, or - without computing the root - if the
@@ -106,18 +93,29 @@ inline AxisExit ballistic_cell_exit(double x, double v, double lower, double upp
           up ? +1 : (v < 0.0 ? -1 : 0)};
 }
 
-/// The first wall a straight flight from (x, y) with velocity (vx, vy) crosses in the cell
-/// [lower_x, upper_x] x [lower_y, upper_y]: time from now (as ballistic_cell_exit), axis
-/// (0 = x, 1 = y; x on a tie) and direction. Both axes in one pair of SSE2 lanes, without
-/// branches: the event loop calls this for every prediction and crossing.
+/// The first wall a straight flight crosses in its cell: time from now, axis (0 = x, 1 = y;
+/// x on a tie) and direction.
 struct CellCrossing {
   double time = infinite_time;
   int axis = 0;
   int direction = 0;
 };
-inline CellCrossing ballistic_first_exit(double x, double y, double vx, double vy, double lower_x,
-                                         double upper_x, double lower_y, double upper_y) {
+
+/// ballistic_first_exit with one axis at a time: the portable form, and the reference the
+/// SSE2 form is tested against.
+inline CellCrossing ballistic_first_exit_scalar(double x, double y, double vx, double vy,
+                                                double lower_x, double upper_x, double lower_y,
+                                                double upper_y) {
+  const AxisExit ex = ballistic_cell_exit(x, vx, lower_x, upper_x);
+  const AxisExit ey = ballistic_cell_exit(y, vy, lower_y, upper_y);
+  return ex.time <= ey.time ? CellCrossing{ex.time, 0, ex.direction}
+                            : CellCrossing{ey.time, 1, ey.direction};
+}
+
 #ifdef __SSE2__
+inline CellCrossing ballistic_first_exit_sse2(double x, double y, double vx, double vy,
+                                              double lower_x, double upper_x, double lower_y,
+                                              double upper_y) {
   const __m128d zero = _mm_setzero_pd();
   const __m128d v = _mm_set_pd(vy, vx);  // lane 0 = x
   const __m128d up = _mm_cmpgt_pd(v, zero);
@@ -133,13 +131,63 @@ inline CellCrossing ballistic_first_exit(double x, double y, double vx, double v
   const int axis = tx <= ty ? 0 : 1;
   const int direction = ((_mm_movemask_pd(up) >> axis) & 1) - ((_mm_movemask_pd(down) >> axis) & 1);
   return {std::min(tx, ty), axis, direction};
+}
+#endif
+
+/// The first wall a straight flight from (x, y) with velocity (vx, vy) crosses in the cell
+/// [lower_x, upper_x] x [lower_y, upper_y] (times as ballistic_cell_exit). Both axes in one
+/// pair of SSE2 lanes, without branches, where available: the event loop calls this for every
+/// prediction and crossing.
+inline CellCrossing ballistic_first_exit(double x, double y, double vx, double vy, double lower_x,
+                                         double upper_x, double lower_y, double upper_y) {
+#ifdef __SSE2__
+  return ballistic_first_exit_sse2(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
 #else
-  const AxisExit ex = ballistic_cell_exit(x, vx, lower_x, upper_x);
-  const AxisExit ey = ballistic_cell_exit(y, vy, lower_y, upper_y);
-  return ex.time <= ey.time ? CellCrossing{ex.time, 0, ex.direction}
-                            : CellCrossing{ey.time, 1, ey.direction};
+  return ballistic_first_exit_scalar(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
 #endif
 }
+
+/// What the engine needs of a motion policy P:
+///   P::Particle        the hot per-particle record: position x, y and velocity vx, vy at its
+///                      local clock t, a change counter, its CellPlace `cell`;
+///   P::accelerated     true if particles carry constant accelerations (a compile-time bool);
+///   P::partial_rescan_on_crossing
+///                      true if, after a cell crossing, scanning only the newly adjacent cells
+///                      is enough (the stored collision candidate is kept); needs candidates
+///                      predicted without a horizon (a compile-time bool);
+///   P::advance(p, t)   brings p to time t >= p.t;
+///   P::x_at(p, t), y_at, vx_at, vy_at
+///                      one coordinate of the position or velocity at time t, leaving p as is;
+///   P::ax(p), ay(p)    the constant acceleration (0 for straight flights);
+///   P::contact_time(dx, dy, dvx, dvy, dax, day, sigma, horizon)
+///                      the first approaching contact of a pair in [0, horizon] counted from
+///                      now, +infinity if none; d = partner minus particle, at now (a contact
+///                      after horizon may be reported or not);
+///   P::cell_exit(x, v, a, lower, upper)
+///                      when (from now) and through which wall a coordinate moving with
+///                      velocity v and acceleration a leaves [lower, upper].
+template <class P>
+concept MotionPolicy =
+    requires(typename P::Particle& p, const typename P::Particle& q, double d) {
+      { q.x } -> std::convertible_to<double>;
+      { q.y } -> std::convertible_to<double>;
+      { q.vx } -> std::convertible_to<double>;
+      { q.vy } -> std::convertible_to<double>;
+      { q.t } -> std::convertible_to<double>;
+      { q.counter } -> std::convertible_to<std::uint32_t>;
+      { q.cell } -> std::convertible_to<CellPlace>;
+      { std::bool_constant<P::accelerated>{} };
+      { std::bool_constant<P::partial_rescan_on_crossing>{} };
+      { P::advance(p, d) } -> std::same_as<void>;
+      { P::x_at(q, d) } -> std::same_as<double>;
+      { P::y_at(q, d) } -> std::same_as<double>;
+      { P::vx_at(q, d) } -> std::same_as<double>;
+      { P::vy_at(q, d) } -> std::same_as<double>;
+      { P::ax(q) } -> std::same_as<double>;
+      { P::ay(q) } -> std::same_as<double>;
+      { P::contact_time(d, d, d, d, d, d, d, d) } -> std::same_as<double>;
+      { P::cell_exit(d, d, d, d, d) } -> std::same_as<AxisExit>;
+    };
 
 /// Straight flights (no forcing, white noise, Boltzmann bath).
 struct Ballistic {
@@ -175,5 +223,6 @@ struct Ballistic {
     return ballistic_cell_exit(x, v, lower, upper);
   }
 };
+static_assert(MotionPolicy<Ballistic>);
 
 }  // namespace gran::sim

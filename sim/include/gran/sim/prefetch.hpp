@@ -3,9 +3,7 @@
 //
 // GCC judges a function whose only effects are __builtin_prefetch calls to be pure, and a call
 // to a pure function whose result is unused is dead code: it deletes the call, prefetches and
-// all. That is what happened to Engine::prefetch_neighbourhood, then the look-ahead's last step,
-// from its introduction (2026-12-12) until 2026-12-16: no call of it was left in the binary.
-// An asm volatile statement is an effect of its own and stays wherever it is written.
+// all. An asm volatile statement is an effect of its own and stays wherever it is written.
 
 namespace gran::sim {
 

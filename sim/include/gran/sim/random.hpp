@@ -65,16 +65,12 @@ class Rng {
 
   /// Uniformly distributed direction (cos phi, sin phi), without trigonometry: a point
   /// uniform in the unit disk (rejection from the square, 4/pi tries on average), scaled to
-  /// the circle. About three times faster than sincos of angle().
+  /// the circle, which avoids the sine and cosine of angle().
   std::array<double, 2> direction() {
     const auto [x, y, r2] = point_in_disk();
     const double inverse_r = 1.0 / std::sqrt(r2);
     return {x * inverse_r, y * inverse_r};
   }
-
-  /// Makes exactly the draws of direction() without computing the direction: for a forecast
-  /// that needs only where the stream will be.
-  void skip_direction() { (void)point_in_disk(); }
 
   [[nodiscard]] const State& state() const { return state_; }
   void set_state(const State& state) { state_ = state; }

@@ -14,17 +14,14 @@
 //
 // The energy booked is the exact change of kinetic energy, m (|v + dv r_hat|^2 - |v|^2) / 2
 // per kick (mean m dv^2 / 2, as the cross term averages to zero). Needs N >= 4.
-//
-// At large N the bath tells the engine which particles it will kick three collisions ahead
-// (ParticleForecast), so that their data is in cache when the kicks come.
 
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "gran/sim/forcing.hpp"
-#include "gran/sim/particle_forecast.hpp"
 
 namespace gran::sim {
 
@@ -40,6 +37,9 @@ class WhiteNoiseBath final : public Forcing {
   /// Checks the particle count (N >= 4: two colliders and two distinct others).
   void start(ForcingContext& ctx) override;
   void after_collision(ForcingContext& ctx, std::size_t i, std::size_t j) override;
+  /// The two particles of draw(), with no collider to avoid.
+  [[nodiscard]] bool next_touched(Rng& rng, std::size_t n,
+                                  std::vector<std::size_t>& touched) const override;
 
   [[nodiscard]] double kick() const { return kick_; }
   [[nodiscard]] bool remove_drift() const { return remove_drift_; }
@@ -50,16 +50,13 @@ class WhiteNoiseBath final : public Forcing {
     std::array<std::size_t, 2> particles;
     Eigen::Vector2d first, second;
   };
-  /// Draws the kicks of a collision of i and j (no particle is avoided if i, j >= n).
+  /// Draws the kicks of a collision of i and j (no particle is avoided if i, j >= n): the
+  /// draws of after_collision and next_touched.
   Kicks draw(Rng& rng, std::size_t n, std::size_t i, std::size_t j) const;
-  /// The particles of draw() alone: the first draws it makes.
-  static std::array<std::size_t, 2> draw_particles(Rng& rng, std::size_t n, std::size_t i,
-                                                   std::size_t j);
 
   double kick_;  ///< dv [v0]
   bool remove_drift_;
   double target_temperature_;  ///< [m v0^2], 0 = none
-  ParticleForecast forecast_;
 };
 
 }  // namespace gran::sim
