@@ -45,8 +45,10 @@ void WhiteNoiseBath::start(ForcingContext& ctx) {
   }
 }
 
-WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n, std::size_t i,
-                                           std::size_t j) const {
+// Inlined into both callers, as after_collision's own code would be.
+[[gnu::always_inline]] inline WhiteNoiseBath::Kicks WhiteNoiseBath::draw(Rng& rng, std::size_t n,
+                                                                         std::size_t i,
+                                                                         std::size_t j) const {
   Kicks kicks;
   std::size_t k1 = rng.below(n);
   while (k1 == i || k1 == j) k1 = rng.below(n);

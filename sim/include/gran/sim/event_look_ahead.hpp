@@ -78,11 +78,7 @@ class EventLookAhead {
   void on_event_end() { step(); }
   /// The bath is about to act on a collision and will draw from `rng`, N = records.size().
   void on_forcing(const Forcing& bath, const Rng& rng) {
-    if (!enabled_) return;
-    forecast_.step(bath, records_.size(), rng,
-                   [this](std::span<const std::size_t> particles, int collisions_ahead) {
-                     fetch_link(particles, collisions_ahead);
-                   });
+    if (enabled_) forecast(bath, rng);
   }
 
  private:
@@ -90,6 +86,14 @@ class EventLookAhead {
   /// of the clock apart (1e-13 at |x| ~ L ~ 400); the search skips the second entry, which
   /// this collision replaces. Events of different particles are 1e-6 apart at N = 1e5.
   static constexpr double partner_gap = 1e-9;
+
+  /// Out of line: the collision handler it is called from stays small.
+  [[gnu::noinline]] void forecast(const Forcing& bath, const Rng& rng) {
+    forecast_.step(bath, records_.size(), rng,
+                   [this](std::span<const std::size_t> particles, int collisions_ahead) {
+                     fetch_link(particles, collisions_ahead);
+                   });
+  }
 
   /// One step of the runner-up's search (see the top of the file).
   void step() {
