@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -266,29 +267,53 @@ void expect_deterministic_and_resumable(Forcing& bath_a, Forcing& bath_b, Forcin
   EXPECT_GT(a.statistics().collisions, 1000);
 }
 
+/// Runs one setup with the look-ahead on and off (baths a and b: two copies of one bath) for
+/// three slices of n collisions and expects bit-identical states, no overlaps at any
+/// synchronisation and the same event counts.
+template <class Motion>
+void expect_look_ahead_changes_nothing(EngineSetup setup, Forcing& bath_on, Forcing& bath_off) {
+  setup.check_overlaps = true;
+  EngineSetup off = setup;
+  setup.look_ahead = LookAhead::on;
+  off.look_ahead = LookAhead::off;
+  const auto n = static_cast<std::int64_t>(setup.position.size());
+  Engine<Motion> a(std::move(setup), bath_on);
+  Engine<Motion> b(std::move(off), bath_off);
+  a.start_forcing();
+  b.start_forcing();
+  for (int f = 0; f < 3; ++f) {
+    a.run_collisions(n);
+    b.run_collisions(n);
+  }
+  expect_same_state(a, b);
+  EXPECT_EQ(a.statistics().cell_crossings, b.statistics().cell_crossings);
+  EXPECT_EQ(a.statistics().stale_events, b.statistics().stale_events);
+}
+
 TEST(LookAhead, ChangesTheSpeedOnlyNeverTheTrajectory) {
-  // The look-ahead only prefetches: with it on and off, undriven and white-noise runs reach
-  // bit-identical states, with no overlaps at any synchronisation. N = 17000 is above the
-  // threshold, where it is on by default; N = 300 has a calendar of three levels.
-  for (const auto& [n, driven] : {std::pair{300UL, false}, std::pair{300UL, true},
-                                  std::pair{17000UL, false}, std::pair{17000UL, true}}) {
-    EngineSetup on = lattice_setup(n, 0.5, 2.0, paper, 47);
-    on.check_overlaps = true;
-    EngineSetup off = on;
-    on.look_ahead = LookAhead::on;
-    off.look_ahead = LookAhead::off;
-    WhiteNoiseBath bath_on(1.0), bath_off(1.0);
-    NoForcing none_on, none_off;
-    Engine<Ballistic> a(on, driven ? static_cast<Forcing&>(bath_on) : none_on);
-    Engine<Ballistic> b(off, driven ? static_cast<Forcing&>(bath_off) : none_off);
-    a.start_forcing();
-    b.start_forcing();
-    for (int f = 0; f < 3; ++f) {
-      a.run_collisions(static_cast<std::int64_t>(n));
-      b.run_collisions(static_cast<std::int64_t>(n));
+  // The look-ahead only prefetches: with it on and off, undriven and driven runs reach
+  // bit-identical states. N = 17000 is above the threshold, where it is on by default; N = 300
+  // has a calendar of three levels. White noise and the Boltzmann bath run the bath's
+  // forecast (Forcing::next_touched); the accelerated bath has none, but its own records.
+  for (const std::size_t n : {std::size_t{300}, std::size_t{17000}}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    {
+      NoForcing on, off;
+      expect_look_ahead_changes_nothing<Ballistic>(lattice_setup(n, 0.5, 2.0, paper, 47), on, off);
     }
-    expect_same_state(a, b);
-    EXPECT_EQ(a.statistics().cell_crossings, b.statistics().cell_crossings);
+    {
+      WhiteNoiseBath on(1.0), off(1.0);
+      expect_look_ahead_changes_nothing<Ballistic>(lattice_setup(n, 0.5, 2.0, paper, 47), on, off);
+    }
+    {
+      BoltzmannBath on(2, 1.5), off(2, 1.5);
+      expect_look_ahead_changes_nothing<Ballistic>(lattice_setup(n, 0.5, 1.5, paper, 48), on, off);
+    }
+    {
+      AcceleratedBath on(1.0), off(1.0);
+      expect_look_ahead_changes_nothing<Accelerated>(lattice_setup(n, 0.5, 1.0, paper, 49), on,
+                                                     off);
+    }
   }
 }
 
