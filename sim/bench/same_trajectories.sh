@@ -9,12 +9,8 @@
 # and inelastic undriven, white noise (with and without drift removal), Boltzmann, accelerated.
 # Exit status 0 if every case is identical, 1 otherwise.
 set -u
-if [ $# -lt 2 ]; then
-  echo "usage: $0 OLD_GRAN_SIM NEW_GRAN_SIM [N ...]" >&2
-  exit 2
-fi
-old=$1
-new=$2
+[ $# -ge 2 ] || { echo "usage: $0 OLD_GRAN_SIM NEW_GRAN_SIM [N ...]" >&2; exit 2; }
+old=$1 new=$2
 shift 2
 sizes=${*:-"1762 28192"}
 work=$(mktemp -d)

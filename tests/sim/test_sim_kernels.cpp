@@ -97,26 +97,37 @@ TEST(CellExit, BallisticWalls) {
   EXPECT_EQ(ballistic_cell_exit(1.0 + 1e-16, 0.5, 0.0, 1.0).time, 0.0);
 }
 
+/// A straight flight in the cell [3, 4.01] x [7, 8.01]: case k of a run of random cases, one
+/// in ten with a resting x axis, with a resting y axis, starting a rounding error outside the
+/// cell in x, in y, with an exact tie between the axes, or at rest.
+struct ExitCase {
+  double x, y, vx, vy;
+  static constexpr double lower_x = 3.0, upper_x = 4.01, lower_y = 7.0, upper_y = 8.01;
+};
+ExitCase exit_case(Rng& rng, int k) {
+  const double speeds[] = {0.0, 0.5, -0.5};
+  using C = ExitCase;
+  ExitCase c{C::lower_x + (C::upper_x - C::lower_x) * rng.uniform(),
+             C::lower_y + (C::upper_y - C::lower_y) * rng.uniform(), rng.normal(), rng.normal()};
+  if (k % 10 == 0) c.vx = speeds[k % 3];
+  if (k % 10 == 1) c.vy = speeds[k % 3];
+  if (k % 10 == 2) c.x = std::nextafter(C::upper_x, 10.0);
+  if (k % 10 == 3) c.y = std::nextafter(C::lower_y, 0.0);
+  if (k % 10 == 4) c.x = C::lower_x + (c.y - C::lower_y), c.vx = c.vy;  // a tie between the axes
+  if (k % 10 == 5) c.vx = c.vy = 0.0;
+  return c;
+}
+
 TEST(CellExit, FirstExitOfBothAxesAgreesWithOneAxisAtATime) {
   // The two-lane exit used by the engine against two calls of the one-axis form: the same
-  // time (to the sign of a zero), axis and direction, including resting axes, starts a
-  // rounding error outside the cell and exact ties.
+  // time (to the sign of a zero), axis and direction.
   Rng rng(17, RngStream::initial_state);
-  const double speeds[] = {0.0, 0.5, -0.5};
   for (int k = 0; k < 20000; ++k) {
-    const double lower_x = 3.0, upper_x = 4.01, lower_y = 7.0, upper_y = 8.01;
-    double x = lower_x + (upper_x - lower_x) * rng.uniform();
-    double y = lower_y + (upper_y - lower_y) * rng.uniform();
-    double vx = rng.normal(), vy = rng.normal();
-    if (k % 10 == 0) vx = speeds[k % 3];
-    if (k % 10 == 1) vy = speeds[k % 3];
-    if (k % 10 == 2) x = std::nextafter(upper_x, 10.0);
-    if (k % 10 == 3) y = std::nextafter(lower_y, 0.0);
-    if (k % 10 == 4) x = lower_x + (y - lower_y), vx = vy;  // a tie between the axes
-    const AxisExit ex = ballistic_cell_exit(x, vx, lower_x, upper_x);
-    const AxisExit ey = ballistic_cell_exit(y, vy, lower_y, upper_y);
+    const ExitCase c = exit_case(rng, k);
+    const AxisExit ex = ballistic_cell_exit(c.x, c.vx, c.lower_x, c.upper_x);
+    const AxisExit ey = ballistic_cell_exit(c.y, c.vy, c.lower_y, c.upper_y);
     const CellCrossing first =
-        ballistic_first_exit(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
+        ballistic_first_exit(c.x, c.y, c.vx, c.vy, c.lower_x, c.upper_x, c.lower_y, c.upper_y);
     const AxisExit& expected = ex.time <= ey.time ? ex : ey;
     ASSERT_EQ(first.time, expected.time) << "case " << k;
     ASSERT_EQ(first.axis, ex.time <= ey.time ? 0 : 1) << "case " << k;
@@ -128,27 +139,17 @@ TEST(CellExit, FirstExitOfBothAxesAgreesWithOneAxisAtATime) {
 TEST(CellExit, PortableFirstExitIsTheSse2OneBitForBit) {
   // The engine takes the SSE2 form where the compiler offers SSE2 and the portable one
   // elsewhere: both must give the same time (compared with ==, so +0 and -0 are one time:
-  // both start a flight now), axis and direction, on the cases of the test above.
+  // both start a flight now), axis and direction.
 #ifndef __SSE2__
   GTEST_SKIP() << "no SSE2 form in this build";
 #else
   Rng rng(18, RngStream::initial_state);
-  const double speeds[] = {0.0, 0.5, -0.5};
   for (int k = 0; k < 20000; ++k) {
-    const double lower_x = 3.0, upper_x = 4.01, lower_y = 7.0, upper_y = 8.01;
-    double x = lower_x + (upper_x - lower_x) * rng.uniform();
-    double y = lower_y + (upper_y - lower_y) * rng.uniform();
-    double vx = rng.normal(), vy = rng.normal();
-    if (k % 10 == 0) vx = speeds[k % 3];
-    if (k % 10 == 1) vy = speeds[k % 3];
-    if (k % 10 == 2) x = std::nextafter(upper_x, 10.0);
-    if (k % 10 == 3) y = std::nextafter(lower_y, 0.0);
-    if (k % 10 == 4) x = lower_x + (y - lower_y), vx = vy;
-    if (k % 10 == 5) vx = vy = 0.0;
-    const CellCrossing simd =
-        ballistic_first_exit_sse2(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
-    const CellCrossing portable =
-        ballistic_first_exit_scalar(x, y, vx, vy, lower_x, upper_x, lower_y, upper_y);
+    const ExitCase c = exit_case(rng, k);
+    const CellCrossing simd = ballistic_first_exit_sse2(c.x, c.y, c.vx, c.vy, c.lower_x,
+                                                        c.upper_x, c.lower_y, c.upper_y);
+    const CellCrossing portable = ballistic_first_exit_scalar(c.x, c.y, c.vx, c.vy, c.lower_x,
+                                                              c.upper_x, c.lower_y, c.upper_y);
     ASSERT_EQ(simd.time, portable.time) << "case " << k;
     ASSERT_EQ(simd.axis, portable.axis) << "case " << k;
     ASSERT_EQ(simd.direction, portable.direction) << "case " << k;

@@ -145,20 +145,17 @@ class EventCalendar {
   /// The smallest of the 8 doubles at `group` above `threshold` (+inf if none), and bit k set
   /// if group[k] == value: the descent's kernels, in SSE2 where available; the portable forms
   /// are the reference the SSE2 forms are tested against.
-  static double minimum_above(const double* group, double threshold) {
 #ifdef __SSE2__
-    return minimum_above_sse2(group, threshold);
-#else
-    return minimum_above_scalar(group, threshold);
-#endif
+  static double minimum_above(const double* g, double threshold) {
+    return minimum_above_sse2(g, threshold);
   }
-  static unsigned holding(const double* group, double value) {
-#ifdef __SSE2__
-    return holding_sse2(group, value);
+  static unsigned holding(const double* g, double value) { return holding_sse2(g, value); }
 #else
-    return holding_scalar(group, value);
-#endif
+  static double minimum_above(const double* g, double threshold) {
+    return minimum_above_scalar(g, threshold);
   }
+  static unsigned holding(const double* g, double value) { return holding_scalar(g, value); }
+#endif
   static double minimum_above_scalar(const double* group, double threshold) {
     double m = infinity;
     for (unsigned k = 0; k < arity; ++k) m = group[k] > threshold && group[k] < m ? group[k] : m;
