@@ -1,5 +1,5 @@
 // Collisions per second of the event-driven engine driven by each heat bath, at nu = 0.5 with
-// the paper's restitution, for N = 1762 and 112768 (issue 4). Prints figures; asserts nothing.
+// the paper's restitution, for N = 1762 and 112768. Prints figures; asserts nothing.
 //
 //   gran-bench-forcing [--quick] [--paired] [--particles N] [BATH ...]
 //       BATH: none white-noise boltzmann accelerated (default: all four)

@@ -68,8 +68,7 @@ void BoltzmannBath::after_collision(ForcingContext& ctx, std::size_t /*i*/, std:
   }
 }
 
-bool BoltzmannBath::next_touched(Rng& rng, std::size_t n,
-                                 std::vector<std::size_t>& touched) const {
+bool BoltzmannBath::next_touched(Rng& rng, std::size_t n, std::vector<std::size_t>& touched) const {
   touched.clear();
   draw(rng, n, touched, nullptr);
   return true;

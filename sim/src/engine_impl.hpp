@@ -313,11 +313,11 @@ template <MotionPolicy Motion>
 void Engine<Motion>::scan_batch(std::int32_t i, const ScanCell* cells, int count, double& best,
                                 std::int32_t& partner) const {
   // Straight flights, cells of capacity 4. Written for the branch predictor, which the plain
-  // loop of scan_cell keeps missing: all four member slots of every cell are copied and the count advanced, so there is one
-  // loop over the candidates instead of a short loop of unpredictable length per cell; a
-  // branch-free first pass keeps the pairs that approach and meet (particle i itself does
-  // not: its relative velocity is zero), and only those pay for the root. Same root and
-  // candidate order as scan_cell.
+  // loop of scan_cell keeps missing: all four member slots of every cell are copied and the
+  // count advanced, so there is one loop over the candidates instead of a short loop of
+  // unpredictable length per cell; a branch-free first pass keeps the pairs that approach
+  // and meet (particle i itself does not: its relative velocity is zero), and only those pay
+  // for the root. Same root and candidate order as scan_cell.
   constexpr int capacity = 4;
   std::int32_t index[9 * capacity];
   std::uint8_t image[9 * capacity];

@@ -1,4 +1,4 @@
-# Tests of gran::sim (issue 3). Each physics check runs in well under a minute in Release.
+# Tests of gran::sim. Each physics check runs in well under a minute in Release.
 
 add_executable(test_sim_kernels test_sim_kernels.cpp)
 target_link_libraries(test_sim_kernels PRIVATE gran::sim GTest::gtest_main gran::warnings
@@ -22,7 +22,7 @@ target_compile_definitions(test_sim_run PRIVATE GRAN_SIM_EXE="$<TARGET_FILE:gran
 add_dependencies(test_sim_run gran-sim)
 gtest_discover_tests(test_sim_run DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
-# Heat baths and parabolic flights (issue 4).
+# Heat baths and parabolic flights.
 foreach(name parabolic_contact forcing_baths forcing_calibration forcing_engine forcing_runs)
   add_executable(test_${name} test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE gran::sim GTest::gtest_main gran::warnings

@@ -226,8 +226,8 @@ std::vector<double> check_forecast(gran::sim::Forcing& hinted_bath, gran::sim::F
     hinted.touched.clear();
     forecast.step(hinted_bath, n, hinted.rng(),
                   [&](std::span<const std::size_t> particles, int collisions_ahead) {
-                    hints[c].push_back(
-                        {collisions_ahead, std::set<std::size_t>(particles.begin(), particles.end())});
+                    hints[c].push_back({collisions_ahead,
+                                        std::set<std::size_t>(particles.begin(), particles.end())});
                   });
     hinted_bath.after_collision(hinted, i, j);
     plain_bath.after_collision(plain, i, j);

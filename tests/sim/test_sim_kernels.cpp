@@ -146,8 +146,8 @@ TEST(CellExit, PortableFirstExitIsTheSse2OneBitForBit) {
   Rng rng(18, RngStream::initial_state);
   for (int k = 0; k < 20000; ++k) {
     const ExitCase c = exit_case(rng, k);
-    const CellCrossing simd = ballistic_first_exit_sse2(c.x, c.y, c.vx, c.vy, c.lower_x,
-                                                        c.upper_x, c.lower_y, c.upper_y);
+    const CellCrossing simd =
+        ballistic_first_exit_sse2(c.x, c.y, c.vx, c.vy, c.lower_x, c.upper_x, c.lower_y, c.upper_y);
     const CellCrossing portable = ballistic_first_exit_scalar(c.x, c.y, c.vx, c.vy, c.lower_x,
                                                               c.upper_x, c.lower_y, c.upper_y);
     ASSERT_EQ(simd.time, portable.time) << "case " << k;

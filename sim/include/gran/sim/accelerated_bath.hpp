@@ -1,8 +1,8 @@
 #pragma once
 // `--forcing accelerated` (air-table pucks): every particle moves with a constant acceleration
 // of fixed magnitude a in its own uniformly random direction; both partners of a collision get
-// a fresh direction right after it (physics.md, "Forcing"). Flights are parabolas, which the
-// engine's Accelerated motion policy handles (parabolic_contact.hpp).
+// a fresh direction right after it (docs/physics.md, the heat baths). Flights are parabolas, which
+// the engine's Accelerated motion policy handles (parabolic_contact.hpp).
 //
 // The bath makes no velocity jumps, so it books no energy itself: the energy it injects is
 // the work of the accelerations during free flight, m a_i . (r_i(t2) - r_i(t1)) per flight,

@@ -2,8 +2,8 @@
 // `--forcing boltzmann`: after every collision, K distinct particles (--bath-particles K,
 // default 1) chosen uniformly among all N get a completely new velocity drawn from the 2D
 // Maxwell-Boltzmann distribution at the bath temperature T_b (--bath-temperature TB): each
-// component Gaussian with variance T_b / m (physics.md, "Forcing"). The energy booked is the
-// exact change of kinetic energy of each redrawn particle.
+// component Gaussian with variance T_b / m (docs/physics.md, the heat baths). The energy booked is
+// the exact change of kinetic energy of each redrawn particle.
 
 #include <Eigen/Core>
 #include <cstddef>

@@ -2,7 +2,7 @@
 // The event-driven engine for inelastic hard disks (diameter sigma = 1, mass m = 1) in a
 // periodic square box.
 //
-// Design (see also ARCHITECTURE in sim/README.md):
+// Design (see also docs/architecture.md):
 //  - Hot data: one compact record per particle (Motion::Particle: position, velocity, local
 //    clock, change counter, cell; then its event) - particles are brought to the current time
 //    lazily, only when an event involves them.

@@ -149,12 +149,16 @@ class EventCalendar {
   static double minimum_above(const double* g, double threshold) {
     return minimum_above_sse2(g, threshold);
   }
-  static unsigned holding(const double* g, double value) { return holding_sse2(g, value); }
+  static unsigned holding(const double* g, double value) {
+    return holding_sse2(g, value);
+  }
 #else
   static double minimum_above(const double* g, double threshold) {
     return minimum_above_scalar(g, threshold);
   }
-  static unsigned holding(const double* g, double value) { return holding_scalar(g, value); }
+  static unsigned holding(const double* g, double value) {
+    return holding_scalar(g, value);
+  }
 #endif
   static double minimum_above_scalar(const double* group, double threshold) {
     double m = infinity;
@@ -189,7 +193,6 @@ class EventCalendar {
     return bits;
   }
 #endif
-
 
  private:
   template <bool track>

@@ -72,7 +72,6 @@ class ForcingContext {
 
   /// Adds energy put into the system to the current interval's injected energy, m v0^2.
   virtual void add_injected_energy(double energy) = 0;
-
 };
 
 /// A heat bath. `NoForcing` below is the `--forcing none` implementation.

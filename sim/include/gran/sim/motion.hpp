@@ -167,27 +167,26 @@ inline CellCrossing ballistic_first_exit(double x, double y, double vx, double v
 ///                      when (from now) and through which wall a coordinate moving with
 ///                      velocity v and acceleration a leaves [lower, upper].
 template <class P>
-concept MotionPolicy =
-    requires(typename P::Particle& p, const typename P::Particle& q, double d) {
-      { q.x } -> std::convertible_to<double>;
-      { q.y } -> std::convertible_to<double>;
-      { q.vx } -> std::convertible_to<double>;
-      { q.vy } -> std::convertible_to<double>;
-      { q.t } -> std::convertible_to<double>;
-      { q.counter } -> std::convertible_to<std::uint32_t>;
-      { q.cell } -> std::convertible_to<CellPlace>;
-      { std::bool_constant<P::accelerated>{} };
-      { std::bool_constant<P::partial_rescan_on_crossing>{} };
-      { P::advance(p, d) } -> std::same_as<void>;
-      { P::x_at(q, d) } -> std::same_as<double>;
-      { P::y_at(q, d) } -> std::same_as<double>;
-      { P::vx_at(q, d) } -> std::same_as<double>;
-      { P::vy_at(q, d) } -> std::same_as<double>;
-      { P::ax(q) } -> std::same_as<double>;
-      { P::ay(q) } -> std::same_as<double>;
-      { P::contact_time(d, d, d, d, d, d, d, d) } -> std::same_as<double>;
-      { P::cell_exit(d, d, d, d, d) } -> std::same_as<AxisExit>;
-    };
+concept MotionPolicy = requires(typename P::Particle& p, const typename P::Particle& q, double d) {
+  { q.x } -> std::convertible_to<double>;
+  { q.y } -> std::convertible_to<double>;
+  { q.vx } -> std::convertible_to<double>;
+  { q.vy } -> std::convertible_to<double>;
+  { q.t } -> std::convertible_to<double>;
+  { q.counter } -> std::convertible_to<std::uint32_t>;
+  { q.cell } -> std::convertible_to<CellPlace>;
+  typename std::bool_constant<P::accelerated>;  // compile-time constants
+  typename std::bool_constant<P::partial_rescan_on_crossing>;
+  { P::advance(p, d) } -> std::same_as<void>;
+  { P::x_at(q, d) } -> std::same_as<double>;
+  { P::y_at(q, d) } -> std::same_as<double>;
+  { P::vx_at(q, d) } -> std::same_as<double>;
+  { P::vy_at(q, d) } -> std::same_as<double>;
+  { P::ax(q) } -> std::same_as<double>;
+  { P::ay(q) } -> std::same_as<double>;
+  { P::contact_time(d, d, d, d, d, d, d, d) } -> std::same_as<double>;
+  { P::cell_exit(d, d, d, d, d) } -> std::same_as<AxisExit>;
+};
 
 /// Straight flights (no forcing, white noise, Boltzmann bath).
 struct Ballistic {

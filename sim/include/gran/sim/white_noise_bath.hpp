@@ -1,7 +1,7 @@
 #pragma once
 // `--forcing white-noise`: after every collision (i, j), two other particles k1 != k2, chosen
 // uniformly among the N - 2 that did not collide, each get v += dv r_hat with a fixed kick
-// speed dv and a uniformly random direction r_hat (physics.md, "Forcing").
+// speed dv and a uniformly random direction r_hat (docs/physics.md, the heat baths).
 // k1 and k2 are drawn uniformly from all N and drawn again while they hit i, j or each other
 // (probability about 5/N per collision).
 //
