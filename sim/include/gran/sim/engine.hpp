@@ -227,7 +227,6 @@ class Engine final : private ForcingContext {
   std::vector<std::int32_t> id_;        ///< particle id of internal index k
   std::vector<std::int32_t> slot_;      ///< internal index of particle id
   EventCalendar calendar_;
-  EventLookAhead<Record> look_ahead_{hot_, grid_, calendar_};
   Rng rng_;
   double now_ = 0.0;
   double half_box_ = 0.0;
@@ -247,6 +246,8 @@ class Engine final : private ForcingContext {
   std::vector<formats::CollisionRecord> log_;
   bool check_overlaps_ = false;
   std::function<void(std::int64_t, double)> progress_;
+  /// Last: its forecast's state keeps it off the lines of the members every event reads.
+  EventLookAhead<Record> look_ahead_{hot_, grid_, calendar_};
 };
 
 }  // namespace gran::sim
