@@ -8,7 +8,9 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "gran/formats/command_line.hpp"
 #include "gran/formats/error.hpp"
+#include "gran/formats/exit_code.hpp"
 #include "gran/formats/version.hpp"
 #include "gran/sim/options.hpp"
 #include "gran/sim/resume.hpp"
@@ -17,13 +19,8 @@
 
 namespace {
 
-// gran-sim's exit codes (the --help footer describes them).
-constexpr int exit_done = 0;
-constexpr int exit_other_error = 1;
-constexpr int exit_bad_option = 2;
-constexpr int exit_bad_file = 3;
-constexpr int exit_collapse = 4;
-constexpr int exit_signal_base = 128;  // + the signal number
+using gran::formats::ExitCode;
+using gran::formats::exit_status;
 
 volatile std::sig_atomic_t interrupt_signal = 0;
 extern "C" void on_signal(int signal) {
@@ -43,7 +40,9 @@ void print_progress(const gran::sim::Progress& p) {
   std::fflush(stderr);
 }
 
-std::string join_command_line(int argc, char** argv) {
+// A resumed run takes its stored options, so its provenance is the invocation as typed (the
+// defaults of options it did not give never applied to it).
+std::string typed_command_line(int argc, char** argv) {
   std::string out;
   for (int i = 0; i < argc; ++i) {
     if (i > 0) out += ' ';
@@ -88,7 +87,7 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? exit_done : exit_bad_option;
+    return exit_status(cli.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
   }
 
   RunControl control;
@@ -101,14 +100,15 @@ int main(int argc, char** argv) {
   }
   install_signal_handlers();
 
-  config.command_line = join_command_line(argc, argv);
   const std::string file = resume.empty() ? config.output.string() : resume;
   try {
     RunSummary summary;
     if (resume.empty()) {
+      config.command_line = gran::formats::effective_command_line(cli);
       config.config_text = cli.config_to_str(true, false);
       summary = run_simulation(config, control);
     } else {
+      config.command_line = typed_command_line(argc, argv);
       ResumeRequest request{resume, config, {}};
       for (const CLI::Option* option : run_options) {
         if (option->count() > 0) request.given_options.push_back(option->get_name());
@@ -120,17 +120,18 @@ int main(int argc, char** argv) {
     if (!quiet || !finished(summary) || !summary.nothing_to_do.empty()) {
       std::cerr << "gran-sim: " << outcome_line(summary, file) << '\n';
     }
-    if (!summary.collapse.empty()) return exit_collapse;
-    if (summary.interrupted_by != 0) return exit_signal_base + summary.interrupted_by;
+    if (!summary.collapse.empty()) return exit_status(ExitCode::collapse);
+    if (summary.interrupted_by == SIGINT) return exit_status(ExitCode::interrupted_sigint);
+    if (summary.interrupted_by == SIGTERM) return exit_status(ExitCode::interrupted_sigterm);
   } catch (const std::invalid_argument& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return exit_bad_option;
+    return exit_status(ExitCode::usage);
   } catch (const gran::formats::FormatError& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return exit_bad_file;
+    return exit_status(ExitCode::bad_data);
   } catch (const std::exception& e) {
     std::cerr << "gran-sim: error: " << e.what() << '\n';
-    return exit_other_error;
+    return exit_status(ExitCode::internal_error);
   }
-  return exit_done;
+  return exit_status(ExitCode::ok);
 }

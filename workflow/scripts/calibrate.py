@@ -35,11 +35,13 @@ def run(option_value, trial):
     if option_value is not None:
         sim[calibration["option"]] = option_value
     path = os.path.join(trial_dir, f"trial{trial}.h5md")
-    args = ["gran-sim", *study.sim_args(sim, str), "--seed", str(calibration["seed"]), "--quiet", "-o", path]
-    log.write(" ".join(args) + "\n")
+    # --overwrite: a trial file is scratch, left over when an earlier calibration was stopped.
+    command = ["gran-sim", *study.sim_args(sim, str), "--seed", str(calibration["seed"]),
+               "--quiet", "--overwrite", "-o", path]
+    log.write(" ".join(command) + "\n")
     log.flush()
     start = time.time()
-    code = subprocess.call(args, stdout=log, stderr=subprocess.STDOUT)
+    code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT)
     if code != 0:
         sys.exit(f"calibration {name}: gran-sim failed (exit {code}); see {args.log}")
     return path, time.time() - start

@@ -71,7 +71,7 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
                "collision dissipates less; the size of the rise depends on forcing details the paper leaves "
                "to its reference.")
     out.append("- Forcing details: the paper defers the bath rules to Bizon et al., PRE 60, 4340 (1999); we use "
-               "the project's definitions (shared/reference/physics.md): two kicks of fixed magnitude per "
+               "the project's definitions (docs/physics.md): two kicks of fixed magnitude per "
                "collision to other randomly chosen particles; one re-drawn Maxwellian particle per collision; "
                "acceleration directions re-drawn after every collision. The bath constants for T = 1.05 were "
                "calibrated by short runs (calibration/*/trials.tsv).")

@@ -109,7 +109,8 @@ inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
   app.add_option("-o,--output", c.output,
                  "trajectory file to write (H5MD, .h5); an existing one is refused unless "
                  "--overwrite is given");
-  app.add_flag("--overwrite", c.overwrite, "replace an existing -o file");
+  // Not stored in /parameters/config: replacing a file is an act, not a parameter of the run.
+  app.add_flag("--overwrite", c.overwrite, "replace an existing -o file")->configurable(false);
   app.add_option("--collision-log", c.collision_log,
                  "per-collision log in /events/collisions: none, all, k (every k-th), or auto = "
                  "every k-th with k chosen for about 1e6 records (48 bytes each) from the "
