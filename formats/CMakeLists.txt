@@ -1,3 +1,5 @@
+find_package(ZLIB REQUIRED)  # the writer compresses chunks it writes directly
+
 # gran::formats: H5MD trajectory writer and reader, result writer, schema validation.
 configure_file(include/gran/formats/version.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/gran/formats/version.hpp @ONLY)
@@ -24,9 +26,11 @@ add_library(gran_formats
   src/hdf5_io.cpp
   src/parameters_io.cpp
   src/result_writer.cpp
+  src/row_appender.cpp
   src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp
+  src/trajectory_reader_checks.cpp
   src/trajectory_reader_layout.cpp
   src/trajectory_writer.cpp
   src/trajectory_writer_layout.cpp
@@ -42,4 +46,4 @@ target_include_directories(gran_formats SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(gran_formats PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(gran_formats
   PUBLIC Eigen3::Eigen
-  PRIVATE ${HDF5_C_LIBRARIES} gran::warnings gran::tuning)
+  PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB gran::warnings gran::tuning)

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(hostile)
 
 # Issue 8: the quick version of the paper's study, end to end (gran-sim -> gran-analyze ->
 # gran-plot -> report.md). gran-paper exits non-zero if a run or an analysis fails or if the

@@ -1,7 +1,11 @@
 // gran-analyze: analyses of gran trajectory files. Thin: every subcommand is registered from its
 // own file; main only maps exceptions to exit codes.
 
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
@@ -9,8 +13,30 @@
 #include "gran/formats/error.hpp"
 #include "gran/formats/version.hpp"
 
+namespace {
+
+// Analyses hold no state worth saving and write results under a temporary name that is renamed
+// when complete, so a signal ends the process at once: exit 128 + signal, with a message.
+extern "C" void on_signal(int signal) {
+  const char* text = signal == SIGINT ? "gran-analyze: stopped by SIGINT, no result written\n"
+                                      : "gran-analyze: stopped by SIGTERM, no result written\n";
+  (void)!write(STDERR_FILENO, text, std::strlen(text));
+  _exit(128 + signal);
+}
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
+  install_signal_handlers();
   CLI::App app{
       "gran-analyze: analyses of gran trajectory files (H5MD).\n"
       "Units throughout: lengths in sigma (disk diameter), velocities in v0, time in sigma/v0,\n"

@@ -116,6 +116,11 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
         file, info.particles_group + "/position",
         "expected at least two frames, found " + std::to_string(info.frame_count));
   }
+  if (!info.times_known) {
+    throw formats::FormatError(file, info.particles_group + "/position/time",
+                               "expected frame times (the pressure is a rate per unit time), "
+                               "found one time for every frame (times unknown)");
+  }
   const auto series = read_series(reader);
   const std::vector<double>& times = reader.times();
 

@@ -49,6 +49,12 @@ OriginSelection origin_frames(const VortexConfig& config, std::size_t frame_coun
 /// The frame interval, sigma/v0; lags need equally spaced frames (checked to 1e-6).
 double frame_interval(const formats::TrajectoryReader& reader, bool need_lags) {
   const std::vector<double>& t = reader.times();
+  if (need_lags && !reader.info().times_known) {
+    throw formats::FormatError(reader.info().path.string(),
+                               reader.info().particles_group + "/position/time",
+                               "expected frame times for --lag, found one time for every frame "
+                               "(times unknown)");
+  }
   if (t.size() < 2) return nan;
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   if (need_lags) {

@@ -17,6 +17,22 @@ H5T_class_t attribute_class(hid_t object, const std::string& name) {
   return H5Tget_class(type.get());
 }
 
+void require_attribute_fits(hid_t object, const std::string& name, std::size_t count,
+                            std::size_t element_size) {
+  // Attribute data is stored uncompressed inside the file: a damaged dataspace or type that
+  // claims more is refused before a buffer is allocated for it.
+  hsize_t file_size = 0;
+  Handle file = file_handle(H5Iget_file_id(object));
+  if (!file || H5Fget_filesize(file.get(), &file_size) < 0) return;
+  const long double bytes = static_cast<long double>(count) *
+                            static_cast<long double>(std::max<std::size_t>(element_size, 1));
+  if (bytes > static_cast<long double>(file_size) + 65536.0L) {
+    fail(object, "@" + name,
+         "expected an attribute this " + std::to_string(file_size) + "-byte file can hold, found " +
+             std::to_string(count) + " elements of " + std::to_string(element_size) + " bytes");
+  }
+}
+
 namespace {
 // Reads every element of a string attribute, fixed or variable length.
 std::vector<std::string> read_strings(hid_t object, const std::string& name) {
@@ -31,6 +47,7 @@ std::vector<std::string> read_strings(hid_t object, const std::string& name) {
   std::vector<std::string> result;
   if (count <= 0) return result;
   const auto n = static_cast<std::size_t>(count);
+  require_attribute_fits(object, name, n, H5Tget_size(type.get()));
   Handle memtype = type_handle(H5Tcopy(H5T_C_S1));
   H5Tset_cset(memtype.get(), H5Tget_cset(type.get()));
   if (H5Tis_variable_str(type.get()) > 0) {
@@ -84,6 +101,7 @@ std::vector<std::int64_t> read_int_array_attribute(hid_t object, const std::stri
   }
   Handle space = space_handle(H5Aget_space(attr.get()));
   const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  require_attribute_fits(object, name, static_cast<std::size_t>(std::max<hssize_t>(count, 0)), 8);
   std::vector<std::int64_t> values(static_cast<std::size_t>(std::max<hssize_t>(count, 0)));
   if (!values.empty() && H5Aread(attr.get(), H5T_NATIVE_INT64, values.data()) < 0) {
     fail(object, "@" + name, "expected a readable integer attribute, found unreadable data");

@@ -60,13 +60,14 @@ Handle writer_access() {
 
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
-  // Earliest file format on purpose: no superblock consistency flags that a killed writer would
-  // leave set (see data-schema/README.md, "Crash safety"). Creation-order tracking and virtual
-  // datasets still get the object-header versions they need.
+  // The superblock stays version 0 (created with the default bounds): it has no "open for
+  // write" flag that a killed writer would leave set. Objects created afterwards use the 1.10
+  // formats: checksummed object headers, and chunk indices that never split (extensible arrays
+  // for one unlimited dimension). See data-schema/on-disk.md.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
   Handle file =
       file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), writer_access().get()));
-  if (!file) {
+  if (!file || H5Fset_libver_bounds(file.get(), H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) {
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
   }
@@ -86,14 +87,21 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     throw FormatError(path.string(), "/",
                       "expected an HDF5 file, found no HDF5 signature (not an HDF5 file)");
   }
-  // A writer killed inside H5Fflush can leave objects it rewrote in place pointing past the
-  // end of allocation (EOA) that the superblock last recorded, which makes completed frames
-  // unreadable ("addr overflow"; see data-schema/README.md, "Crash safety"). Readers open with
-  // SWMR_READ, which checks addresses against the end of the file instead; a writer first
-  // moves the EOA to the end of the file, as `h5clear --increment 0` would.
+  // Files written before rows were staged outside the extents (data-schema/on-disk.md) can hold
+  // completed frames past the end of allocation (EOA) the superblock last recorded. Readers
+  // open with SWMR_READ, which checks addresses against the end of the file instead, reading
+  // metadata once (SWMR readers otherwise retry a failed checksum with a doubling sleep, which
+  // hangs on a damaged file) and without a file lock (a running writer holds one; the file is
+  // consistent at every moment). A writer first moves the EOA to the end of the file, as
+  // `h5clear --increment 0` would.
+  Handle fapl = writable ? writer_access() : plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  if (!writable) {
+    H5Pset_metadata_read_attempts(fapl.get(), 1);
+    H5Pset_file_locking(fapl.get(), false, true);
+  }
   Handle file = file_handle(
-      writable ? H5Fopen(path.c_str(), H5F_ACC_RDWR, writer_access().get())
-               : H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT));
+      H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY | H5F_ACC_SWMR_READ,
+              fapl.get()));
   if (file && writable && H5Fincrement_filesize(file.get(), 0) < 0) {
     throw FormatError(path.string(), "/",
                       "expected to extend the file's allocation to its end, found an HDF5 error");
@@ -212,7 +220,25 @@ std::vector<hsize_t> shape_of(hid_t dataset) {
   if (rank < 0) fail(dataset, "expected a simple dataspace, found another kind");
   std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
   if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  require_holdable(dataset, dims);
   return dims;
+}
+
+void require_holdable(hid_t dataset, const std::vector<hsize_t>& dims) {
+  // A damaged dataspace can claim any size. Data stored in the file can expand by at most
+  // deflate's ratio (about 1000:1), so a dataset claiming much more than that is refused here,
+  // before anything allocates a buffer for it.
+  hsize_t file_size = 0;
+  Handle file = file_handle(H5Iget_file_id(dataset));
+  if (!file || H5Fget_filesize(file.get(), &file_size) < 0) return;
+  const long double limit = 2048.0L * static_cast<long double>(file_size) + 67108864.0L;
+  long double bytes = static_cast<long double>(std::max<std::size_t>(type_size_of(dataset), 1));
+  for (const hsize_t d : dims) bytes *= static_cast<long double>(d);
+  if (bytes > limit) {
+    fail(dataset, "expected a size this " + std::to_string(file_size) +
+                      "-byte file can hold, found shape " + describe_shape(dims) +
+                      " (a damaged dataspace?)");
+  }
 }
 
 H5T_class_t type_class_of(hid_t dataset) {
@@ -440,6 +466,17 @@ Handle create_series(hid_t loc, const std::string& path, const SeriesLayout& lay
                                              lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!dataset) fail(loc, path, "expected to create a dataset, found that HDF5 refused it");
   return dataset;
+}
+
+void require_chunk_index(hid_t dataset) {
+  Handle dcpl = plist_handle(H5Dget_create_plist(dataset));
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED) return;
+  Handle space = space_handle(H5Dget_space(dataset));
+  hsize_t chunks = 0;
+  if (H5Dget_num_chunks(dataset, space.get(), &chunks) < 0) {
+    fail(dataset, "expected a readable chunk index, found one HDF5 cannot walk (a writer killed "
+                  "while it split the index of a file in the earliest HDF5 format)");
+  }
 }
 
 void set_rows(hid_t dataset, hsize_t rows) {

@@ -43,7 +43,10 @@ Handle open_dataset(hid_t loc, const std::string& path);
 std::vector<std::string> children(hid_t group);
 
 // --- dataset shape and type --------------------------------------------------------------
+/// The dataset's dimensions; fails if they claim more data than the file could hold.
 std::vector<hsize_t> shape_of(hid_t dataset);
+/// Fails if a dataset of shape `dims` holds more bytes than its file could expand to.
+void require_holdable(hid_t dataset, const std::vector<hsize_t>& dims);
 H5T_class_t type_class_of(hid_t dataset);
 std::size_t type_size_of(hid_t dataset);
 std::string describe_datatype(hid_t type);  ///< e.g. "float32", "int64", "string", "compound"
@@ -66,6 +69,9 @@ std::vector<std::int64_t> read_series_int64s(hid_t dataset);
 
 // --- attributes ------------------------------------------------------------------------------
 bool has_attribute(hid_t object, const std::string& name);
+/// Fails if an attribute of `count` elements of `element_size` bytes exceeds its file.
+void require_attribute_fits(hid_t object, const std::string& name, std::size_t count,
+                            std::size_t element_size);
 /// H5T_NO_CLASS if absent.
 H5T_class_t attribute_class(hid_t object, const std::string& name);
 /// A string attribute, fixed or variable length, scalar or a one-element array.
@@ -97,6 +103,8 @@ struct SeriesLayout {
 Handle create_series(hid_t loc, const std::string& path, const SeriesLayout& layout);
 /// Grows the dataset by `count` rows and writes them from `buffer` (in `memtype`).
 void append_rows(hid_t dataset, hid_t memtype, const void* buffer, hsize_t count);
+/// Fails unless every entry of the dataset's chunk index can be read (no-op if not chunked).
+void require_chunk_index(hid_t dataset);
 /// Sets the number of rows (shrinks or grows).
 void set_rows(hid_t dataset, hsize_t rows);
 /// Writes a fixed dataset with the given shape ({} = scalar).

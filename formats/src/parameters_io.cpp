@@ -78,6 +78,9 @@ void store_scalar(hid_t type, hssize_t count, ReadFn read, Parameters& out,
         return;
       }
       const std::size_t size = H5Tget_size(type);
+      // A damaged type can claim a string of gigabytes: such a value is skipped like any
+      // other unreadable parameter instead of being allocated.
+      if (size > (std::size_t{1} << 24)) return;
       H5Tset_size(memtype.get(), size);
       std::vector<char> buffer(size + 1, '\0');
       if (!read(memtype.get(), buffer.data())) return;

@@ -114,6 +114,7 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
     r.info.last_time = r.times.back();
   }
   r.read_diameter();
+  r.check_physics_at_open();
 
   if (r.info.file_dimension == 3 && frame_count > 0) {
     std::vector<double> xyz(3 * n);
@@ -196,6 +197,7 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
     frame.image.resize(n);
     for (std::size_t i = 0; i < n; ++i) frame.image[i] = {counters[d * i], counters[d * i + 1]};
   }
+  r.check_frame(frame, index);
   // Frame positions are in [0, L); files written by others may use another origin. Wrapping
   // keeps the unwrapped position (r + image L) unchanged when the file has image counters.
   for (std::size_t i = 0; i < n; ++i) {
@@ -204,6 +206,11 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
       const double length = frame.box[a];
       if (x >= 0.0 && x < length) continue;
       const double shift = std::floor(x / length);
+      if (!(std::abs(shift) < 1e9)) {
+        r.fail(r.position.path + "/value",
+               "expected positions within 1e9 box lengths of the box, found " + real(x) +
+                   " for particle " + num(i) + " at frame " + num(index));
+      }
       x -= shift * length;
       if (x >= length) x = 0.0;  // x was a tiny negative number that rounded up to L
       if (!frame.image.empty()) frame.image[i][a] += static_cast<int>(shift);

@@ -66,9 +66,11 @@ struct TrajectoryReader::Impl {
   void read_sampling(const reader_detail::Element& e, std::vector<double>& t,
                      std::vector<std::int64_t>& s, bool& float32_time) const;
   void check_same_sampling(const reader_detail::Element& e, std::size_t frames) const;
-  void check_times() const;
+  void check_times();
   void read_box_rows(hid_t edges, const std::string& path, std::size_t frames);
   void read_diameter();
+  void check_physics_at_open();
+  void check_frame(const Frame& frame, std::size_t index) const;
   void check_z(const std::vector<double>& xyz, std::size_t frame, const std::string& path) const;
 };
 

@@ -212,8 +212,15 @@ void TrajectoryReader::Impl::check_same_sampling(const Element& e, std::size_t f
   }
 }
 
-void TrajectoryReader::Impl::check_times() const {
+void TrajectoryReader::Impl::check_times() {
   const std::string path = group + "/position/time";
+  if (times.size() > 1 && std::isfinite(times.front()) &&
+      std::all_of(times.begin(), times.end(), [&](double t) { return t == times.front(); })) {
+    info.times_known = false;
+    info.warnings.push_back(path + ": every frame has time " + real(times.front()) +
+                            ": times are unknown (analyses that need them refuse the file)");
+    return;
+  }
   for (std::size_t k = 0; k < times.size(); ++k) {
     if (!std::isfinite(times[k])) {
       fail(path, "expected finite times, found " + real(times[k]) + " at frame " + num(k));

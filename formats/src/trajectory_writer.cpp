@@ -1,10 +1,9 @@
 // TrajectoryWriter: gran's H5MD 1.1 layout (data-schema/README.md has the tree).
 //
-// Crash safety: the file uses HDF5's earliest (default) format and is flushed with H5Fflush
-// after every frame; no SWMR. data-schema/README.md ("Crash safety") records why and the
-// measurement behind it. Every element is extended row by row in write_frame, so a writer
-// killed mid-frame leaves some series one row longer than others; the reader takes the minimum
-// length over all of them.
+// Crash safety (data-schema/on-disk.md): a frame's rows are written past the extents and
+// flushed, then the extents grow over them and are flushed, the step extent last. A writer
+// killed at any moment leaves every series holding only complete rows; series may differ in
+// length by one frame, and the reader takes the minimum.
 
 #include "gran/formats/trajectory_writer.hpp"
 
@@ -16,6 +15,7 @@
 #include "hdf5_io.hpp"
 #include "layout.hpp"
 #include "parameters_io.hpp"
+#include "row_appender.hpp"
 #include "trajectory_writer_layout.hpp"
 
 namespace gran::formats {
@@ -29,6 +29,17 @@ std::string str(std::string_view s) {
 }
 }  // namespace
 
+namespace {
+template <typename Impl>
+bool is_collision_column(const Impl& w, const typename Impl::Appender* a) {
+  for (const auto* c : {&w.collision_time, &w.collision_pair, &w.collision_approach,
+                        &w.collision_relative, &w.collision_restitution, &w.collision_impulse}) {
+    if (c == a) return true;
+  }
+  return false;
+}
+}  // namespace
+
 struct TrajectoryWriter::Impl {
   std::filesystem::path path;
   Handle file;
@@ -36,9 +47,10 @@ struct TrajectoryWriter::Impl {
   std::size_t checkpoint_words = 0;
   bool collision_log = false;
 
-  Handle step, time, position, velocity, image, edges, checkpoint;
-  std::vector<Handle> observables;
-  Handle collision_time, collision_pair, collision_approach, collision_relative,
+  using Appender = detail::RowAppender;
+  Appender step, time, position, velocity, image, edges, checkpoint;
+  std::vector<Appender> observables;
+  Appender collision_time, collision_pair, collision_approach, collision_relative,
       collision_restitution, collision_impulse;
   std::vector<CollisionRecord> pending;
 
@@ -52,6 +64,10 @@ struct TrajectoryWriter::Impl {
     if (!file) fail("/", "expected an open trajectory writer, found one already closed");
   }
   void flush_collisions();
+  void flush(const std::string& what) const;
+  /// Every series except position and step (the extents that grow with position's, before
+  /// step's).
+  std::vector<Appender*> leading_series();
   /// Opens every per-frame handle of an existing gran file (shared by create and reopen).
   void open_series();
 };
@@ -128,22 +144,25 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
 void TrajectoryWriter::Impl::open_series() {
   Impl& impl = *this;
   const hid_t f = impl.file.get();
-  impl.step = detail::open_dataset(f, element("position/step"));
-  impl.time = detail::open_dataset(f, element("position/time"));
-  impl.position = detail::open_dataset(f, element("position/value"));
-  impl.velocity = detail::open_dataset(f, element("velocity/value"));
-  impl.image = detail::open_dataset(f, element("image/value"));
-  impl.edges = detail::open_dataset(f, element("box/edges/value"));
+  const auto open = [f](const std::string& name) {
+    return Appender(detail::open_dataset(f, name));
+  };
+  impl.step = open(element("position/step"));
+  impl.time = open(element("position/time"));
+  impl.position = open(element("position/value"));
+  impl.velocity = open(element("velocity/value"));
+  impl.image = open(element("image/value"));
+  impl.edges = open(element("box/edges/value"));
   impl.particle_count = static_cast<std::size_t>(detail::shape_of(impl.position.get()).at(1));
   impl.observables.clear();
   Handle obs = detail::open_group(f, str(layout::observables));
   for (const std::string& name : detail::children(obs.get())) {
-    impl.observables.push_back(detail::open_dataset(obs.get(), name + "/value"));
+    impl.observables.emplace_back(detail::open_dataset(obs.get(), name + "/value"));
   }
   impl.collision_log = detail::exists(f, str(layout::collisions));
   if (impl.collision_log) {
     const auto column = [&](std::string_view name) {
-      return detail::open_dataset(f, detail::join(str(layout::collisions), str(name)));
+      return open(detail::join(str(layout::collisions), str(name)));
     };
     impl.collision_time = column(layout::collision_time);
     impl.collision_pair = column(layout::collision_pair);
@@ -154,7 +173,7 @@ void TrajectoryWriter::Impl::open_series() {
   }
   impl.checkpoint_words = 0;
   if (detail::exists(f, str(layout::checkpoint_state))) {
-    impl.checkpoint = detail::open_dataset(f, str(layout::checkpoint_state));
+    impl.checkpoint = open(str(layout::checkpoint_state));
     impl.checkpoint_words = static_cast<std::size_t>(detail::shape_of(impl.checkpoint.get()).at(1));
   }
 }
@@ -192,13 +211,29 @@ void TrajectoryWriter::Impl::flush_collisions() {
     impulse[k] = r.impulse;
   }
   const auto rows = static_cast<hsize_t>(m);
-  detail::append_rows(collision_time.get(), H5T_NATIVE_DOUBLE, t.data(), rows);
-  detail::append_rows(collision_pair.get(), H5T_NATIVE_INT32, pair.data(), rows);
-  detail::append_rows(collision_approach.get(), H5T_NATIVE_DOUBLE, approach.data(), rows);
-  detail::append_rows(collision_relative.get(), H5T_NATIVE_DOUBLE, relative.data(), rows);
-  detail::append_rows(collision_restitution.get(), H5T_NATIVE_DOUBLE, restitution.data(), rows);
-  detail::append_rows(collision_impulse.get(), H5T_NATIVE_DOUBLE, impulse.data(), rows);
+  collision_time.stage(t.data(), rows);
+  collision_pair.stage(pair.data(), rows);
+  collision_approach.stage(approach.data(), rows);
+  collision_relative.stage(relative.data(), rows);
+  collision_restitution.stage(restitution.data(), rows);
+  collision_impulse.stage(impulse.data(), rows);
   pending.clear();
+}
+
+void TrajectoryWriter::Impl::flush(const std::string& what) const {
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
+    fail("/", "expected to flush " + what + " to disk, found an error");
+  }
+}
+
+std::vector<TrajectoryWriter::Impl::Appender*> TrajectoryWriter::Impl::leading_series() {
+  std::vector<Appender*> series{&time, &velocity, &image, &edges};
+  for (Appender& a : observables) series.push_back(&a);
+  for (Appender* a : {&checkpoint, &collision_time, &collision_pair, &collision_approach,
+                      &collision_relative, &collision_restitution, &collision_impulse}) {
+    if (*a) series.push_back(a);
+  }
+  return series;
 }
 
 void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> observable_values,
@@ -249,28 +284,32 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
     }
     return buffer.data();
   };
-  detail::append_rows(w.position.get(), H5T_NATIVE_DOUBLE, pack(frame.position), 1);
-  detail::append_rows(w.velocity.get(), H5T_NATIVE_DOUBLE, pack(frame.velocity), 1);
+  w.position.stage(pack(frame.position), 1);
+  w.velocity.stage(pack(frame.velocity), 1);
   std::vector<std::int32_t> image(2 * n, 0);
   for (std::size_t k = 0; k < frame.image.size(); ++k) {
     image[2 * k] = frame.image[k].x();
     image[2 * k + 1] = frame.image[k].y();
   }
-  detail::append_rows(w.image.get(), H5T_NATIVE_INT32, image.data(), 1);
+  w.image.stage(image.data(), 1);
   const double edges[2] = {frame.box.x(), frame.box.y()};
-  detail::append_rows(w.edges.get(), H5T_NATIVE_DOUBLE, edges, 1);
+  w.edges.stage(edges, 1);
   for (std::size_t k = 0; k < w.observables.size(); ++k) {
-    detail::append_rows(w.observables[k].get(), H5T_NATIVE_DOUBLE, &observable_values[k], 1);
+    w.observables[k].stage(&observable_values[k], 1);
   }
-  if (w.checkpoint) {
-    detail::append_rows(w.checkpoint.get(), H5T_NATIVE_UINT64, checkpoint.data(), 1);
-  }
-  // step and time last: a frame whose time is on disk has all of its other rows too.
-  detail::append_rows(w.step.get(), H5T_NATIVE_INT64, &frame.step, 1);
-  detail::append_rows(w.time.get(), H5T_NATIVE_DOUBLE, &frame.time, 1);
-  if (H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL) < 0) {
-    w.fail("/", "expected to flush frame " + count(w.frames) + " to disk, found an error");
-  }
+  if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
+  w.step.stage(&frame.step, 1);
+  w.time.stage(&frame.time, 1);
+  // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
+  // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
+  // reads every other series at that frame.
+  const std::string frame_name = "frame " + count(w.frames);
+  w.flush(frame_name);
+  for (Impl::Appender* a : w.leading_series()) a->commit();
+  w.position.commit();
+  w.flush(frame_name);
+  w.step.commit();
+  w.flush(frame_name);
   ++w.frames;
   w.last_time = frame.time;
 }
@@ -298,11 +337,9 @@ void TrajectoryWriter::close() {
   w.require_open();
   w.flush_collisions();
   w.observables.clear();
-  for (Handle* h : {&w.step, &w.time, &w.position, &w.velocity, &w.image, &w.edges, &w.checkpoint,
-                    &w.collision_time, &w.collision_pair, &w.collision_approach,
-                    &w.collision_relative, &w.collision_restitution, &w.collision_impulse}) {
-    h->reset();
-  }
+  for (Impl::Appender* a : w.leading_series()) a->reset();
+  w.position.reset();
+  w.step.reset();
   if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
 }
 
@@ -319,16 +356,20 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
   impl->open_series();
 
   // Complete frames: the shortest per-frame series (a killed writer may leave longer ones).
-  std::vector<hid_t> series{impl->step.get(),     impl->time.get(),  impl->position.get(),
-                            impl->velocity.get(), impl->image.get(), impl->edges.get()};
-  for (const Handle& h : impl->observables) series.push_back(h.get());
-  if (impl->checkpoint) series.push_back(impl->checkpoint.get());
-  hsize_t complete = detail::shape_of(series.front()).at(0);
-  for (const hid_t d : series) complete = std::min(complete, detail::shape_of(d).at(0));
-  // A writer killed inside H5Fflush can leave a last frame whose data never reached the disk.
-  while (complete > 0 && !std::all_of(series.begin(), series.end(), [&](hid_t d) {
-           return detail::row_is_readable(d, complete - 1);
-         })) {
+  std::vector<Impl::Appender*> frame_series = impl->leading_series();
+  std::erase_if(frame_series, [&](const Impl::Appender* a) {
+    return impl->collision_log && is_collision_column(*impl, a);
+  });
+  frame_series.push_back(&impl->position);
+  frame_series.push_back(&impl->step);
+  hsize_t complete = impl->step.rows();
+  for (const Impl::Appender* a : frame_series) complete = std::min(complete, a->rows());
+  // A file written before rows were staged outside the extent can end in a frame whose data
+  // never reached the disk.
+  while (complete > 0 && !std::all_of(frame_series.begin(), frame_series.end(),
+                                      [&](const Impl::Appender* a) {
+                                        return detail::row_is_readable(a->get(), complete - 1);
+                                      })) {
     --complete;
   }
   if (keep_frames > complete) {
@@ -336,30 +377,37 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
                                               " complete frames, found " +
                                               std::to_string(keep_frames));
   }
-  for (const hid_t d : series) detail::set_rows(d, keep_frames);
-
+  // Nothing changes until every chunk index has been read whole: a file whose index a kill tore
+  // is refused as it is, instead of being left half truncated.
+  for (const Impl::Appender* a : impl->leading_series()) detail::require_chunk_index(a->get());
+  detail::require_chunk_index(impl->position.get());
+  detail::require_chunk_index(impl->step.get());
   if (keep_frames > 0) {
     detail::read_rows(impl->time.get(), H5T_NATIVE_DOUBLE, keep_frames - 1, 1, &impl->last_time);
   }
+  hsize_t keep_rows = 0;
   if (impl->collision_log) {
-    std::vector<hid_t> columns{impl->collision_time.get(),        impl->collision_pair.get(),
-                               impl->collision_approach.get(),    impl->collision_relative.get(),
-                               impl->collision_restitution.get(), impl->collision_impulse.get()};
-    hsize_t rows = detail::shape_of(columns.front()).at(0);
-    for (const hid_t d : columns) rows = std::min(rows, detail::shape_of(d).at(0));
+    hsize_t rows = impl->collision_time.rows();
+    for (const Impl::Appender* a : impl->leading_series()) {
+      if (is_collision_column(*impl, a)) rows = std::min(rows, a->rows());
+    }
     std::vector<double> t(static_cast<std::size_t>(rows));
-    if (rows > 0)
+    if (rows > 0) {
       detail::read_rows(impl->collision_time.get(), H5T_NATIVE_DOUBLE, 0, rows, t.data());
-    hsize_t keep_rows = 0;
+    }
     if (keep_frames > 0) {
       // Rows are appended in time order: keep those up to the last kept frame's time.
       keep_rows =
           static_cast<hsize_t>(std::upper_bound(t.begin(), t.end(), impl->last_time) - t.begin());
     }
-    for (const hid_t d : columns) detail::set_rows(d, keep_rows);
   }
+  for (Impl::Appender* a : impl->leading_series()) {
+    a->set_rows(is_collision_column(*impl, a) ? keep_rows : keep_frames);
+  }
+  impl->position.set_rows(keep_frames);
+  impl->step.set_rows(keep_frames);
   impl->frames = keep_frames;
-  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) impl->fail("/", "expected to flush, found an error");
+  impl->flush("the truncated file");
   return TrajectoryWriter(std::move(impl));
 }
 

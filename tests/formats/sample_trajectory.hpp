@@ -35,7 +35,7 @@ inline TrajectoryHeader sample_header(std::size_t n) {
   h.observables = {{"kinetic_energy", "m v0^2", "total kinetic energy"},
                    {"interval_collisions", "1", "collisions in the interval"}};
   h.parameters = {{"particles", static_cast<std::int64_t>(n)},
-                  {"box", 12.5},
+                  {"box", 25.0},
                   {"restitution/model", std::string("paper")},
                   {"restitution/epsilon", 0.8},
                   {"command_line", std::string("gran-sim --particles 7")}};
@@ -47,7 +47,7 @@ inline TrajectoryHeader sample_header(std::size_t n) {
 
 /// Frame k as the crash tests write it (tests/formats/crash_writer.cpp and
 /// test_crash_safety.cpp, which checks every frame against these values): 5 logged collisions,
-/// sample_frame(n, 12.5, k, t = k / 2 + 1/8, seed k + 1), observables {k, 5 k}, checkpoint
+/// sample_frame(n, 25.0, k, t = k / 2 + 1/8, seed k + 1), observables {k, 5 k}, checkpoint
 /// {k, k^2, k + 7}.
 inline void write_crash_frame(TrajectoryWriter& writer, std::size_t n, std::size_t k) {
   const double t = 0.5 * static_cast<double>(k) + 0.125;
@@ -56,7 +56,7 @@ inline void write_crash_frame(TrajectoryWriter& writer, std::size_t n, std::size
   const double observables[2] = {static_cast<double>(k), static_cast<double>(5 * k)};
   const std::uint64_t state[3] = {k, k * k, k + 7};
   writer.write_frame(
-      sample_frame(n, 12.5, static_cast<std::int64_t>(k), t, static_cast<std::uint32_t>(k + 1)),
+      sample_frame(n, 25.0, static_cast<std::int64_t>(k), t, static_cast<std::uint32_t>(k + 1)),
       observables, state);
 }
 

@@ -114,7 +114,7 @@ void expect_frames_intact(const std::filesystem::path& path, std::size_t reporte
   const std::vector<double> energy = reader.observable("kinetic_energy");
   for (std::size_t k = 0; k < reader.frame_count(); ++k) {
     const Frame frame = reader.read_frame(k);
-    const Frame expected = testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k),
+    const Frame expected = testing::sample_frame(n, 25.0, static_cast<std::int64_t>(k),
                                                  0.5 * static_cast<double>(k) + 0.125,
                                                  static_cast<std::uint32_t>(k + 1));
     ASSERT_EQ(frame.time, expected.time) << k;

@@ -256,9 +256,9 @@ void expect_mdanalysis_agrees(const std::string& readback) {
     double t = 0, lx = 0, ly = 0, lz = 0;
     in >> t >> lx >> ly >> lz;
     // MDAnalysis keeps float64 times but float32 boxes, positions and velocities: compare the
-    // latter at float32 resolution (relative 2^-23 of the largest magnitude, here L = 12.5).
+    // latter at float32 resolution (relative 2^-23 of the largest magnitude, here L = 25).
     EXPECT_EQ(t, f.time);
-    const double tol = 12.5 * std::ldexp(1.0, -23);
+    const double tol = 25.0 * std::ldexp(1.0, -23);
     EXPECT_NEAR(lx, f.box.x(), tol);
     EXPECT_NEAR(ly, f.box.y(), tol);
     EXPECT_GT(lz, 0.0);

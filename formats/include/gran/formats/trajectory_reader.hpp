@@ -33,6 +33,9 @@ struct TrajectoryInfo {
   bool has_image = false;
   double diameter = 1.0;              ///< sigma (1 when the file does not record it)
   std::size_t collision_count = 0;    ///< rows in /events/collisions (0 if absent)
+  /// False for a file whose frames all carry one time (MDAnalysis' H5MDWriter writes 0 for a
+  /// Universe without times): frame order is known, time differences are not.
+  bool times_known = true;
   std::vector<std::string> warnings;  ///< e.g. quasi-2D conversion, float32 time
 };
 
@@ -51,7 +54,8 @@ class TrajectoryReader {
   /// non-finite values in the frame.
   [[nodiscard]] Frame read_frame(std::size_t index) const;
 
-  /// Frame times, sigma / v0, strictly increasing (checked at open).
+  /// Frame times, sigma / v0, strictly increasing (checked at open), or all equal when
+  /// info().times_known is false.
   [[nodiscard]] const std::vector<double>& times() const;
 
   [[nodiscard]] std::vector<std::string> observable_names() const;

@@ -1,0 +1,19 @@
+# Hostile input and kill tests, run through the installed-style binaries in bin/.
+# Larger runs of the same scripts (thousands of kills or files) are run by hand, not by ctest.
+
+# LD_PRELOAD shim that logs the committed frame count after every H5Fflush (kill_sim.py).
+add_library(gran_flush_log MODULE flush_log.cpp)
+target_include_directories(gran_flush_log SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(gran_flush_log PRIVATE ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS} gran::warnings)
+
+add_test(NAME hostile.kill_sim
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_sim.py
+    --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/kill_sim --kills 12 --resume-every 3
+    --collision-log all --frames 60)
+set_tests_properties(hostile.kill_sim PROPERTIES TIMEOUT 300)
+
+add_test(NAME hostile.corpus
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_corpus.py
+    --bin ${PROJECT_BINARY_DIR}/bin --out ${CMAKE_CURRENT_BINARY_DIR}/corpus --random 24)
+set_tests_properties(hostile.corpus PROPERTIES TIMEOUT 300)

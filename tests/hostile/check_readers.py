@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""Checks killed trajectory files with every reader the data schema promises.
+
+Usage: check_readers.py GRAN_ANALYZE FILE=COMPLETED ...
+
+For each file, COMPLETED is the number of frames the writer had completed (flushed) before it
+was killed. Every reader must open the file and see at least COMPLETED frames, and no frame it
+sees may be unfinished: h5py reads every row of every per-frame dataset (no error, no all-zero
+position or velocity row, strictly increasing times); MDAnalysis 2.4.2 iterates every frame
+(no error, no all-zero positions); h5dump dumps the positions; gran-analyze info reports the
+frame count. Prints one line per file, "ok" or the first failure, and exits 1 if any failed.
+"""
+import re
+import subprocess
+import sys
+import warnings
+
+import h5py
+import numpy as np
+
+warnings.filterwarnings("ignore")
+import MDAnalysis  # noqa: E402  (after the warning filter: it warns about missing topologies)
+
+PRIMARY = "particles/disks"
+
+
+def check_h5py(path, completed):
+    with h5py.File(path, "r") as f:
+        g = f[PRIMARY]
+        frames = len(g["position/value"])
+        if frames < completed:
+            return f"h5py: {frames} position rows, {completed} frames completed"
+        times = g["position/time"][:]
+        if np.any(np.diff(times) <= 0):
+            return "h5py: times not strictly increasing"
+        for name in ("position/value", "velocity/value"):
+            data = g[name]
+            for k in range(len(data)):
+                if not np.any(data[k]):
+                    return f"h5py: {name} row {k} of {len(data)} is all zeros"
+        for name in ("image/value", "box/edges/value", "position/step"):
+            g[name][:]
+        for name in f.get("observables", {}):
+            f["observables"][name]["value"][:]
+        if "checkpoint/state" in f:
+            f["checkpoint/state"][:]
+        if "events/collisions" in f:
+            for column in f["events/collisions"].values():
+                column[:]
+    return None
+
+
+def check_mdanalysis(path, completed, n):
+    u = MDAnalysis.Universe(path, format="H5MD", topology_format="MINIMAL", n_atoms=n,
+                            convert_units=False)
+    if u.trajectory.n_frames < completed:
+        return f"MDAnalysis: {u.trajectory.n_frames} frames, {completed} completed"
+    for ts in u.trajectory:
+        if not np.any(ts.positions):
+            return f"MDAnalysis: frame {ts.frame} is all zeros"
+    return None
+
+
+def check_h5dump(path):
+    run = subprocess.run(["h5dump", "-d", f"/{PRIMARY}/position/value", "-o", "/dev/null", path],
+                         capture_output=True, text=True, timeout=120)
+    if run.returncode != 0:
+        return "h5dump: exit %d: %s" % (run.returncode, run.stderr.strip()[:200])
+    return None
+
+
+def check_gran(gran_analyze, path, completed):
+    run = subprocess.run([gran_analyze, "info", path], capture_output=True, text=True,
+                         timeout=120)
+    if run.returncode != 0:
+        return "gran: exit %d: %s" % (run.returncode, run.stderr.strip()[:200])
+    match = re.search(r"frames?\D*(\d+)", run.stdout)
+    if not match:
+        return "gran: no frame count in: " + run.stdout[:200]
+    if int(match.group(1)) < completed:
+        return f"gran: {match.group(1)} frames, {completed} completed"
+    return None
+
+
+def check(gran_analyze, path, completed):
+    try:
+        with h5py.File(path, "r") as f:
+            n = f[PRIMARY]["position/value"].shape[1]
+        for result in (check_h5py(path, completed), check_mdanalysis(path, completed, n),
+                       check_h5dump(path), check_gran(gran_analyze, path, completed)):
+            if result:
+                return result
+    except Exception as error:  # any exception of any reader is a failure to report
+        return f"{type(error).__name__}: {error}"[:300]
+    return None
+
+
+def main():
+    gran_analyze = sys.argv[1]
+    failed = 0
+    for argument in sys.argv[2:]:
+        path, completed = argument.rsplit("=", 1)
+        result = check(gran_analyze, path, int(completed))
+        print(path, result or "ok", flush=True)
+        failed += result is not None
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
