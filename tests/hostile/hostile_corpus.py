@@ -64,8 +64,18 @@ def damaged(original, out, rng, count):
     return files
 
 
+# Which commands must refuse each hand-made file. Defects the reader finds at open: every
+# command. Defects inside one frame: the commands that read every frame (the others never see
+# it). Every time 0: the commands that need times, and nothing else.
+AT_OPEN = {"info", "validate", "corr", "collisions", "pressure", "vortex", "vortex-lag",
+           "snapshot", "resume"}
+PER_FRAME = {"validate", "corr", "vortex", "vortex-lag"}
+NEED_TIMES = {"pressure", "vortex-lag"}
+PER_FRAME_CASES = {"outside-box", "one-point", "fast"}
+
+
 def hand_made(original, out):
-    """(path, time_zero) for every impossible file."""
+    """{path: the commands that must refuse it} for every impossible file."""
     def variant(name, change):
         path = os.path.join(out, f"made-{name}.h5md")
         shutil.copyfile(original, path)
@@ -93,8 +103,9 @@ def hand_made(original, out):
         "box-1e-20": lambda f: set_all(f[P + "/box/edges/value"], 1e-20),
         "box-1e-300": lambda f: set_all(f[P + "/box/edges/value"], 1e-300),
     }
-    made = [(variant(name, change), False) for name, change in cases.items()]
-    made.append((variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0)), True))
+    made = {variant(name, change): (PER_FRAME if name in PER_FRAME_CASES else AT_OPEN)
+            for name, change in cases.items()}
+    made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = NEED_TIMES
     return made
 
 
@@ -109,6 +120,8 @@ def commands(args, path, scratch):
         "collisions": ([a, "collisions", path, "-o", out + ".csv"], None),
         "pressure": ([a, "pressure", path, "-o", out + ".csv"], None),
         "vortex": ([a, "vortex", path, "-o", out + ".csv", "--extent", "3"], None),
+        "vortex-lag": ([a, "vortex", path, "-o", out + ".csv", "--extent", "3", "--lag", "1"],
+                       None),
         "snapshot": ([a, "snapshot", path, "-o", out + ".svg"], None),
         "resume": ([os.path.join(args.bin, "gran-sim"), "--resume", copy, "--frames", "10", "-q"],
                    copy),
@@ -121,8 +134,11 @@ def names_file_and_object(stderr, path):
 
 
 def run_all(args, files, scratch, totals, failures):
-    expected_refusals = dict(files["made"])
-    for path in files["all"]:
+    expected_refusals = files["made"]
+    for done, path in enumerate(files["all"]):
+        if done and done % 100 == 0:
+            print(f"progress files={done} " + " ".join(f"{k}={v}" for k, v in totals.items()),
+                  flush=True)
         for name, (command, copy_to) in commands(args, path, scratch).items():
             if copy_to:
                 shutil.copyfile(path, copy_to)
@@ -150,15 +166,12 @@ def run_all(args, files, scratch, totals, failures):
                 problem = "message does not name the file and object"
                 totals["unnamed_errors"] += 1
             elif path in expected_refusals:
-                time_zero = expected_refusals[path]
-                must_refuse = name in ("vortex", "pressure") if time_zero else name != "info"
-                if name == "resume":
-                    must_refuse = not time_zero
-                if must_refuse and run.returncode == 0:
+                refusers = expected_refusals[path]
+                if name in refusers and run.returncode == 0:
                     problem = "accepted an impossible file"
                     totals["accepted_impossible"] += 1
-                if time_zero and name in ("info", "validate", "corr") and run.returncode != 0:
-                    problem = "refused a time-0 file"
+                if refusers is NEED_TIMES and name not in refusers and run.returncode != 0:
+                    problem = "refused a file whose only defect is unknown times"
                     totals["accepted_impossible"] += 1
             if run.returncode == 0:
                 totals["exit_0"] += 1
@@ -187,7 +200,7 @@ def main():
     rng = random.Random(args.seed)
     made = hand_made(original, corpus)
     files = {"made": made,
-             "all": [original] + [p for p, _ in made] +
+             "all": [original] + list(made) +
                     damaged(original, corpus, rng, args.random)}
     totals = {k: 0 for k in ("runs", "exit_0", "refused", "signals", "timeouts",
                              "internal_errors", "hdf5_stacks", "unnamed_errors",

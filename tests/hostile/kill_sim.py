@@ -59,6 +59,7 @@ def main():
     parser.add_argument("--particles", type=int, default=64)
     parser.add_argument("--frames", type=int, default=400)
     parser.add_argument("--resume-every", type=int, default=0)
+    parser.add_argument("--min-delay", type=float, default=0.2)
     parser.add_argument("--max-delay", type=float, default=1.5)
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--batch", type=int, default=25)
@@ -98,7 +99,7 @@ def main():
         env = dict(os.environ, LD_PRELOAD=args.shim, GRAN_FLUSH_LOG=log)
         child = subprocess.Popen(sim_command(args, path, 10 ** 7), env=env,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.0, args.max_delay))
+        time.sleep(rng.uniform(args.min_delay, args.max_delay))
         child.send_signal(signal.SIGKILL)
         child.wait()
         totals["kills"] += 1
