@@ -60,14 +60,14 @@ Handle writer_access() {
 
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
-  // The superblock stays version 0 (created with the default bounds): it has no "open for
-  // write" flag that a killed writer would leave set. Objects created afterwards use the 1.10
-  // formats: checksummed object headers, and chunk indices that never split (extensible arrays
-  // for one unlimited dimension). See data-schema/on-disk.md.
+  // The earliest file format on purpose (data-schema/on-disk.md): its superblock has no "open
+  // for write" flag that a killed writer would leave set, and its metadata has no checksums,
+  // so a write that a SIGKILL cuts at a page boundary inside a header or index node rewritten
+  // in place leaves the old entries readable instead of failing the whole block.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
   Handle file =
       file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), writer_access().get()));
-  if (!file || H5Fset_libver_bounds(file.get(), H5F_LIBVER_V110, H5F_LIBVER_V110) < 0) {
+  if (!file) {
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
   }

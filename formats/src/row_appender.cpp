@@ -14,6 +14,22 @@ namespace gran::formats::detail {
 static_assert(std::endian::native == std::endian::little,
               "RowAppender writes chunks in the file's little-endian layout byte for byte");
 
+namespace {
+// Chunks are inserted into the chunk index by H5Dwrite_chunk itself, with these transfer
+// properties. A version-1 B-tree node that fills up splits; with the rightmost split ratio 1.0
+// the old node keeps every child and the new node starts with the new chunk alone, so a split
+// never moves the index entry of a completed frame (a kill inside the flush that writes the
+// split can then lose only the frame in progress).
+hid_t append_transfer() {
+  static const hid_t dxpl = [] {
+    const hid_t p = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_btree_ratios(p, 0.1, 0.5, 1.0);
+    return p;
+  }();
+  return dxpl;
+}
+}  // namespace
+
 RowAppender::RowAppender(Handle dataset) : dataset_(std::move(dataset)) {
   const hid_t d = dataset_.get();
   dims_ = shape_of(d);
@@ -121,7 +137,7 @@ void RowAppender::write_block(hsize_t block) {
       size = compressed_size;
     }
     if (offset.size() > 1) offset[1] = first;
-    if (H5Dwrite_chunk(d, H5P_DEFAULT, 0, offset.data(), size, bytes) < 0) {
+    if (H5Dwrite_chunk(d, append_transfer(), 0, offset.data(), size, bytes) < 0) {
       fail(d, "expected to write rows, found that HDF5 refused (disk full or file closed?)");
     }
   }
