@@ -1,7 +1,14 @@
 #include "hdf5_io.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <thread>
 #include <mutex>
 #include <system_error>
 
@@ -74,6 +81,18 @@ Handle create_file(const std::filesystem::path& path) {
   return file;
 }
 
+namespace {
+/// True if another process holds the exclusive lock HDF5 takes for a file open for writing.
+bool locked_by_writer(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool locked = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  if (!locked) flock(fd, LOCK_UN);
+  ::close(fd);
+  return locked;
+}
+}  // namespace
+
 Handle open_file(const std::filesystem::path& path, bool writable) {
   silence_hdf5_errors();
   std::error_code ec;
@@ -99,9 +118,28 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     H5Pset_metadata_read_attempts(fapl.get(), 1);
     H5Pset_file_locking(fapl.get(), false, true);
   }
-  Handle file = file_handle(
-      H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY | H5F_ACC_SWMR_READ,
-              fapl.get()));
+  const unsigned flags = writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY | H5F_ACC_SWMR_READ;
+  Handle file = file_handle(H5Fopen(path.c_str(), flags, fapl.get()));
+  // A file that a running writer holds locked can be caught in the middle of a flush (its
+  // superblock already names space not yet written): a reader tries again a few times, for at
+  // most a second, then says plainly what is going on.
+  const bool being_written = !file && !writable && locked_by_writer(path);
+  for (int attempt = 0; being_written && !file && attempt < 40; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    file = file_handle(H5Fopen(path.c_str(), flags, fapl.get()));
+  }
+  if (!file && being_written) {
+    throw FormatError(path.string(), "/",
+                      "expected a file no program is writing, found one that a running program "
+                      "(e.g. gran-sim) holds open for writing and that could not be read between "
+                      "its frames; read it again, or once the writer has finished (a writer "
+                      "stopped with SIGINT keeps every finished frame)");
+  }
+  if (!file && writable && locked_by_writer(path)) {
+    throw FormatError(path.string(), "/",
+                      "expected a file no other program is writing, found one that a running "
+                      "program (e.g. gran-sim) holds open for writing");
+  }
   if (file && writable && H5Fincrement_filesize(file.get(), 0) < 0) {
     throw FormatError(path.string(), "/",
                       "expected to extend the file's allocation to its end, found an HDF5 error");

@@ -131,7 +131,7 @@ TEST(CrashSafety, KilledWriterLeavesEveryCompletedFrame) {
   test_support::TempDir dir;
   std::mt19937 rng(20261212);  // fixed seed: the kill moments are reproducible up to timing
   std::uniform_int_distribution<int> delay_ms(0, 150);
-  // GRAN_CRASH_KILLS=500 turns this into the stress measurement quoted in data-schema/README.md.
+  // GRAN_CRASH_KILLS=2000 turns this into the stress measurement quoted in data-schema/on-disk.md.
   const char* kills = std::getenv("GRAN_CRASH_KILLS");
   const int runs = kills != nullptr ? std::atoi(kills) : 6;
   for (int run = 0; run < runs; ++run) {
