@@ -25,11 +25,7 @@ extern "C" void on_signal(int signal) {
 }
 
 void install_signal_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (const int signal : {SIGINT, SIGTERM}) std::signal(signal, on_signal);
 }
 
 }  // namespace

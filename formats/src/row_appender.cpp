@@ -150,6 +150,21 @@ void RowAppender::stage(const void* data, hsize_t count) {
   const hsize_t end = begin + count;
   for (hsize_t row = begin; row < end;) {
     const hsize_t block = row / chunk_[0];
+    if (block * chunk_[0] > dims_[0]) {
+      // H5Dwrite_chunk only writes a chunk that starts inside the extent or right at its end:
+      // put the rows staged so far on disk, then let the extent reach this chunk.
+      if (H5Fflush(dataset_.get(), H5F_SCOPE_LOCAL) < 0) {
+        fail(dataset_.get(), "expected to flush staged rows to disk, found an error");
+      }
+      const hsize_t reached = block * chunk_[0];
+      staged_ -= reached - dims_[0];
+      std::vector<hsize_t> dims = dims_;
+      dims[0] = reached;
+      if (H5Dset_extent(dataset_.get(), dims.data()) < 0) {
+        fail(dataset_.get(), "expected an extendible dataset, found that its extent cannot change");
+      }
+      dims_ = dims;
+    }
     load_block(block);
     const hsize_t last = std::min(end, (block + 1) * chunk_[0]);
     std::memcpy(block_.data() + static_cast<std::size_t>(row - block * chunk_[0]) * row_bytes,

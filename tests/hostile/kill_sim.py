@@ -101,7 +101,10 @@ def main():
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         time.sleep(rng.uniform(args.min_delay, args.max_delay))
         child.send_signal(signal.SIGKILL)
-        child.wait()
+        if child.wait() != -signal.SIGKILL:
+            totals["failed"] += 1
+            print("FAIL", path, f"gran-sim ended with exit {child.returncode} before the kill",
+                  flush=True)
         totals["kills"] += 1
         lines = open(log).read().split() if os.path.exists(log) else []
         if os.path.exists(log):
