@@ -2,7 +2,7 @@
 // frame read, so that every analysis refuses what `gran-analyze validate` refuses.
 //
 // At open: positive finite masses and diameters; a box large enough for N disks (packing
-// fraction at most that of the hexagonal close packing); strictly increasing steps; the stored
+// fraction at most that of the hexagonal close packing); increasing steps (strictly for gran-sim files); the stored
 // frame_interval positive and packing_fraction equal to N pi d^2 / (4 Lx Ly). Per frame: finite
 // velocities whose kinetic energy is finite; for gran's own files, positions inside [0, L) up
 // to rounding; for files gran-sim wrote, no two disks overlapping by more than the tolerance
@@ -36,6 +36,10 @@ constexpr double overlap_tolerance = 1e-6;
 constexpr double max_speed = 1e150;
 }  // namespace
 
+bool TrajectoryReader::Impl::simulated() const {
+  return info.creator.rfind("gran-sim", 0) == 0;
+}
+
 void TrajectoryReader::Impl::check_physics_at_open() {
   const hid_t f = file.get();
   const std::size_t n = info.particle_count;
@@ -63,9 +67,13 @@ void TrajectoryReader::Impl::check_physics_at_open() {
                ", packing fraction " + real(disk_area / area));
     }
   }
+  // gran-sim numbers its frames 0, 1, 2, ...; other writers may repeat a step (never go back).
+  const bool by_simulation = simulated();
   for (std::size_t k = 1; k < steps.size(); ++k) {
-    if (!(steps[k] > steps[k - 1])) {
-      fail(group + "/position/step", "expected strictly increasing steps, found " +
+    if (steps[k] < steps[k - 1] || (by_simulation && steps[k] == steps[k - 1])) {
+      fail(group + "/position/step",
+           std::string(by_simulation ? "expected strictly increasing" : "expected non-decreasing") +
+               " steps, found " +
                                          std::to_string(steps[k]) + " at frame " + num(k) +
                                          " after " + std::to_string(steps[k - 1]));
     }
@@ -123,7 +131,7 @@ void TrajectoryReader::Impl::check_frame(const Frame& frame, std::size_t index) 
       }
     }
   }
-  if (info.creator.rfind("gran-sim", 0) != 0) return;
+  if (!simulated()) return;
   // Overlaps: a cell grid with cells at least one diameter wide, each disk compared with the
   // disks of its own and the 8 neighbouring cells (every pair once for grids of 3 x 3 or more;
   // smaller grids compare all pairs).

@@ -69,6 +69,8 @@ struct TrajectoryReader::Impl {
   void check_times();
   void read_box_rows(hid_t edges, const std::string& path, std::size_t frames);
   void read_diameter();
+  /// True for files gran-sim wrote (their physics is promised in full).
+  bool simulated() const;
   void check_physics_at_open();
   void check_frame(const Frame& frame, std::size_t index) const;
   void check_z(const std::vector<double>& xyz, std::size_t frame, const std::string& path) const;
