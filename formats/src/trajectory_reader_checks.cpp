@@ -2,8 +2,9 @@
 // frame read, so that every analysis refuses what `gran-analyze validate` refuses.
 //
 // At open: positive finite masses and diameters; a box large enough for N disks (packing
-// fraction at most that of the hexagonal close packing); increasing steps (strictly for gran-sim files); the stored
-// frame_interval positive and packing_fraction equal to N pi d^2 / (4 Lx Ly). Per frame: finite
+// fraction at most that of the hexagonal close packing); increasing steps (strictly for
+// gran-sim files); the stored frame_interval positive and packing_fraction equal to
+// N pi d^2 / (4 Lx Ly). Per frame: finite
 // velocities whose kinetic energy is finite; for gran's own files, positions inside [0, L) up
 // to rounding; for files gran-sim wrote, no two disks overlapping by more than the tolerance
 // below (other writers of gran's layout, such as test fixtures, may place disks freely).
