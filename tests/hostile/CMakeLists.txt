@@ -9,8 +9,8 @@ target_link_libraries(gran_flush_log PRIVATE ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS
 add_test(NAME hostile.kill_sim
   COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_sim.py
     --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
-    --out ${CMAKE_CURRENT_BINARY_DIR}/kill_sim --kills 12 --resume-every 3
-    --collision-log all --frames 60)
+    --out ${CMAKE_CURRENT_BINARY_DIR}/kill_sim --kills 10 --resume-every 2
+    --min-delay 0.1 --max-delay 0.5 --collision-log all --frames 400)
 set_tests_properties(hostile.kill_sim PROPERTIES TIMEOUT 300)
 
 add_test(NAME hostile.corpus

@@ -34,10 +34,10 @@ def check_h5py(path, completed):
         if np.any(np.diff(times) <= 0):
             return "h5py: times not strictly increasing"
         for name in ("position/value", "velocity/value"):
-            data = g[name]
-            for k in range(len(data)):
-                if not np.any(data[k]):
-                    return f"h5py: {name} row {k} of {len(data)} is all zeros"
+            data = g[name][()]
+            zero = np.flatnonzero(~np.any(data.reshape(len(data), -1), axis=1))
+            if zero.size:
+                return f"h5py: {name} row {zero[0]} of {len(data)} is all zeros"
         for name in ("image/value", "box/edges/value", "position/step"):
             g[name][:]
         for name in f.get("observables", {}):
