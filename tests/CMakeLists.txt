@@ -6,3 +6,4 @@ add_subdirectory(formats)
 add_subdirectory(sim)
 add_subdirectory(analysis)
 add_subdirectory(workflow)  # the Snakemake workflow, its SLURM profile, and paper.quick
+add_subdirectory(hostile)

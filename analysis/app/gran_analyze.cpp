@@ -1,7 +1,11 @@
 // gran-analyze: analyses of gran trajectory files. Thin: every subcommand is registered from its
 // own file; main only maps exceptions to exit codes.
 
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
@@ -10,10 +14,29 @@
 #include "gran/formats/exit_code.hpp"
 #include "gran/formats/version.hpp"
 
+namespace {
+
+// Analyses hold no state worth saving and write results under a temporary name that is renamed
+// when complete, so a signal ends the process at once: exit 128 + signal, with a message.
+extern "C" void on_signal(int signal) {
+  const char* text = signal == SIGINT ? "gran-analyze: stopped by SIGINT, no result written\n"
+                                      : "gran-analyze: stopped by SIGTERM, no result written\n";
+  (void)!write(STDERR_FILENO, text, std::strlen(text));
+  _exit(gran::formats::exit_status(signal == SIGINT ? gran::formats::ExitCode::interrupted_sigint
+                                                    : gran::formats::ExitCode::interrupted_sigterm));
+}
+
+void install_signal_handlers() {
+  for (const int signal : {SIGINT, SIGTERM}) std::signal(signal, on_signal);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
   using gran::formats::ExitCode;
   using gran::formats::exit_status;
+  install_signal_handlers();
   CLI::App app{
       "gran-analyze: analyses of gran trajectory files (H5MD).\n"
       "Units throughout: lengths in sigma (disk diameter), velocities in v0, time in sigma/v0,\n"

@@ -114,7 +114,7 @@ void expect_frames_intact(const std::filesystem::path& path, std::size_t reporte
   const std::vector<double> energy = reader.observable("kinetic_energy");
   for (std::size_t k = 0; k < reader.frame_count(); ++k) {
     const Frame frame = reader.read_frame(k);
-    const Frame expected = testing::sample_frame(n, 12.5, static_cast<std::int64_t>(k),
+    const Frame expected = testing::sample_frame(n, 25.0, static_cast<std::int64_t>(k),
                                                  0.5 * static_cast<double>(k) + 0.125,
                                                  static_cast<std::uint32_t>(k + 1));
     ASSERT_EQ(frame.time, expected.time) << k;
@@ -131,7 +131,7 @@ TEST(CrashSafety, KilledWriterLeavesEveryCompletedFrame) {
   test_support::TempDir dir;
   std::mt19937 rng(20261212);  // fixed seed: the kill moments are reproducible up to timing
   std::uniform_int_distribution<int> delay_ms(0, 150);
-  // GRAN_CRASH_KILLS=500 turns this into a stress measurement of 500 kills.
+  // GRAN_CRASH_KILLS=2000 turns this into the stress measurement quoted in data-schema/on-disk.md.
   const char* kills = std::getenv("GRAN_CRASH_KILLS");
   const int runs = kills != nullptr ? std::atoi(kills) : 6;
   for (int run = 0; run < runs; ++run) {
