@@ -11,6 +11,7 @@ option(GRAN_NATIVE "Optimise for the build machine (-march=native)" OFF)
 option(GRAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(GRAN_BUILD_TESTS "Build the test suite" ON)
 option(GRAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(GRAN_BUILD_PYTHON "Build the Python package gran (pybind11)" ON)
 
 include(cmake/GranBuildOptions.cmake)
 
@@ -38,3 +39,4 @@ if(GRAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)

@@ -30,8 +30,11 @@ formats::ResultColumn column(std::string name, std::string unit, std::string mea
   return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
 }
 
-formats::ResultTable analyse_file(const CollisionsConfig& config, const std::filesystem::path& path,
-                                  std::size_t index, std::ostream& summary) {
+}  // namespace
+
+formats::ResultTable analyse_collisions_file(const CollisionsConfig& config,
+                                             const std::filesystem::path& path, std::size_t index,
+                                             std::ostream& summary) {
   const formats::TrajectoryReader reader(path);
   const formats::TrajectoryInfo& info = reader.info();
   const std::string file = path.string();
@@ -171,8 +174,6 @@ formats::ResultTable analyse_file(const CollisionsConfig& config, const std::fil
   return table;
 }
 
-}  // namespace
-
 FrameWindow frame_window(const std::vector<double>& times, double t_first, double t_last) {
   if (times.size() < 2) {
     throw std::invalid_argument("collisions: expected at least two frames, found " +
@@ -200,7 +201,7 @@ void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
   write_per_input_results(
       "collisions", config.command_line, config.inputs, config.output, "collisions",
       [&](const std::filesystem::path& path, std::size_t k) {
-        return analyse_file(config, path, k, summary);
+        return analyse_collisions_file(config, path, k, summary);
       },
       summary);
 }

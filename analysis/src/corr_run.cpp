@@ -29,28 +29,6 @@ formats::ResultColumn column(std::string name, std::string unit, std::string mea
   return {std::move(name), std::move(unit), std::move(meaning), std::move(values)};
 }
 
-/// Value = sum over all frames of numerator / sum of pairs; error = block_ratio's spread.
-void ratio_columns(const std::vector<std::vector<double>>& numerator,
-                   const std::vector<std::vector<double>>& pairs, std::size_t blocks,
-                   std::vector<double>& value, std::vector<double>& error) {
-  const std::size_t bins = pairs.size();
-  value.assign(bins, nan);
-  error.assign(bins, nan);
-  for (std::size_t b = 0; b < bins; ++b) {
-    double num = 0.0;
-    double den = 0.0;
-    for (std::size_t f = 0; f < pairs[b].size(); ++f) {
-      num += numerator[b][f];
-      den += pairs[b][f];
-    }
-    if (den > 0.0) value[b] = num / den;
-    if (blocks >= 2 && den > 0.0) {
-      const MeanError me = block_ratio(numerator[b], pairs[b], blocks);
-      error[b] = me.error;
-    }
-  }
-}
-
 formats::ResultTable analyse_file(const CorrConfig& config, const std::filesystem::path& path,
                                   std::size_t index, std::ostream& summary) {
   const formats::TrajectoryReader reader(path);
@@ -93,43 +71,10 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
     }
   }
 
+  const CorrelationResult res = corr.result(config.blocks);
   const std::size_t bins = corr.bins();
-  const std::size_t nframes = corr.frames();
-  const std::size_t blocks = std::min(config.blocks, nframes);
-  std::vector<std::vector<double>> pairs(bins, std::vector<double>(nframes));
-  std::vector<std::vector<double>> par(bins, std::vector<double>(nframes));
-  std::vector<std::vector<double>> perp(bins, std::vector<double>(nframes));
-  std::vector<std::vector<double>> par_t(bins, std::vector<double>(nframes));
-  std::vector<std::vector<double>> perp_t(bins, std::vector<double>(nframes));
-  for (std::size_t f = 0; f < nframes; ++f) {
-    const CorrelationSums& s = corr.per_frame()[f];
-    const double t = corr.temperatures()[f];
-    for (std::size_t b = 0; b < bins; ++b) {
-      pairs[b][f] = s.pairs[b];
-      par[b][f] = s.par[b];
-      perp[b][f] = s.perp[b];
-      par_t[b][f] = t > 0.0 ? s.par[b] / t : nan;
-      perp_t[b][f] = t > 0.0 ? s.perp[b] / t : nan;
-    }
-  }
-  std::vector<double> r(bins), r_lo(bins), r_hi(bins), mean_pairs(bins);
-  for (std::size_t b = 0; b < bins; ++b) {
-    r_lo[b] = corr.bin_lower(b);
-    r_hi[b] = corr.bin_upper(b);
-    r[b] = 0.5 * (r_lo[b] + r_hi[b]);
-    double total = 0.0;
-    for (double c : pairs[b]) total += c;
-    mean_pairs[b] = total / static_cast<double>(nframes);
-  }
-  std::vector<double> par_v, par_e, perp_v, perp_e, par_tv, par_te, perp_tv, perp_te;
-  ratio_columns(par, pairs, blocks, par_v, par_e);
-  ratio_columns(perp, pairs, blocks, perp_v, perp_e);
-  ratio_columns(par_t, pairs, blocks, par_tv, par_te);
-  ratio_columns(perp_t, pairs, blocks, perp_tv, perp_te);
-  const MeanError temperature = block_average(corr.temperatures(), blocks);
-  double t_all = 0.0;
-  for (double t : corr.temperatures()) t_all += t;
-  t_all /= static_cast<double>(nframes);
+  const std::size_t nframes = res.frames;
+  const std::size_t blocks = res.blocks;
 
   formats::ResultTable table;
   table.name = "run" + std::to_string(index) + "/correlation";
@@ -138,22 +83,24 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
   const std::string err = "standard error from " + std::to_string(blocks) +
                           " block(s) of consecutive frames (NaN below 2 blocks)";
   table.columns = {
-      column("r", "sigma", "bin centre", r),
-      column("r_lower", "sigma", "bin lower edge (inclusive)", r_lo),
-      column("r_upper", "sigma", "bin upper edge (exclusive)", r_hi),
+      column("r", "sigma", "bin centre", res.r),
+      column("r_lower", "sigma", "bin lower edge (inclusive)", res.r_lower),
+      column("r_upper", "sigma", "bin upper edge (exclusive)", res.r_upper),
       column("pairs", "1",
              "mean number of pairs per frame in the bin (fft bins: pairs placed by grid offset)",
-             mean_pairs),
-      column("par", "v0^2", "<v1par v2par>: sum over pairs of (v1.k)(v2.k) / pairs, " + v, par_v),
-      column("par_error", "v0^2", "error of par: " + err, par_e),
+             res.pairs),
+      column("par", "v0^2", "<v1par v2par>: sum over pairs of (v1.k)(v2.k) / pairs, " + v, res.par),
+      column("par_error", "v0^2", "error of par: " + err, res.par_error),
       column("perp", "v0^2", "<v1perp v2perp>: sum over pairs of (v1.p)(v2.p) / pairs, " + v,
-             perp_v),
-      column("perp_error", "v0^2", "error of perp: " + err, perp_e),
-      column("par_over_T", "1", "par with each frame's products divided by that frame's T", par_tv),
-      column("par_over_T_error", "1", "error of par_over_T: " + err, par_te),
+             res.perp),
+      column("perp_error", "v0^2", "error of perp: " + err, res.perp_error),
+      column("par_over_T", "1", "par with each frame's products divided by that frame's T",
+             res.par_over_t),
+      column("par_over_T_error", "1", "error of par_over_T: " + err, res.par_over_t_error),
       column("perp_over_T", "1", "perp with each frame's products divided by that frame's T",
-             perp_tv),
-      column("perp_over_T_error", "1", "error of perp_over_T: " + err, perp_te),
+             res.perp_over_t),
+      column("perp_over_T_error", "1", "error of perp_over_T: " + err,
+             res.perp_over_t_error),
   };
   table.attributes = {
       {"source_file", file},
@@ -175,22 +122,23 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
       {"exact_up_to", params.exact_up_to},
       {"lab_frame", static_cast<std::int64_t>(config.lab_frame ? 1 : 0)},
       {"blocks", static_cast<std::int64_t>(blocks)},
-      {"temperature", t_all},
-      {"temperature_error", temperature.error},
+      {"temperature", res.temperature},
+      {"temperature_error", res.temperature_error},
   };
 
   // Short summary: the first occupied bin and the bin nearest r = L/4.
   std::size_t first = 0;
-  while (first < bins && !(mean_pairs[first] > 0.0)) ++first;
+  while (first < bins && !(res.pairs[first] > 0.0)) ++first;
   const auto quarter = std::min(bins - 1, static_cast<std::size_t>(0.5 * r_max / config.dr));
   char line[512];
   std::snprintf(line, sizeof line,
                 "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; par/T = %.4g, "
                 "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                 file.c_str(), info.particle_count, info.first_box.x(), nframes,
-                corr.method_used().c_str(), t_all, first < bins ? par_tv[first] : nan,
-                first < bins ? perp_tv[first] : nan, first < bins ? r[first] : nan, par_tv[quarter],
-                perp_tv[quarter], r[quarter]);
+                corr.method_used().c_str(), res.temperature, first < bins ? res.par_over_t[first] : nan,
+                first < bins ? res.perp_over_t[first] : nan, first < bins ? res.r[first] : nan,
+                res.par_over_t[quarter],
+                res.perp_over_t[quarter], res.r[quarter]);
   summary << line;
   return table;
 }

@@ -39,7 +39,7 @@ struct CellList {
   std::vector<Eigen::Vector2d> velocity;
 };
 
-CellList build_cells(const formats::Frame& frame, std::span<const Eigen::Vector2d> velocity,
+CellList build_cells(const FrameView& frame, std::span<const Eigen::Vector2d> velocity,
                      double r_max) {
   CellList cells;
   const double lx = frame.box.x();
@@ -106,7 +106,7 @@ class PairBinner {
 
 }  // namespace
 
-CorrelationSums correlation_sums_exact(const formats::Frame& frame,
+CorrelationSums correlation_sums_exact(const FrameView& frame,
                                        std::span<const Eigen::Vector2d> velocity, double dr,
                                        double r_max) {
   if (velocity.size() != frame.size()) {

@@ -106,7 +106,7 @@ FftCorrelator::FftCorrelator(FftCorrelator&&) noexcept = default;
 FftCorrelator& FftCorrelator::operator=(FftCorrelator&&) noexcept = default;
 FftCorrelator::~FftCorrelator() = default;
 
-CorrelationSums correlation_sums_fft(const formats::Frame& frame,
+CorrelationSums correlation_sums_fft(const FrameView& frame,
                                      std::span<const Eigen::Vector2d> velocity, double dr,
                                      double r_max, double r_min, double grid_spacing,
                                      Eigen::Vector2d* used_spacing) {
@@ -114,7 +114,7 @@ CorrelationSums correlation_sums_fft(const formats::Frame& frame,
   return correlator.compute(frame, velocity, dr, r_max, r_min, grid_spacing, used_spacing);
 }
 
-CorrelationSums FftCorrelator::compute(const formats::Frame& frame,
+CorrelationSums FftCorrelator::compute(const FrameView& frame,
                                        std::span<const Eigen::Vector2d> velocity, double dr,
                                        double r_max, double r_min, double grid_spacing,
                                        Eigen::Vector2d* used_spacing) {

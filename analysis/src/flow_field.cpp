@@ -20,7 +20,7 @@ std::string number(double value) {
   return text;
 }
 
-Eigen::Vector2d mean_velocity(const formats::Frame& frame) {
+Eigen::Vector2d mean_velocity(const FrameView& frame) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (const auto& v : frame.velocity) sum += v;
   return frame.velocity.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(frame.size()));
@@ -35,7 +35,7 @@ struct Slot {
 /// neighbours of a point are found by visiting a fixed set of nearby cells.
 class CellList {
  public:
-  CellList(const formats::Frame& frame, const Eigen::Vector2d& velocity_offset, double cell_target)
+  CellList(const FrameView& frame, const Eigen::Vector2d& velocity_offset, double cell_target)
       : box_(frame.box) {
     cells_x_ = std::max(1, static_cast<int>(std::floor(box_.x() / cell_target)));
     cells_y_ = std::max(1, static_cast<int>(std::floor(box_.y() / cell_target)));
@@ -214,7 +214,7 @@ void locate_longest(FlowFieldResult& r) {
       std::abs(r.ratio) * std::hypot(r.longest_error / r.longest, r.origin.error / r.origin.mean);
 }
 
-void check_frame(const formats::Frame& frame, const char* which) {
+void check_frame(const FrameView& frame, const char* which) {
   if (frame.velocity.size() != frame.size()) {
     throw std::invalid_argument(std::string("flow field: the ") + which +
                                 " frame has no velocities (" +
@@ -253,11 +253,11 @@ FlowField::FlowField(const FlowFieldOptions& options) : options_(options) {
   grid_.half_bins = static_cast<int>(half_bins);
 }
 
-void FlowField::accumulate(const formats::Frame& frame) {
+void FlowField::accumulate(const FrameView& frame) {
   accumulate(frame, frame);
 }
 
-void FlowField::accumulate(const formats::Frame& origin, const formats::Frame& later) {
+void FlowField::accumulate(const FrameView& origin, const FrameView& later) {
   check_frame(origin, "origin");
   check_frame(later, "later");
   if (origin.size() != later.size()) {

@@ -212,7 +212,7 @@ std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
   return fits;
 }
 
-PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
+PressureReport compute_pressure(const PressureOptions& options) {
   if (options.inputs.empty()) throw std::invalid_argument("pressure: no input files");
   // Options are checked before any file is read.
   for (const auto& spec : options.fit_ranges) (void)FitRange::parse(spec);
@@ -224,13 +224,17 @@ PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
     throw std::invalid_argument("--blocks: expected at least 2, found " +
                                 std::to_string(options.blocks));
   }
-  check_output_path(options.output);
-
   PressureReport report;
   for (const auto& input : options.inputs) {
     report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
   }
   report.fits = fit_pressure_runs(report.runs, options);
+  return report;
+}
+
+PressureReport run_pressure(const PressureOptions& options, std::ostream& out) {
+  check_output_path(options.output);  // before any file is read
+  PressureReport report = compute_pressure(options);
   formats::write_results(options.output, pressure_results(report, options));
   print_pressure_report(report, options, out);
   return report;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "number_text.hpp"
 
@@ -25,6 +27,28 @@ std::vector<double> ratio(const std::vector<double>& num, const std::vector<doub
     out[b] = den[b] > 0.0 ? num[b] / den[b] : std::numeric_limits<double>::quiet_NaN();
   }
   return out;
+}
+
+/// Value = sum over all frames of numerator / sum of pairs; error = block_ratio's spread.
+/// Both inputs are indexed [bin][frame].
+std::pair<std::vector<double>, std::vector<double>> ratio_columns(
+    const std::vector<std::vector<double>>& numerator,
+    const std::vector<std::vector<double>>& pairs, std::size_t blocks) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t bins = pairs.size();
+  std::vector<double> value(bins, nan);
+  std::vector<double> error(bins, nan);
+  for (std::size_t b = 0; b < bins; ++b) {
+    double num = 0.0;
+    double den = 0.0;
+    for (std::size_t f = 0; f < pairs[b].size(); ++f) {
+      num += numerator[b][f];
+      den += pairs[b][f];
+    }
+    if (den > 0.0) value[b] = num / den;
+    if (blocks >= 2 && den > 0.0) error[b] = block_ratio(numerator[b], pairs[b], blocks).error;
+  }
+  return {std::move(value), std::move(error)};
 }
 
 }  // namespace
@@ -82,7 +106,7 @@ double VelocityCorrelation::bin_upper(std::size_t bin) const {
   return std::min(params_.r_max, static_cast<double>(bin + 1) * params_.dr);
 }
 
-void VelocityCorrelation::accumulate(const formats::Frame& frame) {
+void VelocityCorrelation::accumulate(const FrameView& frame) {
   if (frame.velocity.empty()) {
     throw std::invalid_argument("correlation: the frame has no velocities");
   }
@@ -102,7 +126,7 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& v : frame.velocity) mean += v;
   mean /= static_cast<double>(frame.size());
-  std::vector<Eigen::Vector2d> velocity(frame.velocity);
+  std::vector<Eigen::Vector2d> velocity(frame.velocity.begin(), frame.velocity.end());
   double thermal = 0.0;
   for (auto& v : velocity) {
     thermal += (v - mean).squaredNorm();
@@ -169,6 +193,53 @@ std::vector<double> VelocityCorrelation::par() const {
 std::vector<double> VelocityCorrelation::perp() const {
   const CorrelationSums t = totals();
   return ratio(t.perp, t.pairs);
+}
+
+CorrelationResult VelocityCorrelation::result(std::size_t blocks) const {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t nframes = frames();
+  if (nframes == 0) throw std::logic_error("correlation: no frame accumulated yet");
+  if (blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
+  CorrelationResult res;
+  res.frames = nframes;
+  res.blocks = std::min(blocks, nframes);
+  std::vector<std::vector<double>> pairs(bins_, std::vector<double>(nframes));
+  std::vector<std::vector<double>> par(bins_, std::vector<double>(nframes));
+  std::vector<std::vector<double>> perp(bins_, std::vector<double>(nframes));
+  std::vector<std::vector<double>> par_t(bins_, std::vector<double>(nframes));
+  std::vector<std::vector<double>> perp_t(bins_, std::vector<double>(nframes));
+  for (std::size_t f = 0; f < nframes; ++f) {
+    const CorrelationSums& s = per_frame_[f];
+    const double t = temperatures_[f];
+    for (std::size_t b = 0; b < bins_; ++b) {
+      pairs[b][f] = s.pairs[b];
+      par[b][f] = s.par[b];
+      perp[b][f] = s.perp[b];
+      par_t[b][f] = t > 0.0 ? s.par[b] / t : nan;
+      perp_t[b][f] = t > 0.0 ? s.perp[b] / t : nan;
+    }
+  }
+  res.r.resize(bins_);
+  res.r_lower.resize(bins_);
+  res.r_upper.resize(bins_);
+  res.pairs.resize(bins_);
+  for (std::size_t b = 0; b < bins_; ++b) {
+    res.r_lower[b] = bin_lower(b);
+    res.r_upper[b] = bin_upper(b);
+    res.r[b] = 0.5 * (res.r_lower[b] + res.r_upper[b]);
+    double total = 0.0;
+    for (double c : pairs[b]) total += c;
+    res.pairs[b] = total / static_cast<double>(nframes);
+  }
+  std::tie(res.par, res.par_error) = ratio_columns(par, pairs, res.blocks);
+  std::tie(res.perp, res.perp_error) = ratio_columns(perp, pairs, res.blocks);
+  std::tie(res.par_over_t, res.par_over_t_error) = ratio_columns(par_t, pairs, res.blocks);
+  std::tie(res.perp_over_t, res.perp_over_t_error) = ratio_columns(perp_t, pairs, res.blocks);
+  double t_all = 0.0;
+  for (double t : temperatures_) t_all += t;
+  res.temperature = t_all / static_cast<double>(nframes);
+  res.temperature_error = block_average(temperatures_, res.blocks).error;
+  return res;
 }
 
 }  // namespace gran::analysis

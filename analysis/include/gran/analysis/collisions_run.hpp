@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/result_writer.hpp"
+
 namespace gran::analysis {
 
 struct CollisionsConfig {
@@ -27,6 +29,12 @@ struct FrameWindow {
   std::size_t last = 1;
 };
 FrameWindow frame_window(const std::vector<double>& times, double t_first, double t_last);
+
+/// The result table of one file, named run<index>/collisions; prints its summary line to
+/// `summary`. Throws as run_collisions (it does not check config.output).
+formats::ResultTable analyse_collisions_file(const CollisionsConfig& config,
+                                             const std::filesystem::path& path, std::size_t index,
+                                             std::ostream& summary);
 
 /// Runs the analysis and writes config.output; prints a short summary to `summary`.
 /// Throws formats::FormatError for bad files (no collision log: says how to record one),

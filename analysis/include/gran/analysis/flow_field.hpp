@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "gran/analysis/block_average.hpp"
-#include "gran/formats/frame.hpp"
+#include "gran/analysis/frame_view.hpp"
 
 namespace gran::analysis {
 
@@ -96,12 +96,12 @@ class FlowField {
   /// Adds the equal-time field of one frame (eq. 5). Throws std::invalid_argument if the frame
   /// has no velocities or the grid does not fit in the box (its half-diagonal must stay below
   /// half the shorter box edge, so no neighbour is seen twice).
-  void accumulate(const formats::Frame& frame);
+  void accumulate(const FrameView& frame);
 
   /// Adds the lagged field (eq. 7): origins and rotations from `origin` (time t), neighbour
   /// positions and velocities from `later` (time t'). Both frames must have the same particles
   /// and box.
-  void accumulate(const formats::Frame& origin, const formats::Frame& later);
+  void accumulate(const FrameView& origin, const FrameView& later);
 
   void reset() { sums_.clear(); }
 

@@ -88,6 +88,9 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
 void print_pressure_report(const PressureReport& report, const PressureOptions& options,
                            std::ostream& out);
 
+/// Checks the options, analyses every input and fits (no output is written).
+PressureReport compute_pressure(const PressureOptions& options);
+
 /// The whole subcommand: analyse every input, fit, write options.output, print the summary.
 PressureReport run_pressure(const PressureOptions& options, std::ostream& out);
 

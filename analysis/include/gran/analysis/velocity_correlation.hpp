@@ -31,7 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "gran/formats/frame.hpp"
+#include "gran/analysis/block_average.hpp"
+#include "gran/analysis/frame_view.hpp"
 
 namespace gran::analysis {
 
@@ -72,13 +73,13 @@ struct CorrelationSums {
 
 /// Exact pair sums over all pairs with r < r_max, into `bins` bins of width dr. `velocity` is
 /// what is correlated (already mean-subtracted or not); positions and box come from `frame`.
-CorrelationSums correlation_sums_exact(const formats::Frame& frame,
+CorrelationSums correlation_sums_exact(const FrameView& frame,
                                        std::span<const Eigen::Vector2d> velocity, double dr,
                                        double r_max);
 
 /// FFT sums for the bins whose lower edge is >= r_min (bins below are left zero), grid
 /// spacing at most `grid_spacing`. Returns the grid spacing used per axis in `used_spacing`.
-CorrelationSums correlation_sums_fft(const formats::Frame& frame,
+CorrelationSums correlation_sums_fft(const FrameView& frame,
                                      std::span<const Eigen::Vector2d> velocity, double dr,
                                      double r_max, double r_min, double grid_spacing,
                                      Eigen::Vector2d* used_spacing = nullptr);
@@ -93,13 +94,28 @@ class FftCorrelator {
   ~FftCorrelator();
 
   /// As correlation_sums_fft.
-  CorrelationSums compute(const formats::Frame& frame, std::span<const Eigen::Vector2d> velocity,
+  CorrelationSums compute(const FrameView& frame, std::span<const Eigen::Vector2d> velocity,
                           double dr, double r_max, double r_min, double grid_spacing,
                           Eigen::Vector2d* used_spacing = nullptr);
 
  private:
   struct Workspace;
   std::unique_ptr<Workspace> workspace_;
+};
+
+/// The result columns of gran-analyze corr (data-schema/results/corr.md), one entry per bin.
+/// Values are ratios of sums over all frames; errors come from block_ratio over `blocks` blocks
+/// of consecutive frames (NaN below two blocks or where a bin has no pair).
+struct CorrelationResult {
+  std::size_t frames = 0;
+  std::size_t blocks = 0;  ///< min(requested blocks, frames)
+  std::vector<double> r, r_lower, r_upper;  ///< bin centre and edges, sigma
+  std::vector<double> pairs;                ///< mean number of pairs per frame, 1
+  std::vector<double> par, par_error, perp, perp_error;  ///< v0^2
+  /// Each frame's products divided by that frame's temperature, then summed: dimensionless.
+  std::vector<double> par_over_t, par_over_t_error, perp_over_t, perp_over_t_error;
+  double temperature = 0.0;        ///< mean of the per-frame temperatures, m v0^2
+  double temperature_error = 0.0;  ///< block_average error of the same, m v0^2
 };
 
 class VelocityCorrelation {
@@ -109,7 +125,7 @@ class VelocityCorrelation {
 
   /// Adds one frame. Throws std::invalid_argument if the frame has no velocities, has
   /// velocities of the wrong length, or if r_max > min(Lx, Ly) / 2.
-  void accumulate(const formats::Frame& frame);
+  void accumulate(const FrameView& frame);
   void reset();
 
   [[nodiscard]] const VelocityCorrelationParams& params() const { return params_; }
@@ -128,6 +144,9 @@ class VelocityCorrelation {
   /// totals().par / totals().pairs per bin (NaN where no pair), v0^2; likewise perp.
   [[nodiscard]] std::vector<double> par() const;
   [[nodiscard]] std::vector<double> perp() const;
+  /// Every result column from the frames accumulated so far, error bars from min(blocks,
+  /// frames()) blocks. Throws std::logic_error before the first accumulate().
+  [[nodiscard]] CorrelationResult result(std::size_t blocks = 10) const;
 
   /// Methods used for the last frame, e.g. "exact", "fft", "exact+fft".
   [[nodiscard]] const std::string& method_used() const { return method_used_; }

@@ -1,0 +1,47 @@
+# The Python package `gran`: the extension module _gran (pybind11, thin bindings over
+# gran::formats and gran::analysis) and the pure-Python gran/*.py next to it. The build tree
+# holds an importable package in <build>/python (PYTHONPATH=<build>/python).
+
+if(NOT GRAN_BUILD_PYTHON)
+  return()
+endif()
+
+set(Python3_EXECUTABLE ${GRAN_PYTHON})
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(GRAN_PYTHON_INSTALL_DIR ${Python3_SITEARCH} CACHE PATH
+  "Where cmake --install puts the gran package (default: the site directory of ${GRAN_PYTHON})")
+
+# The static libraries go into a shared module.
+set_target_properties(gran_formats gran_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+pybind11_add_module(_gran
+  src/module.cpp
+  src/numpy_views.cpp
+  src/trajectory_bindings.cpp
+  src/correlation_bindings.cpp
+  src/flow_field_bindings.cpp
+  src/result_table_bindings.cpp
+)
+target_link_libraries(_gran PRIVATE gran::analysis gran::warnings gran::tuning)
+set_target_properties(_gran PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
+
+set(GRAN_PYTHON_SOURCES gran/__init__.py gran/_tables.py gran/mda.py)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
+foreach(source IN LISTS GRAN_PYTHON_SOURCES)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${source} ${CMAKE_CURRENT_BINARY_DIR}/${source}
+    SYMBOLIC)
+endforeach()
+
+install(TARGETS _gran LIBRARY DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran)
+install(FILES ${GRAN_PYTHON_SOURCES} DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran)
+
+if(GRAN_BUILD_TESTS)
+  add_test(NAME python.pytest
+    COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_FORMATS_FIXTURES=${PROJECT_BINARY_DIR}/tests/formats/fixtures;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/test-tmp"
+    FIXTURES_REQUIRED formats_fixtures
+    TIMEOUT 600)
+endif()

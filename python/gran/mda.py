@@ -1,0 +1,148 @@
+"""gran's analyses on MDAnalysis Universes: AnalysisBase subclasses over gran's kernels.
+
+Any trajectory MDAnalysis reads (a LAMMPS dump with vx vy vz columns, H5MD, ...) can be
+analysed without converting it:
+
+    import MDAnalysis as mda
+    import gran.mda
+    u = mda.Universe("gas.lammpstrj", format="LAMMPSDUMP")
+    vc = gran.mda.VelocityCorrelation(u.atoms, dr=0.5).run(start=10, step=2)
+    vc.results.r, vc.results.par_over_T, vc.results.par_over_T_error
+
+The box of each frame is ts.dimensions (orthorhombic only; its x and y edges are used); the
+positions and velocities are the AtomGroup's, with z dropped. The numbers are used as they
+come from the Universe: lengths are taken to be in sigma and velocities in v0, so a Universe
+in other units gives results in those (MDAnalysis converts some formats to Angstrom and
+Angstrom/ps on reading; pass convert_units=False to keep a file's own numbers).
+"""
+
+import numpy as np
+from MDAnalysis.analysis.base import AnalysisBase
+from MDAnalysis.exceptions import NoDataError
+
+import gran
+
+
+def _box(ts):
+    dims = ts.dimensions
+    if dims is None:
+        raise ValueError(f"frame {ts.frame}: the trajectory has no box (ts.dimensions is None)")
+    if not np.allclose(dims[3:], 90.0, atol=1e-4):
+        raise ValueError(f"frame {ts.frame}: expected an orthorhombic box (angles 90), found "
+                         f"angles {tuple(float(a) for a in dims[3:])}")
+    return np.array([dims[0], dims[1]], dtype=np.float64)
+
+
+def _velocities(atomgroup, ts):
+    if not ts.has_velocities:
+        raise ValueError(f"frame {ts.frame}: the trajectory has no velocities; gran.mda needs "
+                         "them (e.g. a LAMMPS dump with vx vy vz columns)")
+    try:
+        return atomgroup.velocities
+    except NoDataError as e:
+        raise ValueError(f"frame {ts.frame}: the trajectory has no velocities ({e})") from e
+
+
+class _GranAnalysis(AnalysisBase):
+    """Feeds every selected frame of the AtomGroup to a gran compute object."""
+
+    def __init__(self, atomgroup, compute, **kwargs):
+        super().__init__(atomgroup.universe.trajectory, **kwargs)
+        self._ag = atomgroup
+        self._compute = compute
+
+    def _prepare(self):
+        self._compute.reset()
+        _velocities(self._ag, self._trajectory.ts)
+
+    def _conclude(self):
+        for name in self._result_names:
+            setattr(self.results, name, getattr(self._compute, name))
+
+
+class VelocityCorrelation(_GranAnalysis):
+    """gran.VelocityCorrelation over an MDAnalysis trajectory: the spatial velocity
+    correlations <v1par v2par>(r) and <v1perp v2perp>(r) (paper eqs. 2-3).
+
+    Parameters
+    ----------
+    atomgroup : MDAnalysis AtomGroup
+        The particles; the trajectory must carry velocities and an orthorhombic box.
+    dr, r_max, method, lab_frame, blocks
+        As gran.VelocityCorrelation (dr and r_max in sigma, i.e. the Universe's length unit;
+        r_max None: half the shorter box edge of the first frame analysed; blocks of
+        consecutive analysed frames for the error bars, default 10).
+
+    After run(start, stop, step): results.r, r_lower, r_upper (sigma), pairs (per frame),
+    par, perp and their _error (velocity unit squared), par_over_T, perp_over_T and their
+    _error (dimensionless), temperature, temperature_error, method_used. Raises ValueError if
+    the trajectory has no velocities or no orthorhombic box.
+    """
+
+    _result_names = ("r", "r_lower", "r_upper", "pairs", "par", "par_error", "perp",
+                     "perp_error", "par_over_T", "par_over_T_error", "perp_over_T",
+                     "perp_over_T_error", "temperature", "temperature_error", "method_used",
+                     "blocks")
+
+    def __init__(self, atomgroup, dr=0.5, r_max=None, method="auto", lab_frame=False,
+                 blocks=10, **kwargs):
+        super().__init__(atomgroup, gran.VelocityCorrelation(dr, r_max, method, lab_frame,
+                                                             blocks), **kwargs)
+
+    def _single_frame(self):
+        self._compute.compute(_box(self._ts), self._ag.positions,
+                              _velocities(self._ag, self._ts))
+
+
+class FlowField(_GranAnalysis):
+    """gran.FlowField over an MDAnalysis trajectory: the mean velocity field around a
+    particle in its co-moving frame (paper eqs. 5-7).
+
+    Parameters
+    ----------
+    atomgroup : MDAnalysis AtomGroup
+        The particles; the trajectory must carry velocities and an orthorhombic box.
+    extent, bin, lab_frame, blocks, threads
+        As gran.FlowField (extent and bin in sigma).
+    lag_frames : int
+        Alder-Wainwright lag in frames of the underlying trajectory: each analysed frame k is
+        an origin, its neighbours are taken from frame k + lag_frames (origins without one are
+        skipped). 0 (default): the equal-time field.
+
+    After run(start, stop, step): results.x, y (bin centres, sigma), u_x, u_y and their
+    _error, mean_x, mean_y, count, pair_distribution, vorticity, stream_function (arrays
+    (side, side) indexed [iy, ix]), origin_speed, longest, ratio and their _error,
+    upper_vortex, lower_vortex, n_frames.
+    """
+
+    _result_names = ("x", "y", "count", "pair_distribution", "u_x", "u_y", "u_x_error",
+                     "u_y_error", "mean_x", "mean_y", "mean_x_error", "mean_y_error",
+                     "vorticity", "stream_function", "upper_vortex", "lower_vortex",
+                     "origin_speed", "origin_speed_error", "longest", "longest_error",
+                     "ratio", "ratio_error", "n_frames")
+
+    def __init__(self, atomgroup, extent=10.0, bin=1.0, lab_frame=False, blocks=10, threads=1,
+                 lag_frames=0, **kwargs):
+        if lag_frames < 0:
+            raise ValueError(f"lag_frames: expected >= 0, found {lag_frames}")
+        super().__init__(atomgroup, gran.FlowField(extent, bin, lab_frame, blocks, threads),
+                         **kwargs)
+        self._lag = lag_frames
+
+    def _single_frame(self):
+        box = _box(self._ts)
+        positions = self._ag.positions.copy()
+        velocities = _velocities(self._ag, self._ts).copy()
+        if self._lag == 0:
+            self._compute.compute(box, positions, velocities)
+            return
+        trajectory = self._trajectory
+        later = self._ts.frame + self._lag
+        if later >= trajectory.n_frames:
+            return
+        trajectory[later]
+        try:
+            self._compute.compute(box, positions, velocities, self._ag.positions,
+                                  _velocities(self._ag, trajectory.ts))
+        finally:
+            trajectory[self._ts.frame]

@@ -1,0 +1,13 @@
+#pragma once
+// The parts of the _gran extension module, one function per binding file.
+
+#include <pybind11/pybind11.h>
+
+namespace gran::python {
+
+void bind_trajectory(pybind11::module_& m);      // trajectory_bindings.cpp
+void bind_correlation(pybind11::module_& m);     // correlation_bindings.cpp
+void bind_flow_field(pybind11::module_& m);      // flow_field_bindings.cpp
+void bind_result_tables(pybind11::module_& m);   // result_table_bindings.cpp
+
+}  // namespace gran::python

@@ -1,0 +1,287 @@
+// gran._gran.FlowField over analysis::FlowField (the co-moving field of gran-analyze vortex):
+// arrays in, FlowField::result and vortex_structure out, fields shaped (side, side) [iy, ix].
+
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <stdexcept>
+
+#include "bindings.hpp"
+#include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/vortex_structure.hpp"
+#include "numpy_views.hpp"
+
+namespace gran::python {
+namespace {
+
+const std::vector<std::pair<std::string, std::string>> flow_keywords{
+    {"--extent", "extent"}, {"--bin", "bin"}, {"--extent / --bin", "extent / bin"}};
+
+struct FlowResults {
+  analysis::FlowFieldResult field;
+  analysis::VortexStructure vortices;
+};
+
+class Flow {
+ public:
+  Flow(double extent, double bin, bool lab_frame, std::size_t blocks, std::size_t threads)
+      : blocks_(blocks), field_(options(extent, bin, lab_frame, threads)) {
+    if (blocks < 1) throw py::value_error("blocks: expected at least 1, found 0");
+  }
+
+  void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities,
+               const py::handle& later_positions, const py::handle& later_velocities) {
+    const Eigen::Vector2d edges = box_from(box, "box");
+    const Points p = Points::from(positions, "positions");
+    const Points v = Points::from(velocities, "velocities");
+    check_rows(v, p.size(), "velocities", "positions");
+    const bool lagged = !later_positions.is_none() || !later_velocities.is_none();
+    if (lagged && (later_positions.is_none() || later_velocities.is_none())) {
+      throw py::value_error(
+          "later_positions, later_velocities: expected both (a lagged field) or neither");
+    }
+    const Points later_p = lagged ? Points::from(later_positions, "later_positions") : Points();
+    const Points later_v = lagged ? Points::from(later_velocities, "later_velocities") : Points();
+    if (lagged) {
+      check_rows(later_p, p.size(), "later_positions", "positions");
+      check_rows(later_v, p.size(), "later_velocities", "positions");
+    }
+    result_.reset();
+    try {
+      py::gil_scoped_release release;
+      count_gil_state();
+      const analysis::FrameView origin(edges, p.view(), v.view());
+      if (lagged) {
+        field_.accumulate(origin, analysis::FrameView(edges, later_p.view(), later_v.view()));
+      } else {
+        field_.accumulate(origin);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(keyword_message(e.what(), flow_keywords));
+    }
+  }
+
+  void reset() {
+    field_.reset();
+    result_.reset();
+  }
+
+  [[nodiscard]] const FlowResults& result() {
+    if (field_.frame_sums().empty()) {
+      throw std::logic_error("FlowField: no frame computed yet; call compute() first");
+    }
+    if (!result_) {
+      FlowResults r;
+      r.field = field_.result(blocks_);
+      r.vortices = analysis::vortex_structure(r.field.grid, r.field.u_x, r.field.u_y);
+      result_ = std::move(r);
+    }
+    return *result_;
+  }
+
+  [[nodiscard]] const analysis::FlowField& field() const { return field_; }
+
+ private:
+  static analysis::FlowFieldOptions options(double extent, double bin, bool lab_frame,
+                                            std::size_t threads) {
+    if (threads < 1 || threads > 256) {
+      throw py::value_error("threads: expected 1 to 256, found " + std::to_string(threads));
+    }
+    try {
+      const analysis::FlowFieldOptions o{extent, bin, !lab_frame, threads};
+      analysis::FlowField check(o);
+      return o;
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(keyword_message(e.what(), flow_keywords));
+    }
+  }
+
+  std::size_t blocks_;
+  analysis::FlowField field_;
+  std::optional<FlowResults> result_;
+};
+
+py::object centre(const analysis::VortexCentre& c) {
+  if (!c.found) return py::none();
+  py::dict out;
+  out["x"] = c.x;
+  out["y"] = c.y;
+  out["stream_function"] = c.stream_function;
+  out["vorticity"] = c.vorticity;
+  return out;
+}
+
+}  // namespace
+
+void bind_flow_field(py::module_& m) {
+  using Result = analysis::FlowFieldResult;
+  const auto grid_field = [](std::vector<double> Result::*member) {
+    return [member](Flow& f) {
+      const Result& r = f.result().field;
+      const auto side = static_cast<std::size_t>(r.grid.side());
+      return read_only(r.*member, side, side);
+    };
+  };
+  const auto vortex_field = [](std::vector<double> analysis::VortexStructure::*member) {
+    return [member](Flow& f) {
+      const auto side = static_cast<std::size_t>(f.result().field.grid.side());
+      return read_only(f.result().vortices.*member, side, side);
+    };
+  };
+  const auto scalar = [](auto get) { return [get](Flow& f) { return get(f.result().field); }; };
+
+  py::class_<Flow>(m, "FlowField", R"(The mean velocity field around a particle in its co-moving frame (paper eqs. 5-7).
+
+For every centre particle i (velocity, relative to the frame mean unless lab_frame, not
+zero) the displacement r_j(t') - r_i(t) of every other particle j (minimum image) and its
+velocity v_j(t') are rotated so that v_i(t) points along +x, and binned on a square grid of
+bins of side `bin` centred on k*bin, k = -K..K, K = floor(extent / bin). t' = t gives the
+equal-time field; t' > t the Alder-Wainwright lagged field. The same kernel as
+`gran-analyze vortex` (whose --lag is t' - t rounded to whole frame intervals).
+
+compute() adds one origin frame (with later_* arrays: one origin with its lagged frame);
+results are read-only numpy arrays of shape (side, side), side = 2K + 1, indexed [iy, ix]
+with bin centres y[iy], x[ix]; errors from `blocks` blocks of consecutive compute() calls.
+
+Parameters
+----------
+extent : float
+    R, sigma: the outermost bin centre (default 10). The grid's half-diagonal must stay below
+    half the shorter box edge.
+bin : float
+    B, sigma: side of a square bin, <= extent (default 1).
+lab_frame : bool
+    False (default): velocities relative to each frame's mean velocity.
+blocks : int
+    Blocks of consecutive compute() calls behind the error bars (default 10, as
+    gran-analyze vortex).
+threads : int
+    Worker threads per frame (default 1; sums identical up to rounding).
+
+Units: lengths sigma, velocities v0.
+)")
+      .def(py::init<double, double, bool, std::size_t, std::size_t>(), py::arg("extent") = 10.0,
+           py::arg("bin") = 1.0, py::arg("lab_frame") = false, py::arg("blocks") = 10,
+           py::arg("threads") = 1)
+      .def(
+          "compute",
+          [](py::object self, const py::handle& box, const py::handle& positions,
+             const py::handle& velocities, const py::handle& later_positions,
+             const py::handle& later_velocities) {
+            self.cast<Flow&>().compute(box, positions, velocities, later_positions,
+                                       later_velocities);
+            return self;
+          },
+          py::arg("box"), py::arg("positions"), py::arg("velocities"),
+          py::arg("later_positions") = py::none(), py::arg("later_velocities") = py::none(),
+          R"(Add one origin frame.
+
+Parameters
+----------
+box : float or array_like
+    L, [Lx, Ly] or [Lx, Ly, Lz] (Lz ignored), sigma; the same box for both times.
+positions, velocities : array_like, N x 2 or N x 3
+    The origin frame at time t: positions (sigma) and lab-frame velocities (v0). Centres and
+    their directions come from here. float32 or float64, any memory order; C-contiguous
+    float64 N x 2 arrays are read in place.
+later_positions, later_velocities : array_like, N x 2 or N x 3, optional
+    The same particles (same order) at t' > t for the lagged field; omitted: t' = t.
+
+Raises ValueError naming the argument for a wrong shape, a non-finite value or a row count
+different from positions, and for a grid that does not fit the box. Releases the GIL.
+Returns self.
+)")
+      .def("reset", &Flow::reset, "Forget every frame computed so far.")
+      .def_property_readonly(
+          "n_frames", [](const Flow& f) { return f.field().frame_sums().size(); },
+          "Origin frames computed so far.")
+      .def_property_readonly(
+          "side", [](const Flow& f) { return f.field().grid().side(); },
+          "Bins along each axis, 2K + 1.")
+      .def_property_readonly(
+          "x",
+          [](const Flow& f) {
+            const analysis::FlowGrid& g = f.field().grid();
+            std::vector<double> c;
+            for (int i = 0; i < g.side(); ++i) c.push_back(g.centre(i));
+            return read_only(c);
+          },
+          "Bin centres along the centre particle's velocity, sigma (column coordinate).")
+      .def_property_readonly(
+          "y",
+          [](const Flow& f) {
+            const analysis::FlowGrid& g = f.field().grid();
+            std::vector<double> c;
+            for (int i = 0; i < g.side(); ++i) c.push_back(g.centre(i));
+            return read_only(c);
+          },
+          "Bin centres perpendicular to it (left of the motion is +y), sigma (row coordinate).")
+      .def_property_readonly("count", grid_field(&Result::count),
+                             "Neighbours binned over all centres and frames.")
+      .def_property_readonly("pair_distribution", grid_field(&Result::pair_distribution),
+                             "g(x, y) in the co-moving frame: count / (centres B^2 n), "
+                             "n = (N - 1) / (Lx Ly); dimensionless.")
+      .def_property_readonly("u_x", grid_field(&Result::u_x),
+                             "Eq. 6 field, x: sum of rotated neighbour velocities / centres, v0.")
+      .def_property_readonly("u_y", grid_field(&Result::u_y), "Eq. 6 field, y, v0.")
+      .def_property_readonly("u_x_error", grid_field(&Result::u_x_error),
+                             "Block-average standard error of u_x, v0.")
+      .def_property_readonly("u_y_error", grid_field(&Result::u_y_error),
+                             "Block-average standard error of u_y, v0.")
+      .def_property_readonly("mean_x", grid_field(&Result::mean_x),
+                             "Conditional mean velocity of a neighbour in the bin, x, v0 "
+                             "(NaN where none was found).")
+      .def_property_readonly("mean_y", grid_field(&Result::mean_y),
+                             "Conditional mean velocity of a neighbour in the bin, y, v0.")
+      .def_property_readonly("mean_x_error", grid_field(&Result::mean_x_error),
+                             "Standard error of mean_x, v0.")
+      .def_property_readonly("mean_y_error", grid_field(&Result::mean_y_error),
+                             "Standard error of mean_y, v0.")
+      .def_property_readonly("vorticity", vortex_field(&analysis::VortexStructure::vorticity),
+                             "d u_y/dx - d u_x/dy of the eq. 6 field, v0/sigma.")
+      .def_property_readonly("stream_function",
+                             vortex_field(&analysis::VortexStructure::stream_function),
+                             "psi with u = (dpsi/dy, -dpsi/dx) and psi = 0 outside the grid, "
+                             "v0 sigma.")
+      .def_property_readonly(
+          "upper_vortex", [](Flow& f) { return centre(f.result().vortices.upper); },
+          "The vortex at y > 0 (stream-function extremum) as a dict x, y (sigma), "
+          "stream_function (v0 sigma), vorticity (v0/sigma); None if not found.")
+      .def_property_readonly(
+          "lower_vortex", [](Flow& f) { return centre(f.result().vortices.lower); },
+          "The vortex at y < 0, as upper_vortex.")
+      .def_property_readonly("origin_speed", scalar([](const Result& r) { return r.origin.mean; }),
+                             "Mean own rotated velocity at t', x (<|v_i|> at zero lag), v0.")
+      .def_property_readonly("origin_speed_error",
+                             scalar([](const Result& r) { return r.origin.error; }),
+                             "Standard error of origin_speed, v0.")
+      .def_property_readonly("origin_perpendicular",
+                             scalar([](const Result& r) { return r.origin_perpendicular.mean; }),
+                             "Mean own rotated velocity at t', y (0 by symmetry), v0.")
+      .def_property_readonly("longest", scalar([](const Result& r) { return r.longest; }),
+                             "Longest off-origin vector |u| of the eq. 6 field, v0.")
+      .def_property_readonly("longest_error",
+                             scalar([](const Result& r) { return r.longest_error; }),
+                             "Standard error of longest, v0.")
+      .def_property_readonly(
+          "longest_position",
+          scalar([](const Result& r) {
+            const int side = r.grid.side();
+            const int index = static_cast<int>(r.longest_index);
+            return std::pair<double, double>(r.grid.centre(index % side),
+                                             r.grid.centre(index / side));
+          }),
+          "(x, y) bin centre of the longest vector, sigma.")
+      .def_property_readonly("ratio", scalar([](const Result& r) { return r.ratio; }),
+                             "longest / origin_speed, dimensionless.")
+      .def_property_readonly("ratio_error", scalar([](const Result& r) { return r.ratio_error; }),
+                             "Standard error of ratio.")
+      .def_property_readonly("centres", scalar([](const Result& r) { return r.centres; }),
+                             "Centre particles summed over frames.")
+      .def_property_readonly("skipped", scalar([](const Result& r) { return r.skipped; }),
+                             "Particles without a direction (zero velocity), summed over frames.")
+      .def_property_readonly("blocks", scalar([](const Result& r) { return r.error_blocks; }),
+                             "Blocks behind the error bars (NaN errors below 2).");
+}
+
+}  // namespace gran::python

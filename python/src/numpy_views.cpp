@@ -1,0 +1,169 @@
+#include "numpy_views.hpp"
+
+#include <Python.h>
+
+#include <cmath>
+#include <cstdint>
+#include <variant>
+
+namespace gran::python {
+
+DebugCounters& debug_counters() {
+  static DebugCounters counters;
+  return counters;
+}
+
+void count_gil_state() {
+  if (PyGILState_Check() != 0) {
+    ++debug_counters().calls_with_gil;
+  } else {
+    ++debug_counters().calls_without_gil;
+  }
+}
+
+namespace {
+
+std::string shape_text(const py::array& array) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < array.ndim(); ++d) {
+    if (d > 0) text += ", ";
+    text += std::to_string(array.shape(d));
+  }
+  return text + (array.ndim() == 1 ? ",)" : ")");
+}
+
+void check_finite(std::span<const Eigen::Vector2d> points, const std::string& name) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].x()) || !std::isfinite(points[i].y())) {
+      throw py::value_error(name + ": expected finite values, found " +
+                            std::to_string(points[i].x()) + ", " + std::to_string(points[i].y()) +
+                            " in row " + std::to_string(i));
+    }
+  }
+}
+
+py::array as_numeric_array(const py::handle& object, const std::string& name) {
+  py::array array = py::array::ensure(object);
+  if (!array) throw py::type_error(name + ": expected an array of real numbers");
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw py::type_error(name + ": expected real numbers (float32 or float64), found dtype " +
+                         py::str(array.dtype()).cast<std::string>());
+  }
+  return array;
+}
+
+}  // namespace
+
+Points Points::from(const py::handle& object, const std::string& name) {
+  const py::array array = as_numeric_array(object, name);
+  if (array.ndim() != 2 || (array.shape(1) != 2 && array.shape(1) != 3)) {
+    throw py::value_error(name + ": expected an N x 2 or N x 3 array, found shape " +
+                          shape_text(array));
+  }
+  const auto n = static_cast<std::size_t>(array.shape(0));
+  Points points;
+  const bool in_place =
+      array.dtype().is(py::dtype::of<double>()) && array.shape(1) == 2 &&
+      (array.flags() & py::array::c_style) != 0 &&
+      reinterpret_cast<std::uintptr_t>(array.data()) % alignof(Eigen::Vector2d) == 0;
+  if (in_place) {
+    points.owner_ = array;
+    points.view_ = {static_cast<const Eigen::Vector2d*>(array.data()), n};
+  } else {
+    ++debug_counters().input_copies;
+    const auto converted = py::array_t<double, py::array::forcecast>::ensure(array);
+    const auto values = converted.unchecked<2>();
+    points.copy_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto row = static_cast<py::ssize_t>(i);
+      points.copy_[i] = {values(row, 0), values(row, 1)};
+    }
+    points.view_ = points.copy_;
+  }
+  check_finite(points.view_, name);
+  return points;
+}
+
+Eigen::Vector2d box_from(const py::handle& object, const std::string& name) {
+  const auto array =
+      py::array_t<double, py::array::forcecast>::ensure(as_numeric_array(object, name));
+  Eigen::Vector2d box;
+  if (array.ndim() == 0) {
+    box.setConstant(*array.data());
+  } else if (array.ndim() == 1 && (array.shape(0) == 2 || array.shape(0) == 3)) {
+    box = {array.at(0), array.at(1)};
+  } else {
+    throw py::value_error(name + ": expected L, [Lx, Ly] or [Lx, Ly, Lz] in sigma, found shape " +
+                          shape_text(array));
+  }
+  if (!(box.x() > 0.0) || !(box.y() > 0.0) || !std::isfinite(box.x()) ||
+      !std::isfinite(box.y())) {
+    throw py::value_error(name + ": expected positive finite edge lengths, found " +
+                          std::to_string(box.x()) + ", " + std::to_string(box.y()));
+  }
+  return box;
+}
+
+void check_rows(const Points& points, std::size_t expected, const std::string& name,
+                const std::string& reference) {
+  if (points.size() != expected) {
+    throw py::value_error(name + ": expected " + std::to_string(expected) + " rows (as " +
+                          reference + "), found " + std::to_string(points.size()));
+  }
+}
+
+py::array_t<double> read_only(const std::vector<double>& values) {
+  return read_only(values, values.size(), 1).reshape({static_cast<py::ssize_t>(values.size())});
+}
+
+py::array_t<double> read_only(const std::vector<double>& values, std::size_t rows,
+                              std::size_t columns) {
+  py::array_t<double> array({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(columns)});
+  std::copy(values.begin(), values.end(), array.mutable_data());
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return array;
+}
+
+py::object to_python(const formats::ParameterValue& value) {
+  return std::visit([](const auto& v) -> py::object { return py::cast(v); }, value);
+}
+
+py::dict to_python(const formats::Parameters& parameters) {
+  py::dict out;
+  for (const auto& [key, value] : parameters) out[py::str(key)] = to_python(value);
+  return out;
+}
+
+py::dict to_python(const formats::ResultTable& table) {
+  py::dict columns;
+  py::dict units;
+  py::dict descriptions;
+  for (const formats::ResultColumn& column : table.columns) {
+    columns[py::str(column.name)] = read_only(column.values);
+    units[py::str(column.name)] = column.unit;
+    descriptions[py::str(column.name)] = column.meaning;
+  }
+  py::dict out;
+  out["name"] = table.name;
+  out["columns"] = columns;
+  out["units"] = units;
+  out["descriptions"] = descriptions;
+  out["attributes"] = to_python(table.attributes);
+  return out;
+}
+
+std::string keyword_message(const std::string& message,
+                            const std::vector<std::pair<std::string, std::string>>& keywords) {
+  for (const auto& [option, keyword] : keywords) {
+    if (message.rfind(option, 0) == 0) {
+      const std::size_t end = option.size();
+      if (end == message.size() || message[end] == ':' || message[end] == ' ') {
+        return keyword + message.substr(end);
+      }
+    }
+  }
+  return message;
+}
+
+}  // namespace gran::python

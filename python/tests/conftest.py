@@ -1,0 +1,76 @@
+"""Shared fixtures: a small gran-sim run (made once per session) and the gran-analyze results
+on it. ctest sets GRAN_BIN (the built programs), GRAN_FORMATS_FIXTURES (the foreign-layout
+files of tests/formats) and GRAN_TEST_TMP (a scratch directory)."""
+
+import os
+import shutil
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+
+def _env(name):
+    value = os.environ.get(name)
+    if not value:
+        pytest.fail(f"{name} is not set (run the Python tests through ctest)")
+    return value
+
+
+@pytest.fixture(scope="session")
+def gran_bin():
+    return _env("GRAN_BIN")
+
+
+@pytest.fixture(scope="session")
+def formats_fixtures():
+    return _env("GRAN_FORMATS_FIXTURES")
+
+
+@pytest.fixture(scope="session")
+def scratch():
+    path = os.path.join(_env("GRAN_TEST_TMP"), f"pytest-{os.getpid()}")
+    os.makedirs(path)
+    yield path
+    shutil.rmtree(path, ignore_errors=True)
+
+
+def run(*args):
+    result = subprocess.run([str(a) for a in args], capture_output=True, text=True)
+    assert result.returncode == 0, f"{args}: exit {result.returncode}\n{result.stderr}"
+    return result
+
+
+@pytest.fixture(scope="session")
+def sim_run(gran_bin, scratch):
+    """A driven gas of N = 500 at nu = 0.4: 60 frames 0.5 sigma/v0 apart, every collision
+    logged (about two seconds of gran-sim)."""
+    path = os.path.join(scratch, "run.h5")
+    run(os.path.join(gran_bin, "gran-sim"), "--particles", 500, "--packing", 0.4,
+        "--restitution", "paper", "--forcing", "white-noise", "--kick", 0.63,
+        "--initial-temperature", 1.0, "--equilibrate", 20, "--frames", 60,
+        "--frame-interval", 0.5, "--seed", 5, "--collision-log", "all", "--quiet", "-o", path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def analyze(gran_bin, scratch):
+    """analyze(subcommand, *args) runs gran-analyze with -o <scratch>/<name>.h5 and returns
+    the open result file."""
+    opened = []
+
+    def call(name, *args):
+        out = os.path.join(scratch, f"{name}.h5")
+        run(os.path.join(gran_bin, "gran-analyze"), *args, "-o", out)
+        f = h5py.File(out, "r")
+        opened.append(f)
+        return f
+
+    yield call
+    for f in opened:
+        f.close()
+
+
+def table_columns(group):
+    return {name: np.asarray(group[name]) for name in group}
