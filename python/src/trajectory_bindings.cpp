@@ -3,6 +3,7 @@
 // keep the GIL: the library is not built thread-safe.
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cstdint>
 #include <filesystem>

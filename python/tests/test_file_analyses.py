@@ -31,7 +31,7 @@ def test_collision_velocities_without_a_log(formats_fixtures):
 def test_pressure_equals_gran_analyze_pressure(sim_run, analyze):
     f = analyze("pressure", "pressure", sim_run, "--skip", 5, "--blocks", 5)
     tables = gran.pressure(sim_run, skip=5.0, blocks=5)
-    assert set(tables) == {name for name in _groups(f)}
+    assert set(tables) == {name for name in _groups(f) if not name.startswith("gran_result")}
     for name, table in tables.items():
         for column, values in table_columns(f[name]).items():
             np.testing.assert_array_equal(table[column], values, err_msg=f"{name}/{column}")

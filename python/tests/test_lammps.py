@@ -59,8 +59,9 @@ def test_dump_through_mda_equals_its_h5md_conversion_through_gran(lammps_dump):
     u = mda.Universe(lammps_dump, topology_format="LAMMPSDUMP", format="LAMMPSDUMP")
     assert len(u.trajectory) == 31 and len(u.atoms) == 400
     converted = lammps_dump.replace(".lammpstrj", ".h5md")
+    # The dump carries no units (LAMMPS lj units), so the file is written without them.
     with mda.Writer(converted, n_atoms=len(u.atoms), format="H5MD", positions=True,
-                    velocities=True) as writer:
+                    velocities=True, convert_units=False) as writer:
         for _ in u.trajectory:
             writer.write(u.atoms)
 
