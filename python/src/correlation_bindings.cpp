@@ -122,10 +122,31 @@ class KernelTimer {
 
 void bind_correlation(py::module_& m) {
   using Result = analysis::CorrelationResult;
-  const auto column = [](std::vector<double> Result::*member) {
-    return [member](Correlation& c) { return read_only(c.result().*member); };
+  struct Column {
+    const char* name;
+    std::vector<double> Result::*member;
+    const char* doc;
   };
-  py::class_<Correlation>(m, "VelocityCorrelation", R"(Spatial velocity correlations of a 2D system (paper eqs. 2-3).
+  const Column columns[] = {
+      {"r", &Result::r, "Bin centres, sigma."},
+      {"r_lower", &Result::r_lower, "Bin lower edges (inclusive), sigma."},
+      {"r_upper", &Result::r_upper, "Bin upper edges (exclusive), sigma."},
+      {"pairs", &Result::pairs,
+       "Mean number of pairs per frame in each bin (fft bins: pairs placed by grid offset)."},
+      {"par", &Result::par, "<v1par v2par>(r), v0^2 (NaN in a bin without pairs)."},
+      {"par_error", &Result::par_error, "Standard error of par, v0^2."},
+      {"perp", &Result::perp, "<v1perp v2perp>(r), v0^2."},
+      {"perp_error", &Result::perp_error, "Standard error of perp, v0^2."},
+      {"par_over_T", &Result::par_over_t,
+       "par with each frame's products divided by that frame's temperature T, dimensionless "
+       "(0 for independent velocities)."},
+      {"par_over_T_error", &Result::par_over_t_error,
+       "Standard error of par_over_T, dimensionless."},
+      {"perp_over_T", &Result::perp_over_t, "perp divided frame by frame by T, dimensionless."},
+      {"perp_over_T_error", &Result::perp_over_t_error,
+       "Standard error of perp_over_T, dimensionless."},
+  };
+  py::class_<Correlation> cls(m, "VelocityCorrelation", R"(Spatial velocity correlations of a 2D system (paper eqs. 2-3).
 
     <v1par v2par>(r)   = sum over pairs in the bin of (v1 . k)(v2 . k) / N_r
     <v1perp v2perp>(r) = sum over pairs in the bin of (v1 . p)(v2 . p) / N_r
@@ -149,7 +170,7 @@ r_max : float or None
     shorter box edge of the first frame computed.
 method : {"auto", "exact", "fft"}
     "exact": every pair within r_max (cell lists). "fft": pairs placed by their offset on a
-    grid of spacing <= min(dr/2, 0.25) sigma (off the true separation by < sqrt(2) h).
+    grid of spacing h <= min(dr/2, 0.25) sigma, off their true separation by < sqrt(2) h.
     "auto": exact up to r_max = 10 sigma, beyond that exact below 6 sigma and fft above.
 lab_frame : bool
     False (default): velocities relative to each frame's mean velocity. True: as given.
@@ -158,8 +179,8 @@ blocks : int
     --blocks); fewer when fewer frames were computed.
 
 Units: lengths sigma, velocities v0, temperature m v0^2 (m = 1).
-)")
-      .def(py::init<double, std::optional<double>, const std::string&, bool, std::size_t>(),
+)");
+  cls.def(py::init<double, std::optional<double>, const std::string&, bool, std::size_t>(),
            py::arg("dr") = 0.5, py::arg("r_max") = py::none(), py::arg("method") = "auto",
            py::arg("lab_frame") = false, py::arg("blocks") = 10)
       .def(
@@ -210,31 +231,6 @@ releases the GIL. Returns self, so results can be read as vc.compute(...).par.
       .def_property_readonly(
           "blocks", [](Correlation& c) { return c.result().blocks; },
           "Blocks behind the error bars: min(blocks requested, n_frames).")
-      .def_property_readonly("r", column(&Result::r), "Bin centres, sigma.")
-      .def_property_readonly("r_lower", column(&Result::r_lower),
-                             "Bin lower edges (inclusive), sigma.")
-      .def_property_readonly("r_upper", column(&Result::r_upper),
-                             "Bin upper edges (exclusive), sigma.")
-      .def_property_readonly("pairs", column(&Result::pairs),
-                             "Mean number of pairs per frame in each bin (fft bins: pairs "
-                             "placed by grid offset).")
-      .def_property_readonly("par", column(&Result::par),
-                             "<v1par v2par>(r), v0^2 (NaN in a bin without pairs).")
-      .def_property_readonly("par_error", column(&Result::par_error),
-                             "Standard error of par, v0^2.")
-      .def_property_readonly("perp", column(&Result::perp), "<v1perp v2perp>(r), v0^2.")
-      .def_property_readonly("perp_error", column(&Result::perp_error),
-                             "Standard error of perp, v0^2.")
-      .def_property_readonly("par_over_T", column(&Result::par_over_t),
-                             "par with each frame's products divided by that frame's "
-                             "temperature T, dimensionless (1 at contact for a fully "
-                             "aligned gas, 0 for independent velocities).")
-      .def_property_readonly("par_over_T_error", column(&Result::par_over_t_error),
-                             "Standard error of par_over_T, dimensionless.")
-      .def_property_readonly("perp_over_T", column(&Result::perp_over_t),
-                             "perp divided frame by frame by T, dimensionless.")
-      .def_property_readonly("perp_over_T_error", column(&Result::perp_over_t_error),
-                             "Standard error of perp_over_T, dimensionless.")
       .def_property_readonly(
           "temperature", [](Correlation& c) { return c.result().temperature; },
           "Mean over frames of T = (1/2N) sum |v - V|^2 (V: the frame's mean velocity), "
@@ -242,6 +238,11 @@ releases the GIL. Returns self, so results can be read as vc.compute(...).par.
       .def_property_readonly(
           "temperature_error", [](Correlation& c) { return c.result().temperature_error; },
           "Standard error of temperature (block average), m v0^2.");
+  for (const Column& c : columns) {
+    cls.def_property_readonly(
+        c.name, [member = c.member](Correlation& self) { return read_only(self.result().*member); },
+        c.doc);
+  }
 
   py::class_<KernelTimer>(m, "_CorrelationKernelTimer",
                           "Benchmark hook: the C++ kernel alone on one frame, with the "

@@ -115,22 +115,39 @@ py::object centre(const analysis::VortexCentre& c) {
 
 void bind_flow_field(py::module_& m) {
   using Result = analysis::FlowFieldResult;
-  const auto grid_field = [](std::vector<double> Result::*member) {
-    return [member](Flow& f) {
-      const Result& r = f.result().field;
-      const auto side = static_cast<std::size_t>(r.grid.side());
-      return read_only(r.*member, side, side);
-    };
+  struct Field {
+    const char* name;
+    std::vector<double> Result::*member;
+    const char* doc;
   };
-  const auto vortex_field = [](std::vector<double> analysis::VortexStructure::*member) {
-    return [member](Flow& f) {
-      const auto side = static_cast<std::size_t>(f.result().field.grid.side());
-      return read_only(f.result().vortices.*member, side, side);
-    };
+  const Field fields[] = {
+      {"count", &Result::count, "Neighbours binned over all centres and frames."},
+      {"pair_distribution", &Result::pair_distribution,
+       "g(x, y) in the co-moving frame: count / (centres B^2 n), n = (N - 1) / (Lx Ly); "
+       "dimensionless."},
+      {"u_x", &Result::u_x, "Eq. 6 field, x: sum of rotated neighbour velocities / centres, v0."},
+      {"u_y", &Result::u_y, "Eq. 6 field, y, v0."},
+      {"u_x_error", &Result::u_x_error, "Block-average standard error of u_x, v0."},
+      {"u_y_error", &Result::u_y_error, "Block-average standard error of u_y, v0."},
+      {"mean_x", &Result::mean_x,
+       "Conditional mean velocity of a neighbour in the bin, x, v0 (NaN where none was found)."},
+      {"mean_y", &Result::mean_y, "Conditional mean velocity of a neighbour in the bin, y, v0."},
+      {"mean_x_error", &Result::mean_x_error, "Standard error of mean_x, v0."},
+      {"mean_y_error", &Result::mean_y_error, "Standard error of mean_y, v0."},
+  };
+  const auto centres = [](const Flow& f) {
+    const analysis::FlowGrid& g = f.field().grid();
+    std::vector<double> c;
+    for (int i = 0; i < g.side(); ++i) c.push_back(g.centre(i));
+    return read_only(c);
+  };
+  const auto square = [](Flow& f, const std::vector<double>& values) {
+    const auto side = static_cast<std::size_t>(f.result().field.grid.side());
+    return read_only(values, side, side);
   };
   const auto scalar = [](auto get) { return [get](Flow& f) { return get(f.result().field); }; };
 
-  py::class_<Flow>(m, "FlowField", R"(The mean velocity field around a particle in its co-moving frame (paper eqs. 5-7).
+  py::class_<Flow> cls(m, "FlowField", R"(The mean velocity field around a particle in its co-moving frame (paper eqs. 5-7).
 
 For every centre particle i (velocity, relative to the frame mean unless lab_frame, not
 zero) the displacement r_j(t') - r_i(t) of every other particle j (minimum image) and its
@@ -159,8 +176,8 @@ threads : int
     Worker threads per frame (default 1; sums identical up to rounding).
 
 Units: lengths sigma, velocities v0.
-)")
-      .def(py::init<double, double, bool, std::size_t, std::size_t>(), py::arg("extent") = 10.0,
+)");
+  cls.def(py::init<double, double, bool, std::size_t, std::size_t>(), py::arg("extent") = 10.0,
            py::arg("bin") = 1.0, py::arg("lab_frame") = false, py::arg("blocks") = 10,
            py::arg("threads") = 1)
       .def(
@@ -199,50 +216,11 @@ Returns self.
           "side", [](const Flow& f) { return f.field().grid().side(); },
           "Bins along each axis, 2K + 1.")
       .def_property_readonly(
-          "x",
-          [](const Flow& f) {
-            const analysis::FlowGrid& g = f.field().grid();
-            std::vector<double> c;
-            for (int i = 0; i < g.side(); ++i) c.push_back(g.centre(i));
-            return read_only(c);
-          },
+          "x", centres,
           "Bin centres along the centre particle's velocity, sigma (column coordinate).")
       .def_property_readonly(
-          "y",
-          [](const Flow& f) {
-            const analysis::FlowGrid& g = f.field().grid();
-            std::vector<double> c;
-            for (int i = 0; i < g.side(); ++i) c.push_back(g.centre(i));
-            return read_only(c);
-          },
+          "y", centres,
           "Bin centres perpendicular to it (left of the motion is +y), sigma (row coordinate).")
-      .def_property_readonly("count", grid_field(&Result::count),
-                             "Neighbours binned over all centres and frames.")
-      .def_property_readonly("pair_distribution", grid_field(&Result::pair_distribution),
-                             "g(x, y) in the co-moving frame: count / (centres B^2 n), "
-                             "n = (N - 1) / (Lx Ly); dimensionless.")
-      .def_property_readonly("u_x", grid_field(&Result::u_x),
-                             "Eq. 6 field, x: sum of rotated neighbour velocities / centres, v0.")
-      .def_property_readonly("u_y", grid_field(&Result::u_y), "Eq. 6 field, y, v0.")
-      .def_property_readonly("u_x_error", grid_field(&Result::u_x_error),
-                             "Block-average standard error of u_x, v0.")
-      .def_property_readonly("u_y_error", grid_field(&Result::u_y_error),
-                             "Block-average standard error of u_y, v0.")
-      .def_property_readonly("mean_x", grid_field(&Result::mean_x),
-                             "Conditional mean velocity of a neighbour in the bin, x, v0 "
-                             "(NaN where none was found).")
-      .def_property_readonly("mean_y", grid_field(&Result::mean_y),
-                             "Conditional mean velocity of a neighbour in the bin, y, v0.")
-      .def_property_readonly("mean_x_error", grid_field(&Result::mean_x_error),
-                             "Standard error of mean_x, v0.")
-      .def_property_readonly("mean_y_error", grid_field(&Result::mean_y_error),
-                             "Standard error of mean_y, v0.")
-      .def_property_readonly("vorticity", vortex_field(&analysis::VortexStructure::vorticity),
-                             "d u_y/dx - d u_x/dy of the eq. 6 field, v0/sigma.")
-      .def_property_readonly("stream_function",
-                             vortex_field(&analysis::VortexStructure::stream_function),
-                             "psi with u = (dpsi/dy, -dpsi/dx) and psi = 0 outside the grid, "
-                             "v0 sigma.")
       .def_property_readonly(
           "upper_vortex", [](Flow& f) { return centre(f.result().vortices.upper); },
           "The vortex at y > 0 (stream-function extremum) as a dict x, y (sigma), "
@@ -281,7 +259,20 @@ Returns self.
       .def_property_readonly("skipped", scalar([](const Result& r) { return r.skipped; }),
                              "Particles without a direction (zero velocity), summed over frames.")
       .def_property_readonly("blocks", scalar([](const Result& r) { return r.error_blocks; }),
-                             "Blocks behind the error bars (NaN errors below 2).");
+                             "Blocks behind the error bars (NaN errors below 2).")
+      .def_property_readonly(
+          "vorticity", [square](Flow& f) { return square(f, f.result().vortices.vorticity); },
+          "d u_y/dx - d u_x/dy of the eq. 6 field, v0/sigma.")
+      .def_property_readonly(
+          "stream_function",
+          [square](Flow& f) { return square(f, f.result().vortices.stream_function); },
+          "psi with u = (dpsi/dy, -dpsi/dx) and psi = 0 outside the grid, v0 sigma.");
+  for (const Field& field : fields) {
+    cls.def_property_readonly(
+        field.name,
+        [square, member = field.member](Flow& f) { return square(f, f.result().field.*member); },
+        field.doc);
+  }
 }
 
 }  // namespace gran::python
