@@ -14,7 +14,10 @@ between
           timed with time.perf_counter around the call,
 both with the gran-analyze corr defaults (dr = 0.5, r_max = L/2, method auto), each warmed by
 one untimed frame. Prints seconds per frame of both and the overhead (Python / C++ - 1) of
-every round, their median, and the ratio of the two medians. Asserts nothing.
+every round, their median, and the ratio of the two medians. Because the host's noise between
+two calls is larger than the binding's cost, it also prints the overhead within each Python
+call: the call's time against the kernel's own time inside it (timed in C++, read from
+gran._gran._debug_counters()), which both see the same load. Asserts nothing.
 """
 
 import os
@@ -39,7 +42,7 @@ def measure(frame_path, box, rounds):
     timer.time()
     print(f"binding overhead: N = {len(positions)}, L = {box}, dr = 0.5, r_max = L/2, "
           f"method {vc.method_used}, {rounds} alternating rounds")
-    cpp, py, overhead = [], [], []
+    cpp, py, overhead, inside = [], [], [], []
     for k in range(rounds):
         order = ("cpp", "py") if k % 2 == 0 else ("py", "cpp")
         times = {}
@@ -50,15 +53,20 @@ def measure(frame_path, box, rounds):
                 start = time.perf_counter()
                 vc.compute(box, positions, velocities)
                 times["py"] = time.perf_counter() - start
+                kernel = _gran._debug_counters()["last_kernel_seconds"]
+                inside.append(times["py"] / kernel - 1.0)
         cpp.append(times["cpp"])
         py.append(times["py"])
         overhead.append(times["py"] / times["cpp"] - 1.0)
         print(f"  round {k}: C++ {times['cpp']:.4f} s, Python {times['py']:.4f} s, "
-              f"overhead {100 * overhead[-1]:+.2f} %")
+              f"overhead {100 * overhead[-1]:+.2f} %; within the Python call "
+              f"{100 * inside[-1]:+.3f} %")
     print(f"median: C++ {statistics.median(cpp):.4f} s/frame, Python "
           f"{statistics.median(py):.4f} s/frame; median of the per-round overheads "
           f"{100 * statistics.median(overhead):+.2f} %, ratio of the medians "
-          f"{100 * (statistics.median(py) / statistics.median(cpp) - 1):+.2f} %")
+          f"{100 * (statistics.median(py) / statistics.median(cpp) - 1):+.2f} %; within the "
+          f"Python calls: median {100 * statistics.median(inside):+.3f} %, "
+          f"largest {100 * max(inside):+.3f} %")
     return 0
 
 

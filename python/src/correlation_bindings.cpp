@@ -47,7 +47,10 @@ class Correlation {
     try {
       py::gil_scoped_release release;
       count_gil_state();
+      const auto start = std::chrono::steady_clock::now();
       corr_->accumulate(analysis::FrameView(edges, p.view(), v.view()));
+      debug_counters().last_kernel_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const std::invalid_argument& e) {
       throw py::value_error(keyword_message(e.what(), correlation_keywords));
     }

@@ -28,7 +28,9 @@ PYBIND11_MODULE(_gran, m) {
         out["input_copies"] = c.input_copies.load();
         out["calls_without_gil"] = c.calls_without_gil.load();
         out["calls_with_gil"] = c.calls_with_gil.load();
+        out["last_kernel_seconds"] = c.last_kernel_seconds.load();
         return out;
       },
-      "Test hook: input arrays copied, kernel calls with and without the GIL held.");
+      "Test and benchmark hook: input arrays copied, kernel calls with and without the GIL "
+      "held, seconds of the last VelocityCorrelation kernel call.");
 }

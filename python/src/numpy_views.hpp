@@ -26,6 +26,9 @@ struct DebugCounters {
   std::atomic<std::size_t> input_copies{0};
   std::atomic<std::size_t> calls_without_gil{0};
   std::atomic<std::size_t> calls_with_gil{0};
+  /// Seconds the kernel itself took in the last VelocityCorrelation.compute (the rest of the
+  /// call is the binding's overhead).
+  std::atomic<double> last_kernel_seconds{0.0};
 };
 DebugCounters& debug_counters();
 
