@@ -99,8 +99,7 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
       column("par_over_T_error", "1", "error of par_over_T: " + err, res.par_over_t_error),
       column("perp_over_T", "1", "perp with each frame's products divided by that frame's T",
              res.perp_over_t),
-      column("perp_over_T_error", "1", "error of perp_over_T: " + err,
-             res.perp_over_t_error),
+      column("perp_over_T_error", "1", "error of perp_over_T: " + err, res.perp_over_t_error),
   };
   table.attributes = {
       {"source_file", file},
@@ -135,10 +134,10 @@ formats::ResultTable analyse_file(const CorrConfig& config, const std::filesyste
                 "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; par/T = %.4g, "
                 "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                 file.c_str(), info.particle_count, info.first_box.x(), nframes,
-                corr.method_used().c_str(), res.temperature, first < bins ? res.par_over_t[first] : nan,
+                corr.method_used().c_str(), res.temperature,
+                first < bins ? res.par_over_t[first] : nan,
                 first < bins ? res.perp_over_t[first] : nan, first < bins ? res.r[first] : nan,
-                res.par_over_t[quarter],
-                res.perp_over_t[quarter], res.r[quarter]);
+                res.par_over_t[quarter], res.perp_over_t[quarter], res.r[quarter]);
   summary << line;
   return table;
 }

@@ -149,7 +149,8 @@ void bind_correlation(py::module_& m) {
       {"perp_over_T_error", &Result::perp_over_t_error,
        "Standard error of perp_over_T, dimensionless."},
   };
-  py::class_<Correlation> cls(m, "VelocityCorrelation", R"(Spatial velocity correlations of a 2D system (paper eqs. 2-3).
+  py::class_<Correlation> cls(m, "VelocityCorrelation",
+                              R"(Spatial velocity correlations of a 2D system (paper eqs. 2-3).
 
     <v1par v2par>(r)   = sum over pairs in the bin of (v1 . k)(v2 . k) / N_r
     <v1perp v2perp>(r) = sum over pairs in the bin of (v1 . p)(v2 . p) / N_r
@@ -184,8 +185,8 @@ blocks : int
 Units: lengths sigma, velocities v0, temperature m v0^2 (m = 1).
 )");
   cls.def(py::init<double, std::optional<double>, const std::string&, bool, std::size_t>(),
-           py::arg("dr") = 0.5, py::arg("r_max") = py::none(), py::arg("method") = "auto",
-           py::arg("lab_frame") = false, py::arg("blocks") = 10)
+          py::arg("dr") = 0.5, py::arg("r_max") = py::none(), py::arg("method") = "auto",
+          py::arg("lab_frame") = false, py::arg("blocks") = 10)
       .def(
           "compute",
           [](py::object self, const py::handle& box, const py::handle& positions,
@@ -193,8 +194,7 @@ Units: lengths sigma, velocities v0, temperature m v0^2 (m = 1).
             self.cast<Correlation&>().compute(box, positions, velocities);
             return self;
           },
-          py::arg("box"), py::arg("positions"),
-           py::arg("velocities"), R"(Add one frame.
+          py::arg("box"), py::arg("positions"), py::arg("velocities"), R"(Add one frame.
 
 Parameters
 ----------

@@ -147,7 +147,9 @@ void bind_flow_field(py::module_& m) {
   };
   const auto scalar = [](auto get) { return [get](Flow& f) { return get(f.result().field); }; };
 
-  py::class_<Flow> cls(m, "FlowField", R"(The mean velocity field around a particle in its co-moving frame (paper eqs. 5-7).
+  py::class_<Flow> cls(
+      m, "FlowField",
+      R"(The mean velocity field around a particle in its co-moving frame (paper eqs. 5-7).
 
 For every centre particle i (velocity, relative to the frame mean unless lab_frame, not
 zero) the displacement r_j(t') - r_i(t) of every other particle j (minimum image) and its
@@ -178,8 +180,8 @@ threads : int
 Units: lengths sigma, velocities v0.
 )");
   cls.def(py::init<double, double, bool, std::size_t, std::size_t>(), py::arg("extent") = 10.0,
-           py::arg("bin") = 1.0, py::arg("lab_frame") = false, py::arg("blocks") = 10,
-           py::arg("threads") = 1)
+          py::arg("bin") = 1.0, py::arg("lab_frame") = false, py::arg("blocks") = 10,
+          py::arg("threads") = 1)
       .def(
           "compute",
           [](py::object self, const py::handle& box, const py::handle& positions,
@@ -241,15 +243,13 @@ Returns self.
       .def_property_readonly("longest_error",
                              scalar([](const Result& r) { return r.longest_error; }),
                              "Standard error of longest, v0.")
-      .def_property_readonly(
-          "longest_position",
-          scalar([](const Result& r) {
-            const int side = r.grid.side();
-            const int index = static_cast<int>(r.longest_index);
-            return std::pair<double, double>(r.grid.centre(index % side),
-                                             r.grid.centre(index / side));
-          }),
-          "(x, y) bin centre of the longest vector, sigma.")
+      .def_property_readonly("longest_position", scalar([](const Result& r) {
+                               const int side = r.grid.side();
+                               const int index = static_cast<int>(r.longest_index);
+                               return std::pair<double, double>(r.grid.centre(index % side),
+                                                                r.grid.centre(index / side));
+                             }),
+                             "(x, y) bin centre of the longest vector, sigma.")
       .def_property_readonly("ratio", scalar([](const Result& r) { return r.ratio; }),
                              "longest / origin_speed, dimensionless.")
       .def_property_readonly("ratio_error", scalar([](const Result& r) { return r.ratio_error; }),

@@ -13,9 +13,9 @@ PYBIND11_MODULE(_gran, m) {
   namespace py = pybind11;
   m.doc() = "C++ core of the gran Python package (use `import gran`).";
   m.attr("__version__") = gran::formats::software_version;
-  py::register_exception<gran::formats::FormatError>(m, "FormatError", PyExc_ValueError)
-      .doc() = "A file does not hold what is needed; the message names the file and the HDF5 "
-               "dataset: 'file: /hdf5/path: expected X, found Y'.";
+  py::register_exception<gran::formats::FormatError>(m, "FormatError", PyExc_ValueError).doc() =
+      "A file does not hold what is needed; the message names the file and the HDF5 "
+      "dataset: 'file: /hdf5/path: expected X, found Y'.";
   gran::python::bind_trajectory(m);
   gran::python::bind_correlation(m);
   gran::python::bind_flow_field(m);

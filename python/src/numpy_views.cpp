@@ -97,8 +97,7 @@ Eigen::Vector2d box_from(const py::handle& object, const std::string& name) {
     throw py::value_error(name + ": expected L, [Lx, Ly] or [Lx, Ly, Lz] in sigma, found shape " +
                           shape_text(array));
   }
-  if (!(box.x() > 0.0) || !(box.y() > 0.0) || !std::isfinite(box.x()) ||
-      !std::isfinite(box.y())) {
+  if (!(box.x() > 0.0) || !(box.y() > 0.0) || !std::isfinite(box.x()) || !std::isfinite(box.y())) {
     throw py::value_error(name + ": expected positive finite edge lengths, found " +
                           std::to_string(box.x()) + ", " + std::to_string(box.y()));
   }

@@ -51,13 +51,15 @@ py::dict pressure(const std::vector<std::filesystem::path>& paths, std::optional
   try {
     report = analysis::compute_pressure(options);
   } catch (const std::invalid_argument& e) {
-    throw py::value_error(keyword_message(
-        e.what(), {{"--blocks", "blocks"}, {"--l0", "l0"}, {"--skip", "skip"},
-                   {"--fit-range", "fit_ranges"}}));
+    throw py::value_error(keyword_message(e.what(), {{"--blocks", "blocks"},
+                                                     {"--l0", "l0"},
+                                                     {"--skip", "skip"},
+                                                     {"--fit-range", "fit_ranges"}}));
   }
   const formats::ResultSet set = analysis::pressure_results(report, options);
   py::dict tables;
-  for (const formats::ResultTable& table : set.tables) tables[py::str(table.name)] = to_python(table);
+  for (const formats::ResultTable& table : set.tables)
+    tables[py::str(table.name)] = to_python(table);
   return tables;
 }
 

@@ -35,8 +35,7 @@ std::size_t frame_index(const formats::TrajectoryReader& reader, std::int64_t in
   return static_cast<std::size_t>(k);
 }
 
-py::dict collisions(const formats::TrajectoryReader& reader, std::size_t first,
-                    std::size_t last) {
+py::dict collisions(const formats::TrajectoryReader& reader, std::size_t first, std::size_t last) {
   const std::vector<formats::CollisionRecord> records = reader.read_collisions(first, last);
   const auto column = [&records](auto get) {
     using T = decltype(get(records.front()));
@@ -99,8 +98,7 @@ sigma, the particle diameter; velocities in v0; time in sigma/v0):
           "N x 2 int32 periodic image counters; None if the file has none.")
       .def("__len__", &Frame::size, "Number of particles N.")
       .def("__repr__", [](const Frame& f) {
-        return "<gran.Frame t=" + std::to_string(f.time) + " N=" + std::to_string(f.size()) +
-               ">";
+        return "<gran.Frame t=" + std::to_string(f.time) + " N=" + std::to_string(f.size()) + ">";
       });
 
   py::class_<TrajectoryReader>(m, "Trajectory", R"(A trajectory file opened with gran.open(path).
@@ -187,9 +185,7 @@ velocities v0, times sigma/v0.
           "|v_i - v_j| before the collision (v0), restitution e(u) (1), impulse (m v0).")
       .def(
           "__getitem__",
-          [](const TrajectoryReader& r, std::int64_t k) {
-            return r.read_frame(frame_index(r, k));
-          },
+          [](const TrajectoryReader& r, std::int64_t k) { return r.read_frame(frame_index(r, k)); },
           py::arg("k"), "Frame k as a gran.Frame (negative k counts from the end).")
       .def("__repr__", [](const TrajectoryReader& r) {
         return "<gran.Trajectory '" + r.info().path.string() +

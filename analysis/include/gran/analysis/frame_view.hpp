@@ -12,7 +12,7 @@
 namespace gran::analysis {
 
 struct FrameView {
-  Eigen::Vector2d box{0.0, 0.0};                ///< periodic box edge lengths Lx, Ly, sigma
+  Eigen::Vector2d box{0.0, 0.0};              ///< periodic box edge lengths Lx, Ly, sigma
   std::span<const Eigen::Vector2d> position;  ///< sigma
   std::span<const Eigen::Vector2d> velocity;  ///< v0; empty if there are none
 

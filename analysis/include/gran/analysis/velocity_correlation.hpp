@@ -108,9 +108,9 @@ class FftCorrelator {
 /// of consecutive frames (NaN below two blocks or where a bin has no pair).
 struct CorrelationResult {
   std::size_t frames = 0;
-  std::size_t blocks = 0;  ///< min(requested blocks, frames)
-  std::vector<double> r, r_lower, r_upper;  ///< bin centre and edges, sigma
-  std::vector<double> pairs;                ///< mean number of pairs per frame, 1
+  std::size_t blocks = 0;                                ///< min(requested blocks, frames)
+  std::vector<double> r, r_lower, r_upper;               ///< bin centre and edges, sigma
+  std::vector<double> pairs;                             ///< mean number of pairs per frame, 1
   std::vector<double> par, par_error, perp, perp_error;  ///< v0^2
   /// Each frame's products divided by that frame's temperature, then summed: dimensionless.
   std::vector<double> par_over_t, par_over_t_error, perp_over_t, perp_over_t_error;
