@@ -10,7 +10,6 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "gran/analysis/block_average.hpp"
 #include "gran/analysis/frame_range.hpp"
 #include "gran/analysis/output_path.hpp"
 #include "gran/analysis/provenance.hpp"
