@@ -27,15 +27,18 @@ class CollisionsAnalysis final : public FileAnalysis {
   }
 
   std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override;
+                                            std::ostream& summary) const override {
+    return {analyze_collisions_file(config_, input, summary)};
+  }
 
  private:
   const CollisionsConfig& config_;
 };
 
-std::vector<formats::ResultTable> CollisionsAnalysis::analyze(const TrajectoryInput& input,
-                                                              std::ostream& summary) const {
-  const CollisionsConfig& config = config_;
+}  // namespace
+
+formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
+                                             const TrajectoryInput& input, std::ostream& summary) {
   const formats::TrajectoryReader& reader = input.reader();
   const formats::TrajectoryInfo& info = input.info();
   const std::string& file = input.file();
@@ -164,10 +167,8 @@ std::vector<formats::ResultTable> CollisionsAnalysis::analyze(const TrajectoryIn
                 file.c_str(), info.particle_count, info.first_box.x(), n, temperature, vc2.mean,
                 vc2.error, u2.mean, u2.error, vc.hellinger, u.hellinger);
   summary << line;
-  return {std::move(table)};
+  return table;
 }
-
-}  // namespace
 
 FrameWindow frame_window(const std::vector<double>& times, double t_first, double t_last) {
   if (times.size() < 2) {

@@ -89,6 +89,9 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
 void print_pressure_report(const PressureReport& report, const PressureConfig& options,
                            std::ostream& out);
 
+/// Checks the options, analyzes every input and fits; writes nothing. Throws as run_pressure.
+PressureReport compute_pressure(const PressureConfig& options);
+
 /// The whole subcommand: analyze every input, fit, write options.output, print the summary.
 PressureReport run_pressure(const PressureConfig& options, std::ostream& out);
 
