@@ -22,6 +22,7 @@ pybind11_add_module(_gran
   src/trajectory_bindings.cpp
   src/correlation_bindings.cpp
   src/flow_field_bindings.cpp
+  src/structure_factor_bindings.cpp
   src/result_table_bindings.cpp
 )
 target_link_libraries(_gran PRIVATE gran::analysis gran::warnings gran::tuning)

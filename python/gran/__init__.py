@@ -8,6 +8,7 @@ Compute objects (in the manner of freud: compute() adds one frame, results are r
 numpy arrays with block-average error bars, reset() starts again):
     gran.VelocityCorrelation   <v1par v2par>(r), <v1perp v2perp>(r)   (gran-analyze corr)
     gran.FlowField             co-moving velocity field, time lags   (gran-analyze vortex)
+    gran.StructureFactor       S_par(k), S_perp(k)                   (velocity structure factors)
     gran.CollisionVelocities   collision-velocity distributions      (gran-analyze collisions)
     gran.pressure(paths)       P, T, Z, G, ... per run and fits       (gran-analyze pressure)
 
@@ -25,7 +26,7 @@ from ._tables import Table
 
 __version__ = _gran.__version__
 __all__ = ["open", "Trajectory", "Frame", "FormatError", "VelocityCorrelation", "FlowField",
-           "CollisionVelocities", "pressure", "block_average", "Table"]
+           "StructureFactor", "CollisionVelocities", "pressure", "block_average", "Table"]
 
 
 def open(path):  # noqa: A001 - the module-level name users expect (gran.open)
@@ -92,6 +93,17 @@ class FlowField(_gran.FlowField):
                              _velocities(then, traj))
             for old in [j for j in cache if j <= k]:
                 del cache[old]
+        return self
+
+
+class StructureFactor(_gran.StructureFactor):
+    __doc__ = _gran.StructureFactor.__doc__
+
+    def compute_trajectory(self, traj, start=None, stop=None, step=None):
+        """Add the frames traj[start:stop:step] of a gran.Trajectory. Returns self."""
+        for k in _selected(traj, start, stop, step):
+            frame = traj[k]
+            self.compute(frame.box, frame.positions, _velocities(frame, traj))
         return self
 
 

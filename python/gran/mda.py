@@ -94,6 +94,40 @@ class VelocityCorrelation(_GranAnalysis):
                               _velocities(self._ag, self._ts))
 
 
+class StructureFactor(_GranAnalysis):
+    """gran.StructureFactor over an MDAnalysis trajectory: the velocity structure factors
+    S_par(k) and S_perp(k).
+
+    Parameters
+    ----------
+    atomgroup : MDAnalysis AtomGroup
+        The particles; the trajectory must carry velocities and an orthorhombic box.
+    dk, k_max, method, lab_frame, blocks
+        As gran.StructureFactor (dk and k_max in 1/sigma, i.e. the inverse of the Universe's
+        length unit; dk None: 2 pi / min(Lx, Ly) of the first frame analysed).
+
+    After run(start, stop, step): results.k, k_lower, k_upper (1/sigma), wave_vectors (per
+    frame), s_par, s_perp and their _error (velocity unit squared), s_par_over_T,
+    s_perp_over_T and their _error (dimensionless), temperature, temperature_error,
+    method_used, blocks. Raises ValueError if the trajectory has no velocities or no
+    orthorhombic box.
+    """
+
+    _result_names = ("k", "k_lower", "k_upper", "wave_vectors", "s_par", "s_par_error",
+                     "s_perp", "s_perp_error", "s_par_over_T", "s_par_over_T_error",
+                     "s_perp_over_T", "s_perp_over_T_error", "temperature",
+                     "temperature_error", "method_used", "blocks")
+
+    def __init__(self, atomgroup, dk=None, k_max=2 * np.pi, method="auto", lab_frame=False,
+                 blocks=10, **kwargs):
+        super().__init__(atomgroup, gran.StructureFactor(dk, k_max, method, lab_frame, blocks),
+                         **kwargs)
+
+    def _single_frame(self):
+        self._compute.compute(_box(self._ts), self._ag.positions,
+                              _velocities(self._ag, self._ts))
+
+
 class FlowField(_GranAnalysis):
     """gran.FlowField over an MDAnalysis trajectory: the mean velocity field around a
     particle in its co-moving frame (paper eqs. 5-7).
