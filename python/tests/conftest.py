@@ -74,3 +74,13 @@ def analyze(gran_bin, scratch):
 
 def table_columns(group):
     return {name: np.asarray(group[name]) for name in group}
+
+
+def shear_wave_frames(frames, n, box, amplitude, seed):
+    """Uniform random positions with the transverse wave v = (A sin(2 pi y / L), 0)."""
+    rng = np.random.default_rng(seed)
+    for _ in range(frames):
+        positions = rng.uniform(0.0, box, size=(n, 2))
+        velocities = np.zeros((n, 2))
+        velocities[:, 0] = amplitude * np.sin(2 * np.pi * positions[:, 1] / box)
+        yield positions, velocities

@@ -5,7 +5,7 @@ import pytest
 import scipy.special
 
 import gran
-from conftest import table_columns
+from conftest import shear_wave_frames, table_columns
 
 COLUMNS = ["r", "r_lower", "r_upper", "pairs", "par", "par_error", "perp", "perp_error",
            "par_over_T", "par_over_T_error", "perp_over_T", "perp_over_T_error"]
@@ -26,16 +26,6 @@ def test_equals_gran_analyze_corr(sim_run, analyze, method):
     assert vc.temperature == pytest.approx(f["run0/correlation"].attrs["temperature"],
                                            rel=1e-14)
     assert vc.blocks == f["run0/correlation"].attrs["blocks"] == 10
-
-
-def shear_wave_frames(frames, n, box, amplitude, seed):
-    """Uniform random positions with the transverse wave v = (A sin(2 pi y / L), 0)."""
-    rng = np.random.default_rng(seed)
-    for _ in range(frames):
-        positions = rng.uniform(0.0, box, size=(n, 2))
-        velocities = np.zeros((n, 2))
-        velocities[:, 0] = amplitude * np.sin(2 * np.pi * positions[:, 1] / box)
-        yield positions, velocities
 
 
 def shear_wave_theory(r, box):

@@ -7,6 +7,7 @@ import pytest
 
 import gran
 import gran.mda
+from conftest import shear_wave_frames
 
 ESTIMATES = ["s_par", "s_perp", "s_par_over_T", "s_perp_over_T"]
 COLUMNS = ["k", "k_lower", "k_upper", "wave_vectors"] + ESTIMATES + [
@@ -99,15 +100,6 @@ def test_gaussian_velocities_give_temperature():
     assert dof > 70
     assert chi2 < bound
     assert np.sqrt(np.mean((errors / sigma) ** 2)) == pytest.approx(1.0, abs=0.15)
-
-
-def shear_wave_frames(frames, n, box, amplitude, seed):
-    rng = np.random.default_rng(seed)
-    for _ in range(frames):
-        positions = rng.uniform(0.0, box, size=(n, 2))
-        velocities = np.zeros((n, 2))
-        velocities[:, 0] = amplitude * np.sin(2 * np.pi * positions[:, 1] / box)
-        yield positions, velocities
 
 
 def check_shear_wave(s_par, s_perp, n, amplitude, frames):
