@@ -90,9 +90,7 @@ class Structure {
   [[nodiscard]] std::size_t blocks() const {
     return std::min(blocks_, std::max<std::size_t>(frames(), 1));
   }
-  [[nodiscard]] const analysis::StructureFactor* kernel() const {
-    return sf_ ? &*sf_ : nullptr;
-  }
+  [[nodiscard]] const analysis::StructureFactor* kernel() const { return sf_ ? &*sf_ : nullptr; }
 
  private:
   StructureConfig config_;
@@ -141,8 +139,7 @@ void bind_structure_factor(py::module_& m) {
        "S_par(k) = (1/N) |sum_j (v_j . k/|k|) exp(i k . r_j)|^2, bin mean over wave vectors and "
        "frames, v0^2 (T for independent velocities).",
        "Standard error of s_par, v0^2."},
-      {"s_perp", &Result::s_perp,
-       "S_perp(k), the same with the velocity component across k, v0^2.",
+      {"s_perp", &Result::s_perp, "S_perp(k), the same with the velocity component across k, v0^2.",
        "Standard error of s_perp, v0^2."},
       {"s_par_over_T", &Result::s_par_over_T,
        "s_par with each frame's S divided by that frame's temperature, dimensionless (1 for "
@@ -152,8 +149,9 @@ void bind_structure_factor(py::module_& m) {
        "s_perp divided frame by frame by T, dimensionless.",
        "Standard error of s_perp_over_T, dimensionless."},
   };
-  py::class_<Structure> cls(m, "StructureFactor",
-                            R"(Longitudinal and transverse velocity structure factors of a 2D system.
+  py::class_<Structure> cls(
+      m, "StructureFactor",
+      R"(Longitudinal and transverse velocity structure factors of a 2D system.
 
     S_a(k) = (1/N) < |sum_j v_j^a exp(i k . r_j)|^2 >,   a = par: v . k/|k|,  a = perp: v . p
 
