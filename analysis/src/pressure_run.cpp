@@ -214,9 +214,11 @@ std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
   return fits;
 }
 
-PressureReport run_pressure(const PressureConfig& options, std::ostream& out) {
+namespace {
+
+/// Options are checked before any file is read.
+void check_pressure_config(const PressureConfig& options) {
   if (options.inputs.empty()) throw std::invalid_argument("pressure: no input files");
-  // Options are checked before any file is read.
   for (const auto& spec : options.fit_ranges) (void)FitRange::parse(spec);
   if (options.l0 && !(*options.l0 > 0.0)) {
     throw std::invalid_argument("--l0: expected a positive box edge, found " +
@@ -226,13 +228,28 @@ PressureReport run_pressure(const PressureConfig& options, std::ostream& out) {
     throw std::invalid_argument("--blocks: expected at least 2, found " +
                                 std::to_string(options.blocks));
   }
-  check_output_path(options.output);
+}
 
+PressureReport analyze_and_fit(const PressureConfig& options) {
   PressureReport report;
   for (const auto& input : options.inputs) {
     report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
   }
   report.fits = fit_pressure_runs(report.runs, options);
+  return report;
+}
+
+}  // namespace
+
+PressureReport compute_pressure(const PressureConfig& options) {
+  check_pressure_config(options);
+  return analyze_and_fit(options);
+}
+
+PressureReport run_pressure(const PressureConfig& options, std::ostream& out) {
+  check_pressure_config(options);
+  check_output_path(options.output);
+  PressureReport report = analyze_and_fit(options);
   formats::write_results(options.output, pressure_results(report, options));
   print_pressure_report(report, options, out);
   return report;

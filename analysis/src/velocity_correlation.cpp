@@ -75,7 +75,7 @@ double VelocityCorrelation::bin_upper(std::size_t bin) const {
   return std::min(params_.r_max, static_cast<double>(bin + 1) * params_.dr);
 }
 
-void VelocityCorrelation::accumulate(const formats::Frame& frame) {
+void VelocityCorrelation::accumulate(const FrameView& frame) {
   if (frame.velocity.empty()) {
     throw std::invalid_argument("correlation: the frame has no velocities");
   }
@@ -95,7 +95,7 @@ void VelocityCorrelation::accumulate(const formats::Frame& frame) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& v : frame.velocity) mean += v;
   mean /= static_cast<double>(frame.size());
-  std::vector<Eigen::Vector2d> velocity(frame.velocity);
+  std::vector<Eigen::Vector2d> velocity(frame.velocity.begin(), frame.velocity.end());
   double thermal = 0.0;
   for (auto& v : velocity) {
     thermal += (v - mean).squaredNorm();

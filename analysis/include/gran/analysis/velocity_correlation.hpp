@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "gran/formats/frame.hpp"
+#include "gran/analysis/frame_view.hpp"
 
 namespace gran::analysis {
 
@@ -73,13 +73,13 @@ struct CorrelationSums {
 
 /// Exact pair sums over all pairs with r < r_max, into `bins` bins of width dr. `velocity` is
 /// what is correlated (already mean-subtracted or not); positions and box come from `frame`.
-CorrelationSums correlation_sums_exact(const formats::Frame& frame,
+CorrelationSums correlation_sums_exact(const FrameView& frame,
                                        std::span<const Eigen::Vector2d> velocity, double dr,
                                        double r_max);
 
 /// FFT sums for the bins whose lower edge is >= r_min (bins below are left zero), grid
 /// spacing at most `grid_spacing`. Returns the grid spacing used per axis in `used_spacing`.
-CorrelationSums correlation_sums_fft(const formats::Frame& frame,
+CorrelationSums correlation_sums_fft(const FrameView& frame,
                                      std::span<const Eigen::Vector2d> velocity, double dr,
                                      double r_max, double r_min, double grid_spacing,
                                      Eigen::Vector2d* used_spacing = nullptr);
@@ -94,7 +94,7 @@ class FftCorrelator {
   ~FftCorrelator();
 
   /// As correlation_sums_fft.
-  CorrelationSums compute(const formats::Frame& frame, std::span<const Eigen::Vector2d> velocity,
+  CorrelationSums compute(const FrameView& frame, std::span<const Eigen::Vector2d> velocity,
                           double dr, double r_max, double r_min, double grid_spacing,
                           Eigen::Vector2d* used_spacing = nullptr);
 
@@ -128,7 +128,7 @@ class VelocityCorrelation {
 
   /// Adds one frame. Throws std::invalid_argument if the frame has no velocities, has
   /// velocities of the wrong length, or if r_max > min(Lx, Ly) / 2.
-  void accumulate(const formats::Frame& frame);
+  void accumulate(const FrameView& frame);
   void reset();
   /// Adds the frames of `other` (same parameters) as a further series: blocks never straddle
   /// two series. Throws std::invalid_argument if the bins differ.
