@@ -1,11 +1,11 @@
-"""The worked example of python/README.md runs as written on a gran-sim run."""
+"""The worked example of the README's Python section runs as written on a gran-sim run."""
 
 import os
 import re
 
 
 def test_worked_example_runs(sim_run, capsys):
-    readme = os.path.join(os.path.dirname(__file__), "..", "README.md")
+    readme = os.path.join(os.path.dirname(__file__), "..", "..", "README.md")
     with open(readme) as text:
         example = re.findall(r"```python\n(.*?)```", text.read(), re.S)[0]
     exec(compile(example.replace('"run.h5md"', repr(sim_run)), "README.md", "exec"), {})
