@@ -31,7 +31,7 @@ namespace {
 
 using gran::analysis::StructureFactor;
 using gran::analysis::StructureFactorMethod;
-using gran::analysis::StructureFactorParams;
+using gran::analysis::StructureFactorConfig;
 using gran::analysis::StructureSums;
 
 constexpr double pi = std::numbers::pi;
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   std::string script;
   int rounds = 3;
   double subset_modes = 16.0;  // subset k_max in units of 2 pi / L
-  StructureFactorParams params;
+  StructureFactorConfig params;
   const std::map<std::string, std::function<void(const std::string&)>> options{
       {"--python", [&](const std::string& v) { python = v; }},
       {"--script", [&](const std::string& v) { script = v; }},
@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
   params.lab_frame = true;  // every method sees the same velocities, the numpy one included
   params.method = StructureFactorMethod::gridded;
   StructureFactor gridded(params);
-  StructureFactorParams subset_params = params;
+  StructureFactorConfig subset_params = params;
   subset_params.k_max = subset_modes * params.dk;
   subset_params.method = StructureFactorMethod::direct;
   StructureFactor direct(subset_params);

@@ -165,15 +165,15 @@ StructureSums structure_sums_direct(const Eigen::Vector2d& box,
 
 StructureSums structure_sums(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
                              std::span<const Eigen::Vector2d> velocity,
-                             const StructureFactorParams& params) {
-  StructureFactorParams p = params;
+                             const StructureFactorConfig& params) {
+  StructureFactorConfig p = params;
   if (p.dk == 0.0) p.dk = default_dk(box);
   StructureFactor sf(p);
   sf.accumulate(box, position, velocity);
   return sf.per_frame().front();
 }
 
-StructureFactor::StructureFactor(const StructureFactorParams& params)
+StructureFactor::StructureFactor(const StructureFactorConfig& params)
     : params_(params), gridded_(params.oversampling, params.window_width) {
   if (!(params_.dk > 0.0) || !std::isfinite(params_.dk)) {
     throw std::invalid_argument("--dk: expected a positive bin width, found " +
@@ -238,11 +238,29 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
     method_used_ = "gridded";
   }
   temperatures_.push_back(temperature);
+  if (series_.empty()) series_.push_back(0);
+  ++series_.back();
+}
+
+void StructureFactor::append(const StructureFactor& other) {
+  if (other.bins_ != bins_ || other.params_.dk != params_.dk ||
+      other.params_.k_max != params_.k_max) {
+    throw std::invalid_argument("structure factor: cannot append " + std::to_string(other.bins_) +
+                                " bins of width " + detail::number_text(other.params_.dk) +
+                                " to " + std::to_string(bins_) + " of width " +
+                                detail::number_text(params_.dk));
+  }
+  per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
+  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(),
+                       other.temperatures_.end());
+  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  if (!other.method_used_.empty()) method_used_ = other.method_used_;
 }
 
 void StructureFactor::reset() {
   per_frame_.clear();
   temperatures_.clear();
+  series_.clear();
   method_used_.clear();
 }
 
@@ -251,8 +269,12 @@ Eigen::Vector2i StructureFactor::grid_size() const { return gridded_.grid_size()
 StructureFactorResult StructureFactor::result(std::size_t blocks) const {
   if (per_frame_.empty()) throw std::invalid_argument("structure factor: no frame accumulated");
   const std::size_t nframes = per_frame_.size();
-  blocks = std::clamp<std::size_t>(blocks, 1, nframes);
+  blocks = std::clamp<std::size_t>(blocks, 1, *std::min_element(series_.begin(), series_.end()));
+  const std::vector<BlockRange> ranges = blocks_within(series_, blocks);
+  const bool has_error = ranges.size() >= 2;
   StructureFactorResult out;
+  out.blocks = blocks;
+  out.frames = nframes;
   StructureSums total(bins_);
   for (const auto& f : per_frame_) add_into(total, f);
   std::vector<double> counts(nframes), par(nframes), perp(nframes), par_t(nframes),
@@ -275,11 +297,11 @@ StructureFactorResult StructureFactor::result(std::size_t blocks) const {
     const auto ratio = [&](const std::vector<double>& num) {
       if (!(count > 0.0)) return MeanError{nan, nan, blocks};
       // The central value uses every frame; block_ratio drops a tail shorter than a block.
-      MeanError me = block_ratio(num, counts, blocks);
+      MeanError me = block_ratio(num, counts, ranges);
       double sum = 0.0;
       for (double x : num) sum += x;
       me.mean = sum / count;
-      if (blocks < 2) me.error = nan;
+      if (!has_error) me.error = nan;
       return me;
     };
     out.s_par.push_back(ratio(par));
@@ -287,6 +309,12 @@ StructureFactorResult StructureFactor::result(std::size_t blocks) const {
     out.s_par_over_T.push_back(ratio(par_t));
     out.s_perp_over_T.push_back(ratio(perp_t));
   }
+  const std::vector<double> ones(nframes, 1.0);
+  out.temperature = block_ratio(temperatures_, ones, ranges);
+  double t_all = 0.0;
+  for (double t : temperatures_) t_all += t;
+  out.temperature.mean = t_all / static_cast<double>(nframes);
+  if (!has_error) out.temperature.error = nan;
   return out;
 }
 

@@ -24,8 +24,8 @@ std::vector<double> errors(const std::vector<MeanError>& values) {
 
 formats::ResultTable structure_factor_table(const StructureFactor& sf, std::size_t blocks) {
   const StructureFactorResult r = sf.result(blocks);
-  blocks = std::clamp<std::size_t>(blocks, 1, sf.frames());
-  const StructureFactorParams& p = sf.params();
+  blocks = r.blocks;
+  const StructureFactorConfig& p = sf.params();
   const std::string v = p.lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";
   const std::string err = "standard error from " + std::to_string(blocks) +
                           " block(s) of consecutive frames (NaN below 2 blocks)";
@@ -55,10 +55,6 @@ formats::ResultTable structure_factor_table(const StructureFactor& sf, std::size
       column("s_perp_over_T_error", "1", "error of s_perp_over_T: " + err,
              errors(r.s_perp_over_T)),
   };
-  const MeanError temperature = block_average(sf.temperatures(), blocks);
-  double t_all = 0.0;
-  for (double t : sf.temperatures()) t_all += t;
-  t_all /= static_cast<double>(sf.frames());
   table.attributes = {
       {"dk", p.dk},
       {"k_max", p.k_max},
@@ -71,8 +67,8 @@ formats::ResultTable structure_factor_table(const StructureFactor& sf, std::size
       {"direct_up_to", p.direct_up_to},
       {"lab_frame", static_cast<std::int64_t>(p.lab_frame ? 1 : 0)},
       {"blocks", static_cast<std::int64_t>(blocks)},
-      {"temperature", t_all},
-      {"temperature_error", temperature.error},
+      {"temperature", r.temperature.mean},
+      {"temperature_error", r.temperature.error},
   };
   return table;
 }

@@ -12,6 +12,7 @@
 #include "gran/analysis/collision_distribution.hpp"
 #include "gran/analysis/compute.hpp"
 #include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/structure_factor.hpp"
 #include "gran/analysis/velocity_correlation.hpp"
 
 namespace gran::analysis {
@@ -20,6 +21,7 @@ namespace {
 static_assert(ComputeObject<VelocityCorrelation>);
 static_assert(ComputeObject<FlowField>);
 static_assert(ComputeObject<CollisionDistribution>);
+static_assert(ComputeObject<StructureFactor>);
 
 TEST(BlocksWithin, OneSeriesCutsTheBlocksOfBlockRatio) {
   const std::vector<std::size_t> lengths{23};
@@ -97,6 +99,65 @@ TEST(Append, CorrelationErrorsComeFromBlocksWithinEachSeed) {
   // The two seeds differ in T by a factor 2.25: the between-seed spread dominates the error,
   // far above the within-seed error of seed_a alone.
   EXPECT_GT(r.temperature_error, 2.0 * seed_a.result(3).temperature_error);
+}
+
+// The same layout for the structure factor: S_perp in bin 1 has the spread of the 2 x 2 block
+// ratios (sum of S over sum of wave vectors per block), each block inside one seed.
+TEST(Append, StructureFactorErrorsComeFromBlocksWithinEachSeed) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  StructureFactorConfig config;
+  config.dk = 0.5;
+  config.k_max = 2.0;
+  config.method = StructureFactorMethod::direct;
+  StructureFactor seed_a(config), seed_b(config);
+  const auto add_frames = [&](StructureFactor& sf, std::size_t frames, double scale) {
+    for (std::size_t f = 0; f < frames; ++f) {
+      formats::Frame frame = test::random_positions(100, 12.0, rng);
+      frame.velocity.resize(frame.size());
+      for (auto& v : frame.velocity) v = {scale * normal(rng), scale * normal(rng)};
+      sf.accumulate(frame);
+    }
+  };
+  add_frames(seed_a, 4, 1.0);
+  add_frames(seed_b, 5, 1.5);
+  StructureFactor ensemble(config);
+  ensemble.append(seed_a);
+  ensemble.append(seed_b);
+  EXPECT_EQ(ensemble.series(), (std::vector<std::size_t>{4, 5}));
+  EXPECT_EQ(ensemble.samples(), 9u);
+  const StructureFactorResult r = ensemble.result(2);
+  EXPECT_EQ(r.blocks, 2u);
+
+  const std::size_t bin = 1;
+  const auto& frames = ensemble.per_frame();
+  std::vector<double> ratios;
+  const std::pair<int, int> blocks[] = {{0, 2}, {2, 4}, {4, 6}, {6, 8}};  // frame 8 dropped
+  for (const auto& [begin, end] : blocks) {
+    double s = 0.0, n = 0.0;
+    for (int f = begin; f < end; ++f) {
+      s += frames[static_cast<std::size_t>(f)].perp[bin];
+      n += frames[static_cast<std::size_t>(f)].wave_vectors[bin];
+    }
+    ratios.push_back(s / n);
+  }
+  double s_all = 0.0, n_all = 0.0, s_blocks = 0.0, n_blocks = 0.0;
+  for (std::size_t f = 0; f < 9; ++f) {
+    s_all += frames[f].perp[bin];
+    n_all += frames[f].wave_vectors[bin];
+    if (f < 8) {
+      s_blocks += frames[f].perp[bin];
+      n_blocks += frames[f].wave_vectors[bin];
+    }
+  }
+  const double centre = s_blocks / n_blocks;
+  double sq = 0.0;
+  for (double x : ratios) sq += (x - centre) * (x - centre);
+  // Same sums, different order: 1e-12 relative.
+  EXPECT_NEAR(r.s_perp[bin].mean, s_all / n_all, 1e-12 * r.s_perp[bin].mean);
+  EXPECT_NEAR(r.s_perp[bin].error, std::sqrt(sq / 12.0), 1e-12 * std::sqrt(sq / 12.0));
+  EXPECT_THROW(ensemble.append(StructureFactor(StructureFactorConfig{.dk = 0.25})),
+               std::invalid_argument);
 }
 
 TEST(Append, RefusesOtherBins) {

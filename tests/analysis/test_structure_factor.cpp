@@ -155,7 +155,7 @@ TEST(StructureFactorPhysics, GaussianVelocitiesGiveTemperatureAtEveryK) {
   const Eigen::Vector2d box{50.0, 50.0};
   const double temperature = 1.3;
   const std::size_t frames = 20;
-  StructureFactorParams params;
+  StructureFactorConfig params;
   params.dk = default_dk(box);
   StructureFactor sf(params);
   for (std::size_t f = 0; f < frames; ++f) {
@@ -208,12 +208,12 @@ TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
   const double amplitude = 0.5;
   const std::size_t frames = 40;
   const double q = 2 * pi / length;
-  StructureFactorParams params;
+  StructureFactorConfig params;
   params.dk = 0.25 * q;
   params.k_max = 2.0 * q;
   params.lab_frame = true;
   StructureFactor sf(params);
-  StructureFactorParams gridded_params = params;
+  StructureFactorConfig gridded_params = params;
   gridded_params.method = StructureFactorMethod::gridded;
   StructureFactor gridded(gridded_params);
   std::mt19937_64 rng(77);
@@ -315,7 +315,7 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
       attributes[f[0].substr(table_path.size() + 1)] = f[4];
     }
   }
-  StructureFactorParams params;
+  StructureFactorConfig params;
   params.dk = default_dk({20.0, 20.0});
   params.method = StructureFactorMethod::gridded;
   StructureFactor sf(params);
@@ -343,7 +343,7 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
   EXPECT_GT(std::get<std::int64_t>(table.attributes.at("grid_x")), 0);
 }
 
-void expect_invalid(const StructureFactorParams& params, const std::string& needle) {
+void expect_invalid(const StructureFactorConfig& params, const std::string& needle) {
   try {
     StructureFactor sf(params);
     FAIL() << "expected std::invalid_argument mentioning " << needle;
@@ -352,10 +352,10 @@ void expect_invalid(const StructureFactorParams& params, const std::string& need
   }
 }
 
-TEST(StructureFactorParams, BadValuesNameTheParameter) {
-  StructureFactorParams p;
+TEST(StructureFactorConfig, BadValuesNameTheParameter) {
+  StructureFactorConfig p;
   p.dk = 0.1;
-  StructureFactorParams bad = p;
+  StructureFactorConfig bad = p;
   bad.dk = 0.0;
   expect_invalid(bad, "--dk");
   bad = p;
@@ -383,8 +383,8 @@ TEST(StructureFactorParams, BadValuesNameTheParameter) {
   EXPECT_EQ(to_string(StructureFactorMethod::automatic), "auto");
 }
 
-TEST(StructureFactorParams, BadFramesAreRejected) {
-  StructureFactorParams p;
+TEST(StructureFactorConfig, BadFramesAreRejected) {
+  StructureFactorConfig p;
   p.dk = 0.5;
   StructureFactor sf(p);
   formats::Frame f = random_frame(10, {10.0, 10.0}, 1.0, 1);
@@ -406,7 +406,7 @@ TEST(StructureFactorParams, BadFramesAreRejected) {
   formats::Frame bad_box = f;
   bad_box.box = {0.0, 10.0};
   EXPECT_THROW(sf.accumulate(bad_box), std::invalid_argument);
-  StructureFactorParams huge = p;
+  StructureFactorConfig huge = p;
   huge.k_max = 5000.0;  // 2 x 2 x 5000 / 2 pi x 10 sigma = 31831 points per axis
   huge.method = StructureFactorMethod::gridded;
   StructureFactor too_fine(huge);

@@ -28,7 +28,7 @@ namespace {
 // beyond 3; the average over all wave vectors of S/T within 7 of its block errors of 1.
 TEST(StructureElasticEndToEnd, StructureFactorsEqualTemperature) {
   const formats::TrajectoryReader reader(GRAN_STRUCTURE_ELASTIC_RUN);
-  StructureFactorParams params;
+  StructureFactorConfig params;
   params.dk = default_dk(reader.info().first_box);
   StructureFactor sf(params);
   for (std::size_t f = 2; f < reader.frame_count(); ++f) sf.accumulate(reader.read_frame(f));

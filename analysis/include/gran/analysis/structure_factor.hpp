@@ -47,7 +47,7 @@ enum class StructureFactorMethod { automatic, direct, gridded };
 StructureFactorMethod parse_structure_factor_method(const std::string& text);
 std::string to_string(StructureFactorMethod method);
 
-struct StructureFactorParams {
+struct StructureFactorConfig {
   double dk = 0.0;                           ///< bin width, 1/sigma; > 0 (default_dk(box))
   double k_max = 2.0 * std::numbers::pi;     ///< exclusive upper edge of the last bin, 1/sigma
   StructureFactorMethod method = StructureFactorMethod::automatic;
@@ -114,7 +114,7 @@ class GriddedStructure {
 /// relative to their mean unless params.lab_frame, params.dk = 0 replaced by default_dk(box).
 StructureSums structure_sums(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
                              std::span<const Eigen::Vector2d> velocity,
-                             const StructureFactorParams& params);
+                             const StructureFactorConfig& params);
 
 /// Per-bin averages over the accumulated frames, with block errors.
 struct StructureFactorResult {
@@ -124,13 +124,16 @@ struct StructureFactorResult {
   std::vector<double> wave_vectors;  ///< mean number per frame (k and -k both counted)
   std::vector<MeanError> s_par, s_perp;                ///< v0^2
   std::vector<MeanError> s_par_over_T, s_perp_over_T;  ///< 1, each frame divided by its T
+  MeanError temperature;  ///< mean over every frame, error from the same blocks, m v0^2
+  std::size_t blocks = 0;  ///< blocks per series behind the errors
+  std::size_t frames = 0;
 };
 
 class StructureFactor {
  public:
   /// Throws std::invalid_argument naming the parameter (--dk, --kmax, oversampling, window
   /// width, direct_up_to) for a bad value.
-  explicit StructureFactor(const StructureFactorParams& params);
+  explicit StructureFactor(const StructureFactorConfig& params);
 
   /// Adds one frame. Throws std::invalid_argument if the frame has no velocities or velocities
   /// of the wrong length, no particles, or a non-positive box.
@@ -138,13 +141,19 @@ class StructureFactor {
   /// The same on plain arrays (sigma, v0).
   void accumulate(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
                   std::span<const Eigen::Vector2d> velocity);
+  /// Adds the frames of `other` (same bins) as a further series: blocks never straddle two
+  /// series. Throws std::invalid_argument if the bins differ.
+  void append(const StructureFactor& other);
   void reset();
 
-  [[nodiscard]] const StructureFactorParams& params() const { return params_; }
+  [[nodiscard]] const StructureFactorConfig& params() const { return params_; }
   [[nodiscard]] std::size_t bins() const { return bins_; }
   [[nodiscard]] double bin_lower(std::size_t bin) const;  ///< 1/sigma
   [[nodiscard]] double bin_upper(std::size_t bin) const;  ///< 1/sigma
   [[nodiscard]] std::size_t frames() const { return per_frame_.size(); }
+  [[nodiscard]] std::size_t samples() const { return per_frame_.size(); }
+  /// Frames per series, in order (one series unless append() was called).
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
 
   /// Per-frame sums, in the order the frames were accumulated.
   [[nodiscard]] const std::vector<StructureSums>& per_frame() const { return per_frame_; }
@@ -152,8 +161,10 @@ class StructureFactor {
   [[nodiscard]] const std::vector<double>& temperatures() const { return temperatures_; }
 
   /// Averages over all frames (sum of the frames' S sums over the sum of their wave-vector
-  /// counts), errors from `blocks` blocks of consecutive frames (block_ratio; NaN below two
-  /// blocks or where a bin has no wave vector). blocks is clipped to frames(); needs a frame.
+  /// counts), errors from `blocks` blocks of consecutive frames within each series
+  /// (blocks_within, block_ratio; NaN below two blocks in all or where a bin has no wave
+  /// vector). blocks is clipped to the shortest series; throws std::invalid_argument without
+  /// a frame.
   [[nodiscard]] StructureFactorResult result(std::size_t blocks) const;
 
   /// Method used for the last frame: "direct" or "gridded".
@@ -162,10 +173,11 @@ class StructureFactor {
   [[nodiscard]] Eigen::Vector2i grid_size() const;
 
  private:
-  StructureFactorParams params_;
+  StructureFactorConfig params_;
   std::size_t bins_ = 0;
   std::vector<StructureSums> per_frame_;
   std::vector<double> temperatures_;
+  std::vector<std::size_t> series_;
   std::string method_used_;
   GriddedStructure gridded_;
 };
