@@ -16,6 +16,7 @@ add_library(gran_analysis
   src/structure_factor_gridded.cpp
   src/structure_factor_hankel.cpp
   src/structure_factor_table.cpp
+  src/structure_run.cpp
   src/collision_distribution.cpp
   src/output_path.cpp
   src/provenance.cpp
@@ -41,6 +42,7 @@ add_executable(gran-analyze
   app/validate_command.cpp
   app/pressure_command.cpp
   app/corr_command.cpp
+  app/structure_command.cpp
   app/collisions_command.cpp
   app/snapshot_command.cpp
   app/vortex_command.cpp

@@ -141,6 +141,29 @@ set_tests_properties(corr_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_
 set_tests_properties(collisions_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
   FIXTURES_SETUP corr_smoke_collisions PASS_REGULAR_EXPRESSION "<v_c\\^2>/T = ")
 # The figures: the PNG must exist and be more than 20 kB (a blank or failed figure is smaller).
+# structure on the same files: the summary line, bad options (exit 2, naming the option) and a
+# file that is not HDF5 (exit 3, naming the file); the regex needs both message and status. The schema check is in test_result_schema.
+add_test(NAME structure_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> structure ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    --blocks 3 -o ${corr_smoke}/structure.h5)
+set_tests_properties(structure_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 6 frame\\(s\\), method direct, T = [0-9.]+; s_par/T = [0-9.]+, s_perp/T = [0-9.]+ at k = 0.2[0-9]+.*wrote .*structure.h5 \\(2 table")
+foreach(bad "dk;-1;--dk: expected a positive bin width" "kmax;0;--kmax: expected a positive wave number"
+    "blocks;0;--blocks: expected at least 1" "method;fft;--method: fft not in"
+    "frames;9:20;L20.h5: --frames 9:20")
+  list(GET bad 0 option)
+  list(GET bad 1 value)
+  list(GET bad 2 message)
+  add_test(NAME structure_cli_bad_${option}
+    COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure ${corr_smoke}/L20.h5 --${option} ${value} -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 2 && echo exit-status-2")
+  set_tests_properties(structure_cli_bad_${option} PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+    PASS_REGULAR_EXPRESSION "${message}.*exit-status-2")
+endforeach()
+add_test(NAME structure_cli_not_hdf5
+  COMMAND sh -c "echo text > ${corr_smoke}/text.h5; $<TARGET_FILE:gran-analyze> structure ${corr_smoke}/text.h5 -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
+set_tests_properties(structure_cli_not_hdf5 PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  PASS_REGULAR_EXPRESSION "text.h5: /: expected an HDF5 file.*exit-status-3")
+
 foreach(figure corr collisions)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
@@ -272,7 +295,7 @@ gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
 if(TARGET gran-sim)
   set(structure_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/structure_elastic_run.h5)
   add_test(NAME structure_elastic_run
-    COMMAND $<TARGET_FILE:gran-sim> --particles 400 --packing 0.5 --restitution elastic
+    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 400 --packing 0.5 --restitution elastic
       --forcing none --frames 102 --frame-interval 2.0 --equilibrate 20 --seed 23
       --collision-log none --quiet -o ${structure_elastic_run})
   set_tests_properties(structure_elastic_run PROPERTIES FIXTURES_SETUP structure_elastic)

@@ -1,4 +1,4 @@
-// data-schema/results/{corr,collisions}.tsv against the files gran-analyze writes: every
+// data-schema/results/{corr,collisions,structure}.tsv against the files gran-analyze writes: every
 // required path in the TSV exists in a real result, and every dataset and attribute of a
 // result table is listed in the TSV (so the documented layout cannot drift from the code).
 
@@ -14,6 +14,7 @@
 #include "corr_test_support.hpp"
 #include "gran/analysis/collisions_run.hpp"
 #include "gran/analysis/corr_run.hpp"
+#include "gran/analysis/structure_run.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -124,7 +125,7 @@ void check(const std::filesystem::path& result, const std::string& kind, const s
   H5Fclose(file);
 }
 
-TEST(ResultSchema, CorrAndCollisionsFilesMatchTheirTsv) {
+TEST(ResultSchema, CorrCollisionsAndStructureFilesMatchTheirTsv) {
   test::TempDir dir;
   std::mt19937_64 rng(31);
   std::vector<formats::Frame> frames;
@@ -151,6 +152,11 @@ TEST(ResultSchema, CorrAndCollisionsFilesMatchTheirTsv) {
   collisions.output = dir / "collisions.h5";
   run_collisions(collisions, summary);
   check(collisions.output, "collisions", "collisions");
+  StructureConfig structure;
+  structure.inputs = {dir / "run.h5"};
+  structure.output = dir / "structure.h5";
+  run_structure(structure, summary);
+  check(structure.output, "structure", "structure");
 }
 
 }  // namespace

@@ -1,0 +1,85 @@
+// gran-analyze structure on the shared trajectory pass: per file, StructureFactor over the
+// selected frames, its result as one table.
+
+#include "gran/analysis/structure_run.hpp"
+
+#include <cstdio>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+
+#include "gran/analysis/structure_factor_table.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
+
+namespace gran::analysis {
+namespace {
+
+class StructureAnalysis final : public FileAnalysis {
+ public:
+  explicit StructureAnalysis(const StructureConfig& config)
+      : config_(config), frames_(config.frames) {
+    if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
+    // Bad --dk / --kmax fail before any file is read.
+    (void)StructureFactor(sf_config(Eigen::Vector2d(1.0, 1.0)));
+  }
+
+  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                            std::ostream& summary) const override {
+    input.require_frames(1);
+    input.require_velocities("(structure transforms them)");
+    const std::vector<std::size_t> frames = frames_.indices(input);
+    StructureFactor sf(sf_config(input.info().first_box));
+    for_each_frame(input, frames,
+                   [&](std::size_t f, FrameCache& cache) { sf.accumulate(cache.get(f)); });
+
+    formats::ResultTable table = structure_factor_table(sf, config_.blocks);
+    table.name = input.table_name("structure");
+    formats::Parameters attributes = input.source_attributes();
+    attributes.merge(frame_attributes(input, frames_, frames));
+    attributes.merge(table.attributes);
+    table.attributes = std::move(attributes);
+    print_summary(input, sf, summary);
+    return {std::move(table)};
+  }
+
+ private:
+  StructureFactorConfig sf_config(const Eigen::Vector2d& box) const {
+    StructureFactorConfig c;
+    c.dk = config_.dk.value_or(default_dk(box));
+    c.k_max = config_.k_max;
+    c.method = config_.method;
+    c.lab_frame = config_.lab_frame;
+    return c;
+  }
+
+  /// The first bin with wave vectors: S/T there, where a driven gas departs most from 1.
+  static void print_summary(const TrajectoryInput& input, const StructureFactor& sf,
+                            std::ostream& summary) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    const StructureFactorResult r = sf.result(1);
+    std::size_t first = 0;
+    while (first < r.k.size() && !(r.wave_vectors[first] > 0.0)) ++first;
+    const bool any = first < r.k.size();
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; s_par/T = %.4g, "
+                  "s_perp/T = %.4g at k = %.3g\n",
+                  input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
+                  r.frames, sf.method_used().c_str(), r.temperature.mean,
+                  any ? r.s_par_over_T[first].mean : nan, any ? r.s_perp_over_T[first].mean : nan,
+                  any ? r.k[first] : nan);
+    summary << line;
+  }
+
+  const StructureConfig& config_;
+  FrameSelection frames_;
+};
+
+}  // namespace
+
+void run_structure(const StructureConfig& config, std::ostream& summary) {
+  const StructureAnalysis analysis(config);
+  run_pass(analysis, {"structure", config.inputs, config.output, config.command_line}, summary);
+}
+
+}  // namespace gran::analysis
