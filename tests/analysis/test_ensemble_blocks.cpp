@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -52,29 +53,46 @@ TEST(BlocksWithin, BlocksNeverStraddleTwoSeries) {
   EXPECT_THROW((void)blocks_within(std::vector<std::size_t>{7, 2}, 3), std::invalid_argument);
 }
 
+/// `frames` frames of `particles` disks at random positions in a box of 12 sigma with Gaussian
+/// velocities of standard deviation `scale`, into any compute object that takes frames.
+template <class Compute>
+void add_random_frames(Compute& compute, std::size_t frames, std::size_t particles, double scale,
+                       std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (std::size_t f = 0; f < frames; ++f) {
+    formats::Frame frame = test::random_positions(particles, 12.0, rng);
+    frame.velocity.resize(frame.size());
+    for (auto& v : frame.velocity) v = {scale * normal(rng), scale * normal(rng)};
+    compute.accumulate(frame);
+  }
+}
+
+/// Two "seeds" of random frames (a: `frames_a` at velocity scale 1, b: `frames_b` at 1.5) and
+/// their ensemble, a then b appended to an empty object.
+template <class Compute>
+struct TwoSeeds {
+  Compute a, b, ensemble;
+  template <class Config>
+  TwoSeeds(const Config& config, std::size_t frames_a, std::size_t frames_b, std::size_t particles,
+           std::uint64_t seed)
+      : a(config), b(config), ensemble(config) {
+    std::mt19937_64 rng(seed);
+    add_random_frames(a, frames_a, particles, 1.0, rng);
+    add_random_frames(b, frames_b, particles, 1.5, rng);
+    ensemble.append(a);
+    ensemble.append(b);
+  }
+};
+
 // Two seeds appended: the result's temperature error is the spread of the 2 x K block means,
 // each block inside one seed.
 TEST(Append, CorrelationErrorsComeFromBlocksWithinEachSeed) {
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
   VelocityCorrelationConfig config;
   config.dr = 1.0;
   config.r_max = 4.0;
   config.method = CorrelationMethod::exact;
-  VelocityCorrelation seed_a(config), seed_b(config);
-  const auto add_frames = [&](VelocityCorrelation& corr, std::size_t frames, double scale) {
-    for (std::size_t f = 0; f < frames; ++f) {
-      formats::Frame frame = test::random_positions(200, 12.0, rng);
-      frame.velocity.resize(frame.size());
-      for (auto& v : frame.velocity) v = {scale * normal(rng), scale * normal(rng)};
-      corr.accumulate(frame);
-    }
-  };
-  add_frames(seed_a, 6, 1.0);
-  add_frames(seed_b, 9, 1.5);
-  VelocityCorrelation ensemble(config);
-  ensemble.append(seed_a);
-  ensemble.append(seed_b);
+  const TwoSeeds<VelocityCorrelation> seeds(config, 6, 9, 200, 11);
+  const VelocityCorrelation& ensemble = seeds.ensemble;
   EXPECT_EQ(ensemble.series(), (std::vector<std::size_t>{6, 9}));
   const CorrelationResult r = ensemble.result(3);
   EXPECT_EQ(r.blocks, 3u);
@@ -98,32 +116,18 @@ TEST(Append, CorrelationErrorsComeFromBlocksWithinEachSeed) {
   EXPECT_DOUBLE_EQ(r.temperature, mean);
   // The two seeds differ in T by a factor 2.25: the between-seed spread dominates the error,
   // far above the within-seed error of seed_a alone.
-  EXPECT_GT(r.temperature_error, 2.0 * seed_a.result(3).temperature_error);
+  EXPECT_GT(r.temperature_error, 2.0 * seeds.a.result(3).temperature_error);
 }
 
 // The same layout for the structure factor: S_perp in bin 1 has the spread of the 2 x 2 block
 // ratios (sum of S over sum of wave vectors per block), each block inside one seed.
 TEST(Append, StructureFactorErrorsComeFromBlocksWithinEachSeed) {
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> normal(0.0, 1.0);
   StructureFactorConfig config;
   config.dk = 0.5;
   config.k_max = 2.0;
   config.method = StructureFactorMethod::direct;
-  StructureFactor seed_a(config), seed_b(config);
-  const auto add_frames = [&](StructureFactor& sf, std::size_t frames, double scale) {
-    for (std::size_t f = 0; f < frames; ++f) {
-      formats::Frame frame = test::random_positions(100, 12.0, rng);
-      frame.velocity.resize(frame.size());
-      for (auto& v : frame.velocity) v = {scale * normal(rng), scale * normal(rng)};
-      sf.accumulate(frame);
-    }
-  };
-  add_frames(seed_a, 4, 1.0);
-  add_frames(seed_b, 5, 1.5);
-  StructureFactor ensemble(config);
-  ensemble.append(seed_a);
-  ensemble.append(seed_b);
+  TwoSeeds<StructureFactor> seeds(config, 4, 5, 100, 5);
+  StructureFactor& ensemble = seeds.ensemble;
   EXPECT_EQ(ensemble.series(), (std::vector<std::size_t>{4, 5}));
   EXPECT_EQ(ensemble.samples(), 9u);
   const StructureFactorResult r = ensemble.result(2);
