@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "gran/analysis/structure_run.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 
 namespace gran::analysis::app {
 
@@ -39,6 +40,7 @@ void add_structure_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
+  sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, dk, sub]() {
     config->method = parse_structure_factor_method(*method);
     if (sub->count("--dk") > 0) config->dk = *dk;

@@ -14,31 +14,35 @@
 namespace gran::analysis {
 namespace {
 
-class StructureAnalysis final : public FileAnalysis {
+class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
  public:
   explicit StructureAnalysis(const StructureConfig& config)
-      : config_(config), frames_(config.frames) {
+      : ComputeAnalysis(config.frames), config_(config) {
     if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
     // Bad --dk / --kmax fail before any file is read.
     (void)StructureFactor(sf_config(Eigen::Vector2d(1.0, 1.0)));
   }
 
-  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override {
+ protected:
+  StructureFactor accumulate(const TrajectoryInput& input,
+                             std::span<const std::size_t> frames) const override {
     input.require_frames(1);
     input.require_velocities("(structure transforms them)");
-    const std::vector<std::size_t> frames = frames_.indices(input);
     StructureFactor sf(sf_config(input.info().first_box));
     for_each_frame(input, frames,
                    [&](std::size_t f, FrameCache& cache) { sf.accumulate(cache.get(f)); });
+    return sf;
+  }
 
+  std::vector<formats::ResultTable> tables(const StructureFactor& sf, const TrajectoryInput& first,
+                                           const formats::Parameters& attributes,
+                                           std::ostream& summary) const override {
     formats::ResultTable table = structure_factor_table(sf, config_.blocks);
-    table.name = input.table_name("structure");
-    formats::Parameters attributes = input.source_attributes();
-    attributes.merge(frame_attributes(input, frames_, frames));
-    attributes.merge(table.attributes);
-    table.attributes = std::move(attributes);
-    print_summary(input, sf, summary);
+    table.name = first.table_name("structure");
+    formats::Parameters merged = attributes;
+    merged.merge(table.attributes);
+    table.attributes = std::move(merged);
+    print_summary(first, sf, summary);
     return {std::move(table)};
   }
 
@@ -62,24 +66,34 @@ class StructureAnalysis final : public FileAnalysis {
     const bool any = first < r.k.size();
     char line[512];
     std::snprintf(line, sizeof line,
-                  "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; s_par/T = %.4g, "
+                  "%s: N = %zu, L = %.4g, %zu seed(s), %zu frame(s), method %s, T = %.4g; s_par/T = %.4g, "
                   "s_perp/T = %.4g at k = %.3g\n",
                   input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
-                  r.frames, sf.method_used().c_str(), r.temperature.mean,
+                  sf.series().size(), r.frames, sf.method_used().c_str(), r.temperature.mean,
                   any ? r.s_par_over_T[first].mean : nan, any ? r.s_perp_over_T[first].mean : nan,
                   any ? r.k[first] : nan);
     summary << line;
   }
 
   const StructureConfig& config_;
-  FrameSelection frames_;
 };
 
 }  // namespace
 
+namespace {
+
+PassConfig structure_pass(const StructureConfig& config) {
+  return {"structure", config.inputs, config.output, config.command_line, config.ensemble};
+}
+
+}  // namespace
+
 void run_structure(const StructureConfig& config, std::ostream& summary) {
-  const StructureAnalysis analysis(config);
-  run_pass(analysis, {"structure", config.inputs, config.output, config.command_line}, summary);
+  run_pass(StructureAnalysis(config), structure_pass(config), summary);
+}
+
+formats::ResultSet structure_results(const StructureConfig& config, std::ostream& summary) {
+  return analyze_files(StructureAnalysis(config), structure_pass(config), summary);
 }
 
 }  // namespace gran::analysis

@@ -116,12 +116,96 @@ void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> f
   }
 }
 
+const std::vector<std::string>& state_free_keys() {
+  static const std::vector<std::string> keys{"seed",    "command_line", "config",
+                                             "date",    "resume/",      "software/",
+                                             "stop/"};
+  return keys;
+}
+
+std::string ensemble_help() {
+  std::string free;
+  for (const auto& key : state_free_keys()) free += (free.empty() ? "" : ", ") + key;
+  return "one table per state instead of per FILE: files whose stored /parameters are equal\n"
+         "apart from " +
+         free +
+         " are seeds of one state (run0, run1, ... in\n"
+         "order of each state's first FILE); errors from --blocks blocks within each seed";
+}
+
+formats::Parameters state_parameters(const TrajectoryInput& input) {
+  formats::Parameters parameters = input.reader().parameters();
+  if (parameters.empty()) {
+    throw formats::FormatError(input.file(), "/parameters",
+                               "expected the stored run parameters that define a state "
+                               "(--ensemble), found none");
+  }
+  std::erase_if(parameters, [](const auto& entry) {
+    const std::string& key = entry.first;
+    return std::any_of(state_free_keys().begin(), state_free_keys().end(),
+                       [&](const std::string& free) {
+                         return free.back() == '/' ? key.starts_with(free) : key == free;
+                       });
+  });
+  return parameters;
+}
+
+std::vector<std::vector<std::size_t>> group_by_state(
+    const std::vector<std::filesystem::path>& inputs) {
+  std::vector<formats::Parameters> states;
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const formats::Parameters state = state_parameters(TrajectoryInput(inputs[k], k));
+    const auto at = std::find(states.begin(), states.end(), state);
+    if (at == states.end()) {
+      states.push_back(state);
+      groups.push_back({k});
+    } else {
+      groups[static_cast<std::size_t>(at - states.begin())].push_back(k);
+    }
+  }
+  return groups;
+}
+
+std::vector<formats::ResultTable> FileAnalysis::analyze_ensemble(
+    const std::vector<TrajectoryInput>& /*inputs*/, std::ostream& /*summary*/) const {
+  throw std::invalid_argument("--ensemble: not supported by this analysis");
+}
+
+formats::Parameters ensemble_source_attributes(const std::vector<TrajectoryInput>& inputs,
+                                               const FrameSelection& selection,
+                                               const std::vector<std::vector<std::size_t>>& frames) {
+  formats::Parameters attributes = inputs.front().source_attributes();
+  attributes.merge(frame_attributes(inputs.front(), selection, frames.front()));
+  std::string files;
+  std::size_t used = 0;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    files += (k == 0 ? "" : " ") + inputs[k].file();
+    used += frames[k].size();
+  }
+  attributes["source_file"] = files;
+  attributes["seeds"] = static_cast<std::int64_t>(inputs.size());
+  attributes["frames_used"] = static_cast<std::int64_t>(used);
+  return attributes;
+}
+
 formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig& pass,
                                  std::ostream& summary) {
   if (pass.inputs.empty()) throw std::invalid_argument(pass.kind + ": expected at least one FILE");
   formats::ResultSet results;
   results.kind = pass.kind;
   results.provenance = result_provenance(pass.command_line, pass.inputs);
+  if (pass.ensemble) {
+    const auto groups = group_by_state(pass.inputs);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      std::vector<TrajectoryInput> inputs;
+      for (std::size_t k : groups[g]) inputs.emplace_back(pass.inputs[k], g);
+      for (auto& table : analysis.analyze_ensemble(inputs, summary)) {
+        results.tables.push_back(std::move(table));
+      }
+    }
+    return results;
+  }
   for (std::size_t k = 0; k < pass.inputs.size(); ++k) {
     const TrajectoryInput input(pass.inputs[k], k);
     for (auto& table : analysis.analyze(input, summary)) results.tables.push_back(std::move(table));

@@ -306,4 +306,30 @@ if(TARGET gran-sim)
     GRAN_STRUCTURE_ELASTIC_RUN="${structure_elastic_run}")
   gtest_discover_tests(test_structure_factor_elastic DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED structure_elastic)
+
+  # structure --ensemble: two seeds of one elastic state at nu = 0.5 (a1, a2; a2 runs longer,
+  # which does not change the state) and one at nu = 0.4 (b); N = 200, 12-15 frames, under a
+  # second each.
+  set(structure_ensemble ${CMAKE_CURRENT_BINARY_DIR}/structure_ensemble)
+  add_test(NAME structure_ensemble_directory
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${structure_ensemble})
+  set_tests_properties(structure_ensemble_directory PROPERTIES
+    FIXTURES_SETUP structure_ensemble_directory)
+  foreach(run "a1;0.5;12;1" "a2;0.5;15;2" "b;0.4;12;1")
+    list(GET run 0 name)
+    list(GET run 1 packing)
+    list(GET run 2 frames)
+    list(GET run 3 seed)
+    add_test(NAME structure_ensemble_${name}
+      COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 200 --packing ${packing}
+        --restitution elastic --forcing none --frames ${frames} --frame-interval 1.0
+        --equilibrate 10 --seed ${seed} --collision-log none --quiet
+        -o ${structure_ensemble}/${name}.h5)
+    set_tests_properties(structure_ensemble_${name} PROPERTIES
+      FIXTURES_REQUIRED structure_ensemble_directory FIXTURES_SETUP structure_ensemble_runs)
+  endforeach()
+  gran_analysis_test(test_structure_ensemble SOURCES test_structure_ensemble.cpp
+    DISCOVER PROPERTIES FIXTURES_REQUIRED structure_ensemble_runs)
+  target_compile_definitions(test_structure_ensemble PRIVATE
+    GRAN_ENSEMBLE_DIR="${structure_ensemble}")
 endif()

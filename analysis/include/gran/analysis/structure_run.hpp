@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gran/analysis/structure_factor.hpp"
+#include "gran/formats/result_writer.hpp"
 
 namespace gran::analysis {
 
@@ -25,11 +26,15 @@ struct StructureConfig {
   StructureFactorMethod method = StructureFactorMethod::automatic;
   bool lab_frame = false;
   std::size_t blocks = 10;  ///< blocks for the error bars (at most one per frame)
+  bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, group_by_state)
   std::string command_line;
 };
 
 /// Runs the analysis and writes config.output; prints a short summary to `summary`.
 /// Throws formats::FormatError for bad files, std::invalid_argument for bad options.
 void run_structure(const StructureConfig& config, std::ostream& summary);
+/// The same tables without writing config.output.
+[[nodiscard]] formats::ResultSet structure_results(const StructureConfig& config,
+                                                   std::ostream& summary);
 
 }  // namespace gran::analysis

@@ -98,14 +98,90 @@ class FrameCache {
 void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> frames,
                     const std::function<void(std::size_t, FrameCache&)>& visit);
 
-/// One analysis of trajectory files: the tables of one input at a time.
+/// The stored parameters that define a state: /parameters of `input` without the seed and the
+/// entries that say how a run was made rather than what it simulates (state_free_keys). Throws
+/// formats::FormatError on /parameters if the file has none (a foreign H5MD file): its state
+/// is unknown, so it cannot join an ensemble.
+[[nodiscard]] formats::Parameters state_parameters(const TrajectoryInput& input);
+
+/// The keys, or key prefixes ending in '/', that state_parameters drops: seed, command_line,
+/// config (the config text, which names the seed), date, resume/, software/, stop/ (how long a
+/// seed ran: seeds of one state may differ in length).
+[[nodiscard]] const std::vector<std::string>& state_free_keys();
+
+/// One line for --help: which parameters define a state under --ensemble.
+[[nodiscard]] std::string ensemble_help();
+
+/// One analysis of trajectory files: the tables of one input at a time, and under --ensemble
+/// (analyses that support it) the tables of the seeds of one state together.
 class FileAnalysis {
  public:
   virtual ~FileAnalysis() = default;
   /// The tables of `input` (named input.table_name(...)); a human summary on `summary`.
   virtual std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
                                                     std::ostream& summary) const = 0;
+  /// The tables of the seeds `inputs` of one state (all with the same run()). Throws
+  /// std::invalid_argument naming --ensemble unless the analysis supports ensembles.
+  virtual std::vector<formats::ResultTable> analyze_ensemble(
+      const std::vector<TrajectoryInput>& inputs, std::ostream& summary) const;
 };
+
+/// An analysis whose calculation is one compute object (compute.hpp) per file: the pass reads
+/// the selected frames into it, and for an ensemble appends the seeds' objects, one series
+/// each, so that the errors come from blocks within each seed.
+template <class Compute>
+class ComputeAnalysis : public FileAnalysis {
+ public:
+  explicit ComputeAnalysis(const std::string& frames) : frames_(frames) {}
+
+  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                            std::ostream& summary) const override {
+    const std::vector<std::size_t> frames = frames_.indices(input);
+    const Compute compute = accumulate(input, frames);
+    formats::Parameters attributes = input.source_attributes();
+    attributes.merge(frame_attributes(input, frames_, frames));
+    return tables(compute, input, attributes, summary);
+  }
+
+  std::vector<formats::ResultTable> analyze_ensemble(const std::vector<TrajectoryInput>& inputs,
+                                                     std::ostream& summary) const override {
+    std::vector<std::vector<std::size_t>> frames;
+    for (const auto& input : inputs) frames.push_back(frames_.indices(input));
+    Compute ensemble = accumulate(inputs.front(), frames.front());
+    for (std::size_t k = 1; k < inputs.size(); ++k) ensemble.append(accumulate(inputs[k], frames[k]));
+    return tables(ensemble, inputs.front(), ensemble_attributes(inputs, frames), summary);
+  }
+
+ protected:
+  /// One file's compute object over `frames` (checks what the file must hold first).
+  virtual Compute accumulate(const TrajectoryInput& input,
+                             std::span<const std::size_t> frames) const = 0;
+  /// The tables of `compute`, named like `first`'s, with `attributes` (source and frames).
+  virtual std::vector<formats::ResultTable> tables(const Compute& compute,
+                                                   const TrajectoryInput& first,
+                                                   const formats::Parameters& attributes,
+                                                   std::ostream& summary) const = 0;
+
+  [[nodiscard]] formats::Parameters ensemble_attributes(
+      const std::vector<TrajectoryInput>& inputs,
+      const std::vector<std::vector<std::size_t>>& frames) const;
+
+  FrameSelection frames_;
+};
+
+/// The source attributes of an ensemble: those of the first seed's table, with source_file the
+/// seeds' files separated by spaces, seeds their number, frames_used summed over the seeds and
+/// first_* / last_* of the first seed.
+[[nodiscard]] formats::Parameters ensemble_source_attributes(
+    const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
+    const std::vector<std::vector<std::size_t>>& frames);
+
+template <class Compute>
+formats::Parameters ComputeAnalysis<Compute>::ensemble_attributes(
+    const std::vector<TrajectoryInput>& inputs,
+    const std::vector<std::vector<std::size_t>>& frames) const {
+  return ensemble_source_attributes(inputs, frames_, frames);
+}
 
 /// What the pass writes where.
 struct PassConfig {
@@ -113,7 +189,16 @@ struct PassConfig {
   std::vector<std::filesystem::path> inputs;  ///< at least one
   std::filesystem::path output;               ///< .h5 or .csv, checked before any file is read
   std::string command_line;                   ///< the effective invocation (provenance)
+  /// --ensemble: group the inputs by state_parameters, one set of tables per state, run<k>
+  /// for the k-th state in order of its first file.
+  bool ensemble = false;
 };
+
+/// The inputs grouped by state: indices into `inputs`, each group in command-line order, the
+/// groups in order of their first file. Throws formats::FormatError for a file without
+/// stored parameters.
+[[nodiscard]] std::vector<std::vector<std::size_t>> group_by_state(
+    const std::vector<std::filesystem::path>& inputs);
 
 /// Every input through `analysis`, in order, into one result set with the provenance (nothing
 /// written). Throws std::invalid_argument without inputs.
