@@ -126,11 +126,11 @@ const std::vector<std::string>& state_free_keys() {
 std::string ensemble_help() {
   std::string free;
   for (const auto& key : state_free_keys()) free += (free.empty() ? "" : ", ") + key;
-  return "one table per state instead of per FILE: files whose stored /parameters are equal\n"
-         "apart from " +
+  return "one table per state instead of per FILE (run0, run1, ... in order of each state's\n"
+         "first FILE): files whose stored /parameters are equal apart from\n" +
          free +
-         " are seeds of one state (run0, run1, ... in\n"
-         "order of each state's first FILE); errors from --blocks blocks within each seed";
+         "\nare seeds of one state; errors from --blocks blocks within each seed; a file\n"
+         "without stored parameters is refused";
 }
 
 formats::Parameters state_parameters(const TrajectoryInput& input) {

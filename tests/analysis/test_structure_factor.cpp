@@ -332,7 +332,7 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
   const std::set<std::string> from_driver{"source_file", "particles",       "box_x",
                                           "box_y",       "frames_used",     "frame_selection",
                                           "first_frame", "last_frame",      "first_time",
-                                          "last_time"};
+                                          "last_time",   "seeds"};
   for (const auto& [name, value] : table.attributes) {
     EXPECT_TRUE(attributes.count(name)) << name << " is not in structure.tsv";
   }
