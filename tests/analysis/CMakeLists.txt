@@ -164,6 +164,12 @@ add_test(NAME structure_cli_not_hdf5
 set_tests_properties(structure_cli_not_hdf5 PROPERTIES FIXTURES_REQUIRED corr_smoke_files
   PASS_REGULAR_EXPRESSION "text.h5: /: expected an HDF5 file.*exit-status-3")
 
+# A foreign H5MD file has no stored parameters, so no state: --ensemble refuses it (exit 3).
+add_test(NAME structure_cli_ensemble_foreign
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure --ensemble ${PROJECT_BINARY_DIR}/tests/formats/fixtures/foreign_mdanalysis.h5md -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
+set_tests_properties(structure_cli_ensemble_foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures
+  PASS_REGULAR_EXPRESSION "foreign_mdanalysis.h5md: /parameters: expected the stored run parameters.*exit-status-3")
+
 foreach(figure corr collisions)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
