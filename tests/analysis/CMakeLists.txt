@@ -141,6 +141,35 @@ set_tests_properties(corr_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_
 set_tests_properties(collisions_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
   FIXTURES_SETUP corr_smoke_collisions PASS_REGULAR_EXPRESSION "<v_c\\^2>/T = ")
 # The figures: the PNG must exist and be more than 20 kB (a blank or failed figure is smaller).
+# structure on the same files: the summary line, bad options (exit 2, naming the option) and a
+# file that is not HDF5 (exit 3, naming the file); the regex needs both message and status. The schema check is in test_result_schema.
+add_test(NAME structure_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> structure ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    --blocks 3 -o ${corr_smoke}/structure.h5)
+set_tests_properties(structure_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 6 frame\\(s\\), method direct, T = [0-9.]+; s_par/T = [0-9.]+, s_perp/T = [0-9.]+ at k = 0.2[0-9]+.*wrote .*structure.h5 \\(2 table")
+foreach(bad "dk;-1;--dk: expected a positive bin width" "kmax;0;--kmax: expected a positive wave number"
+    "blocks;0;--blocks: expected at least 1" "method;fft;--method: fft not in"
+    "frames;9:20;L20.h5: --frames 9:20")
+  list(GET bad 0 option)
+  list(GET bad 1 value)
+  list(GET bad 2 message)
+  add_test(NAME structure_cli_bad_${option}
+    COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure ${corr_smoke}/L20.h5 --${option} ${value} -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 2 && echo exit-status-2")
+  set_tests_properties(structure_cli_bad_${option} PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+    PASS_REGULAR_EXPRESSION "${message}.*exit-status-2")
+endforeach()
+add_test(NAME structure_cli_not_hdf5
+  COMMAND sh -c "echo text > ${corr_smoke}/text.h5; $<TARGET_FILE:gran-analyze> structure ${corr_smoke}/text.h5 -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
+set_tests_properties(structure_cli_not_hdf5 PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  PASS_REGULAR_EXPRESSION "text.h5: /: expected an HDF5 file.*exit-status-3")
+
+# A foreign H5MD file has no stored parameters, so no state: --ensemble refuses it (exit 3).
+add_test(NAME structure_cli_ensemble_foreign
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure --ensemble ${PROJECT_BINARY_DIR}/tests/formats/fixtures/foreign_mdanalysis.h5md -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
+set_tests_properties(structure_cli_ensemble_foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures
+  PASS_REGULAR_EXPRESSION "foreign_mdanalysis.h5md: /parameters: expected the stored run parameters.*exit-status-3")
+
 foreach(figure corr collisions)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
@@ -272,7 +301,7 @@ gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
 if(TARGET gran-sim)
   set(structure_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/structure_elastic_run.h5)
   add_test(NAME structure_elastic_run
-    COMMAND $<TARGET_FILE:gran-sim> --particles 400 --packing 0.5 --restitution elastic
+    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 400 --packing 0.5 --restitution elastic
       --forcing none --frames 102 --frame-interval 2.0 --equilibrate 20 --seed 23
       --collision-log none --quiet -o ${structure_elastic_run})
   set_tests_properties(structure_elastic_run PROPERTIES FIXTURES_SETUP structure_elastic)
@@ -283,4 +312,30 @@ if(TARGET gran-sim)
     GRAN_STRUCTURE_ELASTIC_RUN="${structure_elastic_run}")
   gtest_discover_tests(test_structure_factor_elastic DISCOVERY_TIMEOUT 60
     PROPERTIES FIXTURES_REQUIRED structure_elastic)
+
+  # structure --ensemble: two seeds of one elastic state at nu = 0.5 (a1, a2; a2 runs longer,
+  # which does not change the state) and one at nu = 0.4 (b); N = 200, 12-15 frames, under a
+  # second each.
+  set(structure_ensemble ${CMAKE_CURRENT_BINARY_DIR}/structure_ensemble)
+  add_test(NAME structure_ensemble_directory
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${structure_ensemble})
+  set_tests_properties(structure_ensemble_directory PROPERTIES
+    FIXTURES_SETUP structure_ensemble_directory)
+  foreach(run "a1;0.5;12;1" "a2;0.5;15;2" "b;0.4;12;1")
+    list(GET run 0 name)
+    list(GET run 1 packing)
+    list(GET run 2 frames)
+    list(GET run 3 seed)
+    add_test(NAME structure_ensemble_${name}
+      COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 200 --packing ${packing}
+        --restitution elastic --forcing none --frames ${frames} --frame-interval 1.0
+        --equilibrate 10 --seed ${seed} --collision-log none --quiet
+        -o ${structure_ensemble}/${name}.h5)
+    set_tests_properties(structure_ensemble_${name} PROPERTIES
+      FIXTURES_REQUIRED structure_ensemble_directory FIXTURES_SETUP structure_ensemble_runs)
+  endforeach()
+  gran_analysis_test(test_structure_ensemble SOURCES test_structure_ensemble.cpp
+    DISCOVER PROPERTIES FIXTURES_REQUIRED structure_ensemble_runs)
+  target_compile_definitions(test_structure_ensemble PRIVATE
+    GRAN_ENSEMBLE_DIR="${structure_ensemble}")
 endif()
