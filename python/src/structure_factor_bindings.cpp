@@ -15,7 +15,7 @@
 namespace gran::python {
 namespace {
 
-using StructureConfig = analysis::StructureFactorParams;
+using StructureConfig = analysis::StructureFactorConfig;
 
 const std::vector<std::pair<std::string, std::string>> structure_keywords{
     {"--dk", "dk"}, {"--kmax", "k_max"}, {"--method", "method"}};
@@ -71,16 +71,8 @@ class Structure {
     return *result_;
   }
 
-  /// Mean and block-average error of the per-frame temperatures, m v0^2.
-  [[nodiscard]] analysis::MeanError temperature() {
-    (void)result();
-    const std::vector<double>& t = sf_->temperatures();
-    analysis::MeanError me = analysis::block_average(t, blocks());
-    double sum = 0.0;
-    for (double x : t) sum += x;
-    me.mean = sum / static_cast<double>(t.size());  // every frame, as the columns use
-    return me;
-  }
+  /// Mean and block-average error of the per-frame temperatures, m v0^2 (as the CLI's table).
+  [[nodiscard]] analysis::MeanError temperature() { return result().temperature; }
 
   [[nodiscard]] std::size_t frames() const { return sf_ ? sf_->frames() : 0; }
   [[nodiscard]] const StructureConfig& config() const { return config_; }
