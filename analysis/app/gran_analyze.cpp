@@ -1,8 +1,11 @@
 // gran-analyze: analyses of gran trajectory files. Thin: every subcommand is registered from its
 // own file; main only maps exceptions to exit codes.
 
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -30,12 +33,61 @@ void install_signal_handlers() {
   for (const int signal : {SIGINT, SIGTERM}) std::signal(signal, on_signal);
 }
 
+// HDF5 trusts some sizes it reads from a file: a damaged global heap makes it copy past its
+// buffers while converting a variable-length string, and no check of ours runs first. So the
+// command runs in a child process, and a child killed by a fault is reported here as a damaged
+// input (exit 3) instead of a crash. SIGINT from the terminal reaches both processes; SIGTERM
+// sent to this one is passed on.
+volatile pid_t command_process = 0;
+extern "C" void forward_signal(int signal) {
+  if (command_process > 0) kill(command_process, signal);
+}
+
+bool is_fault(int signal) {
+  return signal == SIGSEGV || signal == SIGBUS || signal == SIGFPE || signal == SIGILL ||
+         signal == SIGABRT;
+}
+
+/// The arguments that name existing regular files: the inputs the crashed command was reading.
+std::string input_files(int argc, char** argv) {
+  std::string files;
+  int count = 0;
+  for (int k = 1; k < argc; ++k) {
+    struct stat info {};
+    if (stat(argv[k], &info) == 0 && S_ISREG(info.st_mode)) {
+      files += (count++ > 0 ? ", " : "") + std::string(argv[k]);
+    }
+  }
+  return count > 1 ? "one of " + files : files;
+}
+
+/// Runs the command in a child; returns its exit status, or bad_data if a fault killed it.
+/// Returns -1 in the child, which then runs the command itself.
+int supervise(int argc, char** argv) {
+  const pid_t child = fork();
+  if (child <= 0) return -1;  // the child (or no fork possible: run unsupervised)
+  command_process = child;
+  for (const int signal : {SIGINT, SIGTERM}) std::signal(signal, forward_signal);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return gran::formats::exit_status(gran::formats::ExitCode::internal_error);
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  const int signal = WTERMSIG(status);
+  if (!is_fault(signal)) return 128 + signal;
+  std::cerr << "gran-analyze: error: " << input_files(argc, argv)
+            << ": damaged HDF5 metadata: the HDF5 library stopped with signal " << signal
+            << " (" << strsignal(signal) << ") while reading it; the file cannot be read\n";
+  return gran::formats::exit_status(gran::formats::ExitCode::bad_data);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
   using gran::formats::ExitCode;
   using gran::formats::exit_status;
+  if (const int status = supervise(argc, argv); status >= 0) return status;
   install_signal_handlers();
   CLI::App app{
       "gran-analyze: analyses of gran trajectory files (H5MD).\n"

@@ -3,36 +3,43 @@ report, the sweep summary and the calibrations."""
 import csv
 import glob
 import os
+import shutil
+import sys
+
+
+def gran_module():
+    """The gran Python package: installed, or in the build tree beside the gran-analyze on PATH
+    (<build>/bin/gran-analyze, <build>/python/gran)."""
+    try:
+        import gran
+    except ImportError:
+        analyze = shutil.which("gran-analyze")
+        if analyze is None:
+            raise
+        sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(analyze)), "..", "python"))
+        import gran
+    return gran
 
 
 def read_parameter(path, key):
-    import h5py
-    with h5py.File(path, "r") as f:
-        value = f["parameters"][key][()]
-    return value.decode() if isinstance(value, bytes) else value
+    return gran_module().open(path).parameters[key]
 
 
 def steady_temperature(path):
     """Time-averaged T over the second half of a run, from its per-interval observables."""
-    import h5py
-    import numpy as np
-    with h5py.File(path, "r") as f:
-        integral = f["observables/interval_thermal_energy_integral/value"][()]
-        duration = f["observables/interval_duration/value"][()]
-        n = int(f["parameters/particles"][()])
+    traj = gran_module().open(path)
+    integral = traj.observable("interval_thermal_energy_integral")
+    duration = traj.observable("interval_duration")
     half = len(duration) // 2
-    return float(np.sum(integral[half:]) / (n * np.sum(duration[half:])))
+    return float(integral[half:].sum() / (traj.n_particles * duration[half:].sum()))
 
 
 def collisions_and_particles(path):
     """(N, collisions) of a run, equilibration included."""
-    import h5py
-    import numpy as np
-    with h5py.File(path, "r") as f:
-        n = int(f["parameters/particles"][()])
-        equilibrate = float(f["parameters/equilibrate"][()])
-        recorded = float(np.sum(f["observables/interval_collisions/value"][:]))
-    return n, equilibrate * n / 2 + recorded
+    traj = gran_module().open(path)
+    n = traj.n_particles
+    equilibrate = float(traj.parameters["equilibrate"])
+    return n, equilibrate * n / 2 + float(traj.observable("interval_collisions").sum())
 
 
 def benchmark_seconds(path):
