@@ -113,6 +113,17 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
   // hangs on a damaged file) and without a file lock (a running writer holds one; the file is
   // consistent at every moment). A writer first moves the EOA to the end of the file, as
   // `h5clear --increment 0` would.
+  if (!writable) {
+    // First as h5py and MDAnalysis open a file (default locking, no SWMR): HDF5 refuses to open
+    // one file twice in a process with different flags, and a program may mix gran and h5py.
+    // A file whose EOA falls short of its end is reopened the careful way below.
+    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    haddr_t eoa = 0;
+    if (plain && H5Fget_eoa(plain.get(), &eoa) >= 0 &&
+        eoa >= static_cast<haddr_t>(std::filesystem::file_size(path, ec))) {
+      return plain;
+    }
+  }
   Handle fapl = writable ? writer_access() : plist_handle(H5Pcreate(H5P_FILE_ACCESS));
   if (!writable) {
     H5Pset_metadata_read_attempts(fapl.get(), 1);
