@@ -19,22 +19,26 @@ void silence_hdf5_errors() {
   std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
 }
 
-std::string file_name_of(hid_t object) {
-  const ssize_t size = H5Fget_name(object, nullptr, 0);
-  if (size <= 0) return "<unknown file>";
+namespace {
+/// The name HDF5's `get` (H5Fget_name, H5Iget_name: asked first for the length, then filled)
+/// gives `object`, or `unknown` if it has none.
+std::string name_from(ssize_t (*get)(hid_t, char*, std::size_t), hid_t object,
+                      const char* unknown) {
+  const ssize_t size = get(object, nullptr, 0);
+  if (size <= 0) return unknown;
   std::string name(static_cast<std::size_t>(size) + 1, '\0');
-  H5Fget_name(object, name.data(), name.size());
+  get(object, name.data(), name.size());
   name.resize(static_cast<std::size_t>(size));
   return name;
 }
+}  // namespace
+
+std::string file_name_of(hid_t object) {
+  return name_from(H5Fget_name, object, "<unknown file>");
+}
 
 std::string path_of(hid_t object) {
-  const ssize_t size = H5Iget_name(object, nullptr, 0);
-  if (size <= 0) return "/";
-  std::string name(static_cast<std::size_t>(size) + 1, '\0');
-  H5Iget_name(object, name.data(), name.size());
-  name.resize(static_cast<std::size_t>(size));
-  return name;
+  return name_from(H5Iget_name, object, "/");
 }
 
 void fail(hid_t object, const std::string& what) {
