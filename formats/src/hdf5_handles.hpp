@@ -46,30 +46,20 @@ class Handle {
   Closer closer_ = nullptr;
 };
 
-inline Handle file_handle(hid_t id) {
-  return {id, H5Fclose};
-}
-inline Handle group_handle(hid_t id) {
-  return {id, H5Gclose};
-}
-inline Handle dataset_handle(hid_t id) {
-  return {id, H5Dclose};
-}
-inline Handle space_handle(hid_t id) {
-  return {id, H5Sclose};
-}
-inline Handle type_handle(hid_t id) {
-  return {id, H5Tclose};
-}
-inline Handle attribute_handle(hid_t id) {
-  return {id, H5Aclose};
-}
-inline Handle plist_handle(hid_t id) {
-  return {id, H5Pclose};
-}
+/// Makes the Handle of an identifier that `close_id` (H5Fclose, H5Gclose, ...) releases.
+template <herr_t (*close_id)(hid_t)>
+struct HandleOf {
+  Handle operator()(hid_t id) const { return {id, close_id}; }
+};
+
+inline constexpr HandleOf<H5Fclose> file_handle;
+inline constexpr HandleOf<H5Gclose> group_handle;
+inline constexpr HandleOf<H5Dclose> dataset_handle;
+inline constexpr HandleOf<H5Sclose> space_handle;
+inline constexpr HandleOf<H5Tclose> type_handle;
+inline constexpr HandleOf<H5Aclose> attribute_handle;
+inline constexpr HandleOf<H5Pclose> plist_handle;
 /// For identifiers of unknown kind (H5Oopen).
-inline Handle object_handle(hid_t id) {
-  return {id, H5Oclose};
-}
+inline constexpr HandleOf<H5Oclose> object_handle;
 
 }  // namespace gran::formats::detail
