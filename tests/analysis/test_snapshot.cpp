@@ -58,6 +58,11 @@ std::array<int, 3> at(const Png& png, const SnapshotImage& image, double x, doub
                    static_cast<int>(image.height - y * image.pixels_per_sigma));
 }
 
+/// Each channel of `pixel` within 2 of `expected` (the map's end colour, rounded to 0..255).
+void expect_colour(const std::array<int, 3>& pixel, const std::array<int, 3>& expected) {
+  for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(pixel[c], expected[c], 2) << "channel " << c;
+}
+
 formats::Frame four_disks() {
   formats::Frame frame;
   frame.box = {20.0, 10.0};
@@ -108,12 +113,8 @@ TEST(Snapshot, ColourMapsAddAColourBarAndUseTheMapEnds) {
   EXPECT_DOUBLE_EQ(image.colour_range, 1.0);
   const auto red = at(png, image, 5.0, 5.0);    // v_x = +1: coolwarm's red end (180, 4, 38)
   const auto blue = at(png, image, 12.0, 3.0);  // v_x = -1: blue end (59, 76, 192)
-  EXPECT_NEAR(red[0], 180, 2);
-  EXPECT_NEAR(red[1], 4, 2);
-  EXPECT_NEAR(red[2], 38, 2);
-  EXPECT_NEAR(blue[0], 59, 2);
-  EXPECT_NEAR(blue[1], 76, 2);
-  EXPECT_NEAR(blue[2], 192, 2);
+  expect_colour(red, {180, 4, 38});
+  expect_colour(blue, {59, 76, 192});
 }
 
 TEST(Snapshot, SpeedUsesViridisFromZero) {
@@ -131,12 +132,8 @@ TEST(Snapshot, SpeedUsesViridisFromZero) {
   EXPECT_DOUBLE_EQ(image.colour_range, 2.0);
   const auto top = at(png, image, 3.0, 3.0);   // viridis end (253, 231, 37)
   const auto zero = at(png, image, 5.0, 8.0);  // viridis start (68, 1, 84)
-  EXPECT_NEAR(top[0], 253, 2);
-  EXPECT_NEAR(top[1], 231, 2);
-  EXPECT_NEAR(top[2], 37, 2);
-  EXPECT_NEAR(zero[0], 68, 2);
-  EXPECT_NEAR(zero[1], 1, 2);
-  EXPECT_NEAR(zero[2], 84, 2);
+  expect_colour(top, {253, 231, 37});
+  expect_colour(zero, {68, 1, 84});
 }
 
 TEST(Snapshot, WritesSvgAndPdf) {
