@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <variant>
@@ -66,10 +67,16 @@ void expect_identical_files(const std::filesystem::path& a, const std::filesyste
   }
 }
 
-double parameter_double(const std::filesystem::path& file, std::string_view key) {
+/// The parameter `key` of `file` if it is stored there with type T.
+template <class T>
+std::optional<T> parameter_of(const std::filesystem::path& file, std::string_view key) {
   const auto value = TrajectoryReader(file).parameter(std::string(key));
-  if (!value || !std::holds_alternative<double>(*value)) return std::nan("");
-  return std::get<double>(*value);
+  if (!value || !std::holds_alternative<T>(*value)) return std::nullopt;
+  return std::get<T>(*value);
+}
+
+double parameter_double(const std::filesystem::path& file, std::string_view key) {
+  return parameter_of<double>(file, key).value_or(std::nan(""));
 }
 
 class BathRuns : public ::testing::TestWithParam<ForcingConfig> {};
@@ -104,28 +111,16 @@ TEST_P(BathRuns, DeterministicAndResumableBitForBit) {
 }
 
 ForcingConfig white_noise() {
-  ForcingConfig f;
-  f.model = "white-noise";
-  f.kick = 0.8;
-  return f;
+  return {.model = "white-noise", .kick = 0.8};
 }
 ForcingConfig white_noise_without_drift() {
-  ForcingConfig f = white_noise();
-  f.remove_drift = true;
-  return f;
+  return {.model = "white-noise", .kick = 0.8, .remove_drift = true};
 }
 ForcingConfig accelerated() {
-  ForcingConfig f;
-  f.model = "accelerated";
-  f.acceleration = 1.0;
-  return f;
+  return {.model = "accelerated", .acceleration = 1.0};
 }
 ForcingConfig boltzmann() {
-  ForcingConfig f;
-  f.model = "boltzmann";
-  f.bath_particles = 2;
-  f.bath_temperature = 1.5;
-  return f;
+  return {.model = "boltzmann", .bath_particles = 2, .bath_temperature = 1.5};
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryBath, BathRuns,
@@ -144,18 +139,12 @@ TEST(BathRunParameters, EachBathRecordsItsOptions) {
   const test::TempDir dir;
   run_simulation(small_run(white_noise_without_drift(), dir / "w.h5"));
   EXPECT_EQ(parameter_double(dir / "w.h5", keys::forcing_kick), 0.8);
-  const auto drift =
-      TrajectoryReader(dir / "w.h5").parameter(std::string(keys::forcing_remove_drift));
-  ASSERT_TRUE(drift.has_value());
-  EXPECT_EQ(std::get<std::int64_t>(*drift), 1);
+  EXPECT_EQ(parameter_of<std::int64_t>(dir / "w.h5", keys::forcing_remove_drift), 1);
   run_simulation(small_run(accelerated(), dir / "a.h5"));
   EXPECT_EQ(parameter_double(dir / "a.h5", keys::forcing_acceleration), 1.0);
   run_simulation(small_run(boltzmann(), dir / "b.h5"));
   EXPECT_EQ(parameter_double(dir / "b.h5", keys::forcing_bath_temperature), 1.5);
-  const auto k =
-      TrajectoryReader(dir / "b.h5").parameter(std::string(keys::forcing_bath_particles));
-  ASSERT_TRUE(k.has_value());
-  EXPECT_EQ(std::get<std::int64_t>(*k), 2);
+  EXPECT_EQ(parameter_of<std::int64_t>(dir / "b.h5", keys::forcing_bath_particles), 2);
 }
 
 TEST(BathRunParameters, TargetTemperatureRecordsTheCalibratedKickAndResumes) {
