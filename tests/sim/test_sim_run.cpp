@@ -131,16 +131,22 @@ TEST(GranSim, ResumeRecordsWhoContinuedTheRunAndFromWhichFrame) {
   EXPECT_EQ(std::get<double>(q.at("resume/1/stop/collisions_per_particle")), 4.0);
 }
 
+/// Starts run_args("0.05") for a million frames, writing `file`, sends it `signal` two seconds
+/// later and waits for it: its wait status in `status`.
+void run_until_signal(const std::filesystem::path& file, int signal, int& status) {
+  const pid_t pid =
+      spawn_gran_sim(with(run_args("0.05"), {"--frames", "1000000", "-o", file.string()}));
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(::kill(pid, signal), 0);
+  ::waitpid(pid, &status, 0);
+}
+
 TEST(GranSim, KilledRunIsReadableAndResumable) {
   test::TempDir dir;
   const auto killed = dir / "killed.h5";
-  const pid_t pid =
-      spawn_gran_sim(with(run_args("0.05"), {"--frames", "1000000", "-o", killed.string()}));
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  ASSERT_NO_FATAL_FAILURE(run_until_signal(killed, SIGKILL, status));
   ASSERT_TRUE(WIFSIGNALED(status));
 
   std::size_t frames = 0;
@@ -168,13 +174,8 @@ TEST(GranSim, KilledRunIsReadableAndResumable) {
 TEST(GranSim, SigtermClosesTheFileAndExits143) {
   test::TempDir dir;
   const auto file = dir / "term.h5";
-  const pid_t pid =
-      spawn_gran_sim(with(run_args("0.05"), {"--frames", "1000000", "-o", file.string()}));
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  ASSERT_NO_FATAL_FAILURE(run_until_signal(file, SIGTERM, status));
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
   EXPECT_TRUE(formats::validate_trajectory(file).empty());
