@@ -81,3 +81,16 @@ def run_tables_for_figure(figure, args, table, label):
     if not runs:
         raise SystemExit(fail(figure, f"no run<k>/{table} table in " + ", ".join(args.results)))
     return runs
+
+
+def save_figure(figure, fig, output, title=None, what=None):
+    """Give fig its title (if any), lay it out, write it to output at 150 dpi, close it and print
+    `gran-plot FIGURE: wrote OUTPUT (what)`."""
+    import matplotlib.pyplot as plt
+
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(output, dpi=150)
+    plt.close(fig)
+    print(f"gran-plot {figure}: wrote {output}" + (f" ({what})" if what else ""))

@@ -6,7 +6,7 @@ P(v_c/sqrt(T)) = x^2 exp(-x^2/4) / (2 sqrt(pi)) drawn as a solid line. --approac
 second panel for the normal approach speed u.
 """
 
-from ._common import figure_parser, run_tables_for_figure
+from ._common import figure_parser, run_tables_for_figure, save_figure
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
@@ -45,8 +45,5 @@ def main(argv):
         if args.logy:
             ax.set_yscale("log")
         ax.legend(fontsize=8)
-    fig.suptitle("Collision velocities")
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=150)
-    print(f"gran-plot collisions: wrote {args.output} ({len(runs)} run(s))")
+    save_figure("collisions", fig, args.output, "Collision velocities", f"{len(runs)} run(s)")
     return 0

@@ -5,7 +5,7 @@ one curve, labelled by its box size. Left panel <v1par v2par>, right panel <v1pe
 divided by T unless --raw.
 """
 
-from ._common import figure_parser, run_tables_for_figure
+from ._common import figure_parser, run_tables_for_figure, save_figure
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
@@ -46,8 +46,6 @@ def main(argv):
         if args.logx:
             ax.set_xscale("log")
         ax.legend(fontsize=8)
-    fig.suptitle("Velocity correlations vs separation")
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=150)
-    print(f"gran-plot corr: wrote {args.output} ({len(runs)} curve(s))")
+    save_figure("corr", fig, args.output, "Velocity correlations vs separation",
+                f"{len(runs)} curve(s)")
     return 0

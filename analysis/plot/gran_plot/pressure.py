@@ -6,7 +6,7 @@ boxes, G = 1.3 - 0.04 log2(L/L0); solid grey, three largest, G = 1.295 - 0.038 l
 the elastic hard-disk value G = 1.55318 at nu = 0.5.
 """
 
-from gran_plot._common import bad_figure_output, fail, figure_parser, open_result
+from gran_plot._common import bad_figure_output, fail, figure_parser, open_result, save_figure
 
 FIGURE = "pressure"
 ELASTIC_G = 1.55318
@@ -87,8 +87,5 @@ def main(argv):
     if args.title:
         ax.set_title(args.title)
     ax.legend(fontsize=7, loc="best")
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=150)
-    plt.close(fig)
-    print(f"gran-plot pressure: wrote {args.output} ({len(runs)} runs, {len(fits)} fits)")
+    save_figure("pressure", fig, args.output, what=f"{len(runs)} runs, {len(fits)} fits")
     return 0

@@ -17,7 +17,7 @@ Panels: one per (file, run). --run takes one group for every file or one per fil
 one `gran-analyze vortex` call) and several files their run0.
 """
 
-from gran_plot._common import bad_figure_output, fail, figure_parser, open_result
+from gran_plot._common import bad_figure_output, fail, figure_parser, open_result, save_figure
 
 FIGURE = "vortex"
 
@@ -152,8 +152,5 @@ def main(argv):
         # The paper's Fig. 5: the inelastic close-up's longest vector is 9x the elastic one.
         fig.suptitle("close-up longest vectors relative to the first panel: " +
                      ", ".join(f"{v / longest_zoom[0]:.2g}" for v in longest_zoom), fontsize=9)
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=150)
-    plt.close(fig)
-    print(f"gran-plot vortex: wrote {args.output}")
+    save_figure("vortex", fig, args.output)
     return 0 if np.isfinite(longest_full).all() else 3
