@@ -555,6 +555,19 @@ void Engine<Motion>::recompute_aggregates() {
   aggregate_time_ = now_;
 }
 
+/// Brings one coordinate that has left [0, box) by less than a box back in, counting the
+/// crossing in its image.
+inline void wrap_into_box(double& x, int& image, double box) {
+  if (x < 0.0) {
+    x += box;
+    --image;
+  }
+  if (x >= box) {
+    x -= box;
+    ++image;
+  }
+}
+
 template <MotionPolicy Motion>
 void Engine<Motion>::synchronise(double t) {
   now_ = t;
@@ -564,23 +577,8 @@ void Engine<Motion>::synchronise(double t) {
   for (std::size_t i = 0; i < hot_.size(); ++i) {
     Particle& p = hot_[i];
     Motion::advance(p, t);
-    Eigen::Vector2i& image = image_[i];
-    if (p.x < 0.0) {
-      p.x += box;
-      --image.x();
-    }
-    if (p.x >= box) {
-      p.x -= box;
-      ++image.x();
-    }
-    if (p.y < 0.0) {
-      p.y += box;
-      --image.y();
-    }
-    if (p.y >= box) {
-      p.y -= box;
-      ++image.y();
-    }
+    wrap_into_box(p.x, image_[i].x(), box);
+    wrap_into_box(p.y, image_[i].y(), box);
     p.t = 0.0;
   }
   now_ = 0.0;
