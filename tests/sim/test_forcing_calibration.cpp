@@ -100,10 +100,15 @@ std::vector<double> relaxing_series(std::size_t n, double tau, double amplitude,
   return series;
 }
 
-TEST(SteadyState, StationaryNoiseIsSteadyFromTheStart) {
+/// The detector's verdict on the whole series.
+auto steady_state_of(const std::vector<double>& series) {
   SteadyStateDetector detector;
-  for (double x : relaxing_series(400, 1.0, 0.0, 0.5, 1)) detector.accumulate(x);
-  const auto state = detector.result();
+  for (double x : series) detector.accumulate(x);
+  return detector.result();
+}
+
+TEST(SteadyState, StationaryNoiseIsSteadyFromTheStart) {
+  const auto state = steady_state_of(relaxing_series(400, 1.0, 0.0, 0.5, 1));
   EXPECT_TRUE(state.steady);
   EXPECT_EQ(state.first_frame, 0u);
   // Mean of 400 independent values with sd 0.5: error ~ 0.025; within 5 of them.
@@ -116,9 +121,7 @@ TEST(SteadyState, DiscardsTheTransient) {
   // 0.3 / sqrt(50) = 0.042, the band 4 sigma_b ~ 0.18, which the transient 20 exp(-t / 40)
   // enters at t ~ 40 ln(20 / 0.18) ~ 190. The steady mean must then be unbiased within 0.1
   // (its error is ~ 0.3 / sqrt(800) ~ 0.01; the leftover transient < 0.18 at the start decays).
-  SteadyStateDetector detector;
-  for (double x : relaxing_series(1000, 40.0, 20.0, 0.3, 2)) detector.accumulate(x);
-  const auto state = detector.result();
+  const auto state = steady_state_of(relaxing_series(1000, 40.0, 20.0, 0.3, 2));
   ASSERT_TRUE(state.steady);
   EXPECT_GE(state.first_frame, 100u);
   EXPECT_LE(state.first_frame, 500u);
