@@ -131,6 +131,14 @@ std::string message_of(const std::function<void()>& f) {
   return {};
 }
 
+/// The FormatError message of analyze_pressure_file on `file`, checked to name the file.
+std::string format_error_of(const fs::path& file) {
+  const std::string what =
+      message_of<formats::FormatError>([&] { (void)analyze_pressure_file(file, 0.0, 10); });
+  EXPECT_NE(what.find(file.filename().string()), std::string::npos) << what;
+  return what;
+}
+
 TEST(PressureFile, ExactAnswersFromTheFile) {
   TempDir dir;
   const SyntheticRun spec;
@@ -199,9 +207,7 @@ TEST(PressureFile, MissingObservableNamesTheDataset) {
   SyntheticRun spec;
   spec.omit = {std::string(obs::interval_sum_virial.name)};
   spec.write(dir / "novirial.h5");
-  const std::string what = message_of<formats::FormatError>(
-      [&] { (void)analyze_pressure_file(dir / "novirial.h5", 0.0, 10); });
-  EXPECT_NE(what.find("novirial.h5"), std::string::npos) << what;
+  const std::string what = format_error_of(dir / "novirial.h5");
   EXPECT_NE(what.find("/observables/interval_sum_virial"), std::string::npos) << what;
 }
 
@@ -210,9 +216,7 @@ TEST(PressureFile, BadValuesNameTheDataset) {
   SyntheticRun spec;
   spec.virial_sign = -1.0;
   spec.write(dir / "negative.h5");
-  const std::string what = message_of<formats::FormatError>(
-      [&] { (void)analyze_pressure_file(dir / "negative.h5", 0.0, 10); });
-  EXPECT_NE(what.find("negative.h5"), std::string::npos) << what;
+  const std::string what = format_error_of(dir / "negative.h5");
   EXPECT_NE(what.find("/observables/interval_sum_virial"), std::string::npos) << what;
   EXPECT_NE(what.find("frame 1"), std::string::npos) << what;
 }
@@ -241,9 +245,7 @@ TEST(PressureFile, DurationsMustMatchTheFrameTimes) {
       writer.write_frame(frame, std::vector<double>{d, 1.0, 1.0, 1.0, 1.0, 1.0});
     }
   }
-  const std::string what = message_of<formats::FormatError>(
-      [&] { (void)analyze_pressure_file(dir / "mismatch.h5", 0.0, 10); });
-  EXPECT_NE(what.find("mismatch.h5"), std::string::npos) << what;
+  const std::string what = format_error_of(dir / "mismatch.h5");
   EXPECT_NE(what.find("/observables/interval_duration"), std::string::npos) << what;
 }
 
