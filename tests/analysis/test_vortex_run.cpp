@@ -172,25 +172,23 @@ TEST(VortexRun, BadInputNamesTheFileAndTheProblem) {
   EXPECT_THROW((void)compute_vortex(config, out), formats::FormatError);
 
   config.inputs = {dir / "short.h5"};
+  // compute_vortex refuses config with a std::invalid_argument naming `option` and the file.
+  const auto expect_refused = [&](const std::string& option) {
+    try {
+      (void)compute_vortex(config, out);
+      FAIL() << "expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(option), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("short.h5"), std::string::npos) << e.what();
+    }
+  };
   config.lags = {5.0};  // 10 frames later: beyond a 3-frame file
-  try {
-    (void)compute_vortex(config, out);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--lag"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("short.h5"), std::string::npos) << e.what();
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_refused("--lag"));
   config.lags = {-1.0};
   EXPECT_THROW((void)compute_vortex(config, out), std::invalid_argument);
   config.lags = {};
   config.extent = 12.0;  // half-diagonal 17.7 > 15 = L / 2
-  try {
-    (void)compute_vortex(config, out);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--extent"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("short.h5"), std::string::npos) << e.what();
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_refused("--extent"));
 }
 
 }  // namespace
