@@ -78,23 +78,21 @@ void check_structure_input(const Eigen::Vector2d& box, std::size_t positions,
 
 }  // namespace detail
 
+namespace {
+
+constexpr std::pair<StructureFactorMethod, std::string_view> method_names[] = {
+    {StructureFactorMethod::automatic, "auto"},
+    {StructureFactorMethod::direct, "direct"},
+    {StructureFactorMethod::gridded, "gridded"}};
+
+}  // namespace
+
 StructureFactorMethod parse_structure_factor_method(const std::string& text) {
-  if (text == "auto") return StructureFactorMethod::automatic;
-  if (text == "direct") return StructureFactorMethod::direct;
-  if (text == "gridded") return StructureFactorMethod::gridded;
-  throw std::invalid_argument("--method: expected auto, direct or gridded, found '" + text + "'");
+  return detail::parse_name<StructureFactorMethod>(method_names, text, "--method");
 }
 
 std::string to_string(StructureFactorMethod method) {
-  switch (method) {
-    case StructureFactorMethod::automatic:
-      return "auto";
-    case StructureFactorMethod::direct:
-      return "direct";
-    case StructureFactorMethod::gridded:
-      return "gridded";
-  }
-  return "auto";
+  return detail::name_of<StructureFactorMethod>(method_names, method);
 }
 
 double default_dk(const Eigen::Vector2d& box) {

@@ -161,7 +161,7 @@ def test_results_are_read_only_and_reset():
 @pytest.mark.parametrize("kwargs, message", [
     ({"dk": 0.0}, "dk: expected a positive bin width"),
     ({"k_max": -1.0}, "k_max: expected a positive wave number"),
-    ({"method": "fast"}, "method: expected auto, direct or gridded"),
+    ({"method": "fast"}, "method: expected one of auto, direct, gridded"),
     ({"blocks": 0}, "blocks: expected at least 1"),
 ])
 def test_bad_parameters(kwargs, message):

@@ -377,7 +377,7 @@ TEST(StructureFactorConfig, BadValuesNameTheParameter) {
     parse_structure_factor_method("fft");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "--method: expected auto, direct or gridded, found 'fft'");
+    EXPECT_STREQ(e.what(), "--method: expected one of auto, direct, gridded, found 'fft'");
   }
   EXPECT_EQ(parse_structure_factor_method("gridded"), StructureFactorMethod::gridded);
   EXPECT_EQ(to_string(StructureFactorMethod::automatic), "auto");
