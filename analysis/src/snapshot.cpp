@@ -103,19 +103,11 @@ int colour_bar_pixels(const SnapshotRenderConfig& options) {
   return has_colour_bar(options.color) ? std::max(90, options.box_pixels / 5) : 0;
 }
 
-std::string label_of(SnapshotColor color) {
-  switch (color) {
-    case SnapshotColor::vx:
-      return "v_x - <v_x> [v0]";
-    case SnapshotColor::vy:
-      return "v_y - <v_y> [v0]";
-    case SnapshotColor::speed:
-      return "|v - <v>| [v0]";
-    case SnapshotColor::sign_vx:
-      break;
-  }
-  return "";
-}
+/// The colour bar's label; sign_vx has no bar and no label.
+constexpr std::pair<SnapshotColor, std::string_view> bar_labels[] = {
+    {SnapshotColor::vx, "v_x - <v_x> [v0]"},
+    {SnapshotColor::vy, "v_y - <v_y> [v0]"},
+    {SnapshotColor::speed, "|v - <v>| [v0]"}};
 
 std::string format_value(double value) {
   char text[32];
@@ -154,7 +146,8 @@ void draw_colour_bar(cairo_t* cr, const SnapshotRenderConfig& options, const Sna
   text_at(tx, top + 0.35 * font, format_value(image.colour_range));
   text_at(tx, bottom + 0.35 * font, format_value(diverging ? -image.colour_range : 0.0));
   if (diverging) text_at(tx, 0.5 * (top + bottom) + 0.35 * font, "0");
-  text_at(options.box_pixels + 4.0, top - 0.8 * font, label_of(options.color));
+  text_at(options.box_pixels + 4.0, top - 0.8 * font,
+          detail::name_of<SnapshotColor>(bar_labels, options.color));
 }
 
 double value_of(SnapshotColor color, const Eigen::Vector2d& v) {
