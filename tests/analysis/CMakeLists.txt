@@ -18,6 +18,13 @@ function(gran_analysis_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${arg_DISCOVER})
 endfunction()
 
+# A test `name` that runs gran-sim --overwrite --quiet with the options after `fixture` (its -o
+# among them) and sets up `fixture` for the tests that read the run.
+function(gran_sim_run name fixture)
+  add_test(NAME ${name} COMMAND $<TARGET_FILE:gran-sim> --overwrite --quiet ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${fixture})
+endfunction()
+
 # pressure: kernel, fit and fit-range tests on synthetic data; the file driver on trajectories
 # written with formats::TrajectoryWriter.
 gran_analysis_test(test_pressure_kernel
@@ -83,11 +90,9 @@ set_tests_properties(pressure.cli.foreign PROPERTIES FIXTURES_REQUIRED formats_f
 if(TARGET gran-sim)
   set(pressure_e2e ${CMAKE_CURRENT_BINARY_DIR}/pressure_e2e)
   file(MAKE_DIRECTORY ${pressure_e2e})
-  add_test(NAME pressure.e2e.elastic_sim
-    COMMAND gran-sim --overwrite --particles 1024 --packing 0.5 --restitution elastic --forcing none
-      --frames 200 --frame-interval 2 --equilibrate 20 --seed 61 --collision-log none --quiet
-      -o ${pressure_e2e}/elastic.h5)
-  set_tests_properties(pressure.e2e.elastic_sim PROPERTIES FIXTURES_SETUP pressure_elastic_run)
+  gran_sim_run(pressure.e2e.elastic_sim pressure_elastic_run --particles 1024 --packing 0.5
+    --restitution elastic --forcing none --frames 200 --frame-interval 2 --equilibrate 20
+    --seed 61 --collision-log none -o ${pressure_e2e}/elastic.h5)
   add_test(NAME pressure.e2e.elastic_analyze
     COMMAND gran-analyze pressure ${pressure_e2e}/elastic.h5 -o ${pressure_e2e}/pressure.h5)
   set_tests_properties(pressure.e2e.elastic_analyze PROPERTIES
@@ -98,11 +103,9 @@ if(TARGET gran-sim)
     FIXTURES_REQUIRED "pressure_elastic_run;pressure_elastic_result")
   # Undriven with the paper's e(u): a cooling gas. No steady state for the automatic detection;
   # with --skip 0 the virial G and the cross-check G_u agree (every impulse is m (1+e) u / 2).
-  add_test(NAME pressure.e2e.cooling_sim
-    COMMAND gran-sim --overwrite --particles 256 --packing 0.5 --restitution paper --forcing none
-      --frames 100 --frame-interval 1 --equilibrate 5 --seed 63 --collision-log none --quiet
-      -o ${pressure_e2e}/cooling.h5)
-  set_tests_properties(pressure.e2e.cooling_sim PROPERTIES FIXTURES_SETUP pressure_cooling_run)
+  gran_sim_run(pressure.e2e.cooling_sim pressure_cooling_run --particles 256 --packing 0.5
+    --restitution paper --forcing none --frames 100 --frame-interval 1 --equilibrate 5 --seed 63
+    --collision-log none -o ${pressure_e2e}/cooling.h5)
   add_test(NAME pressure.e2e.cooling_check
     COMMAND ${pressure_check} cooling $<TARGET_FILE:gran-analyze> ${pressure_e2e}/cooling.h5
       ${pressure_e2e}/cooling)
@@ -250,11 +253,9 @@ set_tests_properties(vortex_cli_missing_output_directory PROPERTIES
 # collision logged (~3e5). The run takes a few seconds; the checks are in the gtest.
 if(TARGET gran-sim)
   set(corr_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/corr_elastic_run.h5)
-  add_test(NAME corr_elastic_run
-    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 1000 --packing 0.5 --restitution elastic
-      --forcing none --frames 42 --frame-interval 2.0 --equilibrate 20 --seed 11
-      --collision-log all --quiet -o ${corr_elastic_run})
-  set_tests_properties(corr_elastic_run PROPERTIES FIXTURES_SETUP corr_elastic)
+  gran_sim_run(corr_elastic_run corr_elastic --particles 1000 --packing 0.5 --restitution elastic
+    --forcing none --frames 42 --frame-interval 2.0 --equilibrate 20 --seed 11
+    --collision-log all -o ${corr_elastic_run})
   gran_analysis_test(test_corr_elastic_e2e SOURCES test_corr_elastic_e2e.cpp DRIVES_CLI
     DISCOVER PROPERTIES FIXTURES_REQUIRED corr_elastic)
   target_compile_definitions(test_corr_elastic_e2e PRIVATE GRAN_ELASTIC_RUN="${corr_elastic_run}")
@@ -290,28 +291,20 @@ endif()
 
 # structure: velocity structure factors on synthetic frames (analytic limits, direct vs
 # gridded, the Hankel relations, the result table against data-schema/results/structure.tsv).
-add_executable(test_structure_factor test_structure_factor.cpp)
-target_link_libraries(test_structure_factor PRIVATE gran::analysis GTest::gtest_main
-  gran::warnings gran::tuning)
+gran_analysis_test(test_structure_factor SOURCES test_structure_factor.cpp)
 target_compile_definitions(test_structure_factor PRIVATE GRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_structure_factor DISCOVERY_TIMEOUT 60)
 
 # structure end to end: elastic disks at nu = 0.5, N = 400 (L = 25 sigma), 102 frames 2 sigma/v0
 # apart (the first two skipped), no collision log. The run takes a few seconds.
 if(TARGET gran-sim)
   set(structure_elastic_run ${CMAKE_CURRENT_BINARY_DIR}/structure_elastic_run.h5)
-  add_test(NAME structure_elastic_run
-    COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 400 --packing 0.5 --restitution elastic
-      --forcing none --frames 102 --frame-interval 2.0 --equilibrate 20 --seed 23
-      --collision-log none --quiet -o ${structure_elastic_run})
-  set_tests_properties(structure_elastic_run PROPERTIES FIXTURES_SETUP structure_elastic)
-  add_executable(test_structure_factor_elastic test_structure_factor_elastic.cpp)
-  target_link_libraries(test_structure_factor_elastic PRIVATE gran::analysis GTest::gtest_main
-    gran::warnings gran::tuning)
+  gran_sim_run(structure_elastic_run structure_elastic --particles 400 --packing 0.5
+    --restitution elastic --forcing none --frames 102 --frame-interval 2.0 --equilibrate 20
+    --seed 23 --collision-log none -o ${structure_elastic_run})
+  gran_analysis_test(test_structure_factor_elastic SOURCES test_structure_factor_elastic.cpp
+    DISCOVER PROPERTIES FIXTURES_REQUIRED structure_elastic)
   target_compile_definitions(test_structure_factor_elastic PRIVATE
     GRAN_STRUCTURE_ELASTIC_RUN="${structure_elastic_run}")
-  gtest_discover_tests(test_structure_factor_elastic DISCOVERY_TIMEOUT 60
-    PROPERTIES FIXTURES_REQUIRED structure_elastic)
 
   # structure --ensemble: two seeds of one elastic state at nu = 0.5 (a1, a2; a2 runs longer,
   # which does not change the state) and one at nu = 0.4 (b); N = 200, 12-15 frames, under a
