@@ -226,6 +226,18 @@ TEST(GranSim, InelasticCollapseIsReportedWithExit4) {
   EXPECT_LT(reader.frame_count(), 1000U);
 }
 
+/// Sends SIGTERM to gran-sim `pid` after `delay` and expects it to exit with 128 + SIGTERM
+/// within 30 s; `seconds` gets how long it took.
+void expect_sigterm_exit(pid_t pid, std::chrono::seconds delay, double& seconds) {
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(delay);
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const auto [status, waited] = wait_at_most(pid, std::chrono::seconds(30));
+  seconds = waited;
+  ASSERT_TRUE(WIFEXITED(status)) << "still running " << waited << " s after SIGTERM";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+}
+
 TEST(GranSim, SigtermInsideALongFrameStopsAtOnce) {
   // An elastic gas (its temperature stays 1) whose frame 1 needs 1e5 sigma/v0, i.e. about 1e9
   // collisions (minutes): only the in-frame check can stop this run in time.
@@ -236,12 +248,8 @@ TEST(GranSim, SigtermInsideALongFrameStopsAtOnce) {
                       "--forcing", "none", "--frame-interval", "1e5", "--equilibrate", "20",
                       "--frames", "3", "--quiet", "-o", file.string()},
                      dir / "err");
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  const auto [status, seconds] = wait_at_most(pid, std::chrono::seconds(30));
-  ASSERT_TRUE(WIFEXITED(status)) << "still running " << seconds << " s after SIGTERM";
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  double seconds = 0.0;
+  ASSERT_NO_FATAL_FAILURE(expect_sigterm_exit(pid, std::chrono::seconds(2), seconds));
   // The check runs every 2^18 events (well under 0.1 s here); 2 s allows for a loaded machine.
   EXPECT_LT(seconds, 2.0);
   expect_complete_frames(file, 600);
@@ -257,12 +265,8 @@ TEST(GranSim, SigtermBeforeFrameZeroSaysNoFileWasWritten) {
       spawn_gran_sim({"--particles", "600", "--packing", "0.5", "--restitution", "paper",
                       "--forcing", "none", "--equilibrate", "1e9", "--quiet", "-o", file.string()},
                      dir / "err");
-  ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  const auto [status, seconds] = wait_at_most(pid, std::chrono::seconds(30));
-  ASSERT_TRUE(WIFEXITED(status)) << "still running " << seconds << " s after SIGTERM";
-  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  double seconds = 0.0;
+  ASSERT_NO_FATAL_FAILURE(expect_sigterm_exit(pid, std::chrono::seconds(1), seconds));
   EXPECT_FALSE(std::filesystem::exists(file));
   const std::string err = read_text(dir / "err");
   EXPECT_NE(err.find("no file was written"), std::string::npos) << err;
