@@ -25,8 +25,9 @@ extern "C" void on_signal(int signal) {
   const char* text = signal == SIGINT ? "gran-analyze: stopped by SIGINT, no result written\n"
                                       : "gran-analyze: stopped by SIGTERM, no result written\n";
   (void)!write(STDERR_FILENO, text, std::strlen(text));
-  _exit(gran::formats::exit_status(signal == SIGINT ? gran::formats::ExitCode::interrupted_sigint
-                                                    : gran::formats::ExitCode::interrupted_sigterm));
+  _exit(gran::formats::exit_status(signal == SIGINT
+                                       ? gran::formats::ExitCode::interrupted_sigint
+                                       : gran::formats::ExitCode::interrupted_sigterm));
 }
 
 void install_signal_handlers() {
@@ -76,8 +77,8 @@ int supervise(int argc, char** argv) {
   const int signal = WTERMSIG(status);
   if (!is_fault(signal)) return 128 + signal;
   std::cerr << "gran-analyze: error: " << input_files(argc, argv)
-            << ": damaged HDF5 metadata: the HDF5 library stopped with signal " << signal
-            << " (" << strsignal(signal) << ") while reading it; the file cannot be read\n";
+            << ": damaged HDF5 metadata: the HDF5 library stopped with signal " << signal << " ("
+            << strsignal(signal) << ") while reading it; the file cannot be read\n";
   return gran::formats::exit_status(gran::formats::ExitCode::bad_data);
 }
 
@@ -85,8 +86,8 @@ int supervise(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
-  using gran::formats::ExitCode;
   using gran::formats::exit_status;
+  using gran::formats::ExitCode;
   if (const int status = supervise(argc, argv); status >= 0) return status;
   install_signal_handlers();
   CLI::App app{

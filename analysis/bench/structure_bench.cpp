@@ -30,8 +30,8 @@
 namespace {
 
 using gran::analysis::StructureFactor;
-using gran::analysis::StructureFactorMethod;
 using gran::analysis::StructureFactorConfig;
+using gran::analysis::StructureFactorMethod;
 using gran::analysis::StructureSums;
 
 constexpr double pi = std::numbers::pi;
@@ -61,7 +61,9 @@ gran::formats::Frame bench_frame(std::size_t n, double box, unsigned seed) {
   return frame;
 }
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 struct Timing {
   double wall = 0.0;  ///< s
@@ -135,20 +137,21 @@ int main(int argc, char** argv) {
 
   gridded.accumulate(frame);  // warm-up: grids, plan and window transforms, as for frame 1
   const std::size_t full_k = half_plane_count(gridded.per_frame().back());
-  std::printf("structure benchmark: N = %zu, L = %.1f sigma, k_max = %.4f / sigma (%zu half-plane "
-              "wave vectors), grid %d x %d, window %d, oversampling %.2f\n",
-              n, box, params.k_max, full_k, gridded.grid_size().x(), gridded.grid_size().y(),
-              params.window_width, params.oversampling);
+  std::printf(
+      "structure benchmark: N = %zu, L = %.1f sigma, k_max = %.4f / sigma (%zu half-plane "
+      "wave vectors), grid %d x %d, window %d, oversampling %.2f\n",
+      n, box, params.k_max, full_k, gridded.grid_size().x(), gridded.grid_size().y(),
+      params.window_width, params.oversampling);
 
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("gran_structure_bench_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gran_structure_bench_" + std::to_string(getpid()));
   if (!script.empty()) {
     // The frame as float64 rows x, y, vx, vy.
     std::vector<double> rows;
     rows.reserve(4 * n);
     for (std::size_t i = 0; i < n; ++i) {
-      rows.insert(rows.end(), {frame.position[i].x(), frame.position[i].y(),
-                               frame.velocity[i].x(), frame.velocity[i].y()});
+      rows.insert(rows.end(), {frame.position[i].x(), frame.position[i].y(), frame.velocity[i].x(),
+                               frame.velocity[i].y()});
     }
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "frame.f64", std::ios::binary)
@@ -161,12 +164,15 @@ int main(int argc, char** argv) {
     const std::size_t subset_k = half_plane_count(d.sums);
     const double g_per_k = g.cpu / static_cast<double>(full_k);
     const double d_per_k = d.cpu / static_cast<double>(subset_k);
-    std::printf("round %d: gridded, all k:      %.3f s/frame wall, %.3f s CPU, %.3g s CPU per "
-                "wave vector\n", round + 1, g.wall, g.cpu, g_per_k);
-    std::printf("round %d: direct, k < %.4f: %.3f s/frame wall, %.3f s CPU, %.3g s CPU per wave "
-                "vector (%zu wave vectors); gridded differs by at most %.2e there\n",
-                round + 1, subset_params.k_max, d.wall, d.cpu, d_per_k, subset_k,
-                worst_difference(d.sums, g.sums));
+    std::printf(
+        "round %d: gridded, all k:      %.3f s/frame wall, %.3f s CPU, %.3g s CPU per "
+        "wave vector\n",
+        round + 1, g.wall, g.cpu, g_per_k);
+    std::printf(
+        "round %d: direct, k < %.4f: %.3f s/frame wall, %.3f s CPU, %.3g s CPU per wave "
+        "vector (%zu wave vectors); gridded differs by at most %.2e there\n",
+        round + 1, subset_params.k_max, d.wall, d.cpu, d_per_k, subset_k,
+        worst_difference(d.sums, g.sums));
     if (script.empty()) continue;
     const auto result = dir / "numpy.txt";
     char numbers[128];
@@ -190,9 +196,10 @@ int main(int argc, char** argv) {
       in >> numpy.par[b] >> numpy.perp[b] >> numpy.wave_vectors[b];
     }
     const double np_per_k = cpu / static_cast<double>(count);
-    std::printf("round %d: numpy direct, same k: %.3f s wall, %.3f s CPU, %.3g s CPU per wave "
-                "vector (%zu wave vectors); differs from direct by at most %.2e\n",
-                round + 1, wall, cpu, np_per_k, count, worst_difference(d.sums, numpy));
+    std::printf(
+        "round %d: numpy direct, same k: %.3f s wall, %.3f s CPU, %.3g s CPU per wave "
+        "vector (%zu wave vectors); differs from direct by at most %.2e\n",
+        round + 1, wall, cpu, np_per_k, count, worst_difference(d.sums, numpy));
     std::printf("round %d: per wave vector, numpy / gridded = %.0f, numpy / direct = %.2f\n",
                 round + 1, np_per_k / g_per_k, np_per_k / d_per_k);
     std::fflush(stdout);

@@ -81,8 +81,7 @@ class CorrAnalysis final : public FileAnalysis {
          r.pairs},
         {"par", "v0^2", "<v1par v2par>: sum over pairs of (v1.k)(v2.k) / pairs, " + v, r.par},
         {"par_error", "v0^2", "error of par: " + err, r.par_error},
-        {"perp", "v0^2", "<v1perp v2perp>: sum over pairs of (v1.p)(v2.p) / pairs, " + v,
-         r.perp},
+        {"perp", "v0^2", "<v1perp v2perp>: sum over pairs of (v1.p)(v2.p) / pairs, " + v, r.perp},
         {"perp_error", "v0^2", "error of perp: " + err, r.perp_error},
         {"par_over_T", "1", "par with each frame's products divided by that frame's T",
          r.par_over_t},
@@ -106,8 +105,7 @@ class CorrAnalysis final : public FileAnalysis {
                   "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; par/T = %.4g, "
                   "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                   input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
-                  r.frames, method.c_str(), r.temperature,
-                  first < bins ? r.par_over_t[first] : nan,
+                  r.frames, method.c_str(), r.temperature, first < bins ? r.par_over_t[first] : nan,
                   first < bins ? r.perp_over_t[first] : nan, first < bins ? r.r[first] : nan,
                   r.par_over_t[quarter], r.perp_over_t[quarter], r.r[quarter]);
     summary << line;

@@ -246,9 +246,10 @@ void FlowField::check_box(const Eigen::Vector2d& box) const {
   const double reach = grid_.half_width() * std::sqrt(2.0);
   const double shorter = box.minCoeff();
   if (!(reach < 0.5 * shorter)) {
-    throw std::invalid_argument(
-        "--extent " + number_text(options_.extent) + ": the grid's half-diagonal " + number_text(reach) +
-        " sigma must be below half the box edge, " + number_text(0.5 * shorter) + " sigma");
+    throw std::invalid_argument("--extent " + number_text(options_.extent) +
+                                ": the grid's half-diagonal " + number_text(reach) +
+                                " sigma must be below half the box edge, " +
+                                number_text(0.5 * shorter) + " sigma");
   }
 }
 

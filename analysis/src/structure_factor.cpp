@@ -130,8 +130,8 @@ StructureSums structure_sums_direct(const Eigen::Vector2d& box,
     for (std::size_t ny = 0; ny < rows; ++ny) {
       const int last = plane.last_nx(static_cast<int>(ny));
       if (last < 0) continue;
-      const auto lo = static_cast<std::size_t>(static_cast<int>(half) +
-                                               plane.first_nx(static_cast<int>(ny)));
+      const auto lo =
+          static_cast<std::size_t>(static_cast<int>(half) + plane.first_nx(static_cast<int>(ny)));
       const auto hi = half + static_cast<std::size_t>(last);
       const double cr = ey_re[ny];
       const double ci = ey_im[ny];
@@ -153,8 +153,8 @@ StructureSums structure_sums_direct(const Eigen::Vector2d& box,
   const detail::Binner binner{1.0 / dk, 1.0 / static_cast<double>(position.size()), &sums};
   for (int ny = 0; ny <= plane.ny_max; ++ny) {
     for (int nx = plane.first_nx(ny); nx <= plane.last_nx(ny); ++nx) {
-      const std::size_t at = static_cast<std::size_t>(ny) * width +
-                             static_cast<std::size_t>(nx + plane.nx_max);
+      const std::size_t at =
+          static_cast<std::size_t>(ny) * width + static_cast<std::size_t>(nx + plane.nx_max);
       binner.add(nx * plane.qx, ny * plane.qy, xr[at], xi[at], yr[at], yi[at]);
     }
   }
@@ -244,13 +244,12 @@ void StructureFactor::append(const StructureFactor& other) {
   if (other.bins_ != bins_ || other.params_.dk != params_.dk ||
       other.params_.k_max != params_.k_max) {
     throw std::invalid_argument("structure factor: cannot append " + std::to_string(other.bins_) +
-                                " bins of width " + detail::number_text(other.params_.dk) +
-                                " to " + std::to_string(bins_) + " of width " +
+                                " bins of width " + detail::number_text(other.params_.dk) + " to " +
+                                std::to_string(bins_) + " of width " +
                                 detail::number_text(params_.dk));
   }
   per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
-  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(),
-                       other.temperatures_.end());
+  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(), other.temperatures_.end());
   series_.insert(series_.end(), other.series_.begin(), other.series_.end());
   if (!other.method_used_.empty()) method_used_ = other.method_used_;
 }
@@ -262,7 +261,9 @@ void StructureFactor::reset() {
   method_used_.clear();
 }
 
-Eigen::Vector2i StructureFactor::grid_size() const { return gridded_.grid_size(); }
+Eigen::Vector2i StructureFactor::grid_size() const {
+  return gridded_.grid_size();
+}
 
 StructureFactorResult StructureFactor::result(std::size_t blocks) const {
   if (per_frame_.empty()) throw std::invalid_argument("structure factor: no frame accumulated");
@@ -275,8 +276,7 @@ StructureFactorResult StructureFactor::result(std::size_t blocks) const {
   out.frames = nframes;
   StructureSums total(bins_);
   for (const auto& f : per_frame_) add_into(total, f);
-  std::vector<double> counts(nframes), par(nframes), perp(nframes), par_t(nframes),
-      perp_t(nframes);
+  std::vector<double> counts(nframes), par(nframes), perp(nframes), par_t(nframes), perp_t(nframes);
   for (std::size_t b = 0; b < bins_; ++b) {
     out.k_lower.push_back(bin_lower(b));
     out.k_upper.push_back(bin_upper(b));

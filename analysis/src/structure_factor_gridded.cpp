@@ -2,7 +2,8 @@
 // Each velocity component c_j is spread as c_j phi((x - x_j) / (w h / 2)) phi((y - y_j) /
 // (w h / 2)) onto a periodic grid of spacing h. By Poisson summation the grid's discrete
 // transform at a wave vector k on the box lattice is
-//   G(k) = sum_j c_j e^{-i k . r_j} Phi(k) / h^2 + aliases (the same sums at k + 2 pi m / h, m != 0),
+//   G(k) = sum_j c_j e^{-i k . r_j} Phi(k) / h^2 + aliases (the same sums at k + 2 pi m / h, m !=
+//   0),
 // Phi the continuous transform of the truncated window; dividing by Phi / h^2 leaves the exact
 // sum plus aliases suppressed by Phi(k + 2 pi m / h) / Phi(k). FFTW's forward transform has the
 // sign e^{-ik.r}: it gives the complex conjugate of the sum the header defines, which leaves
@@ -144,8 +145,10 @@ GriddedStructure::GriddedStructure(double oversampling, int window_width)
                                 detail::number_text(oversampling_));
   }
   if (window_width_ < 4 || window_width_ > 12) {
-    throw std::invalid_argument("structure factor: window width must be 4 .. 12 grid points, "
-                                "found " + std::to_string(window_width_));
+    throw std::invalid_argument(
+        "structure factor: window width must be 4 .. 12 grid points, "
+        "found " +
+        std::to_string(window_width_));
   }
 }
 GriddedStructure::GriddedStructure(GriddedStructure&&) noexcept = default;
@@ -206,8 +209,8 @@ StructureSums GriddedStructure::compute(const Eigen::Vector2d& box,
     const double dy = ws.deconvolve_y[static_cast<std::size_t>(ny)];
     for (int nx = plane.first_nx(ny); nx <= plane.last_nx(ny); ++nx) {
       const double d = 1.0 / (ws.deconvolve_x[static_cast<std::size_t>(std::abs(nx))] * dy);
-      const std::size_t at =
-          static_cast<std::size_t>(nx < 0 ? nx + mx : nx) * ws.half_y + static_cast<std::size_t>(ny);
+      const std::size_t at = static_cast<std::size_t>(nx < 0 ? nx + mx : nx) * ws.half_y +
+                             static_cast<std::size_t>(ny);
       const fftw_complex& fx = ws.spec_x[at];
       const fftw_complex& fy = ws.spec_y[at];
       binner.add(nx * plane.qx, ny * plane.qy, fx[0] * d, fx[1] * d, fy[0] * d, fy[1] * d);

@@ -9,10 +9,10 @@ namespace {
 
 /// Area average of J_nu(k r) over r in [lo, hi]: int r J dr / int r dr, 4-point Gauss-Legendre.
 double bin_bessel(double nu, double k, double lo, double hi) {
-  constexpr std::array<double, 4> node{-0.8611363115940526, -0.3399810435848563,
-                                       0.3399810435848563, 0.8611363115940526};
-  constexpr std::array<double, 4> weight{0.3478548451374538, 0.6521451548625461,
-                                         0.6521451548625461, 0.3478548451374538};
+  constexpr std::array<double, 4> node{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                       0.8611363115940526};
+  constexpr std::array<double, 4> weight{0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                         0.3478548451374538};
   const double mid = 0.5 * (lo + hi);
   const double half = 0.5 * (hi - lo);
   double num = 0.0;
@@ -28,12 +28,11 @@ double bin_bessel(double nu, double k, double lo, double hi) {
 }  // namespace
 
 StructureFromCorrelation structure_from_correlation(
-    std::span<const double> r_lower, std::span<const double> r_upper,
-    std::span<const double> pairs, std::span<const double> par, std::span<const double> perp,
-    std::size_t particles, double self, std::span<const double> k) {
+    std::span<const double> r_lower, std::span<const double> r_upper, std::span<const double> pairs,
+    std::span<const double> par, std::span<const double> perp, std::size_t particles, double self,
+    std::span<const double> k) {
   const std::size_t bins = r_lower.size();
-  if (r_upper.size() != bins || pairs.size() != bins || par.size() != bins ||
-      perp.size() != bins) {
+  if (r_upper.size() != bins || pairs.size() != bins || par.size() != bins || perp.size() != bins) {
     throw std::invalid_argument(
         "structure from correlation: r_lower, r_upper, pairs, par and perp differ in length");
   }

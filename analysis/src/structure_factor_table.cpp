@@ -52,8 +52,7 @@ formats::ResultTable structure_factor_table(const StructureFactor& sf, std::size
       column("s_par_over_T_error", "1", "error of s_par_over_T: " + err, errors(r.s_par_over_T)),
       column("s_perp_over_T", "1", "s_perp with each frame's S divided by that frame's T",
              means(r.s_perp_over_T)),
-      column("s_perp_over_T_error", "1", "error of s_perp_over_T: " + err,
-             errors(r.s_perp_over_T)),
+      column("s_perp_over_T_error", "1", "error of s_perp_over_T: " + err, errors(r.s_perp_over_T)),
   };
   table.attributes = {
       {"dk", p.dk},

@@ -16,7 +16,9 @@ namespace gran::analysis::detail {
 /// width 2 pi / L puts every wave vector of integer |n| exactly on an edge, where rounding
 /// would otherwise pick the bin. So a wave vector on an edge belongs to the bin above it, and
 /// one on k_max is left out.
-inline double edge_scaled(double k) { return k * (1.0 + 1e-9); }
+inline double edge_scaled(double k) {
+  return k * (1.0 + 1e-9);
+}
 
 /// Wave vectors k = (nx qx, ny qy), q = 2 pi / L, with 0 < |k| < k_max in the half plane
 /// ny > 0 or (ny = 0, nx > 0), as rows of fixed ny: nx from first_nx[ny] to -first_nx[ny]
@@ -39,8 +41,8 @@ struct HalfPlane {
       while (n >= 0 && edge_scaled(std::hypot(n * qx, ky)) >= k_max) --n;
       row_nx[static_cast<std::size_t>(ny)] = n;
       nx_max = std::max(nx_max, n);
-      count += ny == 0 ? static_cast<std::size_t>(std::max(n, 0))
-                       : static_cast<std::size_t>(2 * n + 1);
+      count +=
+          ny == 0 ? static_cast<std::size_t>(std::max(n, 0)) : static_cast<std::size_t>(2 * n + 1);
     }
   }
   [[nodiscard]] int first_nx(int ny) const {

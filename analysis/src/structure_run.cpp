@@ -65,13 +65,14 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
     while (first < r.k.size() && !(r.wave_vectors[first] > 0.0)) ++first;
     const bool any = first < r.k.size();
     char line[512];
-    std::snprintf(line, sizeof line,
-                  "%s: N = %zu, L = %.4g, %zu seed(s), %zu frame(s), method %s, T = %.4g; s_par/T = %.4g, "
-                  "s_perp/T = %.4g at k = %.3g\n",
-                  input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
-                  sf.series().size(), r.frames, sf.method_used().c_str(), r.temperature.mean,
-                  any ? r.s_par_over_T[first].mean : nan, any ? r.s_perp_over_T[first].mean : nan,
-                  any ? r.k[first] : nan);
+    std::snprintf(
+        line, sizeof line,
+        "%s: N = %zu, L = %.4g, %zu seed(s), %zu frame(s), method %s, T = %.4g; s_par/T = %.4g, "
+        "s_perp/T = %.4g at k = %.3g\n",
+        input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
+        sf.series().size(), r.frames, sf.method_used().c_str(), r.temperature.mean,
+        any ? r.s_par_over_T[first].mean : nan, any ? r.s_perp_over_T[first].mean : nan,
+        any ? r.k[first] : nan);
     summary << line;
   }
 

@@ -20,9 +20,9 @@ std::string TrajectoryInput::table_name(const std::string& table) const {
 void TrajectoryInput::require_frames(std::size_t minimum, const std::string& why) const {
   const std::size_t frames = info().frame_count;
   if (frames >= minimum) return;
-  const std::string count = minimum == 1 ? "one frame" : minimum == 2 ? "two frames"
-                                                                      : std::to_string(minimum) +
-                                                                            " frames";
+  const std::string count = minimum == 1   ? "one frame"
+                            : minimum == 2 ? "two frames"
+                                           : std::to_string(minimum) + " frames";
   throw formats::FormatError(file_, info().particles_group + "/position",
                              "expected at least " + count + (why.empty() ? "" : " (" + why + ")") +
                                  ", found " + std::to_string(frames));
@@ -30,9 +30,9 @@ void TrajectoryInput::require_frames(std::size_t minimum, const std::string& why
 
 void TrajectoryInput::require_velocities(const std::string& why) const {
   if (info().has_velocity) return;
-  throw formats::FormatError(file_, info().particles_group + "/velocity",
-                             "expected velocities" + (why.empty() ? "" : " " + why) +
-                                 ", found none");
+  throw formats::FormatError(
+      file_, info().particles_group + "/velocity",
+      "expected velocities" + (why.empty() ? "" : " " + why) + ", found none");
 }
 
 formats::Parameters TrajectoryInput::source_attributes() const {
@@ -109,17 +109,15 @@ void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> f
     try {
       visit(f, cache);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(input.file() + ": frame " + std::to_string(f) + ": " +
-                                  e.what());
+      throw std::invalid_argument(input.file() + ": frame " + std::to_string(f) + ": " + e.what());
     }
     cache.forget_before(f + 1);
   }
 }
 
 const std::vector<std::string>& state_free_keys() {
-  static const std::vector<std::string> keys{"seed",    "command_line", "config",
-                                             "date",    "resume/",      "software/",
-                                             "stop/"};
+  static const std::vector<std::string> keys{"seed",    "command_line", "config", "date",
+                                             "resume/", "software/",    "stop/"};
   return keys;
 }
 
@@ -172,9 +170,9 @@ std::vector<formats::ResultTable> FileAnalysis::analyze_ensemble(
   throw std::invalid_argument("--ensemble: not supported by this analysis");
 }
 
-formats::Parameters ensemble_source_attributes(const std::vector<TrajectoryInput>& inputs,
-                                               const FrameSelection& selection,
-                                               const std::vector<std::vector<std::size_t>>& frames) {
+formats::Parameters ensemble_source_attributes(
+    const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
+    const std::vector<std::vector<std::size_t>>& frames) {
   formats::Parameters attributes = inputs.front().source_attributes();
   attributes.merge(frame_attributes(inputs.front(), selection, frames.front()));
   std::string files;

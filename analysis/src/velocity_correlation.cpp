@@ -159,15 +159,13 @@ CorrelationSums VelocityCorrelation::totals() const {
 
 void VelocityCorrelation::append(const VelocityCorrelation& other) {
   if (other.bins_ != bins_ || other.params_.dr != params_.dr) {
-    throw std::invalid_argument("velocity correlation: cannot append " +
-                                std::to_string(other.bins_) + " bins of width " +
-                                detail::number_text(other.params_.dr) + " to " +
-                                std::to_string(bins_) + " of width " +
-                                detail::number_text(params_.dr));
+    throw std::invalid_argument(
+        "velocity correlation: cannot append " + std::to_string(other.bins_) + " bins of width " +
+        detail::number_text(other.params_.dr) + " to " + std::to_string(bins_) + " of width " +
+        detail::number_text(params_.dr));
   }
   per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
-  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(),
-                       other.temperatures_.end());
+  temperatures_.insert(temperatures_.end(), other.temperatures_.begin(), other.temperatures_.end());
   series_.insert(series_.end(), other.series_.begin(), other.series_.end());
   method_used_ = other.method_used_;
   grid_spacing_used_ = other.grid_spacing_used_;
@@ -187,8 +185,8 @@ CorrelationResult VelocityCorrelation::result(std::size_t blocks) const {
   // the spread of the per-block ratios.
   std::vector<double> pairs(frames);
   std::vector<double> numerator(frames);
-  const auto ratio_of = [&](std::vector<double>& value, std::vector<double>& error,
-                            std::size_t bin, auto per_frame) {
+  const auto ratio_of = [&](std::vector<double>& value, std::vector<double>& error, std::size_t bin,
+                            auto per_frame) {
     double num = 0.0;
     double den = 0.0;
     for (std::size_t f = 0; f < frames; ++f) {
@@ -199,9 +197,9 @@ CorrelationResult VelocityCorrelation::result(std::size_t blocks) const {
     value[bin] = den > 0.0 ? num / den : nan;
     error[bin] = r.blocks >= 2 && den > 0.0 ? block_ratio(numerator, pairs, ranges).error : nan;
   };
-  for (auto* column : {&r.r, &r.r_lower, &r.r_upper, &r.pairs, &r.par, &r.par_error, &r.perp,
-                       &r.perp_error, &r.par_over_t, &r.par_over_t_error, &r.perp_over_t,
-                       &r.perp_over_t_error}) {
+  for (auto* column :
+       {&r.r, &r.r_lower, &r.r_upper, &r.pairs, &r.par, &r.par_error, &r.perp, &r.perp_error,
+        &r.par_over_t, &r.par_over_t_error, &r.perp_over_t, &r.perp_over_t_error}) {
     column->assign(bins_, nan);
   }
   const auto over_t = [this](std::size_t f, double value) {

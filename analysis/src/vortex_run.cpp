@@ -112,8 +112,7 @@ formats::ResultTable field_table(const std::string& name, const formats::Paramet
       {"x", "sigma", "bin centre along the centre particle's velocity", x},
       {"y", "sigma", "bin centre, perpendicular (left of the motion is +y)", y},
       {"count", "1", "neighbours binned, over all centres and origin frames", r.count},
-      {"pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)",
-       r.pair_distribution},
+      {"pair_distribution", "1", "g(x, y): count / (centres B^2 (N-1)/A)", r.pair_distribution},
       {"u_x", "v0", "eq. 6 field: sum of rotated neighbour velocities / centres, x", r.u_x},
       {"u_y", "v0", "eq. 6 field, y", r.u_y},
       {"u_x_error", "v0", "block-average standard error of u_x", r.u_x_error},
@@ -171,13 +170,11 @@ formats::ResultTable summary_table(const std::string& name, const formats::Param
        series([](const SummaryRow& r) { return r.result.longest; })},
       {"longest_error", "v0", "standard error of longest",
        series([](const SummaryRow& r) { return r.result.longest_error; })},
-      {"longest_x", "sigma", "bin centre of the longest vector, x",
-       series([](const SummaryRow& r) {
+      {"longest_x", "sigma", "bin centre of the longest vector, x", series([](const SummaryRow& r) {
          return r.result.grid.centre(static_cast<int>(r.result.longest_index) %
                                      r.result.grid.side());
        })},
-      {"longest_y", "sigma", "bin centre of the longest vector, y",
-       series([](const SummaryRow& r) {
+      {"longest_y", "sigma", "bin centre of the longest vector, y", series([](const SummaryRow& r) {
          return r.result.grid.centre(static_cast<int>(r.result.longest_index) /
                                      r.result.grid.side());
        })},

@@ -8,9 +8,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <thread>
 #include <mutex>
 #include <system_error>
+#include <thread>
 
 namespace gran::formats::detail {
 
@@ -527,8 +527,9 @@ void require_chunk_index(hid_t dataset) {
   Handle space = space_handle(H5Dget_space(dataset));
   hsize_t chunks = 0;
   if (H5Dget_num_chunks(dataset, space.get(), &chunks) < 0) {
-    fail(dataset, "expected a readable chunk index, found one HDF5 cannot walk (a writer killed "
-                  "while it split the index of a file in the earliest HDF5 format)");
+    fail(dataset,
+         "expected a readable chunk index, found one HDF5 cannot walk (a writer killed "
+         "while it split the index of a file in the earliest HDF5 format)");
   }
 }
 

@@ -49,15 +49,16 @@ RowAppender::RowAppender(Handle dataset) : dataset_(std::move(dataset)) {
   }
   element_size_ = H5Tget_size(type.get());
   row_elements_ = 1;
-  for (std::size_t k = 1; k < dims_.size(); ++k) row_elements_ *= static_cast<std::size_t>(dims_[k]);
+  for (std::size_t k = 1; k < dims_.size(); ++k)
+    row_elements_ *= static_cast<std::size_t>(dims_[k]);
   const int filters = H5Pget_nfilters(dcpl.get());
   for (int k = 0; k < filters; ++k) {
     unsigned flags = 0;
     std::size_t count = 1;
     unsigned values[1] = {0};
     unsigned config = 0;
-    const H5Z_filter_t filter = H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags,
-                                               &count, values, 0, nullptr, &config);
+    const H5Z_filter_t filter = H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags, &count,
+                                               values, 0, nullptr, &config);
     if (filter == H5Z_FILTER_SHUFFLE && k == 0) {
       shuffle_ = true;
     } else if (filter == H5Z_FILTER_DEFLATE && k == filters - 1) {
@@ -99,7 +100,8 @@ void RowAppender::load_block(hsize_t block) {
 void RowAppender::write_block(hsize_t block) {
   const hid_t d = dataset_.get();
   const std::size_t rows_per_block = static_cast<std::size_t>(chunk_[0]);
-  const std::size_t tail = row_elements_ / (dims_.size() > 1 ? static_cast<std::size_t>(dims_[1]) : 1);
+  const std::size_t tail =
+      row_elements_ / (dims_.size() > 1 ? static_cast<std::size_t>(dims_[1]) : 1);
   const std::size_t per_row = dims_.size() > 1 ? static_cast<std::size_t>(dims_[1]) : 1;
   const std::size_t per_chunk = dims_.size() > 1 ? static_cast<std::size_t>(chunk_[1]) : 1;
   const std::size_t slab_bytes = tail * element_size_;  // one particle's (or one value's) bytes

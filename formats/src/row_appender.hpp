@@ -41,13 +41,13 @@ class RowAppender {
   void write_block(hsize_t block);
 
   Handle dataset_;
-  std::vector<hsize_t> dims_;    ///< committed extent
-  std::vector<hsize_t> chunk_;   ///< chunk dimensions
+  std::vector<hsize_t> dims_;   ///< committed extent
+  std::vector<hsize_t> chunk_;  ///< chunk dimensions
   hsize_t staged_ = 0;
   std::size_t element_size_ = 0;
   std::size_t row_elements_ = 0;  ///< elements in one row (trailing dimensions)
   bool shuffle_ = false;
-  int deflate_level_ = -1;        ///< -1: no deflate
+  int deflate_level_ = -1;            ///< -1: no deflate
   std::vector<unsigned char> block_;  ///< the chunk rows of block `block_index_`, whole rows
   hsize_t block_index_ = ~hsize_t{0};
   std::vector<unsigned char> chunk_buffer_, shuffled_, compressed_;

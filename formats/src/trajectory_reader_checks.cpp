@@ -51,21 +51,21 @@ void TrajectoryReader::Impl::check_physics_at_open() {
     const std::vector<double> values = detail::read_doubles(d.get());
     for (std::size_t i = 0; i < values.size(); ++i) {
       if (!(values[i] > 0.0) || !std::isfinite(values[i])) {
-        fail(path, "expected positive finite values, found " + real(values[i]) +
-                       " for particle " + num(i));
+        fail(path, "expected positive finite values, found " + real(values[i]) + " for particle " +
+                       num(i));
       }
     }
   }
-  const double disk_area = static_cast<double>(n) * std::numbers::pi * info.diameter *
-                           info.diameter / 4.0;
+  const double disk_area =
+      static_cast<double>(n) * std::numbers::pi * info.diameter * info.diameter / 4.0;
   for (std::size_t k = 0; k < boxes.size(); ++k) {
     const double area = boxes[k].x() * boxes[k].y();
     if (!(disk_area <= max_packing * area * (1.0 + position_tolerance))) {
-      fail(group + "/box/edges",
-           "expected a box that holds " + num(n) + " disks of diameter " + real(info.diameter) +
-               " (packing fraction at most " + real(max_packing) + "), found edges (" +
-               real(boxes[k].x()) + ", " + real(boxes[k].y()) + ") at frame " + num(k) +
-               ", packing fraction " + real(disk_area / area));
+      fail(group + "/box/edges", "expected a box that holds " + num(n) + " disks of diameter " +
+                                     real(info.diameter) + " (packing fraction at most " +
+                                     real(max_packing) + "), found edges (" + real(boxes[k].x()) +
+                                     ", " + real(boxes[k].y()) + ") at frame " + num(k) +
+                                     ", packing fraction " + real(disk_area / area));
     }
   }
   // gran-sim numbers its frames 0, 1, 2, ...; other writers may repeat a step (never go back).
@@ -74,9 +74,8 @@ void TrajectoryReader::Impl::check_physics_at_open() {
     if (steps[k] < steps[k - 1] || (by_simulation && steps[k] == steps[k - 1])) {
       fail(group + "/position/step",
            std::string(by_simulation ? "expected strictly increasing" : "expected non-decreasing") +
-               " steps, found " +
-                                         std::to_string(steps[k]) + " at frame " + num(k) +
-                                         " after " + std::to_string(steps[k - 1]));
+               " steps, found " + std::to_string(steps[k]) + " at frame " + num(k) + " after " +
+               std::to_string(steps[k - 1]));
     }
   }
   if (detail::kind_of(f, str(layout::parameters)) != ObjectKind::group) return;
@@ -103,8 +102,7 @@ void TrajectoryReader::Impl::check_physics_at_open() {
     if (!(std::abs(*nu - actual) <= 1e-6 * actual)) {
       fail(where + str(parameter_keys::packing_fraction),
            "expected N pi d^2 / (4 Lx Ly) = " + real(actual) + " (N = " + num(n) + ", box (" +
-               real(boxes.front().x()) + ", " + real(boxes.front().y()) + ")), found " +
-               real(*nu));
+               real(boxes.front().x()) + ", " + real(boxes.front().y()) + ")), found " + real(*nu));
     }
   }
 }
@@ -125,10 +123,10 @@ void TrajectoryReader::Impl::check_frame(const Frame& frame, std::size_t index) 
     for (int a = 0; a < 2; ++a) {
       const double x = frame.position[i][a];
       if (!(x >= -position_tolerance * box[a] && x <= box[a] * (1.0 + position_tolerance))) {
-        fail(position.path + "/value",
-             "expected positions inside the box [0, " + real(box[a]) + "), found (" +
-                 real(frame.position[i].x()) + ", " + real(frame.position[i].y()) +
-                 ") for particle " + num(i) + " at frame " + num(index));
+        fail(position.path + "/value", "expected positions inside the box [0, " + real(box[a]) +
+                                           "), found (" + real(frame.position[i].x()) + ", " +
+                                           real(frame.position[i].y()) + ") for particle " +
+                                           num(i) + " at frame " + num(index));
       }
     }
   }
@@ -160,7 +158,8 @@ void TrajectoryReader::Impl::check_frame(const Frame& frame, std::size_t index) 
   }
   const auto cell_of = [&](const Eigen::Vector2d& p) {
     const auto c = [](double x, double length, std::size_t cells) {
-      const auto k = static_cast<std::size_t>(std::max(0.0, x / length * static_cast<double>(cells)));
+      const auto k =
+          static_cast<std::size_t>(std::max(0.0, x / length * static_cast<double>(cells)));
       return std::min(k, cells - 1);
     };
     return c(p.x(), box.x(), cx) + cx * c(p.y(), box.y(), cy);

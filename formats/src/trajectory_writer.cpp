@@ -366,10 +366,10 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
   for (const Impl::Appender* a : frame_series) complete = std::min(complete, a->rows());
   // A file written before rows were staged outside the extent can end in a frame whose data
   // never reached the disk.
-  while (complete > 0 && !std::all_of(frame_series.begin(), frame_series.end(),
-                                      [&](const Impl::Appender* a) {
-                                        return detail::row_is_readable(a->get(), complete - 1);
-                                      })) {
+  while (complete > 0 &&
+         !std::all_of(frame_series.begin(), frame_series.end(), [&](const Impl::Appender* a) {
+           return detail::row_is_readable(a->get(), complete - 1);
+         })) {
     --complete;
   }
   if (keep_frames > complete) {

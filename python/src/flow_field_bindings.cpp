@@ -83,7 +83,7 @@ class Flow {
 
  private:
   static analysis::FlowFieldConfig options(double extent, double bin, bool lab_frame,
-                                            std::size_t threads) {
+                                           std::size_t threads) {
     if (threads < 1 || threads > 256) {
       throw py::value_error("threads: expected 1 to 256, found " + std::to_string(threads));
     }

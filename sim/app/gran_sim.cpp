@@ -19,8 +19,8 @@
 
 namespace {
 
-using gran::formats::ExitCode;
 using gran::formats::exit_status;
+using gran::formats::ExitCode;
 
 volatile std::sig_atomic_t interrupt_signal = 0;
 extern "C" void on_signal(int signal) {

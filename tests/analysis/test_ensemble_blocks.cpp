@@ -47,9 +47,9 @@ TEST(BlocksWithin, BlocksNeverStraddleTwoSeries) {
   const std::vector<std::size_t> lengths{7, 10};
   const auto blocks = blocks_within(lengths, 3);
   ASSERT_EQ(blocks.size(), 6u);
-  EXPECT_EQ(blocks[2].end, 6u);     // first series: 2 per block, frame 6 dropped
-  EXPECT_EQ(blocks[3].begin, 7u);   // second series starts at its own first sample
-  EXPECT_EQ(blocks[5].end, 16u);    // 3 per block, frame 16 dropped
+  EXPECT_EQ(blocks[2].end, 6u);    // first series: 2 per block, frame 6 dropped
+  EXPECT_EQ(blocks[3].begin, 7u);  // second series starts at its own first sample
+  EXPECT_EQ(blocks[5].end, 16u);   // 3 per block, frame 16 dropped
   EXPECT_THROW((void)blocks_within(std::vector<std::size_t>{7, 2}, 3), std::invalid_argument);
 }
 

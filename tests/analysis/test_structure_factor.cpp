@@ -2,20 +2,19 @@
 // direct against gridded, analytic limits (independent Gaussian velocities, a transverse shear
 // wave), the Hankel relations on an analytic pair of correlations, parameter validation.
 
-#include "gran/analysis/structure_factor.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 #include <fstream>
 #include <map>
-#include <set>
 #include <numbers>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
 
+#include "gran/analysis/structure_factor.hpp"
 #include "gran/analysis/structure_factor_hankel.hpp"
 #include "gran/analysis/structure_factor_table.hpp"
 
@@ -113,12 +112,12 @@ void expect_gridded_matches_direct(const formats::Frame& f, double dk, double k_
   for (std::size_t b = 0; b < direct.bins(); ++b) {
     ASSERT_EQ(direct.wave_vectors[b], gridded.wave_vectors[b]) << "bin " << b;
     if (direct.wave_vectors[b] == 0.0) continue;
-    for (const auto& [d, g] : {std::pair{direct.par[b], gridded.par[b]},
-                               std::pair{direct.perp[b], gridded.perp[b]}}) {
+    for (const auto& [d, g] :
+         {std::pair{direct.par[b], gridded.par[b]}, std::pair{direct.perp[b], gridded.perp[b]}}) {
       const double rel = std::abs(g - d) / d;
       worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-3) << "bin " << b << " (k = " << (static_cast<double>(b) + 0.5) * dk << "): direct " << d
-                           << ", gridded " << g;
+      EXPECT_LT(rel, 1e-3) << "bin " << b << " (k = " << (static_cast<double>(b) + 0.5) * dk
+                           << "): direct " << d << ", gridded " << g;
       ++checked;
     }
   }
@@ -180,9 +179,10 @@ TEST(StructureFactorPhysics, GaussianVelocitiesGiveTemperatureAtEveryK) {
   const double bound =
       nu * std::pow(1.0 - 2.0 / (9.0 * nu) + 3.719 * std::sqrt(2.0 / (9.0 * nu)), 3);
   const double rms_ratio = std::sqrt(error_ratio2 / nu);
-  std::printf("Gaussian velocities: chi^2 = %.1f for %zu values (bound %.1f), rms block error / "
-              "analytic = %.3f, method %s\n",
-              chi2, dof, bound, rms_ratio, sf.method_used().c_str());
+  std::printf(
+      "Gaussian velocities: chi^2 = %.1f for %zu values (bound %.1f), rms block error / "
+      "analytic = %.3f, method %s\n",
+      chi2, dof, bound, rms_ratio, sf.method_used().c_str());
   EXPECT_GT(dof, 90u);
   EXPECT_LT(chi2, bound);
   EXPECT_NEAR(rms_ratio, 1.0, 0.15);
@@ -237,10 +237,11 @@ TEST(StructureFactorPhysics, ShearWaveIsTransverse) {
   const double nn = static_cast<double>(n);
   const double perp_expected = a2 * (nn + 1.0) / 8.0;
   const double perp_sigma = a2 * std::sqrt(2.0 * nn) / 8.0 / std::sqrt(static_cast<double>(frames));
-  std::printf("shear wave: S_perp = %.4f (expected N A^2/8 = %.4f +- %.4f), S_par = %.5f "
-              "(expected A^2/4 = %.5f), method %s\n",
-              r.s_perp[bin].mean, perp_expected, perp_sigma, r.s_par[bin].mean, a2 / 4.0,
-              sf.method_used().c_str());
+  std::printf(
+      "shear wave: S_perp = %.4f (expected N A^2/8 = %.4f +- %.4f), S_par = %.5f "
+      "(expected A^2/4 = %.5f), method %s\n",
+      r.s_perp[bin].mean, perp_expected, perp_sigma, r.s_par[bin].mean, a2 / 4.0,
+      sf.method_used().c_str());
   EXPECT_NEAR(r.s_perp[bin].mean, perp_expected, 5.0 * perp_sigma);
   EXPECT_GT(r.s_par[bin].mean / (a2 / 4.0), 0.4);
   EXPECT_LT(r.s_par[bin].mean / (a2 / 4.0), 2.0);
@@ -329,10 +330,9 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
     EXPECT_EQ(c.values.size(), sf.bins()) << c.name;
   }
   for (const auto& [name, unit] : datasets) EXPECT_TRUE(columns.count(name)) << name;
-  const std::set<std::string> from_driver{"source_file", "particles",       "box_x",
-                                          "box_y",       "frames_used",     "frame_selection",
-                                          "first_frame", "last_frame",      "first_time",
-                                          "last_time",   "seeds"};
+  const std::set<std::string> from_driver{
+      "source_file", "particles",  "box_x",      "box_y",     "frames_used", "frame_selection",
+      "first_frame", "last_frame", "first_time", "last_time", "seeds"};
   for (const auto& [name, value] : table.attributes) {
     EXPECT_TRUE(attributes.count(name)) << name << " is not in structure.tsv";
   }

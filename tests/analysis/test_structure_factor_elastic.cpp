@@ -40,15 +40,14 @@ TEST(StructureElasticEndToEnd, StructureFactorsEqualTemperature) {
   double worst = 0.0;
   for (std::size_t b = 0; b < sf.bins(); ++b) {
     if (r.wave_vectors[b] == 0.0) continue;
-    for (const auto& [name, me] : {std::pair{"par", r.s_par_over_T[b]},
-                                   std::pair{"perp", r.s_perp_over_T[b]}}) {
+    for (const auto& [name, me] :
+         {std::pair{"par", r.s_par_over_T[b]}, std::pair{"perp", r.s_perp_over_T[b]}}) {
       ASSERT_TRUE(std::isfinite(me.error) && me.error > 0.0) << name << " bin " << b;
       const double z = std::abs(me.mean - 1.0) / me.error;
       worst = std::max(worst, z);
       ++checked;
       if (z > 3.0) ++beyond3;
-      EXPECT_LT(z, 7.0) << name << " k = " << r.k[b] << ": S/T = " << me.mean << " +- "
-                        << me.error;
+      EXPECT_LT(z, 7.0) << name << " k = " << r.k[b] << ": S/T = " << me.mean << " +- " << me.error;
     }
   }
   // Pooled over every wave vector, frame by frame.
@@ -64,9 +63,10 @@ TEST(StructureElasticEndToEnd, StructureFactorsEqualTemperature) {
     pooled.push_back(sum / count / sf.temperatures()[f]);
   }
   const MeanError all = block_average(pooled, blocks);
-  std::printf("structure, elastic disks: %d bin values, %d beyond 3 errors, worst %.2f errors; "
-              "all k: S/T = %.4f +- %.4f (method %s)\n",
-              checked, beyond3, worst, all.mean, all.error, sf.method_used().c_str());
+  std::printf(
+      "structure, elastic disks: %d bin values, %d beyond 3 errors, worst %.2f errors; "
+      "all k: S/T = %.4f +- %.4f (method %s)\n",
+      checked, beyond3, worst, all.mean, all.error, sf.method_used().c_str());
   EXPECT_GT(checked, 40);
   EXPECT_LE(beyond3, checked / 10);
   EXPECT_LT(std::abs(all.mean - 1.0), 7.0 * all.error);

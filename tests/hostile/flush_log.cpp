@@ -35,7 +35,8 @@ void log_frames(hid_t object) {
   H5Sclose(space);
   H5Dclose(dataset);
   char line[32];
-  const int length = std::snprintf(line, sizeof line, "%llu\n", static_cast<unsigned long long>(dims[0]));
+  const int length =
+      std::snprintf(line, sizeof line, "%llu\n", static_cast<unsigned long long>(dims[0]));
   if (length > 0) (void)!write(fd, line, static_cast<std::size_t>(length));
 }
 }  // namespace

@@ -1,7 +1,5 @@
 // fit_log2 and FitRange on synthetic G(L).
 
-#include "gran/analysis/log_fit.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "gran/analysis/fit_range.hpp"
+#include "gran/analysis/log_fit.hpp"
 
 namespace gran::analysis {
 namespace {

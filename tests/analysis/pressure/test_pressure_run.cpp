@@ -2,8 +2,6 @@
 // observables with known P, T, G, the window selection, several runs and the fit, output files,
 // and files that lack what the analysis needs.
 
-#include "gran/analysis/pressure_run.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/analysis/pressure_run.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_writer.hpp"

@@ -126,8 +126,8 @@ class FlowField {
   [[nodiscard]] FlowFieldSums total() const;
 
   /// Averages over every accumulate() call so far; error bars from `error_blocks` blocks of
-  /// consecutive calls within each series (fewer if a series has fewer calls). Throws std::logic_error before the
-  /// first accumulate().
+  /// consecutive calls within each series (fewer if a series has fewer calls). Throws
+  /// std::logic_error before the first accumulate().
   [[nodiscard]] FlowFieldResult result(std::size_t error_blocks = 10) const;
 
  private:

@@ -48,8 +48,8 @@ StructureFactorMethod parse_structure_factor_method(const std::string& text);
 std::string to_string(StructureFactorMethod method);
 
 struct StructureFactorConfig {
-  double dk = 0.0;                           ///< bin width, 1/sigma; > 0 (default_dk(box))
-  double k_max = 2.0 * std::numbers::pi;     ///< exclusive upper edge of the last bin, 1/sigma
+  double dk = 0.0;                        ///< bin width, 1/sigma; > 0 (default_dk(box))
+  double k_max = 2.0 * std::numbers::pi;  ///< exclusive upper edge of the last bin, 1/sigma
   StructureFactorMethod method = StructureFactorMethod::automatic;
   bool lab_frame = false;  ///< false: velocities relative to the frame's mean velocity
   /// gridded: grid points per axis over twice the largest |n| needed; in [1.5, 4].
@@ -124,7 +124,7 @@ struct StructureFactorResult {
   std::vector<double> wave_vectors;  ///< mean number per frame (k and -k both counted)
   std::vector<MeanError> s_par, s_perp;                ///< v0^2
   std::vector<MeanError> s_par_over_T, s_perp_over_T;  ///< 1, each frame divided by its T
-  MeanError temperature;  ///< mean over every frame, error from the same blocks, m v0^2
+  MeanError temperature;   ///< mean over every frame, error from the same blocks, m v0^2
   std::size_t blocks = 0;  ///< blocks per series behind the errors
   std::size_t frames = 0;
 };

@@ -148,7 +148,8 @@ class ComputeAnalysis : public FileAnalysis {
     std::vector<std::vector<std::size_t>> frames;
     for (const auto& input : inputs) frames.push_back(frames_.indices(input));
     Compute ensemble = accumulate(inputs.front(), frames.front());
-    for (std::size_t k = 1; k < inputs.size(); ++k) ensemble.append(accumulate(inputs[k], frames[k]));
+    for (std::size_t k = 1; k < inputs.size(); ++k)
+      ensemble.append(accumulate(inputs[k], frames[k]));
     return tables(ensemble, inputs.front(), ensemble_attributes(inputs, frames), summary);
   }
 
@@ -202,8 +203,8 @@ struct PassConfig {
 
 /// Every input through `analysis`, in order, into one result set with the provenance (nothing
 /// written). Throws std::invalid_argument without inputs.
-[[nodiscard]] formats::ResultSet analyze_files(const FileAnalysis& analysis,
-                                               const PassConfig& pass, std::ostream& summary);
+[[nodiscard]] formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig& pass,
+                                               std::ostream& summary);
 
 /// Checks pass.output (before any file is read), analyze_files, writes pass.output and says so
 /// on `summary`.

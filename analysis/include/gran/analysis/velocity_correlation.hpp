@@ -106,10 +106,10 @@ class FftCorrelator {
 /// The averaged functions per bin (NaN where a bin has no pair), with block-average errors
 /// (NaN below 2 blocks).
 struct CorrelationResult {
-  std::vector<double> r;        ///< bin centre, sigma
-  std::vector<double> r_lower;  ///< bin lower edge (inclusive), sigma
-  std::vector<double> r_upper;  ///< bin upper edge (exclusive), sigma
-  std::vector<double> pairs;    ///< mean number of pairs per frame in the bin
+  std::vector<double> r;                 ///< bin centre, sigma
+  std::vector<double> r_lower;           ///< bin lower edge (inclusive), sigma
+  std::vector<double> r_upper;           ///< bin upper edge (exclusive), sigma
+  std::vector<double> pairs;             ///< mean number of pairs per frame in the bin
   std::vector<double> par, par_error;    ///< <v1par v2par>, v0^2
   std::vector<double> perp, perp_error;  ///< <v1perp v2perp>, v0^2
   /// The same with each frame's products divided by that frame's temperature, 1.

@@ -31,8 +31,8 @@ struct TrajectoryInfo {
   bool box_is_constant = true;
   bool has_velocity = false;
   bool has_image = false;
-  double diameter = 1.0;              ///< sigma (1 when the file does not record it)
-  std::size_t collision_count = 0;    ///< rows in /events/collisions (0 if absent)
+  double diameter = 1.0;            ///< sigma (1 when the file does not record it)
+  std::size_t collision_count = 0;  ///< rows in /events/collisions (0 if absent)
   /// False for a file whose frames all carry one time (MDAnalysis' H5MDWriter writes 0 for a
   /// Universe without times): frame order is known, time differences are not.
   bool times_known = true;
