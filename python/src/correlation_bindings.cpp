@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bindings.hpp"
+#include "frame_fed_kernel.hpp"
 #include "gran/analysis/velocity_correlation.hpp"
 #include "numpy_views.hpp"
 
@@ -21,7 +22,7 @@ class Correlation {
  public:
   Correlation(double dr, std::optional<double> r_max, const std::string& method, bool lab_frame,
               std::size_t blocks)
-      : r_max_(r_max), blocks_(blocks) {
+      : r_max_(r_max), corr_("VelocityCorrelation", blocks) {
     if (blocks < 1) throw py::value_error("blocks: expected at least 1, found 0");
     params_.dr = dr;
     params_.lab_frame = lab_frame;
@@ -39,16 +40,13 @@ class Correlation {
     const Points p = Points::from(positions, "positions");
     const Points v = Points::from(velocities, "velocities");
     check_rows(v, p.size(), "velocities", "positions");
-    if (!corr_) {
-      params_.r_max = r_max_.value_or(0.5 * edges.minCoeff());
-      corr_.emplace(params_);
-    }
-    result_.reset();
+    if (!corr_.built()) params_.r_max = r_max_.value_or(0.5 * edges.minCoeff());
+    analysis::VelocityCorrelation& kernel = corr_.build_once(params_);
     try {
       py::gil_scoped_release release;
       count_gil_state();
       const auto start = std::chrono::steady_clock::now();
-      corr_->accumulate(analysis::FrameView(edges, p.view(), v.view()));
+      kernel.accumulate(analysis::FrameView(edges, p.view(), v.view()));
       debug_counters().last_kernel_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const std::invalid_argument& e) {
@@ -56,35 +54,20 @@ class Correlation {
     }
   }
 
-  void reset() {
-    corr_.reset();
-    result_.reset();
-  }
-
-  [[nodiscard]] const analysis::CorrelationResult& result() {
-    if (!corr_ || corr_->frames() == 0) {
-      throw std::logic_error("VelocityCorrelation: no frame computed yet; call compute() first");
-    }
-    if (!result_) result_ = corr_->result(blocks_);
-    return *result_;
-  }
-
-  [[nodiscard]] std::size_t frames() const { return corr_ ? corr_->frames() : 0; }
+  void reset() { corr_.reset(); }
+  [[nodiscard]] const analysis::CorrelationResult& result() { return corr_.result(); }
+  [[nodiscard]] std::size_t frames() const { return corr_.frames(); }
   [[nodiscard]] const analysis::VelocityCorrelationConfig& params() const { return params_; }
   [[nodiscard]] std::optional<double> r_max() const {
-    return corr_ ? std::optional<double>(params_.r_max) : r_max_;
+    return corr_.built() ? std::optional<double>(params_.r_max) : r_max_;
   }
-  [[nodiscard]] std::size_t blocks() const { return blocks_; }
-  [[nodiscard]] const analysis::VelocityCorrelation* kernel() const {
-    return corr_ ? &*corr_ : nullptr;
-  }
+  [[nodiscard]] std::size_t blocks() const { return corr_.requested_blocks(); }
+  [[nodiscard]] const analysis::VelocityCorrelation* kernel() const { return corr_.get(); }
 
  private:
   analysis::VelocityCorrelationConfig params_;
   std::optional<double> r_max_;
-  std::size_t blocks_;
-  std::optional<analysis::VelocityCorrelation> corr_;
-  std::optional<analysis::CorrelationResult> result_;
+  FrameFedKernel<analysis::VelocityCorrelation> corr_;
 };
 
 /// The C++ kernel alone on one frame held as a formats::Frame (copied once, at construction):

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bindings.hpp"
+#include "frame_fed_kernel.hpp"
 #include "gran/analysis/block_average.hpp"
 #include "gran/analysis/structure_factor.hpp"
 #include "numpy_views.hpp"
@@ -24,7 +25,7 @@ class Structure {
  public:
   Structure(std::optional<double> dk, double k_max, const std::string& method, bool lab_frame,
             std::size_t blocks)
-      : dk_(dk), blocks_(blocks) {
+      : dk_(dk), sf_("StructureFactor", blocks) {
     if (blocks < 1) throw py::value_error("blocks: expected at least 1, found 0");
     config_.k_max = k_max;
     config_.lab_frame = lab_frame;
@@ -44,52 +45,37 @@ class Structure {
     const Points v = Points::from(velocities, "velocities");
     check_rows(v, p.size(), "velocities", "positions");
     if (p.size() == 0) throw py::value_error("positions: expected at least one particle, found 0");
-    if (!sf_) {
-      config_.dk = dk_.value_or(analysis::default_dk(edges));
-      sf_.emplace(config_);
-    }
-    result_.reset();
+    if (!sf_.built()) config_.dk = dk_.value_or(analysis::default_dk(edges));
+    analysis::StructureFactor& kernel = sf_.build_once(config_);
     try {
       py::gil_scoped_release release;
       count_gil_state();
-      sf_->accumulate(edges, p.view(), v.view());
+      kernel.accumulate(edges, p.view(), v.view());
     } catch (const std::invalid_argument& e) {
       throw py::value_error(keyword_message(e.what(), structure_keywords));
     }
   }
 
-  void reset() {
-    sf_.reset();
-    result_.reset();
-  }
-
-  [[nodiscard]] const analysis::StructureFactorResult& result() {
-    if (!sf_ || sf_->frames() == 0) {
-      throw std::logic_error("StructureFactor: no frame computed yet; call compute() first");
-    }
-    if (!result_) result_ = sf_->result(blocks_);
-    return *result_;
-  }
+  void reset() { sf_.reset(); }
+  [[nodiscard]] const analysis::StructureFactorResult& result() { return sf_.result(); }
 
   /// Mean and block-average error of the per-frame temperatures, m v0^2 (as the CLI's table).
   [[nodiscard]] analysis::MeanError temperature() { return result().temperature; }
 
-  [[nodiscard]] std::size_t frames() const { return sf_ ? sf_->frames() : 0; }
+  [[nodiscard]] std::size_t frames() const { return sf_.frames(); }
   [[nodiscard]] const StructureConfig& config() const { return config_; }
   [[nodiscard]] std::optional<double> dk() const {
-    return sf_ ? std::optional<double>(config_.dk) : dk_;
+    return sf_.built() ? std::optional<double>(config_.dk) : dk_;
   }
   [[nodiscard]] std::size_t blocks() const {
-    return std::min(blocks_, std::max<std::size_t>(frames(), 1));
+    return std::min(sf_.requested_blocks(), std::max<std::size_t>(frames(), 1));
   }
-  [[nodiscard]] const analysis::StructureFactor* kernel() const { return sf_ ? &*sf_ : nullptr; }
+  [[nodiscard]] const analysis::StructureFactor* kernel() const { return sf_.get(); }
 
  private:
   StructureConfig config_;
   std::optional<double> dk_;
-  std::size_t blocks_;
-  std::optional<analysis::StructureFactor> sf_;
-  std::optional<analysis::StructureFactorResult> result_;
+  FrameFedKernel<analysis::StructureFactor> sf_;
 };
 
 std::vector<double> means(const std::vector<analysis::MeanError>& values) {

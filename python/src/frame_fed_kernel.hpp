@@ -1,0 +1,55 @@
+#pragma once
+// What the frame-fed compute wrappers (VelocityCorrelation, StructureFactor) share: the C++
+// compute object, built at the first frame because its defaults depend on the box, and its
+// result for the requested block count, cached until the next frame or reset.
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace gran::python {
+
+template <class Kernel>
+class FrameFedKernel {
+ public:
+  using Result = decltype(std::declval<const Kernel&>().result(std::size_t{}));
+
+  /// `name` is the Python class, for the message of a result read before any frame.
+  FrameFedKernel(std::string name, std::size_t blocks) : name_(std::move(name)), blocks_(blocks) {}
+
+  /// The kernel, built from `config` on the first call.
+  template <class Config>
+  Kernel& build_once(const Config& config) {
+    if (!kernel_) kernel_.emplace(config);
+    result_.reset();  // a frame is about to be added
+    return *kernel_;
+  }
+
+  void reset() {
+    kernel_.reset();
+    result_.reset();
+  }
+
+  [[nodiscard]] const Result& result() {
+    if (!kernel_ || kernel_->frames() == 0) {
+      throw std::logic_error(name_ + ": no frame computed yet; call compute() first");
+    }
+    if (!result_) result_ = kernel_->result(blocks_);
+    return *result_;
+  }
+
+  [[nodiscard]] bool built() const { return kernel_.has_value(); }
+  [[nodiscard]] const Kernel* get() const { return kernel_ ? &*kernel_ : nullptr; }
+  [[nodiscard]] std::size_t frames() const { return kernel_ ? kernel_->frames() : 0; }
+  [[nodiscard]] std::size_t requested_blocks() const { return blocks_; }
+
+ private:
+  std::string name_;
+  std::size_t blocks_;
+  std::optional<Kernel> kernel_;
+  std::optional<Result> result_;
+};
+
+}  // namespace gran::python
