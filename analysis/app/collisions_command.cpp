@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "gran/analysis/collisions_run.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 
 namespace gran::analysis::app {
 
@@ -25,6 +26,8 @@ void add_collisions_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "time blocks of consecutive collisions for the error bars")
       ->capture_default_str();
+  sub->add_flag("--ensemble", config->ensemble,
+                ensemble_help() + "\n(T over every seed's window scales every seed's log)");
   sub->callback([config, sub]() {
     config->command_line = formats::effective_command_line(*sub);
     run_collisions(*config, std::cout);

@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "gran/analysis/corr_run.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 
 namespace gran::analysis::app {
 
@@ -36,6 +37,7 @@ void add_corr_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
+  sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, r_max, sub]() {
     config->method = parse_correlation_method(*method);
     if (sub->count("--rmax") > 0) config->r_max = *r_max;

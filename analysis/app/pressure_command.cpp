@@ -3,9 +3,11 @@
 
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "command.hpp"
 #include "gran/analysis/pressure_run.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 
 namespace gran::analysis::app {
 
@@ -13,6 +15,7 @@ void add_pressure_command(CLI::App& app) {
   auto options = std::make_shared<PressureConfig>();
   auto skip = std::make_shared<double>(0.0);
   auto l0_value = std::make_shared<double>(0.0);
+  auto blocks = std::make_shared<std::string>("10");
   auto* sub = app.add_subcommand(
       "pressure",
       "Virial pressure P, temperature T, Z = P/(nT), e_eff, G = (Z-1)/(1+e_eff) (paper eq. 4),\n"
@@ -28,12 +31,18 @@ void add_pressure_command(CLI::App& app) {
              "frame; default: automatic detection (first of 0, 1/20, ..., 10/20 of the "
              "run after which block means of T show no drift), reported in the output")
           ->check(CLI::NonNegativeNumber);
-  sub->add_option("--blocks", options->blocks,
-                  "blocks per run for the block-averaged error bars; each error is checked for "
-                  "convergence with the block length, and a warning names those too small for "
-                  "the run's correlation time (errors_converged, run<i>/blocking)")
-      ->check(CLI::Range(2, 1000))
+  sub->add_option("--blocks", *blocks,
+                  "blocks per run (per seed with --ensemble) for the block-averaged error bars, "
+                  "2 to 1000, or auto; each error is checked for convergence with the block "
+                  "length, and a warning names those too small for the run's correlation time "
+                  "(errors_converged, run<i>/blocking). auto: the most blocks whose errors all "
+                  "pass that check (the optimal blocking level of Lee et al. 2011)")
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(2, 1000))
+      ->type_name("B|auto")
       ->capture_default_str();
+  sub->add_flag("--ensemble", options->ensemble,
+                ensemble_help() + "\n(each seed's own transient is discarded; --fit then uses "
+                                  "the ensemble errors)");
   auto* fit = sub->add_flag("--fit", options->fit,
                             "fit G = a + b log2(L/L0) over the runs, weighted by 1/G_error^2");
   sub->add_option("--fit-range", options->fit_ranges,
@@ -48,7 +57,9 @@ void add_pressure_command(CLI::App& app) {
           ->needs(fit)
           ->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", options->output, "result file, .h5 (HDF5) or .csv")->required();
-  sub->callback([options, skip, skip_option, l0_value, l0, sub] {
+  sub->callback([options, skip, skip_option, l0_value, l0, blocks, sub] {
+    options->blocks = *blocks == "auto" ? PressureEstimator::automatic_blocks
+                                        : static_cast<std::size_t>(std::stoul(*blocks));
     options->skip = skip_option->count() > 0 ? std::optional<double>(*skip) : std::nullopt;
     options->l0 = l0->count() > 0 ? std::optional<double>(*l0_value) : std::nullopt;
     options->command_line = formats::effective_command_line(*sub);

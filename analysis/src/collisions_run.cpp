@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <ostream>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -19,28 +20,18 @@
 namespace gran::analysis {
 namespace {
 
-class CollisionsAnalysis final : public FileAnalysis {
- public:
-  explicit CollisionsAnalysis(const CollisionsConfig& config) : config_(config) {
-    if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
-    CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
-  }
-
-  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override {
-    return {analyze_collisions_file(config_, input, summary)};
-  }
-
- private:
-  const CollisionsConfig& config_;
+/// One file's collision log and the frame window over which its T is averaged.
+struct CollisionWindow {
+  std::size_t collisions = 0;
+  double t_first = 0.0;  ///< time of the first logged collision
+  double t_last = 0.0;   ///< ... of the last one
+  FrameWindow frames;
+  std::vector<double> energy;    ///< thermal energy integral / N of each interval in the window
+  std::vector<double> duration;  ///< duration of each interval
 };
 
-}  // namespace
-
-formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
-                                             const TrajectoryInput& input, std::ostream& summary) {
+CollisionWindow read_window(const TrajectoryInput& input) {
   const formats::TrajectoryReader& reader = input.reader();
-  const formats::TrajectoryInfo& info = input.info();
   const std::string& file = input.file();
   if (!reader.has_collision_log()) {
     throw formats::FormatError(
@@ -48,56 +39,87 @@ formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
         "expected a collision log, found none; record one by running gran-sim with "
         "--collision-log all (or K for every K-th collision, or auto for about 1e6 records)");
   }
-  const std::size_t n = info.collision_count;
-  if (n == 0) {
+  CollisionWindow w;
+  w.collisions = input.info().collision_count;
+  if (w.collisions == 0) {
     throw formats::FormatError(file, "/events/collisions",
                                "expected at least one logged collision, found 0");
   }
   input.require_frames(2, "T is averaged over frame intervals");
-  const double t_first = reader.read_collisions(0, 1).front().time;
-  const double t_last = reader.read_collisions(n - 1, n).front().time;
-  const FrameWindow window = frame_window(reader.times(), t_first, t_last);
+  w.t_first = reader.read_collisions(0, 1).front().time;
+  w.t_last = reader.read_collisions(w.collisions - 1, w.collisions).front().time;
+  w.frames = frame_window(reader.times(), w.t_first, w.t_last);
 
   // T over the window, time-weighted: integral of the thermal energy / (N * duration).
   const std::vector<double> integral =
       reader.observable(std::string(formats::observables::interval_thermal_energy_integral.name));
   const std::vector<double> duration =
       reader.observable(std::string(formats::observables::interval_duration.name));
-  const auto np = static_cast<double>(info.particle_count);
-  std::vector<double> num;
-  std::vector<double> den;
-  for (std::size_t k = window.first; k <= window.last; ++k) {
-    num.push_back(integral[k] / np);
-    den.push_back(duration[k]);
+  const auto np = static_cast<double>(input.info().particle_count);
+  double sum_energy = 0.0;
+  double sum_duration = 0.0;
+  for (std::size_t k = w.frames.first; k <= w.frames.last; ++k) {
+    w.energy.push_back(integral[k] / np);
+    w.duration.push_back(duration[k]);
+    sum_energy += w.energy.back();
+    sum_duration += w.duration.back();
   }
-  double sum_num = 0.0;
-  double sum_den = 0.0;
-  for (std::size_t k = 0; k < num.size(); ++k) {
-    sum_num += num[k];
-    sum_den += den[k];
-  }
-  if (!(sum_den > 0.0) || !(sum_num > 0.0)) {
+  if (!(sum_duration > 0.0) || !(sum_energy > 0.0)) {
     throw formats::FormatError(
         file,
         "/observables/" + std::string(formats::observables::interval_thermal_energy_integral.name),
         "expected a positive thermal energy over the collision window, found " +
-            std::to_string(sum_num) + " over a duration " + std::to_string(sum_den));
+            std::to_string(sum_energy) + " over a duration " + std::to_string(sum_duration));
   }
-  const double temperature = sum_num / sum_den;
-  const std::size_t t_blocks = std::min(config.blocks, num.size());
-  const double temperature_error = block_ratio(num, den, t_blocks).error;
+  return w;
+}
 
+/// The log of `input` in `blocks` time blocks of consecutive collisions.
+CollisionDistribution distribution_of(const CollisionsConfig& config, const TrajectoryInput& input,
+                                      std::size_t collisions, double temperature) {
   CollisionDistribution dist({temperature, config.bin_width, config.x_max});
-  const std::size_t blocks = std::min(config.blocks, n);
+  const std::size_t blocks = std::min(config.blocks, collisions);
   for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t begin = b * n / blocks;
-    const std::size_t end = (b + 1) * n / blocks;
-    const auto records = reader.read_collisions(begin, end);
+    const auto records =
+        input.reader().read_collisions(b * collisions / blocks, (b + 1) * collisions / blocks);
     try {
       dist.accumulate(records);
     } catch (const std::invalid_argument& e) {
-      throw formats::FormatError(file, "/events/collisions", e.what());
+      throw formats::FormatError(input.file(), "/events/collisions", e.what());
     }
+  }
+  return dist;
+}
+
+/// The table of the seeds `inputs` of one state (one file without --ensemble): T over every
+/// seed's window, the distributions of v_c / sqrt(T) and u / sqrt(T) of every seed's log, the
+/// errors from the time blocks within each seed.
+formats::ResultTable collisions_table(const CollisionsConfig& config,
+                                      std::span<const TrajectoryInput> inputs, bool ensemble,
+                                      std::ostream& summary) {
+  std::vector<CollisionWindow> windows;
+  for (const auto& input : inputs) windows.push_back(read_window(input));
+  std::vector<double> energy;
+  std::vector<double> duration;
+  std::vector<std::size_t> series;
+  std::size_t n = 0;
+  for (const auto& w : windows) {
+    energy.insert(energy.end(), w.energy.begin(), w.energy.end());
+    duration.insert(duration.end(), w.duration.begin(), w.duration.end());
+    series.push_back(w.energy.size());
+    n += w.collisions;
+  }
+  const MeanError whole = block_ratio(energy, duration, 1);
+  const std::size_t t_blocks =
+      std::min(config.blocks, *std::min_element(series.begin(), series.end()));
+  const double temperature = whole.mean;
+  const double temperature_error =
+      block_ratio(energy, duration, blocks_within(series, t_blocks)).error;
+
+  CollisionDistribution dist =
+      distribution_of(config, inputs.front(), windows.front().collisions, temperature);
+  for (std::size_t k = 1; k < inputs.size(); ++k) {
+    dist.append(distribution_of(config, inputs[k], windows[k].collisions, temperature));
   }
   const auto vc = dist.relative_speed();
   const auto u = dist.approach_speed();
@@ -112,10 +134,13 @@ formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
     x_hi[b] = dist.bin_upper(b);
     x[b] = 0.5 * (x_lo[b] + x_hi[b]);
   }
+  const std::size_t blocks = std::min(config.blocks, windows.front().collisions);
   const std::string err = "standard error from " + std::to_string(blocks) +
-                          " time blocks of consecutive logged collisions (NaN below 2)";
+                          " time blocks of consecutive logged collisions" +
+                          (inputs.size() > 1 ? " per seed" : "") + " (NaN below 2)";
+  const TrajectoryInput& first = inputs.front();
   formats::ResultTable table;
-  table.name = input.table_name("collisions");
+  table.name = first.table_name("collisions");
   table.columns = {
       {"x", "1", "bin centre in v / sqrt(T)", x},
       {"x_lower", "1", "bin lower edge (inclusive), v / sqrt(T)", x_lo},
@@ -130,15 +155,15 @@ formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
       {"p_u_elastic", "1", "elastic molecular chaos (x/2) exp(-x^2/4), averaged over the bin",
        u.elastic},
   };
-  table.attributes = input.source_attributes();
+  table.attributes = ensemble ? seeds_attributes(inputs) : first.source_attributes();
   table.attributes.merge(formats::Parameters{
       {"collisions_used", static_cast<std::int64_t>(n)},
-      {"first_time", t_first},
-      {"last_time", t_last},
+      {"first_time", windows.front().t_first},
+      {"last_time", windows.front().t_last},
       {"temperature", temperature},
       {"temperature_error", temperature_error},
-      {"temperature_first_frame", static_cast<std::int64_t>(window.first)},
-      {"temperature_last_frame", static_cast<std::int64_t>(window.last)},
+      {"temperature_first_frame", static_cast<std::int64_t>(windows.front().frames.first)},
+      {"temperature_last_frame", static_cast<std::int64_t>(windows.front().frames.last)},
       {"vc2_over_T", vc2.mean},
       {"vc2_over_T_error", vc2.error},
       {"u2_over_T", u2.mean},
@@ -154,18 +179,47 @@ formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
       {"blocks", static_cast<std::int64_t>(blocks)},
   });
   if (const auto every =
-          reader.parameter(std::string(formats::parameter_keys::collision_log_every))) {
+          first.reader().parameter(std::string(formats::parameter_keys::collision_log_every))) {
     table.attributes["collision_log_every"] = *every;
   }
   char line[512];
   std::snprintf(line, sizeof line,
-                "%s: N = %zu, L = %.4g, %zu logged collisions, T = %.4g; <v_c^2>/T = %.4f +- "
-                "%.4f (elastic 6), <u^2>/T = %.4f +- %.4f (elastic 4), Hellinger distance "
-                "v_c %.4f, u %.4f\n",
-                file.c_str(), info.particle_count, info.first_box.x(), n, temperature, vc2.mean,
-                vc2.error, u2.mean, u2.error, vc.hellinger, u.hellinger);
+                "%s: N = %zu, L = %.4g, %zu seed(s), %zu logged collisions, T = %.4g; <v_c^2>/T "
+                "= %.4f +- %.4f (elastic 6), <u^2>/T = %.4f +- %.4f (elastic 4), Hellinger "
+                "distance v_c %.4f, u %.4f\n",
+                first.file().c_str(), first.info().particle_count, first.info().first_box.x(),
+                inputs.size(), n, temperature, vc2.mean, vc2.error, u2.mean, u2.error,
+                vc.hellinger, u.hellinger);
   summary << line;
   return table;
+}
+
+class CollisionsAnalysis final : public FileAnalysis {
+ public:
+  explicit CollisionsAnalysis(const CollisionsConfig& config) : config_(config) {
+    if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
+    CollisionDistribution({1.0, config.bin_width, config.x_max});  // options fail before any file
+  }
+
+  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
+                                            std::ostream& summary) const override {
+    return {analyze_collisions_file(config_, input, summary)};
+  }
+
+  std::vector<formats::ResultTable> analyze_ensemble(const std::vector<TrajectoryInput>& inputs,
+                                                     std::ostream& summary) const override {
+    return {collisions_table(config_, inputs, true, summary)};
+  }
+
+ private:
+  const CollisionsConfig& config_;
+};
+
+}  // namespace
+
+formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
+                                             const TrajectoryInput& input, std::ostream& summary) {
+  return collisions_table(config, {&input, 1}, false, summary);
 }
 
 FrameWindow frame_window(const std::vector<double>& times, double t_first, double t_last) {
@@ -185,9 +239,20 @@ FrameWindow frame_window(const std::vector<double>& times, double t_first, doubl
   return w;
 }
 
+namespace {
+
+PassConfig collisions_pass(const CollisionsConfig& config) {
+  return {"collisions", config.inputs, config.output, config.command_line, config.ensemble};
+}
+
+}  // namespace
+
+formats::ResultSet collisions_results(const CollisionsConfig& config, std::ostream& summary) {
+  return analyze_files(CollisionsAnalysis(config), collisions_pass(config), summary);
+}
+
 void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
-  const CollisionsAnalysis analysis(config);
-  run_pass(analysis, {"collisions", config.inputs, config.output, config.command_line}, summary);
+  run_pass(CollisionsAnalysis(config), collisions_pass(config), summary);
 }
 
 }  // namespace gran::analysis

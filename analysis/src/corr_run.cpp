@@ -15,17 +15,57 @@
 namespace gran::analysis {
 namespace {
 
-class CorrAnalysis final : public FileAnalysis {
+class CorrAnalysis final : public ComputeAnalysis<VelocityCorrelation> {
  public:
-  explicit CorrAnalysis(const CorrConfig& config) : config_(config), frames_(config.frames) {
+  explicit CorrAnalysis(const CorrConfig& config)
+      : ComputeAnalysis(config.frames), config_(config) {
     if (config.blocks < 1) throw std::invalid_argument("--blocks: expected at least 1, found 0");
   }
 
-  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override {
+ protected:
+  void require(const TrajectoryInput& input) const override {
     input.require_frames(1);
     input.require_velocities("(corr correlates them)");
-    const std::vector<std::size_t> frames = frames_.indices(input);
+  }
+
+  VelocityCorrelation accumulate(const TrajectoryInput& input,
+                                 std::span<const std::size_t> frames) const override {
+    VelocityCorrelation corr(parameters(input));
+    for_each_frame(input, frames,
+                   [&](std::size_t f, FrameCache& cache) { corr.accumulate(cache.get(f)); });
+    return corr;
+  }
+
+  std::vector<formats::ResultTable> tables(const VelocityCorrelation& corr,
+                                           const TrajectoryInput& first,
+                                           const formats::Parameters& attributes,
+                                           std::ostream& summary) const override {
+    const VelocityCorrelationConfig params = parameters(first);
+    const CorrelationResult r = corr.result(config_.blocks);
+    formats::ResultTable table;
+    table.name = first.table_name("correlation");
+    table.columns = columns(r);
+    table.attributes = attributes;
+    table.attributes.merge(formats::Parameters{
+        {"dr", config_.dr},
+        {"r_max", params.r_max},
+        {"method", corr.method_used()},
+        {"method_requested", to_string(config_.method)},
+        {"grid_spacing", corr.grid_spacing_used()},
+        {"exact_below", params.exact_below},
+        {"exact_up_to", params.exact_up_to},
+        {"lab_frame", static_cast<std::int64_t>(config_.lab_frame ? 1 : 0)},
+        {"blocks", static_cast<std::int64_t>(r.blocks)},
+        {"temperature", r.temperature},
+        {"temperature_error", r.temperature_error},
+    });
+    print_summary(first, r, corr, params.r_max, summary);
+    return {std::move(table)};
+  }
+
+ private:
+  /// The kernel's parameters for `input`'s box (--rmax checked against half of it).
+  VelocityCorrelationConfig parameters(const TrajectoryInput& input) const {
     const Eigen::Vector2d box = input.info().first_box;
     const double half_box = 0.5 * std::min(box.x(), box.y());
     const double r_max = config_.r_max.value_or(half_box);
@@ -39,34 +79,9 @@ class CorrAnalysis final : public FileAnalysis {
     params.r_max = r_max;
     params.method = config_.method;
     params.lab_frame = config_.lab_frame;
-    VelocityCorrelation corr(params);
-    for_each_frame(input, frames,
-                   [&](std::size_t f, FrameCache& cache) { corr.accumulate(cache.get(f)); });
-    const CorrelationResult r = corr.result(config_.blocks);
-
-    formats::ResultTable table;
-    table.name = input.table_name("correlation");
-    table.columns = columns(r);
-    table.attributes = input.source_attributes();
-    table.attributes.merge(frame_attributes(input, frames_, frames));
-    table.attributes.merge(formats::Parameters{
-        {"dr", config_.dr},
-        {"r_max", r_max},
-        {"method", corr.method_used()},
-        {"method_requested", to_string(config_.method)},
-        {"grid_spacing", corr.grid_spacing_used()},
-        {"exact_below", params.exact_below},
-        {"exact_up_to", params.exact_up_to},
-        {"lab_frame", static_cast<std::int64_t>(config_.lab_frame ? 1 : 0)},
-        {"blocks", static_cast<std::int64_t>(r.blocks)},
-        {"temperature", r.temperature},
-        {"temperature_error", r.temperature_error},
-    });
-    print_summary(input, r, corr.method_used(), r_max, summary);
-    return {std::move(table)};
+    return params;
   }
 
- private:
   std::vector<formats::ResultColumn> columns(const CorrelationResult& r) const {
     const std::string v =
         config_.lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";
@@ -94,7 +109,7 @@ class CorrAnalysis final : public FileAnalysis {
 
   /// The first occupied bin and the bin nearest r = L/4.
   void print_summary(const TrajectoryInput& input, const CorrelationResult& r,
-                     const std::string& method, double r_max, std::ostream& summary) const {
+                     const VelocityCorrelation& corr, double r_max, std::ostream& summary) const {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     const std::size_t bins = r.r.size();
     std::size_t first = 0;
@@ -102,24 +117,35 @@ class CorrAnalysis final : public FileAnalysis {
     const auto quarter = std::min(bins - 1, static_cast<std::size_t>(0.5 * r_max / config_.dr));
     char line[512];
     std::snprintf(line, sizeof line,
-                  "%s: N = %zu, L = %.4g, %zu frame(s), method %s, T = %.4g; par/T = %.4g, "
+                  "%s: N = %zu, L = %.4g, %zu seed(s), %zu frame(s), method %s, T = %.4g; "
+                  "par/T = %.4g, "
                   "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                   input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
-                  r.frames, method.c_str(), r.temperature, first < bins ? r.par_over_t[first] : nan,
+                  corr.series().size(), r.frames, corr.method_used().c_str(), r.temperature, first < bins ? r.par_over_t[first] : nan,
                   first < bins ? r.perp_over_t[first] : nan, first < bins ? r.r[first] : nan,
                   r.par_over_t[quarter], r.perp_over_t[quarter], r.r[quarter]);
     summary << line;
   }
 
   const CorrConfig& config_;
-  FrameSelection frames_;
 };
 
 }  // namespace
 
+namespace {
+
+PassConfig corr_pass(const CorrConfig& config) {
+  return {"corr", config.inputs, config.output, config.command_line, config.ensemble};
+}
+
+}  // namespace
+
+formats::ResultSet corr_results(const CorrConfig& config, std::ostream& summary) {
+  return analyze_files(CorrAnalysis(config), corr_pass(config), summary);
+}
+
 void run_corr(const CorrConfig& config, std::ostream& summary) {
-  const CorrAnalysis analysis(config);
-  run_pass(analysis, {"corr", config.inputs, config.output, config.command_line}, summary);
+  run_pass(CorrAnalysis(config), corr_pass(config), summary);
 }
 
 }  // namespace gran::analysis

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -20,29 +21,40 @@ void require_finite_non_negative(double value, const char* name) {
   }
 }
 
-/// Sums of the consecutive blocks of exactly `length` intervals that fit in the window.
+/// Sums of the consecutive blocks of exactly `length` intervals within each series (a tail
+/// shorter than `length` left out in each).
 std::vector<IntervalSums> sums_of_length(const std::vector<IntervalSums>& intervals,
+                                         const std::vector<std::size_t>& series,
                                          std::size_t length) {
-  std::vector<IntervalSums> sums(intervals.size() / length);
-  for (std::size_t b = 0; b < sums.size(); ++b) {
-    for (std::size_t k = b * length; k < (b + 1) * length; ++k) sums[b] += intervals[k];
+  std::vector<IntervalSums> sums;
+  std::size_t offset = 0;
+  for (std::size_t samples : series) {
+    for (std::size_t b = 0; b < samples / length; ++b) {
+      IntervalSums& block = sums.emplace_back();
+      for (std::size_t k = offset + b * length; k < offset + (b + 1) * length; ++k) {
+        block += intervals[k];
+      }
+    }
+    offset += samples;
   }
   return sums;
 }
 
-/// The first `blocks` blocks of n / blocks intervals each (the tail that does not fill a block is
-/// left out, as in block_average.hpp).
-std::vector<IntervalSums> block_sums(const std::vector<IntervalSums>& intervals,
-                                     std::size_t blocks) {
-  std::vector<IntervalSums> sums = sums_of_length(intervals, intervals.size() / blocks);
-  sums.resize(blocks);
+/// The sums of `ranges` (blocks_within).
+std::vector<IntervalSums> sums_of(const std::vector<IntervalSums>& intervals,
+                                  const std::vector<BlockRange>& ranges) {
+  std::vector<IntervalSums> sums(ranges.size());
+  for (std::size_t b = 0; b < ranges.size(); ++b) {
+    for (std::size_t k = ranges[b].begin; k < ranges[b].end; ++k) sums[b] += intervals[k];
+  }
   return sums;
 }
 
 /// Standard error of `quantity` from the spread of its values over the blocks `sums`; NaN if a
-/// block has no finite value (e.g. e_eff of an interval without collisions).
+/// block has no finite value (e.g. e_eff of an interval without collisions) or fewer than two.
 template <class Quantity>
 double spread_error(const std::vector<IntervalSums>& sums, Quantity quantity) {
+  if (sums.size() < 2) return std::numeric_limits<double>::quiet_NaN();
   std::vector<double> values;
   for (const auto& block : sums) {
     values.push_back(quantity(block));
@@ -51,20 +63,24 @@ double spread_error(const std::vector<IntervalSums>& sums, Quantity quantity) {
   return block_average(values, values.size()).error;
 }
 
-/// spread_error over the blocks of `length` intervals.
-template <class Quantity>
-double error_for_length(const std::vector<IntervalSums>& intervals, std::size_t length,
-                        Quantity quantity) {
-  return spread_error(sums_of_length(intervals, length), quantity);
+/// Whether blocks of `length` intervals fit the blocking check: one in every series, two in all.
+bool level_fits(const std::vector<std::size_t>& series, std::size_t length) {
+  std::size_t blocks = 0;
+  for (std::size_t samples : series) {
+    if (samples < length) return false;
+    blocks += samples / length;
+  }
+  return blocks >= 2;
 }
 
 /// The blocking check's reference: the error from the shortest blocks (1, 2, 4, ... intervals)
 /// whose values are all finite. {0, NaN} if none of at least 2 blocks is.
 template <class Quantity>
 std::pair<std::size_t, double> base_error(const std::vector<IntervalSums>& intervals,
+                                          const std::vector<std::size_t>& series,
                                           Quantity quantity) {
-  for (std::size_t length = 1; intervals.size() / length >= 2; length *= 2) {
-    const double error = error_for_length(intervals, length, quantity);
+  for (std::size_t length = 1; level_fits(series, length); length *= 2) {
+    const double error = spread_error(sums_of_length(intervals, series, length), quantity);
     if (std::isfinite(error)) return {length, error};
   }
   return {0, std::numeric_limits<double>::quiet_NaN()};
@@ -94,8 +110,9 @@ MeanError block_estimate(const IntervalSums& total, const std::vector<IntervalSu
 /// Ratio estimator sum(numerator) / sum(denominator) via block_ratio; the mean from the whole
 /// window (block_ratio leaves out a tail shorter than one block).
 template <class Numerator, class Denominator>
-MeanError ratio_estimate(const std::vector<IntervalSums>& intervals, std::size_t blocks,
-                         Numerator numerator, Denominator denominator) {
+MeanError ratio_estimate(const std::vector<IntervalSums>& intervals,
+                         const std::vector<BlockRange>& blocks, Numerator numerator,
+                         Denominator denominator) {
   std::vector<double> num;
   std::vector<double> den;
   num.reserve(intervals.size());
@@ -181,7 +198,7 @@ PressureEstimator::PressureEstimator(const PressureSystem& system, std::size_t b
   if (!(system.mass > 0.0 && std::isfinite(system.mass))) {
     throw std::invalid_argument("pressure: requires a positive mass");
   }
-  if (blocks < 2) {
+  if (blocks != automatic_blocks && blocks < 2) {
     throw std::invalid_argument("--blocks: error bars need at least 2 blocks, found " +
                                 std::to_string(blocks));
   }
@@ -199,21 +216,56 @@ void PressureEstimator::accumulate(const IntervalSums& interval) {
   require_finite_non_negative(interval.sum_virial, "virial sum");
   require_finite_non_negative(interval.thermal_energy_integral, "thermal energy integral");
   intervals_.push_back(interval);
+  if (series_.empty()) series_.push_back(0);
+  ++series_.back();
+}
+
+void PressureEstimator::append(const PressureEstimator& other) {
+  const PressureSystem& a = system_;
+  const PressureSystem& b = other.system_;
+  if (a.particles != b.particles || a.box != b.box || a.diameter != b.diameter ||
+      a.mass != b.mass) {
+    throw std::invalid_argument(
+        "pressure: cannot append the intervals of a different system (N, box, diameter or "
+        "mass differ)");
+  }
+  intervals_.insert(intervals_.end(), other.intervals_.begin(), other.intervals_.end());
+  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
 }
 
 void PressureEstimator::reset() {
   intervals_.clear();
+  series_.clear();
 }
 
 PressureResult PressureEstimator::result() const {
-  if (intervals_.size() < blocks_) {
+  if (blocks_ != automatic_blocks) return result(blocks_);
+  // The most blocks per series (the shortest blocks) whose every error passes the check.
+  if (series_.empty()) throw std::invalid_argument("pressure: no intervals accumulated");
+  const std::size_t shortest = *std::min_element(series_.begin(), series_.end());
+  const std::size_t fewest = series_.size() >= 2 ? 1 : 2;
+  std::optional<PressureResult> last;
+  for (std::size_t length = 1; shortest / length >= fewest; length *= 2) {
+    PressureResult r = result(shortest / length);
+    if (r.unconverged.empty()) return r;
+    last = std::move(r);
+  }
+  if (!last) return result(fewest);  // throws: too few intervals
+  return *last;
+}
+
+PressureResult PressureEstimator::result(std::size_t blocks_per_series) const {
+  if (series_.empty() || blocks_per_series < 1 ||
+      *std::min_element(series_.begin(), series_.end()) < blocks_per_series ||
+      blocks_per_series * series_.size() < 2) {
     throw std::invalid_argument("pressure: " + std::to_string(intervals_.size()) +
-                                " intervals cannot fill " + std::to_string(blocks_) +
-                                " blocks (use fewer --blocks or more frames)");
+                                " intervals cannot fill " + std::to_string(blocks_per_series) +
+                                " blocks per series (use fewer --blocks or more frames)");
   }
   IntervalSums total;
   for (const auto& s : intervals_) total += s;
-  const auto blocks = block_sums(intervals_, blocks_);
+  const std::vector<BlockRange> ranges = blocks_within(series_, blocks_per_series);
+  const auto blocks = sums_of(intervals_, ranges);
   for (const auto& b : blocks) {
     if (b.thermal_energy_integral <= 0.0) {
       throw std::invalid_argument("pressure: a block of the window has zero thermal energy");
@@ -230,61 +282,64 @@ PressureResult PressureEstimator::result() const {
   const double area = f.area();
   PressureResult r;
   r.intervals = intervals_.size();
+  r.blocks_per_series = blocks_per_series;
   r.duration = total.duration;
   r.collisions = total.collisions;
   const auto duration = [](const IntervalSums& s) { return s.duration; };
   r.temperature =
       scaled(ratio_estimate(
-                 intervals_, blocks_,
+                 intervals_, ranges,
                  [](const IntervalSums& s) { return s.thermal_energy_integral; }, duration),
              1.0 / n_particles);
   r.pressure = ratio_estimate(
-      intervals_, blocks_,
+      intervals_, ranges,
       [area](const IntervalSums& s) {
         return (s.thermal_energy_integral + 0.5 * s.sum_virial) / area;
       },
       duration);
   r.compressibility =
       scaled(ratio_estimate(
-                 intervals_, blocks_, [](const IntervalSums& s) { return s.sum_virial; },
+                 intervals_, ranges, [](const IntervalSums& s) { return s.sum_virial; },
                  [](const IntervalSums& s) { return s.thermal_energy_integral; }),
              0.5, 1.0);
   r.restitution = ratio_estimate(
-      intervals_, blocks_, [](const IntervalSums& s) { return s.sum_restitution_approach_speed; },
+      intervals_, ranges, [](const IntervalSums& s) { return s.sum_restitution_approach_speed; },
       [](const IntervalSums& s) { return s.sum_approach_speed; });
   r.g = block_estimate(total, blocks, [&f](const IntervalSums& s) { return f.g(s); });
   r.g_approach =
       scaled(ratio_estimate(
-                 intervals_, blocks_, [](const IntervalSums& s) { return s.sum_approach_speed; },
+                 intervals_, ranges, [](const IntervalSums& s) { return s.sum_approach_speed; },
                  [](const IntervalSums& s) { return s.thermal_energy_integral; }),
              system_.mass * system_.diameter / 4.0);
   r.collision_frequency =
       scaled(ratio_estimate(
-                 intervals_, blocks_, [](const IntervalSums& s) { return s.collisions; }, duration),
+                 intervals_, ranges, [](const IntervalSums& s) { return s.collisions; }, duration),
              2.0 / n_particles);
   r.g_frequency =
       block_estimate(total, blocks, [&f](const IntervalSums& s) { return f.g_frequency(s); });
-  for (const auto& b : blocks) {
-    r.blocks.push_back(PressureBlock{intervals_.size() / blocks_, b.duration, f.temperature(b),
-                                     f.compressibility(b), f.restitution(b), f.g(b),
-                                     f.collision_frequency(b)});
+  std::size_t shortest_block = intervals_.size();
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const std::size_t length = ranges[b].end - ranges[b].begin;
+    shortest_block = std::min(shortest_block, length);
+    r.blocks.push_back(PressureBlock{length, blocks[b].duration, f.temperature(blocks[b]),
+                                     f.compressibility(blocks[b]), f.restitution(blocks[b]),
+                                     f.g(blocks[b]), f.collision_frequency(blocks[b])});
   }
-  check_convergence(blocks, r);
+  check_convergence(blocks, shortest_block, r);
   return r;
 }
 
 void PressureEstimator::check_convergence(const std::vector<IntervalSums>& blocks,
-                                          PressureResult& r) const {
+                                          std::size_t length, PressureResult& r) const {
   const PressureFormulas f{system_};
   const std::size_t n = intervals_.size();
-  const std::size_t length = n / blocks_;
   const auto g = [&f](const IntervalSums& s) { return f.g(s); };
   const auto temperature = [&f](const IntervalSums& s) { return f.temperature(s); };
   // Both sides of the criterion as the spread of per-block values of the quantity (for the
   // ratios the reported error centres the spread on the window's ratio instead, which differs
   // from this to second order).
   const auto check = [&](const char* name, double mean, auto quantity) {
-    if (!converged(spread_error(blocks, quantity), length, base_error(intervals_, quantity), n,
+    if (!converged(spread_error(blocks, quantity), length, base_error(intervals_, series_, quantity), n,
                    mean)) {
       r.unconverged.emplace_back(name);
     }
@@ -299,15 +354,16 @@ void PressureEstimator::check_convergence(const std::vector<IntervalSums>& block
         [&f](const IntervalSums& s) { return f.collision_frequency(s); });
   check("G_omega", r.g_frequency.mean, [&f](const IntervalSums& s) { return f.g_frequency(s); });
 
-  const auto g_base = base_error(intervals_, g);
-  const auto t_base = base_error(intervals_, temperature);
-  for (std::size_t level = 1; n / level >= 2; level *= 2) {
+  const auto g_base = base_error(intervals_, series_, g);
+  const auto t_base = base_error(intervals_, series_, temperature);
+  for (std::size_t level = 1; level_fits(series_, level); level *= 2) {
+    const std::vector<IntervalSums> sums = sums_of_length(intervals_, series_, level);
     BlockingLevel b;
     b.length = level;
-    b.blocks = n / level;
+    b.blocks = sums.size();
     b.duration = r.duration / static_cast<double>(n) * static_cast<double>(level);
-    b.g_error = error_for_length(intervals_, level, g);
-    b.temperature_error = error_for_length(intervals_, level, temperature);
+    b.g_error = spread_error(sums, g);
+    b.temperature_error = spread_error(sums, temperature);
     b.g_converged = converged(b.g_error, level, g_base, n, r.g.mean);
     b.temperature_converged = converged(b.temperature_error, level, t_base, n, r.temperature.mean);
     r.blocking.push_back(b);

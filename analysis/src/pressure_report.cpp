@@ -49,16 +49,28 @@ bool g_converged(const PressureRun& run) {
   return std::find(names.begin(), names.end(), "G") == names.end();
 }
 
+/// The --blocks option as stored: a count, or "auto".
+formats::ParameterValue blocks_option(std::size_t blocks) {
+  if (blocks == PressureEstimator::automatic_blocks) return std::string("auto");
+  return static_cast<std::int64_t>(blocks);
+}
+
+/// A value of the run's only seed; NaN for an ensemble (run<i>/seeds has one per seed).
+template <class Get>
+double single_seed(const PressureRun& run, Get get) {
+  return run.seeds.size() == 1 ? get(run.seeds.front()) : std::nan("");
+}
+
 ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks) {
   ResultTable t;
   t.name = "runs";
-  t.attributes["blocks"] = static_cast<std::int64_t>(blocks);
+  t.attributes["blocks"] = blocks_option(blocks);
   t.attributes["elastic_G_reference"] = ref::elastic_g;
   t.attributes["elastic_Z_reference"] = ref::elastic_z;
   t.attributes["temperature_definition"] =
       std::string("(1/2N) sum m |v - V_cm|^2, time-averaged, V_cm subtracted");
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    t.attributes["source_" + std::to_string(i)] = runs[i].source.string();
+    t.attributes["source_" + std::to_string(i)] = runs[i].sources();
   }
   auto& c = t.columns;
   c.push_back(run_column(runs, "run", "1", "index of the run (input file order; see source_<i>)",
@@ -74,16 +86,29 @@ ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks)
   }));
   c.push_back(run_column(runs, "nu", "1", "packing fraction N pi sigma^2 / (4 Lx Ly)",
                          [](const PressureRun& r) { return r.packing_fraction; }));
-  c.push_back(run_column(runs, "skip", "sigma/v0",
-                         "time discarded as transient, from the first frame",
-                         [](const PressureRun& r) { return r.window_start - r.first_time; }));
-  c.push_back(run_column(runs, "skip_automatic", "1",
-                         "1 if the transient was detected automatically, 0 if set by --skip",
-                         [](const PressureRun& r) { return r.skip_automatic ? 1.0 : 0.0; }));
-  c.push_back(run_column(runs, "first_frame", "1", "frame at which the window starts",
-                         [](const PressureRun& r) { return static_cast<double>(r.first_frame); }));
+  c.push_back(run_column(runs, "seeds", "1", "files averaged as one state (1 without --ensemble)",
+                         [](const PressureRun& r) { return static_cast<double>(r.seeds.size()); }));
+  c.push_back(run_column(
+      runs, "skip", "sigma/v0",
+      "time discarded as transient, from the first frame (NaN for several seeds: run<i>/seeds)",
+      [](const PressureRun& r) {
+        return single_seed(r, [](const PressureWindow& w) { return w.window_start - w.first_time; });
+      }));
+  c.push_back(run_column(
+      runs, "skip_automatic", "1",
+      "1 if the transient was detected automatically (in every seed), 0 if set by --skip",
+      [](const PressureRun& r) { return r.seeds.front().skip_automatic ? 1.0 : 0.0; }));
+  c.push_back(run_column(
+      runs, "first_frame", "1",
+      "frame at which the window starts (NaN for several seeds: run<i>/seeds)",
+      [](const PressureRun& r) {
+        return single_seed(r, [](const PressureWindow& w) { return double(w.first_frame); });
+      }));
   c.push_back(run_column(runs, "intervals", "1", "frame intervals averaged over",
                          [](const auto& r) { return static_cast<double>(r.result.intervals); }));
+  c.push_back(run_column(runs, "blocks", "1",
+                         "blocks per seed behind the error bars (--blocks, or chosen by auto)",
+                         [](const auto& r) { return static_cast<double>(r.result.blocks_per_series); }));
   c.push_back(run_column(runs, "duration", "sigma/v0", "length t of the averaging window",
                          [](const PressureRun& r) { return r.result.duration; }));
   c.push_back(run_column(runs, "collisions", "1", "collisions in the window",
@@ -119,12 +144,12 @@ ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks)
 ResultTable blocking_table(const PressureRun& run, std::size_t index) {
   ResultTable t;
   t.name = "run" + std::to_string(index) + "/blocking";
-  t.attributes["source"] = run.source.string();
+  t.attributes["source"] = run.sources();
   t.attributes["criterion"] = std::string(
       "converged when B^3 > 2 n (error_B / error_1)^4, B = block length, n = intervals "
       "(Lee, Conduit, Nemec, Lopez Rios & Drummond, PRE 83, 066706, 2011)");
   ResultColumn length{"length", "1", "intervals per block", {}};
-  ResultColumn blocks{"blocks", "1", "blocks of that length in the window", {}};
+  ResultColumn blocks{"blocks", "1", "blocks of that length in the window, over every seed", {}};
   ResultColumn duration{"duration", "sigma/v0", "mean duration of a block", {}};
   ResultColumn g{"G_error", "1", "standard error of G from blocks of this length", {}};
   ResultColumn temperature{"T_error", "m v0^2", "standard error of T from these blocks", {}};
@@ -146,28 +171,38 @@ ResultTable blocking_table(const PressureRun& run, std::size_t index) {
 ResultTable blocks_table(const PressureRun& run, std::size_t index) {
   ResultTable t;
   t.name = "run" + std::to_string(index) + "/blocks";
-  t.attributes["source"] = run.source.string();
+  t.attributes["source"] = run.sources();
   t.attributes["schema_version"] = run.schema_version;
   t.attributes["N"] = static_cast<std::int64_t>(run.system.particles);
   t.attributes["L"] = run.box_edge;
   t.attributes["diameter"] = run.system.diameter;
   t.attributes["mass"] = run.system.mass;
-  t.attributes["first_frame"] = static_cast<std::int64_t>(run.first_frame);
-  t.attributes["frames"] = static_cast<std::int64_t>(run.frame_count);
-  t.attributes["window_start"] = run.window_start;
-  t.attributes["window_end"] = run.window_end;
-  t.attributes["skip_automatic"] = static_cast<std::int64_t>(run.skip_automatic ? 1 : 0);
-  if (run.skip_automatic) t.attributes["drift_statistic"] = run.drift_statistic;
+  t.attributes["seeds"] = static_cast<std::int64_t>(run.seeds.size());
+  if (run.seeds.size() == 1) {
+    const PressureWindow& w = run.seeds.front();
+    t.attributes["first_frame"] = static_cast<std::int64_t>(w.first_frame);
+    t.attributes["frames"] = static_cast<std::int64_t>(w.frame_count);
+    t.attributes["window_start"] = w.window_start;
+    t.attributes["window_end"] = w.window_end;
+    t.attributes["skip_automatic"] = static_cast<std::int64_t>(w.skip_automatic ? 1 : 0);
+    if (w.skip_automatic) t.attributes["drift_statistic"] = w.drift_statistic;
+  }
 
-  ResultColumn start{"t_start", "sigma/v0", "start of the block", {}};
+  ResultColumn seed{"seed", "1", "seed (file) of the block, index into run<i>/seeds", {}};
+  ResultColumn start{"t_start", "sigma/v0", "start of the block in its seed's time", {}};
   ResultColumn end{"t_end", "sigma/v0", "end of the block", {}};
   ResultColumn temperature{"T", "m v0^2", "temperature over the block", {}};
   ResultColumn z{"Z", "1", "compressibility factor over the block", {}};
   ResultColumn e{"e_eff", "1", "impulse-weighted restitution over the block", {}};
   ResultColumn g{"G", "1", "G over the block", {}};
   ResultColumn omega{"omega", "v0/sigma", "collision frequency per particle over the block", {}};
-  double time = run.window_start;
-  for (const auto& b : run.result.blocks) {
+  const std::size_t per_seed = run.result.blocks_per_series;
+  double time = 0.0;
+  for (std::size_t k = 0; k < run.result.blocks.size(); ++k) {
+    const PressureBlock& b = run.result.blocks[k];
+    const std::size_t s = k / per_seed;
+    if (k % per_seed == 0) time = run.seeds[s].window_start;
+    seed.values.push_back(static_cast<double>(s));
     start.values.push_back(time);
     time += b.duration;
     end.values.push_back(time);
@@ -177,7 +212,40 @@ ResultTable blocks_table(const PressureRun& run, std::size_t index) {
     g.values.push_back(b.g);
     omega.values.push_back(b.collision_frequency);
   }
-  t.columns = {start, end, temperature, z, e, g, omega};
+  t.columns = {seed, start, end, temperature, z, e, g, omega};
+  return t;
+}
+
+ResultTable seeds_table(const PressureRun& run, std::size_t index) {
+  ResultTable t;
+  t.name = "run" + std::to_string(index) + "/seeds";
+  for (std::size_t k = 0; k < run.seeds.size(); ++k) {
+    t.attributes["source_" + std::to_string(k)] = run.seeds[k].source.string();
+  }
+  const auto column = [&run](std::string name, std::string unit, std::string meaning, auto get) {
+    ResultColumn c{std::move(name), std::move(unit), std::move(meaning), {}};
+    for (const auto& w : run.seeds) c.values.push_back(get(w));
+    return c;
+  };
+  using W = PressureWindow;
+  t.columns = {
+      column("seed", "1", "index of the seed (see source_<k>)",
+             [k = 0.0](const W&) mutable { return k++; }),
+      column("frames", "1", "frames in the file",
+             [](const W& w) { return static_cast<double>(w.frame_count); }),
+      column("first_frame", "1", "frame at which the window starts",
+             [](const W& w) { return static_cast<double>(w.first_frame); }),
+      column("skip", "sigma/v0", "time discarded as transient, from the first frame",
+             [](const W& w) { return w.window_start - w.first_time; }),
+      column("window_start", "sigma/v0", "time of first_frame", [](const W& w) { return w.window_start; }),
+      column("window_end", "sigma/v0", "time of the last frame", [](const W& w) { return w.window_end; }),
+      column("intervals", "1", "frame intervals in the window",
+             [](const W& w) { return static_cast<double>(w.intervals); }),
+      column("skip_automatic", "1", "1 if the transient was detected automatically",
+             [](const W& w) { return w.skip_automatic ? 1.0 : 0.0; }),
+      column("drift_statistic", "1", "TransientDetection statistic at the start (NaN: --skip)",
+             [](const W& w) { return w.skip_automatic ? w.drift_statistic : std::nan(""); }),
+  };
   return t;
 }
 
@@ -264,11 +332,12 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
   set.kind = "pressure";
   set.provenance = result_provenance(options.command_line, options.inputs);
   set.provenance["skip"] = options.skip ? std::to_string(*options.skip) : std::string("automatic");
-  set.provenance["blocks"] = static_cast<std::int64_t>(options.blocks);
+  set.provenance["blocks"] = blocks_option(options.blocks);
   set.tables.push_back(runs_table(report.runs, options.blocks));
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
     set.tables.push_back(blocks_table(report.runs[i], i));
     set.tables.push_back(blocking_table(report.runs[i], i));
+    set.tables.push_back(seeds_table(report.runs[i], i));
   }
   if (!report.fits.empty()) set.tables.push_back(fit_table(report.fits, report.runs));
   return set;
@@ -278,21 +347,30 @@ void print_pressure_report(const PressureReport& report, const PressureConfig& o
                            std::ostream& out) {
   out << "gran-analyze pressure: " << report.runs.size() << " run"
       << (report.runs.size() == 1 ? "" : "s") << ", errors are one standard error from "
-      << options.blocks << " blocks per run\n";
+      << (options.blocks == PressureEstimator::automatic_blocks
+              ? std::string("the blocking check's choice of")
+              : std::to_string(options.blocks))
+      << " blocks per " << (options.ensemble ? "seed" : "run") << '\n';
   char line[512];
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
     const PressureRun& r = report.runs[i];
     std::snprintf(line, sizeof line,
-                  "run %zu: %s\n  N = %zu, L = %.4g, nu = %.4f; window t = %.6g .. %.6g (%zu "
-                  "intervals, %.4g collisions); skipped %.6g",
-                  i, r.source.string().c_str(), r.system.particles, r.box_edge, r.packing_fraction,
-                  r.window_start, r.window_end, r.result.intervals, r.result.collisions,
-                  r.window_start - r.first_time);
-    out << line
-        << (r.skip_automatic ? " (automatic: temperature drift-free from frame " +
-                                   std::to_string(r.first_frame) + ")"
-                             : " (--skip)")
-        << '\n';
+                  "run %zu: %s\n  N = %zu, L = %.4g, nu = %.4f; %zu seed(s), %zu blocks per seed, "
+                  "%zu intervals, %.4g collisions\n",
+                  i, r.sources().c_str(), r.system.particles, r.box_edge, r.packing_fraction,
+                  r.seeds.size(), r.result.blocks_per_series, r.result.intervals,
+                  r.result.collisions);
+    out << line;
+    for (const PressureWindow& w : r.seeds) {
+      std::snprintf(line, sizeof line, "  %swindow t = %.6g .. %.6g; skipped %.6g",
+                    r.seeds.size() > 1 ? (w.source.filename().string() + ": ").c_str() : "",
+                    w.window_start, w.window_end, w.window_start - w.first_time);
+      out << line
+          << (w.skip_automatic ? " (automatic: temperature drift-free from frame " +
+                                     std::to_string(w.first_frame) + ")"
+                               : " (--skip)")
+          << '\n';
+    }
     out << "  T = " << with_error(r.result.temperature)
         << "   P = " << with_error(r.result.pressure)
         << "   Z = " << with_error(r.result.compressibility) << '\n'

@@ -100,10 +100,16 @@ std::size_t frame_after(const std::vector<double>& times, double skip, const std
   return static_cast<std::size_t>(it - times.begin());
 }
 
-}  // namespace
+/// One file read: its system, its window after the transient and that window's intervals.
+struct FileWindow {
+  std::string schema_version;
+  PressureSystem system;
+  PressureWindow window;
+  PressureEstimator estimator;
+};
 
-PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
-                                  std::size_t blocks) {
+FileWindow read_window(const std::filesystem::path& path, std::optional<double> skip,
+                       std::size_t blocks) {
   const TrajectoryInput input(path, 0);
   const formats::TrajectoryReader& reader = input.reader();
   const formats::TrajectoryInfo& info = input.info();
@@ -121,32 +127,27 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
   const auto series = read_series(reader);
   const std::vector<double>& times = reader.times();
 
-  PressureRun run;
-  run.source = path;
-  run.schema_version = info.schema_version;
-  run.system = PressureSystem{info.particle_count, info.first_box, info.diameter, mass_of(reader)};
-  const double area = run.system.box.x() * run.system.box.y();
-  run.box_edge = std::sqrt(area);
-  run.packing_fraction = static_cast<double>(run.system.particles) * std::numbers::pi *
-                         run.system.diameter * run.system.diameter / (4.0 * area);
-  run.frame_count = info.frame_count;
-  run.first_time = times.front();
-
+  const PressureSystem system{info.particle_count, info.first_box, info.diameter,
+                              mass_of(reader)};
+  PressureWindow w;
+  w.source = path;
+  w.frame_count = info.frame_count;
+  w.first_time = times.front();
   if (skip) {
     if (!(*skip >= 0.0) || !std::isfinite(*skip)) {
       throw std::invalid_argument("--skip: expected a time >= 0, found " +
                                   detail::number_text(*skip));
     }
-    run.first_frame = frame_after(times, *skip, file);
+    w.first_frame = frame_after(times, *skip, file);
   } else {
     // Interval k ends at frame k; frame 0's is empty. Detect on the intervals of frames 1...
     const std::vector<double> energy(series[5].begin() + 1, series[5].end());
     const std::vector<double> duration(series[0].begin() + 1, series[0].end());
     try {
       const TransientDetection detection = detect_transient(energy, duration);
-      run.first_frame = detection.first_interval;  // the interval of frame s + 1 starts at s
-      run.drift_statistic = detection.drift_statistic;
-      run.skip_automatic = true;
+      w.first_frame = detection.first_interval;  // the interval of frame s + 1 starts at s
+      w.drift_statistic = detection.drift_statistic;
+      w.skip_automatic = true;
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(file + ": " + e.what());
     } catch (const std::runtime_error& e) {
@@ -154,34 +155,83 @@ PressureRun analyze_pressure_file(const std::filesystem::path& path, std::option
                                  e.what());
     }
   }
-  run.window_start = times[run.first_frame];
-  run.window_end = times.back();
+  w.window_start = times[w.first_frame];
+  w.window_end = times.back();
 
-  PressureEstimator estimator(run.system, blocks);
+  PressureEstimator estimator(system, blocks);
   double total_duration = 0.0;
-  for (std::size_t k = run.first_frame + 1; k < times.size(); ++k) {
+  for (std::size_t k = w.first_frame + 1; k < times.size(); ++k) {
     estimator.accumulate(interval_at(series, k));
     total_duration += series[0][k];
   }
-  const double span = run.window_end - run.window_start;
+  w.intervals = estimator.intervals();
+  const double span = w.window_end - w.window_start;
   if (std::abs(total_duration - span) > 1e-6 * std::max(span, 1.0)) {
     throw formats::FormatError(file, dataset_path(obs::interval_duration),
                                "expected the durations after frame " +
-                                   std::to_string(run.first_frame) + " to add up to the frame " +
+                                   std::to_string(w.first_frame) + " to add up to the frame " +
                                    "time span " + detail::number_text(span) + ", found " +
                                    detail::number_text(total_duration));
   }
-  if (estimator.intervals() < blocks) {
-    throw std::invalid_argument(file + ": " + std::to_string(estimator.intervals()) +
+  if (blocks != PressureEstimator::automatic_blocks && w.intervals < blocks) {
+    throw std::invalid_argument(file + ": " + std::to_string(w.intervals) +
                                 " frames after the transient cannot fill --blocks " +
                                 std::to_string(blocks));
   }
+  return {info.schema_version, system, std::move(w), std::move(estimator)};
+}
+
+/// The files of one run (one, or the seeds of a state) through one estimator.
+PressureRun run_of(std::vector<FileWindow> files) {
+  PressureRun run;
+  run.schema_version = files.front().schema_version;
+  run.system = files.front().system;
+  const double area = run.system.box.x() * run.system.box.y();
+  run.box_edge = std::sqrt(area);
+  run.packing_fraction = static_cast<double>(run.system.particles) * std::numbers::pi *
+                         run.system.diameter * run.system.diameter / (4.0 * area);
+  PressureEstimator estimator = std::move(files.front().estimator);
+  for (std::size_t k = 1; k < files.size(); ++k) {
+    try {
+      estimator.append(files[k].estimator);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(files[k].window.source.string() + ": " +
+                                  std::string(e.what()) + " (against " +
+                                  files.front().window.source.string() + ")");
+    }
+  }
+  for (auto& file : files) run.seeds.push_back(std::move(file.window));
   try {
     run.result = estimator.result();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(file + ": " + e.what());
+    throw std::invalid_argument(run.sources() + ": " + e.what());
   }
   return run;
+}
+
+}  // namespace
+
+std::string PressureRun::sources() const {
+  std::string list;
+  for (const auto& seed : seeds) {
+    if (!list.empty()) list += ' ';
+    list += seed.source.string();
+  }
+  return list;
+}
+
+PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
+                                  std::size_t blocks) {
+  std::vector<FileWindow> files;
+  files.push_back(read_window(path, skip, blocks));
+  return run_of(std::move(files));
+}
+
+PressureRun analyze_pressure_ensemble(const std::vector<std::filesystem::path>& paths,
+                                      std::optional<double> skip, std::size_t blocks) {
+  std::vector<FileWindow> files;
+  for (const auto& path : paths) files.push_back(read_window(path, skip, blocks));
+  return run_of(std::move(files));
 }
 
 std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
@@ -224,16 +274,24 @@ void check_pressure_config(const PressureConfig& options) {
     throw std::invalid_argument("--l0: expected a positive box edge, found " +
                                 detail::number_text(*options.l0));
   }
-  if (options.blocks < 2) {
-    throw std::invalid_argument("--blocks: expected at least 2, found " +
+  if (options.blocks != PressureEstimator::automatic_blocks && options.blocks < 2) {
+    throw std::invalid_argument("--blocks: expected at least 2 or auto, found " +
                                 std::to_string(options.blocks));
   }
 }
 
 PressureReport analyze_and_fit(const PressureConfig& options) {
   PressureReport report;
-  for (const auto& input : options.inputs) {
-    report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
+  if (options.ensemble) {
+    for (const auto& group : group_by_state(options.inputs)) {
+      std::vector<std::filesystem::path> paths;
+      for (std::size_t k : group) paths.push_back(options.inputs[k]);
+      report.runs.push_back(analyze_pressure_ensemble(paths, options.skip, options.blocks));
+    }
+  } else {
+    for (const auto& input : options.inputs) {
+      report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
+    }
   }
   report.fits = fit_pressure_runs(report.runs, options);
   return report;

@@ -24,10 +24,13 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
   }
 
  protected:
-  StructureFactor accumulate(const TrajectoryInput& input,
-                             std::span<const std::size_t> frames) const override {
+  void require(const TrajectoryInput& input) const override {
     input.require_frames(1);
     input.require_velocities("(structure transforms them)");
+  }
+
+  StructureFactor accumulate(const TrajectoryInput& input,
+                             std::span<const std::size_t> frames) const override {
     StructureFactor sf(sf_config(input.info().first_box));
     for_each_frame(input, frames,
                    [&](std::size_t f, FrameCache& cache) { sf.accumulate(cache.get(f)); });

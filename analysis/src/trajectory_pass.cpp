@@ -170,21 +170,25 @@ std::vector<formats::ResultTable> FileAnalysis::analyze_ensemble(
   throw std::invalid_argument("--ensemble: not supported by this analysis");
 }
 
+formats::Parameters seeds_attributes(std::span<const TrajectoryInput> inputs) {
+  formats::Parameters attributes = inputs.front().source_attributes();
+  std::string files;
+  for (std::size_t k = 0; k < inputs.size(); ++k) files += (k == 0 ? "" : " ") + inputs[k].file();
+  attributes["source_file"] = files;
+  attributes["seeds"] = static_cast<std::int64_t>(inputs.size());
+  return attributes;
+}
+
 formats::Parameters ensemble_source_attributes(
     const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
     const std::vector<std::vector<std::size_t>>& frames) {
-  formats::Parameters attributes = inputs.front().source_attributes();
-  attributes.merge(frame_attributes(inputs.front(), selection, frames.front()));
-  std::string files;
+  formats::Parameters attributes = seeds_attributes(inputs);
+  formats::Parameters frame = frame_attributes(inputs.front(), selection, frames.front());
+  frame.merge(attributes);  // the seeds' source_file over the first seed's
   std::size_t used = 0;
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    files += (k == 0 ? "" : " ") + inputs[k].file();
-    used += frames[k].size();
-  }
-  attributes["source_file"] = files;
-  attributes["seeds"] = static_cast<std::int64_t>(inputs.size());
-  attributes["frames_used"] = static_cast<std::int64_t>(used);
-  return attributes;
+  for (const auto& f : frames) used += f.size();
+  frame["frames_used"] = static_cast<std::int64_t>(used);
+  return frame;
 }
 
 formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig& pass,

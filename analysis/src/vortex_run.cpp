@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,21 +49,33 @@ double frame_interval(const formats::TrajectoryReader& reader, bool need_lags) {
   return dt;
 }
 
-/// Mean time between collisions of one particle, 1 / omega with omega = 2 C / (N D): C
-/// collisions in the intervals of total length D (the whole file), sigma/v0. NaN when the file
-/// does not carry the simulator's observables.
-double mean_collision_time(const formats::TrajectoryReader& reader) {
+/// What the mean time between collisions of one particle comes from: C collisions in
+/// intervals of total length D, N particles (NaN sums when a file lacks the simulator's
+/// observables).
+struct CollisionCount {
+  double collisions = 0.0;
+  double duration = 0.0;
+  double particles = 0.0;
+
+  /// 1 / omega with omega = 2 C / (N D), sigma/v0; NaN when unknown.
+  [[nodiscard]] double mean_collision_time() const {
+    if (!(collisions > 0.0) || !(duration > 0.0) || !(particles > 0.0)) return nan;
+    return particles * duration / (2.0 * collisions);
+  }
+};
+
+/// The collisions and duration of the whole file.
+CollisionCount collision_count(const formats::TrajectoryReader& reader) {
   namespace obs = formats::observables;
   const std::string collisions{obs::interval_collisions.name};
   const std::string duration{obs::interval_duration.name};
-  if (!reader.has_observable(collisions) || !reader.has_observable(duration)) return nan;
-  double c = 0.0;
-  double d = 0.0;
-  for (double value : reader.observable(collisions)) c += value;
-  for (double value : reader.observable(duration)) d += value;
-  const auto n = static_cast<double>(reader.info().particle_count);
-  if (!(c > 0.0) || !(d > 0.0) || !(n > 0.0)) return nan;
-  return n * d / (2.0 * c);
+  CollisionCount count{nan, nan, static_cast<double>(reader.info().particle_count)};
+  if (!reader.has_observable(collisions) || !reader.has_observable(duration)) return count;
+  count.collisions = 0.0;
+  count.duration = 0.0;
+  for (double value : reader.observable(collisions)) count.collisions += value;
+  for (double value : reader.observable(duration)) count.duration += value;
+  return count;
 }
 
 struct LagPlan {
@@ -202,11 +215,14 @@ formats::ResultTable summary_table(const std::string& name, const formats::Param
   return table;
 }
 
-void print_summary(std::ostream& out, const std::string& file, std::size_t particles,
-                   const Eigen::Vector2d& box, const std::vector<SummaryRow>& rows) {
+void print_summary(std::ostream& out, const std::string& file, std::size_t seeds,
+                   std::size_t particles, const Eigen::Vector2d& box,
+                   const std::vector<SummaryRow>& rows) {
   out << "gran-analyze vortex: " << file << ": N = " << particles << ", L = " << box.x();
   if (box.y() != box.x()) out << " x " << box.y();
-  out << " sigma\n";
+  out << " sigma";
+  if (seeds > 1) out << ", " << seeds << " seeds";
+  out << '\n';
   for (const SummaryRow& row : rows) {
     const FlowFieldResult& r = row.result;
     out << std::setprecision(4) << "  lag " << row.lag.time << " sigma/v0 (" << row.lag.frames
@@ -256,42 +272,96 @@ class VortexAnalysis final : public FileAnalysis {
   }
 
   std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override;
+                                            std::ostream& summary) const override {
+    return tables({&input, 1}, false, summary);
+  }
+
+  std::vector<formats::ResultTable> analyze_ensemble(const std::vector<TrajectoryInput>& inputs,
+                                                     std::ostream& summary) const override {
+    return tables(inputs, true, summary);
+  }
 
  private:
+  /// One file's fields, one per lag, over its selected origin frames.
+  struct Fields {
+    double interval = nan;  ///< frame interval, sigma/v0
+    CollisionCount count;
+    std::vector<LagPlan> lags;
+    std::vector<FlowField> fields;
+  };
+  [[nodiscard]] Fields fields_of(const TrajectoryInput& input) const;
+  /// The tables of the seeds `inputs` of one state (one file without --ensemble): each lag's
+  /// field over every seed's origins, errors from the blocks within each seed.
+  [[nodiscard]] std::vector<formats::ResultTable> tables(std::span<const TrajectoryInput> inputs,
+                                                         bool ensemble,
+                                                         std::ostream& summary) const;
+
   const VortexConfig& config_;
   FrameSelection frames_;
   FlowFieldConfig options_;
 };
 
-std::vector<formats::ResultTable> VortexAnalysis::analyze(const TrajectoryInput& input,
-                                                          std::ostream& summary) const {
-  const VortexConfig& config = config_;
+VortexAnalysis::Fields VortexAnalysis::fields_of(const TrajectoryInput& input) const {
   const formats::TrajectoryReader& reader = input.reader();
-  const formats::TrajectoryInfo& info = input.info();
   input.require_velocities();
   input.require_frames(1);
   const bool need_lags =
-      std::any_of(config.lags.begin(), config.lags.end(), [](double tau) { return tau > 0.0; });
-  const double interval = frame_interval(reader, need_lags);
-  const double collision_time = mean_collision_time(reader);
-  const std::vector<LagPlan> lags = plan_lags(config, interval, input.file());
+      std::any_of(config_.lags.begin(), config_.lags.end(), [](double tau) { return tau > 0.0; });
+  Fields f;
+  f.interval = frame_interval(reader, need_lags);
+  f.count = collision_count(reader);
+  f.lags = plan_lags(config_, f.interval, input.file());
   const std::vector<std::size_t> origins = frames_.indices(input);
-
-  std::vector<FlowField> fields(lags.size(), FlowField(options_));
+  f.fields.assign(f.lags.size(), FlowField(options_));
   try {
-    fields.front().check_box(info.first_box);
+    f.fields.front().check_box(input.info().first_box);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(input.file() + ": " + e.what());
   }
   for_each_frame(input, origins, [&](std::size_t origin, FrameCache& cache) {
-    for (std::size_t k = 0; k < lags.size(); ++k) {
-      const std::size_t later = origin + lags[k].frames;
-      if (later < reader.frame_count()) fields[k].accumulate(cache.get(origin), cache.get(later));
+    for (std::size_t k = 0; k < f.lags.size(); ++k) {
+      const std::size_t later = origin + f.lags[k].frames;
+      if (later < reader.frame_count()) f.fields[k].accumulate(cache.get(origin), cache.get(later));
     }
   });
+  for (std::size_t k = 0; k < f.lags.size(); ++k) {
+    if (f.fields[k].frame_sums().empty()) {
+      throw std::invalid_argument(
+          input.file() + ": --lag " + detail::number_text(f.lags[k].requested) +
+          ": no selected origin frame has a frame " + std::to_string(f.lags[k].frames) +
+          " frames later (the file has " + std::to_string(reader.frame_count()) + " frames)");
+    }
+  }
+  return f;
+}
 
-  formats::Parameters common = input.source_attributes();
+std::vector<formats::ResultTable> VortexAnalysis::tables(std::span<const TrajectoryInput> inputs,
+                                                         bool ensemble,
+                                                         std::ostream& summary) const {
+  const VortexConfig& config = config_;
+  const TrajectoryInput& input = inputs.front();
+  const formats::TrajectoryInfo& info = input.info();
+  Fields all = fields_of(input);
+  for (std::size_t s = 1; s < inputs.size(); ++s) {
+    const Fields seed = fields_of(inputs[s]);
+    for (std::size_t k = 0; k < all.lags.size(); ++k) {
+      if (seed.lags[k].frames != all.lags[k].frames) {
+        throw std::invalid_argument(inputs[s].file() + ": --lag " +
+                                    detail::number_text(all.lags[k].requested) + " is " +
+                                    std::to_string(seed.lags[k].frames) + " frames, " +
+                                    std::to_string(all.lags[k].frames) + " in " + input.file());
+      }
+      all.fields[k].append(seed.fields[k]);
+    }
+    all.count.collisions += seed.count.collisions;
+    all.count.duration += seed.count.duration;
+  }
+  const std::vector<LagPlan>& lags = all.lags;
+  const std::vector<FlowField>& fields = all.fields;
+  const double interval = all.interval;
+  const double collision_time = all.count.mean_collision_time();
+
+  formats::Parameters common = ensemble ? seeds_attributes(inputs) : input.source_attributes();
   common.merge(formats::Parameters{
       {"frame_selection", config.frames ? *config.frames : frames_.text(input)},
       {"frame_interval", interval},
@@ -307,12 +377,6 @@ std::vector<formats::ResultTable> VortexAnalysis::analyze(const TrajectoryInput&
   std::vector<formats::ResultTable> tables;
   std::vector<SummaryRow> rows;
   for (std::size_t k = 0; k < lags.size(); ++k) {
-    if (fields[k].frame_sums().empty()) {
-      throw std::invalid_argument(
-          input.file() + ": --lag " + detail::number_text(lags[k].requested) +
-          ": no selected origin frame has a frame " + std::to_string(lags[k].frames) +
-          " frames later (the file has " + std::to_string(reader.frame_count()) + " frames)");
-    }
     SummaryRow row;
     row.lag = lags[k];
     row.lag_collision_times = lags[k].time / collision_time;
@@ -335,7 +399,7 @@ std::vector<formats::ResultTable> VortexAnalysis::analyze(const TrajectoryInput&
     rows.push_back(std::move(row));
   }
   tables.push_back(summary_table(input.table_name("summary"), common, rows));
-  print_summary(summary, input.file(), info.particle_count, info.first_box, rows);
+  print_summary(summary, input.file(), inputs.size(), info.particle_count, info.first_box, rows);
   return tables;
 }
 
@@ -343,13 +407,16 @@ std::vector<formats::ResultTable> VortexAnalysis::analyze(const TrajectoryInput&
 
 formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
   const VortexAnalysis analysis(config);
-  return analyze_files(analysis, {"vortex", config.inputs, config.output, config.command_line},
-                       summary);
+  return analyze_files(
+      analysis, {"vortex", config.inputs, config.output, config.command_line, config.ensemble},
+      summary);
 }
 
 void run_vortex(const VortexConfig& config, std::ostream& summary) {
   const VortexAnalysis analysis(config);
-  run_pass(analysis, {"vortex", config.inputs, config.output, config.command_line}, summary);
+  run_pass(analysis,
+           {"vortex", config.inputs, config.output, config.command_line, config.ensemble},
+           summary);
 }
 
 }  // namespace gran::analysis

@@ -327,6 +327,24 @@ if(TARGET gran-sim)
     set_tests_properties(structure_ensemble_${name} PROPERTIES
       FIXTURES_REQUIRED structure_ensemble_directory FIXTURES_SETUP structure_ensemble_runs)
   endforeach()
+  # corr, collisions, vortex and pressure --ensemble: two seeds of a white-noise state and one
+  # run at another packing, long enough for pressure's transient detection (40 intervals).
+  foreach(run "w1;0.5;1" "w2;0.5;2" "v;0.4;1")
+    list(GET run 0 name)
+    list(GET run 1 packing)
+    list(GET run 2 seed)
+    add_test(NAME ensemble_analyses_${name}
+      COMMAND $<TARGET_FILE:gran-sim> --overwrite --particles 200 --packing ${packing}
+        --forcing white-noise --kick 0.63 --initial-temperature 1.0 --frames 60
+        --frame-interval 1.0 --equilibrate 10 --seed ${seed} --collision-log all --quiet
+        -o ${structure_ensemble}/${name}.h5)
+    set_tests_properties(ensemble_analyses_${name} PROPERTIES
+      FIXTURES_REQUIRED structure_ensemble_directory FIXTURES_SETUP ensemble_analyses_runs)
+  endforeach()
+  gran_analysis_test(test_ensemble_analyses SOURCES test_ensemble_analyses.cpp
+    DISCOVER PROPERTIES FIXTURES_REQUIRED ensemble_analyses_runs)
+  target_compile_definitions(test_ensemble_analyses PRIVATE
+    GRAN_ENSEMBLE_DIR="${structure_ensemble}")
   gran_analysis_test(test_structure_ensemble SOURCES test_structure_ensemble.cpp
     DISCOVER PROPERTIES FIXTURES_REQUIRED structure_ensemble_runs)
   target_compile_definitions(test_structure_ensemble PRIVATE

@@ -149,7 +149,7 @@ TEST(PressureFile, ExactAnswersFromTheFile) {
   EXPECT_EQ(run.system.particles, 64u);
   EXPECT_DOUBLE_EQ(run.box_edge, 16.0);
   EXPECT_NEAR(run.packing_fraction, 64.0 * std::numbers::pi / (4.0 * 256.0), tol);
-  EXPECT_EQ(run.first_frame, 0u);
+  EXPECT_EQ(run.seeds.front().first_frame, 0u);
   EXPECT_EQ(run.result.intervals, 100u);
   EXPECT_NEAR(run.result.duration, 50.0, 1e-9);
   EXPECT_NEAR(run.result.temperature.mean, 2.0, tol);
@@ -175,9 +175,9 @@ TEST(PressureFile, SkipDiscardsTheTransient) {
   // --skip 5 (from the first frame at t = 3): the window starts at frame 10, whose own
   // interval is left out, so only steady intervals remain: exact values.
   const PressureRun skipped = analyze_pressure_file(dir / "run.h5", 5.0, 10);
-  EXPECT_EQ(skipped.first_frame, 10u);
-  EXPECT_FALSE(skipped.skip_automatic);
-  EXPECT_DOUBLE_EQ(skipped.window_start, 8.0);
+  EXPECT_EQ(skipped.seeds.front().first_frame, 10u);
+  EXPECT_FALSE(skipped.seeds.front().skip_automatic);
+  EXPECT_DOUBLE_EQ(skipped.seeds.front().window_start, 8.0);
   EXPECT_EQ(skipped.result.intervals, 190u);
   EXPECT_NEAR(skipped.result.temperature.mean, 2.0, 1e-12);
 
@@ -187,8 +187,8 @@ TEST(PressureFile, SkipDiscardsTheTransient) {
 
   // Automatic: the start 0 fails (first block hot), 1/20 of 200 intervals = frame 10 passes.
   const PressureRun automatic = analyze_pressure_file(dir / "run.h5", std::nullopt, 10);
-  EXPECT_TRUE(automatic.skip_automatic);
-  EXPECT_EQ(automatic.first_frame, 10u);
+  EXPECT_TRUE(automatic.seeds.front().skip_automatic);
+  EXPECT_EQ(automatic.seeds.front().first_frame, 10u);
   EXPECT_NEAR(automatic.result.temperature.mean, 2.0, 1e-12);
   EXPECT_NEAR(automatic.result.g.mean, 1.3, 1e-12);
 

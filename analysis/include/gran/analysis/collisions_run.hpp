@@ -19,6 +19,7 @@ struct CollisionsConfig {
   double bin_width = 0.1;                     ///< histogram bin width in v / sqrt(T), dimensionless
   double x_max = 8.0;                         ///< upper edge of the last bin in v / sqrt(T)
   std::size_t blocks = 10;  ///< time blocks of consecutive collisions for the error bars
+  bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, PassConfig::ensemble)
   std::string command_line;
 };
 
@@ -36,6 +37,10 @@ class TrajectoryInput;
 /// writes it; prints its summary line to `summary`. Throws as run_collisions.
 formats::ResultTable analyze_collisions_file(const CollisionsConfig& config,
                                              const TrajectoryInput& input, std::ostream& summary);
+
+/// The result set run_collisions writes (nothing written); summary lines on `summary`.
+[[nodiscard]] formats::ResultSet collisions_results(const CollisionsConfig& config,
+                                                    std::ostream& summary);
 
 /// Runs the analysis and writes config.output; prints a short summary to `summary`.
 /// Throws formats::FormatError for bad files (no collision log: says how to record one),

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gran/analysis/velocity_correlation.hpp"
+#include "gran/formats/result_writer.hpp"
 
 namespace gran::analysis {
 
@@ -23,8 +24,12 @@ struct CorrConfig {
   CorrelationMethod method = CorrelationMethod::automatic;
   bool lab_frame = false;
   std::size_t blocks = 10;  ///< blocks for the error bars (at most one per frame)
+  bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, PassConfig::ensemble)
   std::string command_line;
 };
+
+/// The result set run_corr writes (nothing written); summary lines on `summary`.
+[[nodiscard]] formats::ResultSet corr_results(const CorrConfig& config, std::ostream& summary);
 
 /// Runs the analysis and writes config.output; prints a short summary to `summary`.
 /// Throws formats::FormatError for bad files, std::invalid_argument for bad options.

@@ -13,12 +13,13 @@
 //             when every collision's impulse is m (1 + e) u / 2 (a cross-check)
 //   omega   = 2 sum interval_collisions / (N t)   collisions per particle    [v0 / sigma]
 //   G_omega = sqrt(pi) sigma omega / (8 sqrt(T / m))   (Enskog)              [1]
-// Error bars: the window is cut into `blocks` contiguous blocks of intervals; ratios use
-// block_ratio, G and G_omega the spread of their per-block values (block_average). Each error
-// is then checked against the blocking criterion (block_error_converged): blocks shorter than a
-// few correlation times give errors that are too small, which near the paper's largest boxes,
-// where slow long-wavelength flows set the correlation time, they are for runs of the paper's
-// length.
+// Error bars: each series of intervals (one run, or one per seed of an ensemble) is cut into
+// `blocks` contiguous blocks; ratios use block_ratio, G and G_omega the spread of their
+// per-block values (block_average), over the blocks of every series. Each error is then checked
+// against the blocking criterion (block_error_converged): blocks shorter than a few correlation
+// times give errors that are too small, which near the paper's largest boxes, where slow
+// long-wavelength flows set the correlation time, they are for runs of the paper's length.
+// With automatic blocks the estimator takes the most blocks per series that pass the check.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -64,7 +65,7 @@ struct PressureBlock {
 /// One level of the blocking check: the errors of G and T from blocks of `length` intervals.
 struct BlockingLevel {
   std::size_t length = 0;          ///< intervals per block
-  std::size_t blocks = 0;          ///< blocks of that length in the window (the tail is left out)
+  std::size_t blocks = 0;  ///< blocks of that length in the window (each series' tail left out)
   double duration = 0.0;           ///< mean duration of a block, sigma / v0
   double g_error = 0.0;            ///< standard error of G from these blocks
   double temperature_error = 0.0;  ///< standard error of T, m v0^2
@@ -73,7 +74,8 @@ struct BlockingLevel {
 };
 
 struct PressureResult {
-  std::size_t intervals = 0;          ///< intervals (frames) in the window
+  std::size_t intervals = 0;          ///< intervals (frames) in the window, over every series
+  std::size_t blocks_per_series = 0;  ///< blocks within each series behind the errors
   double duration = 0.0;              ///< t, sigma / v0
   double collisions = 0.0;            ///< collisions in the window
   MeanError temperature;              ///< T, m v0^2
@@ -89,38 +91,54 @@ struct PressureResult {
   /// `blocks` blocks fails block_error_converged: blocks too short for the correlation time, so
   /// the error is an underestimate. Empty when every error bar has converged.
   std::vector<std::string> unconverged;
-  /// G's and T's errors for blocks of 1, 2, 4, ... intervals, while at least 2 blocks fit.
+  /// G's and T's errors for blocks of 1, 2, 4, ... intervals within each series, while every
+  /// series holds one and at least 2 fit in all.
   std::vector<BlockingLevel> blocking;
 };
 
-/// Freud-style compute object: accumulate the intervals of a window, read the result.
+/// Compute object (compute.hpp): accumulate the intervals of a window, append the windows of
+/// further seeds of the same system, read the result.
 class PressureEstimator {
  public:
-  /// Throws std::invalid_argument naming the offending parameter (particles, box, diameter,
-  /// mass, blocks >= 2).
+  /// `blocks` per series for the error bars, or automatic_blocks. Throws std::invalid_argument
+  /// naming the offending parameter (particles, box, diameter, mass, blocks >= 2 or automatic).
   PressureEstimator(const PressureSystem& system, std::size_t blocks);
 
-  /// Adds one interval. Throws std::invalid_argument for a non-positive duration or a negative
-  /// or non-finite sum.
-  void accumulate(const IntervalSums& interval);
+  /// --blocks auto: the most blocks per series whose errors all pass the blocking check
+  /// (block_error_converged), the optimal blocking level of Lee et al. (2011).
+  static constexpr std::size_t automatic_blocks = 0;
 
-  /// Estimates over everything accumulated. Means use every interval; error bars come from
-  /// `blocks` blocks. Throws std::invalid_argument if fewer intervals than blocks were added
-  /// or the window holds no thermal energy or no collisions.
+  /// Adds one interval to the last series. Throws std::invalid_argument for a non-positive
+  /// duration or a negative or non-finite sum.
+  void accumulate(const IntervalSums& interval);
+  /// Adds the intervals of `other` (the same system: another seed) as a further series; blocks
+  /// never straddle two series. Throws std::invalid_argument if the systems differ.
+  void append(const PressureEstimator& other);
+
+  /// Estimates over everything accumulated. Means use every interval; error bars come from the
+  /// blocks within each series. Throws std::invalid_argument if a series has fewer intervals
+  /// than blocks or the window holds no thermal energy or no collisions.
   [[nodiscard]] PressureResult result() const;
 
   void reset();
   [[nodiscard]] std::size_t intervals() const { return intervals_.size(); }
+  [[nodiscard]] std::size_t samples() const { return intervals_.size(); }
+  /// Intervals per series, in order (one series unless append() was called).
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
   [[nodiscard]] const PressureSystem& system() const { return system_; }
 
  private:
-  /// Fills r.unconverged (checking the errors from `blocks`, the sums of the reported blocks)
-  /// and r.blocking.
-  void check_convergence(const std::vector<IntervalSums>& blocks, PressureResult& r) const;
+  /// The result with `blocks` blocks per series.
+  [[nodiscard]] PressureResult result(std::size_t blocks) const;
+  /// Fills r.unconverged (checking the errors from `blocks`, the sums of the reported blocks
+  /// of `length` intervals or more) and r.blocking.
+  void check_convergence(const std::vector<IntervalSums>& blocks, std::size_t length,
+                         PressureResult& r) const;
 
   PressureSystem system_;
   std::size_t blocks_;
   std::vector<IntervalSums> intervals_;
+  std::vector<std::size_t> series_;
 };
 
 /// The paper's quantities as functions of window sums (one block, or the whole window).

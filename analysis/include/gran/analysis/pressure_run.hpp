@@ -35,7 +35,12 @@ struct PressureConfig {
   /// Time discarded from the start of each run, sigma / v0, counted from its first frame;
   /// nullopt: automatic detection (detect_transient).
   std::optional<double> skip;
-  std::size_t blocks = 10;  ///< blocks per run for the error bars
+  /// Blocks per run (per seed under --ensemble) for the error bars, or
+  /// PressureEstimator::automatic_blocks.
+  std::size_t blocks = 10;
+  /// --ensemble: files of one state (trajectory_pass.hpp, state_parameters) are one run whose
+  /// seeds add their windows as further series.
+  bool ensemble = false;
   bool fit = false;
   std::vector<std::string> fit_ranges;  ///< FitRange specifications; empty with fit: {"all"}
   std::optional<double> l0;             ///< sigma; nullopt: the smallest L among the runs
@@ -43,21 +48,30 @@ struct PressureConfig {
   std::string command_line;             ///< the effective invocation (provenance)
 };
 
-/// One input file analyzed.
-struct PressureRun {
+/// One file's averaging window.
+struct PressureWindow {
   std::filesystem::path source;
-  std::string schema_version;  ///< of the input file; empty for foreign files
-  PressureSystem system;
-  double box_edge = 0.0;          ///< L = sqrt(Lx Ly), sigma
-  double packing_fraction = 0.0;  ///< nu = N pi sigma^2 / (4 A)
-  std::size_t first_frame = 0;    ///< the window starts at this frame (it adds no interval)
-  std::size_t frame_count = 0;    ///< frames in the file
-  double first_time = 0.0;        ///< time of frame 0, sigma / v0
-  double window_start = 0.0;      ///< time of first_frame, sigma / v0
-  double window_end = 0.0;        ///< time of the last frame, sigma / v0
+  std::size_t first_frame = 0;  ///< the window starts at this frame (it adds no interval)
+  std::size_t frame_count = 0;  ///< frames in the file
+  double first_time = 0.0;      ///< time of frame 0, sigma / v0
+  double window_start = 0.0;    ///< time of first_frame, sigma / v0
+  double window_end = 0.0;      ///< time of the last frame, sigma / v0
+  std::size_t intervals = 0;    ///< intervals in the window
   bool skip_automatic = false;
   double drift_statistic = 0.0;  ///< automatic detection only: see TransientDetection
+};
+
+/// One run analyzed: one input file, or under --ensemble the seeds of one state.
+struct PressureRun {
+  std::string schema_version;  ///< of the (first) input file; empty for foreign files
+  PressureSystem system;
+  double box_edge = 0.0;               ///< L = sqrt(Lx Ly), sigma
+  double packing_fraction = 0.0;       ///< nu = N pi sigma^2 / (4 A)
+  std::vector<PressureWindow> seeds;   ///< one per file, in command-line order
   PressureResult result;
+
+  /// The seeds' files, separated by spaces.
+  [[nodiscard]] std::string sources() const;
 };
 
 struct PressureFit {
@@ -77,6 +91,11 @@ struct PressureReport {
 /// end, too few frames for the blocks).
 PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
                                   std::size_t blocks);
+
+/// Analyzes the seeds `paths` of one state as one run: each seed's own transient is discarded
+/// and its window added as a further series of the estimator. Throws as analyze_pressure_file.
+PressureRun analyze_pressure_ensemble(const std::vector<std::filesystem::path>& paths,
+                                      std::optional<double> skip, std::size_t blocks);
 
 /// Fits G over the runs for every range in options (none unless options.fit).
 std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,

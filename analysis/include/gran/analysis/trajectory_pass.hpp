@@ -136,6 +136,7 @@ class ComputeAnalysis : public FileAnalysis {
 
   std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
                                             std::ostream& summary) const override {
+    require(input);
     const std::vector<std::size_t> frames = frames_.indices(input);
     const Compute compute = accumulate(input, frames);
     formats::Parameters attributes = input.source_attributes();
@@ -146,7 +147,10 @@ class ComputeAnalysis : public FileAnalysis {
   std::vector<formats::ResultTable> analyze_ensemble(const std::vector<TrajectoryInput>& inputs,
                                                      std::ostream& summary) const override {
     std::vector<std::vector<std::size_t>> frames;
-    for (const auto& input : inputs) frames.push_back(frames_.indices(input));
+    for (const auto& input : inputs) {
+      require(input);
+      frames.push_back(frames_.indices(input));
+    }
     Compute ensemble = accumulate(inputs.front(), frames.front());
     for (std::size_t k = 1; k < inputs.size(); ++k)
       ensemble.append(accumulate(inputs[k], frames[k]));
@@ -154,7 +158,10 @@ class ComputeAnalysis : public FileAnalysis {
   }
 
  protected:
-  /// One file's compute object over `frames` (checks what the file must hold first).
+  /// Checks what a file must hold (require_frames, require_velocities) before its frames are
+  /// selected, so that an empty file is named as such rather than as a bad --frames.
+  virtual void require(const TrajectoryInput& input) const = 0;
+  /// One file's compute object over `frames`.
   virtual Compute accumulate(const TrajectoryInput& input,
                              std::span<const std::size_t> frames) const = 0;
   /// The tables of `compute`, named like `first`'s, with `attributes` (source and frames).
@@ -170,9 +177,12 @@ class ComputeAnalysis : public FileAnalysis {
   FrameSelection frames_;
 };
 
-/// The source attributes of an ensemble: those of the first seed's table, with source_file the
-/// seeds' files separated by spaces, seeds their number, frames_used summed over the seeds and
-/// first_* / last_* of the first seed.
+/// The source attributes of the seeds `inputs` of one state: the first seed's, with
+/// source_file the seeds' files separated by spaces and seeds their number.
+[[nodiscard]] formats::Parameters seeds_attributes(std::span<const TrajectoryInput> inputs);
+
+/// The source attributes of an ensemble: seeds_attributes, with frame_attributes of the first
+/// seed and frames_used summed over the seeds.
 [[nodiscard]] formats::Parameters ensemble_source_attributes(
     const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
     const std::vector<std::vector<std::size_t>>& frames);

@@ -28,6 +28,7 @@ struct VortexConfig {
   std::size_t threads = 1;        ///< --threads: worker threads per frame
   std::size_t error_blocks = 10;  ///< blocks of origin frames behind the error bars
   std::filesystem::path output;   ///< -o: .h5 or .csv
+  bool ensemble = false;          ///< one set of tables per state (trajectory_pass.hpp)
   std::string command_line;       ///< stored as provenance
 };
 
