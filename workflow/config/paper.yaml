@@ -59,7 +59,10 @@ x-boxes: &boxes [box-L52.6, box-L105.2, box-L210.4, box-L420.8]
 analyses:
   corr: {command: corr, runs: *boxes}
   collisions: {command: collisions, runs: *boxes}
-  pressure: {command: pressure, runs: *boxes, options: [--fit, --fit-range, all, --fit-range, largest=3, --l0, 52]}
+  # --blocks auto: errors from the shortest blocks that pass the blocking check (the largest
+  # boxes correlate over hundreds of sigma/v0, longer than a tenth of a run)
+  pressure: {command: pressure, runs: *boxes,
+             options: [--blocks, auto, --fit, --fit-range, all, --fit-range, largest=3, --l0, 52]}
   elastic-pressure: {command: pressure, runs: [elastic-check]}
   vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
   vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
