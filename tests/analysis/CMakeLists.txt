@@ -150,7 +150,7 @@ add_test(NAME structure_smoke_analyze
   COMMAND $<TARGET_FILE:gran-analyze> structure ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
     --blocks 3 -o ${corr_smoke}/structure.h5)
 set_tests_properties(structure_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
-  PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 6 frame\\(s\\), method direct, T = [0-9.]+; s_par/T = [0-9.]+, s_perp/T = [0-9.]+ at k = 0.2[0-9]+.*wrote .*structure.h5 \\(2 table")
+  FIXTURES_SETUP corr_smoke_structure PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 6 frame\\(s\\), method direct, T = [0-9.]+; s_par/T = [0-9.]+, s_perp/T = [0-9.]+ at k = 0.2[0-9]+.*wrote .*structure.h5 \\(2 table")
 foreach(bad "dk;-1;--dk: expected a positive bin width" "kmax;0;--kmax: expected a positive wave number"
     "blocks;0;--blocks: expected at least 1" "method;fft;--method: fft not in"
     "frames;9:20;L20.h5: --frames 9:20")
@@ -173,13 +173,22 @@ add_test(NAME structure_cli_ensemble_foreign
 set_tests_properties(structure_cli_ensemble_foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures
   PASS_REGULAR_EXPRESSION "foreign_mdanalysis.h5md: /parameters: expected the stored run parameters.*exit-status-3")
 
-foreach(figure corr collisions)
+foreach(figure corr collisions structure)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
       "import subprocess, os, sys; d = sys.argv[1]; f = sys.argv[2]; out = os.path.join(d, f + '.png'); subprocess.run([sys.argv[3], f, os.path.join(d, f + '.h5'), '-o', out], check=True); sys.exit(0 if os.path.getsize(out) > 20000 else 1)"
       ${corr_smoke} ${figure} ${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot)
   set_tests_properties(${figure}_plot_smoke PROPERTIES FIXTURES_REQUIRED corr_smoke_${figure})
 endforeach()
+# gran-plot structure refuses a bad --kmax (exit 2) and a result of another kind (exit 3).
+add_test(NAME structure_plot_bad_kmax
+  COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/structure.h5 --kmax -1 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 2 && echo exit-status-2")
+set_tests_properties(structure_plot_bad_kmax PROPERTIES FIXTURES_REQUIRED corr_smoke_structure
+  PASS_REGULAR_EXPRESSION "--kmax -1: expected a positive wave number.*exit-status-2")
+add_test(NAME structure_plot_wrong_kind
+  COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/corr.h5 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 3 && echo exit-status-3")
+set_tests_properties(structure_plot_wrong_kind PROPERTIES FIXTURES_REQUIRED corr_smoke_corr
+  PASS_REGULAR_EXPRESSION "corr.h5: /gran_result: expected kind 'structure', found 'corr'.*exit-status-3")
 gran_analysis_test(test_flow_field SOURCES test_flow_field.cpp)
 set(fontconfig_lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_fontconfig.supp")
 gran_analysis_test(test_snapshot SOURCES test_snapshot.cpp

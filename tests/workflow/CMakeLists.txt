@@ -6,6 +6,9 @@ foreach(name e2e bad_config failing_run dry_run_seeds front_end)
   add_test(NAME workflow.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh ${workflow_args} ${CMAKE_CURRENT_BINARY_DIR}/${name})
 endforeach()
+# The Ornstein-Zernike fit of the study's structure factors on synthetic bins (no programs).
+add_test(NAME workflow.structure_fit
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_structure_fit.py)
 # The cluster has two CPUs, and the test compares against a local run on two cores.
 add_test(NAME workflow.slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh ${workflow_args} ${CMAKE_CURRENT_BINARY_DIR}/slurm)

@@ -7,10 +7,10 @@ TESTS="$SRC/tests/workflow"
 
 gran_snakemake --configfile "$TESTS/tiny-paper.yaml" --cores 2 --keep-going --directory "$WORK/paper" report.md
 for section in "## 1. Box-size study" "### Fit G = a + b log2(L/L0)" "## 2. Elastic hard disks" \
-               "## 3. Flow field around a particle" "## Run times" "## Sanity checks"; do
+               "## 3. Flow field around a particle" "## 4. Velocity structure factors" "## Run times" "## Sanity checks"; do
   grep -qF "$section" "$WORK/paper/report.md" || fail "report.md has no section '$section'"
 done
-for fig in fig1 fig2 fig4 snapshot-white-noise; do
+for fig in fig1 fig2 fig4 fig7 snapshot-white-noise; do
   [[ -s "$WORK/paper/figures/$fig.png" ]] || fail "figures/$fig.png missing"
 done
 grep -q "| run | box-a seed100 | done |" "$WORK/paper/status.md" || fail "status.md does not list box-a as done"

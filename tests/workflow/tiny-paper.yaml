@@ -39,6 +39,7 @@ analyses:
   collisions: {command: collisions, runs: *boxes}
   pressure: {command: pressure, runs: *boxes, options: [--skip, 0, --blocks, 4, --fit, --fit-range, all, --l0, 10]}
   elastic-pressure: {command: pressure, runs: [elastic-check], options: [--skip, 0, --blocks, 4]}
+  structure: {command: structure, runs: *boxes, options: [--blocks, 4]}
   vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
   vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
   vortex-boltzmann: {command: vortex, runs: [flow-boltzmann], options: *vortex}
@@ -52,5 +53,6 @@ figures:
     command: vortex
     results: [vortex-white-noise, vortex-accelerated, vortex-boltzmann, vortex-elastic]
     options: [--labels, white-noise, accelerated, boltzmann, elastic]
+  fig7: {command: structure, results: [structure]}
 
-report: {kind: paper, kick: kick}
+report: {kind: paper, kick: kick, structure_fit_k_max: 3.0}

@@ -51,6 +51,7 @@ analyses:
   collisions: {command: collisions, runs: *boxes}
   pressure: {command: pressure, runs: *boxes, options: [--fit, --fit-range, all, --fit-range, largest=3, --l0, 52]}
   elastic-pressure: {command: pressure, runs: [elastic-check]}
+  structure: {command: structure, runs: *boxes}
   vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
   vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
   vortex-boltzmann: {command: vortex, runs: [flow-boltzmann], options: *vortex}
@@ -70,5 +71,8 @@ figures:
     command: vortex
     results: [vortex-white-noise, vortex-elastic]
     options: [--labels, white noise, elastic, --closeup, 0, 5, 0, 5, --background, vorticity]
+  fig7-structure: {command: structure, results: [structure], options: [--logx, --logy]}
 
-report: {kind: paper, kick: kick-T30}
+# The Ornstein-Zernike fit of S_perp(k)/T takes k <= 0.5/sigma, where S_perp rises steeply above T
+# (the form leaves chi^2/dof of several with k up to 1/sigma, of order 1 up to 0.5/sigma).
+report: {kind: paper, kick: kick-T30, structure_fit_k_max: 0.5}

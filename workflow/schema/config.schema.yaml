@@ -128,7 +128,7 @@ definitions:
     additionalProperties: false
     required: [command, runs]
     properties:
-      command: {enum: [corr, collisions, pressure, vortex, snapshot]}
+      command: {enum: [corr, collisions, pressure, vortex, structure, snapshot]}
       runs: {type: array, minItems: 1, items: {type: string}}
       options: {$ref: "#/definitions/options", default: []}
 
@@ -138,15 +138,17 @@ definitions:
     additionalProperties: false
     required: [command, results]
     properties:
-      command: {enum: [corr, collisions, pressure, vortex]}
+      command: {enum: [corr, collisions, pressure, vortex, structure]}
       results: {type: array, minItems: 1, items: {type: string}}
       options: {$ref: "#/definitions/options", default: []}
 
   report:
     description: >
       paper: report.md beside the paper's numbers (needs the analyses corr, collisions,
-      pressure, elastic-pressure, vortex-white-noise, vortex-accelerated, vortex-boltzmann,
-      vortex-elastic, the flow-* runs and the `kick` calibration). flow-sweep: summary.md,
+      pressure, elastic-pressure, structure, vortex-white-noise, vortex-accelerated,
+      vortex-boltzmann, vortex-elastic, the flow-* runs and the `kick` calibration; the
+      Ornstein-Zernike fit of the structure analysis takes the bins with k up to
+      `structure_fit_k_max`, in 1/sigma). flow-sweep: summary.md,
       summary.tsv and figures/flow-ratio.png, the flow-field ratio of the vortex `analyses`
       against the gran-sim option `parameter`, beside `reference`. none: no report.
     type: object
@@ -155,6 +157,7 @@ definitions:
     properties:
       kind: {enum: [paper, flow-sweep, none]}
       kick: {type: string}
+      structure_fit_k_max: {$ref: "#/definitions/positive", default: 0.5}
       analyses: {type: array, minItems: 1, items: {type: string}}
       parameter: {type: string}
       reference: {$ref: "#/definitions/positive"}

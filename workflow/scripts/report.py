@@ -1,7 +1,8 @@
 """Rule report: report.md of the paper's study, our numbers beside those of Bizon, Shattuck,
 Swift & Swinney, *Velocity correlations in driven two-dimensional granular media* (1999): the
 box-size study (T, Z, G, the fit of G(L), collision velocities, correlations at contact), the
-elastic hard-disk check, the flow-field ratios, the run times and the sanity checks. The
+elastic hard-disk check, the flow-field ratios, the velocity structure factors with their
+Ornstein-Zernike fits, the run times and the sanity checks. The
 check_report rule fails the workflow when a sanity check fails (the report is kept).
 
 Units: lengths sigma, velocities v0, time sigma/v0, temperature m v0^2."""
@@ -11,6 +12,7 @@ import sys
 import time
 
 sys.path.insert(0, snakemake.scriptdir)
+from structure_fit import independent_of_box, read_table, versus_box  # noqa: E402
 from results import calibration_times, collisions_and_particles, run_times, steady_temperature  # noqa: E402
 import study as study_config  # noqa: E402
 
@@ -86,6 +88,85 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
                "accelerated far above Boltzmann and elastic) is a like-for-like comparison.")
     out.append("")
     return out
+
+
+def box_dependence(name, test, unit):
+    """One sentence: whether the fitted quantity `name` depends on L, from versus_box's test."""
+    words = (f"One {name} for all {test['boxes']} boxes, {fmt(test['mean'], test['mean_error'], 3)}{unit} "
+             f"(weighted mean), gives chi^2 = {test['chi2']:.3g} for {test['dof']} degree(s) of freedom "
+             f"(p = {test['p']:.2g})")
+    if math.isfinite(test["slope"]):
+        words += (f"; the weighted line {name} = c + s ln(L/sigma) has s = {fmt(test['slope'], test['slope_error'], 3)}"
+                  f"{unit}, {test['slope'] / test['slope_error']:+.1f} standard errors from 0")
+    if independent_of_box(test):
+        return words + f": {name} does not depend on L within these errors."
+    return words + f": {name} depends on L beyond these errors (p < 0.05 or a slope of 2 standard errors or more)."
+
+
+def structure_section(config, results):
+    """Section 4: S_par/T and S_perp/T at the smallest k and the Ornstein-Zernike fit per box,
+    and whether its xi and B depend on L."""
+    import h5py
+    rows = read_table(results["structure-fit"])
+    smallest = {}
+    with h5py.File(results["structure"], "r") as f:
+        for row in rows:
+            table = f[f"{row['run']}/structure"]
+            first = int(next(i for i, n in enumerate(table["wave_vectors"][()]) if n > 0))
+            smallest[row["run"]] = [(table[f"s_{a}_over_T"][first], table[f"s_{a}_over_T_error"][first])
+                                    for a in ("par", "perp")]
+    k_max = config["report"]["structure_fit_k_max"]
+    lines = ["## 4. Velocity structure factors (white noise, the boxes of section 1)", "",
+             "S_par(k)/T and S_perp(k)/T (gran-analyze structure; data-schema/results/structure.md) are 1 at "
+             "every k for elastic disks. Ornstein-Zernike fit: S_perp(k)/T = 1 + A / (1 + (k xi)^2) = "
+             f"1 + B / (k^2 + xi^-2) over the bins from k = 2 pi/L to k = {k_max:g}/sigma, weighted by their "
+             "block errors, parameter errors widened by sqrt(chi^2/dof) where it exceeds 1 (workflow/scripts/structure_fit.py, results/structure-fit.tsv). B (sigma^-2) is the "
+             "amplitude of the 1/k^2 rise; where 1/xi^2 is not resolved (less than 2 standard errors above 0) "
+             "S_perp keeps rising as 1/k^2 down to the box's smallest k, and only a lower bound on xi is given.", "",
+             "| L (sigma) | N | seeds | S_par/T, S_perp/T at k = 2 pi/L | fit k range (1/sigma) | bins | B | A | "
+             "xi (sigma) | chi^2/dof |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        (par, par_err), (perp, perp_err) = smallest[row["run"]]
+        head = (f"| {row['L']:.1f} | {row['N']} | {row['seeds']} | {fmt(par, par_err, 3)}, {fmt(perp, perp_err, 3)} | "
+                f"{row['k_min']:.3g} - {row['k_max']:.3g} | {row['points']} | ")
+        if row["status"] == "ok":
+            lines.append(head + f"{fmt(row['B'], row['B_error'], 3)} | {fmt(row['A'], row['A_error'], 3)} | "
+                         f"{fmt(row['xi'], row['xi_error'], 3)} | {row['chi2_per_dof']:.3g} |")
+        elif row["status"] == "xi unresolved":
+            lines.append(head + f"{fmt(row['B'], row['B_error'], 3)} | - | > {row['xi_lower']:.3g} | "
+                         f"{row['chi2_per_dof']:.3g} |")
+        else:
+            lines.append(head + f"{row['status']} | - | - | - |")
+    lines.append("")
+    words = []
+    xi_test = versus_box(rows, "xi")
+    unresolved = [f"{r['L']:.1f}" for r in rows if r["status"] == "xi unresolved"]
+    if unresolved:
+        words.append(f"In the box{'es' if len(unresolved) > 1 else ''} L = {', '.join(unresolved)} xi is beyond "
+                     "the reach of the fit (lower bound in the table).")
+    if xi_test is None:
+        words.append("Fewer than two boxes resolve xi, so the fits say nothing about whether xi depends on L.")
+    else:
+        words.append(box_dependence("xi", xi_test, " sigma"))
+        small = [f"{r['L']:.1f}" for r in rows if r["status"] == "ok" and r["xi"] * r["k_min"] > 1.0]
+        if small:
+            words.append(f"In the box{'es' if len(small) > 1 else ''} L = {', '.join(small)} xi exceeds L/(2 pi): "
+                         "the saturation of S_perp lies below the box's smallest k, so xi there is set by how far "
+                         "the fit reaches, not measured inside the box.")
+    b_test = versus_box(rows, "B")
+    if b_test is not None:
+        words.append(box_dependence("B", b_test, " sigma^-2"))
+        same = independent_of_box(b_test) and (xi_test is None or independent_of_box(xi_test))
+        words.append("In k-space the data therefore " + ("agree with" if same else "do not support") +
+                     " the paper's claim that the correlations are essentially independent of the simulated "
+                     "area" + (" (xi and B tested)." if xi_test is not None else " (B tested)."))
+    fitted = [r["chi2_per_dof"] for r in rows if r["status"] in ("ok", "xi unresolved")]
+    if fitted and max(fitted) > 1:
+        words.append(f"The fits' chi^2/dof reach {max(fitted):.3g}: where it exceeds 1 the errors of B, A and xi "
+                     "are widened by sqrt(chi^2/dof), so that the form's misfit is not read as a difference "
+                     "between boxes.")
+    lines += [" ".join(words), ""]
+    return lines
 
 
 def write_report(config, inputs, output):
@@ -190,6 +271,8 @@ def write_report(config, inputs, output):
     lines.append("")
     if not ratios["white-noise"][0] > 5 * ratios["elastic"][0]:
         failed.append("white-noise flow-field ratio well above (5x) the elastic one")
+
+    lines += structure_section(config, results)
 
     rows = run_times(inputs.runs) + calibration_times()
     timed = [r[3] for r in rows if r[3] is not None]

@@ -83,6 +83,20 @@ def run_tables_for_figure(figure, args, table, label):
     return runs
 
 
+def label_panels(axes, xlabel, ylabels, baseline, logx=False, logy=False):
+    """Axis labels, a thin horizontal line at `baseline`, optional log axes and a legend on each
+    panel of a row of curve panels (ylabels: one per panel)."""
+    for ax, ylabel in zip(axes, ylabels):
+        ax.axhline(baseline, color="k", linewidth=0.5)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        if logx:
+            ax.set_xscale("log")
+        if logy:
+            ax.set_yscale("log")
+        ax.legend(fontsize=8)
+
+
 def save_figure(figure, fig, output, title=None, what=None):
     """Give fig its title (if any), lay it out, write it to output at 150 dpi, close it and print
     `gran-plot FIGURE: wrote OUTPUT (what)`."""

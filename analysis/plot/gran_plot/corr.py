@@ -5,7 +5,7 @@ one curve, labelled by its box size. Left panel <v1par v2par>, right panel <v1pe
 divided by T unless --raw.
 """
 
-from ._common import figure_parser, run_tables_for_figure, save_figure
+from ._common import figure_parser, label_panels, run_tables_for_figure, save_figure
 
 MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
@@ -39,13 +39,9 @@ def main(argv):
                 markersize=4, linestyle="-", linewidth=0.6, capsize=0, label=run["label"])
     names = {"par": r"$\langle v_1^{\parallel} v_2^{\parallel}\rangle$",
              "perp": r"$\langle v_1^{\perp} v_2^{\perp}\rangle$"}
-    for ax, which in zip(axes, ("par", "perp")):
-        ax.axhline(0.0, color="k", linewidth=0.5)
-        ax.set_xlabel(r"$r / \sigma$")
-        ax.set_ylabel(names[which] + ("  [$v_0^2$]" if args.raw else r" / $T$"))
-        if args.logx:
-            ax.set_xscale("log")
-        ax.legend(fontsize=8)
+    label_panels(axes, r"$r / \sigma$",
+                 [names[w] + ("  [$v_0^2$]" if args.raw else r" / $T$") for w in ("par", "perp")], 0.0,
+                 logx=args.logx)
     save_figure("corr", fig, args.output, "Velocity correlations vs separation",
                 f"{len(runs)} curve(s)")
     return 0
