@@ -315,6 +315,20 @@ if(TARGET gran-sim)
   target_compile_definitions(test_structure_factor_elastic PRIVATE
     GRAN_STRUCTURE_ELASTIC_RUN="${structure_elastic_run}")
 
+  # structure end to end on a driven run: the Hankel relations from corr's correlations plus
+  # the box's corners against the direct S(k) (test_structure_factor_driven.cpp). White noise,
+  # constant e = 0.97, nu = 0.5, N = 800 (L = 35.4 sigma), T = 1, 100 frames 2 sigma/v0 apart;
+  # a few seconds.
+  set(structure_driven_run ${CMAKE_CURRENT_BINARY_DIR}/structure_driven_run.h5)
+  gran_sim_run(structure_driven_run structure_driven --particles 800 --packing 0.5
+    --restitution constant --epsilon 0.97 --forcing white-noise --target-temperature 1
+    --initial-temperature 1 --equilibrate 200 --frames 100 --frame-interval 2 --seed 29
+    --collision-log none -o ${structure_driven_run})
+  gran_analysis_test(test_structure_factor_driven SOURCES test_structure_factor_driven.cpp
+    DISCOVER PROPERTIES FIXTURES_REQUIRED structure_driven)
+  target_compile_definitions(test_structure_factor_driven PRIVATE
+    GRAN_STRUCTURE_DRIVEN_RUN="${structure_driven_run}")
+
   # structure --ensemble: two seeds of one elastic state at nu = 0.5 (a1, a2; a2 runs longer,
   # which does not change the state) and one at nu = 0.4 (b); N = 200, 12-15 frames, under a
   # second each.
