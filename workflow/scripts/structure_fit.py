@@ -7,9 +7,9 @@ Fits S_perp(k)/T = 1 + A / (1 + (k xi)^2) = 1 + B / (k^2 + kappa^2) (B = A / xi^
 kappa = 1 / xi) to every run<i>/structure table of a gran-analyze structure result file over
 the bins with k <= K (all non-empty bins from 2 pi / L up), weighted by their block errors
 (scipy.optimize.curve_fit, absolute errors, widened by sqrt(chi^2/dof) when that exceeds 1),
-and writes one row per table (COLUMNS;
-data-schema/results/structure.md, "Ornstein-Zernike fit"). The report reads the table back
-(read_table) and tests whether xi and B depend on L (versus_box).
+and writes one row per table (COLUMNS; data-schema/results/structure.md, "Ornstein-Zernike
+fit"). The report reads the table back (read_table) and tests whether xi and B depend on L
+(versus_box).
 
 Units: k and kappa 1/sigma, xi and L sigma, A dimensionless, B 1/sigma^2."""
 import argparse
@@ -86,6 +86,9 @@ def fit_file(path, k_max):
         for name in runs:
             table = f[name]["structure"]
             attrs = table.attrs
+            for needed in ("k", "s_perp_over_T", "s_perp_over_T_error"):
+                if needed not in table:
+                    raise SystemExit(f"structure_fit: error: {path}: /{name}/structure/{needed}: expected a column")
             fit = fit_bins(table["k"][()], table["s_perp_over_T"][()], table["s_perp_over_T_error"][()], k_max)
             rows.append({"run": name, "L": float(attrs["box_x"]), "N": int(attrs["particles"]),
                          "seeds": int(attrs["seeds"]) if "seeds" in attrs else 1, **fit})
