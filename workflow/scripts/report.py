@@ -58,6 +58,10 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
                        f"{(fits['b'][k] - pb) / fits['b_error'][k]:+.1f} of our standard errors from the paper's "
                        f"values (the paper quotes none), chi^2/dof = {fits['chi2_per_dof'][k]:.2g}.")
     unconverged = [f"{box:.1f}" for box, ok in zip(runs["L"], runs.get("G_error_converged", [])) if ok == 0]
+    if "G_error_converged" in runs and not unconverged:
+        blocks = ", ".join(f"{int(b)}" for b in runs["blocks"]) if "blocks" in runs else "?"
+        out.append("- Error bars: every error bar of every box passes the blocking check of gran-analyze pressure "
+                   f"(data-schema/results/pressure.md), with {blocks} blocks per seed, smallest box first.")
     if unconverged:
         out.append(f"- Error bars: in the box{'es' if len(unconverged) > 1 else ''} L = "
                    f"{', '.join(unconverged)} G's error bar (marked * above) has not converged by the blocking check of gran-analyze "
@@ -185,7 +189,7 @@ def write_report(config, inputs, output):
     lines = [f"# gran report ({config['study']} study)", "",
              f"Produced by the gran workflow (workflow/Snakefile) on {time.strftime('%Y-%m-%d %H:%M')}. "
              "Paper: Bizon, Shattuck, Swift & Swinney, *Velocity correlations in driven two-dimensional granular "
-             "media* (1999). Units: sigma, v0, m. Error bars are one standard error from block averages.", ""]
+             "media* (1999). Units: sigma, v0, m. Error bars are one standard error from block averages (of an ensemble: blocks within each seed).", ""]
     failed = []
 
     with h5py.File(results["pressure"], "r") as f:
@@ -209,16 +213,17 @@ def write_report(config, inputs, output):
     lines += ["## 1. Box-size study (white noise, nu = 0.5, T ~ 30)", "",
               f"One kick magnitude dv = {kick:.4g} v0 for every box (calibrated for T = 30 at N = "
               f"{kick_particles}), as the paper's T varies between boxes.", "",
-              "| L (sigma) | N | T (ours) | T (paper) | Z | G | G_omega | <v_c^2>/T (elastic 6) | "
+              "| L (sigma) | N | seeds | T (ours) | T (paper) | Z | G | G_omega | <v_c^2>/T (elastic 6) | "
               "distance from elastic P(v_c) | par/T, perp/T at contact |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
     def mark(i):
         """* after an error bar that the blocking check finds not converged."""
         return "*" if "G_error_converged" in runs and runs["G_error_converged"][i] == 0 else ""
 
     for i, box in enumerate(runs["L"]):
         paper_t = next((f"{t:g}" for b, t in PAPER_T.items() if abs(b - box) < 1), "~30")
-        lines.append(f"| {box:.1f} | {int(runs['N'][i])} | {fmt(runs['T'][i], runs['T_error'][i])} | {paper_t} | "
+        seeds = int(runs["seeds"][i]) if "seeds" in runs else 1
+        lines.append(f"| {box:.1f} | {int(runs['N'][i])} | {seeds} | {fmt(runs['T'][i], runs['T_error'][i])} | {paper_t} | "
                      f"{fmt(runs['Z'][i], runs['Z_error'][i])} | {fmt(runs['G'][i], runs['G_error'][i])}{mark(i)} | "
                      f"{fmt(runs['G_omega'][i], runs['G_omega_error'][i])} | {fmt(*vc2[i])} | "
                      f"{hellinger[i]:.4f} | {contact[i][1]:.3f}, {contact[i][2]:.3f} |")
