@@ -69,6 +69,16 @@ Handle writer_access() {
 }
 }  // namespace
 
+unsigned chunk_index_k(hid_t object) {
+  Handle file = file_handle(H5Iget_file_id(object));
+  Handle fcpl = plist_handle(H5Fget_create_plist(file.get()));
+  unsigned k = 0;
+  if (!fcpl || H5Pget_istore_k(fcpl.get(), &k) < 0 || k == 0) {
+    fail(object, "expected the file's chunk-index node size (istore_k), found an HDF5 error");
+  }
+  return k;
+}
+
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
   // The earliest file format on purpose (data-schema/on-disk.md): its superblock has no "open
@@ -76,6 +86,11 @@ Handle create_file(const std::filesystem::path& path) {
   // so a write that a SIGKILL cuts at a page boundary inside a header or index node rewritten
   // in place leaves the old entries readable instead of failing the whole block.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
+#ifdef GRAN_STRESS_ISTORE_K
+  // Stress builds only: a small chunk-index node size makes index splits frequent, so that
+  // kill tests reach them in every run.
+  H5Pset_istore_k(fcpl.get(), GRAN_STRESS_ISTORE_K);
+#endif
   Handle file =
       file_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), writer_access().get()));
   if (!file) {

@@ -30,6 +30,11 @@ class RowAppender {
   /// Writes `count` rows past the extent (or past rows already staged). `data` holds whole rows
   /// in the dataset's file type, which must be little-endian like the host.
   void stage(const void* data, hsize_t count);
+  /// Whether staging `count` more rows inserts the chunk that splits the chunk index's root.
+  /// Chunks are appended in key order and every split keeps the full node whole (see
+  /// append_transfer), so every node but the rightmost ones is full and the root splits exactly
+  /// when chunk (2K)^m + 1 (m >= 1) is inserted.
+  [[nodiscard]] bool splits_index_root(hsize_t count) const;
   /// Grows the extent over every staged row.
   void commit();
   /// Sets the extent to `rows` (shrinks or grows) and drops staged rows.
@@ -46,6 +51,7 @@ class RowAppender {
   hsize_t staged_ = 0;
   std::size_t element_size_ = 0;
   std::size_t row_elements_ = 0;  ///< elements in one row (trailing dimensions)
+  hsize_t node_entries_ = 0;  ///< 2K chunks per chunk-index node
   bool shuffle_ = false;
   int deflate_level_ = -1;            ///< -1: no deflate
   std::vector<unsigned char> block_;  ///< the chunk rows of block `block_index_`, whole rows

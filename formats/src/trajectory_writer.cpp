@@ -65,6 +65,13 @@ struct TrajectoryWriter::Impl {
   }
   void flush_collisions();
   void flush(const std::string& what) const;
+  /// Whether staging a frame (`frame_rows` 1) or only the pending collision rows (0) splits
+  /// the root of some chunk index.
+  bool splits_index_root(hsize_t frame_rows);
+  /// Runs `write` (stage, commit, flush) on a copy of the file that then replaces it.
+  template <typename Write>
+  void on_replacing_copy(Write&& write);
+  void close_series();
   /// Every series except position and step (the extents that grow with position's, before
   /// step's).
   std::vector<Appender*> leading_series();
@@ -226,6 +233,48 @@ void TrajectoryWriter::Impl::flush(const std::string& what) const {
   }
 }
 
+bool TrajectoryWriter::Impl::splits_index_root(hsize_t frame_rows) {
+  const auto collision_rows = static_cast<hsize_t>(pending.size());
+  for (const Appender* a : leading_series()) {
+    const bool collisions = collision_log && is_collision_column(*this, a);
+    if (a->splits_index_root(collisions ? collision_rows : frame_rows)) return true;
+  }
+  return position.splits_index_root(frame_rows) || step.splits_index_root(frame_rows);
+}
+
+// A root split moves the root's entries into two new nodes at the end of the file and rewrites
+// the root in place, at a lower address; HDF5 flushes metadata in address order, so a kill inside
+// that flush can leave the root pointing at nodes never written, and every completed frame of
+// the dataset unreadable. That one frame is therefore written on a copy, which is renamed over
+// the file once flushed: a kill leaves either the file as it was or the copy complete.
+template <typename Write>
+void TrajectoryWriter::Impl::on_replacing_copy(Write&& write) {
+  std::filesystem::path copy = path;
+  copy += ".index.partial";
+  close_series();
+  if (!file.reset()) fail("/", "expected to close the file before a chunk-index split, found an error");
+  std::error_code ec;
+  std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing, ec);
+  if (ec) fail("/", "expected to copy the file to " + copy.string() + ", found " + ec.message());
+  file = detail::open_file(copy, true);
+  open_series();
+  write();
+  close_series();
+  if (!file.reset()) fail("/", "expected to close " + copy.string() + ", found an HDF5 error");
+  std::filesystem::rename(copy, path, ec);
+  if (ec) fail("/", "expected to move " + copy.string() + " into place, found " + ec.message());
+  file = detail::open_file(path, true);
+  open_series();
+  flush("the file that replaced " + path.string());
+}
+
+void TrajectoryWriter::Impl::close_series() {
+  observables.clear();
+  for (Appender* a : leading_series()) a->reset();
+  position.reset();
+  step.reset();
+}
+
 std::vector<TrajectoryWriter::Impl::Appender*> TrajectoryWriter::Impl::leading_series() {
   std::vector<Appender*> series{&time, &velocity, &image, &edges};
   for (Appender& a : observables) series.push_back(&a);
@@ -275,41 +324,48 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
                                            std::to_string(frame.box.y()) + ")");
   }
 
-  w.flush_collisions();
-  std::vector<double> buffer(2 * n);
-  const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
-    for (std::size_t k = 0; k < n; ++k) {
-      buffer[2 * k] = v[k].x();
-      buffer[2 * k + 1] = v[k].y();
+  const auto write = [&] {
+    w.flush_collisions();
+    std::vector<double> buffer(2 * n);
+    const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
+      for (std::size_t k = 0; k < n; ++k) {
+        buffer[2 * k] = v[k].x();
+        buffer[2 * k + 1] = v[k].y();
+      }
+      return buffer.data();
+    };
+    w.position.stage(pack(frame.position), 1);
+    w.velocity.stage(pack(frame.velocity), 1);
+    std::vector<std::int32_t> image(2 * n, 0);
+    for (std::size_t k = 0; k < frame.image.size(); ++k) {
+      image[2 * k] = frame.image[k].x();
+      image[2 * k + 1] = frame.image[k].y();
     }
-    return buffer.data();
+    w.image.stage(image.data(), 1);
+    const double edges[2] = {frame.box.x(), frame.box.y()};
+    w.edges.stage(edges, 1);
+    for (std::size_t k = 0; k < w.observables.size(); ++k) {
+      w.observables[k].stage(&observable_values[k], 1);
+    }
+    if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
+    w.step.stage(&frame.step, 1);
+    w.time.stage(&frame.time, 1);
+    // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
+    // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
+    // reads every other series at that frame.
+    const std::string frame_name = "frame " + count(w.frames);
+    w.flush(frame_name);
+    for (Impl::Appender* a : w.leading_series()) a->commit();
+    w.position.commit();
+    w.flush(frame_name);
+    w.step.commit();
+    w.flush(frame_name);
   };
-  w.position.stage(pack(frame.position), 1);
-  w.velocity.stage(pack(frame.velocity), 1);
-  std::vector<std::int32_t> image(2 * n, 0);
-  for (std::size_t k = 0; k < frame.image.size(); ++k) {
-    image[2 * k] = frame.image[k].x();
-    image[2 * k + 1] = frame.image[k].y();
+  if (w.splits_index_root(1)) {
+    w.on_replacing_copy(write);
+  } else {
+    write();
   }
-  w.image.stage(image.data(), 1);
-  const double edges[2] = {frame.box.x(), frame.box.y()};
-  w.edges.stage(edges, 1);
-  for (std::size_t k = 0; k < w.observables.size(); ++k) {
-    w.observables[k].stage(&observable_values[k], 1);
-  }
-  if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
-  w.step.stage(&frame.step, 1);
-  w.time.stage(&frame.time, 1);
-  // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
-  // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
-  // reads every other series at that frame.
-  const std::string frame_name = "frame " + count(w.frames);
-  w.flush(frame_name);
-  for (Impl::Appender* a : w.leading_series()) a->commit();
-  w.position.commit();
-  w.flush(frame_name);
-  w.step.commit();
-  w.flush(frame_name);
   ++w.frames;
   w.last_time = frame.time;
 }
@@ -335,11 +391,15 @@ const std::filesystem::path& TrajectoryWriter::path() const {
 void TrajectoryWriter::close() {
   Impl& w = *impl_;
   w.require_open();
-  w.flush_collisions();
-  w.observables.clear();
-  for (Impl::Appender* a : w.leading_series()) a->reset();
-  w.position.reset();
-  w.step.reset();
+  if (w.splits_index_root(0)) {
+    w.on_replacing_copy([&] {
+      w.flush_collisions();
+      w.flush("the last collisions");
+    });
+  } else {
+    w.flush_collisions();
+  }
+  w.close_series();
   if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
 }
 
@@ -347,6 +407,11 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
                                           std::size_t keep_frames) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
+  // A copy left by a writer killed during a chunk-index split: the file itself is complete.
+  std::filesystem::path copy = path;
+  copy += ".index.partial";
+  std::error_code ec;
+  std::filesystem::remove(copy, ec);
   impl->file = detail::open_file(path, true);
   const hid_t file = impl->file.get();
   if (!detail::exists(file, str(layout::module_group))) {

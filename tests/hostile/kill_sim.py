@@ -49,6 +49,39 @@ def same_data(a, b):
     return differ
 
 
+def check_files(args, pending, totals):
+    """Runs check_readers.py on (path, completed) pairs; removes the files that passed."""
+    if not pending:
+        return
+    run = subprocess.run([sys.executable, os.path.join(HERE, "check_readers.py"),
+                          os.path.join(args.bin, "gran-analyze")] +
+                         [f"{p}={c}" for p, c in pending], capture_output=True, text=True)
+    for line in run.stdout.splitlines():
+        totals["files"] += 1
+        if not line.endswith(" ok"):
+            totals["failed"] += 1
+            print("FAIL", line, flush=True)
+    for p, _ in pending:
+        if os.path.exists(p) and not any(p in line and not line.endswith(" ok")
+                                         for line in run.stdout.splitlines()):
+            os.remove(p)
+    pending.clear()
+
+
+def resume_matches(args, path, reference):
+    """Resumes a copy of path to args.frames; the differences from reference (empty: none)."""
+    copy = path + ".resumed.h5md"
+    shutil.copyfile(path, copy)
+    resume = subprocess.run([os.path.join(args.bin, "gran-sim"), "--resume", copy,
+                             "--frames", str(args.frames), "-q"],
+                            capture_output=True, text=True)
+    differ = ["exit %d %s" % (resume.returncode, resume.stderr.strip()[:200])] \
+        if resume.returncode != 0 else same_data(reference, copy)
+    if not differ:
+        os.remove(copy)
+    return differ
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", required=True)
@@ -72,23 +105,6 @@ def main():
     totals = {"kills": 0, "files": 0, "failed": 0, "before_frame_0": 0, "resumed": 0,
               "resume_identical": 0, "frames_completed": 0}
     pending = []
-
-    def check_pending():
-        if not pending:
-            return
-        run = subprocess.run([sys.executable, os.path.join(HERE, "check_readers.py"),
-                              os.path.join(args.bin, "gran-analyze")] +
-                             [f"{p}={c}" for p, c in pending], capture_output=True, text=True)
-        for line in run.stdout.splitlines():
-            totals["files"] += 1
-            if not line.endswith(" ok"):
-                totals["failed"] += 1
-                print("FAIL", line, flush=True)
-        for p, _ in pending:
-            if os.path.exists(p) and not any(p in line and not line.endswith(" ok")
-                                             for line in run.stdout.splitlines()):
-                os.remove(p)
-        pending.clear()
 
     for kill in range(args.kills):
         path = os.path.join(args.out, f"killed{kill}.h5md")
@@ -115,23 +131,16 @@ def main():
             continue
         totals["frames_completed"] += completed
         if args.resume_every and kill % args.resume_every == 0 and completed < args.frames:
-            copy = path + ".resumed.h5md"
-            shutil.copyfile(path, copy)
-            resume = subprocess.run([os.path.join(args.bin, "gran-sim"), "--resume", copy,
-                                     "--frames", str(args.frames), "-q"],
-                                    capture_output=True, text=True)
             totals["resumed"] += 1
-            differ = ["exit %d %s" % (resume.returncode, resume.stderr.strip()[:200])] \
-                if resume.returncode != 0 else same_data(reference, copy)
+            differ = resume_matches(args, path, reference)
             if differ:
                 print("RESUME DIFFERS", path, differ[:5], flush=True)
             else:
                 totals["resume_identical"] += 1
-                os.remove(copy)
         pending.append((path, completed))
         if len(pending) >= args.batch:
-            check_pending()
-    check_pending()
+            check_files(args, pending, totals)
+    check_files(args, pending, totals)
     print(" ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
     bad_resumes = totals["resumed"] - totals["resume_identical"]
     return 1 if totals["failed"] or bad_resumes else 0

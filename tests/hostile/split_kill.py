@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""Kills gran-sim at every write of chosen frames and checks every reader against the frames it
+completed.
+
+Usage: split_kill.py --bin DIR --shim LIB --out DIR --frame F [--frame F ...]
+                     [--collision-log all] [--particles N] [--resume-every M]
+
+For each frame F, gran-sim runs under the LD_PRELOAD shim LIB (tests/hostile/flush_log.cpp)
+with GRAN_KILL_FRAME = F and GRAN_KILL_WRITE = 1, 2, ...: the shim SIGKILLs it right after the
+W-th pwrite inside frame F, until a run completes frame F before its kill (every write point of
+the frame has then been tried once). The frames chosen are those where a chunk index root
+fills, so every kill point of a root split is covered. check_readers.py checks gran, h5py,
+h5dump and MDAnalysis against the completed count; every M-th file is resumed and compared
+with an uninterrupted run, bit for bit. Prints the totals; exits 1 if any file failed.
+"""
+import argparse
+import os
+import signal
+import subprocess
+import sys
+
+from kill_sim import check_files, resume_matches, sim_command
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin", required=True)
+    parser.add_argument("--shim", required=True)
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--frame", type=int, action="append", required=True)
+    parser.add_argument("--collision-log", default="none")
+    parser.add_argument("--particles", type=int, default=64)
+    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--resume-every", type=int, default=0)
+    parser.add_argument("--max-writes", type=int, default=100000)
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    args.frames = max(args.frame) + 2
+    reference = os.path.join(args.out, "reference.h5md")
+    if args.resume_every and not os.path.exists(reference):
+        subprocess.run(sim_command(args, reference, args.frames), check=True)
+    totals = {"kills": 0, "files": 0, "failed": 0, "resumed": 0, "resume_identical": 0}
+    for frame in args.frame:
+        pending = []
+        for write in range(1, args.max_writes):
+            path = os.path.join(args.out, f"f{frame}w{write}.h5md")
+            log = path + ".flushes"
+            for stale in (path, log, path + ".partial"):
+                if os.path.exists(stale):
+                    os.remove(stale)
+            env = dict(os.environ, LD_PRELOAD=args.shim, GRAN_FLUSH_LOG=log,
+                       GRAN_KILL_FRAME=str(frame), GRAN_KILL_WRITE=str(write))
+            run = subprocess.run(sim_command(args, path, args.frames + 10 ** 6), env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            lines = open(log).read().split() if os.path.exists(log) else []
+            os.remove(log)
+            completed = int(lines[-1]) if lines else 0
+            if run.returncode != -signal.SIGKILL:
+                totals["failed"] += 1
+                print("FAIL", path, f"gran-sim ended with exit {run.returncode}", flush=True)
+                break
+            totals["kills"] += 1
+            if args.resume_every and write % args.resume_every == 0:
+                totals["resumed"] += 1
+                differ = resume_matches(args, path, reference)
+                if differ:
+                    print("RESUME DIFFERS", path, differ[:5], flush=True)
+                else:
+                    totals["resume_identical"] += 1
+            pending.append((path, completed))
+            if completed > frame:
+                break
+        check_files(args, pending, totals)
+    print(" ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
+    return 1 if totals["failed"] or totals["resumed"] != totals["resume_identical"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
