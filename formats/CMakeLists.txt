@@ -47,3 +47,11 @@ target_compile_definitions(gran_formats PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(gran_formats
   PUBLIC Eigen3::Eigen
   PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB gran::warnings gran::tuning)
+
+# Kill-test builds only (data-schema/on-disk.md): a small chunk-index node size K (istore_k)
+# for new files makes chunk-index splits, root splits included, happen every few frames.
+set(GRAN_STRESS_ISTORE_K "" CACHE STRING "istore_k of new files in a kill-test build (empty: HDF5's default)")
+if(GRAN_STRESS_ISTORE_K)
+  set_property(SOURCE src/hdf5_io.cpp APPEND PROPERTY
+    COMPILE_DEFINITIONS GRAN_STRESS_ISTORE_K=${GRAN_STRESS_ISTORE_K})
+endif()
