@@ -2,7 +2,9 @@
 # Speed of one benchmark binary against another, alternating in one run: round r runs both
 # with the same arguments, OLD first in odd rounds and NEW first in even ones, and every line
 # that reports a rate ("coll/s (CPU)" of gran-sim-bench, "collisions/s" of gran-bench-forcing)
-# gives a ratio NEW / OLD per round. Prints the per-round ratios and their median per line.
+# gives a ratio NEW / OLD per round, and so does gran-sim-bench's output cost ("write ...
+# ms/frame", where a ratio below 1 means NEW writes faster). Prints the per-round ratios and
+# their median per line.
 # On a shared host the single rates swing with the neighbours' load; neighbouring runs swing
 # together, so the median ratio is the figure to quote.
 #
@@ -25,7 +27,10 @@ trap 'rm -rf "$work"' EXIT
 # The rates of one run, one line each: "label<TAB>collisions per CPU second".
 rates() {
   "$@" | awk '
-    / coll\/s \(CPU\)/ { for (k = 1; k <= NF; ++k) if ($k == "coll/s") { label = $1 " N=" $3; printf "%s\t%s\n", label, $(k - 1); break } }
+    / coll\/s \(CPU\)/ {
+      for (k = 1; k <= NF; ++k) if ($k == "coll/s") { label = $1 " N=" $3; printf "%s\t%s\n", label, $(k - 1); break }
+      for (k = 2; k < NF; ++k) if ($k == "write" && $(k + 2) == "ms/frame") { printf "%s write ms\t%s\n", label, $(k + 1); break }
+    }
     / collisions\/s / { for (k = 1; k <= NF; ++k) if ($k == "collisions/s") { printf "%s N=%s\t%s\n", $1, $4, $(k - 1); break } }'
 }
 

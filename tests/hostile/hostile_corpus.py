@@ -1,15 +1,16 @@
 #!/usr/bin/python3
 """Runs every gran command on a corpus of damaged and impossible trajectory files.
 
-Usage: hostile_corpus.py --bin DIR --out DIR [--random K] [--seed S]
+Usage: hostile_corpus.py --bin DIR --out DIR [--python DIR] [--random K] [--seed S]
 
 The corpus: one small gran-sim run (the original), K random damages of it (byte flips inside
 and outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files
 (positions outside the box, a box too small for the disks, negative mass, huge diameter, all
 disks at one point, velocities of 1e308, every step 0, packing_fraction 5, frame_interval 0,
 boxes of 1e-20 and 1e-300, every time 0). Every command (gran-analyze info, validate, corr,
-collisions, pressure, vortex, snapshot; gran-sim --resume on a copy) runs on each file under a
-timeout. A run fails the test if it ends by a signal, times out, exits 1 ("internal error"),
+collisions, pressure, vortex, snapshot; gran-sim --resume on a copy; with --python DIR, the
+Python module built there reading every frame through gran.open and computing a velocity
+correlation) runs on each file under a timeout. A run fails the test if it ends by a signal, times out, exits 1 ("internal error"),
 prints an HDF5 diagnostic stack, or exits non-zero with a message that does not name the file
 and an HDF5 path or parameter. Each hand-made file must be refused by validate and by every
 analysis (the time-0 file only by the analyses that need times). Prints the totals; exits 1 on
@@ -109,11 +110,27 @@ def hand_made(original, out):
     return made
 
 
+# The Python module on one file: every frame read, one correlation computed. An exception is
+# printed as its message (exit 1); a crash is a signal, a hang a timeout.
+PYTHON_READER = """
+import sys
+sys.path.insert(0, sys.argv[1])
+import gran
+try:
+    traj = gran.open(sys.argv[2])
+    for frame in traj:
+        frame.positions, frame.velocities, frame.box, frame.time
+    gran.VelocityCorrelation().compute_trajectory(traj)
+except Exception as error:
+    sys.exit(f"{error}")
+"""
+
+
 def commands(args, path, scratch):
     a = os.path.join(args.bin, "gran-analyze")
     out = os.path.join(scratch, "result")
     copy = os.path.join(scratch, "resume.h5md")
-    return {
+    made = {
         "info": ([a, "info", path], None),
         "validate": ([a, "validate", path], None),
         "corr": ([a, "corr", path, "-o", out + ".csv"], None),
@@ -126,6 +143,9 @@ def commands(args, path, scratch):
         "resume": ([os.path.join(args.bin, "gran-sim"), "--resume", copy, "--frames", "10", "-q"],
                    copy),
     }
+    if args.python:
+        made["python"] = ([sys.executable, "-c", PYTHON_READER, args.python, path], None)
+    return made
 
 
 def names_file_and_object(stderr, path):
@@ -186,6 +206,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", required=True)
     parser.add_argument("--out", required=True)
+    parser.add_argument("--python", help="directory holding the built gran Python package")
     parser.add_argument("--random", type=int, default=40)
     parser.add_argument("--seed", type=int, default=21)
     args = parser.parse_args()
