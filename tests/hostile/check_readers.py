@@ -7,7 +7,7 @@ For each file, COMPLETED is the number of frames the writer had completed (flush
 was killed. Every reader must open the file and see at least COMPLETED frames, and no frame it
 sees may be unfinished: h5py reads every row of every per-frame dataset (no error, no all-zero
 position or velocity row, strictly increasing times); MDAnalysis 2.4.2 iterates every frame
-(no error, no all-zero positions); h5dump dumps the positions; gran-analyze info reports the
+(no error, no all-zero positions; not run on a file without frames, which it cannot open); h5dump dumps the positions; gran-analyze info reports the
 frame count. Prints one line per file, "ok" or the first failure, and exits 1 if any failed.
 """
 import re
@@ -35,6 +35,8 @@ def check_h5py(path, completed):
             return "h5py: times not strictly increasing"
         for name in ("position/value", "velocity/value"):
             data = g[name][()]
+            if len(data) == 0:
+                continue
             zero = np.flatnonzero(~np.any(data.reshape(len(data), -1), axis=1))
             if zero.size:
                 return f"h5py: {name} row {zero[0]} of {len(data)} is all zeros"
@@ -86,7 +88,12 @@ def check(gran_analyze, path, completed):
     try:
         with h5py.File(path, "r") as f:
             n = f[PRIMARY]["position/value"].shape[1]
-        for result in (check_h5py(path, completed), check_mdanalysis(path, completed, n),
+        with h5py.File(path, "r") as f:
+            frames = len(f[PRIMARY]["position/step"])
+        # MDAnalysis reads frame 0 when it opens a trajectory, so it refuses one with no frame
+        # (a writer killed before its first frame): nothing completed is lost there.
+        mdanalysis = check_mdanalysis(path, completed, n) if frames > 0 or completed > 0 else None
+        for result in (check_h5py(path, completed), mdanalysis,
                        check_h5dump(path), check_gran(gran_analyze, path, completed)):
             if result:
                 return result

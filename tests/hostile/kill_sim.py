@@ -82,6 +82,16 @@ def resume_matches(args, path, reference):
     return differ
 
 
+def check_resume(args, path, reference, totals):
+    """Resumes a copy of path and counts whether it matches reference bit for bit."""
+    totals["resumed"] += 1
+    differ = resume_matches(args, path, reference)
+    if differ:
+        print("RESUME DIFFERS", path, differ[:5], flush=True)
+    else:
+        totals["resume_identical"] += 1
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", required=True)
@@ -131,12 +141,7 @@ def main():
             continue
         totals["frames_completed"] += completed
         if args.resume_every and kill % args.resume_every == 0 and completed < args.frames:
-            totals["resumed"] += 1
-            differ = resume_matches(args, path, reference)
-            if differ:
-                print("RESUME DIFFERS", path, differ[:5], flush=True)
-            else:
-                totals["resume_identical"] += 1
+            check_resume(args, path, reference, totals)
         pending.append((path, completed))
         if len(pending) >= args.batch:
             check_files(args, pending, totals)

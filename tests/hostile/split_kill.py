@@ -19,7 +19,7 @@ import signal
 import subprocess
 import sys
 
-from kill_sim import check_files, resume_matches, sim_command
+from kill_sim import check_files, check_resume, sim_command
 
 
 def main():
@@ -61,12 +61,7 @@ def main():
                 break
             totals["kills"] += 1
             if args.resume_every and write % args.resume_every == 0:
-                totals["resumed"] += 1
-                differ = resume_matches(args, path, reference)
-                if differ:
-                    print("RESUME DIFFERS", path, differ[:5], flush=True)
-                else:
-                    totals["resume_identical"] += 1
+                check_resume(args, path, reference, totals)
             pending.append((path, completed))
             if completed > frame:
                 break
