@@ -140,7 +140,8 @@ def main():
             totals["before_frame_0"] += 1
             continue
         totals["frames_completed"] += completed
-        if args.resume_every and kill % args.resume_every == 0 and completed < args.frames:
+        # A file without a complete frame cannot be resumed (gran-sim says so): start again.
+        if args.resume_every and kill % args.resume_every == 0 and 0 < completed < args.frames:
             check_resume(args, path, reference, totals)
         pending.append((path, completed))
         if len(pending) >= args.batch:
