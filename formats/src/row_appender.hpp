@@ -51,7 +51,7 @@ class RowAppender {
   hsize_t staged_ = 0;
   std::size_t element_size_ = 0;
   std::size_t row_elements_ = 0;  ///< elements in one row (trailing dimensions)
-  hsize_t node_entries_ = 0;  ///< 2K chunks per chunk-index node
+  hsize_t node_entries_ = 0;      ///< 2K chunks per chunk-index node
   bool shuffle_ = false;
   int deflate_level_ = -1;            ///< -1: no deflate
   std::vector<unsigned char> block_;  ///< the chunk rows of block `block_index_`, whole rows

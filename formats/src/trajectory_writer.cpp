@@ -3,7 +3,8 @@
 // Crash safety (data-schema/on-disk.md): a frame's rows are written past the extents and
 // flushed, then the extents grow over them and are flushed, the step extent last. A writer
 // killed at any moment leaves every series holding only complete rows; series may differ in
-// length by one frame, and the reader takes the minimum.
+// length by one frame, and the reader takes the minimum. A frame whose chunks split the root of
+// a chunk index is written on a copy of the file that then replaces it.
 
 #include "gran/formats/trajectory_writer.hpp"
 
@@ -252,7 +253,8 @@ void TrajectoryWriter::Impl::on_replacing_copy(Write&& write) {
   std::filesystem::path copy = path;
   copy += ".index.partial";
   close_series();
-  if (!file.reset()) fail("/", "expected to close the file before a chunk-index split, found an error");
+  if (!file.reset())
+    fail("/", "expected to close the file before a chunk-index split, found an error");
   std::error_code ec;
   std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing, ec);
   if (ec) fail("/", "expected to copy the file to " + copy.string() + ", found " + ec.message());
