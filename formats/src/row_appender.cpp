@@ -17,9 +17,10 @@ static_assert(std::endian::native == std::endian::little,
 namespace {
 // Chunks are inserted into the chunk index by H5Dwrite_chunk itself, with these transfer
 // properties. A version-1 B-tree node that fills up splits; with the rightmost split ratio 1.0
-// the old node keeps every child and the new node starts with the new chunk alone, so a split
-// never moves the index entry of a completed frame (a kill inside the flush that writes the
-// split can then lose only the frame in progress).
+// the old node keeps 2K - 1 of its children, the fewest HDF5 moves: it always moves the last
+// child (the index entry of the last completed frame, or above the leaves the subtree holding
+// it) into the new node beside the new chunk. Until the new node is on disk, a kill can lose
+// what moved (data-schema/on-disk.md).
 hid_t append_transfer() {
   static const hid_t dxpl = [] {
     const hid_t p = H5Pcreate(H5P_DATASET_XFER);

@@ -30,10 +30,10 @@ class RowAppender {
   /// Writes `count` rows past the extent (or past rows already staged). `data` holds whole rows
   /// in the dataset's file type, which must be little-endian like the host.
   void stage(const void* data, hsize_t count);
-  /// Whether staging `count` more rows inserts the chunk that splits the chunk index's root.
-  /// Chunks are appended in key order and every split keeps the full node whole (see
-  /// append_transfer), so every node but the rightmost ones is full and the root splits exactly
-  /// when chunk (2K)^m + 1 (m >= 1) is inserted.
+  /// Whether staging `count` more rows inserts chunk (2K)^m + 1 (m >= 1). Chunks are appended
+  /// in key order, so chunk 2K + 1 is exactly the one that splits the root while it is still a
+  /// leaf; the later counts are only where a tree of full nodes would split its root, not where
+  /// HDF5 does (data-schema/on-disk.md).
   [[nodiscard]] bool splits_index_root(hsize_t count) const;
   /// Grows the extent over every staged row.
   void commit();

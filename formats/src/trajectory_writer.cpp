@@ -246,7 +246,7 @@ bool TrajectoryWriter::Impl::splits_index_root(hsize_t frame_rows) {
 // A root split moves the root's entries into two new nodes at the end of the file and rewrites
 // the root in place, at a lower address; HDF5 flushes metadata in address order, so a kill inside
 // that flush can leave the root pointing at nodes never written, and every completed frame of
-// the dataset unreadable. That one frame is therefore written on a copy, which is renamed over
+// the dataset unreadable. Such a frame is therefore written on a copy, which is renamed over
 // the file once flushed: a kill leaves either the file as it was or the copy complete.
 template <typename Write>
 void TrajectoryWriter::Impl::on_replacing_copy(Write&& write) {
