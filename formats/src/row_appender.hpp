@@ -32,8 +32,7 @@ class RowAppender {
   void stage(const void* data, hsize_t count);
   /// Whether staging `count` more rows inserts chunk (2K)^m + 1 (m >= 1). Chunks are appended
   /// in key order, so chunk 2K + 1 is exactly the one that splits the root while it is still a
-  /// leaf; the later counts are only where a tree of full nodes would split its root, not where
-  /// HDF5 does (data-schema/on-disk.md).
+  /// leaf; the later ones split a node too, but not the root (data-schema/on-disk.md).
   [[nodiscard]] bool splits_index_root(hsize_t count) const;
   /// Grows the extent over every staged row.
   void commit();
