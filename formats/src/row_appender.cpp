@@ -17,9 +17,10 @@ static_assert(std::endian::native == std::endian::little,
 namespace {
 // Chunks are inserted into the chunk index by H5Dwrite_chunk itself, with these transfer
 // properties. A version-1 B-tree node that fills up splits; with the rightmost split ratio 1.0
-// the old node keeps every child and the new node starts with the new chunk alone, so a split
-// never moves the index entry of a completed frame (a kill inside the flush that writes the
-// split can then lose only the frame in progress).
+// the old node keeps 2K - 1 of its children, the fewest HDF5 moves: it always moves the last
+// child (the index entry of the last completed frame, or above the leaves the subtree holding
+// it) into the new node beside the new chunk. Until the new node is on disk, a kill can lose
+// what moved (data-schema/on-disk.md).
 hid_t append_transfer() {
   static const hid_t dxpl = [] {
     const hid_t p = H5Pcreate(H5P_DATASET_XFER);
@@ -48,6 +49,7 @@ RowAppender::RowAppender(Handle dataset) : dataset_(std::move(dataset)) {
     fail(d, "expected a little-endian " + describe_datatype(type.get()) + ", found another order");
   }
   element_size_ = H5Tget_size(type.get());
+  node_entries_ = 2 * hsize_t{detail::chunk_index_k(d)};
   row_elements_ = 1;
   for (std::size_t k = 1; k < dims_.size(); ++k)
     row_elements_ *= static_cast<std::size_t>(dims_[k]);
@@ -176,6 +178,17 @@ void RowAppender::stage(const void* data, hsize_t count) {
     row = last;
   }
   staged_ += count;
+}
+
+bool RowAppender::splits_index_root(hsize_t count) const {
+  const hsize_t per_row = dims_.size() > 1 ? (dims_[1] + chunk_[1] - 1) / chunk_[1] : 1;
+  const auto chunks = [&](hsize_t rows) { return (rows + chunk_[0] - 1) / chunk_[0] * per_row; };
+  const hsize_t before = chunks(dims_[0] + staged_);
+  const hsize_t after = chunks(dims_[0] + staged_ + count);
+  for (hsize_t full = node_entries_; full < after; full *= node_entries_) {
+    if (before <= full) return true;
+  }
+  return false;
 }
 
 void RowAppender::commit() {
