@@ -3,13 +3,13 @@
 # flow-field runs at T = 1.05. Like the paper, the largest box runs half as many collisions per
 # particle as the next one.
 #
-# The largest box is two seeds of half its length each (300 frames each, 600 in all, as one
-# run of 600 frames would give): its single run was most of the study's wall time while the
-# other core idled; as two independent runs the halves go side by side. Each half pays the
-# equilibration again (2000 of its about 1.45e4 collisions per particle), about 7 % more
-# collisions for the box, for two statistically independent samples whose spread is an
-# error estimate that does not rest on the blocking of one run (whose errors do not converge
-# in this box). The analyses of the box study then get the files with --ensemble.
+# The largest box is one run of 600 frames, as in the paper. Its slowest shear flows take
+# about 250-300 sigma/v0 to build up after the start (T rises from 33 to about 35 and Z falls from
+# 3.09 to 3.01 over that time; the runs' equilibration of 2000 collisions per particle is
+# 49 sigma/v0), so a seed must be much longer than that transient: two seeds of half the length
+# would each spend most of their window in it and give a G biased high by about 0.03. For error
+# bars from independent seeds in this box, give it `seeds: 2` of 600 frames each (an estimated
+# 50 min on 2 cores instead of about 36); the box analyses then get the files with --ensemble.
 study: full
 
 x-common: &common {packing: 0.5, restitution: paper}
@@ -46,7 +46,7 @@ runs:
   box-L52.6: {seed: 100, sim: {<<: *box, particles: 1762, frames: 1200}}
   box-L105.2: {seed: 101, sim: {<<: *box, particles: 7048, frames: 1200}}
   box-L210.4: {seed: 102, sim: {<<: *box, particles: 28192, frames: 1200}}
-  box-L420.8: {seed: 103, seeds: 2, sim: {<<: *box, particles: 112768, frames: 300}}
+  box-L420.8: {seed: 103, sim: {<<: *box, particles: 112768, frames: 600}}
   flow-white-noise: {seed: 201, sim: {<<: *flow, forcing: white-noise, target-temperature: 1.05}}
   flow-accelerated: {seed: 202, sim: {<<: *flow, forcing: accelerated, acceleration: {calibrated: acceleration}}}
   flow-boltzmann: {seed: 203, sim: {<<: *flow, forcing: boltzmann, bath-temperature: {calibrated: bath-temperature}}}
