@@ -35,7 +35,8 @@ def main(tsv, result, runs, lags):
                 obj = f[obj_path]
                 if kind == "attribute":
                     if attr not in obj.attrs:
-                        problems.append(f"{concrete}: missing attribute")
+                        if required == "yes":
+                            problems.append(f"{concrete}: missing attribute")
                         continue
                     value = obj.attrs[attr]
                     is_string = isinstance(value, (str, bytes))
