@@ -60,8 +60,12 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
     unconverged = [f"{box:.1f}" for box, ok in zip(runs["L"], runs.get("G_error_converged", [])) if ok == 0]
     if "G_error_converged" in runs and not unconverged:
         blocks = ", ".join(f"{int(b)}" for b in runs["blocks"]) if "blocks" in runs else "?"
-        out.append("- Error bars: every error bar of every box passes the blocking check of gran-analyze pressure "
-                   f"(data-schema/results/pressure.md), with {blocks} blocks per seed, smallest box first.")
+        others = [f"{box:.1f}" for box, ok in zip(runs["L"], runs["errors_converged"]) if ok == 0]
+        which = "every error bar" if not others else "G's error bar"
+        out.append(f"- Error bars: {which} of every box passes the blocking check of gran-analyze pressure "
+                   f"(data-schema/results/pressure.md), with {blocks} blocks per seed, smallest box first."
+                   + (f" In L = {', '.join(others)} the errors of other quantities (the run's warning in "
+                      "logs/analyses/pressure.log names them) still fail it." if others else ""))
     if unconverged:
         out.append(f"- Error bars: in the box{'es' if len(unconverged) > 1 else ''} L = "
                    f"{', '.join(unconverged)} G's error bar (marked * above) has not converged by the blocking check of gran-analyze "
