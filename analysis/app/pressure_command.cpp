@@ -41,8 +41,9 @@ void add_pressure_command(CLI::App& app) {
       ->type_name("B|auto")
       ->capture_default_str();
   sub->add_flag("--ensemble", options->ensemble,
-                ensemble_help() + "\n(each seed's own transient is discarded; --fit then uses "
-                                  "the ensemble errors)");
+                ensemble_help() +
+                    "\n(each seed's own transient is discarded; --fit then uses "
+                    "the ensemble errors)");
   auto* fit = sub->add_flag("--fit", options->fit,
                             "fit G = a + b log2(L/L0) over the runs, weighted by 1/G_error^2");
   sub->add_option("--fit-range", options->fit_ranges,

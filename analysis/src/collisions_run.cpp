@@ -188,8 +188,8 @@ formats::ResultTable collisions_table(const CollisionsConfig& config,
                 "= %.4f +- %.4f (elastic 6), <u^2>/T = %.4f +- %.4f (elastic 4), Hellinger "
                 "distance v_c %.4f, u %.4f\n",
                 first.file().c_str(), first.info().particle_count, first.info().first_box.x(),
-                inputs.size(), n, temperature, vc2.mean, vc2.error, u2.mean, u2.error,
-                vc.hellinger, u.hellinger);
+                inputs.size(), n, temperature, vc2.mean, vc2.error, u2.mean, u2.error, vc.hellinger,
+                u.hellinger);
   summary << line;
   return table;
 }
@@ -239,20 +239,12 @@ FrameWindow frame_window(const std::vector<double>& times, double t_first, doubl
   return w;
 }
 
-namespace {
-
-PassConfig collisions_pass(const CollisionsConfig& config) {
-  return {"collisions", config.inputs, config.output, config.command_line, config.ensemble};
-}
-
-}  // namespace
-
 formats::ResultSet collisions_results(const CollisionsConfig& config, std::ostream& summary) {
-  return analyze_files(CollisionsAnalysis(config), collisions_pass(config), summary);
+  return analyze_files(CollisionsAnalysis(config), pass_of("collisions", config), summary);
 }
 
 void run_collisions(const CollisionsConfig& config, std::ostream& summary) {
-  run_pass(CollisionsAnalysis(config), collisions_pass(config), summary);
+  run_pass(CollisionsAnalysis(config), pass_of("collisions", config), summary);
 }
 
 }  // namespace gran::analysis

@@ -121,7 +121,8 @@ class CorrAnalysis final : public ComputeAnalysis<VelocityCorrelation> {
                   "par/T = %.4g, "
                   "perp/T = %.4g at r = %.3g; par/T = %.3g, perp/T = %.3g at r = %.3g\n",
                   input.file().c_str(), input.info().particle_count, input.info().first_box.x(),
-                  corr.series().size(), r.frames, corr.method_used().c_str(), r.temperature, first < bins ? r.par_over_t[first] : nan,
+                  corr.series().size(), r.frames, corr.method_used().c_str(), r.temperature,
+                  first < bins ? r.par_over_t[first] : nan,
                   first < bins ? r.perp_over_t[first] : nan, first < bins ? r.r[first] : nan,
                   r.par_over_t[quarter], r.perp_over_t[quarter], r.r[quarter]);
     summary << line;
@@ -132,20 +133,12 @@ class CorrAnalysis final : public ComputeAnalysis<VelocityCorrelation> {
 
 }  // namespace
 
-namespace {
-
-PassConfig corr_pass(const CorrConfig& config) {
-  return {"corr", config.inputs, config.output, config.command_line, config.ensemble};
-}
-
-}  // namespace
-
 formats::ResultSet corr_results(const CorrConfig& config, std::ostream& summary) {
-  return analyze_files(CorrAnalysis(config), corr_pass(config), summary);
+  return analyze_files(CorrAnalysis(config), pass_of("corr", config), summary);
 }
 
 void run_corr(const CorrConfig& config, std::ostream& summary) {
-  run_pass(CorrAnalysis(config), corr_pass(config), summary);
+  run_pass(CorrAnalysis(config), pass_of("corr", config), summary);
 }
 
 }  // namespace gran::analysis

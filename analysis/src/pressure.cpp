@@ -339,8 +339,8 @@ void PressureEstimator::check_convergence(const std::vector<IntervalSums>& block
   // ratios the reported error centres the spread on the window's ratio instead, which differs
   // from this to second order).
   const auto check = [&](const char* name, double mean, auto quantity) {
-    if (!converged(spread_error(blocks, quantity), length, base_error(intervals_, series_, quantity), n,
-                   mean)) {
+    if (!converged(spread_error(blocks, quantity), length,
+                   base_error(intervals_, series_, quantity), n, mean)) {
       r.unconverged.emplace_back(name);
     }
   };

@@ -92,23 +92,24 @@ ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks)
       runs, "skip", "sigma/v0",
       "time discarded as transient, from the first frame (NaN for several seeds: run<i>/seeds)",
       [](const PressureRun& r) {
-        return single_seed(r, [](const PressureWindow& w) { return w.window_start - w.first_time; });
+        return single_seed(r,
+                           [](const PressureWindow& w) { return w.window_start - w.first_time; });
       }));
   c.push_back(run_column(
       runs, "skip_automatic", "1",
       "1 if the transient was detected automatically (in every seed), 0 if set by --skip",
       [](const PressureRun& r) { return r.seeds.front().skip_automatic ? 1.0 : 0.0; }));
-  c.push_back(run_column(
-      runs, "first_frame", "1",
-      "frame at which the window starts (NaN for several seeds: run<i>/seeds)",
-      [](const PressureRun& r) {
-        return single_seed(r, [](const PressureWindow& w) { return double(w.first_frame); });
-      }));
+  c.push_back(run_column(runs, "first_frame", "1",
+                         "frame at which the window starts (NaN for several seeds: run<i>/seeds)",
+                         [](const PressureRun& r) {
+                           return single_seed(
+                               r, [](const PressureWindow& w) { return double(w.first_frame); });
+                         }));
   c.push_back(run_column(runs, "intervals", "1", "frame intervals averaged over",
                          [](const auto& r) { return static_cast<double>(r.result.intervals); }));
-  c.push_back(run_column(runs, "blocks", "1",
-                         "blocks per seed behind the error bars (--blocks, or chosen by auto)",
-                         [](const auto& r) { return static_cast<double>(r.result.blocks_per_series); }));
+  c.push_back(run_column(
+      runs, "blocks", "1", "blocks per seed behind the error bars (--blocks, or chosen by auto)",
+      [](const auto& r) { return static_cast<double>(r.result.blocks_per_series); }));
   c.push_back(run_column(runs, "duration", "sigma/v0", "length t of the averaging window",
                          [](const PressureRun& r) { return r.result.duration; }));
   c.push_back(run_column(runs, "collisions", "1", "collisions in the window",
@@ -237,8 +238,10 @@ ResultTable seeds_table(const PressureRun& run, std::size_t index) {
              [](const W& w) { return static_cast<double>(w.first_frame); }),
       column("skip", "sigma/v0", "time discarded as transient, from the first frame",
              [](const W& w) { return w.window_start - w.first_time; }),
-      column("window_start", "sigma/v0", "time of first_frame", [](const W& w) { return w.window_start; }),
-      column("window_end", "sigma/v0", "time of the last frame", [](const W& w) { return w.window_end; }),
+      column("window_start", "sigma/v0", "time of first_frame",
+             [](const W& w) { return w.window_start; }),
+      column("window_end", "sigma/v0", "time of the last frame",
+             [](const W& w) { return w.window_end; }),
       column("intervals", "1", "frame intervals in the window",
              [](const W& w) { return static_cast<double>(w.intervals); }),
       column("skip_automatic", "1", "1 if the transient was detected automatically",

@@ -127,8 +127,7 @@ FileWindow read_window(const std::filesystem::path& path, std::optional<double> 
   const auto series = read_series(reader);
   const std::vector<double>& times = reader.times();
 
-  const PressureSystem system{info.particle_count, info.first_box, info.diameter,
-                              mass_of(reader)};
+  const PressureSystem system{info.particle_count, info.first_box, info.diameter, mass_of(reader)};
   PressureWindow w;
   w.source = path;
   w.frame_count = info.frame_count;
@@ -195,9 +194,8 @@ PressureRun run_of(std::vector<FileWindow> files) {
     try {
       estimator.append(files[k].estimator);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(files[k].window.source.string() + ": " +
-                                  std::string(e.what()) + " (against " +
-                                  files.front().window.source.string() + ")");
+      throw std::invalid_argument(files[k].window.source.string() + ": " + std::string(e.what()) +
+                                  " (against " + files.front().window.source.string() + ")");
     }
   }
   for (auto& file : files) run.seeds.push_back(std::move(file.window));

@@ -84,20 +84,12 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
 
 }  // namespace
 
-namespace {
-
-PassConfig structure_pass(const StructureConfig& config) {
-  return {"structure", config.inputs, config.output, config.command_line, config.ensemble};
-}
-
-}  // namespace
-
 void run_structure(const StructureConfig& config, std::ostream& summary) {
-  run_pass(StructureAnalysis(config), structure_pass(config), summary);
+  run_pass(StructureAnalysis(config), pass_of("structure", config), summary);
 }
 
 formats::ResultSet structure_results(const StructureConfig& config, std::ostream& summary) {
-  return analyze_files(StructureAnalysis(config), structure_pass(config), summary);
+  return analyze_files(StructureAnalysis(config), pass_of("structure", config), summary);
 }
 
 }  // namespace gran::analysis

@@ -407,16 +407,12 @@ std::vector<formats::ResultTable> VortexAnalysis::tables(std::span<const Traject
 
 formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
   const VortexAnalysis analysis(config);
-  return analyze_files(
-      analysis, {"vortex", config.inputs, config.output, config.command_line, config.ensemble},
-      summary);
+  return analyze_files(analysis, pass_of("vortex", config), summary);
 }
 
 void run_vortex(const VortexConfig& config, std::ostream& summary) {
   const VortexAnalysis analysis(config);
-  run_pass(analysis,
-           {"vortex", config.inputs, config.output, config.command_line, config.ensemble},
-           summary);
+  run_pass(analysis, pass_of("vortex", config), summary);
 }
 
 }  // namespace gran::analysis

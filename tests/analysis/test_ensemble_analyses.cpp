@@ -86,7 +86,8 @@ TEST(EnsembleCorr, SeedsOfOneStateGiveOneTableOfThePooledFrames) {
   auto feed = [&](const std::filesystem::path& file) {
     VelocityCorrelation corr(kernel);
     const formats::TrajectoryReader reader(file);
-    for (std::size_t f = 0; f < reader.info().frame_count; ++f) corr.accumulate(reader.read_frame(f));
+    for (std::size_t f = 0; f < reader.info().frame_count; ++f)
+      corr.accumulate(reader.read_frame(f));
     return corr;
   };
   VelocityCorrelation both = feed(w1);
@@ -112,8 +113,8 @@ TEST(EnsembleCorr, OneFileEqualsThePlainTable) {
 }
 
 /// The time-weighted T of the intervals ending in frames first..last of `file`.
-std::pair<double, double> energy_and_duration(const std::filesystem::path& file,
-                                              std::int64_t first, std::int64_t last) {
+std::pair<double, double> energy_and_duration(const std::filesystem::path& file, std::int64_t first,
+                                              std::int64_t last) {
   namespace obs = formats::observables;
   const formats::TrajectoryReader reader(file);
   const auto energy = reader.observable(std::string(obs::interval_thermal_energy_integral.name));
@@ -140,10 +141,10 @@ TEST(EnsembleCollisions, SeedsShareTheTemperatureOfAllTheirWindowsAndPoolTheirLo
   // T over both windows: the seeds' energy and duration sums added.
   double e = 0.0, d = 0.0;
   for (const auto& seed : plain.tables) {
-    const auto [se, sd] = energy_and_duration(
-        std::get<std::string>(seed.attributes.at("source_file")),
-        attribute<std::int64_t>(seed, "temperature_first_frame"),
-        attribute<std::int64_t>(seed, "temperature_last_frame"));
+    const auto [se, sd] =
+        energy_and_duration(std::get<std::string>(seed.attributes.at("source_file")),
+                            attribute<std::int64_t>(seed, "temperature_first_frame"),
+                            attribute<std::int64_t>(seed, "temperature_last_frame"));
     expect_relative(attribute<double>(seed, "temperature"), se / sd, "seed T");
     e += se;
     d += sd;
@@ -220,8 +221,8 @@ TEST(EnsemblePressure, SeedsAreOneRunWhoseBlocksLieWithinEachSeed) {
   }
   EXPECT_EQ(run.result.intervals, plain.runs[0].result.intervals + plain.runs[1].result.intervals);
   // Means from the pooled sums: the collision counts and durations add.
-  expect_relative(run.result.collisions, plain.runs[0].result.collisions +
-                                             plain.runs[1].result.collisions, "collisions");
+  expect_relative(run.result.collisions,
+                  plain.runs[0].result.collisions + plain.runs[1].result.collisions, "collisions");
   expect_relative(run.result.duration,
                   plain.runs[0].result.duration + plain.runs[1].result.duration, "duration");
   // 4 blocks in each seed, those of seed s being the plain run's blocks; G's error is the

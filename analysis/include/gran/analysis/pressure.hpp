@@ -64,12 +64,12 @@ struct PressureBlock {
 
 /// One level of the blocking check: the errors of G and T from blocks of `length` intervals.
 struct BlockingLevel {
-  std::size_t length = 0;          ///< intervals per block
+  std::size_t length = 0;  ///< intervals per block
   std::size_t blocks = 0;  ///< blocks of that length in the window (each series' tail left out)
-  double duration = 0.0;           ///< mean duration of a block, sigma / v0
-  double g_error = 0.0;            ///< standard error of G from these blocks
-  double temperature_error = 0.0;  ///< standard error of T, m v0^2
-  bool g_converged = false;        ///< block_error_converged for G at this length
+  double duration = 0.0;   ///< mean duration of a block, sigma / v0
+  double g_error = 0.0;    ///< standard error of G from these blocks
+  double temperature_error = 0.0;      ///< standard error of T, m v0^2
+  bool g_converged = false;            ///< block_error_converged for G at this length
   bool temperature_converged = false;  ///< ... for T
 };
 

@@ -65,9 +65,9 @@ struct PressureWindow {
 struct PressureRun {
   std::string schema_version;  ///< of the (first) input file; empty for foreign files
   PressureSystem system;
-  double box_edge = 0.0;               ///< L = sqrt(Lx Ly), sigma
-  double packing_fraction = 0.0;       ///< nu = N pi sigma^2 / (4 A)
-  std::vector<PressureWindow> seeds;   ///< one per file, in command-line order
+  double box_edge = 0.0;              ///< L = sqrt(Lx Ly), sigma
+  double packing_fraction = 0.0;      ///< nu = N pi sigma^2 / (4 A)
+  std::vector<PressureWindow> seeds;  ///< one per file, in command-line order
   PressureResult result;
 
   /// The seeds' files, separated by spaces.

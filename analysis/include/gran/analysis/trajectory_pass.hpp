@@ -15,6 +15,7 @@
 #include <ostream>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gran/analysis/frame_range.hpp"
@@ -204,6 +205,12 @@ struct PassConfig {
   /// for the k-th state in order of its first file.
   bool ensemble = false;
 };
+
+/// The PassConfig of an analysis's config (its inputs, output, command_line and ensemble).
+template <class Config>
+[[nodiscard]] PassConfig pass_of(std::string kind, const Config& config) {
+  return {std::move(kind), config.inputs, config.output, config.command_line, config.ensemble};
+}
 
 /// The inputs grouped by state: indices into `inputs`, each group in command-line order, the
 /// groups in order of their first file. Throws formats::FormatError for a file without
