@@ -108,12 +108,7 @@ class KernelTimer {
 
 void bind_correlation(py::module_& m) {
   using Result = analysis::CorrelationResult;
-  struct Column {
-    const char* name;
-    std::vector<double> Result::*member;
-    const char* doc;
-  };
-  const Column columns[] = {
+  const ResultColumn<Result> columns[] = {
       {"r", &Result::r, "Bin centres, sigma."},
       {"r_lower", &Result::r_lower, "Bin lower edges (inclusive), sigma."},
       {"r_upper", &Result::r_upper, "Bin upper edges (exclusive), sigma."},
@@ -224,11 +219,7 @@ releases the GIL. Returns self, so results can be read as vc.compute(...).par.
       .def_property_readonly(
           "temperature_error", [](Correlation& c) { return c.result().temperature_error; },
           "Standard error of temperature (block average), m v0^2.");
-  for (const Column& c : columns) {
-    cls.def_property_readonly(
-        c.name, [member = c.member](Correlation& self) { return read_only(self.result().*member); },
-        c.doc);
-  }
+  def_result_columns<Correlation, Result>(cls, columns);
 
   py::class_<KernelTimer>(m, "_CorrelationKernelTimer",
                           "Benchmark hook: the C++ kernel alone on one frame, with the "

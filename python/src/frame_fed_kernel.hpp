@@ -3,13 +3,38 @@
 // compute object, built at the first frame because its defaults depend on the box, and its
 // result for the requested block count, cached until the next frame or reset.
 
+#include <pybind11/pybind11.h>
+
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "numpy_views.hpp"
 
 namespace gran::python {
+
+/// One per-bin column of a wrapper's result, exposed as a read-only numpy property.
+template <class Result>
+struct ResultColumn {
+  const char* name;
+  std::vector<double> Result::*member;
+  const char* doc;
+};
+
+/// Defines every column as a property of `cls` reading `Wrapper::result()`.
+template <class Wrapper, class Result>
+void def_result_columns(pybind11::class_<Wrapper>& cls,
+                        std::span<const ResultColumn<Result>> columns) {
+  for (const ResultColumn<Result>& c : columns) {
+    cls.def_property_readonly(
+        c.name, [member = c.member](Wrapper& self) { return read_only(self.result().*member); },
+        c.doc);
+  }
+}
 
 template <class Kernel>
 class FrameFedKernel {

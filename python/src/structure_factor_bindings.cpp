@@ -94,12 +94,7 @@ std::vector<double> errors(const std::vector<analysis::MeanError>& values) {
 
 void bind_structure_factor(py::module_& m) {
   using Result = analysis::StructureFactorResult;
-  struct Column {
-    const char* name;
-    std::vector<double> Result::*member;
-    const char* doc;
-  };
-  const Column columns[] = {
+  const ResultColumn<Result> columns[] = {
       {"k", &Result::k, "Mean |k| of each bin's wave vectors, 1/sigma (NaN in an empty bin)."},
       {"k_lower", &Result::k_lower, "Bin lower edges (inclusive), 1/sigma."},
       {"k_upper", &Result::k_upper, "Bin upper edges (exclusive), 1/sigma."},
@@ -216,11 +211,7 @@ box. The computation releases the GIL. Returns self.
       .def_property_readonly(
           "temperature_error", [](Structure& s) { return s.temperature().error; },
           "Standard error of temperature (block average), m v0^2.");
-  for (const Column& c : columns) {
-    cls.def_property_readonly(
-        c.name, [member = c.member](Structure& self) { return read_only(self.result().*member); },
-        c.doc);
-  }
+  def_result_columns<Structure, Result>(cls, columns);
   for (const Estimate& e : estimates) {
     cls.def_property_readonly(
         e.name,
