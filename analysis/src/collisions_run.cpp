@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <numeric>
 #include <ostream>
 #include <span>
 #include <stdexcept>
@@ -109,10 +110,10 @@ formats::ResultTable collisions_table(const CollisionsConfig& config,
     series.push_back(w.energy.size());
     n += w.collisions;
   }
-  const MeanError whole = block_ratio(energy, duration, 1);
   const std::size_t t_blocks =
       std::min(config.blocks, *std::min_element(series.begin(), series.end()));
-  const double temperature = whole.mean;
+  const double temperature = std::accumulate(energy.begin(), energy.end(), 0.0) /
+                             std::accumulate(duration.begin(), duration.end(), 0.0);
   const double temperature_error =
       block_ratio(energy, duration, blocks_within(series, t_blocks)).error;
 
