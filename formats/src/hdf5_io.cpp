@@ -12,6 +12,8 @@
 #include <system_error>
 #include <thread>
 
+#include "ordered_write_driver.hpp"
+
 namespace gran::formats::detail {
 
 void silence_hdf5_errors() {
@@ -58,34 +60,26 @@ std::string join(const std::string& base, const std::string& name) {
 }
 
 namespace {
-// Access properties of files gran writes: no metadata / small-data aggregation blocks, so every
-// allocation goes to the end of the file and a flush never hands back space that a later frame
-// reuses (see data-schema/README.md, "Crash safety").
+// Access properties of files gran writes: the ordered-write driver puts each flush's writes on
+// disk in a crash-safe order (ordered_write_driver.hpp, data-schema/on-disk.md).
 Handle writer_access() {
   Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_meta_block_size(fapl.get(), 0);
-  H5Pset_small_data_block_size(fapl.get(), 0);
+  use_ordered_write_driver(fapl.get());
   return fapl;
 }
 }  // namespace
 
-unsigned chunk_index_k(hid_t object) {
-  Handle file = file_handle(H5Iget_file_id(object));
-  Handle fcpl = plist_handle(H5Fget_create_plist(file.get()));
-  unsigned k = 0;
-  if (!fcpl || H5Pget_istore_k(fcpl.get(), &k) < 0 || k == 0) {
-    fail(object, "expected the file's chunk-index node size (istore_k), found an HDF5 error");
-  }
-  return k;
-}
-
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5_errors();
-  // The earliest file format on purpose (data-schema/on-disk.md): its superblock has no "open
-  // for write" flag that a killed writer would leave set, and its metadata has no checksums,
-  // so a write that a SIGKILL cuts at a page boundary inside a header or index node rewritten
-  // in place leaves the old entries readable instead of failing the whole block.
+  // The earliest object formats on purpose (data-schema/on-disk.md): version-1 object headers
+  // and chunk-index B-trees carry no checksums, so a write that a SIGKILL cuts at a page
+  // boundary inside a block rewritten in place leaves its old entries readable instead of
+  // failing the whole block. No free-space tracking: space a frame frees (a chunk rewritten at
+  // a new size) is never reused, so no write of a later frame lands where the file on disk
+  // still points. That strategy is recorded in a version-2 superblock, whose "open for write"
+  // flag HDF5 1.10 does not enforce: a killed writer leaves a file every reader opens.
   Handle fcpl = plist_handle(H5Pcreate(H5P_FILE_CREATE));
+  H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, false, 1);
 #ifdef GRAN_STRESS_ISTORE_K
   // Stress builds only: a small chunk-index node size makes index splits frequent, so that
   // kill tests reach them in every run.

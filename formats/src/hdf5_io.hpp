@@ -29,8 +29,6 @@ std::string join(const std::string& base, const std::string& name);
 
 // --- files -----------------------------------------------------------------------------------
 Handle create_file(const std::filesystem::path& path);
-/// The file's chunk-index node size K (istore_k): a version-1 B-tree node holds 2K chunks.
-unsigned chunk_index_k(hid_t object);
 /// Opens an existing HDF5 file; `display` names it in messages.
 Handle open_file(const std::filesystem::path& path, bool writable);
 

@@ -49,7 +49,6 @@ RowAppender::RowAppender(Handle dataset) : dataset_(std::move(dataset)) {
     fail(d, "expected a little-endian " + describe_datatype(type.get()) + ", found another order");
   }
   element_size_ = H5Tget_size(type.get());
-  node_entries_ = 2 * hsize_t{detail::chunk_index_k(d)};
   row_elements_ = 1;
   for (std::size_t k = 1; k < dims_.size(); ++k)
     row_elements_ *= static_cast<std::size_t>(dims_[k]);
@@ -178,17 +177,6 @@ void RowAppender::stage(const void* data, hsize_t count) {
     row = last;
   }
   staged_ += count;
-}
-
-bool RowAppender::splits_index_root(hsize_t count) const {
-  const hsize_t per_row = dims_.size() > 1 ? (dims_[1] + chunk_[1] - 1) / chunk_[1] : 1;
-  const auto chunks = [&](hsize_t rows) { return (rows + chunk_[0] - 1) / chunk_[0] * per_row; };
-  const hsize_t before = chunks(dims_[0] + staged_);
-  const hsize_t after = chunks(dims_[0] + staged_ + count);
-  for (hsize_t full = node_entries_; full < after; full *= node_entries_) {
-    if (before <= full) return true;
-  }
-  return false;
 }
 
 void RowAppender::commit() {

@@ -30,10 +30,6 @@ class RowAppender {
   /// Writes `count` rows past the extent (or past rows already staged). `data` holds whole rows
   /// in the dataset's file type, which must be little-endian like the host.
   void stage(const void* data, hsize_t count);
-  /// Whether staging `count` more rows inserts chunk (2K)^m + 1 (m >= 1). Chunks are appended
-  /// in key order, so chunk 2K + 1 is exactly the one that splits the root while it is still a
-  /// leaf; the later ones split a node too, but not the root (data-schema/on-disk.md).
-  [[nodiscard]] bool splits_index_root(hsize_t count) const;
   /// Grows the extent over every staged row.
   void commit();
   /// Sets the extent to `rows` (shrinks or grows) and drops staged rows.
@@ -50,7 +46,6 @@ class RowAppender {
   hsize_t staged_ = 0;
   std::size_t element_size_ = 0;
   std::size_t row_elements_ = 0;  ///< elements in one row (trailing dimensions)
-  hsize_t node_entries_ = 0;      ///< 2K chunks per chunk-index node
   bool shuffle_ = false;
   int deflate_level_ = -1;            ///< -1: no deflate
   std::vector<unsigned char> block_;  ///< the chunk rows of block `block_index_`, whole rows

@@ -3,8 +3,8 @@
 // Crash safety (data-schema/on-disk.md): a frame's rows are written past the extents and
 // flushed, then the extents grow over them and are flushed, the step extent last. A writer
 // killed at any moment leaves every series holding only complete rows; series may differ in
-// length by one frame, and the reader takes the minimum. A frame whose chunks split the root of
-// a chunk index is written on a copy of the file that then replaces it.
+// length by one frame, and the reader takes the minimum. The ordered-write driver
+// (ordered_write_driver.hpp) puts each flush on disk so that a kill inside it loses nothing.
 
 #include "gran/formats/trajectory_writer.hpp"
 
@@ -43,6 +43,9 @@ bool is_collision_column(const Impl& w, const typename Impl::Appender* a) {
 
 struct TrajectoryWriter::Impl {
   std::filesystem::path path;
+  /// `<path>.partial`, the name the file is written under until its first frame is complete;
+  /// empty once it has been moved to `path`.
+  std::filesystem::path partial;
   Handle file;
   std::size_t particle_count = 0;
   std::size_t checkpoint_words = 0;
@@ -66,13 +69,9 @@ struct TrajectoryWriter::Impl {
   }
   void flush_collisions();
   void flush(const std::string& what) const;
-  /// Whether staging a frame (`frame_rows` 1) or only the pending collision rows (0) splits
-  /// the root of some chunk index.
-  bool splits_index_root(hsize_t frame_rows);
-  /// Runs `write` (stage, commit, flush) on a copy of the file that then replaces it.
-  template <typename Write>
-  void on_replacing_copy(Write&& write);
   void close_series();
+  /// Renames the file from `partial` to `path` (closed for the rename, then reopened).
+  void move_into_place();
   /// Every series except position and step (the extents that grow with position's, before
   /// step's).
   std::vector<Appender*> leading_series();
@@ -100,12 +99,13 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  // Built under a temporary name and renamed once the metadata is on disk, so a writer killed
-  // inside create() never leaves a half-made file under `path`.
-  std::filesystem::path partial = path;
-  partial += ".partial";
+  // Built under a temporary name and renamed once its first frame is complete, so a writer
+  // killed before then never leaves under `path` a file without frames, which some readers
+  // (MDAnalysis) cannot open.
+  impl->partial = path;
+  impl->partial += ".partial";
   try {
-    impl->file = detail::create_file(partial);
+    impl->file = detail::create_file(impl->partial);
   } catch (const FormatError&) {
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
@@ -138,13 +138,7 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
 
   parameters.reset();
   if (!impl->file.reset()) impl->fail("/", "expected to write the file metadata, found an error");
-  std::error_code ec;
-  std::filesystem::rename(partial, path, ec);
-  if (ec) {
-    std::filesystem::remove(partial, ec);
-    impl->fail("/", "expected to move the new file into place, found " + ec.message());
-  }
-  impl->file = detail::open_file(path, true);
+  impl->file = detail::open_file(impl->partial, true);
   impl->open_series();
   return TrajectoryWriter(std::move(impl));
 }
@@ -234,40 +228,15 @@ void TrajectoryWriter::Impl::flush(const std::string& what) const {
   }
 }
 
-bool TrajectoryWriter::Impl::splits_index_root(hsize_t frame_rows) {
-  const auto collision_rows = static_cast<hsize_t>(pending.size());
-  for (const Appender* a : leading_series()) {
-    const bool collisions = collision_log && is_collision_column(*this, a);
-    if (a->splits_index_root(collisions ? collision_rows : frame_rows)) return true;
-  }
-  return position.splits_index_root(frame_rows) || step.splits_index_root(frame_rows);
-}
-
-// A root split moves the root's entries into two new nodes at the end of the file and rewrites
-// the root in place, at a lower address; HDF5 flushes metadata in address order, so a kill inside
-// that flush can leave the root pointing at nodes never written, and every completed frame of
-// the dataset unreadable. Such a frame is therefore written on a copy, which is renamed over
-// the file once flushed: a kill leaves either the file as it was or the copy complete.
-template <typename Write>
-void TrajectoryWriter::Impl::on_replacing_copy(Write&& write) {
-  std::filesystem::path copy = path;
-  copy += ".index.partial";
+void TrajectoryWriter::Impl::move_into_place() {
   close_series();
-  if (!file.reset())
-    fail("/", "expected to close the file before a chunk-index split, found an error");
+  if (!file.reset()) fail("/", "expected to close " + partial.string() + ", found an HDF5 error");
   std::error_code ec;
-  std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) fail("/", "expected to copy the file to " + copy.string() + ", found " + ec.message());
-  file = detail::open_file(copy, true);
-  open_series();
-  write();
-  close_series();
-  if (!file.reset()) fail("/", "expected to close " + copy.string() + ", found an HDF5 error");
-  std::filesystem::rename(copy, path, ec);
-  if (ec) fail("/", "expected to move " + copy.string() + " into place, found " + ec.message());
+  std::filesystem::rename(partial, path, ec);
+  if (ec) fail("/", "expected to move " + partial.string() + " into place, found " + ec.message());
+  partial.clear();
   file = detail::open_file(path, true);
   open_series();
-  flush("the file that replaced " + path.string());
 }
 
 void TrajectoryWriter::Impl::close_series() {
@@ -326,48 +295,42 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
                                            std::to_string(frame.box.y()) + ")");
   }
 
-  const auto write = [&] {
-    w.flush_collisions();
-    std::vector<double> buffer(2 * n);
-    const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
-      for (std::size_t k = 0; k < n; ++k) {
-        buffer[2 * k] = v[k].x();
-        buffer[2 * k + 1] = v[k].y();
-      }
-      return buffer.data();
-    };
-    w.position.stage(pack(frame.position), 1);
-    w.velocity.stage(pack(frame.velocity), 1);
-    std::vector<std::int32_t> image(2 * n, 0);
-    for (std::size_t k = 0; k < frame.image.size(); ++k) {
-      image[2 * k] = frame.image[k].x();
-      image[2 * k + 1] = frame.image[k].y();
+  w.flush_collisions();
+  std::vector<double> buffer(2 * n);
+  const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
+    for (std::size_t k = 0; k < n; ++k) {
+      buffer[2 * k] = v[k].x();
+      buffer[2 * k + 1] = v[k].y();
     }
-    w.image.stage(image.data(), 1);
-    const double edges[2] = {frame.box.x(), frame.box.y()};
-    w.edges.stage(edges, 1);
-    for (std::size_t k = 0; k < w.observables.size(); ++k) {
-      w.observables[k].stage(&observable_values[k], 1);
-    }
-    if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
-    w.step.stage(&frame.step, 1);
-    w.time.stage(&frame.time, 1);
-    // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
-    // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
-    // reads every other series at that frame.
-    const std::string frame_name = "frame " + count(w.frames);
-    w.flush(frame_name);
-    for (Impl::Appender* a : w.leading_series()) a->commit();
-    w.position.commit();
-    w.flush(frame_name);
-    w.step.commit();
-    w.flush(frame_name);
+    return buffer.data();
   };
-  if (w.splits_index_root(1)) {
-    w.on_replacing_copy(write);
-  } else {
-    write();
+  w.position.stage(pack(frame.position), 1);
+  w.velocity.stage(pack(frame.velocity), 1);
+  std::vector<std::int32_t> image(2 * n, 0);
+  for (std::size_t k = 0; k < frame.image.size(); ++k) {
+    image[2 * k] = frame.image[k].x();
+    image[2 * k + 1] = frame.image[k].y();
   }
+  w.image.stage(image.data(), 1);
+  const double edges[2] = {frame.box.x(), frame.box.y()};
+  w.edges.stage(edges, 1);
+  for (std::size_t k = 0; k < w.observables.size(); ++k) {
+    w.observables[k].stage(&observable_values[k], 1);
+  }
+  if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
+  w.step.stage(&frame.step, 1);
+  w.time.stage(&frame.time, 1);
+  // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
+  // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
+  // reads every other series at that frame.
+  const std::string frame_name = "frame " + count(w.frames);
+  w.flush(frame_name);
+  for (Impl::Appender* a : w.leading_series()) a->commit();
+  w.position.commit();
+  w.flush(frame_name);
+  w.step.commit();
+  w.flush(frame_name);
+  if (!w.partial.empty()) w.move_into_place();
   ++w.frames;
   w.last_time = frame.time;
 }
@@ -393,27 +356,22 @@ const std::filesystem::path& TrajectoryWriter::path() const {
 void TrajectoryWriter::close() {
   Impl& w = *impl_;
   w.require_open();
-  if (w.splits_index_root(0)) {
-    w.on_replacing_copy([&] {
-      w.flush_collisions();
-      w.flush("the last collisions");
-    });
-  } else {
-    w.flush_collisions();
-  }
+  w.flush_collisions();
   w.close_series();
   if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
+  if (!w.partial.empty()) {
+    // Closed before its first frame (a run stopped early): the file is complete as it is.
+    std::error_code ec;
+    std::filesystem::rename(w.partial, w.path, ec);
+    if (ec)
+      w.fail("/", "expected to move " + w.partial.string() + " into place, found " + ec.message());
+  }
 }
 
 TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
                                           std::size_t keep_frames) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  // A copy left by a writer killed during a chunk-index split: the file itself is complete.
-  std::filesystem::path copy = path;
-  copy += ".index.partial";
-  std::error_code ec;
-  std::filesystem::remove(copy, ec);
   impl->file = detail::open_file(path, true);
   const hid_t file = impl->file.get();
   if (!detail::exists(file, str(layout::module_group))) {

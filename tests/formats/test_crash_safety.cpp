@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,6 +26,10 @@
 #include "sample_trajectory.hpp"
 
 extern char** environ;
+// HDF5's checksum of metadata blocks (Jenkins' lookup3), which libhdf5 exports but does not
+// declare in its public headers; the test uses it to rewrite a superblock field consistently.
+extern "C" std::uint32_t H5_checksum_metadata(const void* data, std::size_t len,
+                                              std::uint32_t initval);
 
 namespace gran::formats {
 namespace {
@@ -167,12 +172,13 @@ TEST(CrashSafety, KilledFileCanBeReopenedAndKilledAgain) {
 }
 
 TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
-  // A writer killed inside H5Fflush can leave the superblock's end of allocation (EOA) below
-  // metadata it has already rewritten (seen in the kill test: "addr overflow ... eoa = ...").
-  // Made here deterministically: 6 frames, then the EOA of the earliest-format superblock
-  // (8 bytes at offset 40) set to where the last frame's position chunk starts. Plain
-  // read-only HDF5 then fails on the positions; TrajectoryReader reads all 6 frames, and
-  // reopen() continues the file.
+  // A writer killed inside H5Fflush could leave the superblock's end of allocation (EOA) below
+  // metadata already rewritten, before the driver ordered its writes (seen in kill tests:
+  // "addr overflow ... eoa = ..."); files of that time are still read and resumed. Made here
+  // deterministically: 6 frames, then the EOA of the version-2 superblock (8 bytes at offset 28,
+  // covered by the superblock's checksum at offset 44) set to where the last frame's position
+  // chunk starts. Plain read-only HDF5 then fails on the positions; TrajectoryReader reads all
+  // 6 frames, and reopen() continues the file.
   test_support::TempDir dir;
   const auto path = dir / "stale.h5md";
   {
@@ -197,13 +203,18 @@ TEST(CrashSafety, StaleEndOfAllocationIsReadAndRepairedOnReopen) {
   {
     std::FILE* f = std::fopen(path.c_str(), "r+b");
     ASSERT_NE(f, nullptr);
+    unsigned char superblock[48];
+    ASSERT_EQ(std::fread(superblock, 1, sizeof superblock, f), sizeof superblock);
+    ASSERT_EQ(superblock[8], 2) << "expected superblock version 2";
     std::uint64_t eoa = 0;
-    ASSERT_EQ(std::fseek(f, 40, SEEK_SET), 0);
-    ASSERT_EQ(std::fread(&eoa, sizeof eoa, 1, f), 1U);
-    ASSERT_EQ(eoa, size) << "expected the earliest superblock format, EOA at offset 40";
+    std::memcpy(&eoa, superblock + 28, sizeof eoa);
+    ASSERT_EQ(eoa, size) << "expected the EOA at offset 28";
     eoa = chunk;
-    ASSERT_EQ(std::fseek(f, 40, SEEK_SET), 0);
-    ASSERT_EQ(std::fwrite(&eoa, sizeof eoa, 1, f), 1U);
+    std::memcpy(superblock + 28, &eoa, sizeof eoa);
+    const std::uint32_t checksum = H5_checksum_metadata(superblock, 44, 0);
+    std::memcpy(superblock + 44, &checksum, sizeof checksum);
+    ASSERT_EQ(std::fseek(f, 0, SEEK_SET), 0);
+    ASSERT_EQ(std::fwrite(superblock, 1, sizeof superblock, f), sizeof superblock);
     std::fclose(f);
   }
   {

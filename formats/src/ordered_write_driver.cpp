@@ -1,0 +1,266 @@
+// The ordered-write file driver (ordered_write_driver.hpp): HDF5's sec2 driver underneath, with
+// the writes of each flush held back and put on disk in a crash-safe order.
+//
+// Why: HDF5 flushes its metadata cache in address order. When a chunk index (version-1 B-tree)
+// node splits, the node and its parent are rewritten in place while the new sibling, which
+// takes over some of their entries, lies at the end of the file; in address order the parent
+// reaches the disk first, and the superblock, which records how far the file extends, last. A
+// process killed inside that flush leaves entries that point past the end of the file or into
+// space never written. Here the new blocks go first, then the superblock, then the rewritten
+// index nodes from the root down, so that at every moment the file on disk is one that HDF5's
+// own readers can walk, with every entry that was there after the last flush.
+
+#include "ordered_write_driver.hpp"
+
+#include <H5FDsec2.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace gran::formats::detail {
+namespace {
+
+struct Block {
+  H5FD_mem_t type;
+  std::vector<unsigned char> bytes;
+  [[nodiscard]] haddr_t end(haddr_t start) const { return start + bytes.size(); }
+};
+
+/// Writes held since the last flush, by address, and the file they will go to.
+struct Held {
+  H5FD_t* disk = nullptr;           ///< the sec2 file underneath
+  haddr_t flushed_end = 0;          ///< end of the file on disk after the last flush
+  std::map<haddr_t, Block> blocks;  ///< never overlapping
+
+  void hold(H5FD_mem_t type, haddr_t addr, const unsigned char* data, std::size_t size);
+  void lay_over(haddr_t addr, std::size_t size, unsigned char* buffer) const;
+  [[nodiscard]] haddr_t end() const;
+  herr_t put_on_disk(hid_t dxpl);
+};
+
+/// HDF5 requires the driver's file struct to begin with H5FD_t; everything else is behind a
+/// pointer so that the struct stays plain.
+struct OrderedFile {
+  H5FD_t base;
+  Held* held;
+};
+
+Held& held_of(const H5FD_t* file) {
+  return *reinterpret_cast<const OrderedFile*>(file)->held;
+}
+
+void Held::hold(H5FD_mem_t type, haddr_t addr, const unsigned char* data, std::size_t size) {
+  const haddr_t stop = addr + size;
+  auto first = blocks.lower_bound(addr);
+  if (first != blocks.begin() && std::prev(first)->second.end(std::prev(first)->first) > addr) {
+    --first;
+  }
+  if (first != blocks.end() && first->first == addr && first->second.bytes.size() == size) {
+    first->second.type = type;  // the same block written again (the usual case)
+    std::memcpy(first->second.bytes.data(), data, size);
+    return;
+  }
+  // A write that overlaps held blocks otherwise: merge them with it into one block.
+  auto last = first;
+  haddr_t low = addr;
+  haddr_t high = stop;
+  for (; last != blocks.end() && last->first < stop; ++last) {
+    low = std::min(low, last->first);
+    high = std::max(high, last->second.end(last->first));
+  }
+  Block merged{type, std::vector<unsigned char>(high - low)};
+  for (auto it = first; it != last; ++it) {
+    std::copy(it->second.bytes.begin(), it->second.bytes.end(),
+              merged.bytes.begin() + static_cast<std::ptrdiff_t>(it->first - low));
+  }
+  std::memcpy(merged.bytes.data() + (addr - low), data, size);
+  blocks.erase(first, last);
+  blocks.emplace(low, std::move(merged));
+}
+
+void Held::lay_over(haddr_t addr, std::size_t size, unsigned char* buffer) const {
+  const haddr_t stop = addr + size;
+  auto it = blocks.lower_bound(addr);
+  if (it != blocks.begin() && std::prev(it)->second.end(std::prev(it)->first) > addr) --it;
+  for (; it != blocks.end() && it->first < stop; ++it) {
+    const haddr_t from = std::max(addr, it->first);
+    const haddr_t to = std::min(stop, it->second.end(it->first));
+    std::memcpy(buffer + (from - addr), it->second.bytes.data() + (from - it->first), to - from);
+  }
+}
+
+haddr_t Held::end() const {
+  if (blocks.empty()) return 0;
+  const auto& [addr, block] = *blocks.rbegin();
+  return block.end(addr);
+}
+
+/// The level of a version-1 B-tree node ("TREE", type, level, ...), or -1 for anything else.
+int btree_level(const Block& block) {
+  if (block.type != H5FD_MEM_BTREE || block.bytes.size() < 8) return -1;
+  if (std::memcmp(block.bytes.data(), "TREE", 4) != 0) return -1;
+  return block.bytes[5];
+}
+
+/// Rank of a held block in the write order (see the header): lower goes first.
+int rank_of(haddr_t addr, const Block& block, haddr_t flushed_end) {
+  if (addr >= flushed_end) return 0;
+  if (block.type == H5FD_MEM_SUPER) return 1;
+  const int level = btree_level(block);
+  if (level >= 0) return 2 + (255 - level);  // the root's level first
+  return 2 + 256;
+}
+
+herr_t Held::put_on_disk(hid_t dxpl) {
+  std::vector<std::pair<int, decltype(blocks)::const_iterator>> order;
+  order.reserve(blocks.size());
+  for (auto it = blocks.cbegin(); it != blocks.cend(); ++it) {
+    order.emplace_back(rank_of(it->first, it->second, flushed_end), it);
+  }
+  // Stable: within a rank, address order, as HDF5 itself writes.
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [rank, it] : order) {
+    if (H5FDwrite(disk, it->second.type, dxpl, it->first, it->second.bytes.size(),
+                  it->second.bytes.data()) < 0) {
+      return -1;
+    }
+  }
+  blocks.clear();
+  flushed_end = std::max(flushed_end, H5FDget_eof(disk, H5FD_MEM_DEFAULT));
+  return 0;
+}
+
+// --- the driver's callbacks --------------------------------------------------------------------
+
+H5FD_t* open_ordered(const char* name, unsigned flags, hid_t /*fapl*/, haddr_t maxaddr) {
+  const hid_t sec2 = H5Pcreate(H5P_FILE_ACCESS);
+  if (sec2 < 0) return nullptr;
+  H5Pset_fapl_sec2(sec2);
+  H5FD_t* disk = H5FDopen(name, flags, sec2, maxaddr);
+  H5Pclose(sec2);
+  if (disk == nullptr) return nullptr;
+  auto held = std::make_unique<Held>();
+  held->disk = disk;
+  held->flushed_end = H5FDget_eof(disk, H5FD_MEM_DEFAULT);
+  auto* file = new OrderedFile{};
+  file->held = held.release();
+  return &file->base;
+}
+
+herr_t close_ordered(H5FD_t* file) {
+  Held* held = &held_of(file);
+  const herr_t written = held->blocks.empty() ? 0 : held->put_on_disk(H5P_DEFAULT);
+  const herr_t closed = H5FDclose(held->disk);
+  delete held;
+  delete reinterpret_cast<OrderedFile*>(file);
+  return written < 0 || closed < 0 ? -1 : 0;
+}
+
+int compare_ordered(const H5FD_t* a, const H5FD_t* b) {
+  return H5FDcmp(held_of(a).disk, held_of(b).disk);
+}
+
+herr_t query_ordered(const H5FD_t* /*file*/, unsigned long* flags) {
+  // No metadata accumulation or aggregation: every metadata block reaches the driver as its own
+  // write, with its type, so that put_on_disk can order it. The SWMR flag only unlocks
+  // H5Fincrement_filesize (used by --resume); gran never opens a file for SWMR writing.
+  *flags = H5FD_FEAT_DATA_SIEVE | H5FD_FEAT_SUPPORTS_SWMR_IO;
+  return 0;
+}
+
+herr_t free_ordered(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, hsize_t) {
+  return 0;  // never shrink the end of allocation over space the file on disk may refer to
+}
+
+haddr_t get_eoa_ordered(const H5FD_t* file, H5FD_mem_t type) {
+  return H5FDget_eoa(held_of(file).disk, type);
+}
+
+herr_t set_eoa_ordered(H5FD_t* file, H5FD_mem_t type, haddr_t addr) {
+  return H5FDset_eoa(held_of(file).disk, type, addr);
+}
+
+haddr_t get_eof_ordered(const H5FD_t* file, H5FD_mem_t type) {
+  const Held& held = held_of(file);
+  return std::max(H5FDget_eof(held.disk, type), held.end());
+}
+
+herr_t get_handle_ordered(H5FD_t* file, hid_t fapl, void** handle) {
+  return H5FDget_vfd_handle(held_of(file).disk, fapl, handle);
+}
+
+herr_t read_ordered(H5FD_t* file, H5FD_mem_t type, hid_t dxpl, haddr_t addr, size_t size,
+                    void* buffer) {
+  const Held& held = held_of(file);
+  if (H5FDread(held.disk, type, dxpl, addr, size, buffer) < 0) return -1;
+  held.lay_over(addr, size, static_cast<unsigned char*>(buffer));
+  return 0;
+}
+
+herr_t write_ordered(H5FD_t* file, H5FD_mem_t type, hid_t /*dxpl*/, haddr_t addr, size_t size,
+                     const void* buffer) {
+  held_of(file).hold(type, addr, static_cast<const unsigned char*>(buffer), size);
+  return 0;
+}
+
+herr_t flush_ordered(H5FD_t* file, hid_t dxpl, hbool_t closing) {
+  Held& held = held_of(file);
+  if (held.put_on_disk(dxpl) < 0) return -1;
+  return H5FDflush(held.disk, dxpl, closing);
+}
+
+herr_t truncate_ordered(H5FD_t* file, hid_t dxpl, hbool_t closing) {
+  Held& held = held_of(file);
+  if (held.put_on_disk(dxpl) < 0) return -1;
+  if (H5FDtruncate(held.disk, dxpl, closing) < 0) return -1;
+  held.flushed_end = H5FDget_eof(held.disk, H5FD_MEM_DEFAULT);
+  return 0;
+}
+
+herr_t lock_ordered(H5FD_t* file, hbool_t rw) {
+  return H5FDlock(held_of(file).disk, rw);
+}
+
+herr_t unlock_ordered(H5FD_t* file) {
+  return H5FDunlock(held_of(file).disk);
+}
+
+H5FD_class_t ordered_class() {
+  H5FD_class_t c{};
+  c.name = "gran_ordered_sec2";
+  c.maxaddr = (static_cast<haddr_t>(1) << 63) - 1;  // as sec2: the largest off_t
+  c.fc_degree = H5F_CLOSE_WEAK;
+  c.open = open_ordered;
+  c.close = close_ordered;
+  c.cmp = compare_ordered;
+  c.query = query_ordered;
+  c.free = free_ordered;
+  c.get_eoa = get_eoa_ordered;
+  c.set_eoa = set_eoa_ordered;
+  c.get_eof = get_eof_ordered;
+  c.get_handle = get_handle_ordered;
+  c.read = read_ordered;
+  c.write = write_ordered;
+  c.flush = flush_ordered;
+  c.truncate = truncate_ordered;
+  c.lock = lock_ordered;
+  c.unlock = unlock_ordered;
+  const H5FD_mem_t dichotomy[] = H5FD_FLMAP_DICHOTOMY;
+  std::copy(std::begin(dichotomy), std::end(dichotomy), std::begin(c.fl_map));
+  return c;
+}
+
+}  // namespace
+
+void use_ordered_write_driver(hid_t file_access) {
+  static const H5FD_class_t cls = ordered_class();
+  static const hid_t driver = H5FDregister(&cls);
+  H5Pset_driver(file_access, driver, nullptr);
+}
+
+}  // namespace gran::formats::detail

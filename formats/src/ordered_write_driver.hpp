@@ -1,0 +1,23 @@
+#pragma once
+// Private to gran::formats: the HDF5 file driver gran writes trajectories with.
+
+#include <hdf5.h>
+
+namespace gran::formats::detail {
+
+/// Sets the ordered-write driver on a file-access property list. It is HDF5's POSIX (sec2)
+/// driver with one difference: every write since the last flush is held in memory and put on
+/// disk at the next flush in an order that keeps the file readable if the process is killed
+/// between any two writes (data-schema/on-disk.md, "Write order"):
+///   1. blocks past the end of the file as it stood after the last flush (new chunks, new index
+///      nodes), in address order;
+///   2. the superblock, whose end-of-allocation address now covers them;
+///   3. chunk-index (version-1 B-tree) nodes rewritten in place, the root's level first, so a
+///      node that hands entries to a new sibling is rewritten only after its parent points at
+///      that sibling;
+///   4. every other block rewritten in place (object headers), in address order.
+/// Freed space is never handed back (the driver's free is a no-op), so no new block can land on
+/// space that the file on disk still refers to. Files it writes are read by any driver.
+void use_ordered_write_driver(hid_t file_access);
+
+}  // namespace gran::formats::detail
