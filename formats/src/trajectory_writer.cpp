@@ -237,6 +237,7 @@ void TrajectoryWriter::Impl::move_into_place() {
   partial.clear();
   file = detail::open_file(path, true);
   open_series();
+  flush("the file moved into place");  // nothing to write; marks the first frame complete
 }
 
 void TrajectoryWriter::Impl::close_series() {
@@ -360,11 +361,9 @@ void TrajectoryWriter::close() {
   w.close_series();
   if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
   if (!w.partial.empty()) {
-    // Closed before its first frame (a run stopped early): the file is complete as it is.
+    // Closed before its first frame (a run stopped early): there is no trajectory to keep.
     std::error_code ec;
-    std::filesystem::rename(w.partial, w.path, ec);
-    if (ec)
-      w.fail("/", "expected to move " + w.partial.string() + " into place, found " + ec.message());
+    std::filesystem::remove(w.partial, ec);
   }
 }
 

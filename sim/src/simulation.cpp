@@ -74,8 +74,8 @@ RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
 }
 
 /// What a fresh run checks beyond validate(): a seed the file holds exactly, and an output it
-/// may write. A `.partial` beside the output is what a gran-sim killed while creating that
-/// file left (the file is built under that name and renamed before frame 0): it is removed.
+/// may write. A `.partial` beside the output is what a gran-sim killed before frame 0 was
+/// complete left (the file is built under that name and renamed after frame 0): it is removed.
 void prepare_fresh_run(const SimConfig& config, const RunControl& control) {
   if (config.seed > max_seed) {
     throw std::invalid_argument("--seed: expected an integer 0 .. " + std::to_string(max_seed) +

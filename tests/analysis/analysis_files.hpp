@@ -64,6 +64,16 @@ inline void write_trajectory(const std::filesystem::path& path,
     f.time = static_cast<double>(k);
     writer.write_frame(f, observables(n, temperature, k == 0 ? 0.0 : 1.0));
   }
+  if (frames.empty()) {
+    // The writer keeps no file without frames; a file cut back to 0 frames is what other
+    // producers (or a resume from frame 0) can leave.
+    writer.write_frame(
+        {0, 0.0, Eigen::Vector2d(box, box), std::vector<Eigen::Vector2d>(n, Eigen::Vector2d(1, 1)),
+         std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()), {}},
+        observables(n, temperature, 0.0));
+    writer.close();
+    writer = formats::TrajectoryWriter::reopen(path, 0);
+  }
   writer.close();
 }
 

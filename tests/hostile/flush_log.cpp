@@ -3,9 +3,9 @@
 // After every H5Fflush that returns, appends the writer's committed frame count (the extent of
 // /particles/disks/position/step, which the writer grows last, after the frame's rows are on
 // disk) as one line to $GRAN_FLUSH_LOG. The last line a SIGKILLed writer left is then exactly
-// the number of frames it had completed. Flushes of a `.partial` copy are not logged: a frame
-// written on a copy is complete once the copy has replaced the file (the writer flushes the
-// file again after that).
+// the number of frames it had completed. Flushes of the `.partial` file are not logged: the
+// writer builds the file under that name and its first frame is complete once it has been
+// renamed into place (the writer flushes it again after that).
 //
 // With $GRAN_KILL_FRAME = F and $GRAN_KILL_WRITE = W, the process also SIGKILLs itself right
 // after the W-th pwrite (counted from 1) that follows the flush completing frame F - 1, that

@@ -136,8 +136,11 @@ def main():
         if os.path.exists(log):
             os.remove(log)
         completed = int(lines[-1]) if lines else 0
-        if not os.path.exists(path):
+        if not os.path.exists(path):  # the file appears once its first frame is complete
             totals["before_frame_0"] += 1
+            if completed:
+                totals["failed"] += 1
+                print("FAIL", path, f"missing, {completed} frames completed", flush=True)
             continue
         totals["frames_completed"] += completed
         # A file without a complete frame cannot be resumed (gran-sim says so): start again.

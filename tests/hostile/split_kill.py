@@ -8,8 +8,9 @@ Usage: split_kill.py --bin DIR --shim LIB --out DIR --frame F [--frame F ...]
 For each frame F, gran-sim runs under the LD_PRELOAD shim LIB (tests/hostile/flush_log.cpp)
 with GRAN_KILL_FRAME = F and GRAN_KILL_WRITE = 1, 2, ...: the shim SIGKILLs it right after the
 W-th pwrite inside frame F, until a run completes frame F before its kill (every write point of
-the frame has then been tried once). The frames chosen are those where a chunk index root
-fills, so every kill point of a root split is covered. check_readers.py checks gran, h5py,
+the frame has then been tried once). Frames at which chunk indices split cover every kill point
+of a split (frame 64 with HDF5's default istore_k of 32; every third frame from frame 4 on in a
+build with istore_k 2). check_readers.py checks gran, h5py,
 h5dump and MDAnalysis against the completed count; every M-th file is resumed and compared
 with an uninterrupted run, bit for bit. Prints the totals; exits 1 if any file failed.
 """
@@ -53,13 +54,19 @@ def main():
             run = subprocess.run(sim_command(args, path, args.frames + 10 ** 6), env=env,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             lines = open(log).read().split() if os.path.exists(log) else []
-            os.remove(log)
+            if os.path.exists(log):
+                os.remove(log)
             completed = int(lines[-1]) if lines else 0
             if run.returncode != -signal.SIGKILL:
                 totals["failed"] += 1
                 print("FAIL", path, f"gran-sim ended with exit {run.returncode}", flush=True)
                 break
             totals["kills"] += 1
+            if not os.path.exists(path):  # killed before frame 0 was complete
+                if completed:
+                    totals["failed"] += 1
+                    print("FAIL", path, f"missing, {completed} frames completed", flush=True)
+                continue
             if args.resume_every and write % args.resume_every == 0:
                 check_resume(args, path, reference, totals)
             pending.append((path, completed))

@@ -40,7 +40,8 @@ struct TrajectoryHeader {
 class TrajectoryWriter {
  public:
   /// Creates (or truncates) `path` and writes the fixed metadata. Throws FormatError naming the
-  /// file if it cannot be created.
+  /// file if it cannot be created. The file is written as `<path>.partial` and appears under
+  /// `path` once its first frame is complete; a writer closed before any frame removes it.
   static TrajectoryWriter create(const std::filesystem::path& path, const TrajectoryHeader& header);
 
   /// Reopens a file written by create() to append frames after its first `keep_frames` frames;
