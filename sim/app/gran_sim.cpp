@@ -67,8 +67,9 @@ int main(int argc, char** argv) {
       "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
       "when stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones\n"
       "are kept; continue with --resume FILE).\n"
-      "A .partial file beside the output is what a gran-sim killed before frame 0 left; the\n"
-      "next fresh run to that output removes it and says so.");
+      "The output appears once frame 0 is complete; until then it is OUTPUT.partial, which a\n"
+      "gran-sim killed before then leaves behind; the next fresh run to that output removes\n"
+      "it and says so.");
   cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   SimConfig config;

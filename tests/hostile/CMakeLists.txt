@@ -13,12 +13,14 @@ add_test(NAME hostile.kill_sim
     --min-delay 0.1 --max-delay 0.5 --collision-log all --frames 400)
 set_tests_properties(hostile.kill_sim PROPERTIES TIMEOUT 300)
 
-# Every write of the frame at which the per-frame chunk indices' roots first split (64 chunks,
-# HDF5's default istore_k of 32): a kill after any one of them loses no completed frame.
+# Every write of the frames at which the per-frame chunk indices' roots first split (chunk 65,
+# HDF5's default istore_k of 32) and at which the first leaf splits after that (chunk 128): a
+# kill after any one of them loses no completed frame.
 add_test(NAME hostile.split_kill
   COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/split_kill.py
     --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
-    --out ${CMAKE_CURRENT_BINARY_DIR}/split_kill --frame 64 --particles 16 --resume-every 8)
+    --out ${CMAKE_CURRENT_BINARY_DIR}/split_kill --frame 64 --frame 127 --particles 16
+    --resume-every 8)
 set_tests_properties(hostile.split_kill PROPERTIES TIMEOUT 600)
 
 add_test(NAME hostile.corpus
