@@ -48,3 +48,13 @@ target_link_libraries(test_formats_schema PRIVATE gran::formats GTest::gtest_mai
 target_compile_definitions(test_formats_schema PRIVATE
   GRAN_SCHEMA_TSV="${PROJECT_SOURCE_DIR}/data-schema/trajectory.tsv")
 gtest_discover_tests(test_formats_schema DISCOVERY_TIMEOUT 30)
+
+# The ordered-write driver (formats/src, private) under a kill after every write: interposes
+# pwrite and ftruncate, so it is its own executable.
+find_package(ZLIB REQUIRED)
+add_executable(test_formats_ordered_write test_ordered_write_driver.cpp)
+target_link_libraries(test_formats_ordered_write PRIVATE gran::formats ${HDF5_C_LIBRARIES}
+  ZLIB::ZLIB ${CMAKE_DL_LIBS} GTest::gtest_main gran::warnings gran::tuning)
+target_include_directories(test_formats_ordered_write PRIVATE ${PROJECT_SOURCE_DIR}/formats/src)
+target_include_directories(test_formats_ordered_write SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+gtest_discover_tests(test_formats_ordered_write DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
