@@ -104,23 +104,24 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
         {std::string(s.name), std::string(s.unit), std::string(s.meaning)});
   }
   header.checkpoint_words = 7;
-  double sync_seconds = 0.0, write_seconds = 0.0;
+  double sync_seconds = 0.0, write_seconds = 0.0, first_seconds = 0.0;
   {
     auto writer = gran::formats::TrajectoryWriter::create(file, header);
     const std::vector<double> values(gran::formats::observables::all.size(), 0.0);
     const std::vector<std::uint64_t> words(7, 0);
     gran::formats::Frame frame;
+    // Frame 0 is timed on its own: it also moves the new file into place once.
     constexpr int frames = 10;
-    for (int f = 0; f < frames; ++f) {
+    for (int f = 0; f <= frames; ++f) {
       const Timer sync;
       engine->run_until(0.0);
-      sync_seconds += sync.wall_seconds() / frames;
+      if (f > 0) sync_seconds += sync.wall_seconds() / frames;
       const Timer write;
       engine->fill_frame(frame);
       frame.step = f;
       frame.time = f;
       writer.write_frame(frame, values, words);
-      write_seconds += write.wall_seconds() / frames;
+      (f > 0 ? write_seconds : first_seconds) += write.wall_seconds() / (f > 0 ? frames : 1);
     }
   }
   std::filesystem::remove(file);
@@ -128,11 +129,11 @@ void bench(std::size_t n, const Restitution& restitution, const char* label, dou
   std::printf(
       "%-7s N=%7zu  %.3g coll/s (CPU), %.3g coll/s (wall)  %.1f bytes/particle  "
       "crossings/coll %.3f  stale/coll %.3f  sync %.2f ms/frame  write %.2f ms/frame "
-      "(= %.0f collisions)\n",
+      "(= %.0f collisions), frame 0 %.2f ms\n",
       label, n, collisions / cpu, collisions / wall,
       static_cast<double>(engine->memory_bytes()) / static_cast<double>(n), crossings / collisions,
       stale / collisions, 1e3 * sync_seconds, 1e3 * write_seconds,
-      (sync_seconds + write_seconds) * collisions / cpu);
+      (sync_seconds + write_seconds) * collisions / cpu, 1e3 * first_seconds);
   std::fflush(stdout);
 }
 
