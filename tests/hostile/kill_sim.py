@@ -149,6 +149,7 @@ def main():
         pending.append((path, completed))
         if len(pending) >= args.batch:
             check_files(args, pending, totals)
+            print("so far:", " ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
     check_files(args, pending, totals)
     print(" ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
     bad_resumes = totals["resumed"] - totals["resume_identical"]

@@ -73,6 +73,7 @@ def main():
             if completed > frame:
                 break
         check_files(args, pending, totals)
+        print(f"after frame {frame}:", " ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
     print(" ".join(f"{k}={v}" for k, v in totals.items()), flush=True)
     return 1 if totals["failed"] or totals["resumed"] != totals["resume_identical"] else 0
 
