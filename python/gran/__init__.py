@@ -17,6 +17,7 @@ Universes: gran.mda. Units are gran's reduced units throughout: lengths in sigma
 particle diameter), velocities in v0, times in sigma/v0, mass m = 1, temperatures in m v0^2.
 """
 
+import contextlib
 import errno
 import os
 
@@ -45,6 +46,18 @@ def _selected(traj, start, stop, step):
     return range(*slice(start, stop, step).indices(traj.n_frames))
 
 
+@contextlib.contextmanager
+def _naming_the_file(traj):
+    """A compute object's refusal of a frame of `traj` (a ValueError about an argument, e.g. a
+    grid that does not fit the file's box) re-raised naming the file, as gran-analyze does."""
+    try:
+        yield
+    except FormatError:
+        raise  # already names the file
+    except ValueError as error:
+        raise ValueError(f"{traj.path}: {error}") from error
+
+
 def _velocities(frame, traj):
     if frame.velocities is None:
         raise FormatError(f"{traj.path}: {traj.particles_group}/velocity: expected velocities, "
@@ -58,9 +71,10 @@ class VelocityCorrelation(_gran.VelocityCorrelation):
     def compute_trajectory(self, traj, start=None, stop=None, step=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze corr
         --frames start:stop:step). Returns self."""
-        for k in _selected(traj, start, stop, step):
-            frame = traj[k]
-            self.compute(frame.box, frame.positions, _velocities(frame, traj))
+        with _naming_the_file(traj):
+            for k in _selected(traj, start, stop, step):
+                frame = traj[k]
+                self.compute(frame.box, frame.positions, _velocities(frame, traj))
         return self
 
 
@@ -81,18 +95,19 @@ class FlowField(_gran.FlowField):
                 cache[k] = traj[k]
             return cache[k]
 
-        for k in _selected(traj, start, stop, step):
-            later = k + lag_frames
-            if later >= traj.n_frames:
-                continue
-            now, then = frame(k), frame(later)
-            if lag_frames == 0:
-                self.compute(now.box, now.positions, _velocities(now, traj))
-            else:
-                self.compute(now.box, now.positions, _velocities(now, traj), then.positions,
-                             _velocities(then, traj))
-            for old in [j for j in cache if j <= k]:
-                del cache[old]
+        with _naming_the_file(traj):
+            for k in _selected(traj, start, stop, step):
+                later = k + lag_frames
+                if later >= traj.n_frames:
+                    continue
+                now, then = frame(k), frame(later)
+                if lag_frames == 0:
+                    self.compute(now.box, now.positions, _velocities(now, traj))
+                else:
+                    self.compute(now.box, now.positions, _velocities(now, traj),
+                                 then.positions, _velocities(then, traj))
+                for old in [j for j in cache if j <= k]:
+                    del cache[old]
         return self
 
 
@@ -101,9 +116,10 @@ class StructureFactor(_gran.StructureFactor):
 
     def compute_trajectory(self, traj, start=None, stop=None, step=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory. Returns self."""
-        for k in _selected(traj, start, stop, step):
-            frame = traj[k]
-            self.compute(frame.box, frame.positions, _velocities(frame, traj))
+        with _naming_the_file(traj):
+            for k in _selected(traj, start, stop, step):
+                frame = traj[k]
+                self.compute(frame.box, frame.positions, _velocities(frame, traj))
         return self
 
 

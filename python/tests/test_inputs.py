@@ -1,6 +1,8 @@
 """Array inputs of the compute objects: dtypes, memory orders, z dropped, no copy of
 C-contiguous float64, the GIL released, and the documented errors."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -108,3 +110,15 @@ def test_bad_boxes_and_parameters_name_the_keyword():
         gran.FlowField(extent=3.0).compute(BOX, p, v, later_positions=p)
     with pytest.raises(TypeError, match="^positions: "):
         gran.VelocityCorrelation().compute(BOX, p.astype(complex), v)
+
+
+def test_compute_trajectory_refusals_name_the_file(sim_run):
+    """A parameter the file's box cannot satisfy: the error names the file, then the keyword,
+    as gran-analyze's does."""
+    traj = gran.open(sim_run)
+    half_box = traj[0].box[0] / 2
+    for analysis in (gran.VelocityCorrelation(r_max=2 * half_box),
+                     gran.StructureFactor(k_max=1e5),
+                     gran.FlowField(extent=half_box)):
+        with pytest.raises(ValueError, match=f"^{re.escape(sim_run)}: (r_max|k_max|extent)"):
+            analysis.compute_trajectory(traj, start=0, stop=2)

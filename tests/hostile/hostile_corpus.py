@@ -3,18 +3,22 @@
 
 Usage: hostile_corpus.py --bin DIR --out DIR [--python DIR] [--random K] [--seed S]
 
-The corpus: one small gran-sim run (the original), K random damages of it (byte flips inside
-and outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files
-(positions outside the box, a box too small for the disks, negative mass, huge diameter, all
-disks at one point, velocities of 1e308, every step 0, packing_fraction 5, frame_interval 0,
-boxes of 1e-20 and 1e-300, every time 0). Every command (gran-analyze info, validate, corr,
-collisions, pressure, vortex, snapshot; gran-sim --resume on a copy; with --python DIR, the
-Python module built there reading every frame through gran.open and computing a velocity
-correlation) runs on each file under a timeout. A run fails the test if it ends by a signal, times out, exits 1 ("internal error"),
-prints an HDF5 diagnostic stack, or exits non-zero with a message that does not name the file
-and an HDF5 path or parameter. Each hand-made file must be refused by validate and by every
-analysis (the time-0 file only by the analyses that need times). Prints the totals; exits 1 on
-any failure.
+The corpus: the originals (three small gran-sim runs - collision log of every collision, none,
+every 3rd; three sizes, seeds and heat baths - and an MDAnalysis H5MDWriter copy of the first),
+K random damages spread evenly over the originals and the damage kinds (byte flips inside and
+outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files made from
+the first original (positions outside the box, a box too small for the disks, negative mass,
+huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
+frame_interval 0, boxes of 1e-20 and 1e-300, every time 0). Every command of COMMANDS (each
+gran-analyze subcommand, corr and structure with both methods, vortex with a lag, pressure
+with its transient detected and with --skip 0; gran-sim
+--resume on a copy; with --python DIR, the Python module built there reading every frame and
+running each of its analyses) runs on each file under a timeout. A run fails the test if it
+ends by a signal, times out, reports an internal error, prints an HDF5 diagnostic stack, or
+exits non-zero with an error message that does not name the file and an HDF5 path or
+parameter. Each hand-made file must be refused by every command that reads what it damages
+(the time-0 file only by the commands that need times, and accepted by the others). Prints the
+totals, writes every refusal to OUT/refusals.txt; exits 1 on any failure.
 """
 import argparse
 import os
@@ -29,19 +33,110 @@ import numpy as np
 
 TIMEOUT = 30  # seconds; a healthy run on these small files takes well under one
 P = "particles/disks"
+FILE, COPY = "{file}", "{copy}"  # placeholders in COMMANDS: the corpus file, its scratch copy
+FRAMES = 48  # of each original: enough intervals for pressure's transient detection (40)
+
+# name: (program, arguments, reads every frame, needs frame times). Outputs go to the scratch
+# directory the commands run in.
+COMMANDS = {
+    "info": ("gran-analyze", ["info", FILE], False, False),
+    "validate": ("gran-analyze", ["validate", FILE], True, False),
+    "corr": ("gran-analyze", ["corr", FILE, "-o", "out.csv"], True, False),
+    "corr-fft": ("gran-analyze", ["corr", FILE, "-o", "out.csv", "--method", "fft"], True, False),
+    "structure": ("gran-analyze", ["structure", FILE, "-o", "out.csv"], True, False),
+    "structure-gridded": ("gran-analyze", ["structure", FILE, "-o", "out.csv", "--method",
+                                           "gridded"], True, False),
+    "collisions": ("gran-analyze", ["collisions", FILE, "-o", "out.csv"], False, False),
+    "pressure": ("gran-analyze", ["pressure", FILE, "-o", "out.csv"], False, True),
+    "pressure-skip": ("gran-analyze", ["pressure", FILE, "-o", "out.csv", "--skip", "0"], False,
+                      True),
+    "vortex": ("gran-analyze", ["vortex", FILE, "-o", "out.csv", "--extent", "3"], True, False),
+    "vortex-lag": ("gran-analyze", ["vortex", FILE, "-o", "out.csv", "--extent", "3", "--lag",
+                                    "1"], True, True),
+    "snapshot": ("gran-analyze", ["snapshot", FILE, "-o", "out.svg"], False, False),
+    "resume": ("gran-sim", ["--resume", COPY, "--frames", str(FRAMES + 2), "-q"], False, False),
+    "python": ("python", [FILE], True, True),
+}
+
+# The Python module on one file: every frame read, then each analysis on its own, so that a
+# refusal by one does not hide a crash in the next. Each refusal is one line "what: error:
+# message"; an exception that is not a refusal of the input is an internal error. Exit 1 if
+# anything was refused.
+PYTHON_CHECK = """
+import sys
+sys.path.insert(0, sys.argv[1])
+import gran
+path = sys.argv[2]
+try:
+    traj = gran.open(path)
+except Exception as error:
+    sys.exit(f"gran.open: error: {error}")
+def frames():
+    for frame in traj:
+        frame.positions, frame.velocities, frame.box, frame.time
+refused = False
+for what, run in [("frames", frames),
+                  ("VelocityCorrelation", lambda: gran.VelocityCorrelation().compute_trajectory(traj)),
+                  ("StructureFactor", lambda: gran.StructureFactor().compute_trajectory(traj)),
+                  ("FlowField", lambda: gran.FlowField(extent=3).compute_trajectory(traj, 1)),
+                  ("CollisionVelocities", lambda: gran.CollisionVelocities().compute(traj)),
+                  ("pressure", lambda: gran.pressure(path, skip=0.0))]:
+    try:
+        run()
+    except (ValueError, OSError) as error:
+        print(f"{what}: error: {error}", file=sys.stderr)
+        refused = True
+    except Exception as error:
+        print(f"{what}: internal error: {type(error).__name__}: {error}", file=sys.stderr)
+        refused = True
+sys.exit(1 if refused else 0)
+"""
 
 
-def make_original(args, path):
-    subprocess.run([os.path.join(args.bin, "gran-sim"), "--particles", "64", "--packing", "0.3",
-                    "--frames", "8", "--frame-interval", "0.5", "--equilibrate", "1",
-                    "--collision-log", "all", "--seed", "5", "-q", "-o", path], check=True)
+def make_originals(args, corpus):
+    """{name: path} of the undamaged files."""
+    sim = os.path.join(args.bin, "gran-sim")
+    runs = {
+        "log-all": ["--particles", "64", "--packing", "0.3", "--collision-log", "all",
+                    "--seed", "5"],
+        "log-none": ["--particles", "100", "--packing", "0.2", "--collision-log", "none",
+                     "--forcing", "white-noise", "--kick", "0.3", "--seed", "6"],
+        "log-every-3": ["--particles", "80", "--packing", "0.6", "--collision-log", "3",
+                        "--forcing", "boltzmann", "--bath-temperature", "1", "--seed", "7"],
+    }
+    originals = {}
+    for name, options in runs.items():
+        path = os.path.join(corpus, f"original-{name}.h5md")
+        subprocess.run([sim, *options, "--frames", str(FRAMES), "--frame-interval", "0.25",
+                        "--equilibrate", "1", "-q", "-o", path], check=True)
+        originals[name] = path
+    path = os.path.join(corpus, "original-mdanalysis.h5md")
+    mdanalysis_copy(originals["log-all"], path)
+    originals["mdanalysis"] = path
+    return originals
 
 
-def damaged(original, out, rng, count):
-    data = open(original, "rb").read()
+def mdanalysis_copy(source, path):
+    """Every frame of `source` written by MDAnalysis' H5MDWriter (float32, 3D, 3x3 box)."""
+    import warnings
+    warnings.simplefilter("ignore")  # MDAnalysis warns about the minimal topology
+    import MDAnalysis
+    with h5py.File(source, "r") as f:
+        n = f[P + "/position/value"].shape[1]
+    u = MDAnalysis.Universe(source, format="H5MD", topology_format="MINIMAL", n_atoms=n,
+                            convert_units=False)
+    with MDAnalysis.Writer(path, n_atoms=n, positions=True, velocities=True, forces=False,
+                           convert_units=False) as w:
+        for _ in u.trajectory:
+            w.write(u.atoms)
+
+
+def damaged(originals, out, rng, count):
+    sources = [(name, open(path, "rb").read()) for name, path in originals.items()]
     files = []
     for k in range(count):
         kind = k % 4
+        source, data = sources[(k // 4) % len(sources)]
         b = bytearray(data)
         if kind == 0:  # byte flips in the first 64 KiB (superblock, object headers, indices)
             for _ in range(rng.randint(1, 4)):
@@ -59,7 +154,7 @@ def damaged(original, out, rng, count):
             size = rng.choice([64, 512, 4096])
             b[start:start + size] = bytes(len(b[start:start + size]))
             name = "zeroed"
-        path = os.path.join(out, f"{name}-{k}.h5md")
+        path = os.path.join(out, f"{name}-{source}-{k}.h5md")
         open(path, "wb").write(bytes(b))
         files.append(path)
     return files
@@ -67,16 +162,12 @@ def damaged(original, out, rng, count):
 
 # Which commands must refuse each hand-made file. Defects the reader finds at open: every
 # command. Defects inside one frame: the commands that read every frame (the others never see
-# it). Every time 0: the commands that need times, and nothing else.
-AT_OPEN = {"info", "validate", "corr", "collisions", "pressure", "vortex", "vortex-lag",
-           "snapshot", "resume"}
-PER_FRAME = {"validate", "corr", "vortex", "vortex-lag"}
-NEED_TIMES = {"pressure", "vortex-lag"}
+# it). Every time 0: the commands that need times; every other command must accept it.
 PER_FRAME_CASES = {"outside-box", "one-point", "fast"}
 
 
-def hand_made(original, out):
-    """{path: the commands that must refuse it} for every impossible file."""
+def hand_made(original, out, command_names):
+    """{path: (the commands that must refuse it, whether the others must accept it)}."""
     def variant(name, change):
         path = os.path.join(out, f"made-{name}.h5md")
         shutil.copyfile(original, path)
@@ -91,6 +182,9 @@ def hand_made(original, out):
         del f["parameters"][key]
         f["parameters"][key] = value
 
+    def refusers(column):
+        return {name for name in command_names if COMMANDS[name][column]}
+
     cases = {
         "outside-box": lambda f: f[P + "/position/value"].__setitem__((2, 3, 0), 1e6),
         "box-too-small": lambda f: set_all(f[P + "/box/edges/value"], 0.1),
@@ -104,102 +198,76 @@ def hand_made(original, out):
         "box-1e-20": lambda f: set_all(f[P + "/box/edges/value"], 1e-20),
         "box-1e-300": lambda f: set_all(f[P + "/box/edges/value"], 1e-300),
     }
-    made = {variant(name, change): (PER_FRAME if name in PER_FRAME_CASES else AT_OPEN)
+    made = {variant(name, change): (refusers(2) if name in PER_FRAME_CASES
+                                    else set(command_names), False)
             for name, change in cases.items()}
-    made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = NEED_TIMES
+    made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = (refusers(3),
+                                                                                   True)
     return made
 
 
-# The Python module on one file: every frame read, one correlation computed. An exception is
-# printed as its message (exit 1); a crash is a signal, a hang a timeout.
-PYTHON_READER = """
-import sys
-sys.path.insert(0, sys.argv[1])
-import gran
-try:
-    traj = gran.open(sys.argv[2])
-    for frame in traj:
-        frame.positions, frame.velocities, frame.box, frame.time
-    gran.VelocityCorrelation().compute_trajectory(traj)
-except Exception as error:
-    sys.exit(f"{error}")
-"""
+def command_lines(args, path, copy):
+    """{name: argv} of every command on `path` (`copy` for the commands that change it)."""
+    programs = {"gran-analyze": [os.path.join(args.bin, "gran-analyze")],
+                "gran-sim": [os.path.join(args.bin, "gran-sim")],
+                "python": [sys.executable, "-c", PYTHON_CHECK, args.python]}
+    return {name: programs[program] + [a.replace(FILE, path).replace(COPY, copy) for a in rest]
+            for name, (program, rest, _, _) in COMMANDS.items()
+            if program != "python" or args.python}
 
 
-def commands(args, path, scratch):
-    a = os.path.join(args.bin, "gran-analyze")
-    out = os.path.join(scratch, "result")
-    copy = os.path.join(scratch, "resume.h5md")
-    made = {
-        "info": ([a, "info", path], None),
-        "validate": ([a, "validate", path], None),
-        "corr": ([a, "corr", path, "-o", out + ".csv"], None),
-        "collisions": ([a, "collisions", path, "-o", out + ".csv"], None),
-        "pressure": ([a, "pressure", path, "-o", out + ".csv"], None),
-        "vortex": ([a, "vortex", path, "-o", out + ".csv", "--extent", "3"], None),
-        "vortex-lag": ([a, "vortex", path, "-o", out + ".csv", "--extent", "3", "--lag", "1"],
-                       None),
-        "snapshot": ([a, "snapshot", path, "-o", out + ".svg"], None),
-        "resume": ([os.path.join(args.bin, "gran-sim"), "--resume", copy, "--frames", "10", "-q"],
-                   copy),
-    }
-    if args.python:
-        made["python"] = ([sys.executable, "-c", PYTHON_READER, args.python, path], None)
-    return made
+def error_lines_name_file_and_object(stderr, path):
+    """Every error line names the file and an HDF5 path or a parameter after it."""
+    errors = [line for line in stderr.splitlines() if "error: " in line]
+    named = re.compile(re.escape(path) + r": (/|--|@|[a-z_]+ )")
+    return bool(errors) and all(named.search(line) for line in errors)
 
 
-def names_file_and_object(stderr, path):
-    """The message names the file and an HDF5 path or a parameter after it."""
-    return re.search(re.escape(path) + r": (/|--|@|[a-z_]+ )", stderr) is not None
+def judge(name, run, shown, expectation):
+    """The kind of failure of one finished run (a key of the totals), or None."""
+    if run.returncode < 0:
+        return "signals"
+    if "internal error" in run.stderr:
+        return "internal_errors"
+    if "HDF5-DIAG" in run.stderr:
+        return "hdf5_stacks"
+    if run.returncode != 0 and not error_lines_name_file_and_object(run.stderr, shown):
+        return "unnamed_errors"
+    if expectation:
+        refusers, others_accept = expectation
+        if name in refusers and run.returncode == 0:
+            return "accepted_impossible"
+        if others_accept and name not in refusers and run.returncode != 0:
+            return "refused_possible"
+    return None
 
 
-def run_all(args, files, scratch, totals, failures):
-    expected_refusals = files["made"]
+def run_all(args, files, scratch, totals, failures, refusals):
     for done, path in enumerate(files["all"]):
         if done and done % 100 == 0:
             print(f"progress files={done} " + " ".join(f"{k}={v}" for k, v in totals.items()),
                   flush=True)
-        for name, (command, copy_to) in commands(args, path, scratch).items():
-            if copy_to:
-                shutil.copyfile(path, copy_to)
-                shown = copy_to
-            else:
-                shown = path
+        copy = os.path.join(scratch, "resume.h5md")
+        for name, command in command_lines(args, path, copy).items():
+            shown = copy if COPY in COMMANDS[name][1] else path
+            if shown == copy:
+                shutil.copyfile(path, copy)
             totals["runs"] += 1
             try:
-                run = subprocess.run(command, capture_output=True, text=True, timeout=TIMEOUT)
+                run = subprocess.run(command, capture_output=True, text=True, timeout=TIMEOUT,
+                                     cwd=scratch)
             except subprocess.TimeoutExpired:
                 failures.append(f"{name} {path}: timeout after {TIMEOUT} s")
                 totals["timeouts"] += 1
                 continue
-            problem = None
-            if run.returncode < 0:
-                problem = f"signal {-run.returncode}"
-                totals["signals"] += 1
-            elif "internal error" in run.stderr:
-                problem = "internal error"
-                totals["internal_errors"] += 1
-            elif "HDF5-DIAG" in run.stderr:
-                problem = "HDF5 diagnostic printed"
-                totals["hdf5_stacks"] += 1
-            elif run.returncode != 0 and not names_file_and_object(run.stderr, shown):
-                problem = "message does not name the file and object"
-                totals["unnamed_errors"] += 1
-            elif path in expected_refusals:
-                refusers = expected_refusals[path]
-                if name in refusers and run.returncode == 0:
-                    problem = "accepted an impossible file"
-                    totals["accepted_impossible"] += 1
-                if refusers is NEED_TIMES and name not in refusers and run.returncode != 0:
-                    problem = "refused a file whose only defect is unknown times"
-                    totals["accepted_impossible"] += 1
-            if run.returncode == 0:
-                totals["exit_0"] += 1
-            else:
-                totals["refused"] += 1
+            totals["exit_0" if run.returncode == 0 else "refused"] += 1
+            if run.returncode != 0:
+                refusals.write(f"{name} exit {run.returncode}: {run.stderr.strip()}\n")
+            problem = judge(name, run, shown, files["made"].get(path))
             if problem:
+                totals[problem] += 1
                 failures.append(f"{name} {path}: {problem}: exit {run.returncode}: "
-                                f"{run.stderr.strip()[:300]}")
+                                f"{run.stderr.strip()[:400]}")
 
 
 def main():
@@ -210,24 +278,27 @@ def main():
     parser.add_argument("--random", type=int, default=40)
     parser.add_argument("--seed", type=int, default=21)
     args = parser.parse_args()
+    args.bin, args.out = os.path.abspath(args.bin), os.path.abspath(args.out)
+    if args.python:
+        args.python = os.path.abspath(args.python)
     if os.path.isdir(args.out):
         shutil.rmtree(args.out)
     corpus = os.path.join(args.out, "corpus")
     scratch = os.path.join(args.out, "scratch")
     os.makedirs(corpus)
     os.makedirs(scratch)
-    original = os.path.join(corpus, "original.h5md")
-    make_original(args, original)
+    originals = make_originals(args, corpus)
     rng = random.Random(args.seed)
-    made = hand_made(original, corpus)
+    made = hand_made(originals["log-all"], corpus, command_lines(args, "", "").keys())
     files = {"made": made,
-             "all": [original] + list(made) +
-                    damaged(original, corpus, rng, args.random)}
+             "all": list(originals.values()) + list(made) +
+                    damaged(originals, corpus, rng, args.random)}
     totals = {k: 0 for k in ("runs", "exit_0", "refused", "signals", "timeouts",
                              "internal_errors", "hdf5_stacks", "unnamed_errors",
-                             "accepted_impossible")}
+                             "accepted_impossible", "refused_possible")}
     failures = []
-    run_all(args, files, scratch, totals, failures)
+    with open(os.path.join(args.out, "refusals.txt"), "w") as refusals:
+        run_all(args, files, scratch, totals, failures, refusals)
     for line in failures:
         print("FAIL", line)
     print(f"files={len(files['all'])} " + " ".join(f"{k}={v}" for k, v in totals.items()))
