@@ -23,6 +23,7 @@ add_library(gran_formats
   ${GRAN_GIT_COMMIT_CPP}
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
   src/hdf5_attributes.cpp
+  src/checked_read_driver.cpp
   src/hdf5_io.cpp
   src/parameters_io.cpp
   src/result_writer.cpp

@@ -49,11 +49,16 @@ bool is_fault(int signal) {
          signal == SIGABRT;
 }
 
-/// The arguments that name existing regular files: the inputs the crashed command was reading.
+/// The arguments that name existing regular files: the inputs the crashed command was reading
+/// (not the result file of -o, which may be left from an earlier run).
 std::string input_files(int argc, char** argv) {
   std::string files;
   int count = 0;
   for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "-o") == 0 || std::strcmp(argv[k], "--output") == 0) {
+      ++k;
+      continue;
+    }
     struct stat info {};
     if (stat(argv[k], &info) == 0 && S_ISREG(info.st_mode)) {
       files += (count++ > 0 ? ", " : "") + std::string(argv[k]);

@@ -267,13 +267,16 @@ PressureResult PressureEstimator::result(std::size_t blocks_per_series) const {
   const std::vector<BlockRange> ranges = blocks_within(series_, blocks_per_series);
   const auto blocks = sums_of(intervals_, ranges);
   for (const auto& b : blocks) {
+    // Named by the observables the sums come from (the file is added by the caller).
     if (b.thermal_energy_integral <= 0.0) {
-      throw std::invalid_argument("pressure: a block of the window has zero thermal energy");
+      throw std::invalid_argument(
+          "/observables/interval_thermal_energy_integral: expected a positive thermal energy in "
+          "every block of the window, found a block with none");
     }
     if (b.sum_approach_speed <= 0.0) {
       throw std::invalid_argument(
-          "pressure: a block of the window has no collisions (use fewer --blocks or longer "
-          "frame intervals)");
+          "/observables/interval_sum_approach_speed: expected collisions in every block of the "
+          "window, found a block with none (use fewer --blocks or longer frame intervals)");
     }
   }
 

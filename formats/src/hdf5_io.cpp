@@ -67,6 +67,14 @@ Handle writer_access() {
   H5Pset_small_data_block_size(fapl.get(), 0);
   return fapl;
 }
+
+// Access properties of files opened for reading: through checked_read_driver, so that a
+// damaged address makes HDF5 fail the read instead of crashing.
+Handle reader_access() {
+  Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_driver(fapl.get(), checked_read_driver(), nullptr);
+  return fapl;
+}
 }  // namespace
 
 unsigned chunk_index_k(hid_t object) {
@@ -136,14 +144,14 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     // First as h5py and MDAnalysis open a file (default locking, no SWMR): HDF5 refuses to open
     // one file twice in a process with different flags, and a program may mix gran and h5py.
     // A file whose EOA falls short of its end is reopened the careful way below.
-    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access().get()));
     haddr_t eoa = 0;
     if (plain && H5Fget_eoa(plain.get(), &eoa) >= 0 &&
         eoa >= static_cast<haddr_t>(std::filesystem::file_size(path, ec))) {
       return plain;
     }
   }
-  Handle fapl = writable ? writer_access() : plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  Handle fapl = writable ? writer_access() : reader_access();
   if (!writable) {
     H5Pset_metadata_read_attempts(fapl.get(), 1);
     H5Pset_file_locking(fapl.get(), false, true);
@@ -263,21 +271,23 @@ herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
 
 std::vector<std::string> children(hid_t group) {
   std::vector<std::string> names;
-  H5_index_t index = H5_INDEX_NAME;
   Handle gcpl = plist_handle(H5Gget_create_plist(group));
   unsigned flags = 0;
-  if (gcpl && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
-      (flags & H5P_CRT_ORDER_INDEXED) != 0) {
-    index = H5_INDEX_CRT_ORDER;
-  }
   hsize_t position = 0;
-  if (H5Literate(group, index, H5_ITER_INC, &position, collect_name, &names) < 0) {
-    names.clear();
-    position = 0;
-    if (H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &position, collect_name, &names) < 0) {
-      fail(group, "expected a group whose links can be listed, found an unreadable group");
-    }
+  if (gcpl && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
+      (flags & H5P_CRT_ORDER_INDEXED) != 0 &&
+      H5Literate(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, &position, collect_name, &names) >= 0) {
+    return names;
   }
+  // By name: HDF5 lists the links of a large group in name order by building a table of them
+  // first, and when a damaged link stops it part way, frees entries it never set (a crash).
+  // Native order walks the name index itself; sorting then gives name order.
+  names.clear();
+  position = 0;
+  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_name, &names) < 0) {
+    fail(group, "expected a group whose links can be listed, found an unreadable group");
+  }
+  std::sort(names.begin(), names.end());
   return names;
 }
 

@@ -33,6 +33,9 @@ Handle create_file(const std::filesystem::path& path);
 unsigned chunk_index_k(hid_t object);
 /// Opens an existing HDF5 file; `display` names it in messages.
 Handle open_file(const std::filesystem::path& path, bool writable);
+/// The read-only HDF5 file driver readers use: the default driver's reads, without the metadata
+/// accumulator, refusing reads outside the file's address space (checked_read_driver.cpp).
+hid_t checked_read_driver();
 
 // --- navigation ------------------------------------------------------------------------------
 /// True if every component of the relative (or absolute) `path` exists below `loc`.

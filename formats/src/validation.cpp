@@ -71,7 +71,8 @@ std::string attribute_name(hid_t attr) {
 
 std::map<std::string, Entry> list_file(hid_t file) {
   std::map<std::string, Entry> entries;
-  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, visit_link, &entries);
+  // Native order: see detail::children (name order would build tables HDF5 can crash freeing).
+  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &entries);
   std::map<std::string, Entry> attributes;
   entries["/"] = {};
   for (auto& [path, entry] : entries) {

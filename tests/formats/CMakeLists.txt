@@ -48,3 +48,13 @@ target_link_libraries(test_formats_schema PRIVATE gran::formats GTest::gtest_mai
 target_compile_definitions(test_formats_schema PRIVATE
   GRAN_SCHEMA_TSV="${PROJECT_SOURCE_DIR}/data-schema/trajectory.tsv")
 gtest_discover_tests(test_formats_schema DISCOVERY_TIMEOUT 30)
+
+# The HDF5 driver of the readers is private to gran::formats (formats/src).
+add_executable(test_formats_checked_read_driver test_checked_read_driver.cpp)
+target_link_libraries(test_formats_checked_read_driver PRIVATE gran::formats ${HDF5_C_LIBRARIES}
+  GTest::gtest_main gran::warnings gran::tuning)
+target_include_directories(test_formats_checked_read_driver PRIVATE
+  ${PROJECT_SOURCE_DIR}/formats/src)
+target_include_directories(test_formats_checked_read_driver SYSTEM PRIVATE
+  ${HDF5_C_INCLUDE_DIRS})
+gtest_discover_tests(test_formats_checked_read_driver DISCOVERY_TIMEOUT 30)

@@ -11,14 +11,14 @@ the first original (positions outside the box, a box too small for the disks, ne
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
 frame_interval 0, boxes of 1e-20 and 1e-300, every time 0). Every command of COMMANDS (each
 gran-analyze subcommand, corr and structure with both methods, vortex with a lag, pressure
-with its transient detected and with --skip 0; gran-sim
---resume on a copy; with --python DIR, the Python module built there reading every frame and
-running each of its analyses) runs on each file under a timeout. A run fails the test if it
-ends by a signal, times out, reports an internal error, prints an HDF5 diagnostic stack, or
-exits non-zero with an error message that does not name the file and an HDF5 path or
-parameter. Each hand-made file must be refused by every command that reads what it damages
-(the time-0 file only by the commands that need times, and accepted by the others). Prints the
-totals, writes every refusal to OUT/refusals.txt; exits 1 on any failure.
+with its transient detected and with --skip 0; gran-sim --resume on a copy; with --python
+DIR, the Python module built there reading every frame and running each of its analyses) runs
+on each file under a timeout. A run fails the test if it ends by a signal (or gran-analyze
+reports that its command process did), times out, reports an internal error, prints an HDF5
+diagnostic stack, or exits non-zero with an error line that does not name the file and an
+HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
+it damages (the time-0 file only by the commands that need times, and accepted by the
+others). Prints the totals, writes every refusal to OUT/refusals.txt; exits 1 on any failure.
 """
 import argparse
 import os
@@ -75,12 +75,13 @@ def frames():
     for frame in traj:
         frame.positions, frame.velocities, frame.box, frame.time
 refused = False
-for what, run in [("frames", frames),
-                  ("VelocityCorrelation", lambda: gran.VelocityCorrelation().compute_trajectory(traj)),
-                  ("StructureFactor", lambda: gran.StructureFactor().compute_trajectory(traj)),
-                  ("FlowField", lambda: gran.FlowField(extent=3).compute_trajectory(traj, 1)),
-                  ("CollisionVelocities", lambda: gran.CollisionVelocities().compute(traj)),
-                  ("pressure", lambda: gran.pressure(path, skip=0.0))]:
+for what, run in [
+        ("frames", frames),
+        ("VelocityCorrelation", lambda: gran.VelocityCorrelation().compute_trajectory(traj)),
+        ("StructureFactor", lambda: gran.StructureFactor().compute_trajectory(traj)),
+        ("FlowField", lambda: gran.FlowField(extent=3).compute_trajectory(traj, 1)),
+        ("CollisionVelocities", lambda: gran.CollisionVelocities().compute(traj)),
+        ("pressure", lambda: gran.pressure(path, skip=0.0))]:
     try:
         run()
     except (ValueError, OSError) as error:
@@ -217,9 +218,10 @@ def command_lines(args, path, copy):
 
 
 def error_lines_name_file_and_object(stderr, path):
-    """Every error line names the file and an HDF5 path or a parameter after it."""
+    """Every error line names the file and, after it, an HDF5 path (/group/dataset, @attribute)
+    or a parameter (--option, or keyword: / keyword value: as in "extent 3: ...")."""
     errors = [line for line in stderr.splitlines() if "error: " in line]
-    named = re.compile(re.escape(path) + r": (/|--|@|[a-z_]+ )")
+    named = re.compile(re.escape(path) + r": (/|--|@|[a-z_]+(:| [-+.0-9e]+:) )")
     return bool(errors) and all(named.search(line) for line in errors)
 
 
@@ -227,6 +229,8 @@ def judge(name, run, shown, expectation):
     """The kind of failure of one finished run (a key of the totals), or None."""
     if run.returncode < 0:
         return "signals"
+    if "stopped with signal" in run.stderr:  # gran-analyze's supervisor caught a fault
+        return "caught_faults"
     if "internal error" in run.stderr:
         return "internal_errors"
     if "HDF5-DIAG" in run.stderr:
@@ -254,8 +258,9 @@ def run_all(args, files, scratch, totals, failures, refusals):
                 shutil.copyfile(path, copy)
             totals["runs"] += 1
             try:
+                # A damaged string of the file may reach the output as bytes that are not UTF-8.
                 run = subprocess.run(command, capture_output=True, text=True, timeout=TIMEOUT,
-                                     cwd=scratch)
+                                     cwd=scratch, errors="backslashreplace")
             except subprocess.TimeoutExpired:
                 failures.append(f"{name} {path}: timeout after {TIMEOUT} s")
                 totals["timeouts"] += 1
@@ -293,7 +298,7 @@ def main():
     files = {"made": made,
              "all": list(originals.values()) + list(made) +
                     damaged(originals, corpus, rng, args.random)}
-    totals = {k: 0 for k in ("runs", "exit_0", "refused", "signals", "timeouts",
+    totals = {k: 0 for k in ("runs", "exit_0", "refused", "signals", "caught_faults", "timeouts",
                              "internal_errors", "hdf5_stacks", "unnamed_errors",
                              "accepted_impossible", "refused_possible")}
     failures = []

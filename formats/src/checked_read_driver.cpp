@@ -1,0 +1,162 @@
+// Private to gran::formats: the HDF5 file driver readers open files with (declared in
+// hdf5_io.hpp).
+//
+// HDF5 checks a metadata read against the end of the file as `address + size`, which wraps for
+// the addresses just below 2^64 that a damaged "undefined address" (every bit set) becomes when
+// one of its low bits is cleared; its metadata accumulator then copies from outside its buffer
+// (a crash). This driver reads like the default one (sec2: pread, file locks with flock), but
+// offers HDF5 no metadata accumulator and refuses every read that does not lie inside the
+// file's address space, so HDF5 reports such a file as one it cannot read.
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <limits>
+#include <mutex>
+
+#include "hdf5_io.hpp"
+
+namespace gran::formats::detail {
+namespace {
+
+struct CheckedFile {
+  H5FD_t base;  // first member: HDF5 hands the driver this part only
+  int fd = -1;
+  dev_t device = 0;
+  ino_t inode = 0;
+  haddr_t eoa = 0;
+  haddr_t eof = 0;
+};
+
+constexpr haddr_t max_address = static_cast<haddr_t>(std::numeric_limits<off_t>::max());
+
+CheckedFile* checked(H5FD_t* file) { return reinterpret_cast<CheckedFile*>(file); }
+const CheckedFile* checked(const H5FD_t* file) {
+  return reinterpret_cast<const CheckedFile*>(file);
+}
+
+H5FD_t* open_checked(const char* name, unsigned flags, hid_t, haddr_t) {
+  if ((flags & (H5F_ACC_RDWR | H5F_ACC_TRUNC | H5F_ACC_CREAT | H5F_ACC_EXCL)) != 0) {
+    return nullptr;  // readers only
+  }
+  const int fd = ::open(name, O_RDONLY);
+  if (fd < 0) return nullptr;
+  struct stat info {};
+  if (fstat(fd, &info) != 0) {
+    ::close(fd);
+    return nullptr;
+  }
+  auto* file = new CheckedFile{};
+  file->fd = fd;
+  file->device = info.st_dev;
+  file->inode = info.st_ino;
+  file->eof = static_cast<haddr_t>(info.st_size);
+  return &file->base;
+}
+
+herr_t close_checked(H5FD_t* base) {
+  CheckedFile* file = checked(base);
+  const int status = ::close(file->fd);
+  delete file;
+  return status == 0 ? 0 : -1;
+}
+
+int compare_checked(const H5FD_t* a, const H5FD_t* b) {
+  const CheckedFile* x = checked(a);
+  const CheckedFile* y = checked(b);
+  if (x->device != y->device) return x->device < y->device ? -1 : 1;
+  if (x->inode != y->inode) return x->inode < y->inode ? -1 : 1;
+  return 0;
+}
+
+herr_t query_checked(const H5FD_t*, unsigned long* flags) {
+  // Sieve buffers for raw data, reads of SWMR files; no metadata accumulator.
+  if (flags != nullptr) {
+    *flags = H5FD_FEAT_DATA_SIEVE | H5FD_FEAT_SUPPORTS_SWMR_IO | H5FD_FEAT_POSIX_COMPAT_HANDLE;
+  }
+  return 0;
+}
+
+haddr_t get_eoa_checked(const H5FD_t* file, H5FD_mem_t) { return checked(file)->eoa; }
+
+herr_t set_eoa_checked(H5FD_t* file, H5FD_mem_t, haddr_t address) {
+  if (address > max_address) return -1;
+  checked(file)->eoa = address;
+  return 0;
+}
+
+haddr_t get_eof_checked(const H5FD_t* file, H5FD_mem_t) { return checked(file)->eof; }
+
+herr_t get_handle_checked(H5FD_t* file, hid_t, void** handle) {
+  *handle = &checked(file)->fd;
+  return 0;
+}
+
+herr_t read_checked(H5FD_t* base, H5FD_mem_t, hid_t, haddr_t address, size_t size,
+                    void* buffer) {
+  if (address == HADDR_UNDEF || address > max_address || size > max_address - address) {
+    return -1;
+  }
+  const int fd = checked(base)->fd;
+  auto* out = static_cast<unsigned char*>(buffer);
+  while (size > 0) {
+    const std::size_t piece = std::min<std::size_t>(size, std::size_t{1} << 30);
+    const ssize_t got = pread(fd, out, piece, static_cast<off_t>(address));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) return -1;
+    if (got == 0) {  // past the end of the file: zeros, as the default driver reads there
+      std::memset(out, 0, size);
+      return 0;
+    }
+    const auto n = static_cast<std::size_t>(got);
+    out += n;
+    size -= n;
+    address += n;
+  }
+  return 0;
+}
+
+herr_t write_checked(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, size_t, const void*) { return -1; }
+
+herr_t lock_checked(H5FD_t* file, hbool_t rw) {
+  if (flock(checked(file)->fd, (rw ? LOCK_EX : LOCK_SH) | LOCK_NB) == 0) return 0;
+  return errno == ENOSYS ? 0 : -1;  // a file system without locks: read unlocked, as sec2 can
+}
+
+herr_t unlock_checked(H5FD_t* file) {
+  if (flock(checked(file)->fd, LOCK_UN) == 0) return 0;
+  return errno == ENOSYS ? 0 : -1;
+}
+
+// In the field order of H5FD_class_t (HDF5 1.10); null: the library's default or not needed.
+const H5FD_class_t checked_class = {
+    "gran_checked_read", max_address, H5F_CLOSE_WEAK,
+    nullptr,                        // terminate
+    nullptr, nullptr, nullptr,      // sb_size, sb_encode, sb_decode: no driver info block
+    0, nullptr, nullptr, nullptr,   // fapl_size, fapl_get, fapl_copy, fapl_free
+    0, nullptr, nullptr,            // dxpl_size, dxpl_copy, dxpl_free
+    open_checked, close_checked, compare_checked, query_checked,
+    nullptr, nullptr, nullptr,      // get_type_map, alloc, free: read-only
+    get_eoa_checked, set_eoa_checked, get_eof_checked, get_handle_checked,
+    read_checked, write_checked,
+    nullptr, nullptr,               // flush, truncate: read-only
+    lock_checked, unlock_checked,
+    H5FD_FLMAP_DICHOTOMY,
+};
+}  // namespace
+
+hid_t checked_read_driver() {
+  // Registered again if the HDF5 library was closed and reopened since (its ids are then gone).
+  static std::mutex mutex;
+  static hid_t id = H5I_INVALID_HID;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (id < 0 || H5Iis_valid(id) <= 0) id = H5FDregister(&checked_class);
+  return id;
+}
+
+}  // namespace gran::formats::detail
