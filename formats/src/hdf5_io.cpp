@@ -68,11 +68,28 @@ Handle writer_access() {
   return fapl;
 }
 
+/// True if this process already has `path` open through HDF5 (e.g. in h5py).
+bool open_in_this_process(const std::filesystem::path& path) {
+  const ssize_t count = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  if (count <= 0) return false;
+  std::vector<hid_t> ids(static_cast<std::size_t>(count));
+  const ssize_t listed = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, ids.size(), ids.data());
+  std::error_code ec;
+  for (ssize_t k = 0; k < listed; ++k) {
+    if (std::filesystem::equivalent(path, file_name_of(ids[static_cast<std::size_t>(k)]), ec)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // Access properties of files opened for reading: through checked_read_driver, so that a
-// damaged address makes HDF5 fail the read instead of crashing.
-Handle reader_access() {
+// damaged address makes HDF5 fail the read instead of crashing. A file this process already
+// has open (h5py, a writer) is opened with the default driver instead: HDF5 shares an open
+// file, with its changes not yet flushed, only with an open through the same driver.
+Handle reader_access(const std::filesystem::path& path) {
   Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
-  H5Pset_driver(fapl.get(), checked_read_driver(), nullptr);
+  if (!open_in_this_process(path)) H5Pset_driver(fapl.get(), checked_read_driver(), nullptr);
   return fapl;
 }
 }  // namespace
@@ -144,14 +161,15 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     // First as h5py and MDAnalysis open a file (default locking, no SWMR): HDF5 refuses to open
     // one file twice in a process with different flags, and a program may mix gran and h5py.
     // A file whose EOA falls short of its end is reopened the careful way below.
-    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access().get()));
+    Handle plain =
+        file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access(path).get()));
     haddr_t eoa = 0;
     if (plain && H5Fget_eoa(plain.get(), &eoa) >= 0 &&
         eoa >= static_cast<haddr_t>(std::filesystem::file_size(path, ec))) {
       return plain;
     }
   }
-  Handle fapl = writable ? writer_access() : reader_access();
+  Handle fapl = writable ? writer_access() : reader_access(path);
   if (!writable) {
     H5Pset_metadata_read_attempts(fapl.get(), 1);
     H5Pset_file_locking(fapl.get(), false, true);
