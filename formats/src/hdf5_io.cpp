@@ -209,6 +209,15 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
   return file;
 }
 
+namespace {
+bool is_group(hid_t loc, const std::string& path) {
+  H5O_info_t info;
+  return H5Oget_info_by_name2(loc, path.empty() ? "." : path.c_str(), &info, H5O_INFO_BASIC,
+                              H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_GROUP;
+}
+}  // namespace
+
 bool exists(hid_t loc, const std::string& path) {
   if (path.empty() || path == "/") return true;
   std::string prefix;
@@ -220,8 +229,15 @@ bool exists(hid_t loc, const std::string& path) {
   while (start <= path.size()) {
     const std::size_t end = std::min(path.find('/', start), path.size());
     if (end > start) {
+      const std::string parent = prefix.size() > 1 ? prefix.substr(0, prefix.size() - 1) : prefix;
       prefix += path.substr(start, end - start);
-      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      const htri_t link = H5Lexists(loc, prefix.c_str(), H5P_DEFAULT);
+      // A group whose links HDF5 cannot look up is damaged, which is not the same as a missing
+      // object: said here, so that a resume refuses the file before its writer reopens it.
+      if (link < 0 && is_group(loc, parent)) {
+        fail(loc, parent, "expected a group whose links can be read, found one HDF5 cannot read");
+      }
+      if (link <= 0) return false;
       if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
       prefix += "/";
     }

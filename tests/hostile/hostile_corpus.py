@@ -9,12 +9,13 @@ K random damages spread evenly over the originals and the damage kinds (byte fli
 outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files made from
 the first original (positions outside the box, a box too small for the disks, negative mass,
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
-frame_interval 0, boxes of 1e-20 and 1e-300, every time 0). Every command of COMMANDS (each
-gran-analyze subcommand, corr and structure with both methods, vortex with a lag, pressure
-with its transient detected and with --skip 0; gran-sim --resume on a copy; with --python
-DIR, the Python module built there reading every frame and running each of its analyses) runs
-on each file under a timeout. A run fails the test if it ends by a signal (or gran-analyze
-reports that its command process did), times out, reports an internal error, prints an HDF5
+frame_interval 0, boxes of 1e-20 and 1e-300, every time 0, a group's link info claiming dense
+storage, a bad link record in a dense group). Every command of COMMANDS (each gran-analyze
+subcommand, corr and structure with both methods, vortex with a lag, pressure with its
+transient detected and with --skip 0; gran-sim --resume on a copy; with --python DIR, the
+Python module built there reading every frame and running each of its analyses) runs on each
+file under a timeout. A run fails the test if it ends by a signal (or gran-analyze reports
+that its command process did), times out, reports an internal error, prints an HDF5
 diagnostic stack, or exits non-zero with an error line that does not name the file and an
 HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
 it damages (the time-0 file only by the commands that need times, and accepted by the
@@ -202,9 +203,49 @@ def hand_made(original, out, command_names):
     made = {variant(name, change): (refusers(2) if name in PER_FRAME_CASES
                                     else set(command_names), False)
             for name, change in cases.items()}
+    made.update({raw_variant(original, out, name, change): (set(command_names), False)
+                 for name, change in RAW_CASES.items()})
     made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = (refusers(3),
                                                                                    True)
     return made
+
+
+def dense_link_info(data, f):
+    """The link info message of /observables/temperature (version 0, creation order tracked
+    and indexed, its three links in the group's header, so three undefined addresses follow)
+    with the top byte of its fractal heap address changed: HDF5 1.10 then takes the links to be
+    stored densely and reads a B-tree at the undefined address (a crash in its metadata
+    accumulator)."""
+    start = h5py.h5o.get_info(f["observables/temperature"].id).addr
+    found = re.compile(rb"\x00\x03.{8}\xff{24}", re.DOTALL).search(data, start, start + 256)
+    if not found:
+        sys.exit("no link info message in the header of /observables/temperature")
+    data[found.start() + 2 + 8 + 7] = 0xfb
+    return data
+
+
+def bad_link_record(data, f):
+    """The record of packing_fraction in the fractal heap of /parameters (version 1, flags with
+    a character set, 16-byte name) given version 7: building the table of /parameters' links
+    in name order fails part way, and HDF5 1.10 frees entries it never set."""
+    name = b"packing_fraction"
+    at = data.find(bytes([1, 0x10, 1, len(name)]) + name)
+    if at < 0:
+        sys.exit("no link record of packing_fraction in the file")
+    data[at] = 7
+    return data
+
+
+# Damages below h5py, in HDF5's own structures: name -> change(bytes of the file, the open file).
+RAW_CASES = {"dense-link-info": dense_link_info, "bad-link-record": bad_link_record}
+
+
+def raw_variant(original, out, name, change):
+    path = os.path.join(out, f"made-{name}.h5md")
+    with h5py.File(original, "r") as f:
+        data = change(bytearray(open(original, "rb").read()), f)
+    open(path, "wb").write(bytes(data))
+    return path
 
 
 def command_lines(args, path, copy):
