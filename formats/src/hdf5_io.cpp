@@ -297,31 +297,38 @@ Handle open_dataset(hid_t loc, const std::string& path) {
 }
 
 namespace {
-herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
-  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+struct Link {
+  std::string name;
+  std::int64_t creation_order;
+  bool has_creation_order;
+};
+
+herr_t collect_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
+  static_cast<std::vector<Link>*>(data)->push_back({name, info->corder, info->corder_valid > 0});
   return 0;
 }
 }  // namespace
 
 std::vector<std::string> children(hid_t group) {
-  std::vector<std::string> names;
-  Handle gcpl = plist_handle(H5Gget_create_plist(group));
-  unsigned flags = 0;
+  // Native order, sorted here: for name or creation order HDF5 first builds a table of a large
+  // group's links, and when a damaged link stops it part way, frees entries it never set (a
+  // crash); native order walks the group's own index.
+  std::vector<Link> links;
   hsize_t position = 0;
-  if (gcpl && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
-      (flags & H5P_CRT_ORDER_INDEXED) != 0 &&
-      H5Literate(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, &position, collect_name, &names) >= 0) {
-    return names;
-  }
-  // By name: HDF5 lists the links of a large group in name order by building a table of them
-  // first, and when a damaged link stops it part way, frees entries it never set (a crash).
-  // Native order walks the name index itself; sorting then gives name order.
-  names.clear();
-  position = 0;
-  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_name, &names) < 0) {
+  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_link, &links) < 0) {
     fail(group, "expected a group whose links can be listed, found an unreadable group");
   }
-  std::sort(names.begin(), names.end());
+  const bool by_creation = std::all_of(links.begin(), links.end(),
+                                       [](const Link& l) { return l.has_creation_order; });
+  std::sort(links.begin(), links.end(), [by_creation](const Link& x, const Link& y) {
+    if (by_creation && x.creation_order != y.creation_order) {
+      return x.creation_order < y.creation_order;
+    }
+    return x.name < y.name;
+  });
+  std::vector<std::string> names;
+  names.reserve(links.size());
+  for (Link& l : links) names.push_back(std::move(l.name));
   return names;
 }
 

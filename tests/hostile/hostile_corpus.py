@@ -10,11 +10,11 @@ outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible f
 the first original (positions outside the box, a box too small for the disks, negative mass,
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
 frame_interval 0, boxes of 1e-20 and 1e-300, every time 0, a group's link info claiming dense
-storage, a bad link record in a dense group). Every command of COMMANDS (each gran-analyze
-subcommand, corr and structure with both methods, vortex with a lag, pressure with its
-transient detected and with --skip 0; gran-sim --resume on a copy; with --python DIR, the
-Python module built there reading every frame and running each of its analyses) runs on each
-file under a timeout. A run fails the test if it ends by a signal (or gran-analyze reports
+storage, bad link records in dense groups listed by name and by creation order). Every command
+of COMMANDS (each gran-analyze subcommand, corr and structure with both methods, vortex with a
+lag, pressure with its transient detected and with --skip 0; gran-sim --resume on a copy; with
+--python DIR, the Python module built there reading every frame and running each of its
+analyses) runs on each file under a timeout. A run fails the test if it ends by a signal (or gran-analyze reports
 that its command process did), times out, reports an internal error, prints an HDF5
 diagnostic stack, or exits non-zero with an error line that does not name the file and an
 HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
@@ -224,20 +224,28 @@ def dense_link_info(data, f):
     return data
 
 
-def bad_link_record(data, f):
-    """The record of packing_fraction in the fractal heap of /parameters (version 1, flags with
-    a character set, 16-byte name) given version 7: building the table of /parameters' links
-    in name order fails part way, and HDF5 1.10 frees entries it never set."""
-    name = b"packing_fraction"
-    at = data.find(bytes([1, 0x10, 1, len(name)]) + name)
-    if at < 0:
-        sys.exit("no link record of packing_fraction in the file")
-    data[at] = 7
-    return data
+def bad_link_record(name):
+    """A change giving the record of link `name` in its group's fractal heap (version 1, flags,
+    creation order and character set if the flags say so, one-byte name length, name) version
+    7: listing the group's links in name or creation order then fails part way, and HDF5 1.10
+    frees entries of its table of the links that it never set."""
+    def change(data, f):
+        at = data.find(bytes([len(name)]) + name.encode())
+        for order, charset in ((0, 0), (0, 1), (8, 0), (8, 1)):
+            version = at - 2 - order - charset
+            flags = data[version + 1]
+            if at > 0 and data[version] == 1 and flags & 3 == 0 and \
+                    bool(flags & 4) == bool(order) and bool(flags & 16) == bool(charset):
+                data[version] = 7
+                return data
+        sys.exit(f"no link record of {name} in the file")
+    return change
 
 
 # Damages below h5py, in HDF5's own structures: name -> change(bytes of the file, the open file).
-RAW_CASES = {"dense-link-info": dense_link_info, "bad-link-record": bad_link_record}
+RAW_CASES = {"dense-link-info": dense_link_info,
+             "bad-link-record": bad_link_record("packing_fraction"),
+             "bad-ordered-link-record": bad_link_record("temperature")}
 
 
 def raw_variant(original, out, name, change):
