@@ -14,10 +14,10 @@ storage, bad link records in dense groups listed by name and by creation order).
 of COMMANDS (each gran-analyze subcommand, corr and structure with both methods, vortex with a
 lag, pressure with its transient detected and with --skip 0; gran-sim --resume on a copy; with
 --python DIR, the Python module built there reading every frame and running each of its
-analyses) runs on each file under a timeout. A run fails the test if it ends by a signal (or gran-analyze reports
-that its command process did), times out, reports an internal error, prints an HDF5
-diagnostic stack, or exits non-zero with an error line that does not name the file and an
-HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
+analyses) runs on each file under a timeout. A run fails the test if it ends by a signal (or
+gran-analyze reports that its command process did), times out, reports an internal error,
+prints an HDF5 diagnostic stack, or exits non-zero with an error line that does not name the
+file and an HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
 it damages (the time-0 file only by the commands that need times, and accepted by the
 others). Prints the totals, writes every refusal to OUT/refusals.txt; exits 1 on any failure.
 """
