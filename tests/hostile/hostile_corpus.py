@@ -17,9 +17,10 @@ lag, pressure with its transient detected and with --skip 0; gran-sim --resume o
 analyses) runs on each file under a timeout. A run fails the test if it ends by a signal (or
 gran-analyze reports that its command process did), times out, reports an internal error,
 prints an HDF5 diagnostic stack, or exits non-zero with an error line that does not name the
-file and an HDF5 path or parameter. Each hand-made file must be refused by every command that reads what
-it damages (the time-0 file only by the commands that need times, and accepted by the
-others). Prints the totals, writes every refusal to OUT/refusals.txt; exits 1 on any failure.
+file and an HDF5 path or parameter. Each hand-made file must be refused by every command
+that reads what it damages (the time-0 file only by the commands that need times, and
+accepted by the others). Prints the totals, writes every refusal to OUT/refusals.txt; exits 1
+on any failure.
 """
 import argparse
 import os
