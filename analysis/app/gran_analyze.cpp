@@ -1,6 +1,7 @@
 // gran-analyze: analyses of gran trajectory files. Thin: every subcommand is registered from its
 // own file; main only maps exceptions to exit codes.
 
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,11 +50,16 @@ bool is_fault(int signal) {
          signal == SIGABRT;
 }
 
-/// The arguments that name existing regular files: the inputs the crashed command was reading.
+/// The arguments that name existing regular files: the inputs the crashed command was reading
+/// (not the result file of -o, which may be left from an earlier run).
 std::string input_files(int argc, char** argv) {
   std::string files;
   int count = 0;
   for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "-o") == 0 || std::strcmp(argv[k], "--output") == 0) {
+      ++k;
+      continue;
+    }
     struct stat info {};
     if (stat(argv[k], &info) == 0 && S_ISREG(info.st_mode)) {
       files += (count++ > 0 ? ", " : "") + std::string(argv[k]);
@@ -65,7 +71,14 @@ std::string input_files(int argc, char** argv) {
 /// Runs the command in a child; returns its exit status, or bad_data if a fault killed it.
 /// Returns -1 in the child, which then runs the command itself.
 int supervise(int argc, char** argv) {
+  const pid_t parent = getpid();
   const pid_t child = fork();
+  if (child == 0) {
+    // The command dies with its supervisor: a harness that kills gran-analyze after a timeout
+    // must not leave the command running.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(128 + SIGKILL);
+  }
   if (child <= 0) return -1;  // the child (or no fork possible: run unsupervised)
   command_process = child;
   for (const int signal : {SIGINT, SIGTERM}) std::signal(signal, forward_signal);

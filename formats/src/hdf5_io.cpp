@@ -67,6 +67,31 @@ Handle writer_access() {
   use_ordered_write_driver(fapl.get());
   return fapl;
 }
+
+/// True if this process already has `path` open through HDF5 (e.g. in h5py).
+bool open_in_this_process(const std::filesystem::path& path) {
+  const ssize_t count = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  if (count <= 0) return false;
+  std::vector<hid_t> ids(static_cast<std::size_t>(count));
+  const ssize_t listed = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, ids.size(), ids.data());
+  std::error_code ec;
+  for (ssize_t k = 0; k < listed; ++k) {
+    if (std::filesystem::equivalent(path, file_name_of(ids[static_cast<std::size_t>(k)]), ec)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Access properties of files opened for reading: through checked_read_driver, so that a
+// damaged address makes HDF5 fail the read instead of crashing. A file this process already
+// has open (h5py, a writer) is opened with the default driver instead: HDF5 shares an open
+// file, with its changes not yet flushed, only with an open through the same driver.
+Handle reader_access(const std::filesystem::path& path) {
+  Handle fapl = plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  if (!open_in_this_process(path)) H5Pset_driver(fapl.get(), checked_read_driver(), nullptr);
+  return fapl;
+}
 }  // namespace
 
 Handle create_file(const std::filesystem::path& path) {
@@ -130,14 +155,15 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     // First as h5py and MDAnalysis open a file (default locking, no SWMR): HDF5 refuses to open
     // one file twice in a process with different flags, and a program may mix gran and h5py.
     // A file whose EOA falls short of its end is reopened the careful way below.
-    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    Handle plain =
+        file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access(path).get()));
     haddr_t eoa = 0;
     if (plain && H5Fget_eoa(plain.get(), &eoa) >= 0 &&
         eoa >= static_cast<haddr_t>(std::filesystem::file_size(path, ec))) {
       return plain;
     }
   }
-  Handle fapl = writable ? writer_access() : plist_handle(H5Pcreate(H5P_FILE_ACCESS));
+  Handle fapl = writable ? writer_access() : reader_access(path);
   if (!writable) {
     H5Pset_metadata_read_attempts(fapl.get(), 1);
     H5Pset_file_locking(fapl.get(), false, true);
@@ -177,6 +203,15 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
   return file;
 }
 
+namespace {
+bool is_group(hid_t loc, const std::string& path) {
+  H5O_info_t info;
+  return H5Oget_info_by_name2(loc, path.empty() ? "." : path.c_str(), &info, H5O_INFO_BASIC,
+                              H5P_DEFAULT) >= 0 &&
+         info.type == H5O_TYPE_GROUP;
+}
+}  // namespace
+
 bool exists(hid_t loc, const std::string& path) {
   if (path.empty() || path == "/") return true;
   std::string prefix;
@@ -188,8 +223,15 @@ bool exists(hid_t loc, const std::string& path) {
   while (start <= path.size()) {
     const std::size_t end = std::min(path.find('/', start), path.size());
     if (end > start) {
+      const std::string parent = prefix.size() > 1 ? prefix.substr(0, prefix.size() - 1) : prefix;
       prefix += path.substr(start, end - start);
-      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      const htri_t link = H5Lexists(loc, prefix.c_str(), H5P_DEFAULT);
+      // A group whose links HDF5 cannot look up is damaged, which is not the same as a missing
+      // object: said here, so that a resume refuses the file before its writer reopens it.
+      if (link < 0 && is_group(loc, parent)) {
+        fail(loc, parent, "expected a group whose links can be read, found one HDF5 cannot read");
+      }
+      if (link <= 0) return false;
       if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
       prefix += "/";
     }
@@ -249,29 +291,38 @@ Handle open_dataset(hid_t loc, const std::string& path) {
 }
 
 namespace {
-herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
-  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+struct Link {
+  std::string name;
+  std::int64_t creation_order;
+  bool has_creation_order;
+};
+
+herr_t collect_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
+  static_cast<std::vector<Link>*>(data)->push_back({name, info->corder, info->corder_valid > 0});
   return 0;
 }
 }  // namespace
 
 std::vector<std::string> children(hid_t group) {
-  std::vector<std::string> names;
-  H5_index_t index = H5_INDEX_NAME;
-  Handle gcpl = plist_handle(H5Gget_create_plist(group));
-  unsigned flags = 0;
-  if (gcpl && H5Pget_link_creation_order(gcpl.get(), &flags) >= 0 &&
-      (flags & H5P_CRT_ORDER_INDEXED) != 0) {
-    index = H5_INDEX_CRT_ORDER;
-  }
+  // Native order, sorted here: for name or creation order HDF5 first builds a table of a large
+  // group's links, and when a damaged link stops it part way, frees entries it never set (a
+  // crash); native order walks the group's own index.
+  std::vector<Link> links;
   hsize_t position = 0;
-  if (H5Literate(group, index, H5_ITER_INC, &position, collect_name, &names) < 0) {
-    names.clear();
-    position = 0;
-    if (H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &position, collect_name, &names) < 0) {
-      fail(group, "expected a group whose links can be listed, found an unreadable group");
-    }
+  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_link, &links) < 0) {
+    fail(group, "expected a group whose links can be listed, found an unreadable group");
   }
+  const bool by_creation = std::all_of(links.begin(), links.end(),
+                                       [](const Link& l) { return l.has_creation_order; });
+  std::sort(links.begin(), links.end(), [by_creation](const Link& x, const Link& y) {
+    if (by_creation && x.creation_order != y.creation_order) {
+      return x.creation_order < y.creation_order;
+    }
+    return x.name < y.name;
+  });
+  std::vector<std::string> names;
+  names.reserve(links.size());
+  for (Link& l : links) names.push_back(std::move(l.name));
   return names;
 }
 

@@ -31,6 +31,9 @@ std::string join(const std::string& base, const std::string& name);
 Handle create_file(const std::filesystem::path& path);
 /// Opens an existing HDF5 file; `display` names it in messages.
 Handle open_file(const std::filesystem::path& path, bool writable);
+/// The read-only HDF5 file driver readers use: the default driver's reads, without the metadata
+/// accumulator, refusing reads outside the file's address space (checked_read_driver.cpp).
+hid_t checked_read_driver();
 
 // --- navigation ------------------------------------------------------------------------------
 /// True if every component of the relative (or absolute) `path` exists below `loc`.
