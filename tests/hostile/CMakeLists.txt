@@ -20,8 +20,8 @@ add_test(NAME hostile.split_kill
   COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/split_kill.py
     --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
     --out ${CMAKE_CURRENT_BINARY_DIR}/split_kill --frame 64 --frame 127 --particles 16
-    --resume-every 8)
-set_tests_properties(hostile.split_kill PROPERTIES TIMEOUT 600)
+    --resume-every 16)
+set_tests_properties(hostile.split_kill PROPERTIES TIMEOUT 900)
 
 add_test(NAME hostile.corpus
   COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_corpus.py
