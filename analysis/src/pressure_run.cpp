@@ -148,9 +148,8 @@ FileWindow read_window(const std::filesystem::path& path, std::optional<double> 
       w.drift_statistic = detection.drift_statistic;
       w.skip_automatic = true;
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(file + ": " +
-                                  dataset_path(obs::interval_thermal_energy_integral) + ": " +
-                                  e.what());
+      throw std::invalid_argument(
+          file + ": " + dataset_path(obs::interval_thermal_energy_integral) + ": " + e.what());
     } catch (const std::runtime_error& e) {
       throw formats::FormatError(file, dataset_path(obs::interval_thermal_energy_integral),
                                  e.what());
@@ -177,7 +176,8 @@ FileWindow read_window(const std::filesystem::path& path, std::optional<double> 
   if (blocks != PressureEstimator::automatic_blocks && w.intervals < blocks) {
     throw std::invalid_argument(file + ": --blocks " + std::to_string(blocks) +
                                 ": expected at most one block per frame after the transient, "
-                                "found " + std::to_string(w.intervals) + " such frames");
+                                "found " +
+                                std::to_string(w.intervals) + " such frames");
   }
   return {info.schema_version, system, std::move(w), std::move(estimator)};
 }

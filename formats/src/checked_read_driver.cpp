@@ -35,7 +35,9 @@ struct CheckedFile {
 
 constexpr haddr_t max_address = static_cast<haddr_t>(std::numeric_limits<off_t>::max());
 
-CheckedFile* checked(H5FD_t* file) { return reinterpret_cast<CheckedFile*>(file); }
+CheckedFile* checked(H5FD_t* file) {
+  return reinterpret_cast<CheckedFile*>(file);
+}
 const CheckedFile* checked(const H5FD_t* file) {
   return reinterpret_cast<const CheckedFile*>(file);
 }
@@ -82,7 +84,9 @@ herr_t query_checked(const H5FD_t*, unsigned long* flags) {
   return 0;
 }
 
-haddr_t get_eoa_checked(const H5FD_t* file, H5FD_mem_t) { return checked(file)->eoa; }
+haddr_t get_eoa_checked(const H5FD_t* file, H5FD_mem_t) {
+  return checked(file)->eoa;
+}
 
 herr_t set_eoa_checked(H5FD_t* file, H5FD_mem_t, haddr_t address) {
   if (address > max_address) return -1;
@@ -90,15 +94,16 @@ herr_t set_eoa_checked(H5FD_t* file, H5FD_mem_t, haddr_t address) {
   return 0;
 }
 
-haddr_t get_eof_checked(const H5FD_t* file, H5FD_mem_t) { return checked(file)->eof; }
+haddr_t get_eof_checked(const H5FD_t* file, H5FD_mem_t) {
+  return checked(file)->eof;
+}
 
 herr_t get_handle_checked(H5FD_t* file, hid_t, void** handle) {
   *handle = &checked(file)->fd;
   return 0;
 }
 
-herr_t read_checked(H5FD_t* base, H5FD_mem_t, hid_t, haddr_t address, size_t size,
-                    void* buffer) {
+herr_t read_checked(H5FD_t* base, H5FD_mem_t, hid_t, haddr_t address, size_t size, void* buffer) {
   if (address == HADDR_UNDEF || address > max_address || size > max_address - address) {
     return -1;
   }
@@ -121,7 +126,9 @@ herr_t read_checked(H5FD_t* base, H5FD_mem_t, hid_t, haddr_t address, size_t siz
   return 0;
 }
 
-herr_t write_checked(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, size_t, const void*) { return -1; }
+herr_t write_checked(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, size_t, const void*) {
+  return -1;
+}
 
 herr_t lock_checked(H5FD_t* file, hbool_t rw) {
   if (flock(checked(file)->fd, (rw ? LOCK_EX : LOCK_SH) | LOCK_NB) == 0) return 0;
@@ -135,17 +142,37 @@ herr_t unlock_checked(H5FD_t* file) {
 
 // In the field order of H5FD_class_t (HDF5 1.10); null: the library's default or not needed.
 const H5FD_class_t checked_class = {
-    "gran_checked_read", max_address, H5F_CLOSE_WEAK,
-    nullptr,                        // terminate
-    nullptr, nullptr, nullptr,      // sb_size, sb_encode, sb_decode: no driver info block
-    0, nullptr, nullptr, nullptr,   // fapl_size, fapl_get, fapl_copy, fapl_free
-    0, nullptr, nullptr,            // dxpl_size, dxpl_copy, dxpl_free
-    open_checked, close_checked, compare_checked, query_checked,
-    nullptr, nullptr, nullptr,      // get_type_map, alloc, free: read-only
-    get_eoa_checked, set_eoa_checked, get_eof_checked, get_handle_checked,
-    read_checked, write_checked,
-    nullptr, nullptr,               // flush, truncate: read-only
-    lock_checked, unlock_checked,
+    "gran_checked_read",
+    max_address,
+    H5F_CLOSE_WEAK,
+    nullptr,  // terminate
+    nullptr,
+    nullptr,
+    nullptr,  // sb_size, sb_encode, sb_decode: no driver info block
+    0,
+    nullptr,
+    nullptr,
+    nullptr,  // fapl_size, fapl_get, fapl_copy, fapl_free
+    0,
+    nullptr,
+    nullptr,  // dxpl_size, dxpl_copy, dxpl_free
+    open_checked,
+    close_checked,
+    compare_checked,
+    query_checked,
+    nullptr,
+    nullptr,
+    nullptr,  // get_type_map, alloc, free: read-only
+    get_eoa_checked,
+    set_eoa_checked,
+    get_eof_checked,
+    get_handle_checked,
+    read_checked,
+    write_checked,
+    nullptr,
+    nullptr,  // flush, truncate: read-only
+    lock_checked,
+    unlock_checked,
     H5FD_FLMAP_DICHOTOMY,
 };
 }  // namespace

@@ -155,8 +155,7 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
     // First as h5py and MDAnalysis open a file (default locking, no SWMR): HDF5 refuses to open
     // one file twice in a process with different flags, and a program may mix gran and h5py.
     // A file whose EOA falls short of its end is reopened the careful way below.
-    Handle plain =
-        file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access(path).get()));
+    Handle plain = file_handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, reader_access(path).get()));
     haddr_t eoa = 0;
     if (plain && H5Fget_eoa(plain.get(), &eoa) >= 0 &&
         eoa >= static_cast<haddr_t>(std::filesystem::file_size(path, ec))) {
@@ -312,8 +311,8 @@ std::vector<std::string> children(hid_t group) {
   if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_link, &links) < 0) {
     fail(group, "expected a group whose links can be listed, found an unreadable group");
   }
-  const bool by_creation = std::all_of(links.begin(), links.end(),
-                                       [](const Link& l) { return l.has_creation_order; });
+  const bool by_creation =
+      std::all_of(links.begin(), links.end(), [](const Link& l) { return l.has_creation_order; });
   std::sort(links.begin(), links.end(), [by_creation](const Link& x, const Link& y) {
     if (by_creation && x.creation_order != y.creation_order) {
       return x.creation_order < y.creation_order;

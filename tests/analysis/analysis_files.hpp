@@ -67,10 +67,13 @@ inline void write_trajectory(const std::filesystem::path& path,
   if (frames.empty()) {
     // The writer keeps no file without frames; a file cut back to 0 frames is what other
     // producers (or a resume from frame 0) can leave.
-    writer.write_frame(
-        {0, 0.0, Eigen::Vector2d(box, box), std::vector<Eigen::Vector2d>(n, Eigen::Vector2d(1, 1)),
-         std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()), {}},
-        observables(n, temperature, 0.0));
+    writer.write_frame({0,
+                        0.0,
+                        Eigen::Vector2d(box, box),
+                        std::vector<Eigen::Vector2d>(n, Eigen::Vector2d(1, 1)),
+                        std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()),
+                        {}},
+                       observables(n, temperature, 0.0));
     writer.close();
     writer = formats::TrajectoryWriter::reopen(path, 0);
   }

@@ -30,8 +30,8 @@ std::string small_file(const gran::test_support::TempDir& dir) {
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   const hsize_t n = 4;
   const hid_t space = H5Screate_simple(1, &n, nullptr);
-  const hid_t dataset = H5Dcreate2(file, "values", H5T_IEEE_F64LE, space, H5P_DEFAULT,
-                                   H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t dataset =
+      H5Dcreate2(file, "values", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const std::array<double, 4> values{1.0, 2.0, 3.0, 4.0};
   H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
   H5Dclose(dataset);
@@ -48,8 +48,7 @@ TEST(CheckedReadDriver, ReadsWhatTheDefaultDriverWrote) {
   ASSERT_GE(file, 0);
   const hid_t dataset = H5Dopen2(file, "values", H5P_DEFAULT);
   std::array<double, 4> values{};
-  ASSERT_GE(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-            0);
+  ASSERT_GE(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
   EXPECT_EQ(values, (std::array<double, 4>{1.0, 2.0, 3.0, 4.0}));
   H5Dclose(dataset);
   H5Fclose(file);
@@ -76,8 +75,7 @@ TEST(CheckedReadDriver, RefusesWritingAndReadsThatWrapPastTheLastAddress) {
   // small number, below the end of allocation.
   const haddr_t damaged = std::numeric_limits<haddr_t>::max() - 4;
   EXPECT_LT(H5FDread(raw, H5FD_MEM_OHDR, H5P_DEFAULT, damaged, 8, signature.data()), 0);
-  EXPECT_LT(H5FDread(raw, H5FD_MEM_OHDR, H5P_DEFAULT, std::uint64_t{1} << 63, 8,
-                     signature.data()),
+  EXPECT_LT(H5FDread(raw, H5FD_MEM_OHDR, H5P_DEFAULT, std::uint64_t{1} << 63, 8, signature.data()),
             0);
   H5FDclose(raw);
   H5Pclose(fapl);
