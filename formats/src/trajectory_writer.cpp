@@ -137,8 +137,7 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
   detail::write_parameters(parameters.get(), header.parameters);
 
   parameters.reset();
-  if (!impl->file.reset()) impl->fail("/", "expected to write the file metadata, found an error");
-  impl->file = detail::open_file(impl->partial, true);
+  impl->flush("the file metadata");
   impl->open_series();
   return TrajectoryWriter(std::move(impl));
 }

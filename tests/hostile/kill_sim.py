@@ -34,6 +34,14 @@ def sim_command(args, path, frames):
             args.collision_log, "-q", "-o", path]
 
 
+def make_reference(args, reference):
+    """The uninterrupted run resumes are compared with, made anew: one left by a run with other
+    options would differ."""
+    if os.path.exists(reference):
+        os.remove(reference)
+    subprocess.run(sim_command(args, reference, args.frames), check=True)
+
+
 def same_data(a, b):
     """Names of datasets that differ between files a and b (run records excluded)."""
     differ = []
@@ -110,10 +118,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rng = random.Random(args.seed)
     reference = os.path.join(args.out, "reference.h5md")
-    if args.resume_every:  # made anew: a reference left by a run with other options differs
-        if os.path.exists(reference):
-            os.remove(reference)
-        subprocess.run(sim_command(args, reference, args.frames), check=True)
+    if args.resume_every:
+        make_reference(args, reference)
     totals = {"kills": 0, "files": 0, "failed": 0, "before_frame_0": 0, "resumed": 0,
               "resume_identical": 0, "frames_completed": 0}
     pending = []

@@ -20,7 +20,7 @@ import signal
 import subprocess
 import sys
 
-from kill_sim import check_files, check_resume, sim_command
+from kill_sim import check_files, check_resume, make_reference, sim_command
 
 
 def main():
@@ -38,10 +38,8 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     args.frames = max(args.frame) + 2
     reference = os.path.join(args.out, "reference.h5md")
-    if args.resume_every:  # made anew: a reference left by a run with other options differs
-        if os.path.exists(reference):
-            os.remove(reference)
-        subprocess.run(sim_command(args, reference, args.frames), check=True)
+    if args.resume_every:
+        make_reference(args, reference)
     totals = {"kills": 0, "files": 0, "failed": 0, "resumed": 0, "resume_identical": 0}
     for frame in args.frame:
         pending = []
