@@ -7,6 +7,11 @@
 // (a crash). This driver reads like the default one (sec2: pread, file locks with flock), but
 // offers HDF5 no metadata accumulator and refuses every read that does not lie inside the
 // file's address space, so HDF5 reports such a file as one it cannot read.
+//
+// It also walks every global heap collection (where variable-length strings live) before HDF5
+// does: HDF5 1.10 steps from object to object by each object's recorded size and never
+// returns if a damaged size makes a step of zero bytes, or reads past the collection if a
+// size overruns it. A collection whose objects do not tile it is refused.
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -15,9 +20,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <vector>
 
 #include "hdf5_io.hpp"
 
@@ -31,6 +38,9 @@ struct CheckedFile {
   ino_t inode = 0;
   haddr_t eoa = 0;
   haddr_t eof = 0;
+  std::size_t length_size = 8;   // the superblock's "size of lengths", learned when it is read
+  haddr_t collection_begin = 0;  // the last collection walked, so that HDF5's read of a large
+  haddr_t collection_end = 0;    // collection's tail (a second read) is not taken for another
 };
 
 constexpr haddr_t max_address = static_cast<haddr_t>(std::numeric_limits<off_t>::max());
@@ -103,27 +113,98 @@ herr_t get_handle_checked(H5FD_t* file, hid_t, void** handle) {
   return 0;
 }
 
-herr_t read_checked(H5FD_t* base, H5FD_mem_t, hid_t, haddr_t address, size_t size, void* buffer) {
-  if (address == HADDR_UNDEF || address > max_address || size > max_address - address) {
-    return -1;
-  }
-  const int fd = checked(base)->fd;
-  auto* out = static_cast<unsigned char*>(buffer);
+/// Reads [address, address + size) into `out`, zeros past the end of the file (as the default
+/// driver does). False on an I/O error.
+bool read_range(int fd, haddr_t address, std::size_t size, unsigned char* out) {
   while (size > 0) {
     const std::size_t piece = std::min<std::size_t>(size, std::size_t{1} << 30);
     const ssize_t got = pread(fd, out, piece, static_cast<off_t>(address));
     if (got < 0 && errno == EINTR) continue;
-    if (got < 0) return -1;
-    if (got == 0) {  // past the end of the file: zeros, as the default driver reads there
+    if (got < 0) return false;
+    if (got == 0) {
       std::memset(out, 0, size);
-      return 0;
+      return true;
     }
     const auto n = static_cast<std::size_t>(got);
     out += n;
     size -= n;
     address += n;
   }
-  return 0;
+  return true;
+}
+
+std::uint64_t decode_length(const unsigned char* p, std::size_t length_size) {
+  std::uint64_t value = 0;
+  for (std::size_t k = length_size; k-- > 0;) value = (value << 8) | p[k];
+  return value;
+}
+
+/// Remembers the size of lengths from a superblock HDF5 reads (byte 14 of versions 0 and 1,
+/// byte 10 of versions 2 and 3, after the 8-byte signature).
+void learn_length_size(CheckedFile& file, const unsigned char* block, std::size_t size) {
+  static constexpr unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  if (size < 16 || std::memcmp(block, signature, 8) != 0) return;
+  const std::size_t length_size = block[8] < 2 ? block[14] : block[10];
+  if (length_size == 2 || length_size == 4 || length_size == 8) file.length_size = length_size;
+}
+
+/// True if the global heap collection at `address` (its first bytes in `head`) can be walked as
+/// HDF5 walks it: every object's step is positive and stays inside the collection.
+bool collection_walks(CheckedFile& file, haddr_t address, const unsigned char* head,
+                      std::size_t size) {
+  const std::size_t length_size = file.length_size;
+  const std::size_t header_size = 8 + length_size;  // "GCOL", version, 3 reserved, size
+  if (size < header_size) return true;  // HDF5 reads the header first; wait for the rest
+  const std::uint64_t collection_size = decode_length(head + 8, length_size);
+  if (collection_size < header_size || collection_size > file.eof ||
+      address > file.eof - collection_size) {
+    return false;
+  }
+  std::vector<unsigned char> image(static_cast<std::size_t>(collection_size));
+  if (!read_range(file.fd, address, image.size(), image.data())) return false;
+  const std::size_t object_header = 8 + length_size;  // index, references, reserved, size
+  std::size_t at = header_size;
+  while (at < image.size()) {
+    const std::size_t left = image.size() - at;
+    if (left < object_header) break;  // too small for an object: free space, as HDF5 takes it
+    const unsigned index = image[at] | (image[at + 1] << 8);
+    const std::uint64_t object_size = decode_length(image.data() + at + 8, length_size);
+    if (object_size > left) return false;
+    // Objects other than the free space (index 0) are padded to 8 bytes after their header.
+    const std::uint64_t step =
+        index == 0 ? object_size : object_header + ((object_size + 7) / 8) * 8;
+    if (step == 0 || step > left) return false;
+    at += static_cast<std::size_t>(step);
+  }
+  file.collection_begin = address;
+  file.collection_end = address + collection_size;
+  return true;
+}
+
+/// Checks what HDF5 is about to decode from a block it read: learns the superblock's sizes and
+/// refuses a global heap collection it would loop in or overrun.
+bool block_is_safe(CheckedFile& file, H5FD_mem_t type, haddr_t address, const unsigned char* block,
+                   std::size_t size) {
+  if (type == H5FD_MEM_SUPER) learn_length_size(file, block, size);
+  // HDF5 reads global heap collections as raw data (H5F_block_read maps the type), so a
+  // collection is recognised by its signature, version 1 and zero reserved bytes.
+  static constexpr unsigned char collection_signature[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
+  if (type != H5FD_MEM_DRAW || size < 8 || std::memcmp(block, collection_signature, 8) != 0) {
+    return true;
+  }
+  if (address > file.collection_begin && address < file.collection_end) return true;
+  return collection_walks(file, address, block, size);
+}
+
+herr_t read_checked(H5FD_t* base, H5FD_mem_t type, hid_t, haddr_t address, size_t size,
+                    void* buffer) {
+  if (address == HADDR_UNDEF || address > max_address || size > max_address - address) {
+    return -1;
+  }
+  CheckedFile& file = *checked(base);
+  auto* out = static_cast<unsigned char*>(buffer);
+  if (!read_range(file.fd, address, size, out)) return -1;
+  return block_is_safe(file, type, address, out, size) ? 0 : -1;
 }
 
 herr_t write_checked(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, size_t, const void*) {

@@ -45,23 +45,30 @@ void write_parameter_attributes(hid_t object, const Parameters& parameters) {
 namespace {
 
 // Converts one scalar value (dataset or attribute) of `type` read through `read` and stores it
-// as out[key]; anything else (arrays, compound types) is skipped. Writing into the map directly
-// (rather than returning std::optional<ParameterValue>) also avoids a GCC 12 false
-// -Wmaybe-uninitialized under the sanitizers.
+// as out[key]; anything else (arrays, compound types) is skipped. A scalar HDF5 cannot read is
+// damage, and refused: a run record that silently lost its seed or bath would be grouped or
+// resumed as another run. Writing into the map directly (rather than returning
+// std::optional<ParameterValue>) also avoids a GCC 12 false -Wmaybe-uninitialized under the
+// sanitizers.
 template <typename ReadFn>
-void store_scalar(hid_t type, hssize_t count, ReadFn read, Parameters& out,
-                  const std::string& key) {
+void store_scalar(hid_t owner, const std::string& relative, hid_t type, hssize_t count,
+                  ReadFn read_value, Parameters& out, const std::string& key) {
   if (count != 1) return;
+  const auto read = [&](hid_t memtype, void* buffer) {
+    if (!read_value(memtype, buffer)) {
+      fail(owner, relative, "expected a readable value, found one HDF5 cannot read (damaged)");
+    }
+  };
   switch (H5Tget_class(type)) {
     case H5T_INTEGER: {
       std::int64_t v = 0;
-      if (!read(H5T_NATIVE_INT64, &v)) return;
+      read(H5T_NATIVE_INT64, &v);
       out[key] = v;
       return;
     }
     case H5T_FLOAT: {
       double v = 0.0;
-      if (!read(H5T_NATIVE_DOUBLE, &v)) return;
+      read(H5T_NATIVE_DOUBLE, &v);
       out[key] = v;
       return;
     }
@@ -71,19 +78,22 @@ void store_scalar(hid_t type, hssize_t count, ReadFn read, Parameters& out,
       if (H5Tis_variable_str(type) > 0) {
         H5Tset_size(memtype.get(), H5T_VARIABLE);
         char* s = nullptr;
-        if (!read(memtype.get(), &s)) return;
+        read(memtype.get(), &s);
         std::string text = s != nullptr ? s : "";
         H5free_memory(s);
         out[key] = text;
         return;
       }
       const std::size_t size = H5Tget_size(type);
-      // A damaged type can claim a string of gigabytes: such a value is skipped like any
-      // other unreadable parameter instead of being allocated.
-      if (size > (std::size_t{1} << 24)) return;
+      // A damaged type can claim a string of gigabytes: refused before allocating.
+      if (size > (std::size_t{1} << 24)) {
+        fail(owner, relative,
+             "expected a string of at most 16 MiB, found a type of " + std::to_string(size) +
+                 " bytes (damaged)");
+      }
       H5Tset_size(memtype.get(), size);
       std::vector<char> buffer(size + 1, '\0');
-      if (!read(memtype.get(), buffer.data())) return;
+      read(memtype.get(), buffer.data());
       std::string text(buffer.data());
       while (!text.empty() && text.back() == ' ') text.pop_back();
       out[key] = text;
@@ -108,7 +118,7 @@ void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
     Handle type = type_handle(H5Aget_type(attr.get()));
     Handle space = space_handle(H5Aget_space(attr.get()));
     store_scalar(
-        type.get(), H5Sget_simple_extent_npoints(space.get()),
+        object, "@" + name, type.get(), H5Sget_simple_extent_npoints(space.get()),
         [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; }, out,
         prefix + name);
   }
@@ -128,7 +138,7 @@ void read_group(hid_t group, const std::string& prefix, Parameters& out) {
         Handle type = type_handle(H5Dget_type(dataset.get()));
         Handle space = space_handle(H5Dget_space(dataset.get()));
         store_scalar(
-            type.get(), H5Sget_simple_extent_npoints(space.get()),
+            dataset.get(), "", type.get(), H5Sget_simple_extent_npoints(space.get()),
             [&](hid_t memtype, void* buffer) {
               return H5Dread(dataset.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >= 0;
             },

@@ -1,15 +1,21 @@
 // The HDF5 file driver gran's readers open files with (formats/src/checked_read_driver.cpp):
 // reads like the default driver, refuses reads whose address range wraps past 2^64 (which
 // HDF5's own end-of-file check lets through, and its metadata accumulator then crashes on), and
-// offers no metadata accumulator.
+// offers no metadata accumulator, and refuses global heap collections whose objects HDF5 would
+// loop over for ever or read past.
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "../common/temp_dir.hpp"
 #include "hdf5_io.hpp"
@@ -79,6 +85,94 @@ TEST(CheckedReadDriver, RefusesWritingAndReadsThatWrapPastTheLastAddress) {
             0);
   H5FDclose(raw);
   H5Pclose(fapl);
+}
+
+/// A file holding the scalar variable-length string /text, whose characters HDF5 keeps as
+/// object 1 of a global heap collection; the free space after it is object 0.
+std::string string_file(const gran::test_support::TempDir& dir, const std::string& text) {
+  const std::string path = (dir / "string.h5").string();
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t dataset =
+      H5Dcreate2(file, "text", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const char* value = text.c_str();
+  H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
+  H5Dclose(dataset);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Fclose(file);
+  return path;
+}
+
+/// Reads /text through the checked driver; false if HDF5 refuses. A hang (the defect this
+/// guards against) ends the test process by SIGALRM instead of stalling the suite.
+bool read_text(const std::string& path, std::string& text) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t fapl = checked_access();
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  if (file < 0) return false;
+  const hid_t dataset = H5Dopen2(file, "text", H5P_DEFAULT);
+  const hid_t type = H5Dget_type(dataset);
+  char* value = nullptr;
+  alarm(60);
+  const bool read = H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value) >= 0;
+  alarm(0);
+  if (read && value != nullptr) text = value;
+  if (read) H5free_memory(value);
+  H5Tclose(type);
+  H5Dclose(dataset);
+  H5Fclose(file);
+  return read;
+}
+
+/// Overwrites the 8-byte size field of the object that follows object 1 in the file's only
+/// global heap collection (16-byte collection header, 16-byte object headers, 8-byte padding).
+void damage_free_space_size(const std::string& path, std::size_t text_size, std::uint64_t size) {
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string signature("GCOL\x01\x00\x00\x00", 8);
+  const auto at = std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end());
+  ASSERT_NE(at, bytes.end()) << "no global heap collection in " << path;
+  const std::size_t free_space = static_cast<std::size_t>(at - bytes.begin()) + 16 + 16 +
+                                 (text_size + 1 + 7) / 8 * 8;  // the string and its NUL
+  ASSERT_EQ(bytes[free_space], 0) << "object 0 expected after object 1";
+  for (std::size_t k = 0; k < 8; ++k)
+    bytes[free_space + 8 + k] = static_cast<char>((size >> (8 * k)) & 0xff);
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST(CheckedReadDriver, ReadsVariableLengthStrings) {
+  gran::test_support::TempDir dir;
+  std::string text;
+  ASSERT_TRUE(read_text(string_file(dir, "gran-sim --seed 5"), text));
+  EXPECT_EQ(text, "gran-sim --seed 5");
+}
+
+TEST(CheckedReadDriver, RefusesAGlobalHeapCollectionWhoseWalkCannotAdvance) {
+  // A free-space object of size 0 makes HDF5 1.10 step by 0 bytes for ever (a zeroed block in
+  // a hostile file did this).
+  gran::test_support::TempDir dir;
+  const std::string command = "gran-sim --seed 5";
+  const std::string path = string_file(dir, command);
+  damage_free_space_size(path, command.size(), 0);
+  std::string text;
+  EXPECT_FALSE(read_text(path, text));
+}
+
+TEST(CheckedReadDriver, RefusesAGlobalHeapObjectThatOverrunsItsCollection) {
+  gran::test_support::TempDir dir;
+  const std::string command = "gran-sim --seed 5";
+  const std::string path = string_file(dir, command);
+  damage_free_space_size(path, command.size(), std::uint64_t{1} << 40);
+  std::string text;
+  EXPECT_FALSE(read_text(path, text));
 }
 
 }  // namespace

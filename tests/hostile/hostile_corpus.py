@@ -10,7 +10,8 @@ outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible f
 the first original (positions outside the box, a box too small for the disks, negative mass,
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
 frame_interval 0, boxes of 1e-20 and 1e-300, every time 0, a group's link info claiming dense
-storage, bad link records in dense groups listed by name and by creation order). Every command
+storage, bad link records in dense groups listed by name and by creation order, a global heap
+collection whose walk cannot advance). Every command
 of COMMANDS (each gran-analyze subcommand, corr and structure with both methods, vortex with a
 lag, pressure with its transient detected and with --skip 0; gran-sim --resume on a copy; with
 --python DIR, the Python module built there reading every frame and running each of its
@@ -243,8 +244,31 @@ def bad_link_record(name):
     return change
 
 
+def zero_step_heap_object(data, f):
+    """The free-space object (index 0) of every global heap collection (where the run record's
+    strings live) given size 0: HDF5 1.10 steps through a collection by each object's size, so
+    its walk never advances (a hang found by a zeroed block)."""
+    damaged = 0
+    for found in re.finditer(rb"GCOL\x01\x00\x00\x00", bytes(data)):
+        start = found.start()
+        end = start + int.from_bytes(data[start + 8:start + 16], "little")
+        at = start + 16
+        while at + 16 <= end:
+            index = int.from_bytes(data[at:at + 2], "little")
+            size = int.from_bytes(data[at + 8:at + 16], "little")
+            if index == 0:
+                data[at + 8:at + 16] = bytes(8)
+                damaged += 1
+                break
+            at += 16 + (size + 7) // 8 * 8
+    if not damaged:
+        sys.exit("no global heap collection with free space in the file")
+    return data
+
+
 # Damages below h5py, in HDF5's own structures: name -> change(bytes of the file, the open file).
 RAW_CASES = {"dense-link-info": dense_link_info,
+             "zero-step-heap-object": zero_step_heap_object,
              "bad-link-record": bad_link_record("packing_fraction"),
              "bad-ordered-link-record": bad_link_record("temperature")}
 
