@@ -173,6 +173,28 @@ herr_t query_ordered(const H5FD_t* /*file*/, unsigned long* flags) {
   return 0;
 }
 
+/// Size of the kernel's page-cache pages (x86-64 and most other Linux hosts).
+constexpr haddr_t page_size = 4096;
+
+haddr_t alloc_ordered(H5FD_t* file, H5FD_mem_t type, hid_t /*dxpl*/, hsize_t size) {
+  // A SIGKILL can cut a write only where it crosses from one page to the next (the kernel
+  // checks for a fatal signal before copying each page). Index nodes and object headers are
+  // rewritten in place at every frame, and one torn there (a node's count grown over an entry
+  // not yet written, half of an extent) can lose committed frames: they are placed so that
+  // they do not cross a page boundary, which makes each rewrite a single-page copy. The
+  // skipped bytes are never referred to (no free-space tracking).
+  H5FD_t* disk = held_of(file).disk;
+  haddr_t addr = H5FDget_eoa(disk, type);
+  if (addr == HADDR_UNDEF) return HADDR_UNDEF;
+  const bool rewritten_in_place = type == H5FD_MEM_BTREE || type == H5FD_MEM_OHDR;
+  if (rewritten_in_place && size > 0 && size <= page_size &&
+      addr / page_size != (addr + size - 1) / page_size) {
+    addr = (addr / page_size + 1) * page_size;
+  }
+  if (H5FDset_eoa(disk, type, addr + size) < 0) return HADDR_UNDEF;
+  return addr;
+}
+
 herr_t free_ordered(H5FD_t*, H5FD_mem_t, hid_t, haddr_t, hsize_t) {
   return 0;  // never shrink the end of allocation over space the file on disk may refer to
 }
@@ -239,6 +261,7 @@ H5FD_class_t ordered_class() {
   c.close = close_ordered;
   c.cmp = compare_ordered;
   c.query = query_ordered;
+  c.alloc = alloc_ordered;
   c.free = free_ordered;
   c.get_eoa = get_eoa_ordered;
   c.set_eoa = set_eoa_ordered;

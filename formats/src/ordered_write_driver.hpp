@@ -17,7 +17,9 @@ namespace gran::formats::detail {
 ///      that sibling;
 ///   4. every other block rewritten in place (object headers), in address order.
 /// Freed space is never handed back (the driver's free is a no-op), so no new block can land on
-/// space that the file on disk still refers to. Files it writes are read by any driver.
+/// space that the file on disk still refers to. Index nodes and object headers are allocated
+/// so that none crosses a page boundary, where a SIGKILL can cut a write. Files it writes are
+/// read by any driver.
 void use_ordered_write_driver(hid_t file_access);
 
 }  // namespace gran::formats::detail

@@ -140,6 +140,21 @@ void RowAppender::write_block(hsize_t block) {
       size = compressed_size;
     }
     if (offset.size() > 1) offset[1] = first;
+    if (deflate_level_ >= 0 && rows_per_block > 1) {
+      // HDF5 rewrites a chunk in place when its new size equals the stored one. A SIGKILL can
+      // cut that write at a page boundary, and a compressed chunk half old, half new fails to
+      // inflate, losing its committed rows. One zero byte after the deflate stream (which
+      // inflate stops before) makes the size differ, so the chunk moves to new space instead.
+      // gran's own multi-row series are uncompressed, where a torn rewrite leaves the
+      // committed rows byte-identical; this serves files compressed afterwards (h5repack).
+      hsize_t stored = 0;
+      if (H5Dget_chunk_storage_size(d, offset.data(), &stored) >= 0 && stored == size) {
+        if (compressed_.size() <= size) compressed_.resize(size + 1);
+        compressed_[size] = 0;
+        bytes = compressed_.data();
+        ++size;
+      }
+    }
     if (H5Dwrite_chunk(d, append_transfer(), 0, offset.data(), size, bytes) < 0) {
       fail(d, "expected to write rows, found that HDF5 refused (disk full or file closed?)");
     }

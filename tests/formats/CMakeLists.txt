@@ -68,3 +68,11 @@ target_include_directories(test_formats_checked_read_driver PRIVATE
 target_include_directories(test_formats_checked_read_driver SYSTEM PRIVATE
   ${HDF5_C_INCLUDE_DIRS})
 gtest_discover_tests(test_formats_checked_read_driver DISCOVERY_TIMEOUT 30)
+
+# RowAppender is private to gran::formats (formats/src).
+add_executable(test_formats_row_appender test_row_appender.cpp)
+target_link_libraries(test_formats_row_appender PRIVATE gran::formats ${HDF5_C_LIBRARIES}
+  GTest::gtest_main gran::warnings gran::tuning)
+target_include_directories(test_formats_row_appender PRIVATE ${PROJECT_SOURCE_DIR}/formats/src)
+target_include_directories(test_formats_row_appender SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+gtest_discover_tests(test_formats_row_appender DISCOVERY_TIMEOUT 30)

@@ -7,7 +7,8 @@
 // so that leaf, inner and root splits happen every few rows, one-row chunks appended past the
 // extent as gran's writer does, and a multi-row compressed chunk rewritten at a growing size.
 // With HDF5's own write order (the sec2 driver) the same check must find a torn split, or it
-// would prove nothing.
+// would prove nothing. Index nodes and object headers, rewritten in place, must each lie
+// inside one page, where a kill cannot cut a write.
 
 #include <dlfcn.h>
 #include <gtest/gtest.h>
@@ -219,6 +220,41 @@ TEST(OrderedWriteDriver, AKillAfterAnyWriteKeepsEveryCommittedRow) {
   EXPECT_TRUE(torn.empty()) << torn.size() << " of " << kill_points
                             << " kill points lose committed rows, the first after event "
                             << torn.front();
+}
+
+/// Whether [offset, offset + size) lies inside one page of the kernel's page cache.
+bool inside_one_page(haddr_t offset, haddr_t size) {
+  constexpr haddr_t page = 4096;
+  return size == 0 || offset / page == (offset + size - 1) / page;
+}
+
+TEST(OrderedWriteDriver, IndexNodesAndObjectHeadersDoNotCrossAPageBoundary) {
+  // A SIGKILL can cut a write only between two pages, so blocks rewritten in place at every
+  // row stay whole if each lies inside one page.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  gran::test_support::TempDir dir;
+  const std::string path = (dir / "ordered.h5").string();
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  gran::formats::detail::use_ordered_write_driver(fapl);
+  write_file(path, fapl, 200);  // a file of several pages, with nodes at many addresses
+  H5Pclose(fapl);
+  std::size_t nodes = 0, crossing = 0;
+  for (const DiskEvent& e : events) {
+    if (e.truncate || e.bytes.size() < 4 || std::memcmp(e.bytes.data(), "TREE", 4) != 0) continue;
+    ++nodes;
+    if (!inside_one_page(static_cast<haddr_t>(e.offset), e.bytes.size())) ++crossing;
+  }
+  EXPECT_GT(nodes, 100U);
+  EXPECT_EQ(crossing, 0U) << crossing << " of " << nodes << " index-node writes cross a page";
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  for (const char* name : {"rows", "log"}) {
+    H5O_info_t info;
+    ASSERT_GE(H5Oget_info_by_name2(file, name, &info, H5O_INFO_BASIC | H5O_INFO_HDR, H5P_DEFAULT),
+              0);
+    EXPECT_TRUE(inside_one_page(info.addr, info.hdr.space.total))
+        << "the object header of " << name << " crosses a page";
+  }
+  H5Fclose(file);
 }
 
 TEST(OrderedWriteDriver, HdfFivesOwnWriteOrderFailsTheSameCheck) {
