@@ -69,10 +69,12 @@ std::string attribute_name(hid_t attr) {
   return name;
 }
 
-std::map<std::string, Entry> list_file(hid_t file) {
+/// Every link and attribute in the file. `complete` is false when HDF5 stopped part way (a
+/// damaged group): what follows the damage is then missing from the list.
+std::map<std::string, Entry> list_file(hid_t file, bool& complete) {
   std::map<std::string, Entry> entries;
   // Native order: see detail::children (name order would build tables HDF5 can crash freeing).
-  H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &entries);
+  complete = H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &entries) >= 0;
   std::map<std::string, Entry> attributes;
   entries["/"] = {};
   for (auto& [path, entry] : entries) {
@@ -269,7 +271,13 @@ bool free_form_row(const SchemaRow& row) {
 }
 
 void check_schema(hid_t file, Problems& problems) {
-  const std::map<std::string, Entry> entries = list_file(file);
+  bool complete = true;
+  const std::map<std::string, Entry> entries = list_file(file, complete);
+  if (!complete) {
+    problems.add("/",
+                 "expected every group's links to be listable, found a group HDF5 cannot "
+                 "list past a damaged link (the objects after it are not checked)");
+  }
   const std::vector<SchemaRow>& rows = detail::trajectory_schema();
   Checker checker(file, problems);
   for (const SchemaRow& row : rows) {
