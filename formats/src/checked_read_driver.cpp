@@ -24,7 +24,6 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
-#include <vector>
 
 #include "hdf5_io.hpp"
 
@@ -149,7 +148,8 @@ void learn_length_size(CheckedFile& file, const unsigned char* block, std::size_
 }
 
 /// True if the global heap collection at `address` (its first bytes in `head`) can be walked as
-/// HDF5 walks it: every object's step is positive and stays inside the collection.
+/// HDF5 walks it: every object's step is positive and stays inside the collection. Only the
+/// object headers are read, so a damaged collection size costs no allocation.
 bool collection_walks(CheckedFile& file, haddr_t address, const unsigned char* head,
                       std::size_t size) {
   const std::size_t length_size = file.length_size;
@@ -160,21 +160,21 @@ bool collection_walks(CheckedFile& file, haddr_t address, const unsigned char* h
       address > file.eof - collection_size) {
     return false;
   }
-  std::vector<unsigned char> image(static_cast<std::size_t>(collection_size));
-  if (!read_range(file.fd, address, image.size(), image.data())) return false;
   const std::size_t object_header = 8 + length_size;  // index, references, reserved, size
-  std::size_t at = header_size;
-  while (at < image.size()) {
-    const std::size_t left = image.size() - at;
+  unsigned char bytes[16];
+  std::uint64_t at = header_size;
+  while (at < collection_size) {
+    const std::uint64_t left = collection_size - at;
     if (left < object_header) break;  // too small for an object: free space, as HDF5 takes it
-    const unsigned index = image[at] | (image[at + 1] << 8);
-    const std::uint64_t object_size = decode_length(image.data() + at + 8, length_size);
+    if (!read_range(file.fd, address + at, object_header, bytes)) return false;
+    const unsigned index = bytes[0] | (bytes[1] << 8);
+    const std::uint64_t object_size = decode_length(bytes + 8, length_size);
     if (object_size > left) return false;
     // Objects other than the free space (index 0) are padded to 8 bytes after their header.
     const std::uint64_t step =
         index == 0 ? object_size : object_header + ((object_size + 7) / 8) * 8;
     if (step == 0 || step > left) return false;
-    at += static_cast<std::size_t>(step);
+    at += step;
   }
   file.collection_begin = address;
   file.collection_end = address + collection_size;
