@@ -24,6 +24,7 @@ add_library(gran_formats
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
   src/hdf5_attributes.cpp
   src/checked_read_driver.cpp
+  src/heap_guards.cpp
   src/hdf5_io.cpp
   src/ordered_write_driver.cpp
   src/parameters_io.cpp

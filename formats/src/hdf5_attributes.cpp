@@ -52,6 +52,7 @@ std::vector<std::string> read_strings(hid_t object, const std::string& name) {
   H5Tset_cset(memtype.get(), H5Tget_cset(type.get()));
   if (H5Tis_variable_str(type.get()) > 0) {
     H5Tset_size(memtype.get(), H5T_VARIABLE);
+    require_safe_string_attribute(object, name, n);
     std::vector<char*> buffer(n, nullptr);
     if (H5Aread(attr.get(), memtype.get(), buffer.data()) < 0) {
       fail(object, "@" + name, "expected a readable string attribute, found unreadable data");

@@ -284,6 +284,7 @@ Handle open_dataset(hid_t loc, const std::string& path) {
   if (kind != ObjectKind::dataset) {
     fail(loc, path, "expected a dataset, found " + kind_name(kind));
   }
+  require_safe_virtual_layout(loc, path);
   Handle dataset = dataset_handle(H5Dopen2(loc, path.c_str(), H5P_DEFAULT));
   if (!dataset) fail(loc, path, "expected a readable dataset, found one HDF5 cannot open");
   return dataset;

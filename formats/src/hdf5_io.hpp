@@ -35,6 +35,16 @@ Handle open_file(const std::filesystem::path& path, bool writable);
 /// accumulator, refusing reads outside the file's address space (checked_read_driver.cpp).
 hid_t checked_read_driver();
 
+/// Refuse (FormatError naming the attribute or dataset) a variable-length string value whose
+/// global heap ID HDF5 1.10 would follow out of bounds (heap_guards.cpp): `count` values of
+/// attribute `name` on `object`, or of `dataset`. Checked where gran can find the stored value
+/// (files opened through checked_read_driver); a no-op elsewhere.
+void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count);
+void require_safe_string_dataset(hid_t dataset, std::size_t count);
+/// Refuse a virtual dataset `path` (below `loc`) whose mappings HDF5 1.10 would decode past its
+/// arrays: their heap object must exist and match its checksum. A no-op for other layouts.
+void require_safe_virtual_layout(hid_t loc, const std::string& path);
+
 // --- navigation ------------------------------------------------------------------------------
 /// True if every component of the relative (or absolute) `path` exists below `loc`.
 bool exists(hid_t loc, const std::string& path);

@@ -117,6 +117,9 @@ void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
     name.resize(static_cast<std::size_t>(std::max<ssize_t>(size, 0)));
     Handle type = type_handle(H5Aget_type(attr.get()));
     Handle space = space_handle(H5Aget_space(attr.get()));
+    if (H5Tis_variable_str(type.get()) > 0 && H5Sget_simple_extent_npoints(space.get()) == 1) {
+      require_safe_string_attribute(object, name, 1);
+    }
     store_scalar(
         object, "@" + name, type.get(), H5Sget_simple_extent_npoints(space.get()),
         [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; }, out,
@@ -137,6 +140,9 @@ void read_group(hid_t group, const std::string& prefix, Parameters& out) {
         Handle dataset = open_dataset(group, name);
         Handle type = type_handle(H5Dget_type(dataset.get()));
         Handle space = space_handle(H5Dget_space(dataset.get()));
+        if (H5Tis_variable_str(type.get()) > 0 && H5Sget_simple_extent_npoints(space.get()) == 1) {
+          require_safe_string_dataset(dataset.get(), 1);
+        }
         store_scalar(
             dataset.get(), "", type.get(), H5Sget_simple_extent_npoints(space.get()),
             [&](hid_t memtype, void* buffer) {

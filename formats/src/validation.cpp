@@ -83,6 +83,7 @@ std::map<std::string, Entry> list_file(hid_t file, bool& complete) {
     entry.kind = kind == ObjectKind::group     ? "group"
                  : kind == ObjectKind::dataset ? "dataset"
                                                : "other";
+    if (kind == ObjectKind::dataset) detail::require_safe_virtual_layout(file, path);
     Handle object = detail::object_handle(H5Oopen(file, path.c_str(), H5P_DEFAULT));
     if (!object) continue;
     H5O_info_t info;

@@ -15,10 +15,13 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "../common/temp_dir.hpp"
+#include "gran/formats/error.hpp"
 #include "hdf5_io.hpp"
+#include "parameters_io.hpp"
 
 namespace {
 
@@ -173,6 +176,185 @@ TEST(CheckedReadDriver, RefusesAGlobalHeapObjectThatOverrunsItsCollection) {
   damage_free_space_size(path, command.size(), std::uint64_t{1} << 40);
   std::string text;
   EXPECT_FALSE(read_text(path, text));
+}
+
+/// A file holding /parameters/command_line, a scalar variable-length string dataset, and the
+/// same string as attribute "unit" of /parameters; both values point into the one global heap
+/// collection.
+std::string heap_strings_file(const gran::test_support::TempDir& dir, const std::string& text) {
+  const std::string path = (dir / "heap.h5").string();
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t group = H5Gcreate2(file, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const char* value = text.c_str();
+  const hid_t dataset =
+      H5Dcreate2(group, "command_line", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &value);
+  const hid_t attr = H5Acreate2(group, "unit", type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attr, type, &value);
+  H5Aclose(attr);
+  H5Dclose(dataset);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Gclose(group);
+  H5Fclose(file);
+  return path;
+}
+
+/// Sets the object index of every stored string ID (length, collection address, index) that
+/// points at the file's collection to `index`; returns how many it changed.
+int set_heap_indices(const std::string& path, std::size_t length, std::uint32_t index) {
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string signature("GCOL\x01\x00\x00\x00", 8);
+  const auto at = std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end());
+  if (at == bytes.end()) return 0;
+  const auto collection = static_cast<std::uint64_t>(at - bytes.begin());
+  std::string id(12, '\0');  // length (4), collection address (8)
+  for (std::size_t k = 0; k < 4; ++k) id[k] = static_cast<char>((length >> (8 * k)) & 0xff);
+  for (std::size_t k = 0; k < 8; ++k) id[4 + k] = static_cast<char>((collection >> (8 * k)) & 0xff);
+  int changed = 0;
+  for (auto it = std::search(bytes.begin(), bytes.end(), id.begin(), id.end()); it != bytes.end();
+       it = std::search(it + 1, bytes.end(), id.begin(), id.end())) {
+    for (std::size_t k = 0; k < 4; ++k)
+      it[static_cast<std::ptrdiff_t>(12 + k)] = static_cast<char>((index >> (8 * k)) & 0xff);
+    ++changed;
+  }
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return changed;
+}
+
+TEST(HeapReferences, ReadsIntactStringsOfDatasetsAndAttributes) {
+  gran::test_support::TempDir dir;
+  const std::string path = heap_strings_file(dir, "gran-sim --seed 5");
+  const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+  const gran::formats::detail::Handle group =
+      gran::formats::detail::open_group(file.get(), "parameters");
+  const auto parameters = gran::formats::detail::read_parameters(group.get());
+  EXPECT_EQ(std::get<std::string>(parameters.at("command_line")), "gran-sim --seed 5");
+  EXPECT_EQ(std::get<std::string>(parameters.at("unit")), "gran-sim --seed 5");
+  EXPECT_EQ(gran::formats::detail::read_string_attribute(group.get(), "unit"), "gran-sim --seed 5");
+}
+
+TEST(HeapReferences, RefusesAStringWhoseHeapObjectDoesNotExist) {
+  // HDF5 1.10 indexes its table of the collection's objects with the stored index unchecked:
+  // an index past the table is a segmentation fault in H5HG_read (h5py's too). Without the
+  // check this test dies of SIGSEGV.
+  gran::test_support::TempDir dir;
+  const std::string text = "gran-sim --seed 5";
+  const std::string path = heap_strings_file(dir, text);
+  ASSERT_EQ(set_heap_indices(path, text.size(), 70000), 2);
+  const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+  const gran::formats::detail::Handle group =
+      gran::formats::detail::open_group(file.get(), "parameters");
+  try {
+    gran::formats::detail::read_parameters(group.get());
+    FAIL() << "a damaged heap index was followed";
+  } catch (const gran::formats::FormatError& error) {
+    EXPECT_NE(std::string(error.what()).find("/parameters"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("heap object 70000"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_THROW(gran::formats::detail::read_string_attribute(group.get(), "unit"),
+               gran::formats::FormatError);
+}
+
+TEST(HeapReferences, RefusesAStringLongerThanItsStoredLength) {
+  // The stored length sizes HDF5's buffer; the heap object's size is what it copies into it.
+  gran::test_support::TempDir dir;
+  const std::string path = heap_strings_file(dir, "gran-sim --seed 5");
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // Each ID's length field: 17 (the text) becomes 3.
+  const std::string signature("GCOL\x01\x00\x00\x00", 8);
+  const auto collection = static_cast<std::uint64_t>(
+      std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end()) - bytes.begin());
+  std::string id(12, '\0');
+  id[0] = 17;
+  for (std::size_t k = 0; k < 8; ++k) id[4 + k] = static_cast<char>((collection >> (8 * k)) & 0xff);
+  int changed = 0;
+  for (auto it = std::search(bytes.begin(), bytes.end(), id.begin(), id.end()); it != bytes.end();
+       it = std::search(it + 1, bytes.end(), id.begin(), id.end())) {
+    *it = 3;
+    ++changed;
+  }
+  ASSERT_EQ(changed, 2);
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+  const gran::formats::detail::Handle group =
+      gran::formats::detail::open_group(file.get(), "parameters");
+  EXPECT_THROW(gran::formats::detail::read_parameters(group.get()), gran::formats::FormatError);
+  EXPECT_THROW(gran::formats::detail::read_string_attribute(group.get(), "unit"),
+               gran::formats::FormatError);
+}
+
+/// A file holding /src (10 doubles) and /view, a virtual dataset mapping all of it, whose
+/// mapping block (a global heap object) HDF5 decodes when it opens the view.
+std::string virtual_file(const gran::test_support::TempDir& dir) {
+  const std::string path = (dir / "view.h5").string();
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t n = 10;
+  const hid_t space = H5Screate_simple(1, &n, nullptr);
+  const hid_t source =
+      H5Dcreate2(file, "src", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const std::vector<double> values(n, 1.5);
+  H5Dwrite(source, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  // The view's side as a hyperslab (as h5py writes it): a selection with a rank to damage.
+  const hid_t mapped = H5Scopy(space);
+  const hsize_t start = 0;
+  H5Sselect_hyperslab(mapped, H5S_SELECT_SET, &start, nullptr, &n, nullptr);
+  H5Pset_virtual(dcpl, mapped, ".", "/src", space);
+  H5Sclose(mapped);
+  const hid_t view =
+      H5Dcreate2(file, "view", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Dclose(view);
+  H5Pclose(dcpl);
+  H5Dclose(source);
+  H5Sclose(space);
+  H5Fclose(file);
+  return path;
+}
+
+TEST(HeapReferences, RefusesAVirtualDatasetWhoseMappingsAreDamaged) {
+  // A damaged selection rank in the mapping block: HDF5 1.10 decodes it into arrays of 32
+  // before it checks the block's checksum, and glibc aborts the process on the overrun (h5py's
+  // too). Without the check this test dies of SIGABRT.
+  gran::test_support::TempDir dir;
+  const std::string path = virtual_file(dir);
+  {
+    const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+    EXPECT_NO_THROW(gran::formats::detail::open_dataset(file.get(), "view"));
+  }
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The serialized hyperslab: type 2, version 1, reserved, length 16, then its rank.
+  const std::string hyperslab("\x02\0\0\0\x01\0\0\0\0\0\0\0\x10\0\0\0", 16);
+  const auto at = std::search(bytes.begin(), bytes.end(), hyperslab.begin(), hyperslab.end());
+  ASSERT_NE(at, bytes.end()) << "no serialized hyperslab selection in " << path;
+  at[16] = static_cast<char>(200);
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+  try {
+    gran::formats::detail::open_dataset(file.get(), "view");
+    FAIL() << "a damaged mapping block was decoded";
+  } catch (const gran::formats::FormatError& error) {
+    EXPECT_NE(std::string(error.what()).find("/view"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ the first original (positions outside the box, a box too small for the disks, ne
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
 frame_interval 0, boxes of 1e-20 and 1e-300, every time 0, a group's link info claiming dense
 storage, bad link records in dense groups listed by name and by creation order, a global heap
-collection whose walk cannot advance). Every command
+collection whose walk cannot advance, string IDs naming heap objects that do not exist, a
+damaged selection rank in the mapping block of the MDAnalysis view). Every command
 of COMMANDS (each gran-analyze subcommand, corr and structure with both methods, vortex with a
 lag, pressure with its transient detected and with --skip 0; gran-sim --resume on a copy; with
 --python DIR, the Python module built there reading every frame and running each of its
@@ -205,7 +206,8 @@ def hand_made(original, out, command_names):
     made = {variant(name, change): (refusers(2) if name in PER_FRAME_CASES
                                     else set(command_names), False)
             for name, change in cases.items()}
-    made.update({raw_variant(original, out, name, change): (set(command_names), False)
+    made.update({raw_variant(original, out, name, change):
+                 (RAW_REFUSERS.get(name, set(command_names)), False)
                  for name, change in RAW_CASES.items()})
     made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = (refusers(3),
                                                                                    True)
@@ -266,11 +268,55 @@ def zero_step_heap_object(data, f):
     return data
 
 
+def heap_index_out_of_range(data, f):
+    """Every stored variable-length string ID (length, collection address, object index) given
+    an object index its collection does not have: HDF5 1.10 (and with it h5py) indexes its table
+    of the collection's objects unchecked, a segmentation fault."""
+    damaged = 0
+    for found in re.finditer(rb"GCOL\x01\x00\x00\x00", bytes(data)):
+        start = found.start()
+        end = start + int.from_bytes(data[start + 8:start + 16], "little")
+        at = start + 16
+        while at + 16 <= end:
+            index = int.from_bytes(data[at:at + 2], "little")
+            size = int.from_bytes(data[at + 8:at + 16], "little")
+            if index == 0 or size == 0:
+                break
+            stored = size.to_bytes(4, "little") + start.to_bytes(8, "little") + \
+                index.to_bytes(4, "little")
+            for ref in re.finditer(re.escape(stored), bytes(data)):
+                data[ref.start() + 12:ref.start() + 16] = (70000 + index).to_bytes(4, "little")
+                damaged += 1
+            at += 16 + (size + 7) // 8 * 8
+    if not damaged:
+        sys.exit("no variable-length string in the file")
+    return data
+
+
+def view_selection_rank(data, f):
+    """The rank of the first selection in the mapping block of the MDAnalysis view's virtual
+    datasets (a version-2 regular hyperslab: type 2, version 2, flags 1, length, rank) set to
+    200: HDF5 1.10 decodes it into arrays of 32 before it checks the block's checksum, and
+    glibc aborts the process (h5py's too). Only commands that open the view read it."""
+    found = re.compile(rb"\x02\x00\x00\x00\x02\x00\x00\x00\x01.{4}\x03\x00\x00\x00",
+                       re.DOTALL).search(bytes(data))
+    if not found:
+        sys.exit("no regular hyperslab selection of rank 3 in the file")
+    data[found.start() + 13] = 200
+    return data
+
+
 # Damages below h5py, in HDF5's own structures: name -> change(bytes of the file, the open file).
 RAW_CASES = {"dense-link-info": dense_link_info,
+             "view-selection-rank": view_selection_rank,
              "zero-step-heap-object": zero_step_heap_object,
+             "heap-index-out-of-range": heap_index_out_of_range,
              "bad-link-record": bad_link_record("packing_fraction"),
              "bad-ordered-link-record": bad_link_record("temperature")}
+
+
+# The commands that must refuse a raw case, where not every command reads what it damages.
+RAW_REFUSERS = {"view-selection-rank": {"validate"}}
 
 
 def raw_variant(original, out, name, change):

@@ -1,0 +1,325 @@
+// Private to gran::formats: checks of global heap references before HDF5 follows them
+// (declared in hdf5_io.hpp).
+//
+// HDF5 1.10 trusts two kinds of reference into a global heap collection (an address and an
+// object index in it), and h5py crashes with it on a file where either is damaged:
+// - A variable-length string is stored as its length and such an ID. HDF5 looks the index up
+//   in an array sized for the collection without checking it (an index past the array, or one
+//   no object has, is a segmentation fault) and copies the object's whole size into a buffer
+//   sized by the stored length (a longer object overruns it).
+// - A virtual dataset's layout names the heap object holding its mappings, whose selections
+//   HDF5 decodes into fixed-size arrays before it verifies the block's checksum (a damaged
+//   rank overruns them).
+// HDF5 offers no call that returns those stored bytes without following them, so these checks
+// read them from the file: the messages of the object's header (versions 1 and 2), and a
+// contiguous dataset's storage. Values stored where they cannot be found this way (attributes
+// in dense storage, shared messages, compact datasets) are left to HDF5.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <deque>
+#include <optional>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "hdf5_io.hpp"
+
+// HDF5's checksum of metadata blocks (Jenkins' lookup3): exported by libhdf5, not declared in
+// its public headers.
+extern "C" std::uint32_t H5_checksum_metadata(const void* data, std::size_t len,
+                                              std::uint32_t initval);
+
+namespace gran::formats::detail {
+namespace {
+
+std::uint64_t little_endian(const unsigned char* p, std::size_t size) {
+  std::uint64_t value = 0;
+  for (std::size_t k = size; k-- > 0;) value = (value << 8) | p[k];
+  return value;
+}
+
+/// The bytes of the file HDF5 reads `object` from, read directly.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY)) {}
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  ~FileBytes() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] bool is_open() const { return fd_ >= 0; }
+
+  /// [address, address + size), or nothing if any of it lies outside the file.
+  std::optional<std::vector<unsigned char>> read(std::uint64_t address, std::size_t size) const {
+    std::vector<unsigned char> bytes(size);
+    std::size_t done = 0;
+    while (done < size) {
+      const ssize_t got =
+          pread(fd_, bytes.data() + done, size - done, static_cast<off_t>(address + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return std::nullopt;
+      done += static_cast<std::size_t>(got);
+    }
+    return bytes;
+  }
+
+ private:
+  int fd_;
+};
+
+struct Sizes {
+  std::size_t address = 8;  ///< the superblock's size of offsets
+  std::size_t length = 8;   ///< and of lengths
+};
+
+// Bounds on the walk of a damaged object header: it may claim chunks of any size, or chain
+// its continuation chunks in a loop.
+constexpr std::size_t max_chunk_bytes = std::size_t{1} << 20;
+constexpr int max_chunks = 64;
+
+/// An object header's format (version 1 or 2) and the message chunks not yet read.
+struct Header {
+  int version = 0;
+  bool creation_order = false;  ///< version 2: messages carry a creation-order field
+  std::deque<std::pair<std::uint64_t, std::uint64_t>> pending;  ///< chunks still to read
+};
+
+/// The object header at `address`, or nothing if it is not one gran can walk.
+std::optional<Header> header_at(const FileBytes& file, std::uint64_t address) {
+  const auto prefix = file.read(address, 24);
+  if (!prefix) return std::nullopt;
+  const unsigned char* p = prefix->data();
+  Header header;
+  if (p[0] == 1) {  // version 1: version, reserved, messages (2), references (4), size (4), pad
+    header.version = 1;
+    header.pending.emplace_back(address + 16, little_endian(p + 8, 4));
+    return header;
+  }
+  if (std::memcmp(p, "OHDR", 4) != 0 || p[4] != 2) return std::nullopt;
+  header.version = 2;
+  const unsigned flags = p[5];
+  header.creation_order = (flags & 0x04) != 0;
+  std::size_t at = 6;
+  if ((flags & 0x20) != 0) at += 16;  // access, modification, change, birth times
+  if ((flags & 0x10) != 0) at += 4;   // attribute phase change values
+  const std::size_t size_field = std::size_t{1} << (flags & 0x03);
+  header.pending.emplace_back(address + at + size_field, little_endian(p + at, size_field));
+  return header;
+}
+
+/// Calls `visit(type, data, size, address)` for every unshared message of the object header
+/// at `address` (its data, size and file address) until `visit` returns true; false if the
+/// header could not be walked or no call returned true.
+template <typename Visit>
+bool find_message(const FileBytes& file, const Sizes& sizes, std::uint64_t address, Visit visit) {
+  std::optional<Header> header = header_at(file, address);
+  if (!header) return false;
+  const std::size_t message_header = header->version == 1 ? 8 : (header->creation_order ? 6 : 4);
+  for (int chunks = 0; !header->pending.empty() && chunks < max_chunks; ++chunks) {
+    auto [chunk_address, chunk_size] = header->pending.front();
+    header->pending.pop_front();
+    if (chunk_size > max_chunk_bytes) return false;
+    const auto bytes = file.read(chunk_address, static_cast<std::size_t>(chunk_size));
+    if (!bytes) return false;
+    std::size_t at = 0, end = bytes->size();
+    if (header->version == 2 && chunks > 0) {  // "OCHK", messages, checksum
+      if (end < 8 || std::memcmp(bytes->data(), "OCHK", 4) != 0) return false;
+      at = 4;
+      end -= 4;
+    }
+    while (at + message_header <= end) {
+      const unsigned char* m = bytes->data() + at;
+      const bool v1 = header->version == 1;
+      const unsigned type = v1 ? static_cast<unsigned>(little_endian(m, 2)) : m[0];
+      const auto size = static_cast<std::size_t>(little_endian(m + (v1 ? 2 : 1), 2));
+      const unsigned flags = v1 ? m[4] : m[3];
+      const std::size_t data = at + message_header;
+      if (data + size > end) break;
+      const unsigned char* d = bytes->data() + data;
+      if (type == 0x10 && size >= sizes.address + sizes.length) {  // continuation
+        header->pending.emplace_back(little_endian(d, sizes.address),
+                                     little_endian(d + sizes.address, sizes.length));
+      } else if ((flags & 0x02) == 0 && visit(type, d, size, chunk_address + data)) {
+        return true;
+      }
+      at = data + size;
+    }
+  }
+  return false;
+}
+
+/// Where the value of attribute `name` starts in the file, if its message is found in the
+/// object header at `address`.
+std::optional<std::uint64_t> attribute_value_address(const FileBytes& file, const Sizes& sizes,
+                                                     std::uint64_t address,
+                                                     const std::string& name) {
+  std::optional<std::uint64_t> value;
+  find_message(file, sizes, address,
+               [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t at) {
+                 if (type != 0x0C || size < 8) return false;  // attribute messages only
+                 const unsigned version = d[0];
+                 const std::size_t name_size = little_endian(d + 2, 2);
+                 const std::size_t type_size = little_endian(d + 4, 2);
+                 const std::size_t space_size = little_endian(d + 6, 2);
+                 const auto padded = [version](std::size_t n) {
+                   return version == 1 ? (n + 7) / 8 * 8 : n;  // version 1 pads to 8 bytes
+                 };
+                 const std::size_t name_at = version == 3 ? 9 : 8;  // 3 adds a character set
+                 const std::size_t value_at =
+                     name_at + padded(name_size) + padded(type_size) + padded(space_size);
+                 if (version < 1 || version > 3 || name_size != name.size() + 1 ||
+                     value_at > size || std::memcmp(d + name_at, name.data(), name.size()) != 0) {
+                   return false;
+                 }
+                 value = at + value_at;
+                 return true;
+               });
+  return value;
+}
+
+/// A heap object found in its collection: where its data starts, and its size.
+struct HeapObject {
+  std::uint64_t address = 0;
+  std::uint64_t size = 0;
+};
+
+/// Object `index` of the collection at `collection`, or why it cannot be read.
+std::variant<HeapObject, std::string> heap_object(const FileBytes& file, const Sizes& sizes,
+                                                  std::uint64_t collection, unsigned index) {
+  const std::size_t header_size = 8 + sizes.length;  // "GCOL", version, 3 reserved, size
+  const auto head = file.read(collection, header_size);
+  static constexpr unsigned char signature[8] = {'G', 'C', 'O', 'L', 1, 0, 0, 0};
+  if (!head || std::memcmp(head->data(), signature, 8) != 0) {
+    return std::string("a global heap address holding no heap collection");
+  }
+  const std::uint64_t collection_size = little_endian(head->data() + 8, sizes.length);
+  const std::size_t object_header = 8 + sizes.length;  // index, references, reserved, size
+  for (std::uint64_t at = header_size; at + object_header <= collection_size;) {
+    const auto object = file.read(collection + at, object_header);
+    if (!object) break;
+    const auto found = static_cast<unsigned>(little_endian(object->data(), 2));
+    const std::uint64_t size = little_endian(object->data() + 8, sizes.length);
+    if (found == index && index != 0) return HeapObject{collection + at + object_header, size};
+    const std::uint64_t step = found == 0 ? size : object_header + (size + 7) / 8 * 8;
+    if (step == 0) break;
+    at += step;
+  }
+  return "global heap object " + std::to_string(index) + ", which its collection does not hold";
+}
+
+/// Why HDF5 cannot safely read the string of `length` bytes whose heap ID is `id`, or nothing.
+std::optional<std::string> heap_string_problem(const FileBytes& file, const Sizes& sizes,
+                                               std::uint64_t length, const unsigned char* id) {
+  const std::uint64_t collection = little_endian(id, sizes.address);
+  // HDF5 follows every ID with a collection address, whatever the stored length.
+  if (collection == 0) return std::nullopt;  // a null string
+  const auto index = static_cast<unsigned>(little_endian(id + sizes.address, 4));
+  const auto object = heap_object(file, sizes, collection, index);
+  if (const auto* problem = std::get_if<std::string>(&object)) {
+    return "a string stored in " + *problem;
+  }
+  const std::uint64_t size = std::get<HeapObject>(object).size;
+  if (size != length) {
+    return "a string of " + std::to_string(length) + " bytes whose heap object holds " +
+           std::to_string(size);
+  }
+  return std::nullopt;
+}
+
+/// Checks the `count` stored strings starting at `value` in the file.
+void check_values(hid_t owner, const std::string& relative, const FileBytes& file,
+                  const Sizes& sizes, std::uint64_t value, std::size_t count) {
+  const std::size_t element = 4 + sizes.address + 4;  // length, collection, index
+  constexpr std::size_t max_checked = 4096;           // gran's string values are scalars
+  if (count == 0 || count > max_checked) return;
+  const auto bytes = file.read(value, count * element);
+  if (!bytes) fail(owner, relative, "expected a string value inside the file, found it cut off");
+  for (std::size_t k = 0; k < count; ++k) {
+    const unsigned char* e = bytes->data() + k * element;
+    if (const auto problem = heap_string_problem(file, sizes, little_endian(e, 4), e + 4)) {
+      fail(owner, relative,
+           "expected a readable variable-length string, found " + *problem + " (damaged)");
+    }
+  }
+}
+
+/// The file of `object` if gran's checked read driver opened it (then the bytes on disk are
+/// what HDF5 reads: no writer of this process holds unflushed changes), with its sizes.
+std::optional<Sizes> checkable(hid_t object) {
+  Handle file = file_handle(H5Iget_file_id(object));
+  if (!file) return std::nullopt;
+  Handle access = plist_handle(H5Fget_access_plist(file.get()));
+  if (!access || H5Pget_driver(access.get()) != checked_read_driver()) return std::nullopt;
+  Handle create = plist_handle(H5Fget_create_plist(file.get()));
+  Sizes sizes;
+  if (!create || H5Pget_sizes(create.get(), &sizes.address, &sizes.length) < 0) return std::nullopt;
+  if (sizes.address > 8 || sizes.length > 8) return std::nullopt;
+  return sizes;
+}
+
+}  // namespace
+
+void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count) {
+  const std::optional<Sizes> sizes = checkable(object);
+  if (!sizes) return;
+  H5O_info_t info;
+  if (H5Oget_info2(object, &info, H5O_INFO_BASIC) < 0) return;
+  const FileBytes file(file_name_of(object));
+  if (!file.is_open()) return;
+  if (const auto value = attribute_value_address(file, *sizes, info.addr, name)) {
+    check_values(object, "@" + name, file, *sizes, *value, count);
+  }
+}
+
+void require_safe_string_dataset(hid_t dataset, std::size_t count) {
+  const std::optional<Sizes> sizes = checkable(dataset);
+  if (!sizes) return;
+  const haddr_t value = H5Dget_offset(dataset);  // contiguous storage only
+  if (value == HADDR_UNDEF) return;
+  const FileBytes file(file_name_of(dataset));
+  if (file.is_open()) check_values(dataset, "", file, *sizes, value, count);
+}
+
+void require_safe_virtual_layout(hid_t loc, const std::string& path) {
+  const std::optional<Sizes> sizes = checkable(loc);
+  if (!sizes) return;
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(loc, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return;
+  const FileBytes file(file_name_of(loc));
+  if (!file.is_open()) return;
+  std::optional<std::pair<std::uint64_t, unsigned>> mappings;  // heap collection and index
+  find_message(file, *sizes, info.addr,
+               [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
+                 // Layout message version 4, class 3 (virtual): the mappings' heap ID.
+                 if (type != 0x08 || size < 2 + sizes->address + 4 || d[0] != 4 || d[1] != 3) {
+                   return false;
+                 }
+                 mappings.emplace(little_endian(d + 2, sizes->address),
+                                  static_cast<unsigned>(little_endian(d + 2 + sizes->address, 4)));
+                 return true;
+               });
+  if (!mappings || mappings->first == 0) return;
+  const auto object = heap_object(file, *sizes, mappings->first, mappings->second);
+  if (const auto* problem = std::get_if<std::string>(&object)) {
+    fail(loc, path,
+         "expected a virtual dataset whose mappings can be read, found them in " + *problem +
+             " (damaged)");
+  }
+  const HeapObject block = std::get<HeapObject>(object);
+  constexpr std::uint64_t max_block = std::uint64_t{1} << 26;  // far above any gran view's
+  const auto bytes = block.size >= 4 && block.size <= max_block
+                         ? file.read(block.address, static_cast<std::size_t>(block.size))
+                         : std::nullopt;
+  if (!bytes || H5_checksum_metadata(bytes->data(), bytes->size() - 4, 0) !=
+                    little_endian(bytes->data() + bytes->size() - 4, 4)) {
+    fail(loc, path,
+         "expected a virtual dataset whose mappings match their checksum, found them damaged");
+  }
+}
+
+}  // namespace gran::formats::detail
