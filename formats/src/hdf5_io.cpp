@@ -307,6 +307,7 @@ std::vector<std::string> children(hid_t group) {
   // Native order, sorted here: for name or creation order HDF5 first builds a table of a large
   // group's links, and when a damaged link stops it part way, frees entries it never set (a
   // crash); native order walks the group's own index.
+  require_readable_link_messages(group);
   std::vector<Link> links;
   hsize_t position = 0;
   if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &position, collect_link, &links) < 0) {

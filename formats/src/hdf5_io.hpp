@@ -44,6 +44,9 @@ void require_safe_string_dataset(hid_t dataset, std::size_t count);
 /// Refuse a virtual dataset `path` (below `loc`) whose mappings HDF5 1.10 would decode past its
 /// arrays: their heap object must exist and match its checksum. A no-op for other layouts.
 void require_safe_virtual_layout(hid_t loc, const std::string& path);
+/// Refuse a group whose header holds a link message HDF5 1.10 cannot decode (listing such a
+/// group frees memory HDF5 never allocated).
+void require_readable_link_messages(hid_t group);
 
 // --- navigation ------------------------------------------------------------------------------
 /// True if every component of the relative (or absolute) `path` exists below `loc`.

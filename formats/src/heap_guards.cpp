@@ -1,5 +1,5 @@
-// Private to gran::formats: checks of global heap references before HDF5 follows them
-// (declared in hdf5_io.hpp).
+// Private to gran::formats: checks of stored references HDF5 1.10 follows unchecked, made
+// before HDF5 reads them (declared in hdf5_io.hpp).
 //
 // HDF5 1.10 trusts two kinds of reference into a global heap collection (an address and an
 // object index in it), and h5py crashes with it on a file where either is damaged:
@@ -10,6 +10,9 @@
 // - A virtual dataset's layout names the heap object holding its mappings, whose selections
 //   HDF5 decodes into fixed-size arrays before it verifies the block's checksum (a damaged
 //   rank overruns them).
+// The same header walk serves one more defect: HDF5 lists the links of a group that keeps them
+// as messages in its header by first building a table of them, and when a damaged message
+// stops it, frees entries it never set.
 // HDF5 offers no call that returns those stored bytes without following them, so these checks
 // read them from the file: the messages of the object's header (versions 1 and 2), and a
 // contiguous dataset's storage. Values stored where they cannot be found this way (attributes
@@ -283,6 +286,46 @@ void require_safe_string_dataset(hid_t dataset, std::size_t count) {
   if (value == HADDR_UNDEF) return;
   const FileBytes file(file_name_of(dataset));
   if (file.is_open()) check_values(dataset, "", file, *sizes, value, count);
+}
+
+void require_readable_link_messages(hid_t group) {
+  const std::optional<Sizes> sizes = checkable(group);
+  if (!sizes) return;
+  H5O_info_t info;
+  if (H5Oget_info2(group, &info, H5O_INFO_BASIC) < 0) return;
+  const FileBytes file(file_name_of(group));
+  if (!file.is_open()) return;
+  // The checks of HDF5 1.10's link message decoder, and that the message holds what it claims.
+  const bool damaged =
+      find_message(file, *sizes, info.addr,
+                   [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
+                     if (type != 0x06) return false;  // link messages only
+                     if (size < 2 || d[0] != 1 || (d[1] & ~0x1Fu) != 0) return true;
+                     const unsigned flags = d[1];
+                     std::size_t at = 2;
+                     unsigned link_type = 0;  // hard
+                     if ((flags & 0x08) != 0) link_type = at < size ? d[at++] : 256;
+                     if ((flags & 0x04) != 0) at += 8;  // creation order
+                     if ((flags & 0x10) != 0 && (at >= size || d[at++] > 1))
+                       return true;  // ASCII or UTF-8
+                     const std::size_t length_size = std::size_t{1} << (flags & 0x03);
+                     if (at + length_size > size) return true;
+                     const std::uint64_t name_length = little_endian(d + at, length_size);
+                     at += length_size;
+                     if (name_length == 0 || name_length > size - at) return true;
+                     at += static_cast<std::size_t>(name_length);
+                     if (link_type == 0) return at + sizes->address > size;
+                     if (link_type == 1 || link_type >= 64) {  // soft, external or user-defined
+                       if (at + 2 > size) return true;
+                       const std::size_t value_length = little_endian(d + at, 2);
+                       const std::size_t least = link_type == 1 ? 1 : (link_type == 64 ? 3 : 0);
+                       return value_length < least || value_length > size - at - 2;
+                     }
+                     return true;  // types 2 to 63 are undefined
+                   });
+  if (damaged) {
+    fail(group, "expected a group whose links HDF5 can read, found a damaged link message");
+  }
 }
 
 void require_safe_virtual_layout(hid_t loc, const std::string& path) {

@@ -53,12 +53,33 @@ struct Entry {
   std::string kind;  ///< group | dataset | attribute | other
 };
 
-herr_t visit_link(hid_t, const char* name, const H5L_info_t* info, void* data) {
-  auto& entries = *static_cast<std::map<std::string, Entry>*>(data);
-  std::string path = "/";
-  path += name;
-  entries[path] = {info->type == H5L_TYPE_HARD ? std::string() : "other"};
-  return 0;
+/// Adds every link below `group_path` to `entries` (path -> kind: "" for a hard link, "other"
+/// for soft and external ones), each group once. `complete` turns false if a group cannot be
+/// listed (detail::children refuses damaged groups before HDF5 lists them).
+void list_links(hid_t file, const std::string& group_path, std::map<std::string, Entry>& entries,
+                std::set<haddr_t>& seen, bool& complete) {
+  std::vector<std::string> names;
+  Handle group;
+  try {
+    group = detail::open_group(file, group_path);
+    names = detail::children(group.get());
+  } catch (const FormatError&) {
+    complete = false;
+    return;
+  }
+  for (const std::string& name : names) {
+    const std::string path = detail::join(group_path, name);
+    H5L_info_t link;
+    if (H5Lget_info(group.get(), name.c_str(), &link, H5P_DEFAULT) < 0) {
+      complete = false;
+      continue;
+    }
+    entries[path] = {link.type == H5L_TYPE_HARD ? std::string() : "other"};
+    if (link.type == H5L_TYPE_HARD && detail::kind_of(file, path) == ObjectKind::group &&
+        seen.insert(link.u.address).second) {
+      list_links(file, path, entries, seen, complete);
+    }
+  }
 }
 
 std::string attribute_name(hid_t attr) {
@@ -73,8 +94,9 @@ std::string attribute_name(hid_t attr) {
 /// damaged group): what follows the damage is then missing from the list.
 std::map<std::string, Entry> list_file(hid_t file, bool& complete) {
   std::map<std::string, Entry> entries;
-  // Native order: see detail::children (name order would build tables HDF5 can crash freeing).
-  complete = H5Lvisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, visit_link, &entries) >= 0;
+  std::set<haddr_t> seen;
+  complete = true;
+  list_links(file, "/", entries, seen, complete);
   std::map<std::string, Entry> attributes;
   entries["/"] = {};
   for (auto& [path, entry] : entries) {

@@ -357,4 +357,58 @@ TEST(HeapReferences, RefusesAVirtualDatasetWhoseMappingsAreDamaged) {
   }
 }
 
+TEST(HeapReferences, RefusesAGroupWithADamagedLinkMessage) {
+  // A group tracking link creation order keeps its links as messages in its (version-1,
+  // unchecksummed) header. HDF5 1.10 lists them by building a table first; when a message fails
+  // to decode it frees entries it never set: a crash in free() whenever that memory held
+  // something (a corpus file did), so the check must refuse the group before HDF5 lists it.
+  gran::test_support::TempDir dir;
+  const std::string path = (dir / "links.h5").string();
+  {
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+    const hid_t group = H5Gcreate2(file, "bath", H5P_DEFAULT, gcpl, H5P_DEFAULT);
+    for (const char* name : {"alpha", "kick", "temperature"}) {
+      H5Gclose(H5Gcreate2(group, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    }
+    H5Gclose(group);
+    H5Pclose(gcpl);
+    H5Fclose(file);
+  }
+  {
+    const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+    const gran::formats::detail::Handle group =
+        gran::formats::detail::open_group(file.get(), "bath");
+    EXPECT_EQ(gran::formats::detail::children(group.get()),
+              (std::vector<std::string>{"alpha", "kick", "temperature"}));
+  }
+  std::vector<char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The link message of "kick": version 1, flags 0x04 (creation order), the order (8 bytes),
+  // the name's length (1 byte), the name. Its version becomes 7.
+  const std::string name("\x04kick", 5);
+  const auto at = std::search(bytes.begin(), bytes.end(), name.begin(), name.end());
+  ASSERT_NE(at, bytes.end());
+  ASSERT_EQ(at[-10], 1) << "expected the link message's version 10 bytes before its name";
+  at[-10] = 7;
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
+  const gran::formats::detail::Handle group = gran::formats::detail::open_group(file.get(), "bath");
+  try {
+    gran::formats::detail::children(group.get());
+    FAIL() << "a damaged link message was listed";
+  } catch (const gran::formats::FormatError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("/bath: expected a group whose links HDF5 can read, "
+                        "found a damaged link message"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 }  // namespace
