@@ -162,8 +162,12 @@ bool collection_walks(CheckedFile& file, haddr_t address, const unsigned char* h
   }
   const std::size_t object_header = 8 + length_size;  // index, references, reserved, size
   unsigned char bytes[16];
+  // A damaged size can claim the rest of the file: at most this many objects are walked (a
+  // collection of HDF5's usual 4 KiB holds at most 256), and a longer walk is refused.
+  constexpr int max_objects = 1 << 16;
   std::uint64_t at = header_size;
-  while (at < collection_size) {
+  for (int objects = 0; at < collection_size; ++objects) {
+    if (objects == max_objects) return false;
     const std::uint64_t left = collection_size - at;
     if (left < object_header) break;  // too small for an object: free space, as HDF5 takes it
     if (!read_range(file.fd, address + at, object_header, bytes)) return false;

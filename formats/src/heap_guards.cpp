@@ -94,7 +94,8 @@ struct Header {
 
 /// The object header at `address`, or nothing if it is not one gran can walk.
 std::optional<Header> header_at(const FileBytes& file, std::uint64_t address) {
-  const auto prefix = file.read(address, 24);
+  // The longest prefix: version 2 with times, attribute phase values and an 8-byte size.
+  const auto prefix = file.read(address, 6 + 16 + 4 + 8);
   if (!prefix) return std::nullopt;
   const unsigned char* p = prefix->data();
   Header header;
@@ -202,7 +203,11 @@ std::variant<HeapObject, std::string> heap_object(const FileBytes& file, const S
   }
   const std::uint64_t collection_size = little_endian(head->data() + 8, sizes.length);
   const std::size_t object_header = 8 + sizes.length;  // index, references, reserved, size
-  for (std::uint64_t at = header_size; at + object_header <= collection_size;) {
+  // A damaged collection size can claim the rest of the file: the walk stops after as many
+  // objects as a collection of HDF5's usual 4 KiB could hold, times 256.
+  constexpr int max_objects = 1 << 16;
+  std::uint64_t at = header_size;
+  for (int objects = 0; objects < max_objects && at + object_header <= collection_size; ++objects) {
     const auto object = file.read(collection + at, object_header);
     if (!object) break;
     const auto found = static_cast<unsigned>(little_endian(object->data(), 2));
