@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <variant>
@@ -270,17 +271,60 @@ std::optional<Sizes> checkable(hid_t object) {
   return sizes;
 }
 
+/// An object gran can check: its file's sizes, its header's address, the file opened anew.
+struct Target {
+  Sizes sizes;
+  std::uint64_t header = 0;
+  std::unique_ptr<FileBytes> file;
+};
+
+/// `object` itself (empty `path`) or the object at `path` below it, if checkable.
+std::optional<Target> target(hid_t object, const std::string& path = {}) {
+  const std::optional<Sizes> sizes = checkable(object);
+  if (!sizes) return std::nullopt;
+  H5O_info_t info;
+  const herr_t found =
+      path.empty() ? H5Oget_info2(object, &info, H5O_INFO_BASIC)
+                   : H5Oget_info_by_name2(object, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
+  if (found < 0) return std::nullopt;
+  auto file = std::make_unique<FileBytes>(file_name_of(object));
+  if (!file->is_open()) return std::nullopt;
+  return Target{*sizes, info.addr, std::move(file)};
+}
+
+/// True if HDF5 1.10's link message decoder would reject the message `d` of `size` bytes, or
+/// the message does not hold what its fields claim.
+bool link_message_is_damaged(const unsigned char* d, std::size_t size, const Sizes& sizes) {
+  if (size < 2 || d[0] != 1 || (d[1] & ~0x1Fu) != 0) return true;  // version 1, known flags
+  const unsigned flags = d[1];
+  std::size_t at = 2;
+  unsigned link_type = 0;  // hard
+  if ((flags & 0x08) != 0) link_type = at < size ? d[at++] : 256;
+  if ((flags & 0x04) != 0) at += 8;                                     // creation order
+  if ((flags & 0x10) != 0 && (at >= size || d[at++] > 1)) return true;  // ASCII or UTF-8
+  const std::size_t length_size = std::size_t{1} << (flags & 0x03);
+  if (at + length_size > size) return true;
+  const std::uint64_t name_length = little_endian(d + at, length_size);
+  at += length_size;
+  if (name_length == 0 || name_length > size - at) return true;
+  at += static_cast<std::size_t>(name_length);
+  if (link_type == 0) return at + sizes.address > size;
+  if (link_type == 1 || link_type >= 64) {  // soft, external or user-defined
+    if (at + 2 > size) return true;
+    const std::size_t value_length = little_endian(d + at, 2);
+    const std::size_t least = link_type == 1 ? 1 : (link_type == 64 ? 3 : 0);
+    return value_length < least || value_length > size - at - 2;
+  }
+  return true;  // types 2 to 63 are undefined
+}
+
 }  // namespace
 
 void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count) {
-  const std::optional<Sizes> sizes = checkable(object);
-  if (!sizes) return;
-  H5O_info_t info;
-  if (H5Oget_info2(object, &info, H5O_INFO_BASIC) < 0) return;
-  const FileBytes file(file_name_of(object));
-  if (!file.is_open()) return;
-  if (const auto value = attribute_value_address(file, *sizes, info.addr, name)) {
-    check_values(object, "@" + name, file, *sizes, *value, count);
+  const std::optional<Target> t = target(object);
+  if (!t) return;
+  if (const auto value = attribute_value_address(*t->file, t->sizes, t->header, name)) {
+    check_values(object, "@" + name, *t->file, t->sizes, *value, count);
   }
 }
 
@@ -294,65 +338,35 @@ void require_safe_string_dataset(hid_t dataset, std::size_t count) {
 }
 
 void require_readable_link_messages(hid_t group) {
-  const std::optional<Sizes> sizes = checkable(group);
-  if (!sizes) return;
-  H5O_info_t info;
-  if (H5Oget_info2(group, &info, H5O_INFO_BASIC) < 0) return;
-  const FileBytes file(file_name_of(group));
-  if (!file.is_open()) return;
-  // The checks of HDF5 1.10's link message decoder, and that the message holds what it claims.
-  const bool damaged =
-      find_message(file, *sizes, info.addr,
-                   [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
-                     if (type != 0x06) return false;  // link messages only
-                     if (size < 2 || d[0] != 1 || (d[1] & ~0x1Fu) != 0) return true;
-                     const unsigned flags = d[1];
-                     std::size_t at = 2;
-                     unsigned link_type = 0;  // hard
-                     if ((flags & 0x08) != 0) link_type = at < size ? d[at++] : 256;
-                     if ((flags & 0x04) != 0) at += 8;  // creation order
-                     if ((flags & 0x10) != 0 && (at >= size || d[at++] > 1))
-                       return true;  // ASCII or UTF-8
-                     const std::size_t length_size = std::size_t{1} << (flags & 0x03);
-                     if (at + length_size > size) return true;
-                     const std::uint64_t name_length = little_endian(d + at, length_size);
-                     at += length_size;
-                     if (name_length == 0 || name_length > size - at) return true;
-                     at += static_cast<std::size_t>(name_length);
-                     if (link_type == 0) return at + sizes->address > size;
-                     if (link_type == 1 || link_type >= 64) {  // soft, external or user-defined
-                       if (at + 2 > size) return true;
-                       const std::size_t value_length = little_endian(d + at, 2);
-                       const std::size_t least = link_type == 1 ? 1 : (link_type == 64 ? 3 : 0);
-                       return value_length < least || value_length > size - at - 2;
-                     }
-                     return true;  // types 2 to 63 are undefined
-                   });
+  const std::optional<Target> t = target(group);
+  if (!t) return;
+  const bool damaged = find_message(
+      *t->file, t->sizes, t->header,
+      [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
+        return type == 0x06 && link_message_is_damaged(d, size, t->sizes);  // link messages
+      });
   if (damaged) {
     fail(group, "expected a group whose links HDF5 can read, found a damaged link message");
   }
 }
 
 void require_safe_virtual_layout(hid_t loc, const std::string& path) {
-  const std::optional<Sizes> sizes = checkable(loc);
-  if (!sizes) return;
-  H5O_info_t info;
-  if (H5Oget_info_by_name2(loc, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return;
-  const FileBytes file(file_name_of(loc));
-  if (!file.is_open()) return;
+  const std::optional<Target> t = target(loc, path);
+  if (!t) return;
+  const Sizes& sizes = t->sizes;
   std::optional<std::pair<std::uint64_t, unsigned>> mappings;  // heap collection and index
-  find_message(file, *sizes, info.addr,
+  find_message(*t->file, sizes, t->header,
                [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
                  // Layout message version 4, class 3 (virtual): the mappings' heap ID.
-                 if (type != 0x08 || size < 2 + sizes->address + 4 || d[0] != 4 || d[1] != 3) {
+                 if (type != 0x08 || size < 2 + sizes.address + 4 || d[0] != 4 || d[1] != 3) {
                    return false;
                  }
-                 mappings.emplace(little_endian(d + 2, sizes->address),
-                                  static_cast<unsigned>(little_endian(d + 2 + sizes->address, 4)));
+                 mappings.emplace(little_endian(d + 2, sizes.address),
+                                  static_cast<unsigned>(little_endian(d + 2 + sizes.address, 4)));
                  return true;
                });
   if (!mappings || mappings->first == 0) return;
-  const auto object = heap_object(file, *sizes, mappings->first, mappings->second);
+  const auto object = heap_object(*t->file, sizes, mappings->first, mappings->second);
   if (const auto* problem = std::get_if<std::string>(&object)) {
     fail(loc, path,
          "expected a virtual dataset whose mappings can be read, found them in " + *problem +
@@ -361,7 +375,7 @@ void require_safe_virtual_layout(hid_t loc, const std::string& path) {
   const HeapObject block = std::get<HeapObject>(object);
   constexpr std::uint64_t max_block = std::uint64_t{1} << 26;  // far above any gran view's
   const auto bytes = block.size >= 4 && block.size <= max_block
-                         ? file.read(block.address, static_cast<std::size_t>(block.size))
+                         ? t->file->read(block.address, static_cast<std::size_t>(block.size))
                          : std::nullopt;
   if (!bytes || H5_checksum_metadata(bytes->data(), bytes->size() - 4, 0) !=
                     little_endian(bytes->data() + bytes->size() - 4, 4)) {

@@ -90,6 +90,25 @@ TEST(CheckedReadDriver, RefusesWritingAndReadsThatWrapPastTheLastAddress) {
   H5Pclose(fapl);
 }
 
+/// The bytes of the file at `path`.
+std::vector<char> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The offset of the first global heap collection ("GCOL", version 1) in `bytes`, or their size.
+std::size_t first_collection(const std::vector<char>& bytes) {
+  const std::string signature("GCOL\x01\x00\x00\x00", 8);
+  return static_cast<std::size_t>(
+      std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end()) - bytes.begin());
+}
+
+/// Replaces the file at `path` by `bytes`.
+void rewrite(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
 /// A file holding the scalar variable-length string /text, whose characters HDF5 keeps as
 /// object 1 of a global heap collection; the free space after it is object 0.
 std::string string_file(const gran::test_support::TempDir& dir, const std::string& text) {
@@ -134,21 +153,15 @@ bool read_text(const std::string& path, std::string& text) {
 /// Overwrites the 8-byte size field of the object that follows object 1 in the file's only
 /// global heap collection (16-byte collection header, 16-byte object headers, 8-byte padding).
 void damage_free_space_size(const std::string& path, std::size_t text_size, std::uint64_t size) {
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const std::string signature("GCOL\x01\x00\x00\x00", 8);
-  const auto at = std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end());
-  ASSERT_NE(at, bytes.end()) << "no global heap collection in " << path;
-  const std::size_t free_space = static_cast<std::size_t>(at - bytes.begin()) + 16 + 16 +
-                                 (text_size + 1 + 7) / 8 * 8;  // the string and its NUL
+  std::vector<char> bytes = file_bytes(path);
+  const std::size_t collection = first_collection(bytes);
+  ASSERT_LT(collection, bytes.size()) << "no global heap collection in " << path;
+  const std::size_t free_space =
+      collection + 16 + 16 + (text_size + 1 + 7) / 8 * 8;  // the string and its NUL
   ASSERT_EQ(bytes[free_space], 0) << "object 0 expected after object 1";
   for (std::size_t k = 0; k < 8; ++k)
     bytes[free_space + 8 + k] = static_cast<char>((size >> (8 * k)) & 0xff);
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  rewrite(path, bytes);
 }
 
 TEST(CheckedReadDriver, ReadsVariableLengthStrings) {
@@ -206,15 +219,9 @@ std::string heap_strings_file(const gran::test_support::TempDir& dir, const std:
 /// Sets the object index of every stored string ID (length, collection address, index) that
 /// points at the file's collection to `index`; returns how many it changed.
 int set_heap_indices(const std::string& path, std::size_t length, std::uint32_t index) {
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const std::string signature("GCOL\x01\x00\x00\x00", 8);
-  const auto at = std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end());
-  if (at == bytes.end()) return 0;
-  const auto collection = static_cast<std::uint64_t>(at - bytes.begin());
+  std::vector<char> bytes = file_bytes(path);
+  const std::uint64_t collection = first_collection(bytes);
+  if (collection == bytes.size()) return 0;
   std::string id(12, '\0');  // length (4), collection address (8)
   for (std::size_t k = 0; k < 4; ++k) id[k] = static_cast<char>((length >> (8 * k)) & 0xff);
   for (std::size_t k = 0; k < 8; ++k) id[4 + k] = static_cast<char>((collection >> (8 * k)) & 0xff);
@@ -225,8 +232,7 @@ int set_heap_indices(const std::string& path, std::size_t length, std::uint32_t 
       it[static_cast<std::ptrdiff_t>(12 + k)] = static_cast<char>((index >> (8 * k)) & 0xff);
     ++changed;
   }
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  rewrite(path, bytes);
   return changed;
 }
 
@@ -269,15 +275,9 @@ TEST(HeapReferences, RefusesAStringLongerThanItsStoredLength) {
   // The stored length sizes HDF5's buffer; the heap object's size is what it copies into it.
   gran::test_support::TempDir dir;
   const std::string path = heap_strings_file(dir, "gran-sim --seed 5");
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::vector<char> bytes = file_bytes(path);
   // Each ID's length field: 17 (the text) becomes 3.
-  const std::string signature("GCOL\x01\x00\x00\x00", 8);
-  const auto collection = static_cast<std::uint64_t>(
-      std::search(bytes.begin(), bytes.end(), signature.begin(), signature.end()) - bytes.begin());
+  const std::uint64_t collection = first_collection(bytes);
   std::string id(12, '\0');
   id[0] = 17;
   for (std::size_t k = 0; k < 8; ++k) id[4 + k] = static_cast<char>((collection >> (8 * k)) & 0xff);
@@ -288,8 +288,7 @@ TEST(HeapReferences, RefusesAStringLongerThanItsStoredLength) {
     ++changed;
   }
   ASSERT_EQ(changed, 2);
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  rewrite(path, bytes);
   const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
   const gran::formats::detail::Handle group =
       gran::formats::detail::open_group(file.get(), "parameters");
@@ -336,18 +335,13 @@ TEST(HeapReferences, RefusesAVirtualDatasetWhoseMappingsAreDamaged) {
     const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
     EXPECT_NO_THROW(gran::formats::detail::open_dataset(file.get(), "view"));
   }
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::vector<char> bytes = file_bytes(path);
   // The serialized hyperslab: type 2, version 1, reserved, length 16, then its rank.
   const std::string hyperslab("\x02\0\0\0\x01\0\0\0\0\0\0\0\x10\0\0\0", 16);
   const auto at = std::search(bytes.begin(), bytes.end(), hyperslab.begin(), hyperslab.end());
   ASSERT_NE(at, bytes.end()) << "no serialized hyperslab selection in " << path;
   at[16] = static_cast<char>(200);
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  rewrite(path, bytes);
   const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
   try {
     gran::formats::detail::open_dataset(file.get(), "view");
@@ -383,11 +377,7 @@ TEST(HeapReferences, RefusesAGroupWithADamagedLinkMessage) {
     EXPECT_EQ(gran::formats::detail::children(group.get()),
               (std::vector<std::string>{"alpha", "kick", "temperature"}));
   }
-  std::vector<char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::vector<char> bytes = file_bytes(path);
   // The link message of "kick": version 1, flags 0x04 (creation order), the order (8 bytes),
   // the name's length (1 byte), the name. Its version becomes 7.
   const std::string name("\x04kick", 5);
@@ -395,8 +385,7 @@ TEST(HeapReferences, RefusesAGroupWithADamagedLinkMessage) {
   ASSERT_NE(at, bytes.end());
   ASSERT_EQ(at[-10], 1) << "expected the link message's version 10 bytes before its name";
   at[-10] = 7;
-  std::ofstream(path, std::ios::binary | std::ios::trunc)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  rewrite(path, bytes);
   const gran::formats::detail::Handle file = gran::formats::detail::open_file(path, false);
   const gran::formats::detail::Handle group = gran::formats::detail::open_group(file.get(), "bath");
   try {

@@ -246,11 +246,9 @@ def bad_link_record(name):
     return change
 
 
-def zero_step_heap_object(data, f):
-    """The free-space object (index 0) of every global heap collection (where the run record's
-    strings live) given size 0: HDF5 1.10 steps through a collection by each object's size, so
-    its walk never advances (a hang found by a zeroed block)."""
-    damaged = 0
+def heap_objects(data):
+    """(collection address, object address, index, size) of every object of every global heap
+    collection in the file's bytes (the free space, index 0, included), in order."""
     for found in re.finditer(rb"GCOL\x01\x00\x00\x00", bytes(data)):
         start = found.start()
         end = start + int.from_bytes(data[start + 8:start + 16], "little")
@@ -258,13 +256,21 @@ def zero_step_heap_object(data, f):
         while at + 16 <= end:
             index = int.from_bytes(data[at:at + 2], "little")
             size = int.from_bytes(data[at + 8:at + 16], "little")
-            if index == 0:
-                data[at + 8:at + 16] = bytes(8)
-                damaged += 1
+            yield start, at, index, size
+            if index == 0 or size == 0:
                 break
             at += 16 + (size + 7) // 8 * 8
-    if not damaged:
+
+
+def zero_step_heap_object(data, f):
+    """The free-space object (index 0) of every global heap collection (where the run record's
+    strings live) given size 0: HDF5 1.10 steps through a collection by each object's size, so
+    its walk never advances (a hang found by a zeroed block)."""
+    free_space = [at for _, at, index, _ in heap_objects(data) if index == 0]
+    if not free_space:
         sys.exit("no global heap collection with free space in the file")
+    for at in free_space:
+        data[at + 8:at + 16] = bytes(8)
     return data
 
 
@@ -273,21 +279,14 @@ def heap_index_out_of_range(data, f):
     an object index its collection does not have: HDF5 1.10 (and with it h5py) indexes its table
     of the collection's objects unchecked, a segmentation fault."""
     damaged = 0
-    for found in re.finditer(rb"GCOL\x01\x00\x00\x00", bytes(data)):
-        start = found.start()
-        end = start + int.from_bytes(data[start + 8:start + 16], "little")
-        at = start + 16
-        while at + 16 <= end:
-            index = int.from_bytes(data[at:at + 2], "little")
-            size = int.from_bytes(data[at + 8:at + 16], "little")
-            if index == 0 or size == 0:
-                break
-            stored = size.to_bytes(4, "little") + start.to_bytes(8, "little") + \
-                index.to_bytes(4, "little")
-            for ref in re.finditer(re.escape(stored), bytes(data)):
-                data[ref.start() + 12:ref.start() + 16] = (70000 + index).to_bytes(4, "little")
-                damaged += 1
-            at += 16 + (size + 7) // 8 * 8
+    for collection, _, index, size in list(heap_objects(data)):
+        if index == 0 or size == 0:
+            continue
+        stored = size.to_bytes(4, "little") + collection.to_bytes(8, "little") + \
+            index.to_bytes(4, "little")
+        for ref in re.finditer(re.escape(stored), bytes(data)):
+            data[ref.start() + 12:ref.start() + 16] = (70000 + index).to_bytes(4, "little")
+            damaged += 1
     if not damaged:
         sys.exit("no variable-length string in the file")
     return data
