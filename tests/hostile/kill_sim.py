@@ -115,6 +115,9 @@ def main():
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--batch", type=int, default=25)
     args = parser.parse_args()
+    # SIGTERM (a harness's timeout, pkill) unwinds like an exception, so the running gran-sim
+    # is killed on the way out rather than left writing for ever.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(128 + signal.SIGTERM))
     os.makedirs(args.out, exist_ok=True)
     rng = random.Random(args.seed)
     reference = os.path.join(args.out, "reference.h5md")
@@ -133,8 +136,10 @@ def main():
         env = dict(os.environ, LD_PRELOAD=args.shim, GRAN_FLUSH_LOG=log)
         child = subprocess.Popen(sim_command(args, path, 10 ** 7), env=env,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(args.min_delay, args.max_delay))
-        child.send_signal(signal.SIGKILL)
+        try:
+            time.sleep(rng.uniform(args.min_delay, args.max_delay))
+        finally:  # also when this script is stopped: the run is open-ended and would go on
+            child.send_signal(signal.SIGKILL)
         if child.wait() != -signal.SIGKILL:
             totals["failed"] += 1
             print("FAIL", path, f"gran-sim ended with exit {child.returncode} before the kill",
