@@ -53,9 +53,9 @@ struct Entry {
   std::string kind;  ///< group | dataset | attribute | other
 };
 
-/// Adds every link below `group_path` to `entries` (path -> kind: "" for a hard link, "other"
-/// for soft and external ones), each group once. `complete` turns false if a group cannot be
-/// listed (detail::children refuses damaged groups before HDF5 lists them).
+/// Adds every link below `group_path` to `entries` (path -> "group", "dataset", or "other" for
+/// soft and external links and other objects), each group once. `complete` turns false if a group
+/// cannot be listed (detail::children refuses damaged groups before HDF5 lists them).
 void list_links(hid_t file, const std::string& group_path, std::map<std::string, Entry>& entries,
                 std::set<haddr_t>& seen, bool& complete) {
   std::vector<std::string> names;
@@ -74,9 +74,12 @@ void list_links(hid_t file, const std::string& group_path, std::map<std::string,
       complete = false;
       continue;
     }
-    entries[path] = {link.type == H5L_TYPE_HARD ? std::string() : "other"};
-    if (link.type == H5L_TYPE_HARD && detail::kind_of(file, path) == ObjectKind::group &&
-        seen.insert(link.u.address).second) {
+    const ObjectKind kind =
+        link.type == H5L_TYPE_HARD ? detail::kind_of(file, path) : ObjectKind::other;
+    entries[path] = {kind == ObjectKind::group     ? "group"
+                     : kind == ObjectKind::dataset ? "dataset"
+                                                   : "other"};
+    if (kind == ObjectKind::group && seen.insert(link.u.address).second) {
       list_links(file, path, entries, seen, complete);
     }
   }
@@ -98,21 +101,18 @@ std::map<std::string, Entry> list_file(hid_t file, bool& complete) {
   complete = true;
   list_links(file, "/", entries, seen, complete);
   std::map<std::string, Entry> attributes;
-  entries["/"] = {};
-  for (auto& [path, entry] : entries) {
+  entries["/"] = {"group"};
+  for (const auto& [path, entry] : entries) {
     if (entry.kind == "other") continue;
-    const ObjectKind kind = detail::kind_of(file, path);
-    entry.kind = kind == ObjectKind::group     ? "group"
-                 : kind == ObjectKind::dataset ? "dataset"
-                                               : "other";
-    if (kind == ObjectKind::dataset) detail::require_safe_virtual_layout(file, path);
-    Handle object = detail::object_handle(H5Oopen(file, path.c_str(), H5P_DEFAULT));
-    if (!object) continue;
+    // Attributes by the object's path, without opening it: opening a dataset decodes its
+    // layout, which for a virtual dataset HDF5 must not do before open_dataset's check.
     H5O_info_t info;
-    if (H5Oget_info2(object.get(), &info, H5O_INFO_NUM_ATTRS) < 0) continue;
+    if (H5Oget_info_by_name2(file, path.c_str(), &info, H5O_INFO_NUM_ATTRS, H5P_DEFAULT) < 0) {
+      continue;
+    }
     for (hsize_t k = 0; k < info.num_attrs; ++k) {
       Handle attr = detail::attribute_handle(H5Aopen_by_idx(
-          object.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
+          file, path.c_str(), H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
       if (attr)
         attributes[(path == "/" ? "" : path) + "@" + attribute_name(attr.get())] = {"attribute"};
     }
