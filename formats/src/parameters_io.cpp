@@ -49,10 +49,11 @@ namespace {
 // damage, and refused: a run record that silently lost its seed or bath would be grouped or
 // resumed as another run. Writing into the map directly (rather than returning
 // std::optional<ParameterValue>) also avoids a GCC 12 false -Wmaybe-uninitialized under the
-// sanitizers.
-template <typename ReadFn>
+// sanitizers. `check_string()` runs before a variable-length string is read (heap_guards.cpp).
+template <typename ReadFn, typename CheckFn>
 void store_scalar(hid_t owner, const std::string& relative, hid_t type, hssize_t count,
-                  ReadFn read_value, Parameters& out, const std::string& key) {
+                  ReadFn read_value, CheckFn check_string, Parameters& out,
+                  const std::string& key) {
   if (count != 1) return;
   const auto read = [&](hid_t memtype, void* buffer) {
     if (!read_value(memtype, buffer)) {
@@ -77,6 +78,7 @@ void store_scalar(hid_t owner, const std::string& relative, hid_t type, hssize_t
       H5Tset_cset(memtype.get(), H5Tget_cset(type));
       if (H5Tis_variable_str(type) > 0) {
         H5Tset_size(memtype.get(), H5T_VARIABLE);
+        check_string();
         char* s = nullptr;
         read(memtype.get(), &s);
         std::string text = s != nullptr ? s : "";
@@ -117,13 +119,10 @@ void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
     name.resize(static_cast<std::size_t>(std::max<ssize_t>(size, 0)));
     Handle type = type_handle(H5Aget_type(attr.get()));
     Handle space = space_handle(H5Aget_space(attr.get()));
-    if (H5Tis_variable_str(type.get()) > 0 && H5Sget_simple_extent_npoints(space.get()) == 1) {
-      require_safe_string_attribute(object, name, 1);
-    }
     store_scalar(
         object, "@" + name, type.get(), H5Sget_simple_extent_npoints(space.get()),
-        [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; }, out,
-        prefix + name);
+        [&](hid_t memtype, void* buffer) { return H5Aread(attr.get(), memtype, buffer) >= 0; },
+        [&] { require_safe_string_attribute(object, name, 1); }, out, prefix + name);
   }
 }
 
@@ -140,15 +139,12 @@ void read_group(hid_t group, const std::string& prefix, Parameters& out) {
         Handle dataset = open_dataset(group, name);
         Handle type = type_handle(H5Dget_type(dataset.get()));
         Handle space = space_handle(H5Dget_space(dataset.get()));
-        if (H5Tis_variable_str(type.get()) > 0 && H5Sget_simple_extent_npoints(space.get()) == 1) {
-          require_safe_string_dataset(dataset.get(), 1);
-        }
         store_scalar(
             dataset.get(), "", type.get(), H5Sget_simple_extent_npoints(space.get()),
             [&](hid_t memtype, void* buffer) {
               return H5Dread(dataset.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >= 0;
             },
-            out, prefix + name);
+            [&] { require_safe_string_dataset(dataset.get(), 1); }, out, prefix + name);
         break;
       }
       default:
