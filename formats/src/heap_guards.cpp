@@ -18,14 +18,12 @@
 // contiguous dataset's storage. Values stored where they cannot be found this way (attributes
 // in dense storage, shared messages, compact datasets) are left to HDF5.
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <deque>
-#include <memory>
 #include <optional>
 #include <utility>
 #include <variant>
@@ -47,16 +45,11 @@ std::uint64_t little_endian(const unsigned char* p, std::size_t size) {
   return value;
 }
 
-/// The bytes of the file HDF5 reads `object` from, read directly.
+/// The bytes of a file read directly, through the descriptor of HDF5's open file (the checked
+/// read driver's), so they are the bytes HDF5 itself reads.
 class FileBytes {
  public:
-  explicit FileBytes(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY)) {}
-  FileBytes(const FileBytes&) = delete;
-  FileBytes& operator=(const FileBytes&) = delete;
-  ~FileBytes() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  [[nodiscard]] bool is_open() const { return fd_ >= 0; }
+  explicit FileBytes(int fd) : fd_(fd) {}
 
   /// [address, address + size), or nothing if any of it lies outside the file.
   std::optional<std::vector<unsigned char>> read(std::uint64_t address, std::size_t size) const {
@@ -257,39 +250,42 @@ void check_values(hid_t owner, const std::string& relative, const FileBytes& fil
   }
 }
 
+/// An object gran can check: its file's sizes and bytes, and its header's address.
+struct Target {
+  Sizes sizes;
+  FileBytes file;
+  std::uint64_t header = 0;
+};
+
 /// The file of `object` if gran's checked read driver opened it (then the bytes on disk are
-/// what HDF5 reads: no writer of this process holds unflushed changes), with its sizes.
-std::optional<Sizes> checkable(hid_t object) {
+/// what HDF5 reads: no writer of this process holds unflushed changes); `header` unset.
+std::optional<Target> checkable(hid_t object) {
   Handle file = file_handle(H5Iget_file_id(object));
   if (!file) return std::nullopt;
   Handle access = plist_handle(H5Fget_access_plist(file.get()));
   if (!access || H5Pget_driver(access.get()) != checked_read_driver()) return std::nullopt;
+  void* handle = nullptr;
+  if (H5Fget_vfd_handle(file.get(), access.get(), &handle) < 0 || handle == nullptr) {
+    return std::nullopt;
+  }
   Handle create = plist_handle(H5Fget_create_plist(file.get()));
   Sizes sizes;
   if (!create || H5Pget_sizes(create.get(), &sizes.address, &sizes.length) < 0) return std::nullopt;
   if (sizes.address > 8 || sizes.length > 8) return std::nullopt;
-  return sizes;
+  return Target{sizes, FileBytes(*static_cast<int*>(handle))};
 }
 
-/// An object gran can check: its file's sizes, its header's address, the file opened anew.
-struct Target {
-  Sizes sizes;
-  std::uint64_t header = 0;
-  std::unique_ptr<FileBytes> file;
-};
-
-/// `object` itself (empty `path`) or the object at `path` below it, if checkable.
+/// `object` itself (empty `path`) or the object at `path` below it, with its header's address.
 std::optional<Target> target(hid_t object, const std::string& path = {}) {
-  const std::optional<Sizes> sizes = checkable(object);
-  if (!sizes) return std::nullopt;
+  std::optional<Target> t = checkable(object);
+  if (!t) return std::nullopt;
   H5O_info_t info;
   const herr_t found =
       path.empty() ? H5Oget_info2(object, &info, H5O_INFO_BASIC)
                    : H5Oget_info_by_name2(object, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
   if (found < 0) return std::nullopt;
-  auto file = std::make_unique<FileBytes>(file_name_of(object));
-  if (!file->is_open()) return std::nullopt;
-  return Target{*sizes, info.addr, std::move(file)};
+  t->header = info.addr;
+  return t;
 }
 
 /// True if HDF5 1.10's link message decoder would reject the message `d` of `size` bytes, or
@@ -323,25 +319,23 @@ bool link_message_is_damaged(const unsigned char* d, std::size_t size, const Siz
 void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count) {
   const std::optional<Target> t = target(object);
   if (!t) return;
-  if (const auto value = attribute_value_address(*t->file, t->sizes, t->header, name)) {
-    check_values(object, "@" + name, *t->file, t->sizes, *value, count);
+  if (const auto value = attribute_value_address(t->file, t->sizes, t->header, name)) {
+    check_values(object, "@" + name, t->file, t->sizes, *value, count);
   }
 }
 
 void require_safe_string_dataset(hid_t dataset, std::size_t count) {
-  const std::optional<Sizes> sizes = checkable(dataset);
-  if (!sizes) return;
+  const std::optional<Target> t = checkable(dataset);
+  if (!t) return;
   const haddr_t value = H5Dget_offset(dataset);  // contiguous storage only
-  if (value == HADDR_UNDEF) return;
-  const FileBytes file(file_name_of(dataset));
-  if (file.is_open()) check_values(dataset, "", file, *sizes, value, count);
+  if (value != HADDR_UNDEF) check_values(dataset, "", t->file, t->sizes, value, count);
 }
 
 void require_readable_link_messages(hid_t group) {
   const std::optional<Target> t = target(group);
   if (!t) return;
   const bool damaged = find_message(
-      *t->file, t->sizes, t->header,
+      t->file, t->sizes, t->header,
       [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
         return type == 0x06 && link_message_is_damaged(d, size, t->sizes);  // link messages
       });
@@ -355,7 +349,7 @@ void require_safe_virtual_layout(hid_t loc, const std::string& path) {
   if (!t) return;
   const Sizes& sizes = t->sizes;
   std::optional<std::pair<std::uint64_t, unsigned>> mappings;  // heap collection and index
-  find_message(*t->file, sizes, t->header,
+  find_message(t->file, sizes, t->header,
                [&](unsigned type, const unsigned char* d, std::size_t size, std::uint64_t) {
                  // Layout message version 4, class 3 (virtual): the mappings' heap ID.
                  if (type != 0x08 || size < 2 + sizes.address + 4 || d[0] != 4 || d[1] != 3) {
@@ -366,7 +360,7 @@ void require_safe_virtual_layout(hid_t loc, const std::string& path) {
                  return true;
                });
   if (!mappings || mappings->first == 0) return;
-  const auto object = heap_object(*t->file, sizes, mappings->first, mappings->second);
+  const auto object = heap_object(t->file, sizes, mappings->first, mappings->second);
   if (const auto* problem = std::get_if<std::string>(&object)) {
     fail(loc, path,
          "expected a virtual dataset whose mappings can be read, found them in " + *problem +
@@ -375,7 +369,7 @@ void require_safe_virtual_layout(hid_t loc, const std::string& path) {
   const HeapObject block = std::get<HeapObject>(object);
   constexpr std::uint64_t max_block = std::uint64_t{1} << 26;  // far above any gran view's
   const auto bytes = block.size >= 4 && block.size <= max_block
-                         ? t->file->read(block.address, static_cast<std::size_t>(block.size))
+                         ? t->file.read(block.address, static_cast<std::size_t>(block.size))
                          : std::nullopt;
   if (!bytes || H5_checksum_metadata(bytes->data(), bytes->size() - 4, 0) !=
                     little_endian(bytes->data() + bytes->size() - 4, 4)) {
