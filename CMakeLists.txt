@@ -12,10 +12,13 @@ option(GRAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF
 option(GRAN_BUILD_TESTS "Build the test suite" ON)
 option(GRAN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(GRAN_BUILD_PYTHON "Build the Python package gran (pybind11)" ON)
+option(GRAN_ALLOW_UNTESTED_HDF5 "Build against an HDF5 gran was not verified on (at your own risk)" OFF)
 
 include(cmake/GranBuildOptions.cmake)
 
 find_package(HDF5 REQUIRED COMPONENTS C)
+include(cmake/GranHdf5Version.cmake)
+gran_check_hdf5_version("${HDF5_VERSION}")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -23,13 +23,13 @@ add_library(gran_formats
   ${GRAN_GIT_COMMIT_CPP}
   ${CMAKE_CURRENT_BINARY_DIR}/generated/trajectory_schema.cpp
   src/hdf5_attributes.cpp
-  src/checked_read_driver.cpp
-  src/heap_guards.cpp
+  src/hdf5_internals/checked_read_driver.cpp
+  src/hdf5_internals/heap_guards.cpp
+  src/hdf5_internals/ordered_write_driver.cpp
+  src/hdf5_internals/row_appender.cpp
   src/hdf5_io.cpp
-  src/ordered_write_driver.cpp
   src/parameters_io.cpp
   src/result_writer.cpp
-  src/row_appender.cpp
   src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp
@@ -44,7 +44,8 @@ add_dependencies(gran_formats gran_git_commit)
 target_include_directories(gran_formats PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_include_directories(gran_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(gran_formats PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/hdf5_internals)
 target_include_directories(gran_formats SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(gran_formats PRIVATE ${HDF5_C_DEFINITIONS})
 target_link_libraries(gran_formats

@@ -202,12 +202,28 @@ Handle open_file(const std::filesystem::path& path, bool writable) {
   return file;
 }
 
+std::optional<ObjectInfo> object_info(hid_t loc, const std::string& path) {
+  const char* name = path.empty() ? "." : path.c_str();
+  constexpr unsigned fields = H5O_INFO_BASIC | H5O_INFO_NUM_ATTRS;
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  haddr_t address = HADDR_UNDEF;
+  if (H5Oget_info_by_name3(loc, name, &info, fields, H5P_DEFAULT) < 0 ||
+      H5VLnative_token_to_addr(loc, info.token, &address) < 0) {
+    return std::nullopt;
+  }
+  return ObjectInfo{info.type, address, info.num_attrs};
+#else
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(loc, name, &info, fields, H5P_DEFAULT) < 0) return std::nullopt;
+  return ObjectInfo{info.type, info.addr, info.num_attrs};
+#endif
+}
+
 namespace {
 bool is_group(hid_t loc, const std::string& path) {
-  H5O_info_t info;
-  return H5Oget_info_by_name2(loc, path.empty() ? "." : path.c_str(), &info, H5O_INFO_BASIC,
-                              H5P_DEFAULT) >= 0 &&
-         info.type == H5O_TYPE_GROUP;
+  const auto info = object_info(loc, path);
+  return info && info->type == H5O_TYPE_GROUP;
 }
 }  // namespace
 
@@ -241,11 +257,9 @@ bool exists(hid_t loc, const std::string& path) {
 
 ObjectKind kind_of(hid_t loc, const std::string& path) {
   if (!exists(loc, path)) return ObjectKind::none;
-  H5O_info_t info;
-  if (H5Oget_info_by_name2(loc, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) {
-    return ObjectKind::none;
-  }
-  switch (info.type) {
+  const auto info = object_info(loc, path);
+  if (!info) return ObjectKind::none;
+  switch (info->type) {
     case H5O_TYPE_GROUP:
       return ObjectKind::group;
     case H5O_TYPE_DATASET:

@@ -49,6 +49,16 @@ void require_safe_virtual_layout(hid_t loc, const std::string& path);
 void require_readable_link_messages(hid_t group);
 
 // --- navigation ------------------------------------------------------------------------------
+/// What gran reads of an object's header info. HDF5 1.10 names an object by its header's
+/// address, 1.12 and later by an object token; gran's files are all in HDF5's native format,
+/// where a token converts to that address.
+struct ObjectInfo {
+  H5O_type_t type = H5O_TYPE_UNKNOWN;
+  haddr_t address = HADDR_UNDEF;  ///< the object header's file address
+  hsize_t attributes = 0;         ///< number of attributes
+};
+/// The object at `path` below `loc` (empty: `loc` itself), or nothing if HDF5 cannot read it.
+std::optional<ObjectInfo> object_info(hid_t loc, const std::string& path = {});
 /// True if every component of the relative (or absolute) `path` exists below `loc`.
 bool exists(hid_t loc, const std::string& path);
 enum class ObjectKind { none, group, dataset, other };

@@ -107,9 +107,9 @@ void store_scalar(hid_t owner, const std::string& relative, hid_t type, hssize_t
 }
 
 void read_attributes(hid_t object, const std::string& prefix, Parameters& out) {
-  H5O_info_t info;
-  if (H5Oget_info2(object, &info, H5O_INFO_NUM_ATTRS) < 0) return;
-  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+  const auto info = object_info(object);
+  if (!info) return;
+  for (hsize_t k = 0; k < info->attributes; ++k) {
     Handle attr = attribute_handle(
         H5Aopen_by_idx(object, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
     if (!attr) continue;

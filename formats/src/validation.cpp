@@ -79,7 +79,9 @@ void list_links(hid_t file, const std::string& group_path, std::map<std::string,
     entries[path] = {kind == ObjectKind::group     ? "group"
                      : kind == ObjectKind::dataset ? "dataset"
                                                    : "other"};
-    if (kind == ObjectKind::group && seen.insert(link.u.address).second) {
+    if (kind != ObjectKind::group) continue;
+    const auto group_info = detail::object_info(file, path);  // listed once, however reached
+    if (group_info && seen.insert(group_info->address).second) {
       list_links(file, path, entries, seen, complete);
     }
   }
@@ -106,11 +108,9 @@ std::map<std::string, Entry> list_file(hid_t file, bool& complete) {
     if (entry.kind == "other") continue;
     // Attributes by the object's path, without opening it: opening a dataset decodes its
     // layout, which for a virtual dataset HDF5 must not do before open_dataset's check.
-    H5O_info_t info;
-    if (H5Oget_info_by_name2(file, path.c_str(), &info, H5O_INFO_NUM_ATTRS, H5P_DEFAULT) < 0) {
-      continue;
-    }
-    for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    const auto info = detail::object_info(file, path);
+    if (!info) continue;
+    for (hsize_t k = 0; k < info->attributes; ++k) {
       Handle attr = detail::attribute_handle(H5Aopen_by_idx(
           file, path.c_str(), H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
       if (attr)
@@ -235,11 +235,9 @@ class Checker {
     static constexpr std::string_view prefix = "hard link to ";
     if (row.meaning.rfind(prefix, 0) != 0) return;
     const std::string target = row.meaning.substr(prefix.size());
-    H5O_info_t a;
-    H5O_info_t b;
-    if (H5Oget_info_by_name2(file_, path.c_str(), &a, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
-        H5Oget_info_by_name2(file_, target.c_str(), &b, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
-        a.addr != b.addr) {
+    const auto a = detail::object_info(file_, path);
+    const auto b = detail::object_info(file_, target);
+    if (!a || !b || a->address != b->address) {
       problems_.add(path, "expected a hard link to " + target + ", found a separate object");
     }
   }

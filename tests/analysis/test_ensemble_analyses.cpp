@@ -18,21 +18,18 @@
 #include "gran/analysis/trajectory_pass.hpp"
 #include "gran/analysis/vortex_run.hpp"
 #include "gran/formats/observables.hpp"
+#include "result_lookup.hpp"
 
 namespace gran::analysis {
 namespace {
+
+using gran::test_support::column;
 
 const std::filesystem::path dir = GRAN_ENSEMBLE_DIR;
 const std::filesystem::path w1 = dir / "w1.h5";
 const std::filesystem::path w2 = dir / "w2.h5";
 const std::filesystem::path other = dir / "v.h5";
 
-const std::vector<double>& column(const formats::ResultTable& table, const std::string& name) {
-  for (const auto& c : table.columns) {
-    if (c.name == name) return c.values;
-  }
-  throw std::invalid_argument("no column " + name);
-}
 
 template <class T>
 T attribute(const formats::ResultTable& table, const std::string& name) {

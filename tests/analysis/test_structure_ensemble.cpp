@@ -9,9 +9,12 @@
 
 #include "gran/analysis/structure_run.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
+#include "result_lookup.hpp"
 
 namespace gran::analysis {
 namespace {
+
+using gran::test_support::column;
 
 const std::filesystem::path dir = GRAN_ENSEMBLE_DIR;
 
@@ -26,12 +29,6 @@ formats::ResultSet structure_of(const std::vector<std::filesystem::path>& files,
   return structure_results(config, summary);
 }
 
-const std::vector<double>& column(const formats::ResultTable& table, const std::string& name) {
-  for (const auto& c : table.columns) {
-    if (c.name == name) return c.values;
-  }
-  throw std::invalid_argument("no column " + name);
-}
 
 StructureFactor accumulate(const std::filesystem::path& file, double dk) {
   StructureFactorConfig config;

@@ -17,12 +17,15 @@
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
 #include "gran/formats/trajectory_writer.hpp"
+#include "result_lookup.hpp"
 
 namespace gran::analysis {
 namespace {
 
 namespace fs = std::filesystem;
 
+using gran::test_support::column;
+using gran::test_support::table;
 using gran::test_support::TempDir;
 
 constexpr std::size_t particles = 400;
@@ -70,19 +73,6 @@ std::vector<formats::Frame> write_trajectory(const fs::path& path, std::size_t f
   return written;
 }
 
-const formats::ResultTable& table(const formats::ResultSet& set, const std::string& name) {
-  for (const auto& t : set.tables) {
-    if (t.name == name) return t;
-  }
-  throw std::runtime_error("no table " + name);
-}
-
-const std::vector<double>& values(const formats::ResultTable& t, const std::string& name) {
-  for (const auto& c : t.columns) {
-    if (c.name == name) return c.values;
-  }
-  throw std::runtime_error("no column " + name + " in " + t.name);
-}
 
 TEST(VortexRun, LagsAreRoundedToFramesAndCountedInCollisionTimes) {
   TempDir dir;
@@ -96,11 +86,11 @@ TEST(VortexRun, LagsAreRoundedToFramesAndCountedInCollisionTimes) {
   const formats::ResultSet results = compute_vortex(config, out);
   EXPECT_EQ(results.kind, "vortex");
   const auto& summary = table(results, "run0/summary");
-  EXPECT_EQ(values(summary, "lag_frames"), (std::vector<double>{0.0, 2.0}));
-  EXPECT_DOUBLE_EQ(values(summary, "lag_time")[1], 1.0);
-  EXPECT_DOUBLE_EQ(values(summary, "lag_collision_times")[1], 1.0);  // tau_c = 1 sigma/v0
+  EXPECT_EQ(column(summary, "lag_frames"), (std::vector<double>{0.0, 2.0}));
+  EXPECT_DOUBLE_EQ(column(summary, "lag_time")[1], 1.0);
+  EXPECT_DOUBLE_EQ(column(summary, "lag_collision_times")[1], 1.0);  // tau_c = 1 sigma/v0
   // Default selection: every frame of a 12-frame file; the lag leaves 10 origins.
-  EXPECT_EQ(values(summary, "origins"), (std::vector<double>{12.0, 10.0}));
+  EXPECT_EQ(column(summary, "origins"), (std::vector<double>{12.0, 10.0}));
   EXPECT_NE(out.str().find("origin speed"), std::string::npos);
   EXPECT_NE(out.str().find("ratio"), std::string::npos);
 
@@ -109,16 +99,16 @@ TEST(VortexRun, LagsAreRoundedToFramesAndCountedInCollisionTimes) {
   for (std::size_t k = 0; k + 2 < frames.size(); ++k) direct.accumulate(frames[k], frames[k + 2]);
   const FlowFieldResult expected = direct.result(10);
   const auto& lagged = table(results, "run0/lag1");
-  const auto& u_x = values(lagged, "u_x");
-  const auto& count = values(lagged, "count");
+  const auto& u_x = column(lagged, "u_x");
+  const auto& count = column(lagged, "count");
   ASSERT_EQ(u_x.size(), expected.u_x.size());
   for (std::size_t b = 0; b < u_x.size(); ++b) {
     ASSERT_DOUBLE_EQ(count[b], expected.count[b]);
     ASSERT_DOUBLE_EQ(u_x[b], expected.u_x[b]);
   }
-  EXPECT_DOUBLE_EQ(values(summary, "origin_speed")[1], expected.origin.mean);
+  EXPECT_DOUBLE_EQ(column(summary, "origin_speed")[1], expected.origin.mean);
   // Ballistic motion keeps every velocity: the own velocity at t' equals |v(t)|.
-  EXPECT_NEAR(values(summary, "origin_speed")[1], values(summary, "origin_speed")[0], 0.02);
+  EXPECT_NEAR(column(summary, "origin_speed")[1], column(summary, "origin_speed")[0], 0.02);
 }
 
 TEST(VortexRun, FrameSelectionAndOutputFiles) {
@@ -139,9 +129,9 @@ TEST(VortexRun, FrameSelectionAndOutputFiles) {
   }
   std::ostringstream out;
   const formats::ResultSet results = compute_vortex(config, out);
-  EXPECT_EQ(values(table(results, "run1/summary"), "origins")[0], 3.0);  // frames 1, 3, 5
+  EXPECT_EQ(column(table(results, "run1/summary"), "origins")[0], 3.0);  // frames 1, 3, 5
   const auto& field = table(results, "run0/lag0");
-  EXPECT_EQ(values(field, "x").size(), 21u * 21u);
+  EXPECT_EQ(column(field, "x").size(), 21u * 21u);
   EXPECT_EQ(std::get<std::string>(field.attributes.at("frame_selection")), "1:6:2");
   std::ifstream csv(dir / "out.csv");
   std::stringstream text;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "../common/temp_dir.hpp"
+#include "hdf5_io.hpp"
 #include "ordered_write_driver.hpp"
 
 namespace {
@@ -228,6 +229,18 @@ bool inside_one_page(haddr_t offset, haddr_t size) {
   return size == 0 || offset / page == (offset + size - 1) / page;
 }
 
+/// The size of the object header of `name`, all its chunks (0 if HDF5 cannot say).
+hsize_t header_bytes(hid_t file, const char* name) {
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_native_info_t info;
+  if (H5Oget_native_info_by_name(file, name, &info, H5O_NATIVE_INFO_HDR, H5P_DEFAULT) < 0) return 0;
+#else
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(file, name, &info, H5O_INFO_HDR, H5P_DEFAULT) < 0) return 0;
+#endif
+  return info.hdr.space.total;
+}
+
 TEST(OrderedWriteDriver, IndexNodesAndObjectHeadersDoNotCrossAPageBoundary) {
   // A SIGKILL can cut a write only between two pages, so blocks rewritten in place at every
   // row stay whole if each lies inside one page.
@@ -248,10 +261,11 @@ TEST(OrderedWriteDriver, IndexNodesAndObjectHeadersDoNotCrossAPageBoundary) {
   EXPECT_EQ(crossing, 0U) << crossing << " of " << nodes << " index-node writes cross a page";
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   for (const char* name : {"rows", "log"}) {
-    H5O_info_t info;
-    ASSERT_GE(H5Oget_info_by_name2(file, name, &info, H5O_INFO_BASIC | H5O_INFO_HDR, H5P_DEFAULT),
-              0);
-    EXPECT_TRUE(inside_one_page(info.addr, info.hdr.space.total))
+    const auto info = gran::formats::detail::object_info(file, name);
+    const hsize_t bytes = header_bytes(file, name);
+    ASSERT_TRUE(info.has_value());
+    ASSERT_GT(bytes, 0U);
+    EXPECT_TRUE(inside_one_page(info->address, bytes))
         << "the object header of " << name << " crosses a page";
   }
   H5Fclose(file);

@@ -14,6 +14,8 @@
 
 #include <H5FDsec2.h>
 
+#include "driver_api.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <iterator>
@@ -252,37 +254,63 @@ herr_t unlock_ordered(H5FD_t* file) {
   return H5FDunlock(held_of(file).disk);
 }
 
-H5FD_class_t ordered_class() {
-  H5FD_class_t c{};
-  c.name = "gran_ordered_sec2";
-  c.maxaddr = (static_cast<haddr_t>(1) << 63) - 1;  // as sec2: the largest off_t
-  c.fc_degree = H5F_CLOSE_WEAK;
-  c.open = open_ordered;
-  c.close = close_ordered;
-  c.cmp = compare_ordered;
-  c.query = query_ordered;
-  c.alloc = alloc_ordered;
-  c.free = free_ordered;
-  c.get_eoa = get_eoa_ordered;
-  c.set_eoa = set_eoa_ordered;
-  c.get_eof = get_eof_ordered;
-  c.get_handle = get_handle_ordered;
-  c.read = read_ordered;
-  c.write = write_ordered;
-  c.flush = flush_ordered;
-  c.truncate = truncate_ordered;
-  c.lock = lock_ordered;
-  c.unlock = unlock_ordered;
-  const H5FD_mem_t dichotomy[] = H5FD_FLMAP_DICHOTOMY;
-  std::copy(std::begin(dichotomy), std::end(dichotomy), std::begin(c.fl_map));
-  return c;
-}
+// Every field named, so that each version's compiler checks the whole class; null: the
+// library's default (no driver info block or properties of its own).
+const H5FD_class_t ordered_class = {
+#if H5_VERSION_GE(1, 14, 0)
+    .version = H5FD_CLASS_VERSION,
+    .value = ordered_write_driver_value,
+#endif
+    .name = "gran_ordered_sec2",
+    .maxaddr = (static_cast<haddr_t>(1) << 63) - 1,  // as sec2: the largest off_t
+    .fc_degree = H5F_CLOSE_WEAK,
+    .terminate = nullptr,
+    .sb_size = nullptr,
+    .sb_encode = nullptr,
+    .sb_decode = nullptr,
+    .fapl_size = 0,
+    .fapl_get = nullptr,
+    .fapl_copy = nullptr,
+    .fapl_free = nullptr,
+    .dxpl_size = 0,
+    .dxpl_copy = nullptr,
+    .dxpl_free = nullptr,
+    .open = open_ordered,
+    .close = close_ordered,
+    .cmp = compare_ordered,
+    .query = query_ordered,
+    .get_type_map = nullptr,
+    .alloc = alloc_ordered,
+    .free = free_ordered,
+    .get_eoa = get_eoa_ordered,
+    .set_eoa = set_eoa_ordered,
+    .get_eof = get_eof_ordered,
+    .get_handle = get_handle_ordered,
+    .read = read_ordered,
+    .write = write_ordered,
+#if H5_VERSION_GE(1, 14, 0)
+    // Null: HDF5 hands vectors and selections to read and write one block at a time, so
+    // every write is held and ordered like any other.
+    .read_vector = nullptr,
+    .write_vector = nullptr,
+    .read_selection = nullptr,
+    .write_selection = nullptr,
+#endif
+    .flush = flush_ordered,
+    .truncate = truncate_ordered,
+    .lock = lock_ordered,
+    .unlock = unlock_ordered,
+#if H5_VERSION_GE(1, 14, 0)
+    .del = nullptr,
+    .ctl = nullptr,
+#endif
+    .fl_map = H5FD_FLMAP_DICHOTOMY,
+};
 
 }  // namespace
 
 void use_ordered_write_driver(hid_t file_access) {
-  static const H5FD_class_t cls = ordered_class();
-  static const hid_t driver = H5FDregister(&cls);
+  static const hid_t driver = H5FDregister(&ordered_class);
   H5Pset_driver(file_access, driver, nullptr);
 }
 

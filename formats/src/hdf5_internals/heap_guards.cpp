@@ -279,12 +279,9 @@ std::optional<Target> checkable(hid_t object) {
 std::optional<Target> target(hid_t object, const std::string& path = {}) {
   std::optional<Target> t = checkable(object);
   if (!t) return std::nullopt;
-  H5O_info_t info;
-  const herr_t found =
-      path.empty() ? H5Oget_info2(object, &info, H5O_INFO_BASIC)
-                   : H5Oget_info_by_name2(object, path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
-  if (found < 0) return std::nullopt;
-  t->header = info.addr;
+  const auto info = object_info(object, path);
+  if (!info) return std::nullopt;
+  t->header = info->address;
   return t;
 }
 

@@ -25,6 +25,7 @@
 #include <limits>
 #include <mutex>
 
+#include "driver_api.hpp"
 #include "hdf5_io.hpp"
 
 namespace gran::formats::detail {
@@ -225,40 +226,55 @@ herr_t unlock_checked(H5FD_t* file) {
   return errno == ENOSYS ? 0 : -1;
 }
 
-// In the field order of H5FD_class_t (HDF5 1.10); null: the library's default or not needed.
+// Every field named, so that each version's compiler checks the whole class; null: not
+// needed by a read-only driver with no driver info block or properties of its own.
 const H5FD_class_t checked_class = {
-    "gran_checked_read",
-    max_address,
-    H5F_CLOSE_WEAK,
-    nullptr,  // terminate
-    nullptr,
-    nullptr,
-    nullptr,  // sb_size, sb_encode, sb_decode: no driver info block
-    0,
-    nullptr,
-    nullptr,
-    nullptr,  // fapl_size, fapl_get, fapl_copy, fapl_free
-    0,
-    nullptr,
-    nullptr,  // dxpl_size, dxpl_copy, dxpl_free
-    open_checked,
-    close_checked,
-    compare_checked,
-    query_checked,
-    nullptr,
-    nullptr,
-    nullptr,  // get_type_map, alloc, free: read-only
-    get_eoa_checked,
-    set_eoa_checked,
-    get_eof_checked,
-    get_handle_checked,
-    read_checked,
-    write_checked,
-    nullptr,
-    nullptr,  // flush, truncate: read-only
-    lock_checked,
-    unlock_checked,
-    H5FD_FLMAP_DICHOTOMY,
+#if H5_VERSION_GE(1, 14, 0)
+    .version = H5FD_CLASS_VERSION,
+    .value = checked_read_driver_value,
+#endif
+    .name = "gran_checked_read",
+    .maxaddr = max_address,
+    .fc_degree = H5F_CLOSE_WEAK,
+    .terminate = nullptr,
+    .sb_size = nullptr,
+    .sb_encode = nullptr,
+    .sb_decode = nullptr,
+    .fapl_size = 0,
+    .fapl_get = nullptr,
+    .fapl_copy = nullptr,
+    .fapl_free = nullptr,
+    .dxpl_size = 0,
+    .dxpl_copy = nullptr,
+    .dxpl_free = nullptr,
+    .open = open_checked,
+    .close = close_checked,
+    .cmp = compare_checked,
+    .query = query_checked,
+    .get_type_map = nullptr,
+    .alloc = nullptr,
+    .free = nullptr,
+    .get_eoa = get_eoa_checked,
+    .set_eoa = set_eoa_checked,
+    .get_eof = get_eof_checked,
+    .get_handle = get_handle_checked,
+    .read = read_checked,
+    .write = write_checked,
+#if H5_VERSION_GE(1, 14, 0)
+    .read_vector = nullptr,  // HDF5 then reads the vector one block at a time, through read
+    .write_vector = nullptr,
+    .read_selection = nullptr,
+    .write_selection = nullptr,
+#endif
+    .flush = nullptr,
+    .truncate = nullptr,
+    .lock = lock_checked,
+    .unlock = unlock_checked,
+#if H5_VERSION_GE(1, 14, 0)
+    .del = nullptr,
+    .ctl = nullptr,
+#endif
+    .fl_map = H5FD_FLMAP_DICHOTOMY,
 };
 }  // namespace
 
