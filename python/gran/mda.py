@@ -49,15 +49,15 @@ class _GranAnalysis(AnalysisBase):
     def __init__(self, atomgroup, compute, **kwargs):
         super().__init__(atomgroup.universe.trajectory, **kwargs)
         self._ag = atomgroup
-        self._compute = compute
+        self._kernel = compute  # not _compute: AnalysisBase has a method of that name (2.8+)
 
     def _prepare(self):
-        self._compute.reset()
+        self._kernel.reset()
         _velocities(self._ag, self._trajectory.ts)
 
     def _conclude(self):
         for name in self._result_names:
-            setattr(self.results, name, getattr(self._compute, name))
+            setattr(self.results, name, getattr(self._kernel, name))
 
 
 class VelocityCorrelation(_GranAnalysis):
@@ -90,7 +90,7 @@ class VelocityCorrelation(_GranAnalysis):
                                                              blocks), **kwargs)
 
     def _single_frame(self):
-        self._compute.compute(_box(self._ts), self._ag.positions,
+        self._kernel.compute(_box(self._ts), self._ag.positions,
                               _velocities(self._ag, self._ts))
 
 
@@ -124,7 +124,7 @@ class StructureFactor(_GranAnalysis):
                          **kwargs)
 
     def _single_frame(self):
-        self._compute.compute(_box(self._ts), self._ag.positions,
+        self._kernel.compute(_box(self._ts), self._ag.positions,
                               _velocities(self._ag, self._ts))
 
 
@@ -168,7 +168,7 @@ class FlowField(_GranAnalysis):
         positions = self._ag.positions.copy()
         velocities = _velocities(self._ag, self._ts).copy()
         if self._lag == 0:
-            self._compute.compute(box, positions, velocities)
+            self._kernel.compute(box, positions, velocities)
             return
         trajectory = self._trajectory
         later = self._ts.frame + self._lag
@@ -176,7 +176,7 @@ class FlowField(_GranAnalysis):
             return
         trajectory[later]
         try:
-            self._compute.compute(box, positions, velocities, self._ag.positions,
+            self._kernel.compute(box, positions, velocities, self._ag.positions,
                                   _velocities(self._ag, trajectory.ts))
         finally:
             trajectory[self._ts.frame]

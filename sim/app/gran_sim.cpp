@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   const std::vector<CLI::Option*> run_options = add_run_options(cli, config);
   cli.set_config("--config", "", "read options from a TOML file (command line wins)");
+  cli.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is named, not dropped
   cli.add_option("--resume", resume,
                  "continue FILE from its last complete frame with its stored parameters, bit for "
                  "bit the uninterrupted run. A new --frames / --duration / "

@@ -126,6 +126,9 @@ SimConfig parse_stored_config(const std::string& text, const std::string& file) 
     } catch (const CLI::OptionNotFound&) {  // this option has no such check
     }
   }
+  // Keys the table no longer has (options of earlier versions, gran-sim's own --resume and
+  // --quiet) are passed over, on every CLI11: 2.4 hands them on as extras, 2.1 drops them.
+  reparse.allow_extras(true);
   std::istringstream in(text);
   try {
     reparse.parse_from_stream(in);

@@ -99,6 +99,10 @@ MinJobAge=600
 NodeName=$NODE NodeAddr=127.0.0.1 CPUs=2 RealMemory=$MEMORY State=UNKNOWN
 PartitionName=main Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
+# SLURM 24 starts a cgroup plugin in slurmd unless cgroup.conf disables it; this cluster tracks
+# processes without cgroups (proctrack/linuxproc, task/none), and a chroot may have none mounted.
+slurm_major=$(/usr/sbin/slurmd -V | sed -E 's/^[^0-9]*([0-9]+)\..*/\1/')
+((slurm_major < 24)) || echo "CgroupPlugin=disabled" > "$D/cgroup.conf"
 export SLURM_CONF="$D/slurm.conf"
 /usr/sbin/slurmctld || fail "slurmctld did not start"
 /usr/sbin/slurmd -N "$NODE" || fail "slurmd did not start"
