@@ -1,10 +1,8 @@
 // TrajectoryWriter: gran's H5MD 1.1 layout (data-schema/README.md has the tree).
 //
-// Crash safety (data-schema/on-disk.md): a frame's rows are written past the extents and
-// flushed, then the extents grow over them and are flushed, the step extent last. A writer
-// killed at any moment leaves every series holding only complete rows; series may differ in
-// length by one frame, and the reader takes the minimum. The ordered-write driver
-// (ordered_write_driver.hpp) puts each flush on disk so that a kill inside it loses nothing.
+// Crash safety: write_frame's flushes and their order are data-schema/on-disk.md's "Writing a
+// frame"; a killed writer leaves series that may differ in length by one complete frame, and
+// the reader takes the minimum.
 
 #include "gran/formats/trajectory_writer.hpp"
 

@@ -12,6 +12,8 @@
 // does: HDF5 1.10 steps from object to object by each object's recorded size and never
 // returns if a damaged size makes a step of zero bytes, or reads past the collection if a
 // size overruns it. A collection whose objects do not tile it is refused.
+//
+// Relies on HDF5 internals; verified on HDF5 1.10.8 and 1.14.5 (data-schema/on-disk.md).
 
 #include <fcntl.h>
 #include <sys/file.h>

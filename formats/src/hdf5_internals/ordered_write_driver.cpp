@@ -9,6 +9,8 @@
 // space never written. Here the new blocks go first, then the superblock, then the rewritten
 // index nodes from the root down, so that at every moment the file on disk is one that HDF5's
 // own readers can walk, with every entry that was there after the last flush.
+//
+// Relies on HDF5 internals; verified on HDF5 1.10.8 and 1.14.5 (data-schema/on-disk.md).
 
 #include "ordered_write_driver.hpp"
 

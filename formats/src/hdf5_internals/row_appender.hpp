@@ -2,6 +2,8 @@
 // Private to gran::formats: appending rows to an extendible chunked dataset so that a writer
 // killed at any moment leaves every reader (gran, h5py, h5dump, MDAnalysis) a dataset whose
 // rows are all complete. data-schema/on-disk.md has the order and why it is safe.
+//
+// Relies on HDF5 internals; verified on HDF5 1.10.8 and 1.14.5 (data-schema/on-disk.md).
 
 #include <hdf5.h>
 
