@@ -6,12 +6,18 @@ if(NOT GRAN_BUILD_PYTHON)
   return()
 endif()
 
-set(Python3_EXECUTABLE ${GRAN_PYTHON})
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+if(SKBUILD)
+  # `pip install .` (pyproject.toml, scikit-build-core): build for the interpreter pip runs,
+  # which scikit-build-core passes as Python3_EXECUTABLE, and install into the wheel's platlib.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(GRAN_PYTHON_INSTALL_DIR ${SKBUILD_PLATLIB_DIR})
+else()
+  set(Python3_EXECUTABLE ${GRAN_PYTHON})
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(GRAN_PYTHON_INSTALL_DIR ${Python3_SITEARCH} CACHE PATH
+    "Where cmake --install puts the gran package (default: the site directory of ${GRAN_PYTHON})")
+endif()
 find_package(pybind11 CONFIG REQUIRED)
-
-set(GRAN_PYTHON_INSTALL_DIR ${Python3_SITEARCH} CACHE PATH
-  "Where cmake --install puts the gran package (default: the site directory of ${GRAN_PYTHON})")
 
 # The static libraries go into a shared module.
 set_target_properties(gran_formats gran_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -35,8 +41,10 @@ foreach(source IN LISTS GRAN_PYTHON_SOURCES)
     SYMBOLIC)
 endforeach()
 
-install(TARGETS _gran LIBRARY DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran)
-install(FILES ${GRAN_PYTHON_SOURCES} DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran)
+# Component python: the wheel installs only these (pyproject.toml, install.components).
+install(TARGETS _gran LIBRARY DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran COMPONENT python)
+install(FILES ${GRAN_PYTHON_SOURCES} DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran
+  COMPONENT python)
 
 if(GRAN_BUILD_TESTS)
   add_test(NAME python.pytest
