@@ -1,6 +1,7 @@
 #include "gran/sim/resume.hpp"
 
 #include <charconv>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <sstream>
@@ -126,6 +127,17 @@ SimConfig parse_stored_config(const std::string& text, const std::string& file) 
     } catch (const CLI::OptionNotFound&) {  // this option has no such check
     }
   }
+  // gran-sim versions before the seed check stored the seed they were given, and read "-1" as
+  // 2^64 - 1 (strtoull's wrap, which CLI11 2.1 kept and 2.4 refuses): read it as they did.
+  reparse.get_option("--seed")->transform(CLI::Validator(
+      [](std::string& seed) {
+        if (seed.size() > 1 && seed[0] == '-' &&
+            seed.find_first_not_of("0123456789", 1) == std::string::npos) {
+          seed = std::to_string(std::uint64_t{0} - std::stoull(seed.substr(1)));
+        }
+        return std::string{};
+      },
+      ""));
   // Keys the table no longer has (options of earlier versions, gran-sim's own --resume and
   // --quiet) are passed over, on every CLI11: 2.4 hands them on as extras, 2.1 drops them.
   reparse.allow_extras(true);
