@@ -38,14 +38,15 @@ hid_t checked_read_driver();
 /// Refuse (FormatError naming the attribute or dataset) a variable-length string value whose
 /// global heap ID HDF5 1.10 would follow out of bounds (heap_guards.cpp): `count` values of
 /// attribute `name` on `object`, or of `dataset`. Checked where gran can find the stored value
-/// (files opened through checked_read_driver); a no-op elsewhere.
+/// (files opened through checked_read_driver); a no-op elsewhere and on HDF5 1.14, which
+/// refuses such a string itself.
 void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count);
 void require_safe_string_dataset(hid_t dataset, std::size_t count);
 /// Refuse a virtual dataset `path` (below `loc`) whose mappings HDF5 1.10 would decode past its
 /// arrays: their heap object must exist and match its checksum. A no-op for other layouts.
 void require_safe_virtual_layout(hid_t loc, const std::string& path);
 /// Refuse a group whose header holds a link message HDF5 1.10 cannot decode (listing such a
-/// group frees memory HDF5 never allocated).
+/// group frees memory HDF5 never allocated); a no-op on 1.14, which refuses the listing.
 void require_readable_link_messages(hid_t group);
 
 // --- navigation ------------------------------------------------------------------------------

@@ -264,8 +264,10 @@ TEST(HeapReferences, RefusesAStringWhoseHeapObjectDoesNotExist) {
     FAIL() << "a damaged heap index was followed";
   } catch (const gran::formats::FormatError& error) {
     EXPECT_NE(std::string(error.what()).find("/parameters"), std::string::npos) << error.what();
-    EXPECT_NE(std::string(error.what()).find("heap object 70000"), std::string::npos)
-        << error.what();
+    // HDF5 1.10 needs gran's check, which names the object; 1.14 refuses the read itself.
+    const char* expected =
+        H5_VERSION_GE(1, 14, 0) ? "found one HDF5 cannot read (damaged)" : "heap object 70000";
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
   }
   EXPECT_THROW(gran::formats::detail::read_string_attribute(group.get(), "unit"),
                gran::formats::FormatError);
@@ -392,11 +394,13 @@ TEST(HeapReferences, RefusesAGroupWithADamagedLinkMessage) {
     gran::formats::detail::children(group.get());
     FAIL() << "a damaged link message was listed";
   } catch (const gran::formats::FormatError& error) {
-    EXPECT_NE(std::string(error.what())
-                  .find("/bath: expected a group whose links HDF5 can read, "
-                        "found a damaged link message"),
-              std::string::npos)
-        << error.what();
+    // HDF5 1.10 needs gran's check of the messages; 1.14 refuses the listing itself.
+    const char* expected = H5_VERSION_GE(1, 14, 0)
+                               ? "/bath: expected a group whose links can be listed, found an "
+                                 "unreadable group"
+                               : "/bath: expected a group whose links HDF5 can read, found a "
+                                 "damaged link message";
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
   }
 }
 

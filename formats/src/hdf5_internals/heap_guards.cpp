@@ -17,6 +17,11 @@
 // read them from the file: the messages of the object's header (versions 1 and 2), and a
 // contiguous dataset's storage. Values stored where they cannot be found this way (attributes
 // in dense storage, shared messages, compact datasets) are left to HDF5.
+//
+// HDF5 1.14.5 refuses a damaged string ID and a damaged link message itself, without reading
+// or freeing outside its buffers (measured with each check off, under valgrind), so those two
+// checks run on 1.10 only; it still overruns its arrays on a damaged mapping block.
+// Verified on HDF5 1.10.8 and 1.14.5 (data-schema/on-disk.md).
 
 #include <unistd.h>
 
@@ -38,6 +43,8 @@ extern "C" std::uint32_t H5_checksum_metadata(const void* data, std::size_t len,
 
 namespace gran::formats::detail {
 namespace {
+
+constexpr bool hdf5_follows_string_ids_and_links_unchecked = !H5_VERSION_GE(1, 14, 0);
 
 std::uint64_t little_endian(const unsigned char* p, std::size_t size) {
   std::uint64_t value = 0;
@@ -314,6 +321,7 @@ bool link_message_is_damaged(const unsigned char* d, std::size_t size, const Siz
 }  // namespace
 
 void require_safe_string_attribute(hid_t object, const std::string& name, std::size_t count) {
+  if constexpr (!hdf5_follows_string_ids_and_links_unchecked) return;
   const std::optional<Target> t = target(object);
   if (!t) return;
   if (const auto value = attribute_value_address(t->file, t->sizes, t->header, name)) {
@@ -322,6 +330,7 @@ void require_safe_string_attribute(hid_t object, const std::string& name, std::s
 }
 
 void require_safe_string_dataset(hid_t dataset, std::size_t count) {
+  if constexpr (!hdf5_follows_string_ids_and_links_unchecked) return;
   const std::optional<Target> t = checkable(dataset);
   if (!t) return;
   const haddr_t value = H5Dget_offset(dataset);  // contiguous storage only
@@ -329,6 +338,7 @@ void require_safe_string_dataset(hid_t dataset, std::size_t count) {
 }
 
 void require_readable_link_messages(hid_t group) {
+  if constexpr (!hdf5_follows_string_ids_and_links_unchecked) return;
   const std::optional<Target> t = target(group);
   if (!t) return;
   const bool damaged = find_message(
