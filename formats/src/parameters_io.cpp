@@ -8,8 +8,10 @@
 
 namespace gran::formats::detail {
 
+// Loops over pairs, not structured bindings: Clang before 16 cannot capture a binding.
 void write_parameters(hid_t group, const Parameters& parameters) {
-  for (const auto& [key, value] : parameters) {
+  for (const auto& entry : parameters) {
+    const std::string& key = entry.first;
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
@@ -21,12 +23,13 @@ void write_parameters(hid_t group, const Parameters& parameters) {
             write_string_dataset(group, key, v);
           }
         },
-        value);
+        entry.second);
   }
 }
 
 void write_parameter_attributes(hid_t object, const Parameters& parameters) {
-  for (const auto& [key, value] : parameters) {
+  for (const auto& entry : parameters) {
+    const std::string& key = entry.first;
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
@@ -38,7 +41,7 @@ void write_parameter_attributes(hid_t object, const Parameters& parameters) {
             write_string_attribute(object, key, v);
           }
         },
-        value);
+        entry.second);
   }
 }
 

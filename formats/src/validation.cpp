@@ -317,7 +317,8 @@ void check_schema(hid_t file, Problems& problems) {
       if (matches(row.path, path, free_form)) checker.check(row, path, entry.kind, free_form);
     }
   }
-  for (const auto& [path, entry] : entries) {
+  for (const auto& [listed, entry] : entries) {
+    const std::string& path = listed;  // a binding Clang before 16 cannot capture
     const bool documented = std::any_of(rows.begin(), rows.end(), [&](const SchemaRow& row) {
       return row.path == path || matches(row.path, path, free_form_row(row));
     });

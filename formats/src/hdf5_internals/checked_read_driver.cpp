@@ -174,7 +174,7 @@ bool collection_walks(CheckedFile& file, haddr_t address, const unsigned char* h
     const std::uint64_t left = collection_size - at;
     if (left < object_header) break;  // too small for an object: free space, as HDF5 takes it
     if (!read_range(file.fd, address + at, object_header, bytes)) return false;
-    const unsigned index = bytes[0] | (bytes[1] << 8);
+    const unsigned index = bytes[0] | (unsigned{bytes[1]} << 8);
     const std::uint64_t object_size = decode_length(bytes + 8, length_size);
     if (object_size > left) return false;
     // Objects other than the free space (index 0) are padded to 8 bytes after their header.
