@@ -74,6 +74,14 @@ void check_structure_input(const Eigen::Vector2d& box, std::size_t positions,
   if (!(dk > 0.0) || !(k_max > 0.0)) {
     throw std::invalid_argument("structure factor: dk and k_max must be positive");
   }
+  // The rows of wave vectors, k_max L / 2 pi along each edge, are listed (HalfPlane) before
+  // either method's own bounds apply: a huge box is refused here, before any allocation.
+  const double rows = k_max / (2.0 * std::numbers::pi) * std::max(box.x(), box.y());
+  if (rows > 1e6) {
+    throw std::invalid_argument("--kmax: " + number_text(k_max) + " needs " + number_text(rows) +
+                                " rows of wave vectors (at most 1e6) in a box of " +
+                                number_text(box.x()) + " x " + number_text(box.y()) + " sigma");
+  }
 }
 
 }  // namespace detail

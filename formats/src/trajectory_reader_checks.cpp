@@ -136,8 +136,11 @@ void TrajectoryReader::Impl::check_frame(const Frame& frame, std::size_t index) 
   // smaller grids compare all pairs).
   const double d = info.diameter;
   const double limit = d * d * (1.0 - overlap_tolerance) * (1.0 - overlap_tolerance);
+  // At most about sqrt(N) cells a side: cells wider than a diameter find the same pairs, and a
+  // damaged box or diameter then cannot ask for more cells than there are disks.
+  const double max_cells = std::max(1.0, std::floor(std::sqrt(static_cast<double>(n))));
   const auto cells_along = [&](double length) {
-    return static_cast<std::size_t>(std::max(1.0, std::floor(length / d)));
+    return static_cast<std::size_t>(std::clamp(std::floor(length / d), 1.0, max_cells));
   };
   const std::size_t cx = cells_along(box.x()), cy = cells_along(box.y());
   const auto overlap = [&](std::size_t i, std::size_t j) {

@@ -276,8 +276,17 @@ void TrajectoryReader::Impl::read_box_rows(hid_t edges, const std::string& path,
                      real(boxes[k].y()) + ") at frame " + num(k));
     }
   }
-  info.box_is_constant = std::all_of(boxes.begin(), boxes.end(),
-                                     [&](const Eigen::Vector2d& b) { return b == boxes.front(); });
+  const auto changed = std::find_if(boxes.begin(), boxes.end(),
+                                    [&](const Eigen::Vector2d& b) { return b != boxes.front(); });
+  info.box_is_constant = changed == boxes.end();
+  // gran-sim's box never changes, so in its own files a box that does is damage: refused,
+  // rather than analysed frame by frame as a box that changed.
+  if (own_file && !info.box_is_constant) {
+    fail(path, "expected gran-sim's constant box, (" + real(boxes.front().x()) + ", " +
+                   real(boxes.front().y()) + ") at frame 0, found (" + real(changed->x()) +
+                   ", " + real(changed->y()) + ") at frame " +
+                   num(static_cast<std::size_t>(changed - boxes.begin())));
+  }
   if (!boxes.empty()) info.first_box = boxes.front();
 }
 

@@ -406,6 +406,24 @@ TEST(StructureFactorConfig, BadFramesAreRejected) {
   formats::Frame bad_box = f;
   bad_box.box = {0.0, 10.0};
   EXPECT_THROW(sf.accumulate(bad_box), std::invalid_argument);
+  // A damaged foreign file's box: k_max L / 2 pi = 1e15 rows of wave vectors, refused by every
+  // method before anything is allocated.
+  formats::Frame vast_box = f;
+  vast_box.box = {1e15, 1e15};
+  for (const StructureFactorMethod method :
+       {StructureFactorMethod::automatic, StructureFactorMethod::direct,
+        StructureFactorMethod::gridded}) {
+    StructureFactorConfig c = p;
+    c.method = method;
+    StructureFactor vast(c);
+    try {
+      vast.accumulate(vast_box);
+      ADD_FAILURE() << "expected a box of 1e15 sigma to be refused";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--kmax: 6.28319 needs 1e+15 rows"), std::string::npos)
+          << e.what();
+    }
+  }
   StructureFactorConfig huge = p;
   huge.k_max = 5000.0;  // 2 x 2 x 5000 / 2 pi x 10 sigma = 31831 points per axis
   huge.method = StructureFactorMethod::gridded;

@@ -9,8 +9,8 @@ K random damages spread evenly over the originals and the damage kinds (byte fli
 outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files made from
 the first original (positions outside the box, a box too small for the disks, negative mass,
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
-frame_interval 0, boxes of 1e-20 and 1e-300, every time 0, a group's link info claiming dense
-storage, bad link records in dense groups listed by name and by creation order, a global heap
+frame_interval 0, boxes of 1e-20 and 1e-300, a box of 1e15 at frame 1, every time 0, a group's
+link info claiming dense storage, bad link records in dense groups listed by name and by creation order, a global heap
 collection whose walk cannot advance, string IDs naming heap objects that do not exist, a
 damaged selection rank in the mapping block of the MDAnalysis view). Every command
 of COMMANDS (each gran-analyze subcommand, corr and structure with both methods, vortex with a
@@ -202,6 +202,7 @@ def hand_made(original, out, command_names):
         "interval-0": lambda f: replace_parameter(f, "frame_interval", 0.0),
         "box-1e-20": lambda f: set_all(f[P + "/box/edges/value"], 1e-20),
         "box-1e-300": lambda f: set_all(f[P + "/box/edges/value"], 1e-300),
+        "box-grows": lambda f: f[P + "/box/edges/value"].__setitem__(1, (1e15, 1e15)),
     }
     made = {variant(name, change): (refusers(2) if name in PER_FRAME_CASES
                                     else set(command_names), False)
