@@ -283,8 +283,8 @@ void TrajectoryReader::Impl::read_box_rows(hid_t edges, const std::string& path,
   // rather than analysed frame by frame as a box that changed.
   if (own_file && !info.box_is_constant) {
     fail(path, "expected gran-sim's constant box, (" + real(boxes.front().x()) + ", " +
-                   real(boxes.front().y()) + ") at frame 0, found (" + real(changed->x()) +
-                   ", " + real(changed->y()) + ") at frame " +
+                   real(boxes.front().y()) + ") at frame 0, found (" + real(changed->x()) + ", " +
+                   real(changed->y()) + ") at frame " +
                    num(static_cast<std::size_t>(changed - boxes.begin())));
   }
   if (!boxes.empty()) info.first_box = boxes.front();

@@ -30,7 +30,6 @@ const std::filesystem::path w1 = dir / "w1.h5";
 const std::filesystem::path w2 = dir / "w2.h5";
 const std::filesystem::path other = dir / "v.h5";
 
-
 template <class T>
 T attribute(const formats::ResultTable& table, const std::string& name) {
   return std::get<T>(table.attributes.at(name));

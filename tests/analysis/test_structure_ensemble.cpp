@@ -29,7 +29,6 @@ formats::ResultSet structure_of(const std::vector<std::filesystem::path>& files,
   return structure_results(config, summary);
 }
 
-
 StructureFactor accumulate(const std::filesystem::path& file, double dk) {
   StructureFactorConfig config;
   config.dk = dk;

@@ -73,7 +73,6 @@ std::vector<formats::Frame> write_trajectory(const fs::path& path, std::size_t f
   return written;
 }
 
-
 TEST(VortexRun, LagsAreRoundedToFramesAndCountedInCollisionTimes) {
   TempDir dir;
   const auto frames = write_trajectory(dir / "traj.h5", 12);

@@ -16,14 +16,14 @@
 
 #include <H5FDsec2.h>
 
-#include "driver_api.hpp"
-
 #include <algorithm>
 #include <cstring>
 #include <iterator>
 #include <map>
 #include <memory>
 #include <vector>
+
+#include "driver_api.hpp"
 
 namespace gran::formats::detail {
 namespace {
