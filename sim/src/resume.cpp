@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include "gran/formats/error.hpp"
 #include "gran/formats/parameter_keys.hpp"
@@ -131,9 +132,14 @@ SimConfig parse_stored_config(const std::string& text, const std::string& file) 
   // 2^64 - 1 (strtoull's wrap, which CLI11 2.1 kept and 2.4 refuses): read it as they did.
   reparse.get_option("--seed")->transform(CLI::Validator(
       [](std::string& seed) {
-        if (seed.size() > 1 && seed[0] == '-' &&
-            seed.find_first_not_of("0123456789", 1) == std::string::npos) {
-          seed = std::to_string(std::uint64_t{0} - std::stoull(seed.substr(1)));
+        std::uint64_t magnitude = 0;
+        const char* end = seed.data() + seed.size();
+        // Only a whole negative decimal in range is wrapped; anything else is left for the
+        // option's conversion to refuse, naming it (a damaged file's text included).
+        if (seed.size() > 1 && seed[0] == '-') {
+          const auto [stop, error] = std::from_chars(seed.data() + 1, end, magnitude);
+          if (stop == end && error == std::errc{})
+            seed = std::to_string(std::uint64_t{0} - magnitude);
         }
         return std::string{};
       },

@@ -133,6 +133,12 @@ TEST(ResumeOptions, StoredTextsOfEarlierVersionsAreReadAsWritten) {
   EXPECT_EQ(c.box, 0.0);
   EXPECT_EQ(c.frames, 0);
   EXPECT_EQ(c.seed, ~std::uint64_t{0});
+  // A seed past 2^64 (a damaged text) is read as the CLI11 in use reads it or refused as a bad
+  // file, never another exception.
+  try {
+    (void)parse_stored_config("seed=-99999999999999999999\n", "old.h5");
+  } catch (const formats::FormatError&) {
+  }
   // Anything the table cannot read is a bad file, named.
   try {
     (void)parse_stored_config("packing=\"dense\"\n", "old.h5");
