@@ -6,14 +6,14 @@ source "$(dirname "$0")/lib.sh"
 out=$(gran_snakemake --configfile "$SRC/workflow/config/boltzmann-sweep.yaml" --cores 2 \
       --directory "$WORK/dry" -n -p 2>&1) || fail "dry run failed: $out"
 count() { grep -cE "$1" <<<"$out" || true; }
-[[ $(count '^gran-sim .* -o runs/') -eq 15 ]] || fail "expected 15 gran-sim runs: $out"
+[[ $(count 'simulate.py --output runs/') -eq 15 ]] || fail "expected 15 gran-sim runs: $out"
 [[ $(count '^ +wildcards: calibration=bath-K') -eq 5 ]] || fail "expected 5 calibrations"
 for k in 1 2 4 8 16; do
   base=$((1000 + 100 * k))
   line=$(grep -E "^gran-analyze vortex .* -o results/vortex-K$k.h5" <<<"$out") || fail "no vortex analysis for K = $k"
   expected="gran-analyze vortex --ensemble runs/boltzmann-K$k/seed$base.h5md runs/boltzmann-K$k/seed$((base + 1)).h5md runs/boltzmann-K$k/seed$((base + 2)).h5md "
   [[ $line == "$expected"* ]] || fail "K = $k: '$line' is not '$expected...'"
-  grep -qE "^gran-sim .*--bath-particles $k .*--seed $((base + 2)) " <<<"$out" || fail "K = $k: no run with seed $((base + 2))"
+  grep -qE "simulate.py .* -- .*--bath-particles $k .*--seed $((base + 2))$" <<<"$out" || fail "K = $k: no run with seed $((base + 2))"
 done
 grep -q "sweep_summary" <<<"$out" || fail "no summary job"
 [[ ! -e "$WORK/dry/runs" ]] || fail "a dry run made files"

@@ -6,7 +6,7 @@ out=$("$SRC/analysis/pipeline/gran-paper" --quick --bin "$BIN" --out "$WORK/quic
   || fail "gran-paper --quick -n failed: $out"
 grep -q -- "--configfile $SRC/workflow/config/paper-quick.yaml --cores 2 --keep-going --directory $WORK/quick -n -p" <<<"$out" \
   || fail "not the workflow's command: $out"
-grep -q "^gran-sim .* -o runs/box-L210.4/seed102.h5md" <<<"$out" || fail "no box-L210.4 run in the dry run: $out"
+grep -q "simulate.py --output runs/box-L210.4/seed102.h5md .* -- .*--seed 102$" <<<"$out" || fail "no box-L210.4 run in the dry run: $out"
 [[ ! -e "$WORK/quick/runs" ]] || fail "the dry run made files"
 set +e
 "$SRC/analysis/pipeline/gran-paper" --bin "$WORK/nowhere" --out "$WORK/x" > "$WORK/bad.out" 2>&1

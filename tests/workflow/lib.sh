@@ -16,3 +16,20 @@ fail() {
   echo "FAIL: $*" >&2
   exit 1
 }
+
+# Fails unless trajectories $1 and $2 hold the same run bit for bit: h5diff of every frame
+# (/particles), the per-frame series (/observables), the collision log (/events, when there is
+# one) and the checkpoints (/checkpoint). /parameters is not compared: it holds the command
+# line, and a resumed file its resume records. h5diff exits 0 for datasets of different
+# extents ("not comparable"), which counts as different.
+same_trajectory() {
+  local group report
+  for group in /particles /observables /events /checkpoint; do
+    if [[ $group == /events ]] && ! h5ls "$1/events" > /dev/null 2>&1; then
+      h5ls "$2/events" > /dev/null 2>&1 && fail "$2 has a collision log, $1 has none"
+      continue
+    fi
+    report=$(h5diff "$1" "$2" "$group" "$group") || fail "$1 and $2 differ in $group: $report"
+    ! grep -q "not comparable" <<<"$report" || fail "$1 and $2 differ in $group: $report"
+  done
+}

@@ -1,6 +1,8 @@
 """What the Snakefile and its scripts share: gran-sim command lines from a config's `sim`
-blocks, the seeds of a state point, and the cost estimates behind the rules' resources."""
+blocks, the seeds of a state point, where an unfinished run is kept, and the cost estimates
+behind the rules' resources."""
 import math
+import os
 import shlex
 
 # gran-sim's defaults for the options the estimates need (gran-sim --help).
@@ -9,6 +11,13 @@ DEFAULT_EQUILIBRATE = 100.0
 DEFAULT_INITIAL_TEMPERATURE = 1.0
 DEFAULT_FRAMES = 100
 DEFAULT_FRAME_INTERVAL = 1.0
+
+
+def unfinished_file(run_file):
+    """Where gran-sim writes run `run_file` (runs/POINT/seedS.h5md) until it is complete
+    (scripts/simulate.py): no output of any rule, so Snakemake never removes it, and an
+    interrupted run is continued from there."""
+    return os.path.join("unfinished", run_file)
 
 
 def calibration_refs(sim):

@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# An interrupted study keeps its runs: snakemake is stopped while gran-sim runs, by Ctrl-C
+# (SIGINT to its process group, as a terminal sends it) and by SIGKILL of every process of the
+# group (a killed session or machine); the next invocation continues the run from its last
+# frame (a resume record in the file, from a frame > 0) and the result is bit-identical
+# (same_trajectory: frames, observables, collision log, checkpoints) to an uninterrupted
+# workflow. status.md names only files that exist. A job still writing the run (a lock held
+# by another process) makes the next one fail, naming it.
+source "$(dirname "$0")/lib.sh"
+RUN=runs/white-noise/seed700.h5md
+UNFINISHED=unfinished/$RUN
+# One white-noise run with a calibrated kick and a collision log, some seconds long.
+cat > "$WORK/config.yaml" <<'EOF'
+study: interrupt
+calibrations:
+  kick: {method: kick, seed: 70, target: 1.0,
+         sim: {particles: 200, packing: 0.5, forcing: white-noise, target-temperature: 1.0, equilibrate: 5,
+               frames: 2, frame-interval: 0.5}}
+runs:
+  white-noise: {seed: 700, sim: {particles: 400, packing: 0.5, forcing: white-noise, kick: {calibrated: kick},
+                                 equilibrate: 20, frames: 100, frame-interval: 50, collision-log: 100}}
+EOF
+study() {
+  gran_snakemake --configfile "$WORK/config.yaml" --cores 1 --directory "$@"
+}
+
+# Every `path` named in status.md exists.
+check_status_names() {
+  local status=$1/status.md path
+  [[ -f $status ]] || fail "no $status"
+  while IFS= read -r path; do
+    [[ -e $1/$path ]] || fail "status.md names $path, which does not exist: $(cat "$status")"
+  done < <(grep -o '`[^`]*`' "$status" | tr -d '`')
+}
+
+study "$WORK/whole" > "$WORK/whole.out" 2>&1 || fail "uninterrupted study failed: $(tail -n 20 "$WORK/whole.out")"
+[[ -f $WORK/whole/$RUN && ! -e $WORK/whole/$UNFINISHED ]] || fail "the finished run was not moved to $RUN"
+check_status_names "$WORK/whole"
+
+# Starts the study in DIR in a process group of its own; returns when the run has written
+# frame 0 (its unfinished file exists) and a second more. Its pid in $pid.
+start_and_wait_for_frames() {
+  local dir=$1
+  setsid snakemake -s "$SRC/workflow/Snakefile" --configfile "$WORK/config.yaml" --cores 1 \
+    --directory "$dir" > "$dir.out" 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do
+    [[ -f $dir/$UNFINISHED ]] && break
+    kill -0 "$pid" 2> /dev/null || fail "the study ended before its run wrote frame 0: $(tail "$dir.out")"
+    sleep 0.1
+  done
+  [[ -f $dir/$UNFINISHED ]] || fail "no $UNFINISHED after a minute"
+  sleep 1
+}
+
+# Rerun, then the same trajectory as the uninterrupted study, continued from a frame > 0.
+rerun_and_compare() {
+  local dir=$1
+  study "$dir" > "$dir.rerun.out" 2>&1 || fail "the rerun failed: $(tail -n 20 "$dir.rerun.out")"
+  [[ -f $dir/$RUN && ! -e $dir/$UNFINISHED ]] || fail "$dir: the resumed run was not moved to $RUN"
+  grep -q "gran workflow: continuing $UNFINISHED" "$dir/logs/runs/white-noise/seed700.log" \
+    || fail "the rerun did not continue the run: $(cat "$dir/logs/runs/white-noise/seed700.log")"
+  first=$(h5dump -d /parameters/resume/1/first_frame -y "$dir/$RUN" | awk '/^ *DATA {/ {getline; print $1}')
+  [[ $first =~ ^[0-9]+$ && $first -gt 0 && $first -lt 100 ]] || fail "resume record first_frame '$first'"
+  same_trajectory "$WORK/whole/$RUN" "$dir/$RUN"
+  check_status_names "$dir"
+  grep -q "| run | white-noise seed700 | done |" "$dir/status.md" || fail "$dir/status.md: $(cat "$dir/status.md")"
+  echo "$dir: continued from frame $first, identical to the uninterrupted run"
+}
+
+# Ctrl-C: gran-sim closes its file, snakemake exits non-zero, the file stays for the rerun.
+start_and_wait_for_frames "$WORK/sigint"
+kill -INT -- "-$pid"
+set +e
+{ wait "$pid"; } 2> /dev/null
+code=$?
+set -e
+[[ $code -ne 0 ]] || fail "snakemake exited 0 after Ctrl-C"
+[[ ! -e $WORK/sigint/$RUN && -f $WORK/sigint/$UNFINISHED ]] || fail "after Ctrl-C: $(ls -R "$WORK/sigint")"
+grep -q "stopped by signal 2 after .* frames" "$WORK/sigint/logs/runs/white-noise/seed700.log" \
+  || fail "gran-sim did not stop cleanly: $(cat "$WORK/sigint/logs/runs/white-noise/seed700.log")"
+check_status_names "$WORK/sigint"
+grep -q "| run | white-noise seed700 | interrupted | \`$UNFINISHED\` |" "$WORK/sigint/status.md" \
+  || fail "status.md does not list the run as interrupted: $(cat "$WORK/sigint/status.md")"
+rerun_and_compare "$WORK/sigint"
+
+# SIGKILL of snakemake and everything it started: no clean close, snakemake's lock stays
+# (the next invocation needs --unlock, as Snakemake says), the finished frames are continued.
+start_and_wait_for_frames "$WORK/sigkill"
+kill -KILL -- "-$pid"
+set +e
+{ wait "$pid"; } 2> /dev/null
+set -e
+for _ in $(seq 100); do  # the group's other processes (shell, simulate.py, gran-sim) go too
+  pgrep -g "$pid" > /dev/null || break
+  sleep 0.1
+done
+! pgrep -g "$pid" > /dev/null || fail "processes of the killed group still run"
+[[ ! -e $WORK/sigkill/$RUN && -f $WORK/sigkill/$UNFINISHED ]] || fail "after SIGKILL: $(ls -R "$WORK/sigkill")"
+study "$WORK/sigkill" --unlock > "$WORK/sigkill.unlock.out" 2>&1 || fail "--unlock failed"
+rerun_and_compare "$WORK/sigkill"
+
+# A job still writing the file (here: a process holding its lock) is not joined by another.
+mkdir -p "$WORK/locked/$(dirname "$UNFINISHED")"
+(exec 9> "$WORK/locked/$UNFINISHED.job-lock" && flock 9 && exec sleep 60) &
+holder=$!
+for _ in $(seq 50); do [[ -e $WORK/locked/$UNFINISHED.job-lock ]] && break; sleep 0.1; done
+set +e
+study "$WORK/locked" > "$WORK/locked.out" 2>&1
+code=$?
+set -e
+kill "$holder"
+wait "$holder" 2> /dev/null || true
+[[ $code -ne 0 ]] || fail "a second writer of $UNFINISHED was started"
+grep -q "^- run white-noise seed700: .*$UNFINISHED is being written by another job" "$WORK/locked/status.md" \
+  || fail "status.md does not say why: $(cat "$WORK/locked/status.md")"
+check_status_names "$WORK/locked"
+echo ok
