@@ -5,7 +5,8 @@
 # frame (a resume record in the file, from a frame > 0) and the result is bit-identical
 # (same_trajectory: frames, observables, collision log, checkpoints) to an uninterrupted
 # workflow. status.md names only files that exist. A job still writing the run (a lock held
-# by another process) makes the next one fail, naming it.
+# by another process) makes the next one fail, naming it. The report does not time a resumed
+# run by its last attempt.
 source "$(dirname "$0")/lib.sh"
 RUN=runs/white-noise/seed700.h5md
 UNFINISHED=unfinished/$RUN
@@ -33,9 +34,17 @@ check_status_names() {
   done < <(grep -o '`[^`]*`' "$status" | tr -d '`')
 }
 
+# "NAME SECONDS" of the run, as the paper report's run-time table gets it (scripts/results.py).
+run_time() {
+  (cd "$1" && /usr/bin/python3 -c "import sys; sys.path.insert(0, sys.argv[1]); import results
+name, _, _, seconds = results.run_times(['$RUN'])[0]; print(name, 'None' if seconds is None else 'timed')" \
+    "$SRC/workflow/scripts")
+}
+
 study "$WORK/whole" > "$WORK/whole.out" 2>&1 || fail "uninterrupted study failed: $(tail -n 20 "$WORK/whole.out")"
 [[ -f $WORK/whole/$RUN && ! -e $WORK/whole/$UNFINISHED ]] || fail "the finished run was not moved to $RUN"
 check_status_names "$WORK/whole"
+[[ $(run_time "$WORK/whole") == "white-noise seed700 timed" ]] || fail "run time: $(run_time "$WORK/whole")"
 
 # Starts the study in DIR in a process group of its own; returns when the run has written
 # frame 0 (its unfinished file exists) and a second more. Its pid in $pid.
@@ -65,6 +74,8 @@ rerun_and_compare() {
   same_trajectory "$WORK/whole/$RUN" "$dir/$RUN"
   check_status_names "$dir"
   grep -q "| run | white-noise seed700 | done |" "$dir/status.md" || fail "$dir/status.md: $(cat "$dir/status.md")"
+  # The report's run times: the benchmark timed only the last attempt, so the run is not timed.
+  [[ $(run_time "$dir") == "white-noise seed700 (resumed) None" ]] || fail "run time of a resumed run: $(run_time "$dir")"
   echo "$dir: continued from frame $first, identical to the uninterrupted run"
 }
 

@@ -289,7 +289,8 @@ def write_report(config, inputs, output):
               f"gran-sim wall time per run on this machine ({os.cpu_count()} cores; Snakemake runs jobs "
               f"side by side up to its --cores), {sum(timed) / 60:.1f} min summed over runs. Collisions "
               "include equilibration. Runs from benchmarks/runs/, calibration trials from "
-              "calibration/*/trials.tsv.", "",
+              "calibration/*/trials.tsv; a run continued after an interruption (resumed) is not "
+              "timed, its benchmark having timed only the last attempt.", "",
               "| run | N | collisions | wall time (s) | collisions/s |", "|---|---|---|---|---|"]
     for name, n, collisions, seconds in rows:
         wall = f"{seconds:.1f}" if seconds is not None else "-"

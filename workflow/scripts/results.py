@@ -51,15 +51,24 @@ def benchmark_seconds(path):
     return float(row["s"])
 
 
+def resumed(path):
+    """Whether a run was continued after an interruption (it has /parameters/resume records)."""
+    return any(key.startswith("resume/") for key in gran_module().open(path).parameters)
+
+
 def run_times(runs):
     """(name, N, collisions, wall seconds) of runs runs/POINT/seedS.h5md, timed by their
-    benchmarks/runs/POINT/seedS.tsv."""
+    benchmarks/runs/POINT/seedS.tsv. A run continued after an interruption has no time (None):
+    its benchmark timed only the last attempt."""
     rows = []
     for path in runs:
         point, seed = path.split(os.sep)[-2], os.path.basename(path)[:-len(".h5md")]
         seconds = benchmark_seconds(os.path.join("benchmarks", "runs", point, seed + ".tsv"))
         n, collisions = collisions_and_particles(path)
-        rows.append((f"{point} {seed}", n, collisions, seconds))
+        if resumed(path):
+            rows.append((f"{point} {seed} (resumed)", n, collisions, None))
+        else:
+            rows.append((f"{point} {seed}", n, collisions, seconds))
     return rows
 
 
