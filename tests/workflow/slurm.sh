@@ -2,7 +2,8 @@
 # The workflow on a real SLURM cluster: starts a one-node SLURM (Debian's munge, slurmctld,
 # slurmd; as root, no systemd, everything in a temporary directory, loopback only), runs the
 # tiny sweep through workflow/profiles/slurm, and checks that every trajectory is
-# bit-identical (h5diff of /particles and /observables) to the same sweep run locally. The
+# bit-identical (same_trajectory in lib.sh) to the same sweep run locally; then one run longer
+# than its time limit, stopped by SLURM and continued by the resubmitted job. The
 # daemons this script started are stopped by their pids, also when it fails. A cluster that
 # does not start is a failure, not a skip.
 source "$(dirname "$0")/lib.sh"
@@ -130,10 +131,7 @@ compared=0
 while IFS= read -r file; do
   relative=${file#"$WORK/local/"}
   [[ -f "$WORK/cluster/$relative" ]] || fail "$relative: not made on the cluster"
-  for group in /particles /observables; do
-    h5diff -q "$file" "$WORK/cluster/$relative" "$group" "$group" \
-      || fail "$relative: $group differs between the local and the SLURM run"
-  done
+  same_trajectory "$file" "$WORK/cluster/$relative"
   compared=$((compared + 1))
 done < <(find "$WORK/local/runs" "$WORK/local/calibration" -name '*.h5md' | sort)
 [[ $compared -ge 5 ]] || fail "only $compared trajectories compared"
@@ -141,4 +139,45 @@ for value in "$WORK"/local/calibration/*.value; do
   cmp -s "$value" "$WORK/cluster/calibration/$(basename "$value")" || fail "$(basename "$value") differs"
 done
 cmp -s "$WORK/local/summary.tsv" "$WORK/cluster/summary.tsv" || fail "summary.tsv differs"
-echo "ok: $submitted SLURM jobs, $compared trajectories bit-identical to the local run"
+echo "sweep: $submitted SLURM jobs, $compared trajectories bit-identical to the local run"
+
+# A run longer than its time limit: the job gets --time=1 (minimum_minutes 1, a collision rate
+# that makes every estimate shorter), SLURM stops it (SIGTERM; gran-sim closes its file), and
+# the profile's resubmission (attempt 2: --time=2) continues it from its last frame. SLURM
+# limits are whole minutes, checked every 30 s, so the job is stopped 60-90 s after it starts:
+# the run is made about 150 s long from this machine's speed, measured here.
+LONG="$WORK/long.yaml"
+SIM=(--particles 1000 --packing 0.5 --forcing boltzmann --bath-temperature 1.0 --equilibrate 20
+     --frame-interval 200 --collision-log none)
+start=$(date +%s%N)
+gran-sim "${SIM[@]}" --frames 8 --seed 900 --quiet -o "$WORK/speed.h5md" || fail "speed run failed"
+milliseconds=$((($(date +%s%N) - start) / 1000000))
+frames=$((8 * 150000 / (milliseconds > 1 ? milliseconds : 1)))
+((frames > 8)) || frames=8
+cat > "$LONG" <<EOF
+study: time-limit
+runs:
+  boltzmann: {seed: 900, sim: {particles: 1000, packing: 0.5, forcing: boltzmann, bath-temperature: 1.0,
+                               equilibrate: 20, frame-interval: 200, collision-log: none, frames: $frames}}
+resources: {minimum_minutes: 1, collisions_per_second: 1.0e+12}
+EOF
+echo "time limit: 8 frames took $milliseconds ms; the run has $frames frames"
+gran_snakemake --configfile "$LONG" --cores 1 --directory "$WORK/local-long" > "$WORK/local-long.out" 2>&1 &
+local_pid=$!
+cluster_code=0
+gran_snakemake --configfile "$LONG" --profile "$SRC/workflow/profiles/slurm" --jobs 1 --cores 1 \
+  --directory "$WORK/cluster-long" > "$WORK/cluster-long.out" 2>&1 || cluster_code=$?
+wait "$local_pid" || fail "local long run failed: $(tail -n 20 "$WORK/local-long.out")"
+((cluster_code == 0)) || fail "the time-limited study failed: $(tail -n 40 "$WORK/cluster-long.out")"
+timed_out=$(grep -l "DUE TO TIME LIMIT" "$WORK"/cluster-long/logs/slurm/*.out | wc -l)
+((timed_out >= 1)) || fail "no job reached its time limit (the run was faster than measured?): \
+$(cat "$WORK"/cluster-long/logs/slurm/*.out)"
+RUN=runs/boltzmann/seed900.h5md
+grep -q "gran workflow: continuing unfinished/$RUN" "$WORK/cluster-long/logs/runs/boltzmann/seed900.log" \
+  || fail "the last attempt did not continue the run: $(cat "$WORK/cluster-long/logs/runs/boltzmann/seed900.log")"
+h5ls "$WORK/cluster-long/$RUN/parameters/resume/1" > /dev/null 2>&1 || fail "$RUN has no resume record"
+same_trajectory "$WORK/local-long/$RUN" "$WORK/cluster-long/$RUN"
+grep -q "| run | boltzmann seed900 | done |" "$WORK/cluster-long/status.md" \
+  || fail "status.md: $(cat "$WORK/cluster-long/status.md")"
+echo "ok: $submitted SLURM jobs, $compared trajectories bit-identical to the local run; a run stopped" \
+  "at its time limit $timed_out time(s) and continued is identical to the local run"

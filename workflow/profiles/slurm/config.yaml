@@ -5,6 +5,8 @@
 #             --profile workflow/profiles/slurm
 # The job's output goes to OUT/logs/slurm/RULE-JOBID.out. Site options (partition, account)
 # go into GRAN_SBATCH_OPTIONS, e.g. GRAN_SBATCH_OPTIONS="--partition=short --account=me".
+# A failed job is submitted again up to restart-times times: a run stopped at its time limit
+# continues from its last frame, with a --time of attempt x the estimate (the Snakefile).
 cluster: >-
   mkdir -p logs/slurm &&
   sbatch --parsable $GRAN_SBATCH_OPTIONS
@@ -21,3 +23,4 @@ latency-wait: 30
 max-status-checks-per-second: 2
 printshellcmds: true
 rerun-incomplete: true
+restart-times: 3
