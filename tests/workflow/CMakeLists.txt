@@ -10,10 +10,11 @@ endforeach()
 # The Ornstein-Zernike fit of the study's structure factors on synthetic bins (no programs).
 add_test(NAME workflow.structure_fit
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_structure_fit.py)
-# The cluster has two CPUs, and the test compares against a local run on two cores.
+# The cluster has two CPUs, and the test compares against a local run on two cores; its
+# time-limited run takes minutes (SLURM limits are whole minutes).
 add_test(NAME workflow.slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm.sh ${workflow_args} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
-set_tests_properties(workflow.slurm PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+set_tests_properties(workflow.slurm PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 
 # The quick version of the paper's study, end to end through snakemake; fails if a job or one
 # of the report's sanity checks fails (paper_quick.sh).

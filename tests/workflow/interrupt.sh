@@ -111,6 +111,17 @@ done
 study "$WORK/sigkill" --unlock > "$WORK/sigkill.unlock.out" 2>&1 || fail "--unlock failed"
 rerun_and_compare "$WORK/sigkill"
 
+# An unfinished file of another configuration (here another kick) is not continued: gran-sim
+# refuses it, and the run starts afresh, the same as the uninterrupted one.
+mkdir -p "$WORK/changed/$(dirname "$UNFINISHED")"
+gran-sim --particles 400 --packing 0.5 --forcing white-noise --kick 0.5 --equilibrate 20 --frames 3 \
+  --frame-interval 50 --collision-log 100 --seed 700 --quiet -o "$WORK/changed/$UNFINISHED" || fail "gran-sim failed"
+study "$WORK/changed" > "$WORK/changed.out" 2>&1 || fail "study over a foreign unfinished file failed: $(tail "$WORK/changed.out")"
+grep -q "cannot be continued: the configuration differs .*starting the run afresh" "$WORK/changed/logs/runs/white-noise/seed700.log" \
+  || fail "no fresh start: $(cat "$WORK/changed/logs/runs/white-noise/seed700.log")"
+same_trajectory "$WORK/whole/$RUN" "$WORK/changed/$RUN"
+[[ $(run_time "$WORK/changed") == "white-noise seed700 timed" ]] || fail "the fresh run has a resume record"
+
 # A job still writing the file (here: a process holding its lock) is not joined by another.
 mkdir -p "$WORK/locked/$(dirname "$UNFINISHED")"
 (exec 9> "$WORK/locked/$UNFINISHED.job-lock" && flock 9 && exec sleep 60) &
