@@ -44,9 +44,13 @@ CellList build_cells(const FrameView& frame, std::span<const Eigen::Vector2d> ve
   CellList cells;
   const double lx = frame.box.x();
   const double ly = frame.box.y();
-  cells.nx = std::max(1, static_cast<int>(std::floor(lx / r_max)));
-  cells.ny = std::max(1, static_cast<int>(std::floor(ly / r_max)));
   const std::size_t n = frame.size();
+  // Cells at least r_max wide, and at most 2 sqrt(N) a side: wider cells find the same pairs,
+  // and a vast box (a foreign file's, or numpy arrays) cannot ask for more cells than 4 N or
+  // overflow the int count.
+  const double max_cells = std::max(1.0, std::floor(2.0 * std::sqrt(static_cast<double>(n))));
+  cells.nx = static_cast<int>(std::clamp(std::floor(lx / r_max), 1.0, max_cells));
+  cells.ny = static_cast<int>(std::clamp(std::floor(ly / r_max), 1.0, max_cells));
   const std::size_t ncells =
       static_cast<std::size_t>(cells.nx) * static_cast<std::size_t>(cells.ny);
   std::vector<std::uint32_t> cell_of(n);

@@ -34,10 +34,13 @@ class CellList {
  public:
   CellList(const FrameView& frame, const Eigen::Vector2d& velocity_offset, double cell_target)
       : box_(frame.box) {
-    cells_x_ = std::max(1, static_cast<int>(std::floor(box_.x() / cell_target)));
-    cells_y_ = std::max(1, static_cast<int>(std::floor(box_.y() / cell_target)));
-    width_ = {box_.x() / cells_x_, box_.y() / cells_y_};
     const std::size_t n = frame.size();
+    // At most 2 sqrt(N) cells a side: wider cells find the same neighbours, and a vast box
+    // cannot ask for more cells than 4 N or overflow the int count.
+    const double max_cells = std::max(1.0, std::floor(2.0 * std::sqrt(static_cast<double>(n))));
+    cells_x_ = static_cast<int>(std::clamp(std::floor(box_.x() / cell_target), 1.0, max_cells));
+    cells_y_ = static_cast<int>(std::clamp(std::floor(box_.y() / cell_target), 1.0, max_cells));
+    width_ = {box_.x() / cells_x_, box_.y() / cells_y_};
     std::vector<std::size_t> cell_of(n);
     start_.assign(static_cast<std::size_t>(cells_x_) * static_cast<std::size_t>(cells_y_) + 1, 0);
     for (std::size_t j = 0; j < n; ++j) {

@@ -346,6 +346,45 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
   return set;
 }
 
+namespace {
+
+/// The summary's warning for run i, whose errors (r.result.unconverged) have not converged.
+std::string unconverged_warning(const PressureRun& r, std::size_t i) {
+  std::string names;
+  for (const auto& name : r.result.unconverged) names += (names.empty() ? "" : ", ") + name;
+  return "warning: the error bars of " + names + " have not converged: blocks of " +
+         number_text(r.result.blocks.front().duration) +
+         " sigma/v0 are short for this run's correlation time, so these errors are too small "
+         "(run" +
+         std::to_string(i) +
+         "/blocking in the result file has the errors for every block length; run longer)";
+}
+
+/// The summary's note on a fit over runs whose G errors have not converged ("" if none).
+std::string fit_warning(const PressureFit& f, const PressureReport& report) {
+  const auto unconverged = std::count_if(
+      f.runs.begin(), f.runs.end(), [&](std::size_t i) { return !g_converged(report.runs[i]); });
+  if (unconverged == 0) return "";
+  return "the G errors of " + std::to_string(unconverged) +
+         " of these runs have not converged (see above): chi2/dof overstates the misfit";
+}
+
+}  // namespace
+
+std::vector<std::string> pressure_warnings(const PressureReport& report) {
+  std::vector<std::string> warnings;
+  for (std::size_t i = 0; i < report.runs.size(); ++i) {
+    if (!report.runs[i].result.unconverged.empty()) {
+      warnings.push_back(unconverged_warning(report.runs[i], i));
+    }
+  }
+  for (const auto& f : report.fits) {
+    std::string note = fit_warning(f, report);
+    if (!note.empty()) warnings.push_back(std::move(note));
+  }
+  return warnings;
+}
+
 void print_pressure_report(const PressureReport& report, const PressureConfig& options,
                            std::ostream& out) {
   out << "gran-analyze pressure: " << report.runs.size() << " run"
@@ -381,16 +420,7 @@ void print_pressure_report(const PressureReport& report, const PressureConfig& o
         << "   (G_u = " << with_error(r.result.g_approach) << ")\n"
         << "  omega = " << with_error(r.result.collision_frequency)
         << "   G_omega = " << with_error(r.result.g_frequency) << '\n';
-    if (!r.result.unconverged.empty()) {
-      std::string names;
-      for (const auto& name : r.result.unconverged) names += (names.empty() ? "" : ", ") + name;
-      out << "  warning: the error bars of " << names << " have not converged: blocks of "
-          << number_text(r.result.blocks.front().duration)
-          << " sigma/v0 are short for this run's correlation time, so these errors are too "
-             "small (run"
-          << i << "/blocking in the result file has the errors for every block length; run "
-          << "longer)\n";
-    }
+    if (!r.result.unconverged.empty()) out << "  " << unconverged_warning(r, i) << '\n';
   }
   std::snprintf(line, sizeof line,
                 "elastic hard disks at nu = 0.5 (Kolafa & Rottner 2006): G = %.5f, Z = %.5f\n",
@@ -404,12 +434,8 @@ void print_pressure_report(const PressureReport& report, const PressureConfig& o
                   f.fit.b, f.fit.b_error, f.fit.covariance_ab, f.fit.chi_squared_per_dof,
                   f.fit.degrees_of_freedom);
     out << line;
-    const auto unconverged = std::count_if(
-        f.runs.begin(), f.runs.end(), [&](std::size_t i) { return !g_converged(report.runs[i]); });
-    if (unconverged > 0) {
-      out << "  the G errors of " << unconverged << " of these runs have not converged (see "
-          << "above): chi2/dof overstates the misfit\n";
-    }
+    const std::string note = fit_warning(f, report);
+    if (!note.empty()) out << "  " << note << '\n';
   }
   if (!report.fits.empty()) {
     out << "paper (L0 = 52 sigma): all four boxes " << fit_line(ref::paper_all_a, ref::paper_all_b)

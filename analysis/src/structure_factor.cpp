@@ -324,4 +324,23 @@ StructureFactorResult StructureFactor::result(std::size_t blocks) const {
   return out;
 }
 
+StructureFactorResult without_empty_bins(const StructureFactorResult& r) {
+  StructureFactorResult out;
+  out.temperature = r.temperature;
+  out.blocks = r.blocks;
+  out.frames = r.frames;
+  for (std::size_t b = 0; b < r.k.size(); ++b) {
+    if (!(r.wave_vectors[b] > 0.0)) continue;
+    out.k.push_back(r.k[b]);
+    out.k_lower.push_back(r.k_lower[b]);
+    out.k_upper.push_back(r.k_upper[b]);
+    out.wave_vectors.push_back(r.wave_vectors[b]);
+    out.s_par.push_back(r.s_par[b]);
+    out.s_perp.push_back(r.s_perp[b]);
+    out.s_par_over_T.push_back(r.s_par_over_T[b]);
+    out.s_perp_over_T.push_back(r.s_perp_over_T[b]);
+  }
+  return out;
+}
+
 }  // namespace gran::analysis

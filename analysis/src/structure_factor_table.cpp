@@ -23,7 +23,7 @@ std::vector<double> errors(const std::vector<MeanError>& values) {
 }  // namespace
 
 formats::ResultTable structure_factor_table(const StructureFactor& sf, std::size_t blocks) {
-  const StructureFactorResult r = sf.result(blocks);
+  const StructureFactorResult r = without_empty_bins(sf.result(blocks));
   blocks = r.blocks;
   const StructureFactorConfig& p = sf.params();
   const std::string v = p.lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";

@@ -78,12 +78,6 @@ CollisionCount collision_count(const formats::TrajectoryReader& reader) {
   return count;
 }
 
-struct LagPlan {
-  double requested = 0.0;  ///< sigma/v0, as given
-  std::size_t frames = 0;  ///< whole frame intervals
-  double time = 0.0;       ///< frames * interval, sigma/v0
-};
-
 std::vector<LagPlan> plan_lags(const VortexConfig& config, double interval,
                                const std::string& file) {
   std::vector<double> lags = config.lags.empty() ? std::vector<double>{0.0} : config.lags;
@@ -404,6 +398,13 @@ std::vector<formats::ResultTable> VortexAnalysis::tables(std::span<const Traject
 }
 
 }  // namespace
+
+LagPlan plan_lag(const formats::TrajectoryReader& reader, double tau) {
+  VortexConfig config;
+  config.lags = {tau};
+  const double interval = frame_interval(reader, tau > 0.0);
+  return plan_lags(config, interval, reader.info().path.string()).front();
+}
 
 formats::ResultSet compute_vortex(const VortexConfig& config, std::ostream& summary) {
   const VortexAnalysis analysis(config);

@@ -81,8 +81,9 @@ TEST(StructureEnsemble, TwoSeedsOfOneStateGiveOneTableWithErrorsFromBlocksWithin
     double sq = 0.0;
     for (double x : ratios) sq += (x - s_blocks / n_blocks) * (x - s_blocks / n_blocks);
     // Same sums in another order: 1e-10 relative.
-    EXPECT_NEAR(s_perp[bin], s / n, 1e-10 * s_perp[bin]) << "bin " << bin;
-    EXPECT_NEAR(s_perp_error[bin], std::sqrt(sq / 30.0), 1e-10 * s_perp_error[bin])
+    // The table leaves out the empty bin 0, so kernel bin b is its row b - 1.
+    EXPECT_NEAR(s_perp[bin - 1], s / n, 1e-10 * s_perp[bin - 1]) << "bin " << bin;
+    EXPECT_NEAR(s_perp_error[bin - 1], std::sqrt(sq / 30.0), 1e-10 * s_perp_error[bin - 1])
         << "bin " << bin;
   }
 }

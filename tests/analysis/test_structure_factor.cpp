@@ -327,7 +327,8 @@ TEST(StructureFactorTable, MatchesTheDocumentedSchema) {
     columns.insert(c.name);
     ASSERT_TRUE(datasets.count(c.name)) << c.name << " is not in structure.tsv";
     EXPECT_EQ(datasets.at(c.name), c.unit) << c.name;
-    EXPECT_EQ(c.values.size(), sf.bins()) << c.name;
+    // Every bin but the first, [0, 2 pi / L), which holds no wave vector and is left out.
+    EXPECT_EQ(c.values.size(), sf.bins() - 1) << c.name;
   }
   for (const auto& [name, unit] : datasets) EXPECT_TRUE(columns.count(name)) << name;
   const std::set<std::string> from_driver{

@@ -104,6 +104,11 @@ std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,
 /// The result file's content (data-schema/results/pressure.md).
 formats::ResultSet pressure_results(const PressureReport& report, const PressureConfig& options);
 
+/// The warnings of the human summary: one per run whose error bars have not converged with the
+/// block length ("warning: the error bars of ... run<i>/blocking ..."), one per fit over such
+/// runs. Without a trailing newline; the Python module raises them as Python warnings.
+std::vector<std::string> pressure_warnings(const PressureReport& report);
+
 /// Human summary: one line per run, the fits beside the paper's and the elastic reference.
 void print_pressure_report(const PressureReport& report, const PressureConfig& options,
                            std::ostream& out);

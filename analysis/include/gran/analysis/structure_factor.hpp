@@ -129,6 +129,11 @@ struct StructureFactorResult {
   std::size_t frames = 0;
 };
 
+/// `r` without the bins that hold no wave vector of the box (k and every value NaN there): the
+/// bins the result file and the Python module give. With the default dk the first bin,
+/// [0, 2 pi / L), is one (k = 0 is excluded); a dk below 2 pi / L leaves more.
+[[nodiscard]] StructureFactorResult without_empty_bins(const StructureFactorResult& r);
+
 class StructureFactor {
  public:
   /// Throws std::invalid_argument naming the parameter (--dk, --kmax, oversampling, window

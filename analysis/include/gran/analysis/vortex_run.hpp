@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gran/formats/result_writer.hpp"
+#include "gran/formats/trajectory_reader.hpp"
 
 namespace gran::analysis {
 
@@ -31,6 +32,20 @@ struct VortexConfig {
   bool ensemble = false;          ///< one set of tables per state (trajectory_pass.hpp)
   std::string command_line;       ///< stored as provenance
 };
+
+/// One --lag as gran-analyze vortex uses it in a file.
+struct LagPlan {
+  double requested = 0.0;  ///< sigma/v0, as given
+  std::size_t frames = 0;  ///< whole frame intervals: llround(requested / frame interval)
+  double time = 0.0;       ///< frames * interval, sigma/v0
+};
+
+/// The lag `tau` (sigma/v0) in `reader`'s frames, by --lag's rule: the frame interval is the
+/// mean spacing of the frame times, which must be equal to 1e-6 relative, and `tau` is rounded
+/// to a whole number of intervals. Throws std::invalid_argument for a negative or non-finite
+/// lag or a positive lag in a file of one frame, formats::FormatError for a file whose frame
+/// times are unknown or unequally spaced.
+LagPlan plan_lag(const formats::TrajectoryReader& reader, double tau);
 
 /// Computes every table without writing it. Throws formats::FormatError for bad files and
 /// std::invalid_argument (naming the option) for bad options.
