@@ -19,7 +19,10 @@ particle diameter), velocities in v0, times in sigma/v0, mass m = 1, temperature
 
 import contextlib
 import errno
+import math
+import operator
 import os
+import warnings
 
 from . import _gran
 from ._gran import FormatError, Frame, Trajectory, block_average
@@ -27,7 +30,33 @@ from ._tables import Table
 
 __version__ = _gran.__version__
 __all__ = ["open", "Trajectory", "Frame", "FormatError", "VelocityCorrelation", "FlowField",
-           "StructureFactor", "CollisionVelocities", "pressure", "block_average", "Table"]
+           "StructureFactor", "CollisionVelocities", "pressure", "block_average", "Table",
+           "ErrorsNotConvergedWarning"]
+
+
+_TWO_PI = 2 * math.pi  # StructureFactor's default kmax, 1/sigma (one particle diameter)
+_DEFAULT_XMAX = 8.0  # CollisionVelocities' default xmax, v / sqrt(T)
+
+
+class ErrorsNotConvergedWarning(UserWarning):
+    """gran.pressure: error bars that have not converged with the block length (too small for
+    the run's correlation time); the text is the warning gran-analyze pressure prints."""
+
+
+def _renamed(given, old, new, value, default, analysis):
+    """The value of keyword `new` when a caller may still spell it `old` (deprecated, the same
+    quantity in the same unit). `given` holds the remaining keyword arguments, which must be
+    empty afterwards."""
+    if old in given:
+        if value is not default:
+            raise TypeError(f"{analysis}: {old} and {new} are the same parameter; give {new} only")
+        warnings.warn(f"{analysis}: {old} is deprecated, spell it {new} (as the command line "
+                      f"does); the meaning and unit are the same", DeprecationWarning,
+                      stacklevel=3)
+        value = given.pop(old)
+    if given:
+        raise TypeError(f"{analysis}: unexpected keyword argument {next(iter(given))!r}")
+    return value
 
 
 def open(path):  # noqa: A001 - the module-level name users expect (gran.open)
@@ -68,6 +97,17 @@ def _velocities(frame, traj):
 class VelocityCorrelation(_gran.VelocityCorrelation):
     __doc__ = _gran.VelocityCorrelation.__doc__
 
+    def __init__(self, dr=0.5, rmax=None, method="auto", lab_frame=False, blocks=10, **renamed):
+        rmax = _renamed(renamed, "r_max", "rmax", rmax, None, "VelocityCorrelation")
+        super().__init__(dr, rmax, method, lab_frame, blocks)
+
+    @property
+    def r_max(self):
+        """Deprecated spelling of rmax."""
+        warnings.warn("VelocityCorrelation.r_max is deprecated, spell it rmax",
+                      DeprecationWarning, stacklevel=2)
+        return self.rmax
+
     def compute_trajectory(self, traj, start=None, stop=None, step=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze corr
         --frames start:stop:step). Returns self."""
@@ -81,13 +121,35 @@ class VelocityCorrelation(_gran.VelocityCorrelation):
 class FlowField(_gran.FlowField):
     __doc__ = _gran.FlowField.__doc__
 
-    def compute_trajectory(self, traj, lag_frames=0, start=None, stop=None, step=None):
-        """Add every origin frame k of traj[start:stop:step] with its lagged frame
-        k + lag_frames (origins without one are skipped), as gran-analyze vortex --frames
-        start:stop:step does with --lag lag_frames * (frame interval). The lag in time is
-        traj.times[k + lag_frames] - traj.times[k], sigma/v0. Returns self."""
-        if lag_frames < 0:
-            raise ValueError(f"lag_frames: expected >= 0, found {lag_frames}")
+    def compute_trajectory(self, traj, *, lag=None, lag_frames=None, start=None, stop=None,
+                           step=None):
+        """Add every origin frame k of traj[start:stop:step] with its lagged frame (origins
+        without one are skipped), as gran-analyze vortex --frames start:stop:step --lag LAG.
+
+        The lag is given either in time, `lag` in sigma/v0 as --lag (rounded to a whole number
+        of frame intervals by --lag's rule: the frame times must be equally spaced, to 1e-6
+        relative), or in frames, `lag_frames`; neither: 0, the equal-time field. The lag used
+        is then `lag_frames` and `lag_time` (sigma/v0). Every selected frame is an origin
+        (gran-analyze vortex without --frames takes about 100 spread over the file). Raises
+        ValueError if no selected origin has a lagged frame. Returns self."""
+        if lag is not None and lag_frames is not None:
+            raise TypeError("compute_trajectory: give lag (sigma/v0) or lag_frames, not both")
+        if lag is not None:
+            frames, time = _gran._lag_frames(traj, float(lag))
+        else:
+            frames = 0 if lag_frames is None else lag_frames
+            try:
+                frames = operator.index(frames)
+            except TypeError:
+                raise TypeError(f"lag_frames: expected a whole number of frames, found "
+                                f"{lag_frames!r} (a lag in sigma/v0 is lag=)") from None
+            if frames < 0:
+                raise ValueError(f"lag_frames: expected >= 0, found {frames}")
+            if frames > 0:
+                # The time and the equal spacing a lag in frames means, as for lag=.
+                _, time = _gran._lag_frames(traj, frames * _interval(traj))
+            else:
+                time = 0.0
         cache = {}
 
         def frame(k):
@@ -95,24 +157,49 @@ class FlowField(_gran.FlowField):
                 cache[k] = traj[k]
             return cache[k]
 
+        origins = 0
         with _naming_the_file(traj):
             for k in _selected(traj, start, stop, step):
-                later = k + lag_frames
+                later = k + frames
                 if later >= traj.n_frames:
                     continue
                 now, then = frame(k), frame(later)
-                if lag_frames == 0:
+                if frames == 0:
                     self.compute(now.box, now.positions, _velocities(now, traj))
                 else:
                     self.compute(now.box, now.positions, _velocities(now, traj),
                                  then.positions, _velocities(then, traj))
+                origins += 1
                 for old in [j for j in cache if j <= k]:
                     del cache[old]
+        if origins == 0:
+            raise ValueError(f"{traj.path}: lag {time} sigma/v0: no selected origin frame has a "
+                             f"frame {frames} frames later (the file has {traj.n_frames} "
+                             "frames)")
+        self.lag_frames, self.lag_time = frames, time
         return self
+
+
+def _interval(traj):
+    """The mean frame interval of `traj`, sigma/v0 (the spacing --lag rounds to)."""
+    times = traj.times
+    return (times[-1] - times[0]) / (len(times) - 1) if len(times) > 1 else float("nan")
 
 
 class StructureFactor(_gran.StructureFactor):
     __doc__ = _gran.StructureFactor.__doc__
+
+    def __init__(self, dk=None, kmax=_TWO_PI, method="auto", lab_frame=False, blocks=10,
+                 **renamed):
+        kmax = _renamed(renamed, "k_max", "kmax", kmax, _TWO_PI, "StructureFactor")
+        super().__init__(dk, kmax, method, lab_frame, blocks)
+
+    @property
+    def k_max(self):
+        """Deprecated spelling of kmax."""
+        warnings.warn("StructureFactor.k_max is deprecated, spell it kmax", DeprecationWarning,
+                      stacklevel=2)
+        return self.kmax
 
     def compute_trajectory(self, traj, start=None, stop=None, step=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory. Returns self."""
@@ -137,8 +224,8 @@ class CollisionVelocities:
     ----------
     bin_width : float
         Histogram bin width in x = v / sqrt(T), dimensionless (default 0.1).
-    x_max : float
-        Upper edge of the last bin in x (default 8).
+    xmax : float
+        Upper edge of the last bin in x (default 8, as gran-analyze collisions --xmax).
     blocks : int
         Time blocks for the error bars (default 10, as gran-analyze collisions --blocks).
 
@@ -148,7 +235,7 @@ class CollisionVelocities:
     vc2_over_T_error (<v_c^2>/T, elastic 6), u2_over_T, u2_over_T_error (<u^2>/T, elastic 4),
     vc_over_sqrtT, vc_over_sqrtT_error (<v_c>/sqrt(T), elastic 4/sqrt(pi)), hellinger_vc,
     hellinger_u (Hellinger distance from the elastic curve, 0..1), overflow_vc, overflow_u
-    (fraction beyond x_max), collisions_used. `table` is the whole gran.Table.
+    (fraction beyond xmax), collisions_used. `table` is the whole gran.Table.
     """
 
     _columns = ("x", "x_lower", "x_upper", "p_vc", "p_vc_error", "p_vc_elastic", "p_u",
@@ -157,12 +244,20 @@ class CollisionVelocities:
                 "u2_over_T", "u2_over_T_error", "vc_over_sqrtT", "vc_over_sqrtT_error",
                 "hellinger_vc", "hellinger_u", "overflow_vc", "overflow_u", "collisions_used")
 
-    def __init__(self, bin_width=0.1, x_max=8.0, blocks=10):
+    def __init__(self, bin_width=0.1, xmax=_DEFAULT_XMAX, blocks=10, **renamed):
+        xmax = _renamed(renamed, "x_max", "xmax", xmax, _DEFAULT_XMAX, "CollisionVelocities")
         if blocks < 1:
             raise ValueError(f"blocks: expected at least 1, found {blocks}")
-        _gran._check_collision_parameters(bin_width, x_max)
-        self.bin_width, self.x_max, self.blocks = bin_width, x_max, blocks
+        _gran._check_collision_parameters(bin_width, xmax)
+        self.bin_width, self.xmax, self.blocks = bin_width, xmax, blocks
         self._table = None
+
+    @property
+    def x_max(self):
+        """Deprecated spelling of xmax."""
+        warnings.warn("CollisionVelocities.x_max is deprecated, spell it xmax",
+                      DeprecationWarning, stacklevel=2)
+        return self.xmax
 
     def compute(self, traj):
         """Analyse the collision log of `traj` (a gran.Trajectory or a path). Raises
@@ -171,7 +266,7 @@ class CollisionVelocities:
         path = traj.path if isinstance(traj, Trajectory) else os.fspath(traj)
         if not os.path.exists(path):
             raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), path)
-        self._table = Table(_gran._collisions_table(path, self.bin_width, self.x_max,
+        self._table = Table(_gran._collisions_table(path, self.bin_width, self.xmax,
                                                     self.blocks))
         return self
 
@@ -194,7 +289,7 @@ class CollisionVelocities:
         raise AttributeError(name)
 
 
-def pressure(paths, fit=False, skip=None, blocks=10, fit_ranges=None, l0=None):
+def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, **renamed):
     """Pressure, temperature, Z, e_eff, G, omega and G_omega per run, as gran-analyze pressure.
 
     Parameters
@@ -202,28 +297,45 @@ def pressure(paths, fit=False, skip=None, blocks=10, fit_ranges=None, l0=None):
     paths : path or list of paths
         gran trajectory files (their per-interval observables are used).
     fit : bool
-        Also fit G = a + b log2(L / L0) over the runs.
+        Also fit G = a + b log2(L / L0) over the runs (--fit).
     skip : float or None
-        Time discarded from the start of each run, sigma/v0; None: automatic transient
-        detection (as without --skip).
-    blocks : int
-        Blocks per run for the error bars (default 10, >= 2).
-    fit_ranges : list of str or None
-        Fit range specifications as for --fit-range (default ["all"]).
+        Time discarded from the start of each run, sigma/v0 (--skip); None: automatic
+        transient detection (as without --skip).
+    blocks : int or "auto"
+        Blocks per run for the error bars, 2 to 1000, or "auto" (--blocks; default 10).
+    fit_range : str, list of str or None
+        Fit range specifications, each as one --fit-range (default ["all"]); needs fit=True.
     l0 : float or None
-        Reference box edge L0, sigma; None: the smallest L among the runs.
+        Reference box edge L0, sigma (--l0); None: the smallest L among the runs. Needs
+        fit=True.
 
     Returns a dict {table name: gran.Table} with the tables of the result file:
     "runs" (one row per file: L, N, nu, T, P, Z, e_eff, G, G_u, omega, G_omega and errors;
     units in table.units), "run<k>/blocks" and "run<k>/blocking" per run, and "fit" with
-    fit=True. Raises gran.FormatError for a file lacking what is needed and ValueError for
-    options the files cannot satisfy.
+    fit=True. Error bars that have not converged with the block length (errors_converged 0)
+    raise an ErrorsNotConvergedWarning with the warning gran-analyze pressure prints. Raises
+    gran.FormatError for a file lacking what is needed and ValueError for options the files
+    cannot satisfy.
     """
+    fit_range = _renamed(renamed, "fit_ranges", "fit_range", fit_range, None, "pressure")
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
     paths = [os.fspath(p) for p in paths]
     for p in paths:
         if not os.path.exists(p):
             raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), p)
-    tables = _gran._pressure(paths, skip, blocks, fit, list(fit_ranges or []), l0)
-    return {name: Table(data) for name, data in tables.items()}
+    if isinstance(blocks, str):
+        if blocks != "auto":
+            raise ValueError(f"blocks: expected 2 to 1000 or 'auto', found {blocks!r}")
+        blocks = 0  # the kernel's automatic choice, as --blocks auto
+    else:
+        if isinstance(blocks, bool) or not 2 <= operator.index(blocks) <= 1000:
+            raise ValueError(f"blocks: expected 2 to 1000 or 'auto', found {blocks!r}")
+    if isinstance(fit_range, str):
+        fit_range = [fit_range]
+    if not fit and (fit_range or l0 is not None):
+        raise ValueError("fit_range, l0: need fit=True (as --fit-range and --l0 need --fit)")
+    result = _gran._pressure(paths, skip, blocks, fit, list(fit_range or []), l0)
+    for text in result["warnings"]:
+        warnings.warn(f"gran-analyze pressure: {text}", ErrorsNotConvergedWarning, stacklevel=2)
+    return {name: Table(data) for name, data in result["tables"].items()}

@@ -16,6 +16,8 @@ in other units gives results in those (MDAnalysis converts some formats to Angst
 Angstrom/ps on reading; pass convert_units=False to keep a file's own numbers).
 """
 
+import operator
+
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 from MDAnalysis.exceptions import NoDataError
@@ -46,8 +48,13 @@ def _velocities(atomgroup, ts):
 class _GranAnalysis(AnalysisBase):
     """Feeds every selected frame of the AtomGroup to a gran compute object."""
 
-    def __init__(self, atomgroup, compute, **kwargs):
-        super().__init__(atomgroup.universe.trajectory, **kwargs)
+    def __init__(self, atomgroup, compute, verbose=False, **unknown):
+        # AnalysisBase would accept and ignore any other keyword (a misspelt parameter, or
+        # gran.FlowField's lag= here), so only its own, verbose, is passed on.
+        if unknown:
+            raise TypeError(f"{type(self).__name__}: unexpected keyword argument "
+                            f"{next(iter(unknown))!r}")
+        super().__init__(atomgroup.universe.trajectory, verbose=verbose)
         self._ag = atomgroup
         self._kernel = compute  # not _compute: AnalysisBase has a method of that name (2.8+)
 
@@ -68,9 +75,9 @@ class VelocityCorrelation(_GranAnalysis):
     ----------
     atomgroup : MDAnalysis AtomGroup
         The particles; the trajectory must carry velocities and an orthorhombic box.
-    dr, r_max, method, lab_frame, blocks
-        As gran.VelocityCorrelation (dr and r_max in sigma, i.e. the Universe's length unit;
-        r_max None: half the shorter box edge of the first frame analysed; blocks of
+    dr, rmax, method, lab_frame, blocks
+        As gran.VelocityCorrelation (dr and rmax in sigma, i.e. the Universe's length unit;
+        rmax None: half the shorter box edge of the first frame analysed; blocks of
         consecutive analysed frames for the error bars, default 10).
 
     After run(start, stop, step): results.r, r_lower, r_upper (sigma), pairs (per frame),
@@ -84,9 +91,11 @@ class VelocityCorrelation(_GranAnalysis):
                      "perp_over_T_error", "temperature", "temperature_error", "method_used",
                      "blocks")
 
-    def __init__(self, atomgroup, dr=0.5, r_max=None, method="auto", lab_frame=False,
+    def __init__(self, atomgroup, dr=0.5, rmax=None, method="auto", lab_frame=False,
                  blocks=10, **kwargs):
-        super().__init__(atomgroup, gran.VelocityCorrelation(dr, r_max, method, lab_frame,
+        renamed = {key: kwargs.pop(key) for key in ("r_max",) if key in kwargs}
+        rmax = gran._renamed(renamed, "r_max", "rmax", rmax, None, "gran.mda.VelocityCorrelation")
+        super().__init__(atomgroup, gran.VelocityCorrelation(dr, rmax, method, lab_frame,
                                                              blocks), **kwargs)
 
     def _single_frame(self):
@@ -102,8 +111,8 @@ class StructureFactor(_GranAnalysis):
     ----------
     atomgroup : MDAnalysis AtomGroup
         The particles; the trajectory must carry velocities and an orthorhombic box.
-    dk, k_max, method, lab_frame, blocks
-        As gran.StructureFactor (dk and k_max in 1/sigma, i.e. the inverse of the Universe's
+    dk, kmax, method, lab_frame, blocks
+        As gran.StructureFactor (dk and kmax in 1/sigma, i.e. the inverse of the Universe's
         length unit; dk None: 2 pi / min(Lx, Ly) of the first frame analysed).
 
     After run(start, stop, step): results.k, k_lower, k_upper (1/sigma), wave_vectors (per
@@ -118,9 +127,12 @@ class StructureFactor(_GranAnalysis):
                      "s_perp_over_T", "s_perp_over_T_error", "temperature",
                      "temperature_error", "method_used", "blocks")
 
-    def __init__(self, atomgroup, dk=None, k_max=2 * np.pi, method="auto", lab_frame=False,
+    def __init__(self, atomgroup, dk=None, kmax=gran._TWO_PI, method="auto", lab_frame=False,
                  blocks=10, **kwargs):
-        super().__init__(atomgroup, gran.StructureFactor(dk, k_max, method, lab_frame, blocks),
+        renamed = {key: kwargs.pop(key) for key in ("k_max",) if key in kwargs}
+        kmax = gran._renamed(renamed, "k_max", "kmax", kmax, gran._TWO_PI,
+                             "gran.mda.StructureFactor")
+        super().__init__(atomgroup, gran.StructureFactor(dk, kmax, method, lab_frame, blocks),
                          **kwargs)
 
     def _single_frame(self):
@@ -141,7 +153,9 @@ class FlowField(_GranAnalysis):
     lag_frames : int
         Alder-Wainwright lag in frames of the underlying trajectory: each analysed frame k is
         an origin, its neighbours are taken from frame k + lag_frames (origins without one are
-        skipped). 0 (default): the equal-time field.
+        skipped). 0 (default): the equal-time field. The lag is in frames only: MDAnalysis
+        gives times in its own unit (ps for most formats), not sigma/v0, so gran.FlowField's
+        lag= in sigma/v0 has no counterpart here.
 
     After run(start, stop, step): results.x, y (bin centres, sigma), u_x, u_y and their
     _error, mean_x, mean_y, count, pair_distribution, vorticity, stream_function (arrays
@@ -157,21 +171,29 @@ class FlowField(_GranAnalysis):
 
     def __init__(self, atomgroup, extent=10.0, bin=1.0, lab_frame=False, blocks=10, threads=1,
                  lag_frames=0, **kwargs):
-        if lag_frames < 0:
-            raise ValueError(f"lag_frames: expected >= 0, found {lag_frames}")
+        try:
+            lag = operator.index(lag_frames)
+        except TypeError:
+            raise TypeError(f"lag_frames: expected a whole number of frames, found "
+                            f"{lag_frames!r}") from None
+        if lag < 0:
+            raise ValueError(f"lag_frames: expected >= 0, found {lag}")
         super().__init__(atomgroup, gran.FlowField(extent, bin, lab_frame, blocks, threads),
                          **kwargs)
-        self._lag = lag_frames
+        self._lag = lag
 
     def _single_frame(self):
         box = _box(self._ts)
-        positions = self._ag.positions.copy()
-        velocities = _velocities(self._ag, self._ts).copy()
+        positions = self._ag.positions
+        velocities = _velocities(self._ag, self._ts)
         if self._lag == 0:
             self._kernel.compute(box, positions, velocities)
             return
         trajectory = self._trajectory
-        later = self._ts.frame + self._lag
+        # The origin's index, read before the seek: self._ts is the trajectory's one Timestep
+        # object, which the seek below overwrites with the later frame.
+        origin = self._ts.frame
+        later = origin + self._lag
         if later >= trajectory.n_frames:
             return
         trajectory[later]
@@ -179,4 +201,5 @@ class FlowField(_GranAnalysis):
             self._kernel.compute(box, positions, velocities, self._ag.positions,
                                   _velocities(self._ag, trajectory.ts))
         finally:
-            trajectory[self._ts.frame]
+            # Back to the origin, so that the iteration continues from the next frame.
+            trajectory[origin]

@@ -16,7 +16,7 @@ namespace gran::python {
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> correlation_keywords{
-    {"--dr", "dr"}, {"--rmax", "r_max"}, {"--method", "method"}, {"--blocks", "blocks"}};
+    {"--dr", "dr"}, {"--rmax", "rmax"}, {"--method", "method"}, {"--blocks", "blocks"}};
 
 class Correlation {
  public:
@@ -37,16 +37,15 @@ class Correlation {
 
   void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities) {
     const Eigen::Vector2d edges = box_from(box, "box");
-    const Points p = Points::from(positions, "positions");
-    const Points v = Points::from(velocities, "velocities");
-    check_rows(v, p.size(), "velocities", "positions");
-    if (!corr_.built()) params_.r_max = r_max_.value_or(0.5 * edges.minCoeff());
-    analysis::VelocityCorrelation& kernel = corr_.build_once(params_);
+    const FrameArrays frame = frame_arrays(edges, positions, velocities);
     try {
+      if (!corr_.built()) params_.r_max = r_max_.value_or(0.5 * edges.minCoeff());
+      analysis::VelocityCorrelation& kernel = corr_.build_once(params_);
       py::gil_scoped_release release;
       count_gil_state();
       const auto start = std::chrono::steady_clock::now();
-      kernel.accumulate(analysis::FrameView(edges, p.view(), v.view()));
+      kernel.accumulate(
+          analysis::FrameView(edges, frame.positions.view(), frame.velocities.view()));
       debug_counters().last_kernel_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (const std::invalid_argument& e) {
@@ -78,10 +77,9 @@ class KernelTimer {
               const py::handle& velocities)
       : corr_(params_for(like, box_from(box, "box"))) {
     frame_.box = box_from(box, "box");
-    const Points p = Points::from(positions, "positions");
-    const Points v = Points::from(velocities, "velocities");
-    frame_.position.assign(p.view().begin(), p.view().end());
-    frame_.velocity.assign(v.view().begin(), v.view().end());
+    const FrameArrays frame = frame_arrays(frame_.box, positions, velocities);
+    frame_.position.assign(frame.positions.view().begin(), frame.positions.view().end());
+    frame_.velocity.assign(frame.velocities.view().begin(), frame.velocities.view().end());
   }
 
   /// Seconds of one VelocityCorrelation::accumulate on the frame.
@@ -135,7 +133,7 @@ void bind_correlation(py::module_& m) {
 
 with k the unit vector from particle 1 to particle 2 (minimum image in the periodic box),
 p = k rotated by 90 degrees, N_r the number of pairs in the bin. Bins are
-[b dr, (b+1) dr), the last one clipped at r_max. The same kernel as `gran-analyze corr`.
+[b dr, (b+1) dr), the last one clipped at rmax. The same kernel as `gran-analyze corr`.
 
 A compute object in the manner of freud: compute() adds one frame, the result properties
 (read-only numpy arrays, one entry per bin) are formed from every frame added so far, and
@@ -147,13 +145,13 @@ Parameters
 ----------
 dr : float
     Bin width, sigma (> 0). Default 0.5.
-r_max : float or None
-    Outer edge of the last bin, sigma; at most half the shorter box edge. None: half the
-    shorter box edge of the first frame computed.
+rmax : float or None
+    Outer edge of the last bin, sigma (gran-analyze corr --rmax); at most half the shorter box
+    edge. None: half the shorter box edge of the first frame computed.
 method : {"auto", "exact", "fft"}
-    "exact": every pair within r_max (cell lists). "fft": pairs placed by their offset on a
+    "exact": every pair within rmax (cell lists). "fft": pairs placed by their offset on a
     grid of spacing h <= min(dr/2, 0.25) sigma, off their true separation by < sqrt(2) h.
-    "auto": exact up to r_max = 10 sigma, beyond that exact below 6 sigma and fft above.
+    "auto": exact up to rmax = 10 sigma, beyond that exact below 6 sigma and fft above.
 lab_frame : bool
     False (default): velocities relative to each frame's mean velocity. True: as given.
 blocks : int
@@ -163,7 +161,7 @@ blocks : int
 Units: lengths sigma, velocities v0, temperature m v0^2 (m = 1).
 )");
   cls.def(py::init<double, std::optional<double>, const std::string&, bool, std::size_t>(),
-          py::arg("dr") = 0.5, py::arg("r_max") = py::none(), py::arg("method") = "auto",
+          py::arg("dr") = 0.5, py::arg("rmax") = py::none(), py::arg("method") = "auto",
           py::arg("lab_frame") = false, py::arg("blocks") = 10)
       .def(
           "compute",
@@ -185,14 +183,15 @@ velocities : array_like, N x 2 or N x 3
     Lab-frame velocities, v0 (z dropped), one row per position.
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, a row count
-that differs from positions, or r_max above half the shorter box edge. The computation
-releases the GIL. Returns self, so results can be read as vc.compute(...).par.
+that differs from positions, a box that cannot hold N disks of diameter 1 sigma, a position more than
+1e9 box lengths outside the box or a speed above 1e150 v0 (the trajectory reader's checks), or rmax above half the shorter box edge;
+TypeError for positions or velocities of another dtype than float32 or float64. The computation releases the GIL. Returns self, so results can be read as vc.compute(...).par.
 )")
       .def("reset", &Correlation::reset, "Forget every frame computed so far.")
       .def_property_readonly("n_frames", &Correlation::frames, "Frames computed so far.")
       .def_property_readonly(
           "dr", [](const Correlation& c) { return c.params().dr; }, "Bin width, sigma.")
-      .def_property_readonly("r_max", &Correlation::r_max,
+      .def_property_readonly("rmax", &Correlation::r_max,
                              "Outer edge of the last bin, sigma (None until the first frame "
                              "when it defaults to half the box).")
       .def_property_readonly(

@@ -8,14 +8,16 @@
 
 #include "bindings.hpp"
 #include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/vortex_run.hpp"
 #include "gran/analysis/vortex_structure.hpp"
+#include "gran/formats/trajectory_reader.hpp"
 #include "numpy_views.hpp"
 
 namespace gran::python {
 namespace {
 
 const std::vector<std::pair<std::string, std::string>> flow_keywords{
-    {"--extent", "extent"}, {"--bin", "bin"}, {"--extent / --bin", "extent / bin"}};
+    {"--extent / --bin", "extent / bin"}, {"--extent", "extent"}, {"--bin", "bin"}};
 
 struct FlowResults {
   analysis::FlowFieldResult field;
@@ -32,27 +34,23 @@ class Flow {
   void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities,
                const py::handle& later_positions, const py::handle& later_velocities) {
     const Eigen::Vector2d edges = box_from(box, "box");
-    const Points p = Points::from(positions, "positions");
-    const Points v = Points::from(velocities, "velocities");
-    check_rows(v, p.size(), "velocities", "positions");
     const bool lagged = !later_positions.is_none() || !later_velocities.is_none();
     if (lagged && (later_positions.is_none() || later_velocities.is_none())) {
       throw py::value_error(
           "later_positions, later_velocities: expected both (a lagged field) or neither");
     }
-    const Points later_p = lagged ? Points::from(later_positions, "later_positions") : Points();
-    const Points later_v = lagged ? Points::from(later_velocities, "later_velocities") : Points();
-    if (lagged) {
-      check_rows(later_p, p.size(), "later_positions", "positions");
-      check_rows(later_v, p.size(), "later_velocities", "positions");
-    }
+    const FrameArrays now = frame_arrays(edges, positions, velocities);
+    const FrameArrays later =
+        lagged ? frame_arrays(edges, later_positions, later_velocities, "later_") : FrameArrays{};
+    if (lagged) check_rows(later.positions, now.positions.size(), "later_positions", "positions");
     result_.reset();
     try {
       py::gil_scoped_release release;
       count_gil_state();
-      const analysis::FrameView origin(edges, p.view(), v.view());
+      const analysis::FrameView origin(edges, now.positions.view(), now.velocities.view());
       if (lagged) {
-        field_.accumulate(origin, analysis::FrameView(edges, later_p.view(), later_v.view()));
+        field_.accumulate(
+            origin, analysis::FrameView(edges, later.positions.view(), later.velocities.view()));
       } else {
         field_.accumulate(origin);
       }
@@ -114,6 +112,24 @@ py::object centre(const analysis::VortexCentre& c) {
 }  // namespace
 
 void bind_flow_field(py::module_& m) {
+  m.def(
+      "_lag_frames",
+      [](const formats::TrajectoryReader& reader, double lag) {
+        try {
+          const analysis::LagPlan plan = analysis::plan_lag(reader, lag);
+          return std::pair<std::size_t, double>(plan.frames, plan.time);
+        } catch (const std::invalid_argument& e) {
+          std::string message = e.what();  // names --lag; the keyword is lag
+          for (std::size_t at = message.find("--lag"); at != std::string::npos;
+               at = message.find("--lag", at)) {
+            message.erase(at, 2);
+          }
+          throw py::value_error(message);
+        }
+      },
+      py::arg("trajectory"), py::arg("lag"),
+      "(frames, time): a lag in sigma/v0 in whole frame intervals of the file, by "
+      "gran-analyze vortex --lag's rule (analysis::plan_lag).");
   using Result = analysis::FlowFieldResult;
   struct Field {
     const char* name;
@@ -206,8 +222,10 @@ positions, velocities : array_like, N x 2 or N x 3
 later_positions, later_velocities : array_like, N x 2 or N x 3, optional
     The same particles (same order) at t' > t for the lagged field; omitted: t' = t.
 
-Raises ValueError naming the argument for a wrong shape, a non-finite value or a row count
-different from positions, and for a grid that does not fit the box. Releases the GIL.
+Raises ValueError naming the argument for a wrong shape, a non-finite value, a row count
+different from positions, a box that cannot hold N disks of diameter 1 sigma, a position more than
+1e9 box lengths outside the box or a speed above 1e150 v0 (the trajectory reader's checks), and for a grid that does not fit the
+box; TypeError for positions or velocities of another dtype than float32 or float64. Releases the GIL.
 Returns self.
 )")
       .def("reset", &Flow::reset, "Forget every frame computed so far.")

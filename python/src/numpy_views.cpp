@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
 #include <variant>
 
 namespace gran::python {
@@ -42,21 +45,45 @@ void check_finite(std::span<const Eigen::Vector2d> points, const std::string& na
   }
 }
 
-py::array as_numeric_array(const py::handle& object, const std::string& name) {
+/// Coordinates: float32 or float64 only. Integer positions and velocities would be rounded or
+/// truncated data, and float16 keeps 3 significant digits (0.01 sigma at L = 20): both are
+/// refused rather than converted silently.
+py::array as_coordinate_array(const py::handle& object, const std::string& name) {
   py::array array = py::array::ensure(object);
-  if (!array) throw py::type_error(name + ": expected an array of real numbers");
-  const char kind = array.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u') {
-    throw py::type_error(name + ": expected real numbers (float32 or float64), found dtype " +
+  if (!array) throw py::type_error(name + ": expected an array of float32 or float64");
+  if (!array.dtype().is(py::dtype::of<double>()) && !array.dtype().is(py::dtype::of<float>())) {
+    throw py::type_error(name + ": expected float32 or float64 values, found dtype " +
                          py::str(array.dtype()).cast<std::string>());
   }
   return array;
 }
 
+/// A box: float32, float64 or integers (an edge of 20 is exact as an int).
+py::array as_box_array(const py::handle& object, const std::string& name) {
+  py::array array = py::array::ensure(object);
+  if (!array) throw py::type_error(name + ": expected a number or an array of numbers");
+  const char kind = array.dtype().kind();
+  const bool accepted = array.dtype().is(py::dtype::of<double>()) ||
+                        array.dtype().is(py::dtype::of<float>()) || kind == 'i' || kind == 'u';
+  if (!accepted) {
+    throw py::type_error(name +
+                         ": expected float32, float64 or integer edge lengths, found "
+                         "dtype " +
+                         py::str(array.dtype()).cast<std::string>());
+  }
+  return array;
+}
+
+std::string real_text(double x) {
+  std::ostringstream out;
+  out << std::setprecision(6) << x;
+  return out.str();
+}
+
 }  // namespace
 
 Points Points::from(const py::handle& object, const std::string& name) {
-  const py::array array = as_numeric_array(object, name);
+  const py::array array = as_coordinate_array(object, name);
   if (array.ndim() != 2 || (array.shape(1) != 2 && array.shape(1) != 3)) {
     throw py::value_error(name + ": expected an N x 2 or N x 3 array, found shape " +
                           shape_text(array));
@@ -86,8 +113,7 @@ Points Points::from(const py::handle& object, const std::string& name) {
 }
 
 Eigen::Vector2d box_from(const py::handle& object, const std::string& name) {
-  const auto array =
-      py::array_t<double, py::array::forcecast>::ensure(as_numeric_array(object, name));
+  const auto array = py::array_t<double, py::array::forcecast>::ensure(as_box_array(object, name));
   Eigen::Vector2d box;
   if (array.ndim() == 0) {
     box.setConstant(*array.data());
@@ -102,6 +128,60 @@ Eigen::Vector2d box_from(const py::handle& object, const std::string& name) {
                           std::to_string(box.x()) + ", " + std::to_string(box.y()));
   }
   return box;
+}
+
+void check_box_holds(const Eigen::Vector2d& box, std::size_t particles, const std::string& name) {
+  constexpr double max_packing = std::numbers::pi / (2.0 * std::numbers::sqrt3);
+  const double disk_area = static_cast<double>(particles) * std::numbers::pi / 4.0;
+  if (!(disk_area <= max_packing * box.x() * box.y() * (1.0 + 1e-9))) {
+    throw py::value_error(name + ": expected a box that holds " + std::to_string(particles) +
+                          " disks of diameter 1 sigma (packing fraction at most " +
+                          real_text(max_packing) + "), found edges " + real_text(box.x()) + ", " +
+                          real_text(box.y()) + " sigma, packing fraction " +
+                          real_text(disk_area / (box.x() * box.y())));
+  }
+}
+
+void check_within_box(const Points& positions, const Eigen::Vector2d& box,
+                      const std::string& name) {
+  const std::span<const Eigen::Vector2d> p = positions.view();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int a = 0; a < 2; ++a) {
+      if (!(std::abs(std::floor(p[i][a] / box[a])) < 1e9)) {
+        throw py::value_error(name +
+                              ": expected positions within 1e9 box lengths of the box, "
+                              "found " +
+                              real_text(p[i].x()) + ", " + real_text(p[i].y()) + " in row " +
+                              std::to_string(i) + " (box " + real_text(box.x()) + ", " +
+                              real_text(box.y()) + " sigma)");
+      }
+    }
+  }
+}
+
+void check_speeds(const Points& velocities, const std::string& name) {
+  constexpr double max_speed = 1e150;
+  const std::span<const Eigen::Vector2d> v = velocities.view();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!(v[i].cwiseAbs().maxCoeff() <= max_speed)) {
+      throw py::value_error(name +
+                            ": expected speeds below 1e150 v0 (a finite kinetic energy), "
+                            "found " +
+                            real_text(v[i].x()) + ", " + real_text(v[i].y()) + " in row " +
+                            std::to_string(i));
+    }
+  }
+}
+
+FrameArrays frame_arrays(const Eigen::Vector2d& box, const py::handle& positions,
+                         const py::handle& velocities, const std::string& prefix) {
+  FrameArrays f{Points::from(positions, prefix + "positions"),
+                Points::from(velocities, prefix + "velocities")};
+  check_rows(f.velocities, f.positions.size(), prefix + "velocities", prefix + "positions");
+  check_box_holds(box, f.positions.size(), "box");
+  check_within_box(f.positions, box, prefix + "positions");
+  check_speeds(f.velocities, prefix + "velocities");
+  return f;
 }
 
 void check_rows(const Points& points, std::size_t expected, const std::string& name,

@@ -1,7 +1,8 @@
 #pragma once
 // Conversions between numpy arrays and the plain data the kernels read, with the checks the
-// Python API documents: coordinates are N x 2 or N x 3 arrays of real numbers (z dropped),
-// finite, and a C-contiguous, aligned float64 N x 2 array is read in place.
+// Python API documents: coordinates are N x 2 or N x 3 arrays of float32 or float64 (z
+// dropped), finite, within the reader's limits (check_box_holds, check_within_box,
+// check_speeds), and a C-contiguous, aligned float64 N x 2 array is read in place.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -39,6 +40,11 @@ void count_gil_state();
 /// converted copy.
 class Points {
  public:
+  Points() = default;
+  Points(Points&&) = default;  // the view stays on the moved buffer
+  Points& operator=(Points&&) = default;
+  Points(const Points&) = delete;  // a copy's view would point into the original's buffer
+  Points& operator=(const Points&) = delete;
   [[nodiscard]] std::span<const Eigen::Vector2d> view() const { return view_; }
   [[nodiscard]] std::size_t size() const { return view_.size(); }
 
@@ -54,6 +60,29 @@ class Points {
 
 /// A box given as L (square), [Lx, Ly] or [Lx, Ly, Lz] (Lz ignored), sigma; positive and finite.
 Eigen::Vector2d box_from(const py::handle& object, const std::string& name);
+
+/// The checks gran's trajectory reader applies to every frame it reads
+/// (formats/src/trajectory_reader.cpp and trajectory_reader_checks.cpp), so that a kernel gets
+/// from numpy arrays only what it gets from files; each throws py::value_error naming `name`.
+/// A box that holds `particles` disks of diameter sigma: packing fraction N pi / (4 Lx Ly) at
+/// most that of the hexagonal close packing (a box of 1e-300 would put every disk in one cell).
+void check_box_holds(const Eigen::Vector2d& box, std::size_t particles, const std::string& name);
+/// Positions within 1e9 box lengths of the box: the kernels wrap them into [0, L), which
+/// beyond that keeps less than 1e-7 L of the coordinate and past 2^31 box lengths overflows a
+/// cell or bin index.
+void check_within_box(const Points& positions, const Eigen::Vector2d& box, const std::string& name);
+/// Speeds at most 1e150 v0 per component, so that m v^2 (temperature, products) is finite.
+void check_speeds(const Points& velocities, const std::string& name);
+
+/// One frame's arrays, read and checked: shapes, dtypes, finite values, velocities with one row
+/// per position, and the three checks above. `prefix` ("later_" for a lagged frame) goes in
+/// front of the argument names.
+struct FrameArrays {
+  Points positions;
+  Points velocities;
+};
+FrameArrays frame_arrays(const Eigen::Vector2d& box, const py::handle& positions,
+                         const py::handle& velocities, const std::string& prefix = "");
 
 /// Throws py::value_error unless `points` has `expected` rows.
 void check_rows(const Points& points, std::size_t expected, const std::string& name,

@@ -35,7 +35,7 @@ void check_collision_parameters(double bin_width, double x_max) {
     analysis::CollisionDistribution({1.0, bin_width, x_max});
   } catch (const std::invalid_argument& e) {
     throw py::value_error(
-        keyword_message(e.what(), {{"--bin-width", "bin_width"}, {"--xmax", "x_max"}}));
+        keyword_message(e.what(), {{"--bin-width", "bin_width"}, {"--xmax", "xmax"}}));
   }
 }
 
@@ -56,13 +56,17 @@ py::dict pressure(const std::vector<std::filesystem::path>& paths, std::optional
     throw py::value_error(keyword_message(e.what(), {{"--blocks", "blocks"},
                                                      {"--l0", "l0"},
                                                      {"--skip", "skip"},
-                                                     {"--fit-range", "fit_ranges"}}));
+                                                     {"--fit-range", "fit_range"},
+                                                     {"--fit", "fit"}}));
   }
   const formats::ResultSet set = analysis::pressure_results(report, options);
   py::dict tables;
   for (const formats::ResultTable& table : set.tables)
     tables[py::str(table.name)] = to_python(table);
-  return tables;
+  py::dict out;
+  out["tables"] = tables;
+  out["warnings"] = analysis::pressure_warnings(report);
+  return out;
 }
 
 }  // namespace
@@ -75,7 +79,8 @@ void bind_result_tables(py::module_& m) {
         py::arg("x_max"));
   m.def("_pressure", &pressure, py::arg("paths"), py::arg("skip"), py::arg("blocks"),
         py::arg("fit"), py::arg("fit_ranges"), py::arg("l0"),
-        "Every table gran-analyze pressure writes, by name.");
+        "{'tables': every table gran-analyze pressure writes, by name, 'warnings': the "
+        "warnings its summary prints}; blocks 0: automatic (--blocks auto).");
   m.def(
       "block_average",
       [](const std::vector<double>& values, std::size_t blocks) {

@@ -19,7 +19,7 @@ namespace {
 using StructureConfig = analysis::StructureFactorConfig;
 
 const std::vector<std::pair<std::string, std::string>> structure_keywords{
-    {"--dk", "dk"}, {"--kmax", "k_max"}, {"--method", "method"}};
+    {"--dk", "dk"}, {"--kmax", "kmax"}, {"--method", "method"}};
 
 class Structure {
  public:
@@ -41,23 +41,31 @@ class Structure {
 
   void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities) {
     const Eigen::Vector2d edges = box_from(box, "box");
-    const Points p = Points::from(positions, "positions");
-    const Points v = Points::from(velocities, "velocities");
-    check_rows(v, p.size(), "velocities", "positions");
-    if (p.size() == 0) throw py::value_error("positions: expected at least one particle, found 0");
-    if (!sf_.built()) config_.dk = dk_.value_or(analysis::default_dk(edges));
-    analysis::StructureFactor& kernel = sf_.build_once(config_);
+    const FrameArrays frame = frame_arrays(edges, positions, velocities);
+    if (frame.positions.size() == 0) {
+      throw py::value_error("positions: expected at least one particle, found 0");
+    }
     try {
+      if (!sf_.built()) config_.dk = dk_.value_or(analysis::default_dk(edges));
+      analysis::StructureFactor& kernel = sf_.build_once(config_);
+      result_.reset();
       py::gil_scoped_release release;
       count_gil_state();
-      kernel.accumulate(edges, p.view(), v.view());
+      kernel.accumulate(edges, frame.positions.view(), frame.velocities.view());
     } catch (const std::invalid_argument& e) {
       throw py::value_error(keyword_message(e.what(), structure_keywords));
     }
   }
 
-  void reset() { sf_.reset(); }
-  [[nodiscard]] const analysis::StructureFactorResult& result() { return sf_.result(); }
+  void reset() {
+    sf_.reset();
+    result_.reset();
+  }
+  /// The kernel's result without its empty bins, as gran-analyze structure writes it.
+  [[nodiscard]] const analysis::StructureFactorResult& result() {
+    if (!result_) result_ = analysis::without_empty_bins(sf_.result());
+    return *result_;
+  }
 
   /// Mean and block-average error of the per-frame temperatures, m v0^2 (as the CLI's table).
   [[nodiscard]] analysis::MeanError temperature() { return result().temperature; }
@@ -76,6 +84,7 @@ class Structure {
   StructureConfig config_;
   std::optional<double> dk_;
   FrameFedKernel<analysis::StructureFactor> sf_;
+  std::optional<analysis::StructureFactorResult> result_;  ///< until the next frame or reset
 };
 
 std::vector<double> means(const std::vector<analysis::MeanError>& values) {
@@ -95,7 +104,9 @@ std::vector<double> errors(const std::vector<analysis::MeanError>& values) {
 void bind_structure_factor(py::module_& m) {
   using Result = analysis::StructureFactorResult;
   const ResultColumn<Result> columns[] = {
-      {"k", &Result::k, "Mean |k| of each bin's wave vectors, 1/sigma (NaN in an empty bin)."},
+      {"k", &Result::k,
+       "Mean |k| of each bin's wave vectors, 1/sigma. Bins without a wave vector of the box "
+       "are left out (as in gran-analyze structure's result)."},
       {"k_lower", &Result::k_lower, "Bin lower edges (inclusive), 1/sigma."},
       {"k_upper", &Result::k_upper, "Bin upper edges (exclusive), 1/sigma."},
       {"wave_vectors", &Result::wave_vectors,
@@ -130,7 +141,7 @@ void bind_structure_factor(py::module_& m) {
 
 with p = k/|k| rotated by 90 degrees, for the wave vectors of the periodic box
 k = 2 pi (nx / Lx, ny / Ly), integer nx, ny, k != 0, binned in |k|: bin b holds
-b dk <= |k| < (b+1) dk, the last bin clipped at k_max. k and -k are both counted.
+b dk <= |k| < (b+1) dk, the last bin clipped at kmax. k and -k are both counted.
 
 A compute object in the manner of freud: compute() adds one frame, the result properties
 (read-only numpy arrays, one entry per bin) are formed from every frame added so far, and
@@ -143,8 +154,9 @@ Parameters
 dk : float or None
     Bin width, 1/sigma (> 0). None: 2 pi / min(Lx, Ly) of the first frame computed, which
     puts every integer |n| of a square box on a bin edge.
-k_max : float
-    Upper edge of the last bin (exclusive), 1/sigma. Default 2 pi (one particle diameter).
+kmax : float
+    Upper edge of the last bin (exclusive), 1/sigma (gran-analyze structure --kmax). Default
+    2 pi (one particle diameter).
 method : {"auto", "direct", "gridded"}
     "direct": the sums as written, O(N x wave vectors), exact. "gridded": velocities spread
     onto an oversampled grid with a deconvolved window and one FFT per component; agrees
@@ -159,7 +171,7 @@ blocks : int
 Units: lengths sigma, wave numbers 1/sigma, velocities v0, temperature m v0^2 (m = 1).
 )");
   cls.def(py::init<std::optional<double>, double, const std::string&, bool, std::size_t>(),
-          py::arg("dk") = py::none(), py::arg("k_max") = 2.0 * std::numbers::pi,
+          py::arg("dk") = py::none(), py::arg("kmax") = 2.0 * std::numbers::pi,
           py::arg("method") = "auto", py::arg("lab_frame") = false, py::arg("blocks") = 10)
       .def(
           "compute",
@@ -181,8 +193,9 @@ velocities : array_like, N x 2 or N x 3
     Lab-frame velocities, v0 (z dropped), one row per position.
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, no particles,
-a row count that differs from positions, or a k_max the gridded method cannot reach in this
-box. The computation releases the GIL. Returns self.
+a row count that differs from positions, a box that cannot hold N disks of diameter 1 sigma, a position more than
+1e9 box lengths outside the box or a speed above 1e150 v0 (the trajectory reader's checks), or a kmax the gridded
+method cannot reach in this box; TypeError for positions or velocities of another dtype than float32 or float64. The computation releases the GIL. Returns self.
 )")
       .def("reset", &Structure::reset, "Forget every frame computed so far.")
       .def_property_readonly("n_frames", &Structure::frames, "Frames computed so far.")
@@ -190,7 +203,7 @@ box. The computation releases the GIL. Returns self.
                              "Bin width, 1/sigma (None until the first frame when it defaults "
                              "to 2 pi / min(Lx, Ly)).")
       .def_property_readonly(
-          "k_max", [](const Structure& s) { return s.config().k_max; },
+          "kmax", [](const Structure& s) { return s.config().k_max; },
           "Upper edge of the last bin, 1/sigma.")
       .def_property_readonly(
           "method", [](const Structure& s) { return analysis::to_string(s.config().method); },

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "bindings.hpp"
+#include "gran/formats/error.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "numpy_views.hpp"
 
@@ -36,6 +37,14 @@ std::size_t frame_index(const formats::TrajectoryReader& reader, std::int64_t in
 }
 
 py::dict collisions(const formats::TrajectoryReader& reader, std::size_t first, std::size_t last) {
+  if (!reader.has_collision_log()) {
+    // The refusal of gran-analyze collisions (and gran.CollisionVelocities): an empty table
+    // would read as "no collisions happened".
+    throw formats::FormatError(
+        reader.info().path.string(), "/events/collisions",
+        "expected a collision log, found none; record one by running gran-sim with "
+        "--collision-log all (or K for every K-th collision, or auto for about 1e6 records)");
+  }
   const std::vector<formats::CollisionRecord> records = reader.read_collisions(first, last);
   const auto column = [&records](auto get) {
     using T = decltype(get(records.front()));
@@ -108,7 +117,8 @@ H5MDWriter, quasi-2D files whose z is dropped). The layout is checked at open; a
 that does not hold what is needed raises gran.FormatError naming the file and dataset.
 
 traj[k] reads frame k (negative k counts from the end; IndexError out of range);
-iterating gives every frame in order; len(traj) is n_frames. Units: lengths sigma,
+traj[start:stop:step] a list of frames; iterating gives every frame in order; len(traj) is
+n_frames. Units: lengths sigma,
 velocities v0, times sigma/v0.
 )")
       .def(py::init([](const std::filesystem::path& path) { return TrajectoryReader(path); }),
@@ -182,11 +192,32 @@ velocities v0, times sigma/v0.
           py::arg("start") = 0, py::arg("stop") = py::none(),
           "Rows start <= row < stop of the collision log as a dict of arrays: time "
           "(sigma/v0), i, j (particle indices), approach_speed u and relative_speed "
-          "|v_i - v_j| before the collision (v0), restitution e(u) (1), impulse (m v0).")
+          "|v_i - v_j| before the collision (v0), restitution e(u) (1), impulse (m v0). "
+          "Raises gran.FormatError if the file has no collision log.")
       .def(
           "__getitem__",
           [](const TrajectoryReader& r, std::int64_t k) { return r.read_frame(frame_index(r, k)); },
           py::arg("k"), "Frame k as a gran.Frame (negative k counts from the end).")
+      .def(
+          "__getitem__",
+          [](const TrajectoryReader& r, const py::slice& selection) {
+            py::ssize_t start = 0;
+            py::ssize_t stop = 0;
+            py::ssize_t step = 0;
+            py::ssize_t length = 0;
+            if (!selection.compute(static_cast<py::ssize_t>(r.frame_count()), &start, &stop, &step,
+                                   &length)) {
+              throw py::error_already_set();
+            }
+            py::list frames;
+            for (py::ssize_t i = 0; i < length; ++i) {
+              frames.append(r.read_frame(static_cast<std::size_t>(start + i * step)));
+            }
+            return frames;
+          },
+          py::arg("frames"),
+          "The frames traj[start:stop:step] as a list of gran.Frame (Python slice rules: "
+          "negative bounds count from the end, a negative step goes backwards).")
       .def("__repr__", [](const TrajectoryReader& r) {
         return "<gran.Trajectory '" + r.info().path.string() +
                "' N=" + std::to_string(r.info().particle_count) +

@@ -55,7 +55,7 @@ def test_shear_wave_array_api():
     vc = gran.VelocityCorrelation(dr=1.0, method="exact", blocks=20)
     for positions, velocities in shear_wave_frames(**SHEAR):
         vc.compute(SHEAR["box"], positions, velocities)
-    assert vc.r_max == SHEAR["box"] / 2 and len(vc.r) == 24
+    assert vc.rmax == SHEAR["box"] / 2 and len(vc.r) == 24
     check_shear_wave(vc.r, vc.par_over_T, vc.par_over_T_error, vc.perp_over_T,
                      vc.perp_over_T_error, SHEAR["box"])
     assert vc.temperature == pytest.approx(SHEAR["amplitude"] ** 2 / 4, rel=0.02)

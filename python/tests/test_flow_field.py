@@ -17,7 +17,8 @@ def test_equals_gran_analyze_vortex(sim_run, analyze):
                 "--lag", 0, "--lag", 4 * interval)
     for k, lag_frames in enumerate([0, 4]):
         cli = table_columns(f[f"run0/lag{k}"])
-        ff = gran.FlowField(extent=6, bin=1).compute_trajectory(traj, lag_frames, 0, 60, 3)
+        ff = gran.FlowField(extent=6, bin=1).compute_trajectory(
+            traj, lag=lag_frames * interval, start=0, stop=60, step=3)
         assert ff.n_frames == f[f"run0/lag{k}"].attrs["frames_used"]
         assert ff.u_x.shape == (13, 13)
         x, y = np.meshgrid(ff.x, ff.y)
@@ -34,7 +35,8 @@ def test_equals_gran_analyze_vortex(sim_run, analyze):
 
 def test_lagged_arrays_equal_frame_by_frame_feeding(sim_run):
     traj = gran.open(sim_run)
-    by_trajectory = gran.FlowField(extent=4).compute_trajectory(traj, 2, 0, 10)
+    by_trajectory = gran.FlowField(extent=4).compute_trajectory(traj, lag_frames=2, start=0,
+                                                                stop=10)
     by_hand = gran.FlowField(extent=4)
     for k in range(10):
         now, later = traj[k], traj[k + 2]

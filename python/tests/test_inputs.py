@@ -100,8 +100,8 @@ def test_bad_boxes_and_parameters_name_the_keyword():
         gran.VelocityCorrelation(dr=0.0)
     with pytest.raises(ValueError, match="^method: "):
         gran.VelocityCorrelation(method="fast")
-    with pytest.raises(ValueError, match="^r_max: "):
-        gran.VelocityCorrelation(r_max=BOX).compute(BOX, p, v)
+    with pytest.raises(ValueError, match="^rmax: "):
+        gran.VelocityCorrelation(rmax=BOX).compute(BOX, p, v)
     with pytest.raises(ValueError, match="^bin "):
         gran.FlowField(extent=1.0, bin=2.0)
     with pytest.raises(ValueError, match="^extent "):
@@ -117,8 +117,8 @@ def test_compute_trajectory_refusals_name_the_file(sim_run):
     as gran-analyze's does."""
     traj = gran.open(sim_run)
     half_box = traj[0].box[0] / 2
-    for analysis in (gran.VelocityCorrelation(r_max=2 * half_box),
-                     gran.StructureFactor(k_max=1e5),
+    for analysis in (gran.VelocityCorrelation(rmax=2 * half_box),
+                     gran.StructureFactor(kmax=1e5),
                      gran.FlowField(extent=half_box)):
-        with pytest.raises(ValueError, match=f"^{re.escape(sim_run)}: (r_max|k_max|extent)"):
+        with pytest.raises(ValueError, match=f"^{re.escape(sim_run)}: (rmax|kmax|extent)"):
             analysis.compute_trajectory(traj, start=0, stop=2)

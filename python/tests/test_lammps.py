@@ -161,7 +161,7 @@ def test_dump_through_mda_equals_its_h5md_conversion_through_gran(lammps_dump):
     assert np.isfinite(through_mda.par_over_T).sum() > 20
 
     field_mda = gran.mda.FlowField(u.atoms, extent=4, lag_frames=2).run(start=1).results
-    field_file = gran.FlowField(extent=4).compute_trajectory(traj, 2, start=1)
+    field_file = gran.FlowField(extent=4).compute_trajectory(traj, lag_frames=2, start=1)
     np.testing.assert_allclose(field_mda.u_x, field_file.u_x, rtol=1e-12, atol=1e-15)
     assert field_mda.n_frames == field_file.n_frames == 28
 
@@ -272,7 +272,7 @@ def test_lammps_h5md_through_gran_equals_text_dump_through_mda(lammps_h5md):
     # The run is deterministic (fixed seed, one process), so these are the same pairs each time.
     T = through_file.temperature
     assert through_mda.temperature == pytest.approx(T, rel=1.2e-7)
-    # The same bins, but the last, clipped at r_max = L / 2 (MDAnalysis' float32 L).
+    # The same bins, but the last, clipped at rmax = L / 2 (MDAnalysis' float32 L).
     np.testing.assert_array_equal(through_mda.r[:-1], through_file.r[:-1])
     assert through_mda.r[-1] == pytest.approx(through_file.r[-1], rel=1.2e-7)
     np.testing.assert_allclose(through_mda.pairs, through_file.pairs, rtol=0, atol=0.1)

@@ -41,7 +41,7 @@ def numpy_structure_factor(box, positions, velocities, k_lower, k_upper):
 
 def test_equals_numpy_direct_sum():
     box, frames = 20.0, 3
-    sf = gran.StructureFactor(k_max=2.0, method="direct")
+    sf = gran.StructureFactor(kmax=2.0, method="direct")
     data = list(gaussian_frames(frames, 300, box, 1.0, seed=4))
     for positions, velocities in data:
         sf.compute(box, positions, velocities)
@@ -49,8 +49,11 @@ def test_equals_numpy_direct_sum():
     assert sf.method_used == "direct"
     # Frames with equal wave-vector counts: the bin mean over frames is the mean of the frame
     # means. Only rounding separates the two sums (1e-10 relative of N = 300 terms).
-    assert sf.wave_vectors[0] == 0  # [0, dk) holds only k = 0, which is left out
-    for b in (1, 2, 4, len(sf.k) - 1):
+    # [0, dk) holds only k = 0, which is excluded: that bin is left out, as in gran-analyze
+    # structure's table, and no bin is empty.
+    assert sf.k_lower[0] == pytest.approx(sf.dk) and np.all(sf.wave_vectors > 0)
+    assert np.all(np.isfinite(sf.k)) and np.all(np.isfinite(sf.s_par))
+    for b in (0, 1, 3, len(sf.k) - 1):
         per_frame = [numpy_structure_factor(box, p, v, sf.k_lower[b], sf.k_upper[b])
                      for p, v in data]
         assert per_frame[0][2] == sf.wave_vectors[b]
@@ -117,12 +120,13 @@ def check_shear_wave(s_par, s_perp, n, amplitude, frames):
 def test_shear_wave_is_transverse():
     n, box, amplitude, frames = 4096, 64.0, 0.5, 40
     q = 2 * np.pi / box
-    sf = gran.StructureFactor(dk=0.25 * q, k_max=2 * q, lab_frame=True)
+    sf = gran.StructureFactor(dk=0.25 * q, kmax=2 * q, lab_frame=True)
     for positions, velocities in shear_wave_frames(frames, n, box, amplitude, seed=77):
         sf.compute(box, positions, velocities)
-    assert sf.k_lower[4] == pytest.approx(q, rel=1e-12)
-    assert sf.wave_vectors[4] == 4
-    check_shear_wave(sf.s_par[4], sf.s_perp[4], n, amplitude, frames)
+    # The bins below q = 2 pi / L hold no wave vector and are left out: the first is [q, 5q/4).
+    assert sf.k_lower[0] == pytest.approx(q, rel=1e-12)
+    assert sf.wave_vectors[0] == 4
+    check_shear_wave(sf.s_par[0], sf.s_perp[0], n, amplitude, frames)
 
 
 def test_shear_wave_through_mda():
@@ -135,9 +139,10 @@ def test_shear_wave_through_mda():
     for f, (p, v) in enumerate(data):
         coordinates[f, :, :2], velocities[f, :, :2] = p, v
     u.load_new(coordinates, velocities=velocities, dimensions=[box, box, box, 90, 90, 90])
-    sf = gran.mda.StructureFactor(u.atoms, dk=0.25 * q, k_max=2 * q, lab_frame=True).run()
-    check_shear_wave(sf.results.s_par[4], sf.results.s_perp[4], n, amplitude, frames)
-    direct = gran.StructureFactor(dk=0.25 * q, k_max=2 * q, lab_frame=True)
+    sf = gran.mda.StructureFactor(u.atoms, dk=0.25 * q, kmax=2 * q, lab_frame=True).run()
+    assert sf.results.k_lower[0] == pytest.approx(q, rel=1e-12)
+    check_shear_wave(sf.results.s_par[0], sf.results.s_perp[0], n, amplitude, frames)
+    direct = gran.StructureFactor(dk=0.25 * q, kmax=2 * q, lab_frame=True)
     for f in range(frames):
         direct.compute(box, coordinates[f], velocities[f])
     # The same float32 numbers through both paths.
@@ -160,7 +165,7 @@ def test_results_are_read_only_and_reset():
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"dk": 0.0}, "dk: expected a positive bin width"),
-    ({"k_max": -1.0}, "k_max: expected a positive wave number"),
+    ({"kmax": -1.0}, "kmax: expected a positive wave number"),
     ({"method": "fast"}, "method: expected one of auto, direct, gridded"),
     ({"blocks": 0}, "blocks: expected at least 1"),
 ])
