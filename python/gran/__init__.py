@@ -121,6 +121,14 @@ class VelocityCorrelation(_gran.VelocityCorrelation):
 class FlowField(_gran.FlowField):
     __doc__ = _gran.FlowField.__doc__
 
+    lag_frames = None  # the lag of compute_trajectory's origins, frames (None: not used)
+    lag_time = None    # the same in sigma/v0
+
+    def reset(self):
+        """Forget every frame computed so far (and the lag of compute_trajectory)."""
+        super().reset()
+        self.lag_frames = self.lag_time = None
+
     def compute_trajectory(self, traj, *, lag=None, lag_frames=None, start=None, stop=None,
                            step=None):
         """Add every origin frame k of traj[start:stop:step] with its lagged frame (origins
@@ -129,7 +137,8 @@ class FlowField(_gran.FlowField):
         The lag is given either in time, `lag` in sigma/v0 as --lag (rounded to a whole number
         of frame intervals by --lag's rule: the frame times must be equally spaced, to 1e-6
         relative), or in frames, `lag_frames`; neither: 0, the equal-time field. The lag used
-        is then `lag_frames` and `lag_time` (sigma/v0). Every selected frame is an origin
+        is then `lag_frames` and `lag_time` (sigma/v0); a further call with another lag is
+        refused until reset(). Every selected frame is an origin
         (gran-analyze vortex without --frames takes about 100 spread over the file). Raises
         ValueError if no selected origin has a lagged frame. Returns self."""
         if lag is not None and lag_frames is not None:
@@ -150,6 +159,10 @@ class FlowField(_gran.FlowField):
                 _, time = _gran._lag_frames(traj, frames * _interval(traj))
             else:
                 time = 0.0
+        if self.n_frames > 0 and self.lag_frames is not None and frames != self.lag_frames:
+            raise ValueError(f"lag_frames: this FlowField holds origins at a lag of "
+                             f"{self.lag_frames} frames, found {frames}; reset() first (one "
+                             "FlowField per lag)")
         cache = {}
 
         def frame(k):

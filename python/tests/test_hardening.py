@@ -200,7 +200,16 @@ def test_flow_field_lag_in_time_follows_the_cli(sim_run, analyze):
         ff.compute_trajectory(traj, lag_frames=0.5)
     with pytest.raises(ValueError, match="no selected origin frame has a frame 100 frames"):
         ff.compute_trajectory(traj, lag_frames=100)
-    assert ff.n_frames == 0
+    assert ff.n_frames == 0 and ff.lag_frames is None
+    # One lag per FlowField: a second call at another lag would mix two fields.
+    ff.compute_trajectory(traj, lag_frames=1, stop=3)
+    with pytest.raises(ValueError, match="holds origins at a lag of 1 frames, found 2"):
+        ff.compute_trajectory(traj, lag_frames=2, stop=3)
+    ff.compute_trajectory(traj, lag=interval, start=3, stop=5)
+    assert ff.n_frames == 5
+    ff.reset()
+    assert ff.lag_frames is None
+    assert ff.compute_trajectory(traj, lag_frames=2, stop=3).n_frames == 3
 
 
 def test_pressure_warns_as_the_cli_prints(sim_run, gran_bin, scratch):
