@@ -154,11 +154,10 @@ class FlowField(_gran.FlowField):
                                 f"{lag_frames!r} (a lag in sigma/v0 is lag=)") from None
             if frames < 0:
                 raise ValueError(f"lag_frames: expected >= 0, found {frames}")
-            if frames > 0:
+            time = 0.0
+            if frames > 0 and traj.n_frames > frames:
                 # The time and the equal spacing a lag in frames means, as for lag=.
                 _, time = _gran._lag_frames(traj, frames * _interval(traj))
-            else:
-                time = 0.0
         if self.n_frames > 0 and self.lag_frames is not None and frames != self.lag_frames:
             raise ValueError(f"lag_frames: this FlowField holds origins at a lag of "
                              f"{self.lag_frames} frames, found {frames}; reset() first (one "
@@ -186,9 +185,9 @@ class FlowField(_gran.FlowField):
                 for old in [j for j in cache if j <= k]:
                     del cache[old]
         if origins == 0:
-            raise ValueError(f"{traj.path}: lag {time} sigma/v0: no selected origin frame has a "
-                             f"frame {frames} frames later (the file has {traj.n_frames} "
-                             "frames)")
+            given = f"lag {lag}" if lag is not None else f"lag_frames {frames}"
+            raise ValueError(f"{traj.path}: {given}: no selected origin frame has a frame "
+                             f"{frames} frames later (the file has {traj.n_frames} frames)")
         self.lag_frames, self.lag_time = frames, time
         return self
 

@@ -83,7 +83,7 @@ for what, run in [
         ("frames", frames),
         ("VelocityCorrelation", lambda: gran.VelocityCorrelation().compute_trajectory(traj)),
         ("StructureFactor", lambda: gran.StructureFactor().compute_trajectory(traj)),
-        ("FlowField", lambda: gran.FlowField(extent=3).compute_trajectory(traj, 1)),
+        ("FlowField", lambda: gran.FlowField(extent=3).compute_trajectory(traj, lag_frames=1)),
         ("CollisionVelocities", lambda: gran.CollisionVelocities().compute(traj)),
         ("pressure", lambda: gran.pressure(path, skip=0.0))]:
     try:
