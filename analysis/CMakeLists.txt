@@ -3,6 +3,7 @@
 
 add_library(gran_analysis
   src/block_average.cpp
+  src/memory_budget.cpp
   src/frame_range.cpp
   src/fit_range.cpp
   src/log_fit.cpp

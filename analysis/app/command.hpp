@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/cli_checks.hpp"
 #include "gran/formats/command_line.hpp"
 
 namespace gran::analysis::app {
@@ -17,7 +18,7 @@ namespace gran::analysis::app {
 /// The positional trajectory files (which must exist) and the -o result file of an analysis.
 inline void add_inputs_and_output(CLI::App& sub, std::vector<std::filesystem::path>& inputs,
                                   std::filesystem::path& output, const std::string& inputs_help) {
-  sub.add_option("FILE", inputs, inputs_help)->required()->check(CLI::ExistingFile);
+  sub.add_option("FILE", inputs, inputs_help)->required()->check(formats::existing_input_file());
   sub.add_option("-o,--output", output, "result file: .h5 (HDF5) or .csv")->required();
 }
 
@@ -26,7 +27,9 @@ inline CLI::App* add_files_subcommand(CLI::App& app, const std::string& name,
                                       const std::string& description,
                                       std::vector<std::string>& files) {
   CLI::App* sub = app.add_subcommand(name, description);
-  sub->add_option("files", files, "trajectory files (H5MD)")->required();
+  sub->add_option("FILE", files, "trajectory files (H5MD)")
+      ->required()
+      ->check(formats::existing_input_file());
   return sub;
 }
 

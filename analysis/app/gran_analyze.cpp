@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "gran/formats/cli_checks.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/exit_code.hpp"
 #include "gran/formats/version.hpp"
@@ -121,9 +122,14 @@ int main(int argc, char** argv) {
 
   std::string subcommand = "gran-analyze";
   try {
+    gran::formats::refuse_unknown_options(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return exit_status(app.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
+    if (e.get_exit_code() == 0)
+      return exit_status(app.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
+    for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
+    std::cerr << subcommand << ": error: " << e.what() << " (--help explains the options)\n";
+    return exit_status(ExitCode::usage);
   } catch (const gran::formats::FormatError& e) {
     for (const auto* sub : app.get_subcommands()) subcommand += " " + sub->get_name();
     std::cerr << subcommand << ": error: " << e.what() << '\n';

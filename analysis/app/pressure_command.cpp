@@ -22,8 +22,9 @@ void add_pressure_command(CLI::App& app) {
       "collision frequency omega and G_omega from the per-interval observables of each FILE\n"
       "(one run per file, e.g. one per box size), with block-averaged error bars; optionally a\n"
       "weighted fit G = a + b log2(L/L0) over the runs (paper Fig. 2). Units: sigma, v0, m.");
-  sub->add_option("files", options->inputs, "trajectory files (H5MD) written by gran-sim")
-      ->required();
+  sub->add_option("FILE", options->inputs, "trajectory files (H5MD) written by gran-sim")
+      ->required()
+      ->check(formats::existing_input_file());
   auto* skip_option =
       sub->add_option(
              "--skip", *skip,

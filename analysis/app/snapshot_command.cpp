@@ -16,7 +16,9 @@ void add_snapshot_command(CLI::App& app) {
       "snapshot",
       "Draw one frame: disks to scale in the periodic box, black for v_x > 0 and white for "
       "v_x < 0 (velocities relative to the frame mean), or a colour map with a colour bar.");
-  sub->add_option("FILE", *input, "trajectory file")->required();
+  sub->add_option("FILE", *input, "trajectory file")
+      ->required()
+      ->check(formats::existing_input_file());
   sub->add_option("--frame", config->frame, "frame index K; negative counts from the end")
       ->capture_default_str();
   sub->add_option("--color", config->color, "sign-vx, vx, vy or speed")->capture_default_str();

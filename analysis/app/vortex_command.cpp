@@ -20,7 +20,9 @@ void add_vortex_command(CLI::App& app) {
       "eq. 6 normalisation (sum / centres) and conditional means; Alder-Wainwright lags; "
       "vorticity, stream function and vortex centres. Summary on stdout: origin speed and the "
       "longest off-origin vector / origin ratio.");
-  sub->add_option("FILE", *inputs, "trajectory files (one table set each)")->required();
+  sub->add_option("FILE", *inputs, "trajectory files (one table set each)")
+      ->required()
+      ->check(formats::existing_input_file());
   sub->add_option("--extent", config->extent,
                   "grid half-width to the outermost bin centre, sigma (bins centred on k B, "
                   "|k| <= R / B)")

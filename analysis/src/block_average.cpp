@@ -108,4 +108,10 @@ std::vector<MeanError> block_average_bins(const std::vector<std::vector<double>>
   return result;
 }
 
+std::string blocks_note(std::size_t asked, std::size_t used) {
+  if (asked <= used) return {};
+  return "  note: --blocks " + std::to_string(asked) + " is more than the frames hold; " +
+         std::to_string(used) + " block(s) of one frame or more were used\n";
+}
+
 }  // namespace gran::analysis

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "gran/analysis/block_average.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
 #include "number_text.hpp"
 
@@ -125,7 +126,7 @@ class CorrAnalysis final : public ComputeAnalysis<VelocityCorrelation> {
                   first < bins ? r.par_over_t[first] : nan,
                   first < bins ? r.perp_over_t[first] : nan, first < bins ? r.r[first] : nan,
                   r.par_over_t[quarter], r.perp_over_t[quarter], r.r[quarter]);
-    summary << line;
+    summary << line << blocks_note(config_.blocks, r.blocks);
   }
 
   const CorrConfig& config_;

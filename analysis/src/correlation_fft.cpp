@@ -16,7 +16,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/velocity_correlation.hpp"
+#include "number_text.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -128,6 +130,21 @@ CorrelationSums FftCorrelator::compute(const FrameView& frame,
   CorrelationSums sums(bins);
   const double lx = frame.box.x();
   const double ly = frame.box.y();
+  // The grid covers the whole box: one that does not fit in memory (a real and three complex
+  // arrays, 32 bytes a point), or whose edge would overflow an int, is refused before any
+  // allocation.
+  const double longest = std::max(std::ceil(lx / grid_spacing), std::ceil(ly / grid_spacing));
+  const double points = std::ceil(lx / grid_spacing) * std::ceil(ly / grid_spacing);
+  const std::string grid = "the fft grid of a box of " + detail::number_text(lx) + " x " +
+                           detail::number_text(ly) + " sigma at spacing " +
+                           detail::number_text(grid_spacing) + " sigma (" +
+                           detail::number_text(points) + " points)";
+  if (!(longest < 1e9)) {
+    throw std::invalid_argument("--dr: " + grid +
+                                " is too fine; use a larger --dr or --method "
+                                "exact");
+  }
+  require_memory(32.0 * points, "--dr", grid, "use a larger --dr or --method exact");
   const int mx = smooth_size(static_cast<int>(std::ceil(lx / grid_spacing - 1e-9)));
   const int my = smooth_size(static_cast<int>(std::ceil(ly / grid_spacing - 1e-9)));
   const double hx = lx / mx;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gran/analysis/memory_budget.hpp"
 #include "number_text.hpp"
 #include "structure_factor_wave_vectors.hpp"
 
@@ -228,11 +229,12 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
   }
   // The gridded method's grid (32 bytes a point), checked before any allocation.
   const double modes = 2.0 * params_.oversampling * params_.k_max / (2.0 * std::numbers::pi);
-  if (!direct && modes * box.x() * modes * box.y() > 5e8) {
-    throw std::invalid_argument("--kmax: " + detail::number_text(params_.k_max) +
-                                " needs a grid of more than 5e8 points (16 GB) in a box of " +
-                                detail::number_text(box.x()) + " x " +
-                                detail::number_text(box.y()) + " sigma");
+  if (!direct) {
+    require_memory(32.0 * modes * box.x() * modes * box.y(),
+                   "--kmax " + detail::number_text(params_.k_max),
+                   "the gridded method's grid in a box of " + detail::number_text(box.x()) + " x " +
+                       detail::number_text(box.y()) + " sigma",
+                   "use a smaller --kmax");
   }
   std::vector<Eigen::Vector2d> v;
   const double temperature = prepare_velocities(velocity, params_.lab_frame, v);

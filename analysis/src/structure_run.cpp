@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "gran/analysis/block_average.hpp"
 #include "gran/analysis/structure_factor_table.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
 
@@ -60,8 +61,8 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
   }
 
   /// The first bin with wave vectors: S/T there, where a driven gas departs most from 1.
-  static void print_summary(const TrajectoryInput& input, const StructureFactor& sf,
-                            std::ostream& summary) {
+  void print_summary(const TrajectoryInput& input, const StructureFactor& sf,
+                     std::ostream& summary) const {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     const StructureFactorResult r = sf.result(1);
     std::size_t first = 0;
@@ -76,7 +77,7 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
         sf.series().size(), r.frames, sf.method_used().c_str(), r.temperature.mean,
         any ? r.s_par_over_T[first].mean : nan, any ? r.s_perp_over_T[first].mean : nan,
         any ? r.k[first] : nan);
-    summary << line;
+    summary << line << blocks_note(config_.blocks, sf.result(config_.blocks).blocks);
   }
 
   const StructureConfig& config_;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
 #include "gran/analysis/vortex_structure.hpp"
 #include "gran/formats/error.hpp"
@@ -307,6 +308,19 @@ VortexAnalysis::Fields VortexAnalysis::fields_of(const TrajectoryInput& input) c
   f.lags = plan_lags(config_, f.interval, input.file());
   const std::vector<std::size_t> origins = frames_.indices(input);
   f.fields.assign(f.lags.size(), FlowField(options_));
+  // Every origin frame keeps its sums per lag (3 doubles a bin) for the block errors, each
+  // worker thread its own, and each lag's result its fields, vorticity, stream function and
+  // table columns (about 32 doubles a bin): a grid too fine for memory is refused first.
+  const auto bins = static_cast<double>(f.fields.front().grid().bins());
+  const auto lags = static_cast<double>(f.lags.size());
+  const auto threads = static_cast<double>(std::max<std::size_t>(1, options_.threads));
+  require_memory(
+      8.0 * bins * (3.0 * (static_cast<double>(origins.size()) * lags + threads) + 32.0 * lags),
+      "--extent / --bin",
+      input.file() + ": a grid of " + detail::number_text(bins) + " bins for " +
+          std::to_string(origins.size()) + " origin frame(s) x " + std::to_string(f.lags.size()) +
+          " lag(s)",
+      "use a coarser --bin, a smaller --extent or fewer --frames");
   try {
     f.fields.front().check_box(input.info().first_box);
   } catch (const std::invalid_argument& e) {

@@ -6,8 +6,10 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
+#include "gran/formats/cli_checks.hpp"
 #include "gran/formats/command_line.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/exit_code.hpp"
@@ -63,10 +65,10 @@ int main(int argc, char** argv) {
       "Example: gran-sim --particles 1762 --packing 0.5 --restitution paper --forcing none \\\n"
       "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5md"};
   cli.footer(
-      "Exit codes: 0 done, 1 other error, 2 bad option, 3 bad file, 4 inelastic collapse (the\n"
-      "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
-      "when stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones\n"
-      "are kept; continue with --resume FILE).\n"
+      "Exit codes: 0 done, 1 other error, 2 bad option or missing input file, 3 bad file, 4\n"
+      "inelastic collapse (the simulated time stopped advancing; the finished frames, if any, are\n"
+      "kept), 128 + signal when stopped by SIGINT/SIGTERM (the frame in progress is discarded,\n"
+      "the finished ones are kept; continue with --resume FILE).\n"
       "The output appears once frame 0 is complete; until then it is OUTPUT.partial, which a\n"
       "gran-sim killed before then leaves behind; the next fresh run to that output removes\n"
       "it and says so.");
@@ -77,19 +79,31 @@ int main(int argc, char** argv) {
   bool quiet = false;
   const std::vector<CLI::Option*> run_options = add_run_options(cli, config);
   cli.set_config("--config", "", "read options from a TOML file (command line wins)");
-  cli.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is named, not dropped
+  cli.config_formatter(std::make_shared<gran::formats::DashedConfig>(cli));
   cli.add_option("--resume", resume,
                  "continue FILE from its last complete frame with its stored parameters, bit for "
                  "bit the uninterrupted run. A new --frames / --duration / "
                  "--collisions-per-particle beyond the file's last frame extends the run; one "
                  "the file has reached does nothing (said on stderr), one it is past is refused. "
-                 "Any other option must repeat the stored value (--check-overlaps may be added)");
+                 "Any other option must repeat the stored value (--check-overlaps may be added)")
+      ->check(gran::formats::existing_input_file());
   cli.add_flag("-q,--quiet", quiet, "no progress or notes on stderr");
 
   try {
+    gran::formats::refuse_unknown_options(cli, argc, argv);
     cli.parse(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gran-sim: error: " << e.what() << '\n';
+    return exit_status(ExitCode::usage);
+  } catch (const CLI::ConfigError& e) {
+    std::cerr << "gran-sim: error: --config " << cli.get_config_ptr()->as<std::string>() << ": "
+              << e.what() << '\n';
+    return exit_status(ExitCode::usage);
   } catch (const CLI::ParseError& e) {
-    return exit_status(cli.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
+    if (e.get_exit_code() == 0)
+      return exit_status(cli.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
+    std::cerr << "gran-sim: error: " << e.what() << " (--help explains the options)\n";
+    return exit_status(ExitCode::usage);
   }
 
   RunControl control;

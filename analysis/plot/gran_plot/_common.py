@@ -1,5 +1,6 @@
 """Shared helpers for gran-plot figure modules."""
 import argparse
+import difflib
 import sys
 
 import matplotlib
@@ -7,10 +8,24 @@ import matplotlib
 matplotlib.use("Agg")  # files only; no display needed
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, naming the nearest real option of a misspelt one, as gran-analyze does."""
+
+    def error(self, message):
+        if message.startswith("unrecognized arguments:"):
+            names = [name for action in self._actions for name in action.option_strings]
+            for word in message.split(":", 1)[1].split():
+                close = difflib.get_close_matches(word.split("=")[0], names, n=1)
+                if word.startswith("-") and close:
+                    message = f"unknown option {word}; did you mean {close[0]}?"
+                    break
+        super().error(message)
+
+
 def figure_parser(figure, doc):
     """The argparse parser of `gran-plot FIGURE`: result files of gran-analyze FIGURE and -o."""
-    parser = argparse.ArgumentParser(prog=f"gran-plot {figure}", description=doc,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = _Parser(prog=f"gran-plot {figure}", description=doc,
+                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", nargs="+", help=f"gran-analyze {figure} result files (.h5)")
     parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf or .svg)")
     return parser
@@ -26,8 +41,13 @@ def open_result(figure, path, kind):
     """Open a gran-analyze result file and check that it holds `kind` results.
 
     Returns the open h5py.File; raises SystemExit with a clear message otherwise."""
+    import os
+
     import h5py
 
+    if not os.path.isfile(path):  # the same code as gran-sim and gran-analyze: a bad command line
+        what = "a directory, not a file" if os.path.isdir(path) else "no such file"
+        raise SystemExit(fail(figure, f"{path}: {what}", 2))
     try:
         f = h5py.File(path, "r")
     except OSError as e:

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace gran::analysis {
@@ -20,6 +21,10 @@ struct BlockRange {
   std::size_t begin = 0;
   std::size_t end = 0;
 };
+
+/// The summary's note when --blocks asked for more blocks than the frames fill (each block is
+/// at least one frame of every seed, so `used` of them were made), else "".
+std::string blocks_note(std::size_t asked, std::size_t used);
 
 /// `blocks` equal blocks of consecutive samples within each of several series laid end to end
 /// (lengths `series_lengths`), a tail shorter than one block dropped in each. One series gives

@@ -1,0 +1,7 @@
+# The command-line front ends as a user meets them: misspelt options and config keys, missing
+# input files, exit codes, the same for gran-sim, every gran-analyze subcommand and gran-plot.
+add_test(NAME cli.messages
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_messages.py)
+set_tests_properties(cli.messages PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_PLOT=${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  TIMEOUT 300)

@@ -1,0 +1,166 @@
+"""What gran-sim, gran-analyze and gran-plot say about a typo, a missing file or a bad key.
+
+Every subcommand is found from `gran-analyze --help`, so a new one is covered without editing
+this file."""
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BIN = Path(os.environ["GRAN_BIN"])
+PLOT = os.environ["GRAN_PLOT"]
+USAGE, BAD_DATA = 2, 3
+
+
+def run(*args, cwd=None):
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, cwd=cwd,
+                          timeout=120)
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    root = Path(os.environ.get("GRAN_TEST_TMP", tmp_path_factory.mktemp("cli")))
+    root.mkdir(parents=True, exist_ok=True)
+    traj = root / "run.h5md"
+    done = run(BIN / "gran-sim", "--particles", 64, "--frames", 4, "--frame-interval", 0.5,
+               "--seed", 3, "--quiet", "--overwrite", "-o", traj)
+    assert done.returncode == 0, done.stderr
+    return root, traj
+
+
+def subcommands():
+    text = run(BIN / "gran-analyze", "--help").stdout
+    names = re.findall(r"^\s{2}(\w+)\s", text.split("SUBCOMMANDS:")[-1], re.M)
+    assert {"corr", "info", "validate", "vortex"} <= set(names), text
+    return names
+
+
+@pytest.mark.parametrize("typed, meant", [("--rmx", "--rmax"), ("-O", "-o"), ("--Frames", "--frames")])
+def test_analyze_names_the_misspelt_option(work, typed, meant):
+    root, traj = work
+    done = run(BIN / "gran-analyze", "corr", traj, typed, "10", "-o", root / "c.h5")
+    assert done.returncode == USAGE
+    assert f"unknown option {typed} of corr; did you mean {meant}?" in done.stderr, done.stderr
+    assert "does not exist" not in done.stderr
+
+
+def test_sim_names_the_misspelt_option(work):
+    root, _ = work
+    done = run(BIN / "gran-sim", "--particles", 64, "--frams", 10, "-o", root / "x.h5md")
+    assert done.returncode == USAGE
+    assert "unknown option --frams; did you mean --frames?" in done.stderr, done.stderr
+    assert not (root / "x.h5md").exists()
+
+
+def test_value_that_looks_like_an_option_is_not_refused(work):
+    root, traj = work
+    done = run(BIN / "gran-analyze", "corr", traj, "--frames", "-3:", "--rmax", 3, "-o",
+               root / "c.h5")
+    assert done.returncode == 0, done.stderr
+
+
+def test_missing_file_is_one_exit_code_everywhere(work):
+    root, _ = work
+    missing = root / "no-such-run.h5md"
+    for name in subcommands():
+        done = run(BIN / "gran-analyze", name, missing, "-o", root / f"{name}.h5")
+        if name in ("info", "validate"):  # no -o
+            done = run(BIN / "gran-analyze", name, missing)
+        assert done.returncode == USAGE, (name, done.stderr)
+        assert f"{missing}: no such file" in done.stderr, (name, done.stderr)
+    done = run(BIN / "gran-sim", "--resume", missing)
+    assert done.returncode == USAGE and f"{missing}: no such file" in done.stderr, done.stderr
+    done = run(sys.executable, PLOT, "corr", missing, "-o", root / "f.png")
+    assert done.returncode == USAGE and f"{missing}: no such file" in done.stderr, done.stderr
+
+
+def test_existing_but_unreadable_file_is_bad_data(work):
+    root, _ = work
+    junk = root / "junk.h5md"
+    junk.write_text("not HDF5\n")
+    done = run(BIN / "gran-analyze", "info", junk)
+    assert done.returncode == BAD_DATA, done.stderr
+
+
+def test_plot_names_the_misspelt_option(work):
+    root, _ = work
+    done = run(sys.executable, PLOT, "corr", root / "c.h5", "--rw", "-o", root / "f.png")
+    assert done.returncode == USAGE
+    assert "unknown option --rw; did you mean --raw?" in done.stderr, done.stderr
+
+
+def write_config(root, text):
+    path = root / "run.toml"
+    path.write_text(text)
+    return path
+
+
+def test_config_unknown_key_is_named_with_the_nearest_option(work):
+    root, _ = work
+    config = write_config(root, "particles = 64\npakcing = 0.3\nframes = 2\n")
+    done = run(BIN / "gran-sim", "--config", config, "--overwrite", "-o", root / "k.h5md")
+    assert done.returncode == USAGE
+    assert f"--config {config}: unknown key 'pakcing'; did you mean packing?" in done.stderr
+    assert not (root / "k.h5md").exists()
+
+
+def test_config_section_is_refused(work):
+    root, _ = work
+    config = write_config(root, "[run]\nparticles = 64\n")
+    done = run(BIN / "gran-sim", "--config", config, "--overwrite", "-o", root / "k.h5md")
+    assert done.returncode == USAGE and "no sections" in done.stderr, done.stderr
+
+
+def test_config_underscore_spelling_is_the_dashed_option(work):
+    """target_temperature = T (TOML's usual spelling) sets --target-temperature: the run is the
+    same file, bit for bit in its frames, as the one given the option on the command line."""
+    root, _ = work
+    common = ["--particles", 64, "--frames", 2, "--frame-interval", 0.5, "--seed", 5,
+              "--forcing", "white-noise", "--quiet", "--overwrite"]
+    config = write_config(root, "target_temperature = 2.0\ninitial_temperature = 2.0\n")
+    by_key = run(BIN / "gran-sim", *common, "--config", config, "-o", root / "key.h5md")
+    assert by_key.returncode == 0, by_key.stderr
+    by_option = run(BIN / "gran-sim", *common, "--target-temperature", 2.0,
+                    "--initial-temperature", 2.0, "-o", root / "opt.h5md")
+    assert by_option.returncode == 0, by_option.stderr
+    diff = run("h5diff", root / "key.h5md", root / "opt.h5md", "/particles/disks/position/value")
+    assert diff.returncode == 0, diff.stdout + diff.stderr
+
+
+def limited_memory():
+    """A 4 GB address space for the child, as `ulimit -v 4000000` (a cluster job's limit)."""
+    import resource
+    resource.setrlimit(resource.RLIMIT_AS, (4_000_000 * 1024, 4_000_000 * 1024))
+
+
+@pytest.mark.parametrize("args, option", [
+    (["corr", "--dr", "1e-4", "--method", "fft"], "--dr"),
+    (["structure", "--kmax", "1e3"], "--kmax"),
+    (["vortex", "--extent", "5", "--bin", "0.0025"], "--extent / --bin"),
+])
+def test_work_too_big_for_memory_is_refused_before_it_starts(work, args, option):
+    root, _ = work
+    traj = root / "n400.h5md"  # L = 25 sigma: room for the vortex grid's extent
+    (root / "big.h5").unlink(missing_ok=True)
+    if not traj.exists():
+        made = run(BIN / "gran-sim", "--particles", 400, "--frames", 3, "--frame-interval", 0.5,
+                   "--seed", 3, "--quiet", "--overwrite", "-o", traj)
+        assert made.returncode == 0, made.stderr
+    done = subprocess.run([str(BIN / "gran-analyze"), args[0], str(traj), *args[1:], "-o",
+                           str(root / "big.h5")], capture_output=True, text=True, timeout=120,
+                          preexec_fn=limited_memory)
+    assert done.returncode == USAGE, done.stderr
+    assert f"{option}" in done.stderr and "this process may allocate (ulimit -v)" in done.stderr, \
+        done.stderr
+    assert "bad_alloc" not in done.stderr
+    assert not (root / "big.h5").exists()
+
+
+def test_more_blocks_than_frames_is_said(work):
+    root, traj = work
+    done = run(BIN / "gran-analyze", "corr", traj, "--blocks", 1000000000, "-o", root / "b.h5")
+    assert done.returncode == 0, done.stderr
+    assert "--blocks 1000000000 is more than the frames hold; 4 block(s)" in done.stdout, done.stdout
