@@ -124,6 +124,16 @@ ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks)
                  [](const PressureResult& r) { return r.restitution; });
   add_with_error(t, runs, "G", "1", "G = (Z - 1) / (1 + e_eff), paper eq. 4",
                  [](const PressureResult& r) { return r.g; });
+  c.push_back(
+      run_column(runs, "Z_elastic", "1",
+                 "Z of elastic hard disks at this nu (Liu's equation of state; NaN for "
+                 "nu > 0.70, beyond the hard-disk fluid)",
+                 [](const PressureRun& r) { return ref::elastic_z_at(r.packing_fraction); }));
+  c.push_back(
+      run_column(runs, "G_elastic", "1",
+                 "G of elastic hard disks at this nu, (Z_elastic - 1) / 2 (NaN for nu > "
+                 "0.70)",
+                 [](const PressureRun& r) { return ref::elastic_g_at(r.packing_fraction); }));
   add_with_error(t, runs, "G_u", "1", "cross-check m sigma sum u / (4 A t n T); equals G",
                  [](const PressureResult& r) { return r.g_approach; });
   add_with_error(t, runs, "omega", "v0/sigma", "collisions per particle per time, 2 C / (N t)",
@@ -420,12 +430,18 @@ void print_pressure_report(const PressureReport& report, const PressureConfig& o
         << "   (G_u = " << with_error(r.result.g_approach) << ")\n"
         << "  omega = " << with_error(r.result.collision_frequency)
         << "   G_omega = " << with_error(r.result.g_frequency) << '\n';
+    if (r.packing_fraction <= ref::fluid_limit) {
+      std::snprintf(line, sizeof line,
+                    "  elastic hard disks at nu = %.4f (Liu's equation of state): G = %.5f, Z = "
+                    "%.5f\n",
+                    r.packing_fraction, ref::elastic_g_at(r.packing_fraction),
+                    ref::elastic_z_at(r.packing_fraction));
+      out << line;
+    } else {
+      out << "  no elastic reference: nu > 0.70 is beyond the hard-disk fluid\n";
+    }
     if (!r.result.unconverged.empty()) out << "  " << unconverged_warning(r, i) << '\n';
   }
-  std::snprintf(line, sizeof line,
-                "elastic hard disks at nu = 0.5 (Kolafa & Rottner 2006): G = %.5f, Z = %.5f\n",
-                ref::elastic_g, ref::elastic_z);
-  out << line;
   for (const auto& f : report.fits) {
     std::snprintf(line, sizeof line,
                   "fit '%s' (%zu runs, L0 = %.4g): G = (%.4f +- %.4f) + (%.4f +- %.4f) "

@@ -3,21 +3,34 @@
 Input: result files of `gran-analyze pressure` (.h5). Draws every run's G +- error, each fit
 stored in /fit (one line per fit range), the paper's two fits (L0 = 52 sigma: dotted, all four
 boxes, G = 1.3 - 0.04 log2(L/L0); solid grey, three largest, G = 1.295 - 0.038 log2(L/L0)) and
-the elastic hard-disk value G = 1.55318 at nu = 0.5.
+the G of elastic hard disks at each packing fraction nu of the runs (/runs/G_elastic; files
+older than schema 1.3 hold only the nu = 0.5 value, drawn when every run is at nu = 0.5).
 """
 
 from gran_plot._common import bad_figure_output, fail, figure_parser, open_result, save_figure
 
 FIGURE = "pressure"
-ELASTIC_G = 1.55318
 PAPER_L0 = 52.0
 PAPER_FITS = (("paper, all four boxes", 1.3, -0.04, ":"),
               ("paper, three largest", 1.295, -0.038, "-"))
 
 
+def elastic_references(path, table):
+    """{nu: G of elastic hard disks} for the runs of one /runs table."""
+    nus = table["nu"][()] if "nu" in table else []
+    if "G_elastic" in table:
+        return {round(float(nu), 4): float(g) for nu, g in zip(nus, table["G_elastic"][()])
+                if g == g}
+    old = table.attrs.get("elastic_G_reference")  # schema < 1.3: the nu = 0.5 value only
+    if old is not None and len(nus) and all(abs(nu - 0.5) < 5e-4 for nu in nus):
+        return {0.5: float(old)}
+    return {}
+
+
 def read(paths):
-    """Runs (L, G, G_error, G_omega, G_omega_error) and fits (label, a, b, L0, Lmin, Lmax) from the result files."""
-    runs, fits = [], []
+    """Runs (L, G, G_error, G_omega, G_omega_error), fits (label, a, b, L0, Lmin, Lmax) and the
+    elastic references {nu: G} from the result files."""
+    runs, fits, elastic = [], [], {}
     for path in paths:
         with open_result(FIGURE, path, "pressure") as f:
             if "runs" not in f:
@@ -31,6 +44,7 @@ def read(paths):
                              else [float("nan")] * len(table["L"]))
             runs.extend(zip(table["L"][()], table["G"][()], table["G_error"][()], g_omega,
                             g_omega_error))
+            elastic.update(elastic_references(path, table))
             if "fit" in f:
                 fit = f["fit"]
                 for s in range(len(fit["a"])):
@@ -41,7 +55,7 @@ def read(paths):
                                  fit["L_min"][s], fit["L_max"][s]))
     if not runs:
         raise SystemExit(fail(FIGURE, "no runs in the input files"))
-    return runs, fits
+    return runs, fits, elastic
 
 
 def main(argv):
@@ -59,7 +73,7 @@ def main(argv):
     import numpy as np
     from matplotlib.ticker import ScalarFormatter
 
-    runs, fits = read(args.results)
+    runs, fits, elastic = read(args.results)
     boxes = np.array([r[0] for r in runs])
     g = np.array([r[1] for r in runs])
     g_error = np.array([r[2] for r in runs])
@@ -77,8 +91,9 @@ def main(argv):
     if not args.no_paper:
         for label, a, b, style in PAPER_FITS:
             ax.plot(line, a + b * np.log2(line / PAPER_L0), style, color="0.45", label=label)
-    ax.axhline(ELASTIC_G, color="k", linestyle="--", linewidth=0.8,
-               label=f"elastic, nu = 0.5: G = {ELASTIC_G}")
+    for nu, g_elastic in sorted(elastic.items()):
+        ax.axhline(g_elastic, color="k", linestyle="--", linewidth=0.8,
+                   label=f"elastic hard disks, nu = {nu:g}: G = {g_elastic:.4f}")
     ax.set_xscale("log", base=2)
     ax.xaxis.set_major_formatter(ScalarFormatter())
     ax.set_xlim(low, high)

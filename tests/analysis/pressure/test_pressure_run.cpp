@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -286,8 +287,8 @@ TEST(PressureRunCommand, SeveralRunsFitAndOutputFiles) {
   EXPECT_LT(all.a_error, 5e-3);
   EXPECT_TRUE(fs::exists(options.output));
   const std::string text = out.str();
-  for (const char* needle : {"1.55318", "1.3 - 0.04 log2(L/L0)", "1.295 - 0.038 log2(L/L0)",
-                             "fit 'all'", "fit 'largest=2'", "L0 = 16"}) {
+  for (const char* needle : {"1.3 - 0.04 log2(L/L0)", "1.295 - 0.038 log2(L/L0)", "fit 'all'",
+                             "fit 'largest=2'", "L0 = 16"}) {
     EXPECT_NE(text.find(needle), std::string::npos) << needle << "\n" << text;
   }
 
@@ -335,6 +336,53 @@ TEST(PressureRunCommand, SeveralRunsFitAndOutputFiles) {
                              "the G errors of 1 of these runs have not converged"}) {
     EXPECT_NE(short_out.str().find(needle), std::string::npos) << needle << '\n' << short_out.str();
   }
+}
+
+// Liu's equation of state against Kolafa & Rottner at nu = 0.5 (the value the simulation tests
+// pin): the two fits to simulations agree to 3e-4 there, so 5e-4 is the tolerance; and the
+// exact low-density limit Z = 1 + 2 nu + ..., checked at nu = 1e-4 to 1e-6.
+TEST(PressureReference, LiuAgreesWithKolafaRottnerAndTheVirialLimit) {
+  namespace ref = pressure_reference;
+  EXPECT_NEAR(ref::elastic_z_at(0.5) / ref::elastic_z - 1.0, 0.0, 5e-4);
+  EXPECT_NEAR(ref::elastic_g_at(0.5) / ref::elastic_g - 1.0, 0.0, 5e-4);
+  EXPECT_NEAR((ref::elastic_z_at(1e-4) - 1.0) / 1e-4, 2.0, 1e-3);
+  EXPECT_DOUBLE_EQ(ref::elastic_z_at(0.0), 1.0);
+  EXPECT_LT(ref::elastic_g_at(0.4), ref::elastic_g_at(0.5));
+}
+
+TEST(PressureReference, NoneBeyondTheHardDiskFluid) {
+  namespace ref = pressure_reference;
+  EXPECT_TRUE(std::isfinite(ref::elastic_z_at(ref::fluid_limit)));
+  EXPECT_TRUE(std::isnan(ref::elastic_z_at(0.72)));
+  EXPECT_TRUE(std::isnan(ref::elastic_g_at(0.9)));
+  EXPECT_TRUE(std::isnan(ref::elastic_z_at(-0.1)));
+}
+
+// A run at nu = 0.4 is compared with elastic disks at nu = 0.4, never with the nu = 0.5 value.
+TEST(PressureRunCommand, ElasticReferenceIsAtTheRunsPackingFraction) {
+  TempDir dir;
+  SyntheticRun spec;
+  spec.box = 20.0;
+  spec.particles = 200;  // nu = 200 pi / (4 * 400) = 0.3927
+  spec.write(dir / "nu04.h5");
+  PressureConfig options;
+  options.inputs = {dir / "nu04.h5"};
+  options.skip = 0.0;
+  options.output = dir / "pressure.csv";
+  std::ostringstream out;
+  (void)run_pressure(options, out);
+  const double nu = 200.0 * std::numbers::pi / 1600.0;
+  char expected[128];
+  std::snprintf(expected, sizeof expected,
+                "elastic hard disks at nu = %.4f (Liu's equation of state): G = %.5f", nu,
+                pressure_reference::elastic_g_at(nu));
+  const std::string text = out.str();
+  EXPECT_NE(text.find(expected), std::string::npos) << text;
+  EXPECT_EQ(text.find("nu = 0.5"), std::string::npos) << text;
+  EXPECT_EQ(text.find("1.55318"), std::string::npos) << text;
+  std::ifstream csv(options.output);
+  std::string csv_text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(csv_text.find("G_elastic"), std::string::npos);
 }
 
 TEST(PressureRunCommand, DegenerateFitsAndBadOptionsAreRefused) {

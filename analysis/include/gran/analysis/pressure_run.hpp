@@ -5,6 +5,7 @@
 // result file and prints a summary. Layout of the result: data-schema/results/pressure.md.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -23,6 +24,20 @@ namespace gran::analysis {
 namespace pressure_reference {
 inline constexpr double elastic_g = 1.55318;  ///< hard disks at nu = 0.5, Kolafa & Rottner 2006
 inline constexpr double elastic_z = 4.10636;
+/// The densest packing fraction at which elastic hard disks are a stable fluid (the liquid
+/// side of the liquid-hexatic coexistence); no elastic reference is given above it.
+inline constexpr double fluid_limit = 0.70;
+/// Z of elastic hard disks at packing fraction nu, Liu's equation of state for the stable
+/// fluid (docs/physics.md); NaN above `fluid_limit` or below 0.
+inline double elastic_z_at(double nu) {
+  if (!(nu >= 0.0 && nu <= fluid_limit)) return std::nan("");
+  const double nu2 = nu * nu;
+  return (1.0 + nu2 / 8.0 + nu2 * nu / 18.0 - 4.0 * nu2 * nu2 / 21.0) / ((1.0 - nu) * (1.0 - nu));
+}
+/// G of elastic hard disks at nu: Z = 1 + 2 G for e = 1 (paper eq. 4).
+inline double elastic_g_at(double nu) {
+  return (elastic_z_at(nu) - 1.0) / 2.0;
+}
 inline constexpr double paper_l0 = 52.0;    ///< sigma, the paper's smallest box
 inline constexpr double paper_all_a = 1.3;  ///< fit to all four boxes
 inline constexpr double paper_all_b = -0.04;
