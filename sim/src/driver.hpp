@@ -319,6 +319,21 @@ std::optional<RunSummary> equilibrate(Engine<Motion>& engine, const RunPlan& pla
   return std::nullopt;
 }
 
+/// Temperature per degree of freedom of the engine's synchronised velocities, V_cm subtracted.
+template <class Motion>
+double temperature_of(const Engine<Motion>& engine) {
+  const std::size_t n = engine.size();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) mean += engine.velocity_of(i);
+  mean /= static_cast<double>(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += (engine.velocity_of(i) - mean).squaredNorm();
+  return sum / (2.0 * static_cast<double>(n));
+}
+
+template <class Motion>
+RunSummary record_fresh(Engine<Motion>& engine, const RunPlan& plan, const RunControl& control);
+
 /// A fresh run: lattice, forcing start, equilibration, then frames from 0.
 template <class Motion>
 RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
@@ -327,6 +342,20 @@ RunSummary run_fresh(const RunPlan& plan, const RunControl& control) {
   if (std::optional<RunSummary> stopped = equilibrate(engine, plan, control)) return *stopped;
   engine.reset_tally();
 
+  // --collision-log auto is sized for the temperature of the recorded part: the target the
+  // kick was calibrated for, else what equilibration reached (a driven run heats up from T0).
+  RunPlan recorded = plan;
+  if (plan.config.collision_log == "auto") {
+    const double target = plan.config.forcing.calibrated_temperature;
+    recorded.log_stride = collision_log_stride(plan.config, plan.size,
+                                               target > 0.0 ? target : temperature_of(engine));
+  }
+  return record_fresh(engine, recorded, control);
+}
+
+/// The recorded part of a fresh run: the file and frames from 0.
+template <class Motion>
+RunSummary record_fresh(Engine<Motion>& engine, const RunPlan& plan, const RunControl& control) {
   // Recording starts from the equilibrated state: logging from here on, images from zero.
   engine.start_recording(plan.log_stride);
 

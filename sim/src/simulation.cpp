@@ -53,7 +53,7 @@ driver::RunPlan make_plan(const SimConfig& config, Forcing& forcing) {
   driver::RunPlan plan;
   plan.config = config;
   plan.size = validate(config);
-  plan.log_stride = collision_log_stride(config, plan.size);
+  plan.log_stride = collision_log_stride(config, plan.size, config.initial_temperature);
   plan.forcing = &forcing;
   if (config.collisions_per_particle > 0.0) {
     plan.frames_total = 0;
@@ -184,12 +184,13 @@ SystemSize validate(const SimConfig& config) {
     throw std::invalid_argument("--initial-temperature: expected T0 > 0, found " +
                                 number(config.initial_temperature));
   }
-  (void)collision_log_stride(config, size);
+  (void)collision_log_stride(config, size, config.initial_temperature);  // checks the mode
   check_output(config.output);
   return size;
 }
 
-std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size) {
+std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size,
+                                  double temperature) {
   const std::string& mode = config.collision_log;
   if (mode == "none") return 0;
   if (mode == "all") return 1;
@@ -198,7 +199,7 @@ std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& siz
     // g(sigma) = (1 - 7 nu / 16) / (1 - nu)^2; collisions = N omega t / 2.
     const double nu = size.packing;
     const double g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
-    const double omega = 8.0 * nu * g * std::sqrt(config.initial_temperature / std::numbers::pi);
+    const double omega = 8.0 * nu * g * std::sqrt(temperature / std::numbers::pi);
     const auto n = static_cast<double>(size.particles);
     double expected = 0.0;
     if (config.collisions_per_particle > 0.0) {

@@ -114,7 +114,8 @@ inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
   app.add_option("--collision-log", c.collision_log,
                  "per-collision log in /events/collisions: none, all, k (every k-th), or auto = "
                  "every k-th with k chosen for about 1e6 records (48 bytes each) from the "
-                 "Enskog collision rate at T0 - a driven run that heats up logs more")
+                 "Enskog collision rate at the temperature of the recorded run: "
+                 "--target-temperature if given, else the one equilibration reached")
       ->capture_default_str();
   app.add_flag("--check-overlaps", c.check_overlaps,
                "check every pair for overlaps at each frame (always on in Debug builds)");

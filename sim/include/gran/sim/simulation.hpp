@@ -70,8 +70,11 @@ struct SystemSize {
 SystemSize validate(const SimConfig& config);
 
 /// Collision-log stride for `config`: 0 = none, 1 = all, k = every k-th. "auto" aims at about
-/// 1e6 records from the Enskog collision rate at T0 (Henderson's contact value).
-std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size);
+/// 1e6 records from the Enskog collision rate (Henderson's contact value) at `temperature`
+/// [m v0^2]: a fresh run passes the calibrated --target-temperature if given, else the
+/// temperature its equilibration reached (the steady state, not T0).
+std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size,
+                                  double temperature);
 
 struct Progress {
   std::int64_t frame = 0;         ///< frames written
