@@ -73,6 +73,20 @@ RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
   return run_ballistic(plan);
 }
 
+/// A restitution parameter the model does not use is refused, not ignored: --beta and --v0
+/// shape only the paper's e(u), and elastic disks have no --epsilon. Fresh runs only, so that a
+/// file written before this check still resumes.
+void refuse_unused_restitution_options(const SimConfig& config) {
+  const SimConfig defaults;
+  const std::string& model = config.restitution;
+  const auto refuse = [&model](const char* option) {
+    throw std::invalid_argument(std::string(option) + ": not used by --restitution " + model);
+  };
+  if (model != "paper" && config.beta != defaults.beta) refuse("--beta");
+  if (model != "paper" && config.v0 != defaults.v0) refuse("--v0");
+  if (model == "elastic" && config.epsilon != defaults.epsilon) refuse("--epsilon");
+}
+
 /// What a fresh run checks beyond validate(): a seed the file holds exactly, and an output it
 /// may write. A `.partial` beside the output is what a gran-sim killed before frame 0 was
 /// complete left (the file is built under that name and renamed after frame 0): it is removed.
@@ -81,6 +95,7 @@ void prepare_fresh_run(const SimConfig& config, const RunControl& control) {
     throw std::invalid_argument("--seed: expected an integer 0 .. " + std::to_string(max_seed) +
                                 " (2^63 - 1), found " + std::to_string(config.seed));
   }
+  refuse_unused_restitution_options(config);
   driver::check_new_output(config);
   std::filesystem::path partial = config.output;
   partial += ".partial";

@@ -164,3 +164,18 @@ def test_more_blocks_than_frames_is_said(work):
     done = run(BIN / "gran-analyze", "corr", traj, "--blocks", 1000000000, "-o", root / "b.h5")
     assert done.returncode == 0, done.stderr
     assert "--blocks 1000000000 is more than the frames hold; 4 block(s)" in done.stdout, done.stdout
+
+
+@pytest.mark.parametrize("given, model", [
+    (["--epsilon", "0.5"], "elastic"), (["--beta", "0.5"], "constant"), (["--v0", "2"], "elastic"),
+    (["--kick", "1"], None), (["--bath-temperature", "2"], None),
+])
+def test_a_setting_the_run_does_not_use_is_refused(work, given, model):
+    """An option that the chosen restitution model or bath ignores is refused, naming it."""
+    root, _ = work
+    args = ["--particles", 64, "--frames", 2, "--quiet", "--overwrite", "-o", root / "u.h5md"]
+    if model:
+        args += ["--restitution", model]
+    done = run(BIN / "gran-sim", *args, *given)
+    assert done.returncode == USAGE, done.stderr
+    assert f"{given[0]}: not used by" in done.stderr, done.stderr
