@@ -7,7 +7,7 @@ namespace gran::formats::layout {
 
 /// Schema version written by this build; the reader refuses a newer major version.
 inline constexpr int schema_major = 1;
-inline constexpr int schema_minor = 2;
+inline constexpr int schema_minor = 3;
 
 inline constexpr std::string_view module_group = "/h5md/modules/gran";
 inline constexpr std::string_view particles_root = "/particles";
@@ -19,6 +19,11 @@ inline constexpr std::string_view observables = "/observables";
 inline constexpr std::string_view collisions = "/events/collisions";
 inline constexpr std::string_view checkpoint_state = "/checkpoint/state";
 inline constexpr std::string_view parameters = "/parameters";
+/// Per-frame checksums (schema 1.3; data-schema/on-disk.md, "Checksums"): uint64 [F][4].
+inline constexpr std::string_view frame_checksums = "/checksums/frame";
+inline constexpr unsigned long long checksum_columns = 4;
+/// The first schema version whose files carry /checksums/frame (the reader requires it there).
+inline constexpr int checksums_since_minor = 3;
 
 /// Columns of /events/collisions (parallel 1-D datasets, `pair` is [C][2]).
 inline constexpr std::string_view collision_time = "time";

@@ -10,10 +10,13 @@
 
 #include "gran/formats/trajectory_reader.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "gran/formats/observables.hpp"
 #include "layout.hpp"
 #include "parameters_io.hpp"
 #include "trajectory_reader_impl.hpp"
@@ -80,6 +83,28 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
       frames = std::min(frames, detail::shape_of(c.get()).at(0));
       series.push_back(std::move(c));
     }
+    const std::string checksums = str(layout::frame_checksums);
+    if (detail::kind_of(f, checksums) == ObjectKind::dataset) {
+      Handle c = detail::open_dataset(f, checksums);
+      const std::vector<hsize_t> shape = detail::shape_of(c.get());
+      if (shape.size() != 2 || shape[1] != layout::checksum_columns ||
+          detail::type_class_of(c.get()) != H5T_INTEGER || detail::type_size_of(c.get()) != 8) {
+        r.fail(checksums, "expected uint64 [F][" + num(layout::checksum_columns) + "], found " +
+                              detail::describe_type(c.get()) + " " + detail::describe_shape(shape));
+      }
+      frames = std::min(frames, shape[0]);
+      series.push_back(std::move(c));
+    } else {
+      std::istringstream version(r.info.schema_version);
+      int major = 0, minor = 0;
+      char dot = 0;
+      version >> major >> dot >> minor;
+      if (major > layout::schema_major ||
+          (major == layout::schema_major && minor >= layout::checksums_since_minor)) {
+        r.fail(checksums, "expected the frame checksums of a schema " + r.info.schema_version +
+                              " file, found nothing");
+      }
+    }
   }
   // A writer killed inside H5Fflush can leave the last frame's metadata on disk but not its
   // data (HDF5: "addr overflow"); such a frame was never completed, so drop it.
@@ -115,6 +140,10 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
   }
   r.read_diameter();
   r.check_physics_at_open();
+  if (r.own_file) {
+    r.read_checksums(frame_count);
+    r.check_observables();
+  }
 
   if (r.info.file_dimension == 3 && frame_count > 0) {
     std::vector<double> xyz(3 * n);
@@ -142,6 +171,17 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
           layout::collision_impulse}) {
       Handle d = detail::open_dataset(f, t + str(c));
       rows = std::min(rows, static_cast<std::size_t>(detail::shape_of(d.get()).at(0)));
+    }
+    if (r.checksummed()) {
+      // The rows of the complete frames; a killed writer may have left more of the next one.
+      const std::uint64_t logged = r.collision_rows_until(frame_count - 1);
+      if (logged > rows) {
+        r.fail(str(layout::collisions), "expected the " + std::to_string(logged) +
+                                            " collision rows that " + str(layout::frame_checksums) +
+                                            " counts up to frame " + num(frame_count - 1) +
+                                            " in every column, found " + num(rows));
+      }
+      rows = static_cast<std::size_t>(logged);
     }
     r.info.collision_count = rows;
   }
@@ -175,9 +215,13 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
   frame.box = r.edges_time_dependent ? r.boxes[index] : r.boxes.front();
 
   std::vector<double> buffer(n * d);
+  // The checksum of the rows as stored (data-schema/on-disk.md, "Checksums").
+  uLong crc = crc32_z(0, Z_NULL, 0);
   const auto read_vectors = [&](const Element& e, std::vector<Eigen::Vector2d>& out) {
     const std::string path = e.path + "/value";
     detail::read_rows(e.value.get(), H5T_NATIVE_DOUBLE, index, 1, buffer.data());
+    crc =
+        crc32_z(crc, reinterpret_cast<const Bytef*>(buffer.data()), buffer.size() * sizeof(double));
     // Quasi-2D: z must stay at the first frame's value; the velocity z is dropped unchecked.
     if (d == 3 && &e == &r.position) r.check_z(buffer, index, path);
     out.resize(n);
@@ -194,8 +238,16 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
   if (r.image.value) {
     std::vector<std::int32_t> counters(n * d);
     detail::read_rows(r.image.value.get(), H5T_NATIVE_INT32, index, 1, counters.data());
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(counters.data()),
+                  counters.size() * sizeof(std::int32_t));
     frame.image.resize(n);
     for (std::size_t i = 0; i < n; ++i) frame.image[i] = {counters[d * i], counters[d * i + 1]};
+  }
+  if (r.checksummed() && crc != r.checksums[4 * index + 1]) {
+    r.fail(r.position.path + "/value",
+           "expected the rows of position, velocity and image at frame " + num(index) +
+               " to match their checksum in " + str(layout::frame_checksums) +
+               ", found them changed (damaged data)");
   }
   r.check_frame(frame, index);
   // Frame positions are in [0, L); files written by others may use another origin. Wrapping
@@ -280,13 +332,29 @@ std::vector<CollisionRecord> TrajectoryReader::read_collisions(std::size_t first
   const Impl& r = *impl_;
   last = std::min(last, r.info.collision_count);
   if (!has_collision_log() || first >= last) return {};
-  const std::size_t m = last - first;
+  // Rows [lo, hi) are read: whole frames where the file has checksums (each frame's rows are
+  // checked against its checksum), else one row before `first` for the time order.
+  std::size_t lo = first == 0 ? 0 : first - 1;
+  std::size_t hi = last;
+  std::size_t frame_a = 0, frame_b = 0;
+  if (r.checksummed()) {
+    const std::size_t frames = r.info.frame_count;
+    const auto end_of = [&](std::size_t k) {
+      return static_cast<std::size_t>(r.collision_rows_until(k));
+    };
+    while (frame_a + 1 < frames && end_of(frame_a) <= first) ++frame_a;
+    frame_b = frame_a;
+    while (frame_b + 1 < frames && end_of(frame_b) < last) ++frame_b;
+    lo = frame_a == 0 ? 0 : end_of(frame_a - 1);
+    hi = end_of(frame_b);
+  }
+  const std::size_t m = hi - lo;
   const hid_t f = r.file.get();
   const std::string t = str(layout::collisions) + "/";
   const auto column = [&](std::string_view name) {
     Handle d = detail::open_dataset(f, t + str(name));
     std::vector<double> values(m);
-    detail::read_rows(d.get(), H5T_NATIVE_DOUBLE, first, m, values.data());
+    detail::read_rows(d.get(), H5T_NATIVE_DOUBLE, lo, m, values.data());
     return values;
   };
   const std::vector<double> time = column(layout::collision_time);
@@ -302,12 +370,44 @@ std::vector<CollisionRecord> TrajectoryReader::read_collisions(std::size_t first
       r.fail(t + str(layout::collision_pair),
              "expected shape [C][2], found " + detail::describe_shape(shape));
     }
-    detail::read_rows(d.get(), H5T_NATIVE_INT32, first, m, pair.data());
+    detail::read_rows(d.get(), H5T_NATIVE_INT32, lo, m, pair.data());
   }
-  std::vector<CollisionRecord> records(m);
+  if (r.checksummed()) {
+    // Column by column, as the writer summed them (data-schema/on-disk.md, "Checksums").
+    for (std::size_t k = frame_a; k <= frame_b; ++k) {
+      const std::size_t a = (k == 0 ? 0 : r.collision_rows_until(k - 1)) - lo;
+      const std::size_t b = r.collision_rows_until(k) - lo;
+      const auto sum = [&](uLong crc, const auto& values, std::size_t per_row) {
+        return crc32_z(crc, reinterpret_cast<const Bytef*>(values.data() + per_row * a),
+                       (b - a) * per_row * sizeof(values[0]));
+      };
+      uLong crc = crc32_z(0, Z_NULL, 0);
+      crc = sum(crc, time, 1);
+      crc = sum(crc, pair, 2);
+      crc = sum(crc, approach, 1);
+      crc = sum(crc, relative, 1);
+      crc = sum(crc, restitution, 1);
+      crc = sum(crc, impulse, 1);
+      if (crc != r.checksums[4 * k + 3]) {
+        r.fail(str(layout::collisions),
+               "expected collision rows " + num(a + lo) + " to " + num(b + lo) + " (frame " +
+                   num(k) + ") to match their checksum in " + str(layout::frame_checksums) +
+                   ", found them changed (damaged data)");
+      }
+    }
+  }
+  std::vector<CollisionRecord> records;
+  records.reserve(last - first);
   for (std::size_t k = 0; k < m; ++k) {
-    records[k] = {time[k],     pair[2 * k],    pair[2 * k + 1], approach[k],
-                  relative[k], restitution[k], impulse[k]};
+    const CollisionRecord record{time[k],     pair[2 * k],    pair[2 * k + 1], approach[k],
+                                 relative[k], restitution[k], impulse[k]};
+    r.check_collision(record, lo + k);
+    if (k > 0 && !(time[k] >= time[k - 1])) {
+      r.fail(t + str(layout::collision_time), "expected non-decreasing times, found " +
+                                                  real(time[k]) + " at row " + num(lo + k) +
+                                                  " after " + real(time[k - 1]));
+    }
+    if (lo + k >= first && lo + k < last) records.push_back(record);
   }
   return records;
 }

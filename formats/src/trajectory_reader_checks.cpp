@@ -1,6 +1,13 @@
 // TrajectoryReader, part 3: the physics data-schema promises, checked at open and for every
 // frame read, so that every analysis refuses what `gran-analyze validate` refuses.
 //
+// At open, for gran's own files: the observables finite, and for files gran-sim wrote T > 0,
+// kinetic energy and interval collision counts >= 0, interval durations > 0 after the first
+// frame; the stored particles and box equal to the file's; the frame checksums (schema 1.3)
+// of step, time, box edges and observables. Per collision row read: finite values, two
+// distinct indices below N, restitution in [0, 1], non-negative speeds and impulse, times in
+// order, and (schema 1.3) each frame's rows against their checksum.
+//
 // At open: positive finite masses and diameters; a box large enough for N disks (packing
 // fraction at most that of the hexagonal close packing); increasing steps (strictly for
 // gran-sim files); the stored frame_interval positive and packing_fraction equal to
@@ -9,10 +16,13 @@
 // to rounding; for files gran-sim wrote, no two disks overlapping by more than the tolerance
 // below (other writers of gran's layout, such as test fixtures, may place disks freely).
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "gran/formats/observables.hpp"
 #include "gran/formats/parameter_keys.hpp"
 #include "layout.hpp"
 #include "parameters_io.hpp"
@@ -95,6 +105,26 @@ void TrajectoryReader::Impl::check_physics_at_open() {
     if (!(*dt > 0.0) || !std::isfinite(*dt)) {
       fail(where + str(parameter_keys::frame_interval),
            "expected a positive finite frame interval, found " + real(*dt));
+    }
+  }
+  if (const auto stored_n = number(parameter_keys::particles)) {
+    if (*stored_n != static_cast<double>(n)) {
+      fail(where + str(parameter_keys::particles), "expected the particle count of " + group +
+                                                       " (" + num(n) + "), found " +
+                                                       real(*stored_n));
+    }
+  }
+  if (const auto length = number(parameter_keys::box); length && !boxes.empty()) {
+    const Eigen::Vector2d& first = boxes.front();
+    const auto same = [&](double edge) { return std::abs(*length - edge) <= 1e-9 * edge; };
+    // gran-sim's box is square and constant; other writers of the layout may store another L.
+    if (!(*length > 0.0) || !std::isfinite(*length) ||
+        (by_simulation && (!same(first.x()) || !same(first.y())))) {
+      fail(where + str(parameter_keys::box),
+           std::string(by_simulation ? "expected the box edge of frame 0 (" + real(first.x()) +
+                                           ", " + real(first.y()) + ")"
+                                     : "expected a positive finite box edge") +
+               ", found " + real(*length));
     }
   }
   if (const auto nu = number(parameter_keys::packing_fraction); nu && !boxes.empty()) {
@@ -182,6 +212,115 @@ void TrajectoryReader::Impl::check_frame(const Frame& frame, std::size_t index) 
           if (order[k] > i) overlap(i, order[k]);
         }
       }
+    }
+  }
+}
+
+void TrajectoryReader::Impl::read_checksums(std::size_t frames) {
+  checksums.clear();
+  const std::string path = str(layout::frame_checksums);
+  if (frames == 0 || detail::kind_of(file.get(), path) != ObjectKind::dataset) return;
+  Handle d = detail::open_dataset(file.get(), path);
+  checksums.resize(frames * layout::checksum_columns);
+  detail::read_rows(d.get(), H5T_NATIVE_UINT64, 0, frames, checksums.data());
+  for (std::size_t k = 0; k < frames; ++k) {
+    const std::uint64_t* row = checksums.data() + layout::checksum_columns * k;
+    const std::uint64_t previous_rows = k == 0 ? 0 : collision_rows_until(k - 1);
+    if (row[0] > 0xffffffffU || row[1] > 0xffffffffU || row[3] > 0xffffffffU ||
+        row[2] < previous_rows) {
+      fail(path, "expected CRC-32 values and a non-decreasing collision row count, found (" +
+                     std::to_string(row[0]) + ", " + std::to_string(row[1]) + ", " +
+                     std::to_string(row[2]) + ", " + std::to_string(row[3]) + ") at frame " +
+                     num(k));
+    }
+  }
+}
+
+void TrajectoryReader::Impl::check_observables() {
+  const hid_t f = file.get();
+  const std::size_t frames = info.frame_count;
+  std::vector<std::vector<double>> series;
+  if (detail::kind_of(f, str(layout::observables)) == ObjectKind::group) {
+    Handle obs = detail::open_group(f, str(layout::observables));
+    for (const std::string& name : detail::children(obs.get())) {
+      const std::string path = str(layout::observables) + "/" + name + "/value";
+      if (detail::kind_of(obs.get(), name + "/value") != ObjectKind::dataset) continue;
+      Handle value = detail::open_dataset(obs.get(), name + "/value");
+      const std::vector<hsize_t> shape = detail::shape_of(value.get());
+      const H5T_class_t type = detail::type_class_of(value.get());
+      if (shape.size() != 1 || shape[0] < frames || (type != H5T_FLOAT && type != H5T_INTEGER)) {
+        fail(path, "expected " + num(frames) + " numbers (one per frame), found " +
+                       detail::describe_type(value.get()) + " " + detail::describe_shape(shape));
+      }
+      std::vector<double>& v = series.emplace_back(frames);
+      detail::read_rows(value.get(), H5T_NATIVE_DOUBLE, 0, frames, v.data());
+      // What data-schema promises of gran-sim's series (data-schema/trajectory.tsv).
+      const bool by_simulation = simulated();
+      for (std::size_t k = 0; k < frames; ++k) {
+        const double x = v[k];
+        const char* expected = nullptr;
+        if (!std::isfinite(x)) {
+          expected = "a finite value";
+        } else if (!by_simulation) {
+          continue;
+        } else if (name == observables::temperature.name && !(x > 0.0)) {
+          expected = "a positive temperature";
+        } else if ((name == observables::kinetic_energy.name ||
+                    name == observables::interval_collisions.name) &&
+                   !(x >= 0.0)) {
+          expected = "a value >= 0";
+        } else if (name == observables::interval_duration.name && !(x > 0.0) &&
+                   !(k == 0 && x == 0.0)) {
+          expected = "a positive interval length (0 only at frame 0)";
+        }
+        if (expected) {
+          fail(path,
+               std::string("expected ") + expected + ", found " + real(x) + " at frame " + num(k));
+        }
+      }
+    }
+  }
+  if (!checksummed()) return;
+  // data-schema/on-disk.md, "Checksums": step, time, box edges, then the observables in order.
+  std::vector<double> row(series.size());
+  for (std::size_t k = 0; k < frames; ++k) {
+    const Eigen::Vector2d& box = edges_time_dependent ? boxes[k] : boxes.front();
+    const double edges[2] = {box.x(), box.y()};
+    for (std::size_t s = 0; s < series.size(); ++s) row[s] = series[s][k];
+    uLong crc = crc32_z(0, Z_NULL, 0);
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(&steps[k]), sizeof steps[k]);
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(&times[k]), sizeof times[k]);
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(edges), sizeof edges);
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(row.data()), row.size() * sizeof(double));
+    if (crc != checksums[layout::checksum_columns * k]) {
+      fail(str(layout::frame_checksums),
+           "expected the step, time, box edges and observables of frame " + num(k) +
+               " to match their checksum, found them changed (damaged data)");
+    }
+  }
+}
+
+void TrajectoryReader::Impl::check_collision(const CollisionRecord& r, std::uint64_t row) const {
+  const std::string table = str(layout::collisions) + "/";
+  const std::string at = " at row " + std::to_string(row);
+  if (!std::isfinite(r.time)) {
+    fail(table + str(layout::collision_time), "expected a finite time, found " + real(r.time) + at);
+  }
+  const auto n = static_cast<std::int64_t>(info.particle_count);
+  if (r.i < 0 || r.j < 0 || r.i >= n || r.j >= n || r.i == r.j) {
+    fail(table + str(layout::collision_pair),
+         "expected two distinct indices in [0, " + std::to_string(n) + "), found (" +
+             std::to_string(r.i) + ", " + std::to_string(r.j) + ")" + at);
+  }
+  if (!(r.restitution >= 0.0 && r.restitution <= 1.0)) {
+    fail(table + str(layout::collision_restitution),
+         "expected a value in [0, 1], found " + real(r.restitution) + at);
+  }
+  for (const auto& [name, value] : {std::pair{layout::collision_approach_speed, r.approach_speed},
+                                    std::pair{layout::collision_relative_speed, r.relative_speed},
+                                    std::pair{layout::collision_impulse, r.impulse}}) {
+    if (!std::isfinite(value) || value < 0.0) {
+      fail(table + str(name), "expected a finite value >= 0, found " + real(value) + at);
     }
   }
 }

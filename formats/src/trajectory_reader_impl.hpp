@@ -54,6 +54,14 @@ struct TrajectoryReader::Impl {
   std::vector<double> times;
   std::vector<std::int64_t> steps;
 
+  /// /checksums/frame of the complete frames, 4 words a frame (empty: a file without them).
+  std::vector<std::uint64_t> checksums;
+  [[nodiscard]] bool checksummed() const { return !checksums.empty(); }
+  /// Collision rows written with frames 0..k (checksum column 2).
+  [[nodiscard]] std::uint64_t collision_rows_until(std::size_t k) const {
+    return checksums[4 * k + 2];
+  }
+
   [[noreturn]] void fail(const std::string& hdf5_path, const std::string& what) const {
     throw FormatError(file_name, hdf5_path, what);
   }
@@ -72,6 +80,13 @@ struct TrajectoryReader::Impl {
   /// True for files gran-sim wrote (their physics is promised in full).
   bool simulated() const;
   void check_physics_at_open();
+  /// Schema 1.3 and later: the checksum rows; their first column against the small series.
+  void read_checksums(std::size_t frames);
+  /// The observables' values against what data-schema promises (finite; for gran-sim files
+  /// T > 0, interval durations > 0 after the first frame, ...) and their checksums.
+  void check_observables();
+  /// One collision row against data-schema (finite, pair indices distinct and below N, ...).
+  void check_collision(const CollisionRecord& record, std::uint64_t row) const;
   void check_frame(const Frame& frame, std::size_t index) const;
   void check_z(const std::vector<double>& xyz, std::size_t frame, const std::string& path) const;
 };

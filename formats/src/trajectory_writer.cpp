@@ -6,6 +6,8 @@
 
 #include "gran/formats/trajectory_writer.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -25,6 +27,14 @@ using writer_layout::element;
 namespace {
 std::string str(std::string_view s) {
   return std::string(s);
+}
+
+/// Continues a CRC-32 (zlib's) over `count` values as they are stored in the file (the host is
+/// little-endian like the file types: RowAppender checks it).
+template <typename T>
+std::uint32_t crc_of(std::uint32_t crc, const T* values, std::size_t count) {
+  return static_cast<std::uint32_t>(
+      crc32_z(crc, reinterpret_cast<const Bytef*>(values), count * sizeof(T)));
 }
 }  // namespace
 
@@ -54,7 +64,11 @@ struct TrajectoryWriter::Impl {
   std::vector<Appender> observables;
   Appender collision_time, collision_pair, collision_approach, collision_relative,
       collision_restitution, collision_impulse;
+  /// /checksums/frame (schema 1.3); absent in a reopened older file, which gets none.
+  Appender checksums;
   std::vector<CollisionRecord> pending;
+  /// Collision rows written with the frames so far (the checksum rows' third column).
+  std::uint64_t collision_rows = 0;
 
   std::size_t frames = 0;
   double last_time = -INFINITY;
@@ -65,13 +79,13 @@ struct TrajectoryWriter::Impl {
   void require_open() const {
     if (!file) fail("/", "expected an open trajectory writer, found one already closed");
   }
-  void flush_collisions();
+  /// Stages the pending collision rows; returns the CRC-32 of their columns.
+  std::uint32_t flush_collisions();
   void flush(const std::string& what) const;
   void close_series();
   /// Renames the file from `partial` to `path` (closed for the rename, then reopened).
   void move_into_place();
-  /// Every series except position and step (the extents that grow with position's, before
-  /// step's).
+  /// Every series except position and step (the extents that grow before theirs).
   std::vector<Appender*> leading_series();
   /// Opens every per-frame handle of an existing gran file (shared by create and reopen).
   void open_series();
@@ -123,6 +137,16 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
   writer_layout::create_view(file, header.particle_count);
   writer_layout::create_observables(file, header.observables);
   if (header.collision_log) writer_layout::create_collision_table(file);
+  {
+    Handle checksums = detail::create_series(
+        file, str(layout::frame_checksums),
+        {H5T_STD_U64LE, {layout::checksum_columns}, layout::series_chunk_rows, {}, false});
+    detail::write_string_attribute(
+        checksums.get(), "description",
+        "per frame: CRC-32 of its step, time, box edges and observables rows; CRC-32 of its "
+        "position, velocity and image rows; collision rows up to this frame; CRC-32 of the "
+        "collision rows of this frame");
+  }
   if (header.checkpoint_words > 0) {
     Handle state = detail::create_series(
         file, str(layout::checkpoint_state),
@@ -170,6 +194,10 @@ void TrajectoryWriter::Impl::open_series() {
     impl.collision_restitution = column(layout::collision_restitution);
     impl.collision_impulse = column(layout::collision_impulse);
   }
+  impl.checksums.reset();
+  if (detail::exists(f, str(layout::frame_checksums))) {
+    impl.checksums = open(str(layout::frame_checksums));
+  }
   impl.checkpoint_words = 0;
   if (detail::exists(f, str(layout::checkpoint_state))) {
     impl.checkpoint = open(str(layout::checkpoint_state));
@@ -194,8 +222,9 @@ void TrajectoryWriter::add_parameters(const Parameters& parameters) {
   }
 }
 
-void TrajectoryWriter::Impl::flush_collisions() {
-  if (pending.empty()) return;
+std::uint32_t TrajectoryWriter::Impl::flush_collisions() {
+  std::uint32_t crc = static_cast<std::uint32_t>(crc32_z(0, Z_NULL, 0));
+  if (pending.empty()) return crc;
   const std::size_t m = pending.size();
   std::vector<double> t(m), approach(m), relative(m), restitution(m), impulse(m);
   std::vector<std::int32_t> pair(2 * m);
@@ -217,6 +246,14 @@ void TrajectoryWriter::Impl::flush_collisions() {
   collision_restitution.stage(restitution.data(), rows);
   collision_impulse.stage(impulse.data(), rows);
   pending.clear();
+  collision_rows += m;
+  // Column by column, in the order of data-schema/on-disk.md ("Checksums").
+  crc = crc_of(crc, t.data(), m);
+  crc = crc_of(crc, pair.data(), pair.size());
+  crc = crc_of(crc, approach.data(), m);
+  crc = crc_of(crc, relative.data(), m);
+  crc = crc_of(crc, restitution.data(), m);
+  return crc_of(crc, impulse.data(), m);
 }
 
 void TrajectoryWriter::Impl::flush(const std::string& what) const {
@@ -247,8 +284,9 @@ void TrajectoryWriter::Impl::close_series() {
 std::vector<TrajectoryWriter::Impl::Appender*> TrajectoryWriter::Impl::leading_series() {
   std::vector<Appender*> series{&time, &velocity, &image, &edges};
   for (Appender& a : observables) series.push_back(&a);
-  for (Appender* a : {&checkpoint, &collision_time, &collision_pair, &collision_approach,
-                      &collision_relative, &collision_restitution, &collision_impulse}) {
+  for (Appender* a :
+       {&checkpoint, &checksums, &collision_time, &collision_pair, &collision_approach,
+        &collision_relative, &collision_restitution, &collision_impulse}) {
     if (*a) series.push_back(a);
   }
   return series;
@@ -293,7 +331,9 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
                                            std::to_string(frame.box.y()) + ")");
   }
 
-  w.flush_collisions();
+  const std::uint32_t collision_crc = w.flush_collisions();
+  std::uint32_t series_crc = static_cast<std::uint32_t>(crc32_z(0, Z_NULL, 0));
+  std::uint32_t particle_crc = series_crc;
   std::vector<double> buffer(2 * n);
   const auto pack = [&](const std::vector<Eigen::Vector2d>& v) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -303,13 +343,16 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
     return buffer.data();
   };
   w.position.stage(pack(frame.position), 1);
+  particle_crc = crc_of(particle_crc, buffer.data(), buffer.size());
   w.velocity.stage(pack(frame.velocity), 1);
+  particle_crc = crc_of(particle_crc, buffer.data(), buffer.size());
   std::vector<std::int32_t> image(2 * n, 0);
   for (std::size_t k = 0; k < frame.image.size(); ++k) {
     image[2 * k] = frame.image[k].x();
     image[2 * k + 1] = frame.image[k].y();
   }
   w.image.stage(image.data(), 1);
+  particle_crc = crc_of(particle_crc, image.data(), image.size());
   const double edges[2] = {frame.box.x(), frame.box.y()};
   w.edges.stage(edges, 1);
   for (std::size_t k = 0; k < w.observables.size(); ++k) {
@@ -318,15 +361,27 @@ void TrajectoryWriter::write_frame(const Frame& frame, std::span<const double> o
   if (w.checkpoint) w.checkpoint.stage(checkpoint.data(), 1);
   w.step.stage(&frame.step, 1);
   w.time.stage(&frame.time, 1);
-  // The rows are on disk, outside every extent. Then the extents grow over them; step's last,
-  // because MDAnalysis ends a trajectory at the first frame whose step cannot be read and then
-  // reads every other series at that frame.
+  if (w.checksums) {
+    // data-schema/on-disk.md, "Checksums": step, time, edges, then the observables in order.
+    series_crc = crc_of(series_crc, &frame.step, 1);
+    series_crc = crc_of(series_crc, &frame.time, 1);
+    series_crc = crc_of(series_crc, edges, 2);
+    series_crc = crc_of(series_crc, observable_values.data(), observable_values.size());
+    const std::uint64_t row[layout::checksum_columns] = {series_crc, particle_crc, w.collision_rows,
+                                                         collision_crc};
+    w.checksums.stage(row, 1);
+  }
+  // The rows are on disk, outside every extent. Then the extents grow over them; position's
+  // and step's last and together: MDAnalysis takes the frame count from position's extent
+  // (through the view), iterates until a step cannot be read, and reads every other series at
+  // each of those frames. Their object headers share a page, which the driver rewrites with
+  // one write (data-schema/on-disk.md), so a kill leaves both grown or neither.
   const std::string frame_name = "frame " + count(w.frames);
   w.flush(frame_name);
   for (Impl::Appender* a : w.leading_series()) a->commit();
-  w.position.commit();
   w.flush(frame_name);
   w.step.commit();
+  w.position.commit();
   w.flush(frame_name);
   if (!w.partial.empty()) w.move_into_place();
   ++w.frames;
@@ -412,16 +467,27 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
     for (const Impl::Appender* a : impl->leading_series()) {
       if (is_collision_column(*impl, a)) rows = std::min(rows, a->rows());
     }
-    std::vector<double> t(static_cast<std::size_t>(rows));
-    if (rows > 0) {
-      detail::read_rows(impl->collision_time.get(), H5T_NATIVE_DOUBLE, 0, rows, t.data());
-    }
-    if (keep_frames > 0) {
+    if (impl->checksums && keep_frames > 0) {
+      // The checksum rows count the collision rows written with each frame.
+      std::uint64_t row[layout::checksum_columns];
+      detail::read_rows(impl->checksums.get(), H5T_NATIVE_UINT64, keep_frames - 1, 1, row);
+      if (row[2] > rows) {
+        impl->fail(str(layout::frame_checksums),
+                   "expected at most " + std::to_string(rows) + " collision rows up to frame " +
+                       std::to_string(keep_frames - 1) + ", found " + std::to_string(row[2]));
+      }
+      keep_rows = row[2];
+    } else if (keep_frames > 0) {
+      std::vector<double> t(static_cast<std::size_t>(rows));
+      if (rows > 0) {
+        detail::read_rows(impl->collision_time.get(), H5T_NATIVE_DOUBLE, 0, rows, t.data());
+      }
       // Rows are appended in time order: keep those up to the last kept frame's time.
       keep_rows =
           static_cast<hsize_t>(std::upper_bound(t.begin(), t.end(), impl->last_time) - t.begin());
     }
   }
+  impl->collision_rows = keep_rows;
   for (Impl::Appender* a : impl->leading_series()) {
     a->set_rows(is_collision_column(*impl, a) ? keep_rows : keep_frames);
   }

@@ -10,6 +10,7 @@
 #include "gran/formats/version.hpp"
 #include "hdf5_io.hpp"
 #include "layout.hpp"
+#include "ordered_write_driver.hpp"
 
 namespace gran::formats::writer_layout {
 
@@ -74,6 +75,9 @@ void create_primary(hid_t file, const TrajectoryHeader& header) {
   write_box_group(group.get(), 2);
 
   const detail::SeriesLayout small{H5T_STD_I64LE, {}, layout::series_chunk_rows, {}, false};
+  // step's and position's object headers in one page (with time's between them), whose
+  // rewrite the ordered-write driver makes one write: a frame's extents grow together.
+  detail::ordered_write_start_page(detail::file_name_of(file));
   Handle step = detail::create_series(file, element("position/step"), small);
   Handle time = detail::create_series(file, element("position/time"),
                                       {H5T_IEEE_F64LE, {}, layout::series_chunk_rows, {}, false});

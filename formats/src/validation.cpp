@@ -271,19 +271,46 @@ class Checker {
         }
         continue;
       }
+      if (d == "F" || d == "C") {
+        extents_[d].emplace_back(shape[k], path);
+        continue;
+      }
       const auto [it, inserted] = bound_.try_emplace(d, shape[k], path);
       if (!inserted && it->second.first != shape[k]) {
-        problems_.add(path,
-                      "expected " + d + " = " + std::to_string(it->second.first) + " (as in " +
-                          it->second.second + "), found " + std::to_string(shape[k]) +
-                          (d == "F" ? " (an incomplete last frame: was the writer killed?)" : ""));
+        problems_.add(path, "expected " + d + " = " + std::to_string(it->second.first) +
+                                " (as in " + it->second.second + "), found " +
+                                std::to_string(shape[k]));
       }
     }
   }
 
+ public:
+  /// The frame and collision counts. A writer killed in the middle of a frame leaves some
+  /// per-frame series one row longer than the others (data-schema/on-disk.md), never more; the
+  /// collision columns may differ by the rows of that frame (checked against the frame times
+  /// by check_content).
+  void check_extents() {
+    const auto it = extents_.find("F");
+    if (it == extents_.end()) return;
+    hsize_t frames = ~hsize_t{0};
+    std::string shortest;
+    for (const auto& [size, path] : it->second) {
+      if (size < frames) frames = size, shortest = path;
+    }
+    for (const auto& [size, path] : it->second) {
+      if (size > frames + 1) {
+        problems_.add(path, "expected F = " + std::to_string(frames) + " (as in " + shortest +
+                                ") or one more (a frame a killed writer left unfinished), found " +
+                                std::to_string(size));
+      }
+    }
+  }
+
+ private:
   hid_t file_;
   Problems& problems_;
-  std::map<std::string, std::pair<hsize_t, std::string>> bound_;  ///< F, N, ... -> size, where
+  std::map<std::string, std::pair<hsize_t, std::string>> bound_;  ///< N, W, ... -> size, where
+  std::map<std::string, std::vector<std::pair<hsize_t, std::string>>> extents_;  ///< F, C
 };
 
 /// A dataset row ending in `{key}` stands for a free-form tree of scalar datasets and groups.
@@ -317,6 +344,7 @@ void check_schema(hid_t file, Problems& problems) {
       if (matches(row.path, path, free_form)) checker.check(row, path, entry.kind, free_form);
     }
   }
+  checker.check_extents();
   for (const auto& [listed, entry] : entries) {
     const std::string& path = listed;  // a binding Clang before 16 cannot capture
     const bool documented = std::any_of(rows.begin(), rows.end(), [&](const SchemaRow& row) {
@@ -332,6 +360,34 @@ void check_schema(hid_t file, Problems& problems) {
 }
 
 // --- checking the content through the reader ---------------------------------------------------
+
+/// The collision columns may be longer than the reader's row count only by rows of the frame a
+/// killed writer left unfinished, logged after the last complete frame: a column that ends
+/// before a row of a complete frame has lost that row.
+void check_collision_lengths(const std::filesystem::path& path, const TrajectoryReader& reader,
+                             Problems& problems) {
+  const TrajectoryInfo& info = reader.info();
+  if (!reader.has_collision_log() || reader.frame_count() == 0) return;
+  const std::string file = path.string();
+  const Handle f = detail::open_file(path, false);
+  const std::string table = std::string(layout::collisions);
+  const Handle time =
+      detail::open_dataset(f.get(), table + "/" + std::string(layout::collision_time));
+  const hsize_t rows = detail::shape_of(time.get()).at(0);
+  if (rows <= info.collision_count) return;
+  double next = 0.0;
+  detail::read_rows(time.get(), H5T_NATIVE_DOUBLE, info.collision_count, 1, &next);
+  if (!(next > info.last_time)) {
+    problems.add(table,
+                 "expected every column to hold the rows up to the last complete frame "
+                 "(time " +
+                     std::to_string(info.last_time) +
+                     "), found a column that ends "
+                     "at row " +
+                     std::to_string(info.collision_count) + " before a row at time " +
+                     std::to_string(next));
+  }
+}
 
 void check_content(const std::filesystem::path& path, Problems& problems) {
   const std::string file = path.string();
@@ -364,44 +420,18 @@ void check_content(const std::filesystem::path& path, Problems& problems) {
         problems.add(file, e);
       }
     }
-    const std::string table = std::string(layout::collisions);
+    // Every row through the reader, which checks each row (and each frame's rows against its
+    // checksum) and refuses the first bad one.
     constexpr std::size_t block = 100000;
-    double previous = -INFINITY;
-    const std::size_t before = problems.list.size();
     for (std::size_t first = 0; first < info.collision_count; first += block) {
-      if (problems.list.size() > before + 10) {
-        problems.add(table, "expected valid rows, found more problems than listed (stopped)");
+      try {
+        (void)reader.read_collisions(first, first + block);
+      } catch (const FormatError& e) {
+        problems.add(file, e);
         break;
       }
-      const std::vector<CollisionRecord> records = reader.read_collisions(first, first + block);
-      for (std::size_t k = 0; k < records.size(); ++k) {
-        const CollisionRecord& r = records[k];
-        const std::string row = " at row " + std::to_string(first + k);
-        if (!std::isfinite(r.time) || r.time < previous) {
-          problems.add(table + "/time", "expected finite non-decreasing times, found " +
-                                            std::to_string(r.time) + row);
-        }
-        previous = r.time;
-        const auto n = static_cast<std::int64_t>(info.particle_count);
-        if (r.i < 0 || r.j < 0 || r.i >= n || r.j >= n || r.i == r.j) {
-          problems.add(table + "/pair", "expected two distinct indices in [0, " +
-                                            std::to_string(n) + "), found (" + std::to_string(r.i) +
-                                            ", " + std::to_string(r.j) + ")" + row);
-        }
-        if (!(r.restitution >= 0.0 && r.restitution <= 1.0)) {
-          problems.add(table + "/restitution",
-                       "expected a value in [0, 1], found " + std::to_string(r.restitution) + row);
-        }
-        for (const auto& [name, value] :
-             {std::pair{"approach_speed", r.approach_speed},
-              std::pair{"relative_speed", r.relative_speed}, std::pair{"impulse", r.impulse}}) {
-          if (!std::isfinite(value) || value < 0.0) {
-            problems.add(table + "/" + name,
-                         "expected a finite value >= 0, found " + std::to_string(value) + row);
-          }
-        }
-      }
     }
+    check_collision_lengths(path, reader, problems);
   } catch (const FormatError& e) {
     problems.add(file, e);
   }

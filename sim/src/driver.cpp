@@ -139,6 +139,9 @@ ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunCo
                                    std::to_string(reader.info().particle_count));
   }
   const std::size_t last = point.frames - 1;
+  // The stored frames a resume continues must pass the reader's checks (finite positions inside
+  // the box, checksums), not only the last one it starts from.
+  for (std::size_t k = 0; k < last; ++k) (void)reader.read_frame(k);
   formats::Frame frame = reader.read_frame(last);
   const CheckpointShape shape = checkpoint_shape(plan, accelerated);
   point.start.checkpoint = Checkpoint::decode(reader.checkpoint(last), shape, file, last);

@@ -224,7 +224,7 @@ TEST(Cli, ValidateExitsThreeAndNamesFileAndDataset) {
 TEST(Cli, InfoSummarisesAndFailsOnBadData) {
   const CommandResult ok = run("info " + fixture("gran_sample.h5md").string());
   EXPECT_EQ(ok.status, 0) << ok.output;
-  for (const char* text : {"gran schema 1.2", "N = 6 in /particles/disks", "frames:       5",
+  for (const char* text : {"gran schema 1.3", "N = 6 in /particles/disks", "frames:       5",
                            "restitution:  paper (epsilon = 0.8)", "collisions:   25 logged"}) {
     EXPECT_NE(ok.output.find(text), std::string::npos) << text << " missing in\n" << ok.output;
   }

@@ -23,6 +23,16 @@ add_test(NAME hostile.split_kill
     --resume-every 16)
 set_tests_properties(hostile.split_kill PROPERTIES TIMEOUT 900)
 
+# Every write of the first frame whose collision rows are flushed mid-frame (every collision
+# logged, the rows cross a collision chunk): gran, h5py, h5dump, MDAnalysis and validate agree
+# on every killed file.
+add_test(NAME hostile.split_kill_log
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/split_kill.py
+    --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/split_kill_log --crossing-frame
+    --collision-log all --particles 256 --resume-every 16)
+set_tests_properties(hostile.split_kill_log PROPERTIES TIMEOUT 900)
+
 add_test(NAME hostile.corpus
   COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_corpus.py
     --bin ${PROJECT_BINARY_DIR}/bin --python ${PROJECT_BINARY_DIR}/python

@@ -4,11 +4,13 @@
 Usage: check_readers.py GRAN_ANALYZE FILE=COMPLETED ...
 
 For each file, COMPLETED is the number of frames the writer had completed (flushed) before it
-was killed. Every reader must open the file and see at least COMPLETED frames, and no frame it
-sees may be unfinished: h5py reads every row of every per-frame dataset (no error, no all-zero
-position or velocity row, strictly increasing times); MDAnalysis 2.4.2 iterates every frame
-(no error, no all-zero positions; not run on a file without frames, which it cannot open); h5dump dumps the positions; gran-analyze info reports the
-frame count. Prints one line per file, "ok" or the first failure, and exits 1 if any failed.
+was killed. Every reader must open the file and see at least COMPLETED frames, all readers the
+same number, and no frame it sees may be unfinished: h5py reads every row of every per-frame
+dataset (no error, no all-zero position or velocity row, strictly increasing times); MDAnalysis
+2.4.2 iterates every frame it counts and reads the last one by index (no error, no all-zero
+positions; not run on a file without frames, which it cannot open); h5dump dumps the positions;
+gran-analyze info reports the frame count and gran-analyze validate finds no problem. Prints
+one line per file, "ok" or the first failure, and exits 1 if any failed.
 """
 import re
 import subprocess
@@ -52,14 +54,22 @@ def check_h5py(path, completed):
     return None
 
 
-def check_mdanalysis(path, completed, n):
+def check_mdanalysis(path, completed, n, frames):
     u = MDAnalysis.Universe(path, format="H5MD", topology_format="MINIMAL", n_atoms=n,
                             convert_units=False)
-    if u.trajectory.n_frames < completed:
-        return f"MDAnalysis: {u.trajectory.n_frames} frames, {completed} completed"
+    counted = u.trajectory.n_frames
+    if counted < completed or counted != frames:
+        return f"MDAnalysis: {counted} frames, {completed} completed, gran reads {frames}"
+    iterated = 0
     for ts in u.trajectory:
+        iterated += 1
         if not np.any(ts.positions):
             return f"MDAnalysis: frame {ts.frame} is all zeros"
+    if iterated != counted:
+        return f"MDAnalysis: iterated {iterated} of its {counted} frames"
+    last = u.trajectory[-1]
+    if last.frame != counted - 1 or not np.any(last.positions):
+        return f"MDAnalysis: trajectory[-1] is frame {last.frame} of {counted}"
     return None
 
 
@@ -71,16 +81,24 @@ def check_h5dump(path):
     return None
 
 
-def check_gran(gran_analyze, path, completed):
+def gran_frames(gran_analyze, path):
+    """(frames gran-analyze info reports, None) or (None, the failure)."""
     run = subprocess.run([gran_analyze, "info", path], capture_output=True, text=True,
                          timeout=120)
     if run.returncode != 0:
-        return "gran: exit %d: %s" % (run.returncode, run.stderr.strip()[:200])
+        return None, "gran: exit %d: %s" % (run.returncode, run.stderr.strip()[:200])
     match = re.search(r"frames?\D*(\d+)", run.stdout)
     if not match:
-        return "gran: no frame count in: " + run.stdout[:200]
-    if int(match.group(1)) < completed:
-        return f"gran: {match.group(1)} frames, {completed} completed"
+        return None, "gran: no frame count in: " + run.stdout[:200]
+    return int(match.group(1)), None
+
+
+def check_validate(gran_analyze, path):
+    run = subprocess.run([gran_analyze, "validate", path], capture_output=True, text=True,
+                         timeout=300)
+    if run.returncode != 0:
+        output = (run.stdout + run.stderr).strip().replace("\n", " | ")
+        return "validate: exit %d: %s" % (run.returncode, output[:300])
     return None
 
 
@@ -88,13 +106,19 @@ def check(gran_analyze, path, completed):
     try:
         with h5py.File(path, "r") as f:
             n = f[PRIMARY]["position/value"].shape[1]
-        with h5py.File(path, "r") as f:
-            frames = len(f[PRIMARY]["position/step"])
+        frames, failure = gran_frames(gran_analyze, path)
+        if failure:
+            return failure
+        if frames < completed:
+            return f"gran: {frames} frames, {completed} completed"
         # MDAnalysis reads frame 0 when it opens a trajectory, so it refuses one with no frame
         # (a writer killed before its first frame): nothing completed is lost there.
-        mdanalysis = check_mdanalysis(path, completed, n) if frames > 0 or completed > 0 else None
-        for result in (check_h5py(path, completed), mdanalysis,
-                       check_h5dump(path), check_gran(gran_analyze, path, completed)):
+        for check_one in (lambda: check_h5py(path, completed),
+                          lambda: check_mdanalysis(path, completed, n, frames)
+                          if frames > 0 or completed > 0 else None,
+                          lambda: check_h5dump(path),
+                          lambda: check_validate(gran_analyze, path)):
+            result = check_one()
             if result:
                 return result
     except Exception as error:  # any exception of any reader is a failure to report

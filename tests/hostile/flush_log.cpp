@@ -1,7 +1,7 @@
 // LD_PRELOAD shim for kill tests, not installed.
 //
 // After every H5Fflush that returns, appends the writer's committed frame count (the extent of
-// /particles/disks/position/step, which the writer grows last, after the frame's rows are on
+// /particles/disks/position/value, which the writer grows last, after the frame's rows are on
 // disk) as one line to $GRAN_FLUSH_LOG. The last line a SIGKILLed writer left is then exactly
 // the number of frames it had completed. Flushes of the `.partial` file are not logged: the
 // writer builds the file under that name and its first frame is complete once it has been
@@ -48,7 +48,7 @@ void log_frames(hid_t object) {
       std::strcmp(file_name + name_length - (sizeof suffix - 1), suffix) == 0) {
     return;
   }
-  const char* name = "/particles/disks/position/step";
+  const char* name = "/particles/disks/position/value";
   if (H5Lexists(object, "/particles", H5P_DEFAULT) <= 0 ||
       H5Lexists(object, "/particles/disks", H5P_DEFAULT) <= 0 ||
       H5Lexists(object, "/particles/disks/position", H5P_DEFAULT) <= 0 ||
@@ -58,7 +58,7 @@ void log_frames(hid_t object) {
   const hid_t dataset = H5Dopen2(object, name, H5P_DEFAULT);
   if (dataset < 0) return;
   const hid_t space = H5Dget_space(dataset);
-  hsize_t dims[1] = {0};
+  hsize_t dims[3] = {0, 0, 0};
   H5Sget_simple_extent_dims(space, dims, nullptr);
   H5Sclose(space);
   H5Dclose(dataset);

@@ -9,7 +9,10 @@ K random damages spread evenly over the originals and the damage kinds (byte fli
 outside the first 64 KiB, truncations, zeroed blocks) and hand-made impossible files made from
 the first original (positions outside the box, a box too small for the disks, negative mass,
 huge diameter, all disks at one point, velocities of 1e308, every step 0, packing_fraction 5,
-frame_interval 0, boxes of 1e-20 and 1e-300, a box of 1e15 at frame 1, every time 0, a group's
+frame_interval 0, boxes of 1e-20 and 1e-300, a box of 1e15 at frame 1, every time 0, a NaN and a
+1e300 position, a temperature of 0 and one below 0, interval durations of 0, a NaN observable,
+a NaN /parameters/box, the particle arrays cut to 1 and 2 disks, a collision naming disk N, a
+temperature changed without its checksum, a zeroed page of collision rows, a group's
 link info claiming dense storage, bad link records in dense groups listed by name and by creation order, a global heap
 collection whose walk cannot advance, string IDs naming heap objects that do not exist, a
 damaged selection rank in the mapping block of the MDAnalysis view). Every command
@@ -31,6 +34,7 @@ import re
 import shutil
 import subprocess
 import sys
+import zlib
 
 import h5py
 import numpy as np
@@ -58,7 +62,7 @@ COMMANDS = {
     "vortex-lag": ("gran-analyze", ["vortex", FILE, "-o", "out.csv", "--extent", "3", "--lag",
                                     "1"], True, True),
     "snapshot": ("gran-analyze", ["snapshot", FILE, "-o", "out.svg"], False, False),
-    "resume": ("gran-sim", ["--resume", COPY, "--frames", str(FRAMES + 2), "-q"], False, False),
+    "resume": ("gran-sim", ["--resume", COPY, "--frames", str(FRAMES + 2), "-q"], True, False),
     "python": ("python", [FILE], True, True),
 }
 
@@ -168,7 +172,58 @@ def damaged(originals, out, rng, count):
 # Which commands must refuse each hand-made file. Defects the reader finds at open: every
 # command. Defects inside one frame: the commands that read every frame (the others never see
 # it). Every time 0: the commands that need times; every other command must accept it.
-PER_FRAME_CASES = {"outside-box", "one-point", "fast"}
+PER_FRAME_CASES = {"outside-box", "one-point", "fast", "position-nan", "position-1e300"}
+# Defects in the collision log: the commands that read it.
+COLLISION_CASES = {"pair-past-n": {"validate", "collisions", "python"}}
+
+
+def reseal(f):
+    """Recomputes /checksums/frame (data-schema/on-disk.md, "Checksums") after a change made
+    through h5py, so that a hand-made case tests the check it is made for, not the checksum."""
+    if "checksums/frame" not in f:
+        return
+    sums = f["checksums/frame"][()]
+    g = f[P]
+    names = []
+    group = f["observables"]  # held: the iteration needs the group open
+    group.id.links.iterate(lambda n: names.append(n.decode()), idx_type=h5py.h5.INDEX_CRT_ORDER)
+    observables = [f["observables"][n]["value"][()] for n in names]
+    columns = [f["events/collisions"][c][()] for c in ("time", "pair", "approach_speed",
+               "relative_speed", "restitution", "impulse")] if "events/collisions" in f else []
+    for k in range(len(sums)):
+        crc = zlib.crc32(g["position/step"][k:k + 1].astype("<i8").tobytes())
+        crc = zlib.crc32(g["position/time"][k:k + 1].astype("<f8").tobytes(), crc)
+        crc = zlib.crc32(g["box/edges/value"][k].astype("<f8").tobytes(), crc)
+        crc = zlib.crc32(np.array([o[k] for o in observables], "<f8").tobytes(), crc)
+        sums[k, 0] = crc
+        crc = zlib.crc32(g["position/value"][k].astype("<f8").tobytes())
+        crc = zlib.crc32(g["velocity/value"][k].astype("<f8").tobytes(), crc)
+        sums[k, 1] = zlib.crc32(g["image/value"][k].astype("<i4").tobytes(), crc)
+        first, last = (sums[k - 1, 2] if k else 0), sums[k, 2]
+        crc = 0
+        for column in columns:
+            crc = zlib.crc32(column[first:last].tobytes(), crc)
+        sums[k, 3] = crc
+    f["checksums/frame"][...] = sums
+
+
+def cut_particles(keep):
+    """The particle arrays cut to the first `keep` disks (the stored run still says 64, and
+    the collision log names disks past `keep`)."""
+    def change(f):
+        g = f[P]
+        for name in ("position/value", "velocity/value", "image/value"):
+            data = g[name][()][:, :keep]
+            dtype = g[name].dtype
+            del g[name]
+            g.create_dataset(name, data=data, dtype=dtype, maxshape=(None,) + data.shape[1:],
+                             chunks=(1, keep, 2), compression="gzip", shuffle=True)
+        for name in ("mass", "diameter", "radius", "species"):
+            data = g[name][()][:keep]
+            del g[name]
+            g[name] = data
+        reseal(f)
+    return change
 
 
 def hand_made(original, out, command_names):
@@ -190,8 +245,30 @@ def hand_made(original, out, command_names):
     def refusers(column):
         return {name for name in command_names if COMMANDS[name][column]}
 
+    def sealed(change):
+        def apply(f):
+            change(f)
+            reseal(f)
+        return apply
+
     cases = {
         "outside-box": lambda f: f[P + "/position/value"].__setitem__((2, 3, 0), 1e6),
+        "position-nan": sealed(lambda f: f[P + "/position/value"].__setitem__((1, 3, 0),
+                                                                               np.nan)),
+        "position-1e300": sealed(lambda f: f[P + "/position/value"].__setitem__((1, 3, 1),
+                                                                                 1e300)),
+        "temperature-zero": sealed(lambda f: set_all(f["observables/temperature/value"], 0.0)),
+        "temperature-negative": sealed(
+            lambda f: f["observables/temperature/value"].__setitem__(2, -1.0)),
+        "duration-zero": sealed(lambda f: set_all(f["observables/interval_duration/value"], 0.0)),
+        "observable-nan": sealed(
+            lambda f: f["observables/kinetic_energy/value"].__setitem__(3, np.nan)),
+        "box-parameter-nan": lambda f: replace_parameter(f, "box", np.nan),
+        "cut-to-1": cut_particles(1),
+        "cut-to-2": cut_particles(2),
+        "pair-past-n": sealed(lambda f: f["events/collisions/pair"].__setitem__(4, (1, 64))),
+        "unsealed-temperature": lambda f: f["observables/temperature/value"].__setitem__(
+            5, 1.25),
         "box-too-small": lambda f: set_all(f[P + "/box/edges/value"], 0.1),
         "negative-mass": lambda f: f[P + "/mass"].__setitem__(0, -1.0),
         "huge-diameter": lambda f: set_all(f[P + "/diameter"], 1e6),
@@ -205,13 +282,13 @@ def hand_made(original, out, command_names):
         "box-grows": lambda f: f[P + "/box/edges/value"].__setitem__(1, (1e15, 1e15)),
     }
     made = {variant(name, change): (refusers(2) if name in PER_FRAME_CASES
-                                    else set(command_names), False)
+                                    else COLLISION_CASES.get(name, set(command_names)), False)
             for name, change in cases.items()}
     made.update({raw_variant(original, out, name, change):
                  (RAW_REFUSERS.get(name, set(command_names)), False)
                  for name, change in RAW_CASES.items()})
-    made[variant("time-zero", lambda f: set_all(f[P + "/position/time"], 0.0))] = (refusers(3),
-                                                                                   True)
+    made[variant("time-zero", sealed(lambda f: set_all(f[P + "/position/time"], 0.0)))] = (
+        refusers(3), True)
     return made
 
 
@@ -306,8 +383,26 @@ def view_selection_rank(data, f):
     return data
 
 
+def zeroed_collision_page(data, f):
+    """The 4 KiB page holding the start of a collision column's first chunk set to zeros, where
+    the part of the page before that chunk is the unused tail of the previous column's chunk:
+    the page's logged rows read back as zeros without an error (the chunk is uncompressed),
+    values that pass every range check; the frame checksums catch it."""
+    names = ("time", "pair", "approach_speed", "relative_speed", "restitution", "impulse")
+    columns = [f["events/collisions"][name] for name in names]
+    for before, column in zip(columns[1:], columns[2:]):
+        previous, info = before.id.get_chunk_info(0), column.id.get_chunk_info(0)
+        page = info.byte_offset // 4096 * 4096
+        if previous.byte_offset + previous.size == info.byte_offset and \
+                page >= previous.byte_offset + 8 * len(before) and \
+                page + 4096 <= info.byte_offset + info.size:
+            data[page:page + 4096] = bytes(4096)
+            return data
+    sys.exit("no collision column chunk starts in a page it shares only with unused rows")
+
+
 # Damages below h5py, in HDF5's own structures: name -> change(bytes of the file, the open file).
-RAW_CASES = {"dense-link-info": dense_link_info,
+RAW_CASES = {"zeroed-collision-page": zeroed_collision_page,"dense-link-info": dense_link_info,
              "view-selection-rank": view_selection_rank,
              "zero-step-heap-object": zero_step_heap_object,
              "heap-index-out-of-range": heap_index_out_of_range,
@@ -316,7 +411,8 @@ RAW_CASES = {"dense-link-info": dense_link_info,
 
 
 # The commands that must refuse a raw case, where not every command reads what it damages.
-RAW_REFUSERS = {"view-selection-rank": {"validate"}}
+RAW_REFUSERS = {"view-selection-rank": {"validate"},
+                "zeroed-collision-page": {"validate", "collisions", "python"}}
 
 
 def raw_variant(original, out, name, change):

@@ -2,7 +2,7 @@
 """Kills gran-sim at every write of chosen frames and checks every reader against the frames it
 completed.
 
-Usage: split_kill.py --bin DIR --shim LIB --out DIR --frame F [--frame F ...]
+Usage: split_kill.py --bin DIR --shim LIB --out DIR [--frame F ...] [--crossing-frame]
                      [--collision-log all] [--particles N] [--resume-every M]
 
 For each frame F, gran-sim runs under the LD_PRELOAD shim LIB (tests/hostile/flush_log.cpp)
@@ -10,7 +10,9 @@ with GRAN_KILL_FRAME = F and GRAN_KILL_WRITE = 1, 2, ...: the shim SIGKILLs it r
 W-th pwrite inside frame F, until a run completes frame F before its kill (every write point of
 the frame has then been tried once). Frames at which chunk indices split cover every kill point
 of a split (frame 64 with HDF5's default istore_k of 32; every third frame from frame 4 on in a
-build with istore_k 2). check_readers.py checks gran, h5py,
+build with istore_k 2). --crossing-frame adds the first frame whose collision rows cross a
+collision chunk boundary, whose rows the writer flushes mid-frame (found by a run of the same
+parameters; needs --collision-log all). check_readers.py checks gran, h5py,
 h5dump and MDAnalysis against the completed count; every M-th file is resumed and compared
 with an uninterrupted run, bit for bit. Prints the totals; exits 1 if any file failed.
 """
@@ -20,7 +22,29 @@ import signal
 import subprocess
 import sys
 
+import h5py
+import numpy as np
+
 from kill_sim import check_files, check_resume, make_reference, sim_command
+
+COLLISION_CHUNK_ROWS = 1024  # formats/src/layout.hpp
+
+
+def crossing_frame(args):
+    """The first frame whose collision rows run into a second collision chunk."""
+    path = os.path.join(args.out, "crossing.h5md")
+    if os.path.exists(path):
+        os.remove(path)
+    subprocess.run(sim_command(args, path, 2000), check=True)
+    with h5py.File(path, "r") as f:
+        rows = f["checksums/frame"][:, 2]
+    os.remove(path)
+    first = np.concatenate(([0], rows[:-1]))
+    crossing = np.flatnonzero((first // COLLISION_CHUNK_ROWS < (rows - 1) // COLLISION_CHUNK_ROWS)
+                              & (rows > first) & (first % COLLISION_CHUNK_ROWS != 0))
+    if crossing.size == 0:
+        sys.exit("no frame of 2000 has collision rows crossing a chunk boundary")
+    return int(crossing[0])
 
 
 def main():
@@ -28,7 +52,8 @@ def main():
     parser.add_argument("--bin", required=True)
     parser.add_argument("--shim", required=True)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--frame", type=int, action="append", required=True)
+    parser.add_argument("--frame", type=int, action="append", default=[])
+    parser.add_argument("--crossing-frame", action="store_true")
     parser.add_argument("--collision-log", default="none")
     parser.add_argument("--particles", type=int, default=64)
     parser.add_argument("--seed", type=int, default=3)
@@ -36,6 +61,11 @@ def main():
     parser.add_argument("--max-writes", type=int, default=100000)
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
+    if args.crossing_frame:
+        args.frame.append(crossing_frame(args))
+        print("crossing frame:", args.frame[-1], flush=True)
+    if not args.frame:
+        parser.error("give --frame or --crossing-frame")
     args.frames = max(args.frame) + 2
     reference = os.path.join(args.out, "reference.h5md")
     if args.resume_every:

@@ -21,6 +21,9 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "driver_api.hpp"
@@ -34,9 +37,36 @@ struct Block {
   [[nodiscard]] haddr_t end(haddr_t start) const { return start + bytes.size(); }
 };
 
+/// Names of open files whose next object header starts a page (ordered_write_start_page).
+class PageRequests {
+ public:
+  void request(const std::string& name) {
+    const std::lock_guard lock(mutex_);
+    names_.insert(name);
+  }
+  /// True once per request for `name`.
+  bool take(const std::string& name) {
+    const std::lock_guard lock(mutex_);
+    return names_.erase(name) > 0;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::string> names_;
+};
+
+PageRequests& page_requests() {
+  static PageRequests requests;
+  return requests;
+}
+
+/// Size of the kernel's page-cache pages (x86-64 and most other Linux hosts).
+constexpr haddr_t page_size = 4096;
+
 /// Writes held since the last flush, by address, and the file they will go to.
 struct Held {
   H5FD_t* disk = nullptr;           ///< the sec2 file underneath
+  std::string name;                 ///< as opened
   haddr_t flushed_end = 0;          ///< end of the file on disk after the last flush
   std::map<haddr_t, Block> blocks;  ///< never overlapping
 
@@ -128,9 +158,39 @@ herr_t Held::put_on_disk(hid_t dxpl) {
   // Stable: within a rank, address order, as HDF5 itself writes.
   std::stable_sort(order.begin(), order.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [rank, it] : order) {
-    if (H5FDwrite(disk, it->second.type, dxpl, it->first, it->second.bytes.size(),
-                  it->second.bytes.data()) < 0) {
+  std::vector<unsigned char> page;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto& [rank, it] = order[k];
+    haddr_t addr = it->first;
+    const unsigned char* bytes = it->second.bytes.data();
+    std::size_t size = it->second.bytes.size();
+    // Object headers rewritten in place within one page go in one write, which a SIGKILL
+    // cannot cut: the extents they hold change together (the writer keeps position's and
+    // step's headers in one page, data-schema/on-disk.md). The bytes between them are the
+    // file's as written so far, with any held block laid over.
+    const auto page_of = [](haddr_t a) { return a / page_size; };
+    if (it->second.type == H5FD_MEM_OHDR && rank == 2 + 256) {
+      std::size_t last = k;
+      while (last + 1 < order.size() && order[last + 1].first == rank &&
+             order[last + 1].second->second.type == H5FD_MEM_OHDR &&
+             page_of(order[last + 1].second->first) == page_of(addr) &&
+             page_of(order[last + 1].second->second.end(order[last + 1].second->first) - 1) ==
+                 page_of(addr)) {
+        ++last;
+      }
+      if (last > k && page_of(it->second.end(addr) - 1) == page_of(addr)) {
+        const haddr_t stop = order[last].second->second.end(order[last].second->first);
+        page.assign(stop - addr, 0);
+        if (H5FDread(disk, H5FD_MEM_OHDR, dxpl, addr, page.size(), page.data()) < 0) {
+          std::fill(page.begin(), page.end(), 0);
+        }
+        lay_over(addr, page.size(), page.data());
+        bytes = page.data();
+        size = page.size();
+        k = last;
+      }
+    }
+    if (H5FDwrite(disk, it->second.type, dxpl, addr, size, bytes) < 0) {
       return -1;
     }
   }
@@ -150,6 +210,7 @@ H5FD_t* open_ordered(const char* name, unsigned flags, hid_t /*fapl*/, haddr_t m
   if (disk == nullptr) return nullptr;
   auto held = std::make_unique<Held>();
   held->disk = disk;
+  held->name = name;
   held->flushed_end = H5FDget_eof(disk, H5FD_MEM_DEFAULT);
   auto* file = new OrderedFile{};
   file->held = held.release();
@@ -177,9 +238,6 @@ herr_t query_ordered(const H5FD_t* /*file*/, unsigned long* flags) {
   return 0;
 }
 
-/// Size of the kernel's page-cache pages (x86-64 and most other Linux hosts).
-constexpr haddr_t page_size = 4096;
-
 haddr_t alloc_ordered(H5FD_t* file, H5FD_mem_t type, hid_t /*dxpl*/, hsize_t size) {
   // A SIGKILL can cut a write only where it crosses from one page to the next (the kernel
   // checks for a fatal signal before copying each page). Index nodes and object headers are
@@ -193,6 +251,9 @@ haddr_t alloc_ordered(H5FD_t* file, H5FD_mem_t type, hid_t /*dxpl*/, hsize_t siz
   const bool rewritten_in_place = type == H5FD_MEM_BTREE || type == H5FD_MEM_OHDR;
   if (rewritten_in_place && size > 0 && size <= page_size &&
       addr / page_size != (addr + size - 1) / page_size) {
+    addr = (addr / page_size + 1) * page_size;
+  }
+  if (type == H5FD_MEM_OHDR && page_requests().take(held_of(file).name) && addr % page_size != 0) {
     addr = (addr / page_size + 1) * page_size;
   }
   if (H5FDset_eoa(disk, type, addr + size) < 0) return HADDR_UNDEF;
@@ -314,6 +375,10 @@ const H5FD_class_t ordered_class = {
 void use_ordered_write_driver(hid_t file_access) {
   static const hid_t driver = H5FDregister(&ordered_class);
   H5Pset_driver(file_access, driver, nullptr);
+}
+
+void ordered_write_start_page(const std::string& name) {
+  page_requests().request(name);
 }
 
 }  // namespace gran::formats::detail

@@ -3,6 +3,8 @@
 
 #include <hdf5.h>
 
+#include <string>
+
 namespace gran::formats::detail {
 
 /// Sets the ordered-write driver on a file-access property list. It is HDF5's POSIX (sec2)
@@ -15,11 +17,17 @@ namespace gran::formats::detail {
 ///   3. chunk-index (version-1 B-tree) nodes rewritten in place, the root's level first, so a
 ///      node that hands entries to a new sibling is rewritten only after its parent points at
 ///      that sibling;
-///   4. every other block rewritten in place (object headers), in address order.
+///   4. every other block rewritten in place (object headers), in address order; the object
+///      headers within one page in one write (a kill leaves them all old or all new).
 /// Freed space is never handed back (the driver's free is a no-op), so no new block can land on
 /// space that the file on disk still refers to. Index nodes and object headers are allocated
 /// so that none crosses a page boundary, where a SIGKILL can cut a write. Files it writes are
 /// read by any driver.
 void use_ordered_write_driver(hid_t file_access);
+
+/// Makes the next object header allocated in the file opened with the driver under `name` start
+/// at a page boundary, so that the headers created right after it share one page, which the
+/// driver rewrites with one write (step's and position's extents: data-schema/on-disk.md).
+void ordered_write_start_page(const std::string& name);
 
 }  // namespace gran::formats::detail
