@@ -426,15 +426,17 @@ TEST(StructureFactorConfig, BadFramesAreRejected) {
     }
   }
   StructureFactorConfig huge = p;
-  huge.k_max = 5000.0;  // 2 x 2 x 5000 / 2 pi x 10 sigma = 31831 points per axis
+  huge.k_max = 5e5;  // 2 x 2 x 5e5 / 2 pi x 10 sigma = 3.2e6 points per axis: 3e14 bytes
   huge.method = StructureFactorMethod::gridded;
   StructureFactor too_fine(huge);
   try {
     too_fine.accumulate(f);
     FAIL() << "expected the grid size to be refused";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--kmax: 5000 needs a grid of more than 5e8 points"),
+    EXPECT_NE(std::string(e.what()).find("--kmax 500000: the gridded method's grid"),
               std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("this process may allocate"), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(sf.frames(), 0u);
