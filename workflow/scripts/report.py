@@ -241,7 +241,8 @@ def write_report(config, inputs, output):
             lines.append(f"| {name} | {fmt(fits['a'][k], fits['a_error'][k])} | {fmt(fits['b'][k], fits['b_error'][k])} | "
                          f"{fits['chi2_per_dof'][k]:.3g} | {pa:g} | {pb:g} |")
         lines.append("")
-    if not np.all(runs["G"] < ELASTIC_G):
+    # Each box's own elastic reference (its nu); files before schema 1.3 hold only nu = 0.5's.
+    if not np.all(runs["G"] < runs.get("G_elastic", ELASTIC_G)):
         failed.append("G below the elastic value in every box")
     if not all(par > 0 for _, par, _ in contact):
         failed.append("velocity correlation <v1par v2par> positive at contact in every box")
