@@ -28,6 +28,7 @@ add_library(gran_formats
   src/hdf5_internals/ordered_write_driver.cpp
   src/hdf5_internals/row_appender.cpp
   src/hdf5_io.cpp
+  src/output_lock.cpp
   src/parameters_io.cpp
   src/result_writer.cpp
   src/schema.cpp

@@ -9,12 +9,15 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "gran/formats/version.hpp"
 #include "hdf5_io.hpp"
 #include "layout.hpp"
+#include "ordered_write_driver.hpp"
 #include "parameters_io.hpp"
 #include "row_appender.hpp"
 #include "trajectory_writer_layout.hpp"
@@ -27,6 +30,14 @@ using writer_layout::element;
 namespace {
 std::string str(std::string_view s) {
   return std::string(s);
+}
+
+/// The system's reason for a refused write, as the user needs it (0: none was recorded).
+std::string refusal(int error) {
+  if (error == ENOSPC) return "no space left on the device (ENOSPC)";
+  if (error == EDQUOT) return "the disk quota exhausted (EDQUOT)";
+  if (error == 0) return "an HDF5 error";
+  return std::string(std::strerror(error)) + " (errno " + std::to_string(error) + ")";
 }
 
 /// Continues a CRC-32 (zlib's) over `count` values as they are stored in the file (the host is
@@ -72,16 +83,36 @@ struct TrajectoryWriter::Impl {
 
   std::size_t frames = 0;
   double last_time = -INFINITY;
+  /// Set when a write was refused (WriteError): nothing more is written, the file on disk keeps
+  /// the frames completed before (ordered_write_failure).
+  bool failed = false;
 
   [[noreturn]] void fail(const std::string& hdf5_path, const std::string& what) const {
     throw FormatError(path.string(), hdf5_path, what);
   }
   void require_open() const {
     if (!file) fail("/", "expected an open trajectory writer, found one already closed");
+    if (failed) {
+      throw WriteError(path.string(),
+                       "expected a writer whose writes reached the disk, found one whose earlier "
+                       "write was refused",
+                       frames);
+    }
   }
+  /// The name the file is open under now.
+  [[nodiscard]] const std::filesystem::path& open_name() const {
+    return partial.empty() ? path : partial;
+  }
+  /// Throws the WriteError of `what` refused with `error` (an errno, or 0), saying what the file
+  /// keeps; sets `failed`.
+  [[noreturn]] void refused(const std::string& what, int error);
+  /// After an error before the first frame was complete: closes everything and removes
+  /// `partial`, which holds nothing a reader could use.
+  void abandon() noexcept;
   /// Stages the pending collision rows; returns the CRC-32 of their columns.
   std::uint32_t flush_collisions();
-  void flush(const std::string& what) const;
+  /// Flushes; throws WriteError if the system refused a write (the disk is full, ...).
+  void flush(const std::string& what);
   void close_series();
   /// Renames the file from `partial` to `path` (closed for the rename, then reopened).
   void move_into_place();
@@ -89,6 +120,8 @@ struct TrajectoryWriter::Impl {
   std::vector<Appender*> leading_series();
   /// Opens every per-frame handle of an existing gran file (shared by create and reopen).
   void open_series();
+  /// create's part after the file exists: every fixed object, flushed.
+  void build(const TrajectoryHeader& header);
 };
 
 TrajectoryWriter::TrajectoryWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -122,46 +155,55 @@ TrajectoryWriter TrajectoryWriter::create(const std::filesystem::path& path,
     throw FormatError(path.string(), "/",
                       "expected a writable location, found that the file cannot be created");
   }
-  const hid_t file = impl->file.get();
+  try {
+    impl->build(header);
+  } catch (...) {
+    impl->abandon();
+    throw;
+  }
+  return TrajectoryWriter(std::move(impl));
+}
 
-  writer_layout::write_h5md_metadata(file, header);
+void TrajectoryWriter::Impl::build(const TrajectoryHeader& header) {
+  const hid_t id = file.get();
+
+  writer_layout::write_h5md_metadata(id, header);
   // /particles tracks creation order so that MDAnalysis, which opens the first listed group,
   // finds the 3D view; the view's datasets need the primary ones to exist, so create the
   // view group first and fill it afterwards.
   {
-    Handle particles = detail::create_group(file, str(layout::particles_root), true);
-    Handle view = detail::create_group(file, str(layout::view));
+    Handle particles = detail::create_group(id, str(layout::particles_root), true);
+    Handle view = detail::create_group(id, str(layout::view));
     writer_layout::write_box_group(view.get(), 3);
   }
-  writer_layout::create_primary(file, header);
-  writer_layout::create_view(file, header.particle_count);
-  writer_layout::create_observables(file, header.observables);
-  if (header.collision_log) writer_layout::create_collision_table(file);
+  writer_layout::create_primary(id, header);
+  writer_layout::create_view(id, header.particle_count);
+  writer_layout::create_observables(id, header.observables);
+  if (header.collision_log) writer_layout::create_collision_table(id);
   {
-    Handle checksums = detail::create_series(
-        file, str(layout::frame_checksums),
+    Handle series = detail::create_series(
+        id, str(layout::frame_checksums),
         {H5T_STD_U64LE, {layout::checksum_columns}, layout::series_chunk_rows, {}, false});
     detail::write_string_attribute(
-        checksums.get(), "description",
+        series.get(), "description",
         "per frame: CRC-32 of its step, time, box edges and observables rows; CRC-32 of its "
         "position, velocity and image rows; collision rows up to this frame; CRC-32 of the "
         "collision rows of this frame");
   }
   if (header.checkpoint_words > 0) {
     Handle state = detail::create_series(
-        file, str(layout::checkpoint_state),
+        id, str(layout::checkpoint_state),
         {H5T_STD_U64LE, {header.checkpoint_words}, 1, {header.checkpoint_words}, true});
     detail::write_string_attribute(
         state.get(), "description",
         "opaque producer state per frame for exact resume (not for analysis)");
   }
-  Handle parameters = detail::create_group(file, str(layout::parameters));
-  detail::write_parameters(parameters.get(), header.parameters);
+  Handle group = detail::create_group(id, str(layout::parameters));
+  detail::write_parameters(group.get(), header.parameters);
 
-  parameters.reset();
-  impl->flush("the file metadata");
-  impl->open_series();
-  return TrajectoryWriter(std::move(impl));
+  group.reset();
+  flush("the file metadata");
+  open_series();
 }
 
 void TrajectoryWriter::Impl::open_series() {
@@ -217,9 +259,7 @@ void TrajectoryWriter::add_parameters(const Parameters& parameters) {
   }
   detail::write_parameters(group.get(), parameters);
   group.reset();
-  if (H5Fflush(w.file.get(), H5F_SCOPE_GLOBAL) < 0) {
-    w.fail(str(layout::parameters), "expected to flush the new parameters to disk, found an error");
-  }
+  w.flush("the new parameters");
 }
 
 std::uint32_t TrajectoryWriter::Impl::flush_collisions() {
@@ -256,15 +296,36 @@ std::uint32_t TrajectoryWriter::Impl::flush_collisions() {
   return crc_of(crc, impulse.data(), m);
 }
 
-void TrajectoryWriter::Impl::flush(const std::string& what) const {
-  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
-    fail("/", "expected to flush " + what + " to disk, found an error");
-  }
+void TrajectoryWriter::Impl::flush(const std::string& what) {
+  const bool flushed = H5Fflush(file.get(), H5F_SCOPE_GLOBAL) >= 0;
+  const int error = detail::ordered_write_failure(open_name().string());
+  if (!flushed || error != 0) refused(what, error);
+}
+
+void TrajectoryWriter::Impl::refused(const std::string& what, int error) {
+  failed = true;
+  const std::string kept = frames == 0 ? "no frame was complete, so no file is kept"
+                                       : "the file keeps the " + std::to_string(frames) +
+                                             " frames completed before it (0 to " +
+                                             std::to_string(frames - 1) + ")";
+  throw WriteError(path.string(),
+                   "expected to write " + what + " to disk, found " + refusal(error) + "; " + kept,
+                   frames);
+}
+
+void TrajectoryWriter::Impl::abandon() noexcept {
+  close_series();
+  file.reset();
+  if (partial.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(partial, ec);
 }
 
 void TrajectoryWriter::Impl::move_into_place() {
   close_series();
-  if (!file.reset()) fail("/", "expected to close " + partial.string() + ", found an HDF5 error");
+  const bool closed = file.reset();
+  const int error = detail::ordered_write_failure(partial.string());
+  if (!closed || error != 0) refused("frame 0 (closing " + partial.string() + ")", error);
   std::error_code ec;
   std::filesystem::rename(partial, path, ec);
   if (ec) fail("/", "expected to move " + partial.string() + " into place, found " + ec.message());
@@ -408,14 +469,21 @@ const std::filesystem::path& TrajectoryWriter::path() const {
 
 void TrajectoryWriter::close() {
   Impl& w = *impl_;
-  w.require_open();
-  w.flush_collisions();
-  w.close_series();
-  if (!w.file.reset()) w.fail("/", "expected to close the file cleanly, found an HDF5 error");
-  if (!w.partial.empty()) {
+  if (!w.file) w.require_open();
+  if (w.failed) {
+    // The refused write was reported when it happened; close what is open, write nothing.
+    w.abandon();
+    return;
+  }
+  if (w.partial.empty()) {
+    w.flush_collisions();
+    w.close_series();
+    const bool closed = w.file.reset();
+    const int error = detail::ordered_write_failure(w.path.string());
+    if (!closed || error != 0) w.refused("the file's last records (closing it)", error);
+  } else {
     // Closed before its first frame (a run stopped early): there is no trajectory to keep.
-    std::error_code ec;
-    std::filesystem::remove(w.partial, ec);
+    w.abandon();
   }
 }
 

@@ -65,13 +65,16 @@ int main(int argc, char** argv) {
       "Example: gran-sim --particles 1762 --packing 0.5 --restitution paper --forcing none \\\n"
       "           --frames 100 --frame-interval 1.0 --seed 7 -o run.h5md"};
   cli.footer(
-      "Exit codes: 0 done, 1 other error, 2 bad option or missing input file, 3 bad file, 4\n"
-      "inelastic collapse (the simulated time stopped advancing; the finished frames, if any, are\n"
-      "kept), 128 + signal when stopped by SIGINT/SIGTERM (the frame in progress is discarded,\n"
-      "the finished ones are kept; continue with --resume FILE).\n"
+      "Exit codes: 0 done, 1 other error (e.g. the disk is full: the finished frames are kept;\n"
+      "continue with --resume FILE where there is space), 2 bad option or missing input file\n"
+      "(also: an output another gran-sim is writing), 3 bad file, 4 inelastic collapse (the\n"
+      "simulated time stopped advancing; the finished frames, if any, are kept), 128 + signal\n"
+      "when stopped by SIGINT/SIGTERM (the frame in progress is discarded, the finished ones\n"
+      "are kept; continue with --resume FILE).\n"
       "The output appears once frame 0 is complete; until then it is OUTPUT.partial, which a\n"
       "gran-sim killed before then leaves behind; the next fresh run to that output removes\n"
-      "it and says so.");
+      "it and says so. While it runs, gran-sim holds the lock OUTPUT.lock: a second gran-sim,\n"
+      "--overwrite or --resume of that output refuses, naming the pid and host of the first.");
   cli.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   SimConfig config;

@@ -82,7 +82,27 @@ CheckpointShape checkpoint_shape(const RunPlan& plan, bool accelerated) {
           accelerated ? static_cast<std::size_t>(plan.size.particles) : std::size_t{0}};
 }
 
+void refuse_link_output(const SimConfig& config) {
+  std::error_code ec;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(config.output, ec))) {
+    // The file is built under a temporary name and renamed into place (TrajectoryWriter), which
+    // would replace the link by a regular file and leave its target as it was.
+    const std::filesystem::path target = std::filesystem::read_symlink(config.output, ec);
+    const std::filesystem::path resolved =
+        (target.is_absolute() ? target : config.output.parent_path() / target).lexically_normal();
+    const bool dangling = !std::filesystem::exists(config.output, ec);
+    throw std::invalid_argument(
+        "-o " + config.output.string() + ": is a symbolic link to " + target.string() +
+        (dangling ? ", which does not exist" : "") +
+        "; gran-sim writes its output under a temporary name and renames it into place, which "
+        "would replace the link rather than write to its target: give -o " +
+        resolved.string() + " to write there" +
+        (dangling ? "" : " (with --overwrite to replace it)") + ", or remove the link");
+  }
+}
+
 void check_new_output(const SimConfig& config) {
+  refuse_link_output(config);
   std::error_code ec;
   if (!config.overwrite && std::filesystem::exists(config.output, ec)) {
     throw std::invalid_argument("-o " + config.output.string() +

@@ -65,7 +65,12 @@ struct ResumePoint {
 /// std::invalid_argument naming the stop option for a stop the file is already past.
 ResumePoint read_resume_point(const RunPlan& plan, bool accelerated, const RunControl& control);
 
-/// Refuses (std::invalid_argument naming -o) an existing output without --overwrite.
+/// Refuses (std::invalid_argument naming -o and the link's target) a symbolic link as the
+/// output, dangling or not.
+void refuse_link_output(const SimConfig& config);
+
+/// Refuses (std::invalid_argument naming -o) an existing output without --overwrite, and a
+/// symbolic link as the output (refuse_link_output).
 void check_new_output(const SimConfig& config);
 
 template <class Motion>

@@ -11,6 +11,7 @@
 #include "accelerated_driver.hpp"
 #include "driver.hpp"
 #include "gran/formats/error.hpp"
+#include "gran/formats/output_lock.hpp"
 #include "gran/formats/parameter_keys.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/sim/motion.hpp"
@@ -87,9 +88,10 @@ void refuse_unused_restitution_options(const SimConfig& config) {
   if (model == "elastic" && config.epsilon != defaults.epsilon) refuse("--epsilon");
 }
 
-/// What a fresh run checks beyond validate(): a seed the file holds exactly, and an output it
-/// may write. A `.partial` beside the output is what a gran-sim killed before frame 0 was
-/// complete left (the file is built under that name and renamed after frame 0): it is removed.
+/// What a fresh run checks beyond validate(), under the output's lock: a seed the file holds
+/// exactly, and an output it may write. A `.partial` beside the output is what a gran-sim
+/// killed before frame 0 was complete left (the file is built under that name and renamed
+/// after frame 0; no running writer has it, since this run holds the lock): it is removed.
 void prepare_fresh_run(const SimConfig& config, const RunControl& control) {
   if (config.seed > max_seed) {
     throw std::invalid_argument("--seed: expected an integer 0 .. " + std::to_string(max_seed) +
@@ -111,6 +113,40 @@ void prepare_fresh_run(const SimConfig& config, const RunControl& control) {
     control.message("removed " + partial.string() +
                     ", left by a gran-sim killed before frame 0 of " + config.output.string());
   }
+}
+
+/// Takes the lock of `output` for the whole run (data-schema/on-disk.md, "One writer per
+/// output"), or refuses (std::invalid_argument, starting with `option`) naming the gran-sim that
+/// holds it; `instead` says what the user can do.
+formats::OutputLock lock_output(const std::filesystem::path& output, const std::string& option,
+                                const std::string& instead, const RunControl& control) {
+  try {
+    formats::OutputLock lock = formats::OutputLock::acquire(output);
+    if (!lock.enforced() && control.message) {
+      control.message("warning: " + lock.lock_file().string() + ": " + lock.why_not() +
+                      "; nothing stops another gran-sim from writing " + output.string() +
+                      " at the same time");
+    }
+    return lock;
+  } catch (const formats::OutputBusy& busy) {
+    const long pid = busy.holder().pid;
+    throw std::invalid_argument(
+        option + ": another gran-sim (" + busy.holder().describe() + ") is writing " +
+        output.string() + " and holds its lock " + busy.lock_file().string() + "; " + instead +
+        (pid > 0 ? " (kill -INT " + std::to_string(pid) + " stops it, keeping every finished frame)"
+                 : std::string()));
+  }
+}
+
+/// A refused write (a full disk) with the way on: the frames kept can be continued.
+[[noreturn]] void rethrow_with_resume_hint(const formats::WriteError& error) {
+  if (error.frames_kept() == 0) throw error;
+  throw formats::WriteError(error.file(),
+                            error.reason() + "; continue the run with gran-sim --resume " +
+                                error.file() +
+                                " where there is space (on this disk once space "
+                                "is freed, or on another)",
+                            error.frames_kept());
 }
 
 void report_temperature(const RunSummary& summary, const std::filesystem::path& output,
@@ -244,6 +280,13 @@ std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& siz
 RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
   // --target-temperature: calibrate the white-noise kick for this system first.
   const SystemSize size = validate(config);
+  driver::refuse_link_output(config);  // before the lock, which would follow the link
+  const formats::OutputLock lock = lock_output(
+      config.output, "-o " + config.output.string(),
+      config.overwrite ? "--overwrite does not replace a file being written: wait for that run "
+                         "to finish or stop it, or give another -o"
+                       : "wait for that run to finish or stop it, or give another -o",
+      control);
   prepare_fresh_run(config, control);
   SimConfig resolved = config;
   resolved.forcing =
@@ -253,15 +296,23 @@ RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
                                config.seed, control.message, control.interrupt);
   const std::unique_ptr<Forcing> forcing = make_forcing(resolved.forcing);
   const driver::RunPlan plan = make_plan(resolved, *forcing);
-  const RunSummary summary = dispatch(
-      plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); },
-      [&](const driver::RunPlan& p) { return driver::run_fresh_accelerated(p, control); });
+  RunSummary summary;
+  try {
+    summary = dispatch(
+        plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); },
+        [&](const driver::RunPlan& p) { return driver::run_fresh_accelerated(p, control); });
+  } catch (const formats::WriteError& error) {
+    rethrow_with_resume_hint(error);
+  }
   report_temperature(summary, config.output, control);
   return summary;
 }
 
 RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
                              const RunControl& control) {
+  const formats::OutputLock lock = lock_output(
+      path, "--resume " + path.string(),
+      "a resume continues the file once that run has finished or been stopped", control);
   SimConfig c = config;
   if (c.output.empty()) c.output = path;
   if (c.forcing.model == "white-noise" && c.forcing.kick == 0.0) {
@@ -287,9 +338,14 @@ RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig&
       plan.log_stride = std::get<std::int64_t>(*stored);
     }
   }
-  const RunSummary summary = dispatch(
-      plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); },
-      [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
+  RunSummary summary;
+  try {
+    summary = dispatch(
+        plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); },
+        [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
+  } catch (const formats::WriteError& error) {
+    rethrow_with_resume_hint(error);
+  }
   report_temperature(summary, c.output, control);
   return summary;
 }

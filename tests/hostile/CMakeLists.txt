@@ -38,3 +38,11 @@ add_test(NAME hostile.corpus
     --bin ${PROJECT_BINARY_DIR}/bin --python ${PROJECT_BINARY_DIR}/python
     --out ${CMAKE_CURRENT_BINARY_DIR}/corpus --random 24)
 set_tests_properties(hostile.corpus PROPERTIES TIMEOUT 300)
+
+# A full disk at four sizes of a tmpfs the script mounts itself (skipped, 77, without root or
+# mount permission): writes refused from the file's creation to a late frame.
+add_test(NAME hostile.disk_full
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.py
+    --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/disk_full --size 40k --size 96k --size 400k --size 1m)
+set_tests_properties(hostile.disk_full PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

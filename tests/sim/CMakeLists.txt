@@ -37,5 +37,5 @@ foreach(name sim_checkpoint sim_resume)
     gran::tuning)
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 30)
 endforeach()
-# gran-sim's parameters, run like test_sim_run's cases.
-target_sources(test_sim_run PRIVATE test_sim_cli.cpp test_sim_collision_log.cpp)
+# gran-sim's parameters, and one writer per output, run like test_sim_run's cases.
+target_sources(test_sim_run PRIVATE test_sim_cli.cpp test_sim_output.cpp test_sim_collision_log.cpp)

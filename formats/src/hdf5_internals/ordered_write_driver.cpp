@@ -17,6 +17,7 @@
 #include <H5FDsec2.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <iterator>
 #include <map>
@@ -36,6 +37,35 @@ struct Block {
   std::vector<unsigned char> bytes;
   [[nodiscard]] haddr_t end(haddr_t start) const { return start + bytes.size(); }
 };
+
+/// The first failed write of each file opened with the driver, by the name it was opened with
+/// (ordered_write_failure). An entry is reset when a file of that name is opened again.
+class FailureRegistry {
+ public:
+  void opened(const std::string& name) {
+    const std::lock_guard lock(mutex_);
+    errors_[name] = 0;
+  }
+  void failed(const std::string& name, int error) {
+    const std::lock_guard lock(mutex_);
+    int& slot = errors_[name];
+    if (slot == 0) slot = error;
+  }
+  [[nodiscard]] int error_of(const std::string& name) const {
+    const std::lock_guard lock(mutex_);
+    const auto it = errors_.find(name);
+    return it == errors_.end() ? 0 : it->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, int> errors_;
+};
+
+FailureRegistry& failures() {
+  static FailureRegistry registry;
+  return registry;
+}
 
 /// Names of open files whose next object header starts a page (ordered_write_start_page).
 class PageRequests {
@@ -66,9 +96,12 @@ constexpr haddr_t page_size = 4096;
 /// Writes held since the last flush, by address, and the file they will go to.
 struct Held {
   H5FD_t* disk = nullptr;           ///< the sec2 file underneath
-  std::string name;                 ///< as opened
+  std::string name;                 ///< as opened (the key of failures())
   haddr_t flushed_end = 0;          ///< end of the file on disk after the last flush
   std::map<haddr_t, Block> blocks;  ///< never overlapping
+  /// Set by the first write the system refuses: from then on nothing more reaches the disk
+  /// (see ordered_write_failure).
+  bool failed = false;
 
   void hold(H5FD_mem_t type, haddr_t addr, const unsigned char* data, std::size_t size);
   void lay_over(haddr_t addr, std::size_t size, unsigned char* buffer) const;
@@ -190,7 +223,12 @@ herr_t Held::put_on_disk(hid_t dxpl) {
         k = last;
       }
     }
+    errno = 0;
     if (H5FDwrite(disk, it->second.type, dxpl, addr, size, bytes) < 0) {
+      // The file on disk is what this order had written so far, which is consistent (the
+      // header); writing anything more, at this flush or a later one, could break that.
+      failed = true;
+      failures().failed(name, errno != 0 ? errno : EIO);
       return -1;
     }
   }
@@ -212,18 +250,23 @@ H5FD_t* open_ordered(const char* name, unsigned flags, hid_t /*fapl*/, haddr_t m
   held->disk = disk;
   held->name = name;
   held->flushed_end = H5FDget_eof(disk, H5FD_MEM_DEFAULT);
+  failures().opened(held->name);
   auto* file = new OrderedFile{};
   file->held = held.release();
   return &file->base;
 }
 
 herr_t close_ordered(H5FD_t* file) {
+  // Always succeeds once the driver's state is freed, and records a failure instead: HDF5 keeps
+  // the identifier of a file whose close failed and closes it again at exit, through this
+  // freed state.
   Held* held = &held_of(file);
-  const herr_t written = held->blocks.empty() ? 0 : held->put_on_disk(H5P_DEFAULT);
-  const herr_t closed = H5FDclose(held->disk);
+  if (!held->failed && !held->blocks.empty()) (void)held->put_on_disk(H5P_DEFAULT);
+  errno = 0;
+  if (H5FDclose(held->disk) < 0) failures().failed(held->name, errno != 0 ? errno : EIO);
   delete held;
   delete reinterpret_cast<OrderedFile*>(file);
-  return written < 0 || closed < 0 ? -1 : 0;
+  return 0;
 }
 
 int compare_ordered(const H5FD_t* a, const H5FD_t* b) {
@@ -297,12 +340,16 @@ herr_t write_ordered(H5FD_t* file, H5FD_mem_t type, hid_t /*dxpl*/, haddr_t addr
 
 herr_t flush_ordered(H5FD_t* file, hid_t dxpl, hbool_t closing) {
   Held& held = held_of(file);
+  // After a failed write the held blocks stay in memory (HDF5 may read them back) and never
+  // reach the disk; success, so that HDF5 can close the file (ordered_write_failure).
+  if (held.failed) return 0;
   if (held.put_on_disk(dxpl) < 0) return -1;
   return H5FDflush(held.disk, dxpl, closing);
 }
 
 herr_t truncate_ordered(H5FD_t* file, hid_t dxpl, hbool_t closing) {
   Held& held = held_of(file);
+  if (held.failed) return 0;
   if (held.put_on_disk(dxpl) < 0) return -1;
   if (H5FDtruncate(held.disk, dxpl, closing) < 0) return -1;
   held.flushed_end = H5FDget_eof(held.disk, H5FD_MEM_DEFAULT);
@@ -375,6 +422,10 @@ const H5FD_class_t ordered_class = {
 void use_ordered_write_driver(hid_t file_access) {
   static const hid_t driver = H5FDregister(&ordered_class);
   H5Pset_driver(file_access, driver, nullptr);
+}
+
+int ordered_write_failure(const std::string& name) {
+  return failures().error_of(name);
 }
 
 void ordered_write_start_page(const std::string& name) {

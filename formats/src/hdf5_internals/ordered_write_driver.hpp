@@ -25,6 +25,15 @@ namespace gran::formats::detail {
 /// read by any driver.
 void use_ordered_write_driver(hid_t file_access);
 
+/// The errno of the first write (or close) the system refused in the file last opened with the
+/// driver under `name` (e.g. ENOSPC: the disk is full), or 0. From that write on, the driver
+/// puts nothing more on disk: the file stays as the writes before it left it, which is a
+/// consistent file holding every frame completed before (the write order above). Its flushes
+/// and its close then report success, so that HDF5 can release the file (HDF5 keeps a file
+/// whose close failed and closes it again at exit, where it crashes); the writer asks here
+/// after every flush and after closing.
+int ordered_write_failure(const std::string& name);
+
 /// Makes the next object header allocated in the file opened with the driver under `name` start
 /// at a page boundary, so that the headers created right after it share one page, which the
 /// driver rewrites with one write (step's and position's extents: data-schema/on-disk.md).

@@ -110,16 +110,21 @@ struct RunSummary {
                                  ///< nothing (the message says so and how to extend the run)
 };
 
-/// A fresh run of `config` into config.output. Refuses (std::invalid_argument naming the
-/// option) a seed above max_seed and an existing output without config.overwrite; removes a
-/// `.partial` of the output left by a gran-sim killed before frame 0 and says so.
+/// A fresh run of `config` into config.output, holding the output's lock (formats::OutputLock)
+/// from before anything is written until the file is closed. Refuses (std::invalid_argument
+/// naming the option) a seed above max_seed, an existing output without config.overwrite, a
+/// symbolic link as the output and an output another gran-sim holds locked (naming its pid and
+/// host); removes a `.partial` of the output left by a gran-sim killed before frame 0 and says
+/// so. A write the system refuses (a full disk) throws formats::WriteError, with every frame
+/// completed before it kept in the file.
 RunSummary run_simulation(const SimConfig& config, const RunControl& control = {});
 
 /// Continues the run stored in `path` from its last complete frame. `config` must be the
 /// stored configuration (see stored_run in resume.hpp), optionally with a changed stop; the
 /// result is bit-for-bit what the uninterrupted run would have written. A stop the file has
 /// reached writes nothing (RunSummary::nothing_to_do); one it is past is refused
-/// (std::invalid_argument naming the stop option).
+/// (std::invalid_argument naming the stop option), and so is a file another gran-sim holds
+/// locked (std::invalid_argument naming --resume and the holder).
 RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig& config,
                              const RunControl& control = {});
 
