@@ -562,6 +562,11 @@ TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
   impl->position.set_rows(keep_frames);
   impl->step.set_rows(keep_frames);
   impl->frames = keep_frames;
+  // h5repack copies the view's virtual datasets as plain ones, which would stay at the frame
+  // count of the copy while the run grows (README, "h5repack"): they are made virtual again.
+  if (detail::exists(file, str(layout::view))) {
+    (void)writer_layout::restore_view(file, impl->particle_count);
+  }
   impl->flush("the truncated file");
   return TrajectoryWriter(std::move(impl));
 }

@@ -193,6 +193,34 @@ void create_view(hid_t file, std::size_t n) {
   }
 }
 
+std::vector<std::string> restore_view(hid_t file, std::size_t n) {
+  const std::string view = str(layout::view);
+  std::vector<std::string> rebuilt;
+  const auto restore = [&](const std::string& target, const auto& create) {
+    if (detail::exists(file, target)) {
+      Handle dataset = detail::open_dataset(file, target);
+      Handle dcpl = detail::plist_handle(H5Dget_create_plist(dataset.get()));
+      if (dcpl && H5Pget_layout(dcpl.get()) == H5D_VIRTUAL) return;
+      dataset.reset();
+      if (H5Ldelete(file, target.c_str(), H5P_DEFAULT) < 0) {
+        detail::fail(file, target, "expected to replace a plain copy of the view, found refusal");
+      }
+    }
+    create();
+    rebuilt.push_back(target);
+  };
+  const auto hn = static_cast<hsize_t>(n);
+  restore(view + "/position/value", [&] {
+    create_vector_view(file, view + "/position/value", element("position/value"), hn);
+  });
+  restore(view + "/velocity/value", [&] {
+    create_vector_view(file, view + "/velocity/value", element("velocity/value"), hn);
+  });
+  restore(view + "/box/edges/value",
+          [&] { create_box_view(file, view + "/box/edges/value", element("box/edges/value")); });
+  return rebuilt;
+}
+
 void create_observables(hid_t file, const std::vector<ObservableDeclaration>& declarations) {
   Handle root = detail::create_group(file, str(layout::observables), true);
   for (const ObservableDeclaration& d : declarations) {

@@ -21,6 +21,10 @@ void write_box_group(hid_t parent, int dimension);
 void create_primary(hid_t file, const TrajectoryHeader& header);
 /// The datasets of the 3D view /particles/trajectory (its group must exist).
 void create_view(hid_t file, std::size_t n);
+/// Makes each value dataset of the view virtual again where it is not (h5repack copies a
+/// virtual dataset as a plain one, which a resume would leave at the old frame count); returns
+/// the datasets rebuilt.
+std::vector<std::string> restore_view(hid_t file, std::size_t n);
 void create_observables(hid_t file, const std::vector<ObservableDeclaration>& declarations);
 void create_collision_table(hid_t file);
 

@@ -39,3 +39,9 @@ foreach(name sim_checkpoint sim_resume)
 endforeach()
 # gran-sim's parameters, and one writer per output, run like test_sim_run's cases.
 target_sources(test_sim_run PRIVATE test_sim_cli.cpp test_sim_output.cpp test_sim_collision_log.cpp)
+
+# h5repack and --resume: the MDAnalysis view stays consistent with the frames.
+add_test(NAME sim.h5repack_resume
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/h5repack_resume.py
+    --bin ${PROJECT_BINARY_DIR}/bin --out ${CMAKE_CURRENT_BINARY_DIR}/h5repack_resume)
+set_tests_properties(sim.h5repack_resume PROPERTIES TIMEOUT 300)
