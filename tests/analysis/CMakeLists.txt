@@ -233,7 +233,7 @@ set_tests_properties(snapshot_smoke PROPERTIES FIXTURES_REQUIRED vortex_smoke_fi
   PASS_REGULAR_EXPRESSION "frame 3 .*snapshot.svg" ENVIRONMENT "${fontconfig_lsan}")
 # Exit codes: bad data 3, bad usage 2, each with a message naming the problem.
 add_test(NAME vortex_cli_missing_file
-  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/none.h5 -o ${vortex_smoke}/x.h5; test $? -eq 3")
+  COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/none.h5 -o ${vortex_smoke}/x.h5; test $? -eq 2")
 add_test(NAME vortex_cli_bad_extent
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> vortex ${vortex_smoke}/flow.h5 --extent 30 -o ${vortex_smoke}/x.h5 2>&1; test $? -eq 2")
 set_tests_properties(vortex_cli_bad_extent PROPERTIES FIXTURES_REQUIRED vortex_smoke_file

@@ -178,6 +178,10 @@ def check_cli(analyze, trajectory, workdir):
     shutil.copyfile(trajectory, missing)
     with h5py.File(missing, "r+") as f:
         del f["observables"]["interval_sum_virial"]
+        # As written before schema 1.3, without per-frame checksums: otherwise the checksum of
+        # the observables rows, not the missing dataset, is what the reader names.
+        del f["checksums"]
+        f["h5md/modules/gran"].attrs["version"] = np.array([1, 2], dtype=np.int32)
     run([analyze, "pressure", missing, "-o", out], 3, "no_virial.h5",
         "/observables/interval_sum_virial")
     # Not an HDF5 file at all.
