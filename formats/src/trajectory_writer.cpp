@@ -489,6 +489,17 @@ void TrajectoryWriter::close() {
 
 TrajectoryWriter TrajectoryWriter::reopen(const std::filesystem::path& path,
                                           std::size_t keep_frames) {
+  {
+    // restore_view below opens the view, which decodes its virtual mappings: a damaged mapping
+    // is refused first, read through the checked read driver (hdf5_io.hpp).
+    const Handle check = detail::open_file(path, false);
+    for (const char* series : {"/position/value", "/velocity/value", "/box/edges/value"}) {
+      const std::string target = str(layout::view) + series;
+      if (detail::exists(check.get(), target)) {
+        detail::require_safe_virtual_layout(check.get(), target);
+      }
+    }
+  }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->file = detail::open_file(path, true);
