@@ -133,18 +133,16 @@ CorrelationSums FftCorrelator::compute(const FrameView& frame,
   // The grid covers the whole box: one that does not fit in memory (a real and three complex
   // arrays, 32 bytes a point), or whose edge would overflow an int, is refused before any
   // allocation.
-  const double longest = std::max(std::ceil(lx / grid_spacing), std::ceil(ly / grid_spacing));
   const double points = std::ceil(lx / grid_spacing) * std::ceil(ly / grid_spacing);
-  const std::string grid = "the fft grid of a box of " + detail::number_text(lx) + " x " +
-                           detail::number_text(ly) + " sigma at spacing " +
-                           detail::number_text(grid_spacing) + " sigma (" +
-                           detail::number_text(points) + " points)";
-  if (!(longest < 1e9)) {
-    throw std::invalid_argument("--dr: " + grid +
-                                " is too fine; use a larger --dr or --method "
-                                "exact");
+  const auto grid = [&] {
+    return "the fft grid of a box of " + detail::number_text(lx) + " x " + detail::number_text(ly) +
+           " sigma at spacing " + detail::number_text(grid_spacing) + " sigma (" +
+           detail::number_text(points) + " points)";
+  };
+  if (!(std::max(lx, ly) / grid_spacing < 1e9)) {
+    throw std::invalid_argument("--dr: " + grid() +
+                                " is too fine; use a larger --dr or --method exact");
   }
-  require_memory(32.0 * points, "--dr", grid, "use a larger --dr or --method exact");
   const int mx = smooth_size(static_cast<int>(std::ceil(lx / grid_spacing - 1e-9)));
   const int my = smooth_size(static_cast<int>(std::ceil(ly / grid_spacing - 1e-9)));
   const double hx = lx / mx;
@@ -155,6 +153,8 @@ CorrelationSums FftCorrelator::compute(const FrameView& frame,
   const std::size_t half_y = umy / 2 + 1;
   if (!workspace_ || workspace_->mx != mx || workspace_->my != my) {
     workspace_.reset();  // free the old grid before allocating the new one
+    // Checked once per grid size, not per frame (the budget reads /proc).
+    require_memory(32.0 * points, "--dr", grid(), "use a larger --dr or --method exact");
     workspace_ = std::make_unique<Workspace>(mx, my);
   }
   Workspace& ws = *workspace_;

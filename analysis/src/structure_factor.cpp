@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "gran/analysis/memory_budget.hpp"
 #include "number_text.hpp"
 #include "structure_factor_wave_vectors.hpp"
 
@@ -226,15 +225,6 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
     const detail::HalfPlane plane(box, params_.k_max);
     direct = static_cast<double>(position.size()) * static_cast<double>(plane.count) <=
              params_.direct_up_to;
-  }
-  // The gridded method's grid (32 bytes a point), checked before any allocation.
-  const double modes = 2.0 * params_.oversampling * params_.k_max / (2.0 * std::numbers::pi);
-  if (!direct) {
-    require_memory(32.0 * modes * box.x() * modes * box.y(),
-                   "--kmax " + detail::number_text(params_.k_max),
-                   "the gridded method's grid in a box of " + detail::number_text(box.x()) + " x " +
-                       detail::number_text(box.y()) + " sigma",
-                   "use a smaller --kmax");
   }
   std::vector<Eigen::Vector2d> v;
   const double temperature = prepare_velocities(velocity, params_.lab_frame, v);

@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/structure_factor.hpp"
 #include "number_text.hpp"
 #include "structure_factor_wave_vectors.hpp"
@@ -175,6 +176,11 @@ StructureSums GriddedStructure::compute(const Eigen::Vector2d& box,
   if (!workspace_ || workspace_->mx != mx || workspace_->my != my ||
       workspace_->modes_x != plane.nx_max || workspace_->modes_y != plane.ny_max) {
     workspace_.reset();  // free the old grid before allocating the new one
+    // 32 bytes a point; checked once per grid size, not per frame.
+    require_memory(32.0 * mx * my, "--kmax " + detail::number_text(k_max),
+                   "the gridded method's grid in a box of " + detail::number_text(box.x()) + " x " +
+                       detail::number_text(box.y()) + " sigma",
+                   "use a smaller --kmax");
     workspace_ = std::make_unique<Workspace>(mx, my, window, plane.nx_max, plane.ny_max);
   }
   Workspace& ws = *workspace_;

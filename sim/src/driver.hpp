@@ -73,6 +73,18 @@ void refuse_link_output(const SimConfig& config);
 /// symbolic link as the output (refuse_link_output).
 void check_new_output(const SimConfig& config);
 
+/// Temperature per degree of freedom of the engine's synchronised velocities, V_cm subtracted.
+template <class Motion>
+double temperature_of(const Engine<Motion>& engine) {
+  const std::size_t n = engine.size();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) mean += engine.velocity_of(i);
+  mean /= static_cast<double>(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += (engine.velocity_of(i) - mean).squaredNorm();
+  return sum / (2.0 * static_cast<double>(n));
+}
+
 template <class Motion>
 std::vector<double> frame_observables(const Engine<Motion>& engine) {
   const std::size_t n = engine.size();
@@ -84,12 +96,10 @@ std::vector<double> frame_observables(const Engine<Motion>& engine) {
     momentum += v;
   }
   const Eigen::Vector2d mean = momentum / static_cast<double>(n);
-  double thermal2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) thermal2 += (engine.velocity_of(i) - mean).squaredNorm();
   const IntervalTally& t = engine.tally();
   // Order: formats::observables::all.
   return {kinetic,
-          thermal2 / (2.0 * static_cast<double>(n)),
+          temperature_of(engine),
           mean.x(),
           mean.y(),
           t.duration,
@@ -322,18 +332,6 @@ std::optional<RunSummary> equilibrate(Engine<Motion>& engine, const RunPlan& pla
     }
   }
   return std::nullopt;
-}
-
-/// Temperature per degree of freedom of the engine's synchronised velocities, V_cm subtracted.
-template <class Motion>
-double temperature_of(const Engine<Motion>& engine) {
-  const std::size_t n = engine.size();
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < n; ++i) mean += engine.velocity_of(i);
-  mean /= static_cast<double>(n);
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += (engine.velocity_of(i) - mean).squaredNorm();
-  return sum / (2.0 * static_cast<double>(n));
 }
 
 template <class Motion>

@@ -67,11 +67,27 @@ driver::RunPlan make_plan(const SimConfig& config, Forcing& forcing) {
   return plan;
 }
 
+/// A refused write (a full disk) with the way on: the frames kept can be continued.
+[[noreturn]] void rethrow_with_resume_hint(const formats::WriteError& error) {
+  if (error.frames_kept() == 0) throw error;
+  throw formats::WriteError(error.file(),
+                            error.reason() + "; continue the run with gran-sim --resume " +
+                                error.file() +
+                                " where there is space (on this disk once space "
+                                "is freed, or on another)",
+                            error.frames_kept());
+}
+
+/// Runs `plan` with the motion its bath needs; a refused write says how to continue.
 template <class Run, class RunAccelerated>
 RunSummary dispatch(const driver::RunPlan& plan, Run&& run_ballistic,
                     RunAccelerated&& run_accelerated) {
-  if (plan.forcing->uses_acceleration()) return run_accelerated(plan);
-  return run_ballistic(plan);
+  try {
+    if (plan.forcing->uses_acceleration()) return run_accelerated(plan);
+    return run_ballistic(plan);
+  } catch (const formats::WriteError& error) {
+    rethrow_with_resume_hint(error);
+  }
 }
 
 /// A restitution parameter the model does not use is refused, not ignored: --beta and --v0
@@ -136,17 +152,6 @@ formats::OutputLock lock_output(const std::filesystem::path& output, const std::
         (pid > 0 ? " (kill -INT " + std::to_string(pid) + " stops it, keeping every finished frame)"
                  : std::string()));
   }
-}
-
-/// A refused write (a full disk) with the way on: the frames kept can be continued.
-[[noreturn]] void rethrow_with_resume_hint(const formats::WriteError& error) {
-  if (error.frames_kept() == 0) throw error;
-  throw formats::WriteError(error.file(),
-                            error.reason() + "; continue the run with gran-sim --resume " +
-                                error.file() +
-                                " where there is space (on this disk once space "
-                                "is freed, or on another)",
-                            error.frames_kept());
 }
 
 void report_temperature(const RunSummary& summary, const std::filesystem::path& output,
@@ -296,14 +301,9 @@ RunSummary run_simulation(const SimConfig& config, const RunControl& control) {
                                config.seed, control.message, control.interrupt);
   const std::unique_ptr<Forcing> forcing = make_forcing(resolved.forcing);
   const driver::RunPlan plan = make_plan(resolved, *forcing);
-  RunSummary summary;
-  try {
-    summary = dispatch(
-        plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); },
-        [&](const driver::RunPlan& p) { return driver::run_fresh_accelerated(p, control); });
-  } catch (const formats::WriteError& error) {
-    rethrow_with_resume_hint(error);
-  }
+  const RunSummary summary = dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_fresh<Ballistic>(p, control); },
+      [&](const driver::RunPlan& p) { return driver::run_fresh_accelerated(p, control); });
   report_temperature(summary, config.output, control);
   return summary;
 }
@@ -315,37 +315,35 @@ RunSummary resume_simulation(const std::filesystem::path& path, const SimConfig&
       "a resume continues the file once that run has finished or been stopped", control);
   SimConfig c = config;
   if (c.output.empty()) c.output = path;
-  if (c.forcing.model == "white-noise" && c.forcing.kick == 0.0) {
-    // --target-temperature: the kick calibrated by the fresh run is in /parameters.
-    formats::TrajectoryReader reader(path);
-    const auto kick = reader.parameter(std::string(formats::parameter_keys::forcing_kick));
-    if (!kick || !std::holds_alternative<double>(*kick)) {
-      throw formats::FormatError(path.string(), "/parameters/forcing/kick",
-                                 "expected the calibrated white-noise kick (float64), found none");
+  std::int64_t stored_stride = -1;
+  {
+    // What the fresh run stored, in one read; closed before the writer reopens the file.
+    const formats::TrajectoryReader reader(path);
+    if (c.forcing.model == "white-noise" && c.forcing.kick == 0.0) {
+      // --target-temperature: the kick calibrated by the fresh run is in /parameters.
+      const auto kick = reader.parameter(std::string(formats::parameter_keys::forcing_kick));
+      if (!kick || !std::holds_alternative<double>(*kick)) {
+        throw formats::FormatError(
+            path.string(), "/parameters/forcing/kick",
+            "expected the calibrated white-noise kick (float64), found none");
+      }
+      c.forcing.kick = std::get<double>(*kick);
+      c.forcing.calibrated_temperature = c.forcing.target_temperature;
+      c.forcing.target_temperature = 0.0;
     }
-    c.forcing.kick = std::get<double>(*kick);
-    c.forcing.calibrated_temperature = c.forcing.target_temperature;
-    c.forcing.target_temperature = 0.0;
+    const auto stored = reader.parameter(std::string(formats::parameter_keys::collision_log_every));
+    if (stored && std::holds_alternative<std::int64_t>(*stored)) {
+      stored_stride = std::get<std::int64_t>(*stored);
+    }
   }
   const std::unique_ptr<Forcing> forcing = make_forcing(c.forcing);
   driver::RunPlan plan = make_plan(c, *forcing);
   plan.resume_path = path;
   // The stride actually used is the stored one (auto depends on the stop, which may change).
-  {
-    formats::TrajectoryReader reader(path);
-    const auto stored = reader.parameter(std::string(formats::parameter_keys::collision_log_every));
-    if (stored && std::holds_alternative<std::int64_t>(*stored)) {
-      plan.log_stride = std::get<std::int64_t>(*stored);
-    }
-  }
-  RunSummary summary;
-  try {
-    summary = dispatch(
-        plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); },
-        [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
-  } catch (const formats::WriteError& error) {
-    rethrow_with_resume_hint(error);
-  }
+  if (stored_stride >= 0) plan.log_stride = stored_stride;
+  const RunSummary summary = dispatch(
+      plan, [&](const driver::RunPlan& p) { return driver::run_resumed<Ballistic>(p, control); },
+      [&](const driver::RunPlan& p) { return driver::run_resumed_accelerated(p, control); });
   report_temperature(summary, c.output, control);
   return summary;
 }
