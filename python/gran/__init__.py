@@ -43,6 +43,19 @@ class ErrorsNotConvergedWarning(UserWarning):
     the run's correlation time); the text is the warning gran-analyze pressure prints."""
 
 
+def _whole_frames(lag_frames, hint=""):
+    """lag_frames as an int >= 0, or TypeError / ValueError naming it (`hint` follows the
+    TypeError's message)."""
+    try:
+        frames = operator.index(lag_frames)
+    except TypeError:
+        raise TypeError(f"lag_frames: expected a whole number of frames, found "
+                        f"{lag_frames!r}{hint}") from None
+    if frames < 0:
+        raise ValueError(f"lag_frames: expected >= 0, found {frames}")
+    return frames
+
+
 def _renamed(given, old, new, value, default, analysis):
     """The value of keyword `new` when a caller may still spell it `old` (deprecated, the same
     quantity in the same unit). `given` holds the remaining keyword arguments, which must be
@@ -146,14 +159,8 @@ class FlowField(_gran.FlowField):
         if lag is not None:
             frames, time = _gran._lag_frames(traj, float(lag))
         else:
-            frames = 0 if lag_frames is None else lag_frames
-            try:
-                frames = operator.index(frames)
-            except TypeError:
-                raise TypeError(f"lag_frames: expected a whole number of frames, found "
-                                f"{lag_frames!r} (a lag in sigma/v0 is lag=)") from None
-            if frames < 0:
-                raise ValueError(f"lag_frames: expected >= 0, found {frames}")
+            frames = _whole_frames(0 if lag_frames is None else lag_frames,
+                                   " (a lag in sigma/v0 is lag=)")
             time = 0.0
             if frames > 0 and traj.n_frames > frames:
                 # The time and the equal spacing a lag in frames means, as for lag=.

@@ -16,8 +16,6 @@ in other units gives results in those (MDAnalysis converts some formats to Angst
 Angstrom/ps on reading; pass convert_units=False to keep a file's own numbers).
 """
 
-import operator
-
 import numpy as np
 from MDAnalysis.analysis.base import AnalysisBase
 from MDAnalysis.exceptions import NoDataError
@@ -171,13 +169,7 @@ class FlowField(_GranAnalysis):
 
     def __init__(self, atomgroup, extent=10.0, bin=1.0, lab_frame=False, blocks=10, threads=1,
                  lag_frames=0, **kwargs):
-        try:
-            lag = operator.index(lag_frames)
-        except TypeError:
-            raise TypeError(f"lag_frames: expected a whole number of frames, found "
-                            f"{lag_frames!r}") from None
-        if lag < 0:
-            raise ValueError(f"lag_frames: expected >= 0, found {lag}")
+        lag = gran._whole_frames(lag_frames)
         super().__init__(atomgroup, gran.FlowField(extent, bin, lab_frame, blocks, threads),
                          **kwargs)
         self._lag = lag

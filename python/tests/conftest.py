@@ -42,16 +42,21 @@ def run(*args):
     return result
 
 
+def driven_run(gran_bin, path, particles, frames, seed):
+    """Writes a white-noise driven gas at nu = 0.4 to `path`: frames 0.5 sigma/v0 apart, every
+    collision logged. Returns path."""
+    run(os.path.join(gran_bin, "gran-sim"), "--particles", particles, "--packing", 0.4,
+        "--restitution", "paper", "--forcing", "white-noise", "--kick", 0.63,
+        "--initial-temperature", 1.0, "--equilibrate", 20, "--frames", frames,
+        "--frame-interval", 0.5, "--seed", seed, "--collision-log", "all", "--quiet", "-o", path)
+    return path
+
+
 @pytest.fixture(scope="session")
 def sim_run(gran_bin, scratch):
     """A driven gas of N = 500 at nu = 0.4: 60 frames 0.5 sigma/v0 apart, every collision
     logged (about two seconds of gran-sim)."""
-    path = os.path.join(scratch, "run.h5")
-    run(os.path.join(gran_bin, "gran-sim"), "--particles", 500, "--packing", 0.4,
-        "--restitution", "paper", "--forcing", "white-noise", "--kick", 0.63,
-        "--initial-temperature", 1.0, "--equilibrate", 20, "--frames", 60,
-        "--frame-interval", 0.5, "--seed", 5, "--collision-log", "all", "--quiet", "-o", path)
-    return path
+    return driven_run(gran_bin, os.path.join(scratch, "run.h5"), 500, 60, 5)
 
 
 @pytest.fixture(scope="session")

@@ -32,7 +32,7 @@ from MDAnalysis.analysis.base import AnalysisBase
 
 import gran
 import gran.mda
-from conftest import run
+from conftest import driven_run, run
 from test_lammps import TEXT_DUMP, lmp, run_lammps  # noqa: F401 (lmp is a fixture)
 
 RTOL, ATOL = 1e-12, 1e-15
@@ -121,12 +121,7 @@ def short_run(gran_bin, scratch):
     """A gran-sim run of 24 frames (MDAnalysis reads gran's 3D view at about 40 ms a frame, so
     the session's 60-frame run would take most of this module's time), N = 300, every
     collision logged."""
-    path = os.path.join(scratch, "cross.h5")
-    run(os.path.join(gran_bin, "gran-sim"), "--particles", 300, "--packing", 0.4,
-        "--restitution", "paper", "--forcing", "white-noise", "--kick", 0.63,
-        "--initial-temperature", 1.0, "--equilibrate", 20, "--frames", 24,
-        "--frame-interval", 0.5, "--seed", 11, "--collision-log", "all", "--quiet", "-o", path)
-    return path
+    return driven_run(gran_bin, os.path.join(scratch, "cross.h5"), 300, 24, 11)
 
 
 @pytest.fixture(scope="module")
@@ -161,6 +156,18 @@ def universe_frames(u):
 
 def selected(n_frames, start, stop, step):
     return range(*slice(start, stop, step).indices(n_frames))
+
+
+def mda_agrees_with_fed(kind, through_mda, fed, universe, selection, names, frames_used):
+    """gran.mda's results equal the array API's `fed` the Universe's own (float32) frames of
+    `selection`, one compute() each."""
+    frames = universe_frames(universe)
+    for k in selected(len(frames), *selection):
+        fed.compute(*frames[k])
+    assert through_mda.n_frames == fed.n_frames == frames_used
+    for name in names + ["temperature", "temperature_error"]:
+        agree(kind, getattr(through_mda.results, name), getattr(fed, name),
+              f"gran.mda against the array API: {name}")
 
 
 # --- the registry --------------------------------------------------------------------------
@@ -203,14 +210,8 @@ def test_corr_gran_file(short_run, gran_universe, cli, selection):
     corr_agree(array, array.n_frames, columns, attrs, "array API against gran-analyze corr")
     through_mda = gran.mda.VelocityCorrelation(gran_universe.atoms, dr=0.5).run(
         **run_options(*selection))
-    frames = universe_frames(gran_universe)
-    fed = gran.VelocityCorrelation(dr=0.5)
-    for k in selected(len(frames), *selection):
-        fed.compute(*frames[k])
-    assert through_mda.n_frames == fed.n_frames == attrs["frames_used"]
-    for name in CORR_COLUMNS + ["temperature", "temperature_error"]:
-        agree("corr", getattr(through_mda.results, name), getattr(fed, name),
-              f"gran.mda against the array API: {name}")
+    mda_agrees_with_fed("corr", through_mda, gran.VelocityCorrelation(dr=0.5), gran_universe,
+                        selection, CORR_COLUMNS, attrs["frames_used"])
 
 
 @pytest.mark.parametrize("selection", LAMMPS_SELECTIONS)
@@ -249,14 +250,8 @@ def test_structure_gran_file(short_run, gran_universe, cli, selection):
     structure_agree(array, columns, attrs, "array API against gran-analyze structure")
     assert array.n_frames == attrs["frames_used"]
     through_mda = gran.mda.StructureFactor(gran_universe.atoms).run(**run_options(*selection))
-    frames = universe_frames(gran_universe)
-    fed = gran.StructureFactor()
-    for k in selected(len(frames), *selection):
-        fed.compute(*frames[k])
-    assert through_mda.n_frames == fed.n_frames == attrs["frames_used"]
-    for name in STRUCTURE_COLUMNS + ["temperature", "temperature_error"]:
-        agree("structure", getattr(through_mda.results, name), getattr(fed, name),
-              f"gran.mda against the array API: {name}")
+    mda_agrees_with_fed("structure", through_mda, gran.StructureFactor(), gran_universe,
+                        selection, STRUCTURE_COLUMNS, attrs["frames_used"])
 
 
 @pytest.mark.parametrize("selection", LAMMPS_SELECTIONS)
