@@ -46,6 +46,7 @@ add_executable(gran-analyze
   app/structure_command.cpp
   app/collisions_command.cpp
   app/snapshot_command.cpp
+  app/repack_command.cpp
   app/vortex_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)

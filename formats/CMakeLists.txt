@@ -30,6 +30,7 @@ add_library(gran_formats
   src/hdf5_io.cpp
   src/output_lock.cpp
   src/parameters_io.cpp
+  src/repack.cpp
   src/result_writer.cpp
   src/schema.cpp
   src/schema_version.cpp
@@ -41,6 +42,10 @@ add_library(gran_formats
   src/validation.cpp
 )
 add_library(gran::formats ALIAS gran_formats)
+# repack_trajectory runs the h5repack of the HDF5 gran is built with (hdf5-tools), else PATH's.
+find_program(GRAN_H5REPACK h5repack)
+set_property(SOURCE src/repack.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "GRAN_H5REPACK_PROGRAM=\"$<$<BOOL:${GRAN_H5REPACK}>:${GRAN_H5REPACK}>\"")
 add_dependencies(gran_formats gran_git_commit)
 target_include_directories(gran_formats PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

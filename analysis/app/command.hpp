@@ -42,5 +42,6 @@ void add_structure_command(CLI::App& app);
 void add_collisions_command(CLI::App& app);
 void add_vortex_command(CLI::App& app);
 void add_snapshot_command(CLI::App& app);
+void add_repack_command(CLI::App& app);
 
 }  // namespace gran::analysis::app

@@ -179,3 +179,52 @@ def test_a_setting_the_run_does_not_use_is_refused(work, given, model):
     done = run(BIN / "gran-sim", *args, *given)
     assert done.returncode == USAGE, done.stderr
     assert f"{given[0]}: not used by" in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("args, said", [
+    (["--", "-f", "BOGUS"], "h5repack -f BOGUS: expected to repack the file, found exit 1"),
+    (["--", "-S", "FSM_AGGR"], "repack sets the free-space strategy itself"),
+    (["--", "-i", "other.h5"], "the input and output are repack's own FILE and -o"),
+])
+def test_repack_refuses_what_it_cannot_do(work, args, said):
+    root, traj = work
+    out = root / "packed.h5md"
+    out.unlink(missing_ok=True)
+    done = run(BIN / "gran-analyze", "repack", traj, "-o", out, *args)
+    assert done.returncode == USAGE and said in done.stderr, done.stderr
+    assert not out.exists() and not Path(f"{out}.partial").exists()
+    assert not Path(f"{out}.unpacked.partial").exists()
+
+
+def test_repack_keeps_what_exists(work):
+    root, traj = work
+    done = run(BIN / "gran-analyze", "repack", traj, "-o", traj)
+    assert done.returncode == USAGE and "found the input itself" in done.stderr, done.stderr
+    out = root / "kept.h5md"
+    out.write_text("a user's file\n")
+    done = run(BIN / "gran-analyze", "repack", traj, "-o", out, "--", "-f", "NONE")
+    assert done.returncode == USAGE and "--overwrite replaces it" in done.stderr, done.stderr
+    assert out.read_text() == "a user's file\n"
+    done = run(BIN / "gran-analyze", "repack", traj, "-o", out, "--overwrite", "--", "-f", "NONE")
+    assert done.returncode == 0, done.stderr
+    assert run(BIN / "gran-analyze", "validate", out).returncode == 0
+
+
+def test_repack_waits_for_a_running_writer(work):
+    root, _ = work
+    running = root / "running.h5md"
+    sim = subprocess.Popen([str(BIN / "gran-sim"), "--particles", "400", "--frames", "100000",
+                            "--seed", "5", "--quiet", "--overwrite", "-o", str(running)],
+                           stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(600):  # the lock is taken before equilibration; the file after frame 0
+            if running.exists():
+                break
+            subprocess.run(["sleep", "0.05"])
+        done = run(BIN / "gran-analyze", "repack", running, "-o", root / "busy.h5md")
+        assert done.returncode == USAGE, done.stderr
+        assert f"is writing it and holds its lock {running}.lock" in done.stderr, done.stderr
+        assert not (root / "busy.h5md").exists()
+    finally:
+        sim.terminate()
+        sim.wait(timeout=60)

@@ -1,15 +1,16 @@
 #!/usr/bin/python3
-"""A run repacked with h5repack and resumed keeps its 3D view consistent with its frames.
+"""A run repacked and resumed keeps its 3D view consistent with its frames.
 
 Usage: h5repack_resume.py --bin DIR --out DIR
 
 h5repack copies the virtual datasets of the MDAnalysis view (/particles/trajectory) as plain
-ones. For each recipe that h5repack completes on gran files (a filter for every dataset, with a
-layout for one dataset added or not, and -L; README, "Reading the files elsewhere"), a 6-frame run
-is repacked, resumed to 10 frames, and then must have: every view dataset virtual again, with
-as many frames as the primary group and its x and y equal to the primary's; MDAnalysis reading
-10 frames; and every other dataset bit for bit the uninterrupted 10-frame run's. Exits 1 if any
-check failed.
+ones, and crashes inside HDF5 with other recipes (-f NONE, a filter or layout for one dataset).
+`gran-analyze repack` must complete every common recipe, with the view still virtual; plain
+h5repack must keep working with the recipes it completes (docs/formats.md). For each, a 6-frame
+run is repacked, checked (the view virtual, and the filter or chunk asked for in place),
+resumed to 10 frames, and then must have: every view dataset virtual, with as many frames as
+the primary group and its x and y equal to the primary's; MDAnalysis reading 10 frames; and
+every other dataset bit for bit the uninterrupted 10-frame run's. Exits 1 if any check failed.
 """
 import argparse
 import os
@@ -29,8 +30,19 @@ sys.path.insert(0, os.path.join(HERE, "..", "hostile"))
 from kill_sim import same_data  # noqa: E402
 
 N = 200
-RECIPES = (["-f", "GZIP=9"], ["-f", "SHUF"], ["-L"],
-           ["-f", "GZIP=1", "-l", f"/particles/disks/position/value:CHUNK=1x{N}x2"])
+POSITION = "/particles/disks/position/value"
+VELOCITY = "/particles/disks/velocity/value"
+H5REPACK_RECIPES = (["-f", "GZIP=9"], ["-f", "SHUF"], ["-L"],
+                    ["-f", "GZIP=1", "-l", f"{POSITION}:CHUNK=1x{N}x2"])
+# gran-analyze repack: each with what its result must show, as (dataset, property, value).
+REPACK_RECIPES = (
+    (["-f", "NONE"], (POSITION, "compression", None)),
+    (["-f", f"{POSITION}:GZIP=9"], (POSITION, "compression_opts", 9)),
+    (["-l", f"{VELOCITY}:CHUNK=2x{N // 2}x2"], (VELOCITY, "chunks", (2, N // 2, 2))),
+    (["-f", "SHUF", "-f", "GZIP=9"], (VELOCITY, "compression_opts", 9)),
+    (["-L"], None),
+    ([], None),
+)
 
 
 def sim(bin_dir, *args):
@@ -59,6 +71,19 @@ def check_view(path, frames):
                             convert_units=False)
     if u.trajectory.n_frames != frames:
         failures.append(f"MDAnalysis reads {u.trajectory.n_frames} frames, expected {frames}")
+    u.trajectory.close()  # its HDF5 lock would keep a resume from opening the file
+    return failures
+
+
+def check_repacked(path, frames, expect):
+    """Failures of a file gran-analyze repack wrote: its view, and the property asked for."""
+    failures = check_view(path, frames)
+    if expect is not None:
+        dataset, prop, value = expect
+        with h5py.File(path, "r") as f:
+            found = getattr(f[dataset], prop)
+        if found != value:
+            failures.append(f"{dataset}.{prop} is {found}, expected {value}")
     return failures
 
 
@@ -78,17 +103,23 @@ def main():
             print(f"gran-sim: exit {done.returncode}: {done.stderr}")
             return 1
     failed = False
-    for recipe in RECIPES:
-        name = "".join(c for c in "_".join(recipe) if c.isalnum() or c == "_")
-        packed = os.path.join(args.out, f"packed{name}.h5md")
+    analyze = os.path.join(args.bin, "gran-analyze")
+    cases = [(["h5repack", *r, short], False, None) for r in H5REPACK_RECIPES]
+    cases += [([analyze, "repack", short, "--", *r], True, expect) for r, expect in REPACK_RECIPES]
+    for argv, ours, expect in cases:
+        shown = " ".join(["gran-analyze repack" if ours else "h5repack",
+                          *argv[argv.index("--") + 1 if ours else 1:-1 if not ours else None]])
+        packed = os.path.join(args.out, "packed" + "".join(c for c in shown if c.isalnum()) + ".h5md")
         if os.path.exists(packed):
             os.remove(packed)
-        repack = subprocess.run(["h5repack", *recipe, short, packed], capture_output=True,
-                                text=True, timeout=300)
+        argv = [*argv, packed] if not ours else [*argv[:3], "-o", packed, *argv[3:]]
+        repack = subprocess.run(argv, capture_output=True, text=True, timeout=300)
         failures = []
         if repack.returncode != 0:
-            failures.append(f"h5repack: exit {repack.returncode}: {repack.stderr[-300:]}")
-        else:
+            failures.append(f"exit {repack.returncode}: {repack.stderr[-300:]}")
+        if not failures and ours:
+            failures += check_repacked(packed, 6, expect)
+        if not failures:
             resumed = sim(args.bin, "--resume", packed, "--frames", "10")
             if resumed.returncode != 0:
                 failures.append(f"resume: exit {resumed.returncode}: {resumed.stderr[-300:]}")
@@ -97,7 +128,7 @@ def main():
                 differ = same_data(whole, packed)
                 if differ:
                     failures.append(f"differs from the uninterrupted run: {differ[:5]}")
-        print(" ".join(["h5repack", *recipe]) + ": " + ("; ".join(failures) or "ok"), flush=True)
+        print(shown + ": " + ("; ".join(failures) or "ok"), flush=True)
         failed = failed or bool(failures)
         if not failures:
             os.remove(packed)

@@ -1,0 +1,285 @@
+// repack_trajectory: h5repack on a copy without the view's virtual datasets, then the view
+// rebuilt by the writer's own layout code (trajectory_writer_layout.cpp).
+
+#include "gran/formats/repack.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <system_error>
+
+#include "gran/formats/error.hpp"
+#include "gran/formats/output_lock.hpp"
+#include "gran/formats/trajectory_reader.hpp"
+#include "gran/formats/validation.hpp"
+#include "hdf5_io.hpp"
+#include "layout.hpp"
+#include "trajectory_writer_layout.hpp"
+
+extern char** environ;
+
+namespace gran::formats {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const view_series[] = {"/position/value", "/velocity/value", "/box/edges/value"};
+
+/// The h5repack of the HDF5 gran was built with (found at configure time), else the first on
+/// PATH.
+std::string h5repack_program() {
+  const std::string configured = GRAN_H5REPACK_PROGRAM;
+  std::error_code ec;
+  if (!configured.empty() && fs::exists(configured, ec)) return configured;
+  return "h5repack";
+}
+
+/// Refuses options that name files or set what gran fixes; throws std::invalid_argument.
+void check_options(const std::vector<std::string>& options) {
+  for (const std::string& option : options) {
+    const bool sets_strategy = option == "-S" || option.rfind("--fs_strategy", 0) == 0 ||
+                               (option.rfind("-S", 0) == 0 && option.size() > 2);
+    if (sets_strategy) {
+      throw std::invalid_argument(
+          "h5repack option '" + option +
+          "': repack sets the free-space strategy itself (-S NONE, as gran-sim's files have, "
+          "which their crash safety needs)");
+    }
+    if (option == "-i" || option == "-o" || option.rfind("--infile", 0) == 0 ||
+        option.rfind("--outfile", 0) == 0) {
+      throw std::invalid_argument("h5repack option '" + option +
+                                  "': the input and output are repack's own FILE and -o");
+    }
+  }
+}
+
+struct ProcessResult {
+  int status = 0;  ///< as from waitpid
+  std::string output;
+};
+
+/// Runs `argv` (searched on PATH) with stdout and stderr captured; throws std::invalid_argument
+/// if the program cannot be started.
+ProcessResult run(const std::vector<std::string>& argv) {
+  std::array<int, 2> pipe_fds{};
+  if (::pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
+    throw std::system_error(errno, std::generic_category(), "pipe for " + argv.front());
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawnp(&pid, args.front(), &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipe_fds[1]);
+  if (spawned != 0) {
+    ::close(pipe_fds[0]);
+    throw std::invalid_argument("expected to run " + argv.front() + ", found: " +
+                                std::strerror(spawned) +
+                                " (h5repack is in Debian's package hdf5-tools)");
+  }
+  ProcessResult result;
+  std::array<char, 4096> buffer{};
+  for (;;) {
+    const ssize_t got = ::read(pipe_fds[0], buffer.data(), buffer.size());
+    if (got > 0) {
+      result.output.append(buffer.data(), static_cast<std::size_t>(got));
+    } else if (got == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(pipe_fds[0]);
+  while (::waitpid(pid, &result.status, 0) < 0 && errno == EINTR) {
+  }
+  return result;
+}
+
+/// The last lines of a program's output, for a message.
+std::string tail(const std::string& text) {
+  constexpr std::size_t keep = 600;
+  std::string t = text.size() > keep ? "..." + text.substr(text.size() - keep) : text;
+  while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+  return t.empty() ? "(no output)" : t;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string s;
+  for (const std::string& w : words) s += (s.empty() ? "" : " ") + w;
+  return s;
+}
+
+fs::path parent_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+/// Throws std::invalid_argument unless `output` may be written: not the input, not a symbolic
+/// link, not an existing file unless `overwrite`, in an existing directory.
+void check_output(const RepackRequest& request) {
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(request.output, ec))) {
+    throw std::invalid_argument("-o " + request.output.string() +
+                                ": expected a file name, found a symbolic link; give its target");
+  }
+  if (fs::exists(request.output, ec)) {
+    if (fs::equivalent(request.input, request.output, ec)) {
+      throw std::invalid_argument("-o " + request.output.string() +
+                                  ": expected a new file, found the input itself");
+    }
+    if (!request.overwrite) {
+      throw std::invalid_argument("-o " + request.output.string() +
+                                  ": the file exists; --overwrite replaces it");
+    }
+  }
+  const fs::path directory = parent_of(request.output);
+  if (!fs::is_directory(directory, ec)) {
+    throw std::invalid_argument("-o " + request.output.string() + ": expected an existing directory '" +
+                                directory.string() + "', found none");
+  }
+}
+
+/// Throws FormatError naming the first problem (and their count) of `path`.
+void require_valid(const fs::path& path, const std::string& what) {
+  const std::vector<ValidationProblem> problems = validate_trajectory(path);
+  if (problems.empty()) return;
+  throw FormatError(path.string(), problems.front().hdf5_path,
+                    what + ": " + problems.front().message + " (" +
+                        std::to_string(problems.size()) +
+                        " problem(s); gran-analyze validate lists them)");
+}
+
+/// Removes a file that exists only while repack runs, also when repack fails.
+class Scratch {
+ public:
+  explicit Scratch(fs::path path) : path_(std::move(path)) { remove(); }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  ~Scratch() { remove(); }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  void remove() noexcept {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+
+ private:
+  fs::path path_;
+};
+
+/// The input's copy without the view's value datasets, for h5repack to read.
+void write_copy_without_view(const fs::path& input, const fs::path& copy) {
+  fs::copy_file(input, copy, fs::copy_options::overwrite_existing);
+  const detail::Handle file = detail::open_file(copy, true);
+  for (const char* series : view_series) {
+    const std::string target = std::string(layout::view) + series;
+    if (detail::exists(file.get(), target) && H5Ldelete(file.get(), target.c_str(), H5P_DEFAULT) < 0) {
+      detail::fail(file.get(), target, "expected to leave the view's dataset out, found refusal");
+    }
+  }
+}
+
+std::vector<std::string> contiguous_series(const fs::path& path) {
+  std::vector<std::string> found;
+  const detail::Handle file = detail::open_file(path, false);
+  for (const char* series : {"position/value", "velocity/value", "image/value", "position/step",
+                             "position/time", "box/edges/value"}) {
+    const std::string name = std::string(layout::primary) + "/" + series;
+    if (!detail::exists(file.get(), name)) continue;
+    const detail::Handle dataset = detail::open_dataset(file.get(), name);
+    const detail::Handle dcpl = detail::plist_handle(H5Dget_create_plist(dataset.get()));
+    if (dcpl && H5Pget_layout(dcpl.get()) != H5D_CHUNKED) found.push_back(name);
+  }
+  return found;
+}
+
+/// The lock of `path`; a writer holding it is refused (std::invalid_argument, naming `option`).
+OutputLock lock(const fs::path& path, const std::string& option) {
+  try {
+    return OutputLock::acquire(path);
+  } catch (const OutputBusy& busy) {
+    throw std::invalid_argument(option + " " + path.string() + ": a gran-sim (" +
+                                busy.holder().describe() + ") is writing it and holds its lock " +
+                                busy.lock_file().string() + "; repack it when that run has ended");
+  }
+}
+
+}  // namespace
+
+RepackSummary repack_trajectory(const RepackRequest& request) {
+  check_options(request.h5repack_options);
+  check_output(request);
+  // No gran-sim may resume the input meanwhile. In a directory this process cannot write
+  // (an archive), no writer can take the lock either.
+  std::optional<OutputLock> input_lock;
+  if (::access(parent_of(request.input).c_str(), W_OK) == 0) {
+    input_lock.emplace(lock(request.input, "FILE"));
+  }
+  const OutputLock output_lock = lock(request.output, "-o");
+
+  RepackSummary summary;
+  std::size_t particles = 0;
+  {
+    const TrajectoryReader reader(request.input);
+    if (reader.info().schema_version.empty()) {
+      throw FormatError(request.input.string(), std::string(layout::module_group),
+                        "expected a gran trajectory, found H5MD of another producer (it has "
+                        "no view of gran's: h5repack it directly)");
+    }
+    summary.frames = reader.frame_count();
+    particles = reader.info().particle_count;
+  }
+  require_valid(request.input, "expected a valid trajectory to repack");
+
+  const Scratch copy(fs::path(request.output.string() + ".unpacked.partial"));
+  const Scratch packed(fs::path(request.output.string() + ".partial"));
+  write_copy_without_view(request.input, copy.path());
+
+  std::vector<std::string> argv{h5repack_program(), "-S", "NONE"};
+  argv.insert(argv.end(), request.h5repack_options.begin(), request.h5repack_options.end());
+  argv.push_back(copy.path().string());
+  argv.push_back(packed.path().string());
+  const ProcessResult done = run(argv);
+  const std::string recipe = "h5repack " + joined(request.h5repack_options);
+  if (WIFSIGNALED(done.status)) {
+    throw std::runtime_error(recipe + ": expected to finish, found it stopped by signal " +
+                             std::to_string(WTERMSIG(done.status)) + " (" +
+                             strsignal(WTERMSIG(done.status)) + "): " + tail(done.output));
+  }
+  std::error_code ec;
+  if (WEXITSTATUS(done.status) != 0 || !fs::exists(packed.path(), ec)) {
+    throw std::invalid_argument(recipe + ": expected to repack the file, found exit " +
+                                std::to_string(WEXITSTATUS(done.status)) + ": " +
+                                tail(done.output));
+  }
+
+  {
+    const detail::Handle file = detail::open_file(packed.path(), true);
+    (void)writer_layout::restore_view(file.get(), particles);
+  }
+  require_valid(packed.path(), "expected the repacked file to be valid");
+  if (const std::size_t frames = TrajectoryReader(packed.path()).frame_count();
+      frames != summary.frames) {
+    throw FormatError(packed.path().string(), std::string(layout::primary),
+                      "expected the input's " + std::to_string(summary.frames) +
+                          " frames after repacking, found " + std::to_string(frames));
+  }
+  summary.contiguous_series = contiguous_series(packed.path());
+  fs::rename(packed.path(), request.output);
+  summary.input_bytes = fs::file_size(request.input);
+  summary.output_bytes = fs::file_size(request.output);
+  return summary;
+}
+
+}  // namespace gran::formats
