@@ -12,6 +12,13 @@ add_test(NAME hostile.kill_sim
     --out ${CMAKE_CURRENT_BINARY_DIR}/kill_sim --kills 10 --resume-every 2
     --min-delay 0.1 --max-delay 0.5 --collision-log all --frames 400)
 set_tests_properties(hostile.kill_sim PROPERTIES TIMEOUT 300)
+# The same for kills of `gran-sim --resume`: the resumed file keeps its frames and every new one.
+add_test(NAME hostile.kill_resume
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/kill_sim.py
+    --bin ${PROJECT_BINARY_DIR}/bin --shim $<TARGET_FILE:gran_flush_log>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/kill_resume --kills 10 --resume-every 2 --kill-resumes
+    --min-delay 0.1 --max-delay 0.5 --collision-log all --frames 400)
+set_tests_properties(hostile.kill_resume PROPERTIES TIMEOUT 300)
 
 # Every write of the frames at which the per-frame chunk indices' roots first split (chunk 65,
 # HDF5's default istore_k of 32) and at which the first leaf splits after that (chunk 128): a

@@ -87,7 +87,7 @@ def gran_frames(gran_analyze, path):
                          timeout=120)
     if run.returncode != 0:
         return None, "gran: exit %d: %s" % (run.returncode, run.stderr.strip()[:200])
-    match = re.search(r"frames?\D*(\d+)", run.stdout)
+    match = re.search(r"^\s*frames:\s*(\d+)", run.stdout, re.M)  # not "resumed: from frame K"
     if not match:
         return None, "gran: no frame count in: " + run.stdout[:200]
     return int(match.group(1)), None

@@ -2,14 +2,16 @@
 """SIGKILLs gran-sim at random moments and checks every reader against the frames it completed.
 
 Usage: kill_sim.py --bin DIR --shim LIB --out DIR --kills K [--collision-log all]
-                   [--particles N] [--resume-every M] [--seed S]
+                   [--particles N] [--resume-every M] [--seed S] [--kill-resumes]
 
 Each kill: gran-sim runs under the LD_PRELOAD shim LIB (tests/hostile/flush_log.cpp), which logs
 the committed frame count after every H5Fflush that returned; it is SIGKILLed after a random
 delay, and the last logged count is the number of frames it completed. check_readers.py then
 checks gran, h5py, h5dump and MDAnalysis against that count. Every M-th killed file is also
 resumed to the end and compared with an uninterrupted run of the same parameters, bit for bit
-(every dataset but the run records and the command line). Prints the totals; exits 1 if any
+(every dataset but the run records and the command line). With --kill-resumes, what is killed is
+`gran-sim --resume` of a finished 3-frame run instead of a fresh run, so the killed file must
+hold those 3 frames and every frame the resume completed. Prints the totals; exits 1 if any
 file failed.
 """
 import argparse
@@ -114,6 +116,7 @@ def main():
     parser.add_argument("--max-delay", type=float, default=1.5)
     parser.add_argument("--seed", type=int, default=3)
     parser.add_argument("--batch", type=int, default=25)
+    parser.add_argument("--kill-resumes", action="store_true")
     args = parser.parse_args()
     # SIGTERM (a harness's timeout, pkill) unwinds like an exception, so the running gran-sim
     # is killed on the way out rather than left writing for ever.
@@ -123,6 +126,11 @@ def main():
     reference = os.path.join(args.out, "reference.h5md")
     if args.resume_every:
         make_reference(args, reference)
+    base, base_frames = os.path.join(args.out, "base.h5md"), 3
+    if args.kill_resumes:
+        if os.path.exists(base):
+            os.remove(base)
+        subprocess.run(sim_command(args, base, base_frames), check=True)
     totals = {"kills": 0, "files": 0, "failed": 0, "before_frame_0": 0, "resumed": 0,
               "resume_identical": 0, "frames_completed": 0}
     pending = []
@@ -134,7 +142,11 @@ def main():
             if os.path.exists(stale):
                 os.remove(stale)
         env = dict(os.environ, LD_PRELOAD=args.shim, GRAN_FLUSH_LOG=log)
-        child = subprocess.Popen(sim_command(args, path, 10 ** 7), env=env,
+        command = sim_command(args, path, 10 ** 7)
+        if args.kill_resumes:
+            shutil.copyfile(base, path)
+            command = [command[0], "--resume", path, "--frames", str(10 ** 7), "-q"]
+        child = subprocess.Popen(command, env=env,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             time.sleep(rng.uniform(args.min_delay, args.max_delay))
@@ -148,7 +160,7 @@ def main():
         lines = open(log).read().split() if os.path.exists(log) else []
         if os.path.exists(log):
             os.remove(log)
-        completed = int(lines[-1]) if lines else 0
+        completed = int(lines[-1]) if lines else (base_frames if args.kill_resumes else 0)
         if not os.path.exists(path):  # the file appears once its first frame is complete
             totals["before_frame_0"] += 1
             if completed:
