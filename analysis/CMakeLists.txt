@@ -28,7 +28,10 @@ add_library(gran_analysis
   src/flow_field.cpp
   src/vortex_structure.cpp
   src/snapshot.cpp
+  src/snapshot_keys.cpp
   src/snapshot_run.cpp
+  src/movie_encoder.cpp
+  src/movie_run.cpp
   src/vortex_run.cpp
 )
 add_library(gran::analysis ALIAS gran_analysis)
@@ -46,6 +49,7 @@ add_executable(gran-analyze
   app/structure_command.cpp
   app/collisions_command.cpp
   app/snapshot_command.cpp
+  app/movie_command.cpp
   app/vortex_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)

@@ -33,6 +33,17 @@ inline CLI::App* add_files_subcommand(CLI::App& app, const std::string& name,
   return sub;
 }
 
+/// How a frame is drawn: the options snapshot and movie share (snapshot.hpp).
+inline void add_drawing_options(CLI::App& sub, std::string& color, int& width) {
+  sub.add_option("--color", color,
+                 "sign-vx (black for v_x > 0, white for v_x <= 0), or a colour map with a "
+                 "colour bar: vx, vy (v_x, v_y relative to the frame mean, v0) or speed "
+                 "(|v - <v>|, v0)")
+      ->capture_default_str();
+  sub.add_option("--width", width, "box width in pixels, 16 to 20000 (the keys add to it)")
+      ->capture_default_str();
+}
+
 // One add_<name>_command(CLI::App&) per subcommand, declared here, defined in <name>_command.cpp.
 void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
@@ -42,5 +53,6 @@ void add_structure_command(CLI::App& app);
 void add_collisions_command(CLI::App& app);
 void add_vortex_command(CLI::App& app);
 void add_snapshot_command(CLI::App& app);
+void add_movie_command(CLI::App& app);
 
 }  // namespace gran::analysis::app

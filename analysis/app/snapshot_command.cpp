@@ -15,16 +15,17 @@ void add_snapshot_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "snapshot",
       "Draw one frame: disks to scale in the periodic box, black for v_x > 0 and white for "
-      "v_x < 0 (velocities relative to the frame mean), or a colour map with a colour bar.");
+      "v_x <= 0 (velocities relative to the frame mean), or a colour map with a colour bar; "
+      "below the box the time stamp, a scale bar and the colour legend.");
   sub->add_option("FILE", *input, "trajectory file")
       ->required()
       ->check(formats::existing_input_file());
   sub->add_option("--frame", config->frame, "frame index K; negative counts from the end")
       ->capture_default_str();
-  sub->add_option("--color", config->color, "sign-vx, vx, vy or speed")->capture_default_str();
-  sub->add_option("--width", config->width, "box width in pixels (points for SVG/PDF)")
-      ->capture_default_str();
-  sub->add_option("-o,--output", *output, "image file, .png, .svg or .pdf")->required();
+  add_drawing_options(*sub, config->color, config->width);
+  sub->add_option("-o,--output", *output,
+                  "image file, .png, .svg or .pdf (vector: one pixel is one point)")
+      ->required();
   sub->callback([config, input, output] {
     config->input = *input;
     config->output = *output;

@@ -12,6 +12,10 @@ void check_output_path(const std::filesystem::path& path) {
     throw std::invalid_argument("-o: expected a file name ending in .h5 (HDF5) or .csv, found '" +
                                 path.string() + "'");
   }
+  check_output_directory(path);
+}
+
+void check_output_directory(const std::filesystem::path& path) {
   const std::filesystem::path directory =
       path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code error;

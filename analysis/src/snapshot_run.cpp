@@ -45,7 +45,7 @@ SnapshotImage run_snapshot(const SnapshotConfig& config, std::ostream& summary) 
   }();
   const formats::Frame frame = reader.read_frame(index.front());
   options.diameter = info.diameter;
-  const SnapshotImage image = render_snapshot(frame, options, config.output);
+  const SnapshotImage image = render_snapshot(frame, index.front(), options, config.output);
   summary << "gran-analyze snapshot: " << config.input.string() << ": frame " << index.front()
           << " (t = " << frame.time << " sigma/v0, N = " << frame.size() << ", colour "
           << to_string(options.color) << ") -> " << config.output.string() << " (" << image.width

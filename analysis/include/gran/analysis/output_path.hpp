@@ -10,4 +10,7 @@ namespace gran::analysis {
 /// any work rather than after it.
 void check_output_path(const std::filesystem::path& path);
 
+/// Throws std::invalid_argument naming -o unless the directory of `path` exists.
+void check_output_directory(const std::filesystem::path& path);
+
 }  // namespace gran::analysis
