@@ -48,7 +48,7 @@ ANALYSES = {
 }
 # What the interfaces offer besides analyses.
 NOT_ANALYSES_CLI = {"info", "validate",  # a file's summary and its schema check
-                    "snapshot"}          # an image of one frame
+                    "snapshot", "movie"}  # an image of one frame, a movie of frames
 NOT_ANALYSES_PYTHON = {"open", "Trajectory", "Frame", "FormatError", "block_average", "Table",
                        "ErrorsNotConvergedWarning"}
 

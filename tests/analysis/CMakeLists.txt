@@ -298,6 +298,22 @@ if(TARGET gran-sim)
     FIXTURES_REQUIRED vortex_e2e_result PASS_REGULAR_EXPRESSION "vortex end-to-end: passed")
 endif()
 
+# movie: frame counts, the first frame against snapshot, the fixed colour range and the
+# refusals, on a white-noise run of 400 disks and 12 frames (under a second; the test under a
+# minute, most of it ffmpeg).
+if(TARGET gran-sim)
+  set(movie_dir ${CMAKE_CURRENT_BINARY_DIR}/movie)
+  file(MAKE_DIRECTORY ${movie_dir})
+  gran_sim_run(movie_run movie_run --particles 400 --packing 0.4 --forcing white-noise
+    --kick 0.63 --initial-temperature 1 --frames 12 --frame-interval 0.5 --equilibrate 5
+    --seed 3 --collision-log none -o ${movie_dir}/run.h5)
+  add_test(NAME movie.cli
+    COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider --basetemp=${movie_dir}/tmp
+      ${CMAKE_CURRENT_SOURCE_DIR}/test_movie.py)
+  set_tests_properties(movie.cli PROPERTIES FIXTURES_REQUIRED movie_run TIMEOUT 300
+    ENVIRONMENT "GRAN_ANALYZE=$<TARGET_FILE:gran-analyze>;GRAN_MOVIE_RUN=${movie_dir}/run.h5;${fontconfig_lsan}")
+endif()
+
 # structure: velocity structure factors on synthetic frames (analytic limits, direct vs
 # gridded, the Hankel relations, the result table against data-schema/results/structure.tsv).
 gran_analysis_test(test_structure_factor SOURCES test_structure_factor.cpp)
