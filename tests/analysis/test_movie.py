@@ -1,9 +1,11 @@
 """gran-analyze movie on a small gran-sim run: frame counts (ffprobe), the first movie frame
 against `snapshot --frame 0`, the fixed colour range, and the refusals (bad extension, no
-ffmpeg, a failing ffmpeg) that must leave no file under the output name."""
+ffmpeg, a failing ffmpeg, SIGTERM) that must leave no file under the output name."""
 import os
+import signal
 import stat
 import subprocess
+import time
 from pathlib import Path
 
 import matplotlib.image
@@ -190,3 +192,34 @@ def test_bad_options_are_named(tmp_path):
         assert done.returncode == USAGE, (option, done.stderr)
         assert message in done.stderr, (option, done.stderr)
     assert leftovers(tmp_path, "run.") == []
+
+
+def test_sigterm_leaves_no_file_and_no_encoder(tmp_path):
+    """SIGTERM while ffmpeg writes: exit 143, ffmpeg's unfinished file removed, ffmpeg ended.
+    Large pictures (2400 px) keep the encoder busy for seconds, so the signal comes mid-way."""
+    out = tmp_path / "run.mp4"
+    process = subprocess.Popen([ANALYZE, "movie", str(RUN), "--width", "2400", "-o", str(out)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not leftovers(tmp_path, "run.mp4.tmp-") and time.monotonic() < deadline:
+            assert process.poll() is None, "the movie ended before the signal"
+            time.sleep(0.02)
+        temporary = leftovers(tmp_path, "run.mp4.tmp-")
+        assert temporary, "ffmpeg never opened its file"
+        command = int(temporary[0].rsplit("-", 1)[1])  # the process that runs ffmpeg
+        children = Path(f"/proc/{command}/task/{command}/children").read_text().split()
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 128 + signal.SIGTERM, stderr
+    assert leftovers(tmp_path, "run.") == []
+    assert len(children) == 1
+    ffmpeg = Path(f"/proc/{children[0]}/stat")
+    deadline = time.monotonic() + 10
+    while ffmpeg.exists() and ffmpeg.read_text().split(")")[-1].split()[0] != "Z":
+        assert time.monotonic() < deadline, "ffmpeg still runs after gran-analyze ended"
+        time.sleep(0.05)
