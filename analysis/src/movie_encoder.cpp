@@ -30,16 +30,23 @@ bool is_executable_file(const std::filesystem::path& path) {
 /// ffmpeg's arguments after the program name: raw RGB from stdin into `temporary`.
 std::vector<std::string> ffmpeg_arguments(MovieFormat format, int width, int height, double fps,
                                           const std::filesystem::path& temporary) {
-  std::vector<std::string> args{"-hide_banner", "-nostats", "-loglevel", "error",
-                                "-f",           "rawvideo", "-pix_fmt",  "rgb24",
-                                "-video_size",  std::to_string(width) + "x" + std::to_string(height),
-                                "-framerate",   number_text(fps),
-                                "-i",           "pipe:0"};
+  std::vector<std::string> args{
+      "-hide_banner", "-nostats",
+      "-loglevel",    "error",
+      "-f",           "rawvideo",
+      "-pix_fmt",     "rgb24",
+      "-video_size",  std::to_string(width) + "x" + std::to_string(height),
+      "-framerate",   number_text(fps),
+      "-i",           "pipe:0"};
   const std::vector<std::string> encoding =
       format == MovieFormat::mp4
-          ? std::vector<std::string>{"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2:0:0:white", "-c:v",
-                                     "libx264", "-preset", "medium", "-crf", "18", "-pix_fmt",
-                                     "yuv420p", "-movflags", "+faststart", "-f", "mp4"}
+          ? std::vector<std::string>{"-vf",       "pad=ceil(iw/2)*2:ceil(ih/2)*2:0:0:white",
+                                     "-c:v",      "libx264",
+                                     "-preset",   "medium",
+                                     "-crf",      "18",
+                                     "-pix_fmt",  "yuv420p",
+                                     "-movflags", "+faststart",
+                                     "-f",        "mp4"}
           : std::vector<std::string>{"-vf",
                                      "split[a][b];[a]palettegen=stats_mode=single[p];"
                                      "[b][p]paletteuse=new=1:dither=none",
@@ -117,9 +124,8 @@ std::filesystem::path find_ffmpeg() {
       "ffmpeg: not found on PATH; gran-analyze movie encodes with it (Debian package ffmpeg)");
 }
 
-MovieEncoder::MovieEncoder(const std::filesystem::path& ffmpeg,
-                           const std::filesystem::path& output, MovieFormat format, int width,
-                           int height, double fps)
+MovieEncoder::MovieEncoder(const std::filesystem::path& ffmpeg, const std::filesystem::path& output,
+                           MovieFormat format, int width, int height, double fps)
     : output_(output),
       temporary_(output.string() + ".tmp-" + std::to_string(::getpid())),
       temporary_on_signal_(temporary_),
@@ -198,9 +204,8 @@ std::string MovieEncoder::failure(int status) const {
     text.clear();
   }
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-  const std::string how = WIFEXITED(status)
-                              ? "exit status " + std::to_string(WEXITSTATUS(status))
-                              : "signal " + std::to_string(WTERMSIG(status));
+  const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                            : "signal " + std::to_string(WTERMSIG(status));
   return "ffmpeg failed (" + how + ") while writing " + output_.string() + "; nothing written" +
          (text.empty() ? std::string{} : "; ffmpeg said:\n" + text);
 }
@@ -227,8 +232,8 @@ void MovieEncoder::finish() {
   std::error_code error;
   std::filesystem::rename(temporary_, output_, error);
   if (error) {
-    throw std::runtime_error(output_.string() + ": cannot rename the finished movie into place: " +
-                             error.message());
+    throw std::runtime_error(output_.string() +
+                             ": cannot rename the finished movie into place: " + error.message());
   }
 }
 

@@ -38,11 +38,11 @@ MovieSummary run_movie(const MovieConfig& config, std::ostream& summary) {
     if (result.frames == 0) options.colour_range = snapshot_colour_range(frame, options.color);
     const SnapshotPixels pixels = draw_snapshot(frame, f, options);
     if (pixels.image.width != image.width || pixels.image.height != image.height) {
-      throw std::invalid_argument(
-          "the box is drawn " + std::to_string(pixels.image.width) + " x " +
-          std::to_string(pixels.image.height) + " px, the first frame's " +
-          std::to_string(image.width) + " x " + std::to_string(image.height) +
-          " px; a movie needs one picture size");
+      throw std::invalid_argument("the box is drawn " + std::to_string(pixels.image.width) + " x " +
+                                  std::to_string(pixels.image.height) + " px, the first frame's " +
+                                  std::to_string(image.width) + " x " +
+                                  std::to_string(image.height) +
+                                  " px; a movie needs one picture size");
     }
     encoder.write(pixels.rgb);
     ++result.frames;

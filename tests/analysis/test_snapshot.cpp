@@ -80,8 +80,8 @@ TEST(Snapshot, SignOfVxIsBlackOrWhiteAtTheDiskCentres) {
   const SnapshotRenderConfig options{.color = SnapshotColor::sign_vx, .box_pixels = 400};
   const SnapshotImage image = render_snapshot(four_disks(), 0, options, out);
   const Png png(out);
-  EXPECT_EQ(png.width(), 400);  // the box only: no colour bar
-  EXPECT_EQ(image.box_height, 200);  // Ly / Lx of the box
+  EXPECT_EQ(png.width(), 400);        // the box only: no colour bar
+  EXPECT_EQ(image.box_height, 200);   // Ly / Lx of the box
   EXPECT_EQ(png.height(), 200 + 29);  // and the strip of keys, 3.2 x the 9 px font
   EXPECT_EQ(image.width, 400);
   EXPECT_DOUBLE_EQ(image.pixels_per_sigma, 20.0);
@@ -169,11 +169,11 @@ TEST(Snapshot, ScaleBarIsARoundLengthNearAFifthOfTheBox) {
   const auto bar = [](double lx) {
     return snapshot_geometry({lx, 10.0}, {.box_pixels = 400}).scale_bar;
   };
-  EXPECT_DOUBLE_EQ(bar(20.0), 5.0);     // a fifth is 4: 5 is nearer than 2 on a log scale
-  EXPECT_DOUBLE_EQ(bar(52.0), 10.0);    // 10.4
-  EXPECT_DOUBLE_EQ(bar(7.0), 1.0);      // 1.4
-  EXPECT_DOUBLE_EQ(bar(1000.0), 200.0); // 200
-  EXPECT_DOUBLE_EQ(bar(30.0), 5.0);     // 6
+  EXPECT_DOUBLE_EQ(bar(20.0), 5.0);      // a fifth is 4: 5 is nearer than 2 on a log scale
+  EXPECT_DOUBLE_EQ(bar(52.0), 10.0);     // 10.4
+  EXPECT_DOUBLE_EQ(bar(7.0), 1.0);       // 1.4
+  EXPECT_DOUBLE_EQ(bar(1000.0), 200.0);  // 200
+  EXPECT_DOUBLE_EQ(bar(30.0), 5.0);      // 6
 }
 
 TEST(Snapshot, KeyStripHoldsTheScaleBarTimeStampAndLegend) {
@@ -247,20 +247,19 @@ TEST(Snapshot, PixelsInMemoryAreThePngsPixels) {
 
 TEST(Snapshot, GivenColourRangeReplacesTheFramesPercentile) {
   // v_x = +1 with the range 2 sits at three quarters of coolwarm: between samples 6 and 7.
-  const SnapshotPixels pixels =
-      draw_snapshot(four_disks(), 0, {.color = SnapshotColor::vx, .box_pixels = 400,
-                                      .colour_range = 2.0});
+  const SnapshotPixels pixels = draw_snapshot(
+      four_disks(), 0, {.color = SnapshotColor::vx, .box_pixels = 400, .colour_range = 2.0});
   EXPECT_DOUBLE_EQ(pixels.image.colour_range, 2.0);
   // The disk at (5, 5) sigma: pixel (100, box_height - 100).
-  const auto at = 3 * static_cast<std::size_t>((pixels.image.box_height - 100) *
-                                                   pixels.image.width + 100);
+  const auto at =
+      3 * static_cast<std::size_t>((pixels.image.box_height - 100) * pixels.image.width + 100);
   const std::array<int, 3> pixel{pixels.rgb[at], pixels.rgb[at + 1], pixels.rgb[at + 2]};
   expect_colour(pixel, {244, 153, 122});  // coolwarm sample 6: (0.957, 0.598, 0.477)
   EXPECT_DOUBLE_EQ(snapshot_colour_range(four_disks(), SnapshotColor::vx), 1.0);
   EXPECT_DOUBLE_EQ(snapshot_colour_range(four_disks(), SnapshotColor::sign_vx), 0.0);
-  EXPECT_THROW((void)draw_snapshot(four_disks(), 0, {.color = SnapshotColor::vx,
-                                                     .colour_range = -1.0}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)draw_snapshot(four_disks(), 0, {.color = SnapshotColor::vx, .colour_range = -1.0}),
+      std::invalid_argument);
 }
 
 TEST(Snapshot, RejectsBadInputWithClearMessages) {
