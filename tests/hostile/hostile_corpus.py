@@ -62,6 +62,7 @@ COMMANDS = {
     "vortex-lag": ("gran-analyze", ["vortex", FILE, "-o", "out.csv", "--extent", "3", "--lag",
                                     "1"], True, True),
     "snapshot": ("gran-analyze", ["snapshot", FILE, "-o", "out.svg"], False, False),
+    "movie": ("gran-analyze", ["movie", FILE, "--width", "64", "-o", "out.gif"], True, False),
     "resume": ("gran-sim", ["--resume", COPY, "--frames", str(FRAMES + 2), "-q"], True, False),
     "python": ("python", [FILE], True, True),
 }
