@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
   add_vortex_command(app);
   add_snapshot_command(app);
   add_repack_command(app);
+  add_movie_command(app);
 
   std::string subcommand = "gran-analyze";
   try {
