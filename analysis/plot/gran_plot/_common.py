@@ -22,12 +22,19 @@ class _Parser(argparse.ArgumentParser):
         super().error(message)
 
 
-def figure_parser(figure, doc):
-    """The argparse parser of `gran-plot FIGURE`: result files of gran-analyze FIGURE and -o."""
+def figure_parser(figure, doc, curves=False):
+    """The argparse parser of `gran-plot FIGURE`: result files of gran-analyze FIGURE and -o;
+    with `curves`, --label for figures of one curve per run."""
     parser = _Parser(prog=f"gran-plot {figure}", description=doc,
                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", nargs="+", help=f"gran-analyze {figure} result files (.h5)")
     parser.add_argument("-o", "--output", required=True, help="figure file (.png, .pdf or .svg)")
+    if curves:
+        parser.add_argument("--label", metavar="KEY", default=None,
+                            help="label the curves by this gran-sim parameter of their trajectories "
+                                 "(a /parameters key such as restitution/epsilon, or its last part, "
+                                 "epsilon; default: the parameters that differ between the inputs, "
+                                 "or the box size L when it differs)")
     return parser
 
 
@@ -74,8 +81,8 @@ def bad_figure_output(figure, output):
 def read_run_tables(figure, paths, kind, table, label):
     """Every run<k>/<table> group of every `kind` result file, in file then run order.
 
-    Returns dicts with "label" (label(group attrs)) and "columns" (name -> array); runs
-    without the table are skipped."""
+    Returns dicts with "label" (label(group attrs)), "columns" (name -> array), "result" (the
+    file) and "source" (the table's @source_file); runs without the table are skipped."""
     runs = []
     for path in paths:
         with open_result(figure, path, kind) as f:
@@ -83,23 +90,31 @@ def read_run_tables(figure, paths, kind, table, label):
                 if table not in f[name]:
                     continue
                 g = f[name][table]
+                source = g.attrs.get("source_file", "")
                 runs.append({
                     "label": label(g.attrs),
                     "columns": {k: g[k][()] for k in g.keys()},
+                    "result": path,
+                    "source": source.decode() if isinstance(source, bytes) else str(source),
                 })
     return runs
 
 
 def run_tables_for_figure(figure, args, table, label):
-    """read_run_tables for a figure of `gran-analyze FIGURE` results after checking args.output.
+    """read_run_tables for a figure of `gran-analyze FIGURE` results after checking args.output,
+    each curve labelled by `label` (its box) unless args.label or its parameters say otherwise
+    (_parameters.relabel).
 
-    Raises SystemExit with the exit code (2: bad -o, 3: no such table) on failure."""
+    Raises SystemExit with the exit code (2: bad -o or --label, 3: no such table) on failure."""
+    from . import _parameters
+
     bad = bad_figure_output(figure, args.output)
     if bad is not None:
         raise SystemExit(bad)
     runs = read_run_tables(figure, args.results, figure, table, label)
     if not runs:
         raise SystemExit(fail(figure, f"no run<k>/{table} table in " + ", ".join(args.results)))
+    _parameters.relabel(figure, runs, args.label)
     return runs
 
 

@@ -1,9 +1,10 @@
 """gran-plot collisions: paper Fig. 3, distribution of collision velocities per run.
 
 Input: gran-analyze collisions result files (.h5). Every table run<k>/collisions is one set of
-points, labelled by its box size, with the elastic molecular-chaos curve
-P(v_c/sqrt(T)) = x^2 exp(-x^2/4) / (2 sqrt(pi)) drawn as a solid line. --approach adds a
-second panel for the normal approach speed u.
+points, labelled by its box size or by the gran-sim parameters that differ between the inputs
+(--label), with the elastic molecular-chaos curve P(v_c/sqrt(T)) = x^2 exp(-x^2/4) / (2
+sqrt(pi)) drawn as a solid line. --approach adds a second panel for the normal approach speed
+u.
 """
 
 from ._common import figure_parser, run_tables_for_figure, save_figure
@@ -12,7 +13,7 @@ MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
 
 def main(argv):
-    parser = figure_parser("collisions", __doc__)
+    parser = figure_parser("collisions", __doc__, curves=True)
     parser.add_argument("--approach", action="store_true",
                         help="add a panel for the approach speed u")
     parser.add_argument("--logy", action="store_true", help="logarithmic probability axis")

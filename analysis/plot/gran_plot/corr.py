@@ -1,8 +1,9 @@
 """gran-plot corr: paper Fig. 1, velocity correlations vs separation, one curve per run.
 
 Input: gran-analyze corr result files (.h5). Every table run<k>/correlation of every file is
-one curve, labelled by its box size. Left panel <v1par v2par>, right panel <v1perp v2perp>,
-divided by T unless --raw.
+one curve, labelled by its box size or by the gran-sim parameters that differ between the
+inputs (--label). Left panel <v1par v2par>, right panel <v1perp v2perp>, divided by T unless
+--raw.
 """
 
 from ._common import figure_parser, label_panels, run_tables_for_figure, save_figure
@@ -11,7 +12,7 @@ MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
 
 def main(argv):
-    parser = figure_parser("corr", __doc__)
+    parser = figure_parser("corr", __doc__, curves=True)
     parser.add_argument("--raw", action="store_true", help="plot in v0^2 instead of divided by T")
     parser.add_argument("--logx", action="store_true", help="logarithmic r axis")
     parser.add_argument("--no-errors", action="store_true", help="omit the error bars")

@@ -1,9 +1,10 @@
 """gran-plot structure: velocity structure factors vs wave number, one curve per run.
 
-Input: gran-analyze structure result files (.h5). Every table run<k>/structure of every file
-is one curve, labelled by its box size (and N). Left panel S_par(k)/T, right panel
-S_perp(k)/T, with their block errors; the line at 1 is elastic disks in equilibrium
-(data-schema/results/structure.md). Bins without wave vectors are left out.
+Input: gran-analyze structure result files (.h5). Every table run<k>/structure of every file is
+one curve, labelled by its box size and N or by the gran-sim parameters that differ between the
+inputs (--label). Left panel S_par(k)/T, right panel S_perp(k)/T, with their block errors; the
+line at 1 is elastic disks in equilibrium (data-schema/results/structure.md). Bins without wave
+vectors are left out.
 """
 
 from ._common import figure_parser, label_panels, run_tables_for_figure, save_figure
@@ -12,7 +13,7 @@ MARKERS = ["+", "^", "*", "s", "o", "x", "D", "v"]
 
 
 def main(argv):
-    parser = figure_parser("structure", __doc__)
+    parser = figure_parser("structure", __doc__, curves=True)
     parser.add_argument("--kmax", type=float, default=None,
                         help="largest k drawn [1/sigma] (default: every bin)")
     parser.add_argument("--logx", action="store_true", help="logarithmic k axis")

@@ -5,9 +5,18 @@ One panel per result file (e.g. white noise, accelerated, Boltzmann, elastic), e
 at the origin moving along +x). As in the paper, the origin vector is suppressed and each
 field is scaled separately so its longest remaining vector is one bin long; the title gives
 that vector's length relative to the (suppressed) origin value. --closeup X0 X1 Y0 Y1 adds a
-second row with that region enlarged and rescaled (Fig. 5), boxed in the first row; the vortex
-centres found by gran-analyze are marked. Optional colour underlay: vorticity or stream
-function.
+second row with that region enlarged and rescaled (Fig. 5), boxed in the first row. Optional
+colour underlay: vorticity or stream function.
+
+Vortex centres: gran-analyze gives one per half (the extremum of the stream function psi for
+y > 0 and for y < 0); a centre is marked (+) only where it stands out of the field's noise: the
+circulation of u around it, the loop through the centres of the 8 bins around the centre's bin
+(trapezoid rule, corners weighted 1/2), has the sense of its half (counter-clockwise above,
+clockwise below) and is at least SIGNIFICANCE = 4 times its error, propagated from the bins'
+block errors u_x_error, u_y_error as if the bins were independent. The centre is the extremum of
+psi over the half, which picks out the noise where there is no flow, and the error comes from
+about 10 blocks, hence 4 rather than 2 or 3 standard errors. A centre whose loop leaves the grid
+is not marked. The elastic (equilibrium) field at lag 0 is pure noise and shows none.
 
 Usage: gran-plot vortex RESULT.h5... -o OUT.png [--run run0 ...] [--lag 0] [--labels A B ...]
        [--closeup X0 X1 Y0 Y1] [--background none|vorticity|stream_function]
@@ -20,6 +29,7 @@ one `gran-analyze vortex` call) and several files their run0.
 from gran_plot._common import bad_figure_output, fail, figure_parser, open_result, save_figure
 
 FIGURE = "vortex"
+SIGNIFICANCE = 4.0  # |circulation| / its error for a marked vortex centre (module docstring)
 
 
 def parse(argv):
@@ -58,20 +68,47 @@ def load(path, run, lag):
             raise SystemExit(fail(FIGURE, f"{path}: {name}: expected a vortex field table, found nothing"))
         g = f[name]
         data = {key: np.asarray(g[key][...]) for key in
-                ("x", "y", "u_x", "u_y", "vorticity", "stream_function")}
+                ("x", "y", "u_x", "u_y", "u_x_error", "u_y_error", "vorticity", "stream_function")}
         attrs = {key: g.attrs[key] for key in g.attrs}
         summary = f.get(f"/{run}/summary")
-        centres = []
+        found = []
         if summary is not None:
-            for side in ("upper", "lower"):
-                cx = summary[f"{side}_vortex_x"][lag]
-                cy = summary[f"{side}_vortex_y"][lag]
+            for half, sense in (("upper", 1.0), ("lower", -1.0)):
+                cx = summary[f"{half}_vortex_x"][lag]
+                cy = summary[f"{half}_vortex_y"][lag]
                 if np.isfinite(cx) and np.isfinite(cy):
-                    centres.append((cx, cy))
+                    found.append((cx, cy, sense))
     side = int(attrs["grid_side"])
     for key in data:
         data[key] = data[key].reshape(side, side)  # [iy][ix]
+    centres = [(cx, cy) for cx, cy, sense in found
+               if sense * circulation_significance(data, float(attrs["bin"]), cx, cy) >= SIGNIFICANCE]
     return data, attrs, centres
+
+
+def circulation_significance(data, bin_size, cx, cy):
+    """Circulation of u counter-clockwise around the bin holding (cx, cy), over its error (0
+    where the loop leaves the grid or an error is missing): see the module docstring."""
+    import numpy as np
+
+    side = data["u_x"].shape[0]
+    ix = int(round(cx / bin_size)) + side // 2
+    iy = int(round(cy / bin_size)) + side // 2
+    if not (1 <= ix < side - 1 and 1 <= iy < side - 1):
+        return 0.0
+    wx = np.zeros((3, 3))  # weights of u_x and u_y on the 3 x 3 bins [iy][ix] around the centre
+    wy = np.zeros((3, 3))
+    for d, w in ((0, 0.5), (1, 1.0), (2, 0.5)):
+        wx[0, d] += w   # bottom side, along +x
+        wx[2, d] -= w   # top side, along -x
+        wy[d, 2] += w   # right side, along +y
+        wy[d, 0] -= w   # left side, along -y
+    block = (slice(iy - 1, iy + 2), slice(ix - 1, ix + 2))
+    ux, uy = data["u_x"][block], data["u_y"][block]
+    ex, ey = data["u_x_error"][block], data["u_y_error"][block]
+    circulation = bin_size * np.sum(wx * ux + wy * uy)
+    error = bin_size * np.sqrt(np.sum(wx**2 * ex**2 + wy**2 * ey**2))
+    return float(circulation / error) if np.isfinite(circulation) and error > 0 else 0.0
 
 
 def draw(ax, data, attrs, centres, region, background):
