@@ -150,18 +150,24 @@ definitions:
       Ornstein-Zernike fit of the structure analysis takes the bins with k up to
       `structure_fit_k_max`, in 1/sigma). flow-sweep: summary.md,
       summary.tsv and figures/flow-ratio.png, the flow-field ratio of the vortex `analyses`
-      against the gran-sim option `parameter`, beside `reference`. none: no report.
+      against the gran-sim option `parameter`, beside `reference`. sweep: report.md,
+      report.html, sweep.tsv and figures/sweep.png, T, Z, G, the flow-field ratio and S_perp
+      against the gran-sim option `parameter`, from the analyses named by `pressure`, `vortex`
+      and `structure` (each of the sweep's state points). none: no report.
     type: object
     additionalProperties: false
     required: [kind]
     properties:
-      kind: {enum: [paper, flow-sweep, none]}
+      kind: {enum: [paper, flow-sweep, sweep, none]}
       kick: {type: string}
       structure_fit_k_max: {$ref: "#/definitions/positive", default: 0.5}
       analyses: {type: array, minItems: 1, items: {type: string}}
       parameter: {type: string}
       reference: {$ref: "#/definitions/positive"}
       reference_label: {type: string, default: paper}
+      pressure: {type: string}
+      vortex: {type: string}
+      structure: {type: string}
 
   resources:
     description: >

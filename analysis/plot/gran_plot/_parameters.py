@@ -66,10 +66,16 @@ def derived(params):
     return {"forcing/kick"} if "forcing/target_temperature" in params else set()
 
 
+# The forcing constants that set a run's temperature: a study usually calibrates them per state
+# point to hold T (workflow calibrations), so they differ whenever anything else does.
+TEMPERATURE_CONSTANTS = ("forcing/kick", "forcing/acceleration", "forcing/bath_temperature")
+
+
 def differing(parameter_sets):
-    """The physical keys, in sorted order, whose values differ between the parameter sets,
-    leaving out those gran-sim derived from the others."""
-    keys = sorted({k for p in parameter_sets for k in p if physical(k)})
+    """The physical keys whose values differ between the parameter sets, leaving out those
+    gran-sim derived from the others: sorted, the temperature-setting forcing constants last."""
+    keys = sorted({k for p in parameter_sets for k in p if physical(k)},
+                  key=lambda k: (k in TEMPERATURE_CONSTANTS, k))
     skip = set().union(*(derived(p) for p in parameter_sets)) if parameter_sets else set()
     return [k for k in keys if k not in skip and len({repr(p.get(k)) for p in parameter_sets}) > 1]
 
