@@ -21,3 +21,19 @@ set_tests_properties(workflow.slurm PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 add_test(NAME paper.quick
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_quick.sh ${workflow_args} ${CMAKE_CURRENT_BINARY_DIR}/paper-quick)
 set_tests_properties(paper.quick PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
+
+# The sweep report on a tiny sweep of constant restitution (sweep_report.sh), which leaves its
+# study for gran-plot's parameter labels and axes (test_plot_parameters.py) and for report.html
+# opened in headless Chromium without network (check_report_html.py: every figure loaded,
+# every table rendered, a screenshot; and a page with a broken figure fails the check).
+set(sweep_dir ${CMAKE_CURRENT_BINARY_DIR}/sweep_report)
+add_test(NAME workflow.sweep_report
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report.sh ${workflow_args} ${sweep_dir})
+set_tests_properties(workflow.sweep_report PROPERTIES FIXTURES_SETUP sweep_study)
+add_test(NAME workflow.plot_parameters
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_parameters.py)
+set_tests_properties(workflow.plot_parameters PROPERTIES FIXTURES_REQUIRED sweep_study
+  ENVIRONMENT "GRAN_SWEEP_DIR=${sweep_dir}/sweep")
+add_test(NAME workflow.report_html
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_html.sh ${sweep_dir}/sweep ${CMAKE_CURRENT_BINARY_DIR}/report_html)
+set_tests_properties(workflow.report_html PROPERTIES FIXTURES_REQUIRED sweep_study)

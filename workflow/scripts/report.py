@@ -2,8 +2,9 @@
 Swift & Swinney, *Velocity correlations in driven two-dimensional granular media* (1999): the
 box-size study (T, Z, G, the fit of G(L), collision velocities, correlations at contact), the
 elastic hard-disk check, the flow-field ratios, the velocity structure factors with their
-Ornstein-Zernike fits, the run times and the sanity checks. The
-check_report rule fails the workflow when a sanity check fails (the report is kept).
+Ornstein-Zernike fits, the figures, the differences from the paper, the sanity checks and the
+run times. The check_report rule fails the workflow when a sanity check fails (the report is
+kept).
 
 Units: lengths sigma, velocities v0, time sigma/v0, temperature m v0^2."""
 import math
@@ -13,7 +14,8 @@ import time
 
 sys.path.insert(0, snakemake.scriptdir)
 from structure_fit import independent_of_box, read_table, versus_box  # noqa: E402
-from results import calibration_times, collisions_and_particles, run_times, steady_temperature  # noqa: E402
+from report_parts import figures_section, run_times_section  # noqa: E402
+from results import collisions_and_particles, steady_temperature  # noqa: E402
 import study as study_config  # noqa: E402
 
 ELASTIC_Z = 4.10636
@@ -47,7 +49,7 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
     out = []
     lengths = ", ".join(f"{length:.0f}" for length in box_lengths)
     out.append(f"- Run length: the paper does not give its run lengths; ours are {lengths} collisions per "
-               "particle (equilibration included, per seed) for the boxes, smallest first (Run times below).")
+               "particle (equilibration included, per seed) for the boxes, smallest first (section Run times, at the end).")
     if min(box_lengths) < SHORT_RUN:
         out.append("  Box-to-box differences in G of a few 0.01 need long runs: a study this short is a smoke "
                    "test of the pipeline, not a measurement.")
@@ -284,24 +286,9 @@ def write_report(config, inputs, output):
 
     lines += structure_section(config, results)
 
-    rows = run_times(inputs.runs) + calibration_times()
-    timed = [r[3] for r in rows if r[3] is not None]
-    lines += ["## Run times", "",
-              f"gran-sim wall time per run on this machine ({os.cpu_count()} cores; Snakemake runs jobs "
-              f"side by side up to its --cores), {sum(timed) / 60:.1f} min summed over runs. Collisions "
-              "include equilibration. Runs from benchmarks/runs/, calibration trials from "
-              "calibration/*/trials.tsv; a run continued after an interruption (resumed) is not "
-              "timed, its benchmark having timed only the last attempt.", "",
-              "| run | N | collisions | wall time (s) | collisions/s |", "|---|---|---|---|---|"]
-    for name, n, collisions, seconds in rows:
-        wall = f"{seconds:.1f}" if seconds is not None else "-"
-        rate = f"{collisions / seconds:.3g}" if seconds else "-"
-        lines.append(f"| {name} | {n} | {collisions:.3g} | {wall} | {rate} |")
-    lines.append("")
-
-    lines += ["## Figures", ""] + [f"- `{path}`" for path in results.values()
-                                   if isinstance(path, str) and path.startswith("figures/")]
-    lines += ["", "## Where our numbers differ from the paper's, and why", ""]
+    lines += figures_section(config, [path for path in results.values()
+                                      if isinstance(path, str) and path.startswith("figures/")])
+    lines += ["## Where our numbers differ from the paper's, and why", ""]
     box_lengths = []
     for name in config["analyses"]["pressure"]["runs"]:
         counts = [2 * collisions / n for n, collisions in map(collisions_and_particles, runs_of[name])]
@@ -311,6 +298,7 @@ def write_report(config, inputs, output):
         "G below the elastic value in every box",
         "velocity correlation <v1par v2par> positive at contact in every box",
         "white-noise flow-field ratio well above (5x) the elastic one")]
+    lines += [""] + run_times_section(inputs.runs)
     with open(output, "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -18,7 +18,7 @@ import os
 import sys
 
 sys.path.insert(0, snakemake.scriptdir)
-from results import calibration_times, run_times  # noqa: E402
+from report_parts import figures_section, run_times_section  # noqa: E402
 from structure_fit import fit_file  # noqa: E402
 
 COLUMNS = ["point", "value", "seeds", "T", "T_error", "Z", "Z_error", "Z_elastic", "G", "G_error", "G_elastic",
@@ -141,17 +141,7 @@ def write_report(config, inputs, rows, path):
                      f"{fmt(r['Z'], r['Z_error'])} ({r['Z_elastic']:.4f}) | {fmt(r['G'], r['G_error'])} "
                      f"({r['G_elastic']:.4f}) | {fmt(r['ratio'], r['ratio_error'], 3)} | "
                      f"{fmt(r['S_perp_kmin'], r['S_perp_kmin_error'], 3)} ({r['k_min']:.3g}) | {fit} |")
-    lines += ["", "## Figures", "",
-              f"![T, Z, G, the flow-field ratio, S_perp/T at the smallest k and its fitted amplitude B against "
-              f"{parameter}, one standard error; dashed: elastic hard disks](figures/sweep.png)", ""]
-    times = run_times(inputs.runs) + calibration_times()
-    timed = [t[3] for t in times if t[3] is not None]
-    lines += ["## Run times", "",
-              f"gran-sim wall time per run on this machine ({os.cpu_count()} cores), {sum(timed) / 60:.1f} min "
-              "summed over runs; collisions include equilibration (benchmarks/runs/, calibration/*/trials.tsv).", "",
-              "| run | N | collisions | wall time (s) |", "|---|---|---|---|"]
-    lines += [f"| {name} | {n} | {collisions:.3g} | {'-' if s is None else f'{s:.1f}'} |"
-              for name, n, collisions, s in times]
+    lines += [""] + figures_section(config, ["figures/sweep.png"]) + run_times_section(inputs.runs)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
