@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # The workflow end to end on tiny configs: the paper report (every rule: calibrations, runs,
-# analyses, snapshot, figures, report) and a sweep summary; then a second invocation has
-# nothing to do (Snakemake's up-to-date check replaces the old restart bookkeeping).
+# analyses, snapshot, figures, report.md showing its figures, report.html embedding them) and a
+# sweep summary; then a second invocation has nothing to do (Snakemake's up-to-date check
+# replaces the old restart bookkeeping).
 source "$(dirname "$0")/lib.sh"
 TESTS="$SRC/tests/workflow"
 
-gran_snakemake --configfile "$TESTS/tiny-paper.yaml" --cores 2 --keep-going --directory "$WORK/paper" report.md
+gran_snakemake --configfile "$TESTS/tiny-paper.yaml" --cores 2 --keep-going --directory "$WORK/paper" report.md report.html
 for section in "## 1. Box-size study" "### Fit G = a + b log2(L/L0)" "## 2. Elastic hard disks" \
                "## 3. Flow field around a particle" "## 4. Velocity structure factors" "## Run times" "## Sanity checks"; do
   grep -qF "$section" "$WORK/paper/report.md" || fail "report.md has no section '$section'"
 done
 for fig in fig1 fig2 fig4 fig7 snapshot-white-noise; do
   [[ -s "$WORK/paper/figures/$fig.png" ]] || fail "figures/$fig.png missing"
+  grep -q "^!\[$fig: .*\](figures/$fig.png)\$" "$WORK/paper/report.md" || fail "report.md does not show figures/$fig.png"
 done
+[[ $(grep -o 'src="data:image/png;base64,' "$WORK/paper/report.html" | wc -l) -eq 5 ]] || fail "report.html does not embed the 5 figures"
+# The run times are the last section, after the differences that refer to them as below.
+[[ $(grep '^## ' "$WORK/paper/report.md" | tail -1) == "## Run times" ]] || fail "report.md does not end with its run times"
 grep -q "| run | box-a seed100 | done |" "$WORK/paper/status.md" || fail "status.md does not list box-a as done"
 ! grep -q "FAILED" "$WORK/paper/status.md" || fail "status.md lists a failure"
 

@@ -20,7 +20,6 @@ grep -q '^| e0.85 | 0.85 | 2 | ' "$OUT/report.md" || fail "report.md has no row 
 grep -q '^!\[.*\](figures/sweep.png)$' "$OUT/report.md" || fail "report.md does not show figures/sweep.png"
 grep -q 'src="data:image/png;base64,' "$OUT/report.html" || fail "report.html embeds no figure"
 ! grep -qE '(src|href)="(https?:|//|figures/)' "$OUT/report.html" || fail "report.html refers to another file"
-! grep -q "Run times below" "$OUT/report.md" || fail "report.md still says 'Run times below'"
 
 again=$(gran_snakemake --configfile "$TESTS/tiny-restitution-sweep.yaml" --cores 2 --directory "$OUT" -n 2>&1)
 grep -q "Nothing to be done" <<<"$again" || fail "a second invocation would redo jobs: $again"

@@ -31,8 +31,9 @@ def jobs(config, run_files):
     for name in config["figures"]:
         out.append(("figure", name, f"figures/{name}.png", f"logs/figures/{name}.log"))
     kind = config["report"]["kind"]
-    if kind == "paper":
+    if kind in ("paper", "sweep"):
         out.append(("report", "report", "report.md", "logs/report.log"))
+        out.append(("report", "report.html", "report.html", "logs/report-html.log"))
     elif kind == "flow-sweep":
         out.append(("report", "summary", "summary.md", "logs/summary.log"))
     return out
