@@ -4,8 +4,9 @@
 # relative to the report), report.html self-contained (figures as data: URIs, nothing fetched),
 # sweep.tsv one row per e with both seeds pooled, and a second invocation with nothing to do.
 # The study is left in WORK/sweep for workflow.plot_parameters and workflow.report_html.
-# Also: the shipped restitution-sweep.yaml passes the config checks (dry run), and a sweep
-# report whose analyses miss a state point is refused naming the key.
+# Also: report_html.py names a linked figure that is missing (exit 3), the shipped
+# restitution-sweep.yaml passes the config checks (dry run), and a sweep report whose analyses
+# miss a state point is refused naming the key.
 source "$(dirname "$0")/lib.sh"
 TESTS="$SRC/tests/workflow"
 OUT="$WORK/sweep"
@@ -20,6 +21,14 @@ grep -q '^| e0.85 | 0.85 | 2 | ' "$OUT/report.md" || fail "report.md has no row 
 grep -q '^!\[.*\](figures/sweep.png)$' "$OUT/report.md" || fail "report.md does not show figures/sweep.png"
 grep -q 'src="data:image/png;base64,' "$OUT/report.html" || fail "report.html embeds no figure"
 ! grep -qE '(src|href)="(https?:|//|figures/)' "$OUT/report.html" || fail "report.html refers to another file"
+
+# A report linking a figure that is not there: report_html.py names it and exits 3.
+mkdir -p "$WORK/dangling"
+sed 's|(figures/sweep.png)|(figures/none.png)|' "$OUT/report.md" > "$WORK/dangling/report.md"
+status=0
+message=$(/usr/bin/python3 "$SRC/workflow/scripts/report_html.py" "$WORK/dangling/report.md" -o "$WORK/dangling/report.html" 2>&1) || status=$?
+[[ $status -eq 3 ]] || fail "report_html.py with a missing figure exited $status: $message"
+grep -q "figures/none.png: linked from the report, not found" <<<"$message" || fail "the missing figure is not named: $message"
 
 again=$(gran_snakemake --configfile "$TESTS/tiny-restitution-sweep.yaml" --cores 2 --directory "$OUT" -n 2>&1)
 grep -q "Nothing to be done" <<<"$again" || fail "a second invocation would redo jobs: $again"

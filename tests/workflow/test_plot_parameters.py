@@ -51,6 +51,7 @@ def test_label_key_and_its_last_part(sweep, monkeypatch):
     monkeypatch.chdir(sweep)
     assert corr_labels("results/corr.h5", "restitution/epsilon") == corr_labels("results/corr.h5", "epsilon") == [
         "epsilon = 0.7", "epsilon = 0.85", "epsilon = 0.95"]
+    assert corr_labels("results/corr.h5", "packing") == ["packing_fraction = 0.5"] * 3  # gran-sim --packing
 
 
 def test_unknown_label_key_lists_the_keys(sweep, tmp_path):

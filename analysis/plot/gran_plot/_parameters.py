@@ -36,13 +36,24 @@ def locate(figure, result_path, source, required=True):
                                   + ", ".join(tried) + "); run gran-plot where the trajectories are"))
 
 
+def first_file(source):
+    """The first trajectory of a table's source attribute (an ensemble lists its seeds), or ''."""
+    words = str(source).split()
+    return words[0] if words else ""
+
+
 def read(figure, result_path, source, required=True):
     """{key: value} of the /parameters of the first file in `source` (an ensemble's seeds
     share every physical parameter), keys with '/' for subgroups; None if the file is not
     found and not `required`."""
     import h5py
 
-    path = locate(figure, result_path, str(source).split()[0], required)
+    first = first_file(source)
+    if not first:
+        if not required:
+            return None
+        raise SystemExit(fail(figure, f"{result_path}: a table names no source file (@source_file)"))
+    path = locate(figure, result_path, first, required)
     if path is None:
         return None
     values = {}
@@ -80,11 +91,17 @@ def differing(parameter_sets):
     return [k for k in keys if k not in skip and len({repr(p.get(k)) for p in parameter_sets}) > 1]
 
 
+# gran-sim options whose stored key is not their name (parameter_keys.hpp).
+OPTION_KEYS = {"packing": "packing_fraction", "restitution": "restitution/model", "forcing": "forcing/model"}
+
+
 def resolve(figure, option, key, parameter_sets):
-    """The stored key that `key` names: the key itself, or the one key whose last part it is
+    """The stored key that `key` names: the key itself, the one key whose last part it is
     (`epsilon` for restitution/epsilon, `bath-particles` for forcing/bath_particles, as the
-    gran-sim options are spelt). Exit 2 listing the keys otherwise."""
+    gran-sim options are spelt), or the key of gran-sim option `packing`, `restitution` or
+    `forcing`. Exit 2 listing the keys otherwise."""
     keys = sorted({k for p in parameter_sets for k in p if physical(k)})
+    key = OPTION_KEYS.get(key, key) if OPTION_KEYS.get(key) in keys else key
     if key in keys:
         return key
     leaf = key.replace("-", "_")
@@ -120,7 +137,7 @@ def relabel(figure, runs, option_key):
     sets = [read(figure, run["result"], run["source"], option_key is not None) for run in runs]
     if None in sets:
         missing = runs[sets.index(None)]
-        print(f"gran-plot {figure}: note: {missing['result']}: source file {missing['source'].split()[0]} "
+        print(f"gran-plot {figure}: note: {missing['result']}: source file {first_file(missing['source']) or '(none named)'} "
               "not found; curves labelled by box size (--label KEY needs the trajectories)", file=sys.stderr)
         return
     if option_key is not None:
