@@ -5,12 +5,11 @@
 
 #include <unistd.h>
 
-#include <cstdio>
-#include <fstream>
 #include <set>
 #include <stdexcept>
 #include <system_error>
 
+#include "csv_results.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/validation.hpp"
 #include "gran/formats/version.hpp"
@@ -40,9 +39,9 @@ void check_tables(const std::filesystem::path& path, const ResultSet& results) {
     }
     std::set<std::string> columns;
     for (const ResultColumn& column : table.columns) {
-      if (column.name.empty() || column.name.find_first_of("/,\n\"") != std::string::npos) {
+      if (column.name.empty() || column.name.find_first_of("/,#\n\"") != std::string::npos) {
         throw std::invalid_argument(path.string() + ": /" + table.name + ": column name '" +
-                                    column.name + "' must be non-empty without / , \" or newline");
+                                    column.name + "' must be non-empty without / , # \" or newline");
       }
       if (!columns.insert(column.name).second) {
         throw std::invalid_argument(path.string() + ": /" + table.name + ": column '" +
@@ -99,78 +98,6 @@ void write_hdf5(const std::filesystem::path& temporary, const std::filesystem::p
   }
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
-
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
-
-std::string value_text(const ParameterValue& value) {
-  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&value)) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.17g", *d);
-    return buffer;
-  }
-  return one_line(std::get<std::string>(value));
-}
-
-void write_csv(const std::filesystem::path& temporary, const std::filesystem::path& shown,
-               const ResultSet& results) {
-  std::ofstream out(temporary);
-  if (!out) {
-    throw FormatError(shown.string(), "/", "expected a writable location, found none");
-  }
-  out << "# gran_result kind=" << one_line(results.kind) << " schema_version=" << schema_version()
-      << " creator=" << creator() << '\n';
-  for (const auto& [key, value] : results.provenance) {
-    out << "# provenance " << key << " = " << value_text(value) << '\n';
-  }
-  std::vector<std::string> header;
-  for (const ResultTable& table : results.tables) {
-    out << "# table " << table.name << '\n';
-    for (const auto& [key, value] : table.attributes) {
-      out << "# table " << table.name << " attribute " << key << " = " << value_text(value) << '\n';
-    }
-    for (const ResultColumn& column : table.columns) {
-      out << "# table " << table.name << " column " << column.name << " unit=" << column.unit
-          << " : " << one_line(column.meaning) << '\n';
-    }
-    std::vector<std::string> names;
-    for (const ResultColumn& column : table.columns) names.push_back(column.name);
-    if (names != header || &table == &results.tables.front()) {
-      header = names;
-      out << "table";
-      for (const std::string& name : names) out << ',' << name;
-      out << '\n';
-    }
-    const std::size_t rows = table.columns.empty() ? 0 : table.columns.front().values.size();
-    const std::string name = csv_field(table.name);
-    char buffer[32];
-    for (std::size_t k = 0; k < rows; ++k) {
-      out << name;
-      for (const ResultColumn& column : table.columns) {
-        std::snprintf(buffer, sizeof buffer, "%.17g", column.values[k]);
-        out << ',' << buffer;
-      }
-      out << '\n';
-    }
-  }
-  out.close();
-  if (!out) throw FormatError(shown.string(), "/", "expected to write the file, found an error");
-}
-
 }  // namespace
 
 void write_results(const std::filesystem::path& path, const ResultSet& results) {
@@ -181,14 +108,14 @@ void write_results(const std::filesystem::path& path, const ResultSet& results) 
                                 extension + "'");
   }
   check_tables(path, results);
+  if (extension == ".csv") {
+    detail::write_csv_results(path, results, creator());
+    return;
+  }
   std::filesystem::path temporary = path;
   temporary += ".tmp-" + std::to_string(::getpid());
   try {
-    if (extension == ".h5") {
-      write_hdf5(temporary, path, results);
-    } else {
-      write_csv(temporary, path, results);
-    }
+    write_hdf5(temporary, path, results);
     std::error_code ec;
     std::filesystem::rename(temporary, path, ec);
     if (ec) {

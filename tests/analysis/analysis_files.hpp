@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../common/temp_dir.hpp"
@@ -93,35 +94,46 @@ struct CsvTable {
   std::map<std::string, std::vector<double>> columns;
 };
 
-/// Reads formats::write_results' CSV layout: '# table NAME attribute KEY = VALUE' lines,
-/// a header row 'table,<columns>' and rows 'NAME,<values>'.
+/// Reads formats::write_results' CSV layout: the main file's '# table NAME file FILE' lines
+/// name each table's file; in each, '# table NAME attribute KEY = VALUE' lines, a header row
+/// of column names and the rows.
 inline std::map<std::string, CsvTable> read_csv(const std::filesystem::path& path) {
   std::map<std::string, CsvTable> tables;
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    if (line.rfind("# table ", 0) == 0) {
-      const std::string rest = line.substr(8);
-      const auto at = rest.find(" attribute ");
-      if (at == std::string::npos) continue;
-      const std::string name = rest.substr(0, at);
-      const std::string kv = rest.substr(at + 11);
-      const auto eq = kv.find(" = ");
-      tables[name].attributes[kv.substr(0, eq)] = kv.substr(eq + 3);
-      continue;
+  std::vector<std::pair<std::string, std::filesystem::path>> files;
+  {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line) && line.rfind('#', 0) == 0) {
+      const auto at = line.rfind(" file ");
+      if (line.rfind("# table ", 0) == 0 && at != std::string::npos) {
+        files.emplace_back(line.substr(8, at - 8), path.parent_path() / line.substr(at + 6));
+      }
     }
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) fields.push_back(field);
-    if (fields.front() == "table") {
-      header = fields;
-      continue;
-    }
-    for (std::size_t c = 1; c < fields.size(); ++c) {
-      tables[fields[0]].columns[header[c]].push_back(std::stod(fields[c]));
+  }
+  for (const auto& [name, file] : files) {
+    CsvTable& table = tables[name];
+    std::ifstream in(file);
+    std::string line;
+    std::vector<std::string> header;
+    const std::string attribute = "# table " + name + " attribute ";
+    while (std::getline(in, line)) {
+      if (line.rfind(attribute, 0) == 0) {
+        const std::string kv = line.substr(attribute.size());
+        const auto eq = kv.find(" = ");
+        table.attributes[kv.substr(0, eq)] = kv.substr(eq + 3);
+      }
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> fields;
+      std::stringstream ss(line);
+      std::string field;
+      while (std::getline(ss, field, ',')) fields.push_back(field);
+      if (header.empty()) {
+        header = fields;
+        continue;
+      }
+      for (std::size_t c = 0; c < fields.size(); ++c) {
+        table.columns[header[c]].push_back(std::stod(fields[c]));
+      }
     }
   }
   return tables;

@@ -32,8 +32,9 @@ std::vector<formats::Frame> random_frames(std::size_t frames, std::size_t n, dou
   return out;
 }
 
-// Two files of different box size -> two tables in one CSV; each table equals the kernel run
-// directly on the same frames (ratio of sums over frames; block errors from block_ratio).
+// Two files of different box size -> two tables (corr.csv, corr.run1.correlation.csv); each
+// equals the kernel run directly on the same frames (ratio of sums over frames; block errors
+// from block_ratio).
 TEST(CorrFile, SeveralFilesGiveOneTableEach) {
   TempDir dir;
   const auto small = random_frames(6, 300, 20.0, 1);

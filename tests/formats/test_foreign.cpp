@@ -224,8 +224,10 @@ TEST(Cli, ValidateExitsThreeAndNamesFileAndDataset) {
 TEST(Cli, InfoSummarisesAndFailsOnBadData) {
   const CommandResult ok = run("info " + fixture("gran_sample.h5md").string());
   EXPECT_EQ(ok.status, 0) << ok.output;
-  for (const char* text : {"gran schema 1.3", "N = 6 in /particles/disks", "frames:       5",
-                           "restitution:  paper (epsilon = 0.8)", "collisions:   25 logged"}) {
+  for (const std::string& text :
+       {"gran schema " + schema_version(), std::string("N = 6 in /particles/disks"),
+        std::string("frames:       5"), std::string("restitution:  paper (epsilon = 0.8)"),
+        std::string("collisions:   25 logged")}) {
     EXPECT_NE(ok.output.find(text), std::string::npos) << text << " missing in\n" << ok.output;
   }
   const CommandResult foreign = run("info " + fixture("foreign_mdanalysis.h5md").string());

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iterator>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -212,26 +214,87 @@ TEST(ResultWriter, HdfLayoutReadsBack) {
   }
 }
 
-TEST(ResultWriter, CsvLayout) {
-  TempDir dir;
-  const auto path = dir / "corr.csv";
-  write_results(path, sample_results());
+std::string file_text(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
-  const std::string csv = text.str();
-  EXPECT_NE(csv.find("# gran_result kind=corr schema_version=" + schema_version()),
+  return text.str();
+}
+
+TEST(ResultWriter, CsvLayoutIsOneTablePerFile) {
+  TempDir dir;
+  const auto path = dir / "corr.csv";
+  write_results(path, sample_results());
+  const std::string main = file_text(path);
+  EXPECT_EQ(main.rfind("# gran_result kind=corr schema_version=" + schema_version(), 0), 0u)
+      << main;
+  EXPECT_NE(main.find("# provenance inputs = run.h5\n"), std::string::npos);
+  EXPECT_NE(main.find("# table run0/correlation file corr.csv\n"
+                      "# table run1/correlation file corr.run1.correlation.csv\n"),
+            std::string::npos)
+      << main;
+  EXPECT_NE(main.find("# table run0/correlation attribute L = 12.5\n"), std::string::npos);
+  EXPECT_NE(main.find("# table run0/correlation column r unit=sigma : bin centre\n"),
             std::string::npos);
-  EXPECT_NE(
-      csv.find("\ntable,r,g\nrun0/correlation,0.5,1.25\nrun0/correlation,1.5,0.10000000000000001\n"
-               "# table run1/correlation\n"),
-      std::string::npos)
-      << csv;
-  // Same column set: one header row only.
-  EXPECT_EQ(csv.find("table,r,g"), csv.rfind("table,r,g"));
-  EXPECT_NE(csv.find("# table run0/correlation attribute L = 12.5"), std::string::npos);
-  EXPECT_NE(csv.find("# table run0/correlation column r unit=sigma : bin centre"),
-            std::string::npos);
+  // After the comment lines: the column names, then the rows, nothing else.
+  EXPECT_NE(main.find("\nr,g\n0.5,1.25\n1.5,0.10000000000000001\n"), std::string::npos);
+  EXPECT_EQ(main.find("run1"), main.find("run1/correlation file"));
+
+  const std::string other = file_text(dir / "corr.run1.correlation.csv");
+  EXPECT_NE(other.find("# table run1/correlation of corr.csv\n"), std::string::npos) << other;
+  EXPECT_NE(other.find("\nr,g\n0.5,2\n"), std::string::npos) << other;
+  EXPECT_EQ(other.find("provenance"), std::string::npos);
+  // No temporary is left behind.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            2);
+}
+
+TEST(ResultWriter, CsvNonFiniteValuesAreReadableWords) {
+  TempDir dir;
+  ResultSet set = sample_results();
+  set.tables.resize(1);
+  set.tables[0].columns[1].values = {-std::numeric_limits<double>::quiet_NaN(),
+                                     -std::numeric_limits<double>::infinity()};
+  write_results(dir / "x.csv", set);
+  EXPECT_NE(file_text(dir / "x.csv").find("\nr,g\n0.5,nan\n1.5,-inf\n"), std::string::npos);
+}
+
+TEST(ResultWriter, CsvRewriteRemovesTheTablesItNoLongerHas) {
+  TempDir dir;
+  const auto path = dir / "corr.csv";
+  write_results(path, sample_results());
+  std::ofstream(dir / "corr.mine.csv") << "a user's file\n";
+  ResultSet one = sample_results();
+  one.tables.resize(1);
+  write_results(path, one);
+  EXPECT_FALSE(std::filesystem::exists(dir / "corr.run1.correlation.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "corr.mine.csv"));
+  EXPECT_EQ(file_text(path).find("run1"), std::string::npos);
+}
+
+TEST(ResultWriter, CsvRefusesTablesThatCannotBeFiles) {
+  TempDir dir;
+  ResultSet clash = sample_results();
+  clash.tables[1].name = "run0.correlation";
+  clash.tables.push_back(clash.tables[1]);
+  clash.tables[1].name = "run0/correlation/x";
+  clash.tables[2].name = "run0.correlation.x";
+  try {
+    write_results(dir / "x.csv", clash);
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'run0.correlation.x' would be written to"),
+              std::string::npos)
+        << e.what();
+  }
+  ResultSet spaced = sample_results();
+  spaced.tables[1].name = "run 1";
+  EXPECT_THROW(write_results(dir / "x.csv", spaced), std::invalid_argument);
+  ResultSet hashed = sample_results();
+  hashed.tables[0].columns[0].name = "#r";
+  EXPECT_THROW(write_results(dir / "x.csv", hashed), std::invalid_argument);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 TEST(ResultWriter, RefusesBadInput) {

@@ -294,10 +294,16 @@ TEST(PressureRunCommand, SeveralRunsFitAndOutputFiles) {
 
   options.output = dir / "pressure.csv";
   (void)run_pressure(options, out);
-  std::ifstream csv(options.output);
-  std::string csv_text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
-  EXPECT_NE(csv_text.find("table,run,L,Lx,Ly,N,nu"), std::string::npos);
+  // One table per file: runs in pressure.csv, the others beside it.
+  std::string csv_text;
+  for (const char* file : {"pressure.csv", "pressure.fit.csv", "pressure.run0.blocking.csv"}) {
+    std::ifstream csv(dir / file);
+    EXPECT_TRUE(csv) << file;
+    csv_text.append(std::istreambuf_iterator<char>(csv), std::istreambuf_iterator<char>());
+  }
+  EXPECT_NE(csv_text.find("\nrun,L,Lx,Ly,N,nu"), std::string::npos);
   EXPECT_NE(csv_text.find("G_error"), std::string::npos);
+  EXPECT_NE(csv_text.find("# table fit file pressure.fit.csv"), std::string::npos);
   EXPECT_NE(csv_text.find("chi2_per_dof"), std::string::npos);
 
   // L0 by hand moves only the intercept.

@@ -6,8 +6,10 @@
 // HDF5 (.h5): /gran_result with attrs kind, schema_version, creator; one group per table at
 //   /<table name> (e.g. /run0/correlation) with attrs from `attributes`, and one float64 1-D
 //   dataset per column with attrs `unit` and `description`.
-// CSV (.csv): a header row `table,<column names...>` per distinct column set, one row per
-//   table row, the table name in the first column; '#'-comment lines carry attributes and units.
+// CSV (.csv): one table per file, each read by pandas.read_csv(file, comment="#"): the first
+//   table (the analysis's main one) in OUT.csv, every other table T in OUT.<T, '/' as '.'>.csv;
+//   '#'-comment lines carry kind, provenance and the list of table files (OUT.csv), the
+//   table's attributes and column units; then one header row of column names and the rows.
 
 #include <filesystem>
 #include <string>
@@ -36,9 +38,10 @@ struct ResultSet {
   std::vector<ResultTable> tables;
 };
 
-/// Writes `results` to `path`: `.h5` -> HDF5, `.csv` -> CSV; any other extension throws
-/// std::invalid_argument naming the path. Writes to a temporary name and renames on success,
-/// so a failed run never leaves a half-written result.
+/// Writes `results` to `path`: `.h5` -> HDF5, `.csv` -> CSV files; any other extension throws
+/// std::invalid_argument naming the path. Writes to temporary names and renames on success
+/// (a CSV result's main file last), so a failed run never leaves a half-written result. CSV:
+/// table files an earlier result at `path` named and this one does not are removed.
 void write_results(const std::filesystem::path& path, const ResultSet& results);
 
 }  // namespace gran::formats
