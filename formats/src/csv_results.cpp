@@ -109,7 +109,7 @@ void write_file(const std::filesystem::path& temporary, const std::filesystem::p
   if (!out) throw FormatError(shown.string(), "/", "expected to write the file, found an error");
 }
 
-/// The other table files a CSV result at `path` names ("# table T file F" lines with F an
+/// The other table files a CSV result at `path` names ("# file F table T" lines with F an
 /// OUT.<part>.csv beside `path`).
 std::set<std::filesystem::path> named_table_files(const std::filesystem::path& path) {
   const std::string prefix = path.stem().string() + ".";
@@ -118,13 +118,11 @@ std::set<std::filesystem::path> named_table_files(const std::filesystem::path& p
   std::string line;
   if (!std::getline(in, line) || line.rfind("# gran_result ", 0) != 0) return files;
   while (std::getline(in, line) && line.rfind("# ", 0) == 0) {
-    const auto at = line.rfind(" file ");
-    if (line.rfind("# table ", 0) == 0 && at != std::string::npos) {
-      const std::string name = line.substr(at + 6);
-      if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4 &&
-          name.ends_with(".csv") && name.find('/') == std::string::npos) {
-        files.insert(path.parent_path() / name);
-      }
+    if (line.rfind("# file ", 0) != 0) continue;
+    const std::string name = line.substr(7, line.find(' ', 7) - 7);
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4 &&
+        name.ends_with(".csv") && name.find('/') == std::string::npos) {
+      files.insert(path.parent_path() / name);
     }
   }
   return files;
@@ -147,7 +145,7 @@ void write_csv_results(const std::filesystem::path& path, const ResultSet& resul
   }
   for (std::size_t t = 0; t < files.size(); ++t) {
     main_header +=
-        "# table " + results.tables[t].name + " file " + files[t].filename().string() + '\n';
+        "# file " + files[t].filename().string() + " table " + results.tables[t].name + '\n';
   }
   const std::set<std::filesystem::path> earlier = named_table_files(path);
 
@@ -161,9 +159,7 @@ void write_csv_results(const std::filesystem::path& path, const ResultSet& resul
       temporaries.push_back(files[t]);
       temporaries.back() += ".tmp-" + std::to_string(::getpid());
       const std::string header =
-          t == 0 ? main_header
-                 : identity + "# table " + results.tables[t].name + " of " +
-                       path.filename().string() + '\n';
+          t == 0 ? main_header : identity + "# main " + path.filename().string() + '\n';
       write_file(temporaries.back(), files[t], header, results.tables[t]);
     }
     // The main file last: once it is in place, every file it names is complete.

@@ -173,6 +173,16 @@ add_test(NAME structure_cli_ensemble_foreign
 set_tests_properties(structure_cli_ensemble_foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures
   PASS_REGULAR_EXPRESSION "foreign_mdanalysis.h5md: /parameters: expected the stored run parameters.*exit-status-3")
 
+# Every analysis's CSV result (one table per file), read back with pandas, equals its .h5
+# result table by table (check_csv_tables.py).
+add_test(NAME csv_results_equal_h5
+  COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_csv_tables.py
+    $<TARGET_FILE:gran-analyze> ${CMAKE_CURRENT_BINARY_DIR}/csv_results ${corr_smoke}/L20.h5
+    ${corr_smoke}/L30.h5 ${pressure_dir}/L26.3.h5 ${pressure_dir}/L52.6.h5
+    ${pressure_dir}/L105.2.h5)
+set_tests_properties(csv_results_equal_h5 PROPERTIES
+  FIXTURES_REQUIRED "corr_smoke_files;pressure_cli_trajectories")
+
 foreach(figure corr collisions structure)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c

@@ -94,7 +94,7 @@ struct CsvTable {
   std::map<std::string, std::vector<double>> columns;
 };
 
-/// Reads formats::write_results' CSV layout: the main file's '# table NAME file FILE' lines
+/// Reads formats::write_results' CSV layout: the main file's '# file FILE table NAME' lines
 /// name each table's file; in each, '# table NAME attribute KEY = VALUE' lines, a header row
 /// of column names and the rows.
 inline std::map<std::string, CsvTable> read_csv(const std::filesystem::path& path) {
@@ -104,9 +104,9 @@ inline std::map<std::string, CsvTable> read_csv(const std::filesystem::path& pat
     std::ifstream in(path);
     std::string line;
     while (std::getline(in, line) && line.rfind('#', 0) == 0) {
-      const auto at = line.rfind(" file ");
-      if (line.rfind("# table ", 0) == 0 && at != std::string::npos) {
-        files.emplace_back(line.substr(8, at - 8), path.parent_path() / line.substr(at + 6));
+      const auto at = line.find(" table ");
+      if (line.rfind("# file ", 0) == 0 && at != std::string::npos) {
+        files.emplace_back(line.substr(at + 7), path.parent_path() / line.substr(7, at - 7));
       }
     }
   }

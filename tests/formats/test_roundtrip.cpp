@@ -229,8 +229,8 @@ TEST(ResultWriter, CsvLayoutIsOneTablePerFile) {
   EXPECT_EQ(main.rfind("# gran_result kind=corr schema_version=" + schema_version(), 0), 0u)
       << main;
   EXPECT_NE(main.find("# provenance inputs = run.h5\n"), std::string::npos);
-  EXPECT_NE(main.find("# table run0/correlation file corr.csv\n"
-                      "# table run1/correlation file corr.run1.correlation.csv\n"),
+  EXPECT_NE(main.find("# file corr.csv table run0/correlation\n"
+                      "# file corr.run1.correlation.csv table run1/correlation\n"),
             std::string::npos)
       << main;
   EXPECT_NE(main.find("# table run0/correlation attribute L = 12.5\n"), std::string::npos);
@@ -238,10 +238,10 @@ TEST(ResultWriter, CsvLayoutIsOneTablePerFile) {
             std::string::npos);
   // After the comment lines: the column names, then the rows, nothing else.
   EXPECT_NE(main.find("\nr,g\n0.5,1.25\n1.5,0.10000000000000001\n"), std::string::npos);
-  EXPECT_EQ(main.find("run1"), main.find("run1/correlation file"));
+  EXPECT_EQ(main.find("run1"), main.find("run1.correlation.csv table run1/correlation"));
 
   const std::string other = file_text(dir / "corr.run1.correlation.csv");
-  EXPECT_NE(other.find("# table run1/correlation of corr.csv\n"), std::string::npos) << other;
+  EXPECT_NE(other.find("# main corr.csv\n# table run1/correlation"), std::string::npos) << other;
   EXPECT_NE(other.find("\nr,g\n0.5,2\n"), std::string::npos) << other;
   EXPECT_EQ(other.find("provenance"), std::string::npos);
   // No temporary is left behind.

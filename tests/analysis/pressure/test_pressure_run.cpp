@@ -303,7 +303,7 @@ TEST(PressureRunCommand, SeveralRunsFitAndOutputFiles) {
   }
   EXPECT_NE(csv_text.find("\nrun,L,Lx,Ly,N,nu"), std::string::npos);
   EXPECT_NE(csv_text.find("G_error"), std::string::npos);
-  EXPECT_NE(csv_text.find("# table fit file pressure.fit.csv"), std::string::npos);
+  EXPECT_NE(csv_text.find("# file pressure.fit.csv table fit"), std::string::npos);
   EXPECT_NE(csv_text.find("chi2_per_dof"), std::string::npos);
 
   // L0 by hand moves only the intercept.
