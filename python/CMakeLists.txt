@@ -30,11 +30,12 @@ pybind11_add_module(_gran
   src/flow_field_bindings.cpp
   src/structure_factor_bindings.cpp
   src/result_table_bindings.cpp
+  src/trajectory_writer_bindings.cpp
 )
 target_link_libraries(_gran PRIVATE gran::analysis gran::warnings gran::tuning)
 set_target_properties(_gran PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
 
-set(GRAN_PYTHON_SOURCES gran/__init__.py gran/_tables.py gran/mda.py)
+set(GRAN_PYTHON_SOURCES gran/__init__.py gran/_gsd.py gran/_tables.py gran/convert.py gran/mda.py)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
 foreach(source IN LISTS GRAN_PYTHON_SOURCES)
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${source} ${CMAKE_CURRENT_BINARY_DIR}/${source}
@@ -45,6 +46,12 @@ endforeach()
 install(TARGETS _gran LIBRARY DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran COMPONENT python)
 install(FILES ${GRAN_PYTHON_SOURCES} DESTINATION ${GRAN_PYTHON_INSTALL_DIR}/gran
   COMPONENT python)
+
+# gran-convert (gran/convert.py): a link in <build>/bin, as for gran-plot, and the program in
+# the install tree (it imports the installed package).
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/gran-convert ${PROJECT_BINARY_DIR}/bin/gran-convert
+  SYMBOLIC)
+install(PROGRAMS gran-convert DESTINATION bin)
 
 if(GRAN_BUILD_TESTS)
   add_test(NAME python.pytest

@@ -2,6 +2,7 @@
 
 Reading trajectories:
     traj = gran.open("run.h5")            # gran, LAMMPS, MDAnalysis-written or quasi-2D H5MD
+    traj = gran.open("run.gsd")           # HOOMD-blue GSD (gran.GSDTrajectory)
     frame = traj[-1]                       # frame.box, .positions, .velocities, .time
 
 Compute objects (in the manner of freud: compute() adds one frame, results are read-only
@@ -24,12 +25,13 @@ import operator
 import os
 import warnings
 
-from . import _gran
+from . import _gran, _gsd
 from ._gran import FormatError, Frame, Trajectory, block_average
+from ._gsd import GSDTrajectory
 from ._tables import Table
 
 __version__ = _gran.__version__
-__all__ = ["open", "Trajectory", "Frame", "FormatError", "VelocityCorrelation", "FlowField",
+__all__ = ["open", "Trajectory", "GSDTrajectory", "Frame", "FormatError", "VelocityCorrelation", "FlowField",
            "StructureFactor", "CollisionVelocities", "pressure", "block_average", "Table",
            "ErrorsNotConvergedWarning"]
 
@@ -72,16 +74,33 @@ def _renamed(given, old, new, value, default, analysis):
     return value
 
 
-def open(path):  # noqa: A001 - the module-level name users expect (gran.open)
-    """Open a trajectory file (H5MD) and return a gran.Trajectory.
+def open(path, *, time_step=None):  # noqa: A001 - the module-level name users expect
+    """Open a trajectory file, H5MD or GSD (HOOMD-blue), told apart by their content.
+
+    H5MD gives a gran.Trajectory. GSD gives a gran.GSDTrajectory with the same interface
+    (frames, times, box, ...; no observables or collisions, which GSD does not store), read
+    through the gsd package: positions shifted from HOOMD's box centred at 0 into [0, L).
+    `time_step` (GSD only; default 1): simulated time per HOOMD step, sigma/v0, since GSD
+    stores steps, not times (frame time = step x time_step).
 
     Raises FileNotFoundError if `path` does not exist and gran.FormatError (a ValueError)
-    naming the file and dataset if it is not a trajectory gran can read.
+    naming the file and dataset (GSD: chunk and frame) if it is not a trajectory gran can read.
     """
     path = os.fspath(path)
     if not os.path.exists(path):
         raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), path)
+    if _gsd.is_gsd(path):
+        return GSDTrajectory(path, 1.0 if time_step is None else time_step)
+    if time_step is not None:
+        raise ValueError(f"time_step: only for GSD files, which store steps instead of times; "
+                         f"{path} is not one")
     return Trajectory(path)
+
+
+def _refuse_gsd(path, lacking):
+    """gran.FormatError if `path` is a GSD file, which holds `lacking`."""
+    if _gsd.is_gsd(path):
+        raise FormatError(f"{path}: a GSD file holds {lacking}; gran-sim's H5MD files do")
 
 
 def _selected(traj, start, stop, step):
@@ -101,7 +120,7 @@ def _naming_the_file(traj):
 
 
 def _velocities(frame, traj):
-    if frame.velocities is None:
+    if frame.velocities is None:  # an H5MD file without velocities (GSD ones are refused)
         raise FormatError(f"{traj.path}: {traj.particles_group}/velocity: expected velocities, "
                           "found none")
     return frame.velocities
@@ -156,6 +175,10 @@ class FlowField(_gran.FlowField):
         ValueError if no selected origin has a lagged frame. Returns self."""
         if lag is not None and lag_frames is not None:
             raise TypeError("compute_trajectory: give lag (sigma/v0) or lag_frames, not both")
+        if isinstance(traj, GSDTrajectory) and (lag or lag_frames):
+            raise ValueError(f"{traj.path}: a time lag needs the frame-time checks of an H5MD "
+                             "file; convert the GSD file with gran-convert first (an equal-time "
+                             "field, lag 0, reads it directly)")
         if lag is not None:
             frames, time = _gran._lag_frames(traj, float(lag))
         else:
@@ -282,9 +305,10 @@ class CollisionVelocities:
         """Analyse the collision log of `traj` (a gran.Trajectory or a path). Raises
         gran.FormatError if the file has no collision log (the message says how to record
         one with gran-sim) or lacks the observables T needs. Returns self."""
-        path = traj.path if isinstance(traj, Trajectory) else os.fspath(traj)
+        path = traj.path if isinstance(traj, (Trajectory, GSDTrajectory)) else os.fspath(traj)
         if not os.path.exists(path):
             raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), path)
+        _refuse_gsd(path, "no collision log")
         self._table = Table(_gran._collisions_table(path, self.bin_width, self.xmax,
                                                     self.blocks))
         return self
@@ -343,6 +367,7 @@ def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, **
     for p in paths:
         if not os.path.exists(p):
             raise FileNotFoundError(errno.ENOENT, os.strerror(errno.ENOENT), p)
+        _refuse_gsd(p, "no observables (pressure needs the per-interval collision sums)")
     if isinstance(blocks, str):
         if blocks != "auto":
             raise ValueError(f"blocks: expected 2 to 1000 or 'auto', found {blocks!r}")

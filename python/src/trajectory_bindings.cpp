@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "bindings.hpp"
 #include "gran/formats/error.hpp"
@@ -65,6 +66,64 @@ py::dict collisions(const formats::TrajectoryReader& reader, std::size_t first, 
   return out;
 }
 
+std::vector<Eigen::Vector2d> copy_of(const Points& points) {
+  return {points.view().begin(), points.view().end()};
+}
+
+/// N x 2 (or N x 3, z dropped) integer image counters.
+std::vector<Eigen::Vector2i> images_from(const py::handle& object, std::size_t rows) {
+  const py::array array = py::array::ensure(object);
+  if (!array || (array.dtype().kind() != 'i' && array.dtype().kind() != 'u')) {
+    throw py::type_error("images: expected an N x 2 array of integers");
+  }
+  if (array.ndim() != 2 || static_cast<std::size_t>(array.shape(0)) != rows ||
+      (array.shape(1) != 2 && array.shape(1) != 3)) {
+    throw py::value_error("images: expected " + std::to_string(rows) +
+                          " rows of 2 (or 3) image counters");
+  }
+  const auto counters = array.cast<py::array_t<std::int64_t, py::array::c_style>>();
+  const auto view = counters.unchecked<2>();
+  std::vector<Eigen::Vector2i> images(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (py::ssize_t a = 0; a < 2; ++a) {
+      const std::int64_t n = view(static_cast<py::ssize_t>(i), a);
+      if (n < INT32_MIN || n > INT32_MAX) {
+        throw py::value_error("images: expected 32-bit counters, found " + std::to_string(n) +
+                              " in row " + std::to_string(i));
+      }
+      images[i][static_cast<int>(a)] = static_cast<int>(n);
+    }
+  }
+  return images;
+}
+
+/// A frame built from arrays (gran's GSD reader, gran-convert): positions already in [0, L).
+formats::Frame frame_from(std::int64_t step, double time, const py::handle& box,
+                          const py::handle& positions, const py::handle& velocities,
+                          const py::handle& images) {
+  formats::Frame frame;
+  frame.step = step;
+  frame.time = time;
+  frame.box = box_from(box, "box");
+  const Points points = Points::from(positions, "positions");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& r = points.view()[i];
+    if (!(r.x() >= 0.0 && r.x() < frame.box.x() && r.y() >= 0.0 && r.y() < frame.box.y())) {
+      throw py::value_error("positions: expected values wrapped into [0, L), found (" +
+                            std::to_string(r.x()) + ", " + std::to_string(r.y()) + ") in row " +
+                            std::to_string(i));
+    }
+  }
+  frame.position = copy_of(points);
+  if (!velocities.is_none()) {
+    const Points v = Points::from(velocities, "velocities");
+    check_rows(v, points.size(), "velocities", "positions");
+    frame.velocity = copy_of(v);
+  }
+  if (!images.is_none()) frame.image = images_from(images, points.size());
+  return frame;
+}
+
 }  // namespace
 
 void bind_trajectory(py::module_& m) {
@@ -81,7 +140,13 @@ sigma, the particle diameter; velocities in v0; time in sigma/v0):
   positions   N x 2 float64, sigma, wrapped into [0, L) per axis
   velocities  N x 2 float64, v0 (lab frame); None if the file stores none
   images      N x 2 int32 periodic image counters; None if the file stores none
+
+Frame(step, time, box, positions, velocities=None, images=None) builds one from arrays
+(positions wrapped into [0, L), N x 2 float; velocities N x 2 float; images N x 2 integers).
 )")
+      .def(py::init(&frame_from), py::arg("step"), py::arg("time"), py::arg("box"),
+           py::arg("positions"), py::arg("velocities") = py::none(),
+           py::arg("images") = py::none())
       .def_readonly("time", &Frame::time, "Simulated time, sigma/v0.")
       .def_readonly("step", &Frame::step, "The writer's step counter (dimensionless).")
       .def_property_readonly(
