@@ -81,8 +81,8 @@ void write_table(std::ostream& out, const ResultTable& table) {
     out << "# table " << table.name << " attribute " << key << " = " << value_text(value) << '\n';
   }
   for (const ResultColumn& column : table.columns) {
-    out << "# table " << table.name << " column " << column.name << " unit=" << column.unit
-        << " : " << one_line(column.meaning) << '\n';
+    out << "# table " << table.name << " column " << column.name << " unit=" << column.unit << " : "
+        << one_line(column.meaning) << '\n';
   }
   for (std::size_t c = 0; c < table.columns.size(); ++c) {
     out << (c == 0 ? "" : ",") << table.columns[c].name;
@@ -120,8 +120,8 @@ std::set<std::filesystem::path> named_table_files(const std::filesystem::path& p
   while (std::getline(in, line) && line.rfind("# ", 0) == 0) {
     if (line.rfind("# file ", 0) != 0) continue;
     const std::string name = line.substr(7, line.find(' ', 7) - 7);
-    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4 &&
-        name.ends_with(".csv") && name.find('/') == std::string::npos) {
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4 && name.ends_with(".csv") &&
+        name.find('/') == std::string::npos) {
       files.insert(path.parent_path() / name);
     }
   }
@@ -137,8 +137,7 @@ void write_csv_results(const std::filesystem::path& path, const ResultSet& resul
   }
   const std::vector<std::filesystem::path> files = table_files(path, results);
   const std::string identity = "# gran_result kind=" + one_line(results.kind) +
-                               " schema_version=" + schema_version() + " creator=" + creator +
-                               '\n';
+                               " schema_version=" + schema_version() + " creator=" + creator + '\n';
   std::string main_header = identity;
   for (const auto& [key, value] : results.provenance) {
     main_header += "# provenance " + key + " = " + value_text(value) + '\n';
@@ -168,8 +167,7 @@ void write_csv_results(const std::filesystem::path& path, const ResultSet& resul
       std::filesystem::rename(temporaries[t], files[t], ec);
       if (ec) {
         throw FormatError(files[t].string(), "/",
-                          "expected to rename the finished file into place, found " +
-                              ec.message());
+                          "expected to rename the finished file into place, found " + ec.message());
       }
     }
   } catch (...) {

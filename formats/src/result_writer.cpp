@@ -41,7 +41,8 @@ void check_tables(const std::filesystem::path& path, const ResultSet& results) {
     for (const ResultColumn& column : table.columns) {
       if (column.name.empty() || column.name.find_first_of("/,#\n\"") != std::string::npos) {
         throw std::invalid_argument(path.string() + ": /" + table.name + ": column name '" +
-                                    column.name + "' must be non-empty without / , # \" or newline");
+                                    column.name +
+                                    "' must be non-empty without / , # \" or newline");
       }
       if (!columns.insert(column.name).second) {
         throw std::invalid_argument(path.string() + ": /" + table.name + ": column '" +

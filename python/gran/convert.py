@@ -9,6 +9,7 @@ input that does not hold what gran needs (message names the file and frame or da
 """
 
 import argparse
+import difflib
 import errno
 import math
 import os
@@ -30,7 +31,7 @@ class UsageError(Exception):
 
 def _parser():
     p = argparse.ArgumentParser(
-        prog=PROGRAM,
+        prog=PROGRAM, allow_abbrev=False,
         description="Convert a trajectory (GSD, foreign H5MD, or any format MDAnalysis reads "
                     "with velocities) into gran's H5MD, which gran-analyze reads. Units: the "
                     "source's length unit is taken as sigma, its velocity unit as v0 and its "
@@ -128,22 +129,24 @@ def _mdanalysis_frames(path, universe, time_step):
 def _mdanalysis_source(path, time_step, format_name, topology):
     import warnings
 
-    import MDAnalysis
-
     kwargs = {"convert_units": False}
     if format_name:
         kwargs["format"] = format_name
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # MDAnalysis' guesses about masses and dt
+            # MDAnalysis' import-time deprecations and its guesses about masses and dt.
+            warnings.simplefilter("ignore")
+            import MDAnalysis
+
             if topology:
                 universe = MDAnalysis.Universe(topology, path, **kwargs)
             else:
                 universe = MDAnalysis.Universe(path, **kwargs)
     except (ValueError, TypeError, OSError, EOFError, IndexError) as error:
+        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
         raise FormatError(f"{path}: expected a trajectory MDAnalysis reads "
                           f"(give --format, or --topology for formats that need one), found: "
-                          f"{error}") from None
+                          f"{first_line}") from None
     name = type(universe.trajectory).__name__
     return _Source(_mdanalysis_frames(path, universe, time_step), universe.trajectory.n_frames,
                    universe.atoms.n_atoms, 1.0,
@@ -213,9 +216,27 @@ def convert(args, command_line):
     return frames, source
 
 
+def _misspelt_option(parser, argv):
+    """The first --option of argv that the parser does not know, named with the nearest one
+    (as gran-analyze does), or None."""
+    known = [o for action in parser._actions for o in action.option_strings]
+    for word in argv:
+        if word == "--":
+            break
+        name = word.split("=", 1)[0]
+        if name.startswith("--") and len(name) > 2 and name not in known:
+            close = difflib.get_close_matches(name, known, n=1)
+            return f"unknown option {name}" + (f"; did you mean {close[0]}?" if close else "")
+    return None
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     parser = _parser()
+    misspelt = _misspelt_option(parser, argv)
+    if misspelt:
+        print(f"{PROGRAM}: error: {misspelt}", file=sys.stderr)
+        return USAGE
     try:
         args = parser.parse_args(argv)
     except SystemExit as exit_:
@@ -235,3 +256,7 @@ def main(argv=None):
     print(f"{PROGRAM}: wrote {args.output} ({frames} frames, N = {source.n_particles}) from "
           f"{args.input} ({source.format})")
     return 0
+
+
+if __name__ == "__main__":  # python3 -m gran.convert, where gran-convert is not installed
+    sys.exit(main())

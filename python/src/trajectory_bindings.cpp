@@ -145,8 +145,7 @@ Frame(step, time, box, positions, velocities=None, images=None) builds one from 
 (positions wrapped into [0, L), N x 2 float; velocities N x 2 float; images N x 2 integers).
 )")
       .def(py::init(&frame_from), py::arg("step"), py::arg("time"), py::arg("box"),
-           py::arg("positions"), py::arg("velocities") = py::none(),
-           py::arg("images") = py::none())
+           py::arg("positions"), py::arg("velocities") = py::none(), py::arg("images") = py::none())
       .def_readonly("time", &Frame::time, "Simulated time, sigma/v0.")
       .def_readonly("step", &Frame::step, "The writer's step counter (dimensionless).")
       .def_property_readonly(

@@ -48,9 +48,8 @@ _TrajectoryWriter(path, n_particles, diameter, parameters, creator_name) creates
 dict (int, float or str values; '/' in a key makes subgroups), no observables, no collision
 log. write_frame(frame) appends a gran.Frame with velocities; close() finishes the file.
 )")
-      .def(py::init([](const std::filesystem::path& path, std::size_t n_particles,
-                       double diameter, const py::dict& parameters,
-                       const std::string& creator_name) {
+      .def(py::init([](const std::filesystem::path& path, std::size_t n_particles, double diameter,
+                       const py::dict& parameters, const std::string& creator_name) {
              formats::TrajectoryHeader header;
              header.particle_count = n_particles;
              header.diameter = diameter;

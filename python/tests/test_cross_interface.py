@@ -49,8 +49,8 @@ ANALYSES = {
 # What the interfaces offer besides analyses.
 NOT_ANALYSES_CLI = {"info", "validate",  # a file's summary and its schema check
                     "snapshot"}          # an image of one frame
-NOT_ANALYSES_PYTHON = {"open", "Trajectory", "Frame", "FormatError", "block_average", "Table",
-                       "ErrorsNotConvergedWarning"}
+NOT_ANALYSES_PYTHON = {"open", "Trajectory", "GSDTrajectory", "Frame", "FormatError",
+                       "block_average", "Table", "ErrorsNotConvergedWarning"}
 
 CORR_COLUMNS = ["r", "r_lower", "r_upper", "pairs", "par", "par_error", "perp", "perp_error",
                 "par_over_T", "par_over_T_error", "perp_over_T", "perp_over_T_error"]

@@ -186,7 +186,10 @@ def test_gran_convert_usage_errors_exit_2(gran_bin, gsd_file, converted, scratch
         ([converted, "-o", out, "--time-step", "0.5"],
          f"--time-step: only for sources that store steps instead of times; {converted} is "
          "H5MD"),
-        ([gsd_file, "-o", out, "--no-such-option"], "unrecognized arguments: --no-such-option"),
+        ([gsd_file, "-o", out, "--diamter", "2"],
+         "unknown option --diamter; did you mean --diameter?"),
+        ([gsd_file, "-o", out, "--diam", "2"], "unknown option --diam; did you mean --diameter?"),
+        ([gsd_file], "the following arguments are required: -o/--output"),
     ]:
         result = convert(gran_bin, *args)
         assert result.returncode == 2, (args, result.stderr)

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <iterator>
 #include <limits>
-#include <fstream>
 #include <sstream>
 
 #include "../common/temp_dir.hpp"
