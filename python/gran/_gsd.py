@@ -10,6 +10,7 @@ increase. GSD stores no times (frame time = step x time_step), observables or co
 """
 
 import errno
+import operator
 import os
 
 import numpy as np
@@ -53,7 +54,11 @@ class GSDTrajectory:
     has_velocities = True  # refused at open otherwise
 
     def __init__(self, path, time_step=1.0):
-        import gsd.fl  # Debian's python3-gsd
+        try:
+            import gsd.fl
+        except ImportError:
+            raise ImportError("reading GSD files needs the gsd package (Debian: python3-gsd)") \
+                from None
 
         self.path = os.fspath(path)
         if not os.path.exists(self.path):
@@ -167,6 +172,7 @@ class GSDTrajectory:
     def __getitem__(self, k):
         if isinstance(k, slice):
             return [self._frame(j) for j in range(*k.indices(self.n_frames))]
+        k = operator.index(k)
         j = k + self.n_frames if k < 0 else k
         if not 0 <= j < self.n_frames:
             raise IndexError(f"{self.path}: frame {k} out of range for {self.n_frames} frames")

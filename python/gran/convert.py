@@ -9,6 +9,7 @@ input that does not hold what gran needs (message names the file and frame or da
 """
 
 import argparse
+import dataclasses
 import difflib
 import errno
 import math
@@ -63,12 +64,15 @@ def _positive(value, option, unit):
         raise UsageError(f"{option}: expected a positive number in {unit}, found {value}")
 
 
+@dataclasses.dataclass
 class _Source:
     """Frames of IN as gran.Frame objects, with what the output header needs."""
 
-    def __init__(self, frames, n_frames, n_particles, diameter, format_name):
-        self.frames, self.n_frames, self.n_particles = frames, n_frames, n_particles
-        self.diameter, self.format = diameter, format_name
+    frames: object  # an iterator of gran.Frame
+    n_frames: int
+    n_particles: int
+    diameter: float  # sigma
+    format: str  # what IN is, for /parameters/convert/source_format
 
 
 def _gsd_source(path, time_step):
