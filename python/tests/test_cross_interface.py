@@ -48,9 +48,10 @@ ANALYSES = {
 }
 # What the interfaces offer besides analyses.
 NOT_ANALYSES_CLI = {"info", "validate",  # a file's summary and its schema check
-                    "snapshot", "movie"}  # an image of one frame, a movie of frames
-NOT_ANALYSES_PYTHON = {"open", "Trajectory", "Frame", "FormatError", "block_average", "Table",
-                       "ErrorsNotConvergedWarning"}
+                    "snapshot", "movie",  # an image of one frame, a movie of frames
+                    "repack"}             # h5repack keeping the view virtual
+NOT_ANALYSES_PYTHON = {"open", "Trajectory", "GSDTrajectory", "Frame", "FormatError",
+                       "block_average", "Table", "ErrorsNotConvergedWarning"}
 
 CORR_COLUMNS = ["r", "r_lower", "r_upper", "pairs", "par", "par_error", "perp", "perp_error",
                 "par_over_T", "par_over_T_error", "perp_over_T", "perp_over_T_error"]
