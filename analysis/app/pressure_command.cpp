@@ -16,6 +16,7 @@ void add_pressure_command(CLI::App& app) {
   auto skip = std::make_shared<double>(0.0);
   auto l0_value = std::make_shared<double>(0.0);
   auto blocks = std::make_shared<std::string>("10");
+  auto frames = std::make_shared<std::string>();
   auto* sub = app.add_subcommand(
       "pressure",
       "Virial pressure P, temperature T, Z = P/(nT), e_eff, G = (Z-1)/(1+e_eff) (paper eq. 4),\n"
@@ -32,6 +33,15 @@ void add_pressure_command(CLI::App& app) {
              "frame; default: automatic detection (first of 0, 1/20, ..., 10/20 of the "
              "run after which block means of T show no drift), reported in the output")
           ->check(CLI::NonNegativeNumber);
+  auto* frames_option =
+      sub->add_option(
+             "--frames", *frames,
+             "frames to use instead of the window after the transient: Python slice "
+             "start:stop:step of frame indices (negative counts from the end), as in the other "
+             "commands; the window runs from the first selected frame to the last, each sample "
+             "is the time between two consecutive selected frames (step frame intervals), and "
+             "no transient is detected or skipped (excludes --skip)")
+          ->excludes(skip_option);
   sub->add_option("--blocks", *blocks,
                   "blocks per run (per seed with --ensemble) for the block-averaged error bars, "
                   "2 to 1000, or auto; each error is checked for convergence with the block "
@@ -41,10 +51,11 @@ void add_pressure_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto"}) | CLI::Range(2, 1000))
       ->type_name("B|auto")
       ->capture_default_str();
-  sub->add_flag("--ensemble", options->ensemble,
-                ensemble_help() +
-                    "\n(each seed's own transient is discarded; --fit then uses "
-                    "the ensemble errors)");
+  sub->add_flag(
+      "--ensemble", options->ensemble,
+      ensemble_help() +
+          "\n(each seed's own transient is discarded, or its --frames taken; --fit then uses "
+          "the ensemble errors)");
   auto* fit = sub->add_flag("--fit", options->fit,
                             "fit G = a + b log2(L/L0) over the runs, weighted by 1/G_error^2");
   sub->add_option("--fit-range", options->fit_ranges,
@@ -59,10 +70,12 @@ void add_pressure_command(CLI::App& app) {
           ->needs(fit)
           ->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", options->output, "result file, .h5 (HDF5) or .csv")->required();
-  sub->callback([options, skip, skip_option, l0_value, l0, blocks, sub] {
+  sub->callback([options, skip, skip_option, frames, frames_option, l0_value, l0, blocks, sub] {
     options->blocks = *blocks == "auto" ? PressureEstimator::automatic_blocks
                                         : static_cast<std::size_t>(std::stoul(*blocks));
     options->skip = skip_option->count() > 0 ? std::optional<double>(*skip) : std::nullopt;
+    options->frames =
+        frames_option->count() > 0 ? std::optional<std::string>(*frames) : std::nullopt;
     options->l0 = l0->count() > 0 ? std::optional<double>(*l0_value) : std::nullopt;
     options->command_line = formats::effective_command_line(*sub);
     run_pressure(*options, std::cout);

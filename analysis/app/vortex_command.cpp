@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "command.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
@@ -37,7 +38,8 @@ void add_vortex_command(CLI::App& app) {
   sub->add_flag("--lab-frame", config->lab_frame,
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
   sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
-  sub->add_flag("--ensemble", config->ensemble, ensemble_help());
+  sub->add_flag("--ensemble", config->ensemble,
+                ensemble_help(std::to_string(config->error_blocks) + " blocks of origin frames"));
   sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
   sub->callback([config, inputs, output, frames, sub] {
     config->inputs.assign(inputs->begin(), inputs->end());

@@ -97,7 +97,8 @@ ResultTable runs_table(const std::vector<PressureRun>& runs, std::size_t blocks)
       }));
   c.push_back(run_column(
       runs, "skip_automatic", "1",
-      "1 if the transient was detected automatically (in every seed), 0 if set by --skip",
+      "1 if the transient was detected automatically (in every seed), 0 if set by --skip or "
+      "--frames",
       [](const PressureRun& r) { return r.seeds.front().skip_automatic ? 1.0 : 0.0; }));
   c.push_back(run_column(runs, "first_frame", "1",
                          "frame at which the window starts (NaN for several seeds: run<i>/seeds)",
@@ -250,7 +251,7 @@ ResultTable seeds_table(const PressureRun& run, std::size_t index) {
              [](const W& w) { return w.window_start - w.first_time; }),
       column("window_start", "sigma/v0", "time of first_frame",
              [](const W& w) { return w.window_start; }),
-      column("window_end", "sigma/v0", "time of the last frame",
+      column("window_end", "sigma/v0", "time of the window's last frame",
              [](const W& w) { return w.window_end; }),
       column("intervals", "1", "frame intervals in the window",
              [](const W& w) { return static_cast<double>(w.intervals); }),
@@ -344,7 +345,10 @@ formats::ResultSet pressure_results(const PressureReport& report, const Pressure
   formats::ResultSet set;
   set.kind = "pressure";
   set.provenance = result_provenance(options.command_line, options.inputs);
-  set.provenance["skip"] = options.skip ? std::to_string(*options.skip) : std::string("automatic");
+  set.provenance["skip"] = options.skip     ? std::to_string(*options.skip)
+                           : options.frames ? std::string("none (--frames)")
+                                            : std::string("automatic");
+  if (options.frames) set.provenance["frames"] = *options.frames;
   set.provenance["blocks"] = blocks_option(options.blocks);
   set.tables.push_back(runs_table(report.runs, options.blocks));
   for (std::size_t i = 0; i < report.runs.size(); ++i) {
@@ -420,7 +424,10 @@ void print_pressure_report(const PressureReport& report, const PressureConfig& o
       out << line
           << (w.skip_automatic ? " (automatic: temperature drift-free from frame " +
                                      std::to_string(w.first_frame) + ")"
-                               : " (--skip)")
+              : w.frame_selection.empty()
+                  ? std::string(" (--skip)")
+                  : " (--frames " + w.frame_selection + ": frames " +
+                        std::to_string(w.first_frame) + " .. " + std::to_string(w.last_frame) + ")")
           << '\n';
     }
     out << "  T = " << with_error(r.result.temperature)

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -108,8 +109,62 @@ struct FileWindow {
   PressureEstimator estimator;
 };
 
+/// The frame at which the transient ends (--skip, or detected): the window's first frame.
+std::size_t transient_end(const std::array<std::vector<double>, needed.size()>& series,
+                          const std::vector<double>& times, std::optional<double> skip,
+                          const std::string& file, PressureWindow& w) {
+  if (skip) {
+    if (!(*skip >= 0.0) || !std::isfinite(*skip)) {
+      throw std::invalid_argument("--skip: expected a time >= 0, found " +
+                                  detail::number_text(*skip));
+    }
+    return frame_after(times, *skip, file);
+  }
+  // Interval k ends at frame k; frame 0's is empty. Detect on the intervals of frames 1...
+  const std::vector<double> energy(series[5].begin() + 1, series[5].end());
+  const std::vector<double> duration(series[0].begin() + 1, series[0].end());
+  try {
+    const TransientDetection detection = detect_transient(energy, duration);
+    w.drift_statistic = detection.drift_statistic;
+    w.skip_automatic = true;
+    return detection.first_interval;  // the interval of frame s + 1 starts at s
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file + ": " + dataset_path(obs::interval_thermal_energy_integral) +
+                                ": " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw formats::FormatError(file, dataset_path(obs::interval_thermal_energy_integral), e.what());
+  }
+}
+
+/// The frames bounding the window's samples, in increasing order: those of --frames, or every
+/// frame from the transient's end on.
+std::vector<std::size_t> window_frames(const std::array<std::vector<double>, needed.size()>& series,
+                                       const std::vector<double>& times, std::optional<double> skip,
+                                       const std::optional<FrameRange>& frames,
+                                       const std::string& file, PressureWindow& w) {
+  if (frames) {
+    std::vector<std::size_t> selected;
+    try {
+      selected = frames->indices(times.size());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(file + ": " + e.what());
+    }
+    if (selected.size() < 2) {
+      throw std::invalid_argument(file + ": --frames " + frames->to_string() +
+                                  ": expected at least 2 frames (the pressure's samples are the "
+                                  "intervals between selected frames), found " +
+                                  std::to_string(selected.size()));
+    }
+    w.frame_selection = frames->to_string();
+    return selected;
+  }
+  std::vector<std::size_t> all(times.size() - transient_end(series, times, skip, file, w));
+  std::iota(all.begin(), all.end(), times.size() - all.size());
+  return all;
+}
+
 FileWindow read_window(const std::filesystem::path& path, std::optional<double> skip,
-                       std::size_t blocks) {
+                       std::size_t blocks, const std::optional<FrameRange>& frames) {
   const TrajectoryInput input(path, 0);
   const formats::TrajectoryReader& reader = input.reader();
   const formats::TrajectoryInfo& info = input.info();
@@ -132,52 +187,36 @@ FileWindow read_window(const std::filesystem::path& path, std::optional<double> 
   w.source = path;
   w.frame_count = info.frame_count;
   w.first_time = times.front();
-  if (skip) {
-    if (!(*skip >= 0.0) || !std::isfinite(*skip)) {
-      throw std::invalid_argument("--skip: expected a time >= 0, found " +
-                                  detail::number_text(*skip));
-    }
-    w.first_frame = frame_after(times, *skip, file);
-  } else {
-    // Interval k ends at frame k; frame 0's is empty. Detect on the intervals of frames 1...
-    const std::vector<double> energy(series[5].begin() + 1, series[5].end());
-    const std::vector<double> duration(series[0].begin() + 1, series[0].end());
-    try {
-      const TransientDetection detection = detect_transient(energy, duration);
-      w.first_frame = detection.first_interval;  // the interval of frame s + 1 starts at s
-      w.drift_statistic = detection.drift_statistic;
-      w.skip_automatic = true;
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(
-          file + ": " + dataset_path(obs::interval_thermal_energy_integral) + ": " + e.what());
-    } catch (const std::runtime_error& e) {
-      throw formats::FormatError(file, dataset_path(obs::interval_thermal_energy_integral),
-                                 e.what());
-    }
-  }
+  const std::vector<std::size_t> bounds = window_frames(series, times, skip, frames, file, w);
+  w.first_frame = bounds.front();
+  w.last_frame = bounds.back();
   w.window_start = times[w.first_frame];
-  w.window_end = times.back();
+  w.window_end = times[w.last_frame];
 
+  // One sample per pair of consecutive window frames: the frame intervals between them summed
+  // (interval k covers (t[k-1], t[k]]), so every sum stays a sum over the same time.
   PressureEstimator estimator(system, blocks);
   double total_duration = 0.0;
-  for (std::size_t k = w.first_frame + 1; k < times.size(); ++k) {
-    estimator.accumulate(interval_at(series, k));
-    total_duration += series[0][k];
+  for (std::size_t b = 1; b < bounds.size(); ++b) {
+    IntervalSums sample;
+    for (std::size_t k = bounds[b - 1] + 1; k <= bounds[b]; ++k) sample += interval_at(series, k);
+    estimator.accumulate(sample);
+    total_duration += sample.duration;
   }
   w.intervals = estimator.intervals();
   const double span = w.window_end - w.window_start;
   if (std::abs(total_duration - span) > 1e-6 * std::max(span, 1.0)) {
-    throw formats::FormatError(file, dataset_path(obs::interval_duration),
-                               "expected the durations after frame " +
-                                   std::to_string(w.first_frame) + " to add up to the frame " +
-                                   "time span " + detail::number_text(span) + ", found " +
-                                   detail::number_text(total_duration));
+    throw formats::FormatError(
+        file, dataset_path(obs::interval_duration),
+        "expected the durations from frame " + std::to_string(w.first_frame) + " to frame " +
+            std::to_string(w.last_frame) + " to add up to the frame " + "time span " +
+            detail::number_text(span) + ", found " + detail::number_text(total_duration));
   }
   if (blocks != PressureEstimator::automatic_blocks && w.intervals < blocks) {
-    throw std::invalid_argument(file + ": --blocks " + std::to_string(blocks) +
-                                ": expected at most one block per frame after the transient, "
-                                "found " +
-                                std::to_string(w.intervals) + " such frames");
+    throw std::invalid_argument(
+        file + ": --blocks " + std::to_string(blocks) + ": expected at most one block per " +
+        (frames ? "interval between the --frames frames" : "frame after the transient") +
+        ", found " + std::to_string(w.intervals) + " such " + (frames ? "intervals" : "frames"));
   }
   return {info.schema_version, system, std::move(w), std::move(estimator)};
 }
@@ -221,16 +260,17 @@ std::string PressureRun::sources() const {
 }
 
 PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
-                                  std::size_t blocks) {
+                                  std::size_t blocks, const std::optional<FrameRange>& frames) {
   std::vector<FileWindow> files;
-  files.push_back(read_window(path, skip, blocks));
+  files.push_back(read_window(path, skip, blocks, frames));
   return run_of(std::move(files));
 }
 
 PressureRun analyze_pressure_ensemble(const std::vector<std::filesystem::path>& paths,
-                                      std::optional<double> skip, std::size_t blocks) {
+                                      std::optional<double> skip, std::size_t blocks,
+                                      const std::optional<FrameRange>& frames) {
   std::vector<FileWindow> files;
-  for (const auto& path : paths) files.push_back(read_window(path, skip, blocks));
+  for (const auto& path : paths) files.push_back(read_window(path, skip, blocks, frames));
   return run_of(std::move(files));
 }
 
@@ -274,6 +314,11 @@ void check_pressure_config(const PressureConfig& options) {
     throw std::invalid_argument("--l0: expected a positive box edge, found " +
                                 detail::number_text(*options.l0));
   }
+  if (options.frames && options.skip) {
+    throw std::invalid_argument("--frames " + *options.frames +
+                                ": excludes --skip (the selected frames are the window)");
+  }
+  if (options.frames) (void)FrameRange::parse(*options.frames);
   if (options.blocks != PressureEstimator::automatic_blocks && options.blocks < 2) {
     throw std::invalid_argument("--blocks: expected at least 2 or auto, found " +
                                 std::to_string(options.blocks));
@@ -282,15 +327,17 @@ void check_pressure_config(const PressureConfig& options) {
 
 PressureReport analyze_and_fit(const PressureConfig& options) {
   PressureReport report;
+  const std::optional<FrameRange> frames =
+      options.frames ? std::optional<FrameRange>(FrameRange::parse(*options.frames)) : std::nullopt;
   if (options.ensemble) {
     for (const auto& group : group_by_state(options.inputs)) {
       std::vector<std::filesystem::path> paths;
       for (std::size_t k : group) paths.push_back(options.inputs[k]);
-      report.runs.push_back(analyze_pressure_ensemble(paths, options.skip, options.blocks));
+      report.runs.push_back(analyze_pressure_ensemble(paths, options.skip, options.blocks, frames));
     }
   } else {
     for (const auto& input : options.inputs) {
-      report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
+      report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks, frames));
     }
   }
   report.fits = fit_pressure_runs(report.runs, options);

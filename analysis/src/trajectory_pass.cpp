@@ -167,14 +167,13 @@ const std::vector<std::string>& state_free_keys() {
   return keys;
 }
 
-std::string ensemble_help() {
+std::string ensemble_help(const std::string& error_blocks) {
   std::string free;
   for (const auto& key : state_free_keys()) free += (free.empty() ? "" : ", ") + key;
   return "one table per state instead of per FILE (run0, run1, ... in order of each state's\n"
          "first FILE): files whose stored /parameters are equal apart from\n" +
-         free +
-         "\nare seeds of one state; errors from --blocks blocks within each seed; a file\n"
-         "without stored parameters is refused";
+         free + "\nare seeds of one state; errors from " + error_blocks +
+         " within each seed; a file\nwithout stored parameters is refused";
 }
 
 formats::Parameters state_parameters(const TrajectoryInput& input) {

@@ -1,7 +1,7 @@
 """gran: analyses of driven two-dimensional granular gases, from Python.
 
 Reading trajectories:
-    traj = gran.open("run.h5")            # gran, LAMMPS, MDAnalysis-written or quasi-2D H5MD
+    traj = gran.open("run.h5md")          # gran, LAMMPS, MDAnalysis-written or quasi-2D H5MD
     frame = traj[-1]                       # frame.box, .positions, .velocities, .time
 
 Compute objects (in the manner of freud: compute() adds one frame, results are read-only
@@ -308,7 +308,8 @@ class CollisionVelocities:
         raise AttributeError(name)
 
 
-def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, **renamed):
+def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, *, start=None,
+             stop=None, step=None, **renamed):
     """Pressure, temperature, Z, e_eff, G, omega and G_omega per run, as gran-analyze pressure.
 
     Parameters
@@ -327,6 +328,11 @@ def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, **
     l0 : float or None
         Reference box edge L0, sigma (--l0); None: the smallest L among the runs. Needs
         fit=True.
+    start, stop, step : int or None
+        The window is the frames [start:stop:step] of each file (--frames start:stop:step):
+        from the first selected frame to the last, one sample per pair of consecutive
+        selected frames; no transient is detected or skipped (excludes skip). All None (the
+        default): the window after the transient.
 
     Returns a dict {table name: gran.Table} with the tables of the result file:
     "runs" (one row per file: L, N, nu, T, P, Z, e_eff, G, G_u, omega, G_omega and errors;
@@ -354,7 +360,12 @@ def pressure(paths, fit=False, skip=None, blocks=10, fit_range=None, l0=None, **
         fit_range = [fit_range]
     if not fit and (fit_range or l0 is not None):
         raise ValueError("fit_range, l0: need fit=True (as --fit-range and --l0 need --fit)")
-    result = _gran._pressure(paths, skip, blocks, fit, list(fit_range or []), l0)
+    frames = None
+    if (start, stop, step) != (None, None, None):
+        if skip is not None:
+            raise ValueError("start, stop, step: exclude skip (as --frames excludes --skip)")
+        frames = ":".join("" if v is None else str(operator.index(v)) for v in (start, stop, step))
+    result = _gran._pressure(paths, skip, frames, blocks, fit, list(fit_range or []), l0)
     for text in result["warnings"]:
         warnings.warn(f"gran-analyze pressure: {text}", ErrorsNotConvergedWarning, stacklevel=2)
     return {name: Table(data) for name, data in result["tables"].items()}

@@ -13,6 +13,8 @@ PYBIND11_MODULE(_gran, m) {
   namespace py = pybind11;
   m.doc() = "C++ core of the gran Python package (use `import gran`).";
   m.attr("__version__") = gran::formats::software_version;
+  // With __version__, the string the programs' --version prints: "VERSION (COMMIT)".
+  m.attr("git_commit") = gran::formats::git_commit;
   py::register_exception<gran::formats::FormatError>(m, "FormatError", PyExc_ValueError).doc() =
       "A file does not hold what is needed; the message names the file and the HDF5 "
       "dataset: 'file: /hdf5/path: expected X, found Y'.";

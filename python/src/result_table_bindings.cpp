@@ -40,11 +40,12 @@ void check_collision_parameters(double bin_width, double x_max) {
 }
 
 py::dict pressure(const std::vector<std::filesystem::path>& paths, std::optional<double> skip,
-                  std::size_t blocks, bool fit, const std::vector<std::string>& fit_ranges,
-                  std::optional<double> l0) {
+                  std::optional<std::string> frames, std::size_t blocks, bool fit,
+                  const std::vector<std::string>& fit_ranges, std::optional<double> l0) {
   analysis::PressureConfig options;
   options.inputs = paths;
   options.skip = skip;
+  options.frames = std::move(frames);
   options.blocks = blocks;
   options.fit = fit;
   options.fit_ranges = fit_ranges;
@@ -77,10 +78,11 @@ void bind_result_tables(py::module_& m) {
         "The run0/collisions table gran-analyze collisions writes for one file.");
   m.def("_check_collision_parameters", &check_collision_parameters, py::arg("bin_width"),
         py::arg("x_max"));
-  m.def("_pressure", &pressure, py::arg("paths"), py::arg("skip"), py::arg("blocks"),
-        py::arg("fit"), py::arg("fit_ranges"), py::arg("l0"),
+  m.def("_pressure", &pressure, py::arg("paths"), py::arg("skip"), py::arg("frames"),
+        py::arg("blocks"), py::arg("fit"), py::arg("fit_ranges"), py::arg("l0"),
         "{'tables': every table gran-analyze pressure writes, by name, 'warnings': the "
-        "warnings its summary prints}; blocks 0: automatic (--blocks auto).");
+        "warnings its summary prints}; frames: --frames text or None; blocks 0: automatic "
+        "(--blocks auto).");
   m.def(
       "block_average",
       [](const std::vector<double>& values, std::size_t blocks) {

@@ -40,6 +40,16 @@ def test_pressure_equals_gran_analyze_pressure(sim_run, analyze):
     assert runs["N"][0] == 500 and runs.units["T"] == "m v0^2"
 
 
+def test_pressure_frames_equal_gran_analyze_pressure_frames(sim_run, analyze):
+    f = analyze("pressure-frames", "pressure", sim_run, "--frames", "10:-5:2", "--blocks", 5)
+    runs = gran.pressure(sim_run, start=10, stop=-5, step=2, blocks=5)["runs"]
+    for column, values in table_columns(f["runs"]).items():
+        np.testing.assert_array_equal(runs[column], values, err_msg=f"runs/{column}")
+    assert runs["skip_automatic"][0] == 0 and runs["intervals"][0] > 5
+    with pytest.raises(ValueError, match="exclude skip"):
+        gran.pressure(sim_run, skip=1.0, start=10)
+
+
 def test_pressure_errors(sim_run, scratch):
     with pytest.raises(FileNotFoundError):
         gran.pressure([f"{scratch}/missing.h5"])

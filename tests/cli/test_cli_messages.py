@@ -92,6 +92,17 @@ def test_plot_names_the_misspelt_option(work):
     assert "unknown option --rw; did you mean --raw?" in done.stderr, done.stderr
 
 
+def test_every_program_prints_one_version():
+    # The build tree's gran-plot (bin/gran-plot, beside bin/gran-sim) reads the version of the
+    # gran package built beside it, python/; no PYTHONPATH needed.
+    versions = {name: run(BIN / name, "--version") for name in ("gran-sim", "gran-analyze",
+                                                                 "gran-plot")}
+    for name, done in versions.items():
+        assert done.returncode == 0, f"{name}: {done.stderr}"
+    texts = {done.stdout.strip() for done in versions.values()}
+    assert len(texts) == 1 and re.fullmatch(r"\d+\.\d+\.\d+ \(\S+\)", texts.pop()), versions
+
+
 def write_config(root, text):
     path = root / "run.toml"
     path.write_text(text)

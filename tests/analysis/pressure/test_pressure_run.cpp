@@ -21,6 +21,7 @@
 #include "gran/analysis/pressure_run.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/observables.hpp"
+#include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/trajectory_writer.hpp"
 
 namespace gran::analysis {
@@ -200,6 +201,101 @@ TEST(PressureFile, SkipDiscardsTheTransient) {
   const std::string few = message_of<std::invalid_argument>(
       [&] { (void)analyze_pressure_file(dir / "run.h5", 97.0, 10); });  // 4 intervals left
   EXPECT_NE(few.find("--blocks"), std::string::npos) << few;
+}
+
+/// T, P and G over the frame intervals (first, last] of `file`, summed straight from its
+/// per-frame observables with the formulas of data-schema/results/pressure.md (m = sigma = 1).
+struct DirectPressure {
+  double temperature, pressure, g;
+};
+DirectPressure direct_pressure(const fs::path& file, std::size_t first, std::size_t last) {
+  const formats::TrajectoryReader reader(file);
+  auto sum = [&](const obs::Spec& spec) {
+    const std::vector<double> v = reader.observable(std::string(spec.name));
+    double total = 0.0;
+    for (std::size_t k = first + 1; k <= last; ++k) total += v[k];
+    return total;
+  };
+  const double n_particles = static_cast<double>(reader.info().particle_count);
+  const double area = reader.info().first_box.x() * reader.info().first_box.y();
+  const double t = sum(obs::interval_duration);
+  const double temperature = sum(obs::interval_thermal_energy_integral) / (n_particles * t);
+  const double pressure =
+      n_particles / area * temperature + sum(obs::interval_sum_virial) / (2.0 * area * t);
+  const double z = pressure / (n_particles / area * temperature);
+  const double e =
+      sum(obs::interval_sum_restitution_approach_speed) / sum(obs::interval_sum_approach_speed);
+  return {temperature, pressure, (z - 1.0) / (1.0 + e)};
+}
+
+TEST(PressureFile, FramesSelectTheWindow) {
+  TempDir dir;
+  SyntheticRun spec;
+  spec.frames = 201;
+  spec.transient = 10;  // intervals of frames 1..10 are hot: a window reaching them shows it
+  spec.g_noise = 0.05;  // G and the virial differ from interval to interval
+  spec.write(dir / "run.h5");
+  const fs::path file = dir / "run.h5";
+  // Sums of the same intervals in another order: equal to rounding (1e-12 relative).
+  auto expect_direct = [&](const PressureRun& run, std::size_t first, std::size_t last) {
+    const DirectPressure direct = direct_pressure(file, first, last);
+    EXPECT_EQ(run.seeds.front().first_frame, first);
+    EXPECT_EQ(run.seeds.front().last_frame, last);
+    EXPECT_FALSE(run.seeds.front().skip_automatic);
+    EXPECT_NEAR(run.result.temperature.mean, direct.temperature, 1e-12 * direct.temperature);
+    EXPECT_NEAR(run.result.pressure.mean, direct.pressure, 1e-12 * direct.pressure);
+    EXPECT_NEAR(run.result.g.mean, direct.g, 1e-12 * direct.g);
+  };
+
+  // 5:60 is frames 5 .. 59: the intervals of frames 6 .. 59, five of them hot.
+  const PressureRun early =
+      analyze_pressure_file(file, std::nullopt, 10, FrameRange::parse("5:60"));
+  EXPECT_EQ(early.result.intervals, 54u);
+  EXPECT_EQ(early.seeds.front().frame_selection, "5:60:1");
+  EXPECT_GT(early.result.temperature.mean, 2.0 + 0.1);  // no transient detected or skipped
+  expect_direct(early, 5, 59);
+
+  // Negative indices count from the end, as in every command: the last 50 frames.
+  const PressureRun tail = analyze_pressure_file(file, std::nullopt, 10, FrameRange::parse("-50:"));
+  EXPECT_EQ(tail.result.intervals, 49u);
+  expect_direct(tail, 151, 200);
+
+  // A step: frames 30, 40, ..., 130, one sample per 10 frame intervals; the same time as
+  // 30:131, so the same means, from 10 samples instead of 100.
+  const PressureRun stepped =
+      analyze_pressure_file(file, std::nullopt, 5, FrameRange::parse("30:131:10"));
+  EXPECT_EQ(stepped.result.intervals, 10u);
+  expect_direct(stepped, 30, 130);
+  const PressureRun unstepped =
+      analyze_pressure_file(file, std::nullopt, 5, FrameRange::parse("30:131"));
+  EXPECT_EQ(unstepped.result.intervals, 100u);
+  EXPECT_NEAR(stepped.result.g.mean, unstepped.result.g.mean, 1e-12);
+
+  // The same run written only up to frame 130 (the same values frame by frame): an open stop
+  // ends the window at the file's last frame.
+  SyntheticRun cut = spec;
+  cut.frames = 131;
+  cut.write(dir / "cut.h5");
+  const PressureRun whole_cut =
+      analyze_pressure_file(dir / "cut.h5", std::nullopt, 10, FrameRange::parse("30:"));
+  EXPECT_NEAR(whole_cut.result.g.mean, unstepped.result.g.mean, 1e-12);
+  EXPECT_NEAR(whole_cut.result.pressure.mean, unstepped.result.pressure.mean, 1e-12);
+
+  // One frame is no interval; frames outside the file and too few samples for the blocks
+  // are refused, naming the file and the option.
+  for (const char* bad : {"5:6", "150:300", "0:8"}) {
+    const std::string what = message_of<std::invalid_argument>(
+        [&] { (void)analyze_pressure_file(file, std::nullopt, 10, FrameRange::parse(bad)); });
+    EXPECT_NE(what.find("run.h5"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::string(bad) == "0:8" ? "--blocks" : "--frames"), std::string::npos)
+        << what;
+  }
+  PressureConfig both;
+  both.inputs = {file};
+  both.skip = 5.0;
+  both.frames = "10:";
+  const std::string what = message_of<std::invalid_argument>([&] { (void)compute_pressure(both); });
+  EXPECT_NE(what.find("--skip"), std::string::npos) << what;
 }
 
 TEST(PressureFile, MissingObservableNamesTheDataset) {

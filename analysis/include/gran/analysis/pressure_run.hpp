@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gran/analysis/fit_range.hpp"
+#include "gran/analysis/frame_range.hpp"
 #include "gran/analysis/log_fit.hpp"
 #include "gran/analysis/pressure.hpp"
 #include "gran/formats/result_writer.hpp"
@@ -50,6 +51,11 @@ struct PressureConfig {
   /// Time discarded from the start of each run, sigma / v0, counted from its first frame;
   /// nullopt: automatic detection (detect_transient).
   std::optional<double> skip;
+  /// --frames start:stop:step: the window is these frames of each file (indices as in every
+  /// command, negative from the end), its samples the intervals between consecutive selected
+  /// frames; no transient is detected or skipped. nullopt: the frames from the transient's end
+  /// (`skip`) to the last. Excludes `skip`.
+  std::optional<std::string> frames;
   /// Blocks per run (per seed under --ensemble) for the error bars, or
   /// PressureEstimator::automatic_blocks.
   std::size_t blocks = 10;
@@ -67,11 +73,13 @@ struct PressureConfig {
 struct PressureWindow {
   std::filesystem::path source;
   std::size_t first_frame = 0;  ///< the window starts at this frame (it adds no interval)
+  std::size_t last_frame = 0;   ///< and ends at this one
   std::size_t frame_count = 0;  ///< frames in the file
+  std::string frame_selection;  ///< --frames as given (start:stop:step); empty without
   double first_time = 0.0;      ///< time of frame 0, sigma / v0
   double window_start = 0.0;    ///< time of first_frame, sigma / v0
-  double window_end = 0.0;      ///< time of the last frame, sigma / v0
-  std::size_t intervals = 0;    ///< intervals in the window
+  double window_end = 0.0;      ///< time of last_frame, sigma / v0
+  std::size_t intervals = 0;    ///< samples in the window: intervals between its frames
   bool skip_automatic = false;
   double drift_statistic = 0.0;  ///< automatic detection only: see TransientDetection
 };
@@ -100,17 +108,22 @@ struct PressureReport {
   std::vector<PressureFit> fits;
 };
 
-/// Analyzes one file. Throws formats::FormatError if the file lacks an observable this needs
-/// (naming the dataset), holds inconsistent or negative interval sums, or never reaches a
-/// steady state; std::invalid_argument for options the file cannot satisfy (--skip beyond the
-/// end, too few frames for the blocks).
+/// Analyzes one file over the frames `frames` if given (PressureConfig::frames; `skip` must
+/// then be nullopt), else from the end of its transient on. Throws formats::FormatError if the
+/// file lacks an observable this needs (naming the dataset), holds inconsistent or negative
+/// interval sums, or never reaches a steady state; std::invalid_argument for options the file
+/// cannot satisfy (--skip beyond the end, --frames outside the file or of one frame, too few
+/// frames for the blocks).
 PressureRun analyze_pressure_file(const std::filesystem::path& path, std::optional<double> skip,
-                                  std::size_t blocks);
+                                  std::size_t blocks,
+                                  const std::optional<FrameRange>& frames = std::nullopt);
 
-/// Analyzes the seeds `paths` of one state as one run: each seed's own transient is discarded
-/// and its window added as a further series of the estimator. Throws as analyze_pressure_file.
+/// Analyzes the seeds `paths` of one state as one run: each seed's own window (its own
+/// transient discarded, or the same `frames` of each) is added as a further series of the
+/// estimator. Throws as analyze_pressure_file.
 PressureRun analyze_pressure_ensemble(const std::vector<std::filesystem::path>& paths,
-                                      std::optional<double> skip, std::size_t blocks);
+                                      std::optional<double> skip, std::size_t blocks,
+                                      const std::optional<FrameRange>& frames = std::nullopt);
 
 /// Fits G over the runs for every range in options (none unless options.fit).
 std::vector<PressureFit> fit_pressure_runs(const std::vector<PressureRun>& runs,

@@ -110,8 +110,9 @@ void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> f
 /// seed ran: seeds of one state may differ in length).
 [[nodiscard]] const std::vector<std::string>& state_free_keys();
 
-/// One line for --help: which parameters define a state under --ensemble.
-[[nodiscard]] std::string ensemble_help();
+/// The --help text of --ensemble: which parameters define a state, and that the errors come
+/// from `error_blocks` (e.g. "--blocks blocks") within each seed.
+[[nodiscard]] std::string ensemble_help(const std::string& error_blocks = "--blocks blocks");
 
 /// One analysis of trajectory files: the tables of one input at a time, and under --ensemble
 /// (analyses that support it) the tables of the seeds of one state together.

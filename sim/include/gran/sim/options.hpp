@@ -107,8 +107,8 @@ inline std::vector<CLI::Option*> add_run_options(CLI::App& app, SimConfig& c) {
                  "initial temperature T0 per degree of freedom [m v0^2], > 0")
       ->capture_default_str();
   app.add_option("-o,--output", c.output,
-                 "trajectory file to write (H5MD, .h5); an existing one is refused unless "
-                 "--overwrite is given");
+                 "trajectory file to write (H5MD; name it .h5md, the extension MDAnalysis reads "
+                 "as H5MD); an existing one is refused unless --overwrite is given");
   // Not stored in /parameters/config: replacing a file is an act, not a parameter of the run.
   app.add_flag("--overwrite", c.overwrite, "replace an existing -o file")->configurable(false);
   app.add_option("--collision-log", c.collision_log,

@@ -44,7 +44,7 @@ struct SimConfig {
   std::uint64_t seed = 1;            ///< 0 .. max_seed
   double initial_temperature = 1.0;  ///< T0, m v0^2, > 0
 
-  std::filesystem::path output;        ///< the trajectory file (.h5)
+  std::filesystem::path output;        ///< the trajectory file (H5MD, named .h5md)
   bool overwrite = false;              ///< a fresh run may replace an existing output file
   std::string collision_log = "auto";  ///< auto | none | all | k (every k-th collision)
 #ifdef NDEBUG
