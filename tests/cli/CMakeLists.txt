@@ -5,3 +5,13 @@ add_test(NAME cli.messages
 set_tests_properties(cli.messages PROPERTIES
   ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_PLOT=${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TIMEOUT 300)
+
+# Every option named in a --help, README.md or docs/*.md exists for the command it is
+# attributed to (third-party tools' options against their own help); commands are found from
+# the help texts.
+add_test(NAME docs.options
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_documented_options.py)
+set_tests_properties(docs.options PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_SOURCE=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 300)
