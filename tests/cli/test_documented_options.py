@@ -133,7 +133,7 @@ class Commands:
 
 
 class Unit:
-    """A heading, a command line of a code block, or a paragraph, list item or table row."""
+    """A heading, a command line of a code block (continuations included), or a line of prose."""
 
     def __init__(self, lines, code, block, headings):
         self.lines = lines  # [(line number, text)]
@@ -142,64 +142,53 @@ class Unit:
         self.headings = headings  # enclosing headings, outermost first
 
 
+SHELL_FENCES = ("", "sh", "bash", "console", "shell")
+
+
 def units(text):
     """The page cut into Units; ```python and other non-shell fences are left out."""
-    found, headings = [], []
-    current, fence, block_id, indented = [], None, 0, False
-
-    def flush(code=False, block=None):
-        if current:
-            found.append(Unit(list(current), code, block, list(headings)))
-            current.clear()
-
     lines = text.splitlines()
+    found, headings = [], []
+    fence, block, indented, after_blank = None, 0, False, True
     k = 0
-    while k < len(lines):
-        line, number = lines[k], k + 1
+
+    def command_line():
+        nonlocal k
+        taken = [(k + 1, lines[k])]
         k += 1
+        while taken[-1][1].endswith("\\") and k < len(lines):
+            taken.append((k + 1, lines[k]))
+            k += 1
+        found.append(Unit(taken, True, block, list(headings)))
+
+    while k < len(lines):
+        line = lines[k]
         if fence is not None:
             if line.startswith("```"):
                 fence = None
+            elif fence in SHELL_FENCES:
+                command_line()
                 continue
-            if fence in ("", "sh", "bash", "console", "shell"):
-                current.append((number, line))
-                while line.endswith("\\") and k < len(lines):
-                    line = lines[k]
-                    k += 1
-                    current.append((k, line))
-                flush(True, block_id)
+            k += 1
             continue
         if line.startswith("```"):
-            flush()
-            fence, block_id = line[3:].strip(), block_id + 1
+            fence, block = line[3:].strip(), block + 1
+        elif line.startswith("    ") and (indented or after_blank):
+            block += 0 if indented else 1
+            indented, after_blank = True, False
+            command_line()
             continue
-        if line.startswith("    ") and (indented or not current):
-            if not indented:
-                block_id += 1
-            indented = True
-            current.append((number, line))
-            while line.endswith("\\") and k < len(lines):
-                line = lines[k]
-                k += 1
-                current.append((k, line))
-            flush(True, block_id)
-            continue
-        if indented and line.strip():
+        elif line.strip():
             indented = False
-        if not line.strip():
-            flush()
-            continue
-        if line.startswith("#"):
-            flush()
-            level = len(line) - len(line.lstrip("#"))
-            current.append((number, line))
-            flush()
-            headings[:] = [h for h in headings if h[0] < level] + [(level, line)]
-            continue
-        if re.match(r"(- |\| |\d+\. )", line):
-            flush()
-        current.append((number, line))
-    flush()
+            if line.startswith("#"):
+                level = len(line) - len(line.lstrip("#"))
+                headings[:] = [h for h in headings if h[0] < level]
+                found.append(Unit([(k + 1, line)], False, None, list(headings)))
+                headings.append((level, line))
+            else:
+                found.append(Unit([(k + 1, line)], False, None, list(headings)))
+        after_blank = not line.strip()
+        k += 1
     return found
 
 
