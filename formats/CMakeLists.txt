@@ -30,6 +30,7 @@ add_library(gran_formats
   src/hdf5_io.cpp
   src/output_lock.cpp
   src/parameters_io.cpp
+  src/progress.cpp
   src/result_writer.cpp
   src/schema.cpp
   src/schema_version.cpp

@@ -34,7 +34,7 @@ pybind11_add_module(_gran
 target_link_libraries(_gran PRIVATE gran::analysis gran::warnings gran::tuning)
 set_target_properties(_gran PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
 
-set(GRAN_PYTHON_SOURCES gran/__init__.py gran/_tables.py gran/mda.py)
+set(GRAN_PYTHON_SOURCES gran/__init__.py gran/_progress.py gran/_tables.py gran/mda.py)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gran)
 foreach(source IN LISTS GRAN_PYTHON_SOURCES)
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${source} ${CMAKE_CURRENT_BINARY_DIR}/${source}

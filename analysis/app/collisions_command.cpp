@@ -26,6 +26,7 @@ void add_collisions_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "time blocks of consecutive collisions for the error bars")
       ->capture_default_str();
+  add_progress_options(*sub, config->progress);
   sub->add_flag("--ensemble", config->ensemble,
                 ensemble_help() + "\n(T over every seed's window scales every seed's log)");
   sub->callback([config, sub]() {

@@ -22,6 +22,13 @@ inline void add_inputs_and_output(CLI::App& sub, std::vector<std::filesystem::pa
   sub.add_option("-o,--output", output, "result file: .h5 (HDF5) or .csv")->required();
 }
 
+/// --progress SECONDS and -q,--quiet (gran/formats/cli_checks.hpp) of a subcommand that reads
+/// frames or collisions.
+inline void add_progress_options(CLI::App& sub, formats::ProgressOptions& progress) {
+  formats::add_progress_options(sub, progress,
+                                "no progress line on stderr (warnings and errors still are)");
+}
+
 /// A subcommand that takes trajectory files and nothing else, e.g. info and validate.
 inline CLI::App* add_files_subcommand(CLI::App& app, const std::string& name,
                                       const std::string& description,

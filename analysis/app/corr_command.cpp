@@ -37,6 +37,7 @@ void add_corr_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
+  add_progress_options(*sub, config->progress);
   sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, r_max, sub]() {
     config->method = parse_correlation_method(*method);

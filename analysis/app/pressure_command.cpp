@@ -41,6 +41,7 @@ void add_pressure_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto"}) | CLI::Range(2, 1000))
       ->type_name("B|auto")
       ->capture_default_str();
+  add_progress_options(*sub, options->progress);
   sub->add_flag("--ensemble", options->ensemble,
                 ensemble_help() +
                     "\n(each seed's own transient is discarded; --fit then uses "

@@ -40,6 +40,7 @@ void add_structure_command(CLI::App& app) {
   sub->add_option("--blocks", config->blocks,
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
+  add_progress_options(*sub, config->progress);
   sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, dk, sub]() {
     config->method = parse_structure_factor_method(*method);

@@ -13,17 +13,19 @@ namespace gran::analysis::app {
 
 void add_validate_command(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
+  auto progress = std::make_shared<gran::formats::ProgressOptions>();
   CLI::App* sub = add_files_subcommand(
       app, "validate",
       "Check trajectory files against data-schema/trajectory.tsv and read every frame; list "
       "every problem as `file: /hdf5/path: expected X, found Y`. Exit 3 if any file has one.",
       *files);
-  sub->callback([files] {
+  add_progress_options(*sub, *progress);
+  sub->callback([files, progress] {
     std::size_t bad_files = 0;
     std::size_t total = 0;
     std::string first_bad;
     for (const std::string& file : *files) {
-      const auto problems = gran::formats::validate_trajectory(file);
+      const auto problems = gran::formats::validate_trajectory(file, *progress);
       if (problems.empty()) {
         const bool foreign = gran::formats::TrajectoryReader(file).info().schema_version.empty();
         std::cout << file

@@ -37,6 +37,7 @@ void add_vortex_command(CLI::App& app) {
   sub->add_flag("--lab-frame", config->lab_frame,
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
   sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
+  add_progress_options(*sub, config->progress);
   sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
   sub->callback([config, inputs, output, frames, sub] {

@@ -80,6 +80,7 @@ CollisionDistribution distribution_of(const CollisionsConfig& config, const Traj
                                       std::size_t collisions, double temperature) {
   CollisionDistribution dist({temperature, config.bin_width, config.x_max});
   const std::size_t blocks = std::min(config.blocks, collisions);
+  formats::ProgressMeter meter(input.progress(), input.file() + ": ");
   for (std::size_t b = 0; b < blocks; ++b) {
     const auto records =
         input.reader().read_collisions(b * collisions / blocks, (b + 1) * collisions / blocks);
@@ -87,6 +88,10 @@ CollisionDistribution distribution_of(const CollisionsConfig& config, const Traj
       dist.accumulate(records);
     } catch (const std::invalid_argument& e) {
       throw formats::FormatError(input.file(), "/events/collisions", e.what());
+    }
+    if (meter.due()) {
+      meter.show(formats::count_progress("collision", (b + 1) * collisions / blocks, collisions,
+                                         meter.elapsed_seconds()));
     }
   }
   return dist;

@@ -282,15 +282,26 @@ void check_pressure_config(const PressureConfig& options) {
 
 PressureReport analyze_and_fit(const PressureConfig& options) {
   PressureReport report;
+  formats::ProgressMeter meter(options.progress, "");
+  std::size_t files_done = 0;
+  const auto done = [&](std::size_t files) {
+    files_done += files;
+    if (meter.due()) {
+      meter.show(formats::count_progress("file", files_done, options.inputs.size(),
+                                         meter.elapsed_seconds()));
+    }
+  };
   if (options.ensemble) {
     for (const auto& group : group_by_state(options.inputs)) {
       std::vector<std::filesystem::path> paths;
       for (std::size_t k : group) paths.push_back(options.inputs[k]);
       report.runs.push_back(analyze_pressure_ensemble(paths, options.skip, options.blocks));
+      done(paths.size());
     }
   } else {
     for (const auto& input : options.inputs) {
       report.runs.push_back(analyze_pressure_file(input, options.skip, options.blocks));
+      done(1);
     }
   }
   report.fits = fit_pressure_runs(report.runs, options);

@@ -1,7 +1,5 @@
 #include "gran/analysis/trajectory_pass.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -14,8 +12,9 @@
 
 namespace gran::analysis {
 
-TrajectoryInput::TrajectoryInput(const std::filesystem::path& path, std::size_t run)
-    : reader_(path), file_(path.string()), run_(run) {}
+TrajectoryInput::TrajectoryInput(const std::filesystem::path& path, std::size_t run,
+                                 const formats::ProgressOptions& progress)
+    : reader_(path), file_(path.string()), run_(run), progress_(progress) {}
 
 std::string TrajectoryInput::table_name(const std::string& table) const {
   return "run" + std::to_string(run_) + "/" + table;
@@ -106,49 +105,10 @@ void FrameCache::forget_before(std::size_t index) {
   frames_.erase(frames_.begin(), frames_.lower_bound(index));
 }
 
-namespace {
-
-/// A progress line on a terminal's stderr for a pass that takes more than two seconds: frames
-/// done of the selection and the time left. Nothing when stderr is not a terminal (logs, CI).
-class FrameProgress {
- public:
-  FrameProgress(std::string file, std::size_t total)
-      : file_(std::move(file)), total_(total), shown_(::isatty(STDERR_FILENO) != 0) {}
-  FrameProgress(const FrameProgress&) = delete;
-  FrameProgress& operator=(const FrameProgress&) = delete;
-  ~FrameProgress() {
-    if (printed_) std::fputs("\r\x1b[K", stderr);
-  }
-
-  void done(std::size_t frames) {
-    if (!shown_) return;
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    if (elapsed < 2.0 || now - last_ < std::chrono::milliseconds(500)) return;
-    last_ = now;
-    printed_ = true;
-    const double left =
-        elapsed * static_cast<double>(total_ - frames) / static_cast<double>(frames);
-    std::fprintf(stderr, "\r\x1b[K%s: frame %zu of %zu, about %.0f s left", file_.c_str(), frames,
-                 total_, left);
-    std::fflush(stderr);
-  }
-
- private:
-  std::string file_;
-  std::size_t total_;
-  bool shown_;
-  bool printed_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_ = start_;
-};
-
-}  // namespace
-
 void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> frames,
                     const std::function<void(std::size_t, FrameCache&)>& visit) {
   FrameCache cache(input.reader());
-  FrameProgress progress(input.file(), frames.size());
+  formats::ProgressMeter meter(input.progress(), input.file() + ": ");
   std::size_t done = 0;
   for (std::size_t f : frames) {
     try {
@@ -157,7 +117,9 @@ void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> f
       throw std::invalid_argument(input.file() + ": frame " + std::to_string(f) + ": " + e.what());
     }
     cache.forget_before(f + 1);
-    progress.done(++done);
+    ++done;
+    if (meter.due())
+      meter.show(formats::count_progress("frame", done, frames.size(), meter.elapsed_seconds()));
   }
 }
 
@@ -247,7 +209,7 @@ formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig&
     const auto groups = group_by_state(pass.inputs);
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::vector<TrajectoryInput> inputs;
-      for (std::size_t k : groups[g]) inputs.emplace_back(pass.inputs[k], g);
+      for (std::size_t k : groups[g]) inputs.emplace_back(pass.inputs[k], g, pass.progress);
       for (auto& table : analysis.analyze_ensemble(inputs, summary)) {
         results.tables.push_back(std::move(table));
       }
@@ -255,7 +217,7 @@ formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig&
     return results;
   }
   for (std::size_t k = 0; k < pass.inputs.size(); ++k) {
-    const TrajectoryInput input(pass.inputs[k], k);
+    const TrajectoryInput input(pass.inputs[k], k, pass.progress);
     for (auto& table : analysis.analyze(input, summary)) results.tables.push_back(std::move(table));
   }
   return results;

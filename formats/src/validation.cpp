@@ -389,17 +389,22 @@ void check_collision_lengths(const std::filesystem::path& path, const Trajectory
   }
 }
 
-void check_content(const std::filesystem::path& path, Problems& problems) {
+void check_content(const std::filesystem::path& path, const ProgressOptions& progress,
+                   Problems& problems) {
   const std::string file = path.string();
   try {
     const TrajectoryReader reader(path);
     const TrajectoryInfo& info = reader.info();
+    ProgressMeter meter(progress, file + ": ");
     std::size_t bad_frames = 0;
     for (std::size_t k = 0; k < reader.frame_count(); ++k) {
       try {
         (void)reader.read_frame(k);
       } catch (const FormatError& e) {
         if (++bad_frames <= 10) problems.add(file, e);
+      }
+      if (meter.due()) {
+        meter.show(count_progress("frame", k + 1, reader.frame_count(), meter.elapsed_seconds()));
       }
     }
     if (bad_frames > 10) {
@@ -430,6 +435,10 @@ void check_content(const std::filesystem::path& path, Problems& problems) {
         problems.add(file, e);
         break;
       }
+      if (meter.due()) {
+        meter.show(count_progress("collision", std::min(first + block, info.collision_count),
+                                  info.collision_count, meter.elapsed_seconds()));
+      }
     }
     check_collision_lengths(path, reader, problems);
   } catch (const FormatError& e) {
@@ -439,7 +448,8 @@ void check_content(const std::filesystem::path& path, Problems& problems) {
 
 }  // namespace
 
-std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& path) {
+std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& path,
+                                                   const ProgressOptions& progress) {
   Problems problems;
   try {
     const Handle file = detail::open_file(path, false);
@@ -450,7 +460,7 @@ std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& 
     problems.add(path.string(), e);
     return problems.list;
   }
-  check_content(path, problems);
+  check_content(path, progress, problems);
   return problems.list;
 }
 

@@ -25,6 +25,7 @@ import os
 import warnings
 
 from . import _gran
+from ._progress import Progress as _Progress
 from ._gran import FormatError, Frame, Trajectory, block_average
 from ._tables import Table
 
@@ -107,6 +108,15 @@ def _velocities(frame, traj):
     return frame.velocities
 
 
+def _add_frames(compute, traj, frames, progress):
+    """compute.compute(box, positions, velocities) of every frame index in `frames`."""
+    with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(frames)) as meter:
+        for k in frames:
+            frame = traj[k]
+            compute.compute(frame.box, frame.positions, _velocities(frame, traj))
+            meter.step()
+
+
 class VelocityCorrelation(_gran.VelocityCorrelation):
     __doc__ = _gran.VelocityCorrelation.__doc__
 
@@ -121,13 +131,13 @@ class VelocityCorrelation(_gran.VelocityCorrelation):
                       DeprecationWarning, stacklevel=2)
         return self.rmax
 
-    def compute_trajectory(self, traj, start=None, stop=None, step=None):
+    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False):
         """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze corr
-        --frames start:stop:step). Returns self."""
-        with _naming_the_file(traj):
-            for k in _selected(traj, start, stop, step):
-                frame = traj[k]
-                self.compute(frame.box, frame.positions, _velocities(frame, traj))
+        --frames start:stop:step). progress=True prints a line with the rate and ETA
+        on sys.stderr as gran-analyze --progress does (redrawn in place on a terminal, else
+        one every 10 s); progress=SECONDS sets that interval (0: a line every frame). Returns
+        self."""
+        _add_frames(self, traj, _selected(traj, start, stop, step), progress)
         return self
 
 
@@ -143,7 +153,7 @@ class FlowField(_gran.FlowField):
         self.lag_frames = self.lag_time = None
 
     def compute_trajectory(self, traj, *, lag=None, lag_frames=None, start=None, stop=None,
-                           step=None):
+                           step=None, progress=False):
         """Add every origin frame k of traj[start:stop:step] with its lagged frame (origins
         without one are skipped), as gran-analyze vortex --frames start:stop:step --lag LAG.
 
@@ -153,7 +163,10 @@ class FlowField(_gran.FlowField):
         is then `lag_frames` and `lag_time` (sigma/v0); a further call with another lag is
         refused until reset(). Every selected frame is an origin
         (gran-analyze vortex without --frames takes about 100 spread over the file). Raises
-        ValueError if no selected origin has a lagged frame. Returns self."""
+        ValueError if no selected origin has a lagged frame. progress=True prints a line with
+        the rate and ETA on sys.stderr as gran-analyze --progress does (redrawn in place on a
+        terminal, else one every 10 s); progress=SECONDS sets that interval (0: a line every
+        origin frame). Returns self."""
         if lag is not None and lag_frames is not None:
             raise TypeError("compute_trajectory: give lag (sigma/v0) or lag_frames, not both")
         if lag is not None:
@@ -176,22 +189,19 @@ class FlowField(_gran.FlowField):
                 cache[k] = traj[k]
             return cache[k]
 
-        origins = 0
-        with _naming_the_file(traj):
-            for k in _selected(traj, start, stop, step):
-                later = k + frames
-                if later >= traj.n_frames:
-                    continue
-                now, then = frame(k), frame(later)
+        origins = [k for k in _selected(traj, start, stop, step) if k + frames < traj.n_frames]
+        with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(origins)) as meter:
+            for k in origins:
+                now, then = frame(k), frame(k + frames)
                 if frames == 0:
                     self.compute(now.box, now.positions, _velocities(now, traj))
                 else:
                     self.compute(now.box, now.positions, _velocities(now, traj),
                                  then.positions, _velocities(then, traj))
-                origins += 1
+                meter.step()
                 for old in [j for j in cache if j <= k]:
                     del cache[old]
-        if origins == 0:
+        if not origins:
             given = f"lag {lag}" if lag is not None else f"lag_frames {frames}"
             raise ValueError(f"{traj.path}: {given}: no selected origin frame has a frame "
                              f"{frames} frames later (the file has {traj.n_frames} frames)")
@@ -220,12 +230,13 @@ class StructureFactor(_gran.StructureFactor):
                       stacklevel=2)
         return self.kmax
 
-    def compute_trajectory(self, traj, start=None, stop=None, step=None):
-        """Add the frames traj[start:stop:step] of a gran.Trajectory. Returns self."""
-        with _naming_the_file(traj):
-            for k in _selected(traj, start, stop, step):
-                frame = traj[k]
-                self.compute(frame.box, frame.positions, _velocities(frame, traj))
+    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False):
+        """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze
+        structure --frames start:stop:step). progress=True prints a line with the rate and ETA
+        on sys.stderr as gran-analyze --progress does (redrawn in place on a terminal, else
+        one every 10 s); progress=SECONDS sets that interval (0: a line every frame). Returns
+        self."""
+        _add_frames(self, traj, _selected(traj, start, stop, step), progress)
         return self
 
 

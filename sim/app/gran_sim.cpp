@@ -1,10 +1,7 @@
 // gran-sim: event-driven simulation of inelastic hard disks. Thin: CLI11 -> SimConfig (or a
 // ResumeRequest) -> one library call; main maps the outcome and exceptions to exit codes.
 
-#include <unistd.h>
-
 #include <csignal>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -13,6 +10,7 @@
 #include "gran/formats/command_line.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/exit_code.hpp"
+#include "gran/formats/progress.hpp"
 #include "gran/formats/version.hpp"
 #include "gran/sim/options.hpp"
 #include "gran/sim/resume.hpp"
@@ -35,11 +33,6 @@ void install_signal_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-}
-
-void print_progress(const gran::sim::Progress& p) {
-  std::fprintf(stderr, "\r%s      ", gran::sim::progress_line(p).c_str());
-  std::fflush(stderr);
 }
 
 // A resumed run takes its stored options, so its provenance is the invocation as typed (the
@@ -79,7 +72,7 @@ int main(int argc, char** argv) {
                                         gran::formats::git_commit + ")");
   SimConfig config;
   std::string resume;
-  bool quiet = false;
+  gran::formats::ProgressOptions progress;
   const std::vector<CLI::Option*> run_options = add_run_options(cli, config);
   cli.set_config("--config", "", "read options from a TOML file (command line wins)");
   cli.config_formatter(std::make_shared<gran::formats::DashedConfig>(cli));
@@ -90,7 +83,10 @@ int main(int argc, char** argv) {
                  "the file has reached does nothing (said on stderr), one it is past is refused. "
                  "Any other option must repeat the stored value (--check-overlaps may be added)")
       ->check(gran::formats::existing_input_file());
-  cli.add_flag("-q,--quiet", quiet, "no progress or notes on stderr");
+  gran::formats::add_progress_options(
+      cli, progress,
+      "no progress line and no notes on stderr; the line saying how the run ended only when "
+      "it did not simply finish");
 
   try {
     gran::formats::refuse_unknown_options(cli, argc, argv);
@@ -109,12 +105,17 @@ int main(int argc, char** argv) {
     return exit_status(ExitCode::usage);
   }
 
+  const bool quiet = !progress.enabled;
+  gran::formats::ProgressMeter meter(progress, "gran-sim: ");
   RunControl control;
   control.interrupt = &interrupt_signal;
-  if (!quiet && ::isatty(STDERR_FILENO) != 0) control.progress = print_progress;
   if (!quiet) {
-    control.message = [progress = static_cast<bool>(control.progress)](const std::string& line) {
-      std::cerr << (progress ? "\r\x1b[K" : "") << "gran-sim: " << line << '\n';
+    control.progress = [&meter](const Progress& p) {
+      if (meter.due()) meter.show(progress_line(p));
+    };
+    control.message = [&meter](const std::string& line) {
+      meter.clear();
+      std::cerr << "gran-sim: " << line << '\n';
     };
   }
   install_signal_handlers();
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
       }
       summary = resume_simulation(request, control);
     }
-    if (control.progress) std::fputc('\n', stderr);
+    meter.clear();
     // Said even under --quiet unless the run simply did what was asked.
     if (!quiet || !finished(summary) || !summary.nothing_to_do.empty()) {
       std::cerr << "gran-sim: " << outcome_line(summary, file) << '\n';
@@ -143,12 +144,15 @@ int main(int argc, char** argv) {
     if (summary.interrupted_by == SIGINT) return exit_status(ExitCode::interrupted_sigint);
     if (summary.interrupted_by == SIGTERM) return exit_status(ExitCode::interrupted_sigterm);
   } catch (const std::invalid_argument& e) {
+    meter.clear();
     std::cerr << "gran-sim: error: " << e.what() << '\n';
     return exit_status(ExitCode::usage);
   } catch (const gran::formats::FormatError& e) {
+    meter.clear();
     std::cerr << "gran-sim: error: " << e.what() << '\n';
     return exit_status(ExitCode::bad_data);
   } catch (const std::exception& e) {
+    meter.clear();
     std::cerr << "gran-sim: error: " << e.what() << '\n';
     return exit_status(ExitCode::internal_error);
   }

@@ -213,10 +213,12 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
   const std::int64_t collisions_at_start = collisions;
   RunSummary summary;
   formats::Frame frame;
-  auto report = [&](std::int64_t frame_index, double local_time, std::int64_t in_frame) {
+  // Within a frame about once a second; `written` (a frame was just written) always.
+  auto report = [&](std::int64_t frame_index, double local_time, std::int64_t in_frame,
+                    bool written) {
     if (!control.progress) return;
     const auto now = Clock::now();
-    if (now - last_report < std::chrono::seconds(1)) return;
+    if (!written && now - last_report < std::chrono::seconds(1)) return;
     last_report = now;
     Progress p;
     p.frame = frame_index;
@@ -247,7 +249,7 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
       // frame in progress (the engine is discarded, the file keeps the finished frames).
       engine.set_progress([&](std::int64_t c, double t) {
         watch.check(control, static_cast<double>(k - 1) * dt, t);
-        report(k, t, c);
+        report(k, t, c, false);
       });
       try {
         engine.run_until(dt);
@@ -270,6 +272,7 @@ RunSummary run_frames(Engine<Motion>& engine, formats::TrajectoryWriter& writer,
     writer.write_frame(frame, values, checkpoint_of(engine, *plan.forcing, collisions).encode());
     engine.reset_tally();
     if (at_stop(plan, k + 1, collisions)) break;
+    report(k + 1, 0.0, 0, true);
     if (control.interrupt != nullptr && *control.interrupt != 0) {
       summary.interrupted_by = static_cast<int>(*control.interrupt);
       break;

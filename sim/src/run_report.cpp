@@ -2,26 +2,23 @@
 
 #include <cstdio>
 
+#include "gran/formats/progress.hpp"
+
 namespace gran::sim {
 
 std::string progress_line(const Progress& p) {
   char text[160];
   if (p.equilibrating) {
-    std::snprintf(text, sizeof text,
-                  "equilibrating: %lld collisions, %.3g collisions/s, ETA %.0f s",
-                  static_cast<long long>(p.collisions), p.collisions_per_second, p.eta_seconds);
-    return text;
+    std::snprintf(text, sizeof text, "equilibrating: %lld collisions, %.3g collisions/s, ",
+                  static_cast<long long>(p.collisions), p.collisions_per_second);
+    return text + formats::eta_text(p.eta_seconds);
   }
   char of[32] = "";
   if (p.frames_total > 0)
     std::snprintf(of, sizeof of, "/%lld", static_cast<long long>(p.frames_total));
-  char eta[32] = "?";
-  if (p.eta_seconds >= 0.0) {
-    std::snprintf(eta, sizeof eta, "%lld s", static_cast<long long>(p.eta_seconds));
-  }
-  std::snprintf(text, sizeof text, "frame %lld%s, t = %.6g, %.3g collisions/s, ETA %s",
-                static_cast<long long>(p.frame), of, p.time, p.collisions_per_second, eta);
-  return text;
+  std::snprintf(text, sizeof text, "frame %lld%s, t = %.6g, %.3g collisions/s, ",
+                static_cast<long long>(p.frame), of, p.time, p.collisions_per_second);
+  return text + formats::eta_text(p.eta_seconds);
 }
 
 bool finished(const RunSummary& summary) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 
 namespace gran::analysis {
@@ -20,6 +21,7 @@ struct CollisionsConfig {
   double x_max = 8.0;                         ///< upper edge of the last bin in v / sqrt(T)
   std::size_t blocks = 10;  ///< time blocks of consecutive collisions for the error bars
   bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, PassConfig::ensemble)
+  formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
   std::string command_line;
 };
 

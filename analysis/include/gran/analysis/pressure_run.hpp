@@ -16,6 +16,7 @@
 #include "gran/analysis/fit_range.hpp"
 #include "gran/analysis/log_fit.hpp"
 #include "gran/analysis/pressure.hpp"
+#include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 
 namespace gran::analysis {
@@ -56,6 +57,7 @@ struct PressureConfig {
   /// --ensemble: files of one state (trajectory_pass.hpp, state_parameters) are one run whose
   /// seeds add their windows as further series.
   bool ensemble = false;
+  formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
   bool fit = false;
   std::vector<std::string> fit_ranges;  ///< FitRange specifications; empty with fit: {"all"}
   std::optional<double> l0;             ///< sigma; nullopt: the smallest L among the runs

@@ -20,21 +20,25 @@
 
 #include "gran/analysis/frame_range.hpp"
 #include "gran/formats/parameters.hpp"
+#include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 
 namespace gran::analysis {
 
-/// One input file, opened; run() is its position among the inputs (tables run<k>/...).
+/// One input file, opened; run() is its position among the inputs (tables run<k>/...), and
+/// progress() how the passes over its frames report (silent by default).
 class TrajectoryInput {
  public:
   /// Throws formats::FormatError if the file cannot be read.
-  TrajectoryInput(const std::filesystem::path& path, std::size_t run);
+  TrajectoryInput(const std::filesystem::path& path, std::size_t run,
+                  const formats::ProgressOptions& progress = {});
 
   [[nodiscard]] const formats::TrajectoryReader& reader() const { return reader_; }
   [[nodiscard]] const formats::TrajectoryInfo& info() const { return reader_.info(); }
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] std::size_t run() const { return run_; }
+  [[nodiscard]] const formats::ProgressOptions& progress() const { return progress_; }
   /// "run<k>/<table>".
   [[nodiscard]] std::string table_name(const std::string& table) const;
 
@@ -52,6 +56,7 @@ class TrajectoryInput {
   formats::TrajectoryReader reader_;
   std::string file_;
   std::size_t run_;
+  formats::ProgressOptions progress_;
 };
 
 /// A --frames selection: parsed once (malformed text fails before any file is read), then
@@ -94,8 +99,9 @@ class FrameCache {
 };
 
 /// Calls visit(frame index, cache) for every frame of `frames` in order, dropping the cached
-/// frames before each index once it is done. A std::invalid_argument thrown by visit comes out
-/// as "file: frame k: what".
+/// frames before each index once it is done, with a progress line as input.progress() asks
+/// ("file: frame 40 of 100, 3.1 frames/s, ETA 19 s"). A std::invalid_argument thrown by visit
+/// comes out as "file: frame k: what".
 void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> frames,
                     const std::function<void(std::size_t, FrameCache&)>& visit);
 
@@ -204,12 +210,15 @@ struct PassConfig {
   /// --ensemble: group the inputs by state_parameters, one set of tables per state, run<k>
   /// for the k-th state in order of its first file.
   bool ensemble = false;
+  formats::ProgressOptions progress;  ///< --progress / --quiet, given to every input
 };
 
-/// The PassConfig of an analysis's config (its inputs, output, command_line and ensemble).
+/// The PassConfig of an analysis's config (its inputs, output, command_line, ensemble and
+/// progress).
 template <class Config>
 [[nodiscard]] PassConfig pass_of(std::string kind, const Config& config) {
-  return {std::move(kind), config.inputs, config.output, config.command_line, config.ensemble};
+  return {std::move(kind), config.inputs,   config.output,
+          config.command_line, config.ensemble, config.progress};
 }
 
 /// The inputs grouped by state: indices into `inputs`, each group in command-line order, the

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 
@@ -30,6 +31,7 @@ struct VortexConfig {
   std::size_t error_blocks = 10;  ///< blocks of origin frames behind the error bars
   std::filesystem::path output;   ///< -o: .h5 or .csv
   bool ensemble = false;          ///< one set of tables per state (trajectory_pass.hpp)
+  formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
   std::string command_line;       ///< stored as provenance
 };
 

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/progress.hpp"
+
 namespace gran::formats {
 
 namespace detail {
@@ -117,6 +119,31 @@ inline void refuse_unknown_options(const CLI::App& app, int argc, const char* co
     }
     if (opt->get_expected_max() > 0 && name.size() == token.size()) ++k;  // skip its value
   }
+}
+
+/// --progress SECONDS and -q,--quiet, the same on gran-sim and every gran-analyze command:
+/// switches `options` on, sets its interval (a negative or non-finite one is refused, exit 2),
+/// and --quiet switches it off. `quiet_help` says what else --quiet silences.
+inline void add_progress_options(CLI::App& app, ProgressOptions& options,
+                                 const std::string& quiet_help) {
+  options.enabled = true;
+  app.add_option("--progress", options.interval_seconds,
+                 "seconds between progress lines (rate and ETA) on stderr when it is not a "
+                 "terminal, e.g. a log file; 0: a line at every update. On a terminal the line "
+                 "is redrawn in place at least once a second")
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            double seconds = 0.0;
+            if (!CLI::detail::lexical_cast(text, seconds)) {
+              return "expected a number of seconds >= 0, found '" + text + "'";
+            }
+            const std::string problem = progress_seconds_problem(seconds);
+            return problem.empty() ? problem : problem + ", found '" + text + "'";
+          },
+          "SECONDS >= 0"))
+      ->type_name("SECONDS")
+      ->capture_default_str();
+  app.add_flag_callback("-q,--quiet", [&options] { options.enabled = false; }, quiet_help);
 }
 
 /// A TOML config reader for options spelt with dashes: it reads `target_temperature` as

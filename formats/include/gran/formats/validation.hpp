@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/progress.hpp"
+
 namespace gran::formats {
 
 struct ValidationProblem {
@@ -13,8 +15,10 @@ struct ValidationProblem {
 };
 
 /// Every problem found in `path` (empty: the file conforms). Never throws for bad content;
-/// an unreadable file is reported as a problem at "/".
-std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& path);
+/// an unreadable file is reported as a problem at "/". Reports its reading of the frames and
+/// collision rows as `progress` asks ("file: frame 40 of 100, ...").
+std::vector<ValidationProblem> validate_trajectory(const std::filesystem::path& path,
+                                                   const ProgressOptions& progress = {});
 
 /// Schema version written by this build (e.g. "1.0").
 std::string schema_version();

@@ -90,7 +90,8 @@ struct RunControl {
   /// Non-zero when a signal asked to stop: the run abandons the frame in progress (checked
   /// every 2^18 engine events) and returns with the finished frames in the file.
   const volatile std::sig_atomic_t* interrupt = nullptr;
-  /// Called about once a second of wall time (and never if empty).
+  /// Called after every frame written but the last, after every 10 collisions per particle of
+  /// the equilibration, and within a frame about once a second of wall time (never if empty).
   std::function<void(const Progress&)> progress;
   /// One-line notes for the user (never if empty): the kick calibration of
   /// --target-temperature, and when the recorded temperature stops drifting.
