@@ -37,6 +37,7 @@ add_library(gran_formats
   src/trajectory_reader.cpp
   src/trajectory_reader_checks.cpp
   src/trajectory_reader_layout.cpp
+  src/trajectory_size.cpp
   src/trajectory_writer.cpp
   src/trajectory_writer_layout.cpp
   src/validation.cpp

@@ -58,6 +58,7 @@ target_sources(gran_sim PRIVATE
   src/checkpoint.cpp
   src/driver.cpp
   src/resume.cpp
+  src/run_estimate.cpp
   src/run_report.cpp
 )
 target_link_libraries(gran_sim PUBLIC CLI11::CLI11)

@@ -14,6 +14,7 @@
 #include "gran/formats/version.hpp"
 #include "gran/sim/options.hpp"
 #include "gran/sim/resume.hpp"
+#include "gran/sim/run_estimate.hpp"
 #include "gran/sim/run_report.hpp"
 #include "gran/sim/simulation.hpp"
 
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   SimConfig config;
   std::string resume;
   gran::formats::ProgressOptions progress;
+  bool estimate = false;
   const std::vector<CLI::Option*> run_options = add_run_options(cli, config);
   cli.set_config("--config", "", "read options from a TOML file (command line wins)");
   cli.config_formatter(std::make_shared<gran::formats::DashedConfig>(cli));
@@ -83,6 +85,12 @@ int main(int argc, char** argv) {
                  "the file has reached does nothing (said on stderr), one it is past is refused. "
                  "Any other option must repeat the stored value (--check-overlaps may be added)")
       ->check(gran::formats::existing_input_file());
+  cli.add_flag("--estimate", estimate,
+               "print what the run would cost - collisions, wall time on this machine, file "
+               "size for each --collision-log - from a timed trial of the engine at this N and "
+               "state (at most about 2 s), and write nothing (-o may be left out)")
+      ->configurable(false)
+      ->excludes("--resume");
   gran::formats::add_progress_options(
       cli, progress,
       "no progress line and no notes on stderr; the line saying how the run ended only when "
@@ -103,6 +111,19 @@ int main(int argc, char** argv) {
       return exit_status(cli.exit(e) == 0 ? ExitCode::ok : ExitCode::usage);
     std::cerr << "gran-sim: error: " << e.what() << " (--help explains the options)\n";
     return exit_status(ExitCode::usage);
+  }
+
+  if (estimate) {
+    try {
+      std::cout << estimate_report(estimate_run(config));
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "gran-sim: error: " << e.what() << '\n';
+      return exit_status(ExitCode::usage);
+    } catch (const std::exception& e) {
+      std::cerr << "gran-sim: error: " << e.what() << '\n';
+      return exit_status(ExitCode::internal_error);
+    }
+    return exit_status(ExitCode::ok);
   }
 
   const bool quiet = !progress.enabled;

@@ -8,5 +8,6 @@ namespace gran::sim::driver {
 
 RunSummary run_fresh_accelerated(const RunPlan& plan, const RunControl& control);
 RunSummary run_resumed_accelerated(const RunPlan& plan, const RunControl& control);
+TrialMeasurement timed_trial_accelerated(const RunPlan& plan, double budget_seconds);
 
 }  // namespace gran::sim::driver

@@ -2,6 +2,7 @@
 
 #include "driver.hpp"
 
+#include <cmath>
 #include <ctime>
 #include <stdexcept>
 
@@ -36,6 +37,23 @@ std::string stop_text(const RunPlan& plan) {
 }
 
 }  // namespace
+
+RunPlan make_plan(const SimConfig& config, const SystemSize& size, Forcing& forcing) {
+  RunPlan plan;
+  plan.config = config;
+  plan.size = size;
+  plan.log_stride = collision_log_stride(config, plan.size, config.initial_temperature);
+  plan.forcing = &forcing;
+  if (config.collisions_per_particle > 0.0) {
+    plan.frames_total = 0;
+  } else if (config.duration > 0.0) {
+    plan.frames_total =
+        static_cast<std::int64_t>(std::floor(config.duration / config.frame_interval + 1e-9)) + 1;
+  } else {
+    plan.frames_total = config.frames > 0 ? config.frames : 100;
+  }
+  return plan;
+}
 
 std::vector<formats::ObservableDeclaration> observable_declarations() {
   std::vector<formats::ObservableDeclaration> out;

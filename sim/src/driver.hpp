@@ -30,6 +30,10 @@ struct RunPlan {
   std::optional<std::filesystem::path> resume_path;
 };
 
+/// The plan of `config` (of system `size`, see validate): its stop in frames (0: by collisions)
+/// and its collision-log stride at T0.
+RunPlan make_plan(const SimConfig& config, const SystemSize& size, Forcing& forcing);
+
 formats::Parameters run_parameters(const RunPlan& plan, const Forcing& forcing);
 std::vector<formats::ObservableDeclaration> observable_declarations();
 
@@ -339,6 +343,106 @@ std::optional<RunSummary> equilibrate(Engine<Motion>& engine, const RunPlan& pla
 
 template <class Motion>
 RunSummary record_fresh(Engine<Motion>& engine, const RunPlan& plan, const RunControl& control);
+
+/// What a timed trial of a fresh run measured (gran-sim --estimate).
+struct TrialMeasurement {
+  double wall_seconds = 0.0;
+  std::int64_t collisions = 0;                ///< from the lattice start
+  double equilibration_wall_seconds = 0.0;    ///< of its part before frame 0
+  std::int64_t equilibration_collisions = 0;  ///< of its part before frame 0
+  std::int64_t frames = 0;                    ///< frame intervals completed after frame 0
+  bool whole_run = false;                     ///< it reached the run's stop
+  double late_collisions = 0.0;  ///< collisions in the steps of its second half (wall time)
+  double late_time = 0.0;        ///< their simulated time, sigma/v0
+  double temperature = 0.0;      ///< at its end, m v0^2
+  formats::Frame frame;          ///< its last state
+};
+
+/// Thrown out of the engine's progress callback when a trial's time is up.
+struct TrialTimeUp {};
+
+/// The beginning of the fresh run of `plan` as the run does it - the lattice, the equilibration
+/// in chunks of 10 collisions per particle, then frame intervals with collisions logged every
+/// plan.log_stride-th - until `budget_seconds` of wall time have passed (checked every 2^18
+/// events and after every step) or the run's stop is reached. Nothing is written; temperature
+/// and frame are those after the last completed step.
+template <class Motion>
+TrialMeasurement timed_trial(const RunPlan& plan, double budget_seconds) {
+  using Clock = std::chrono::steady_clock;
+  Engine<Motion> engine(engine_setup(plan, lattice_start(plan)), *plan.forcing);
+  engine.start_forcing();
+  const auto n = static_cast<std::int64_t>(plan.size.particles);
+  const auto equilibration = static_cast<std::int64_t>(
+      std::llround(plan.config.equilibrate * static_cast<double>(n) / 2.0));
+  struct Step {
+    double wall_end;
+    std::int64_t collisions;
+    double time;
+  };
+  std::vector<Step> steps;
+  TrialMeasurement m;
+  const auto start = Clock::now();
+  const auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  // The state after the last completed step (the engine is not synchronised within one).
+  const auto keep_state = [&] {
+    m.temperature = temperature_of(engine);
+    engine.fill_frame(m.frame);
+  };
+  keep_state();
+  std::int64_t in_step = 0;
+  double step_time = 0.0;
+  engine.set_progress([&](std::int64_t c, double t) {
+    in_step = c;
+    step_time = t;
+    if (wall() > budget_seconds) throw TrialTimeUp{};
+  });
+  bool time_up = false;
+  try {
+    while (m.collisions < equilibration && !time_up) {
+      const std::int64_t count = std::min(std::max<std::int64_t>(5 * n, 1),
+                                          equilibration - m.collisions);
+      const double time = engine.run_collisions(count);
+      m.collisions += count;
+      steps.push_back({wall(), count, time});
+      keep_state();
+      time_up = wall() > budget_seconds;
+    }
+    m.equilibration_wall_seconds = wall();
+    m.equilibration_collisions = m.collisions;
+    engine.start_recording(plan.log_stride);
+    engine.reset_tally();
+    while (!time_up) {
+      if (at_stop(plan, m.frames + 1, m.collisions - m.equilibration_collisions)) {
+        m.whole_run = true;
+        break;
+      }
+      engine.run_until(plan.config.frame_interval);
+      (void)engine.take_collision_log();
+      m.collisions += engine.tally().collisions;
+      steps.push_back({wall(), engine.tally().collisions, plan.config.frame_interval});
+      engine.reset_tally();
+      ++m.frames;
+      keep_state();
+      time_up = wall() > budget_seconds;
+    }
+  } catch (const TrialTimeUp&) {
+    // The step in progress counts as far as it got.
+    m.collisions += in_step;
+    steps.push_back({wall(), in_step, step_time});
+    if (m.collisions < equilibration) {
+      m.equilibration_collisions = m.collisions;
+      m.equilibration_wall_seconds = wall();
+    }
+  }
+  m.wall_seconds = wall();
+  for (const Step& step : steps) {
+    if (step.wall_end > 0.5 * m.wall_seconds || &step == &steps.back()) {
+      m.late_collisions += static_cast<double>(step.collisions);
+      m.late_time += step.time;
+    }
+  }
+  return m;
+}
 
 /// A fresh run: lattice, forcing start, equilibration, then frames from 0.
 template <class Motion>

@@ -51,20 +51,7 @@ void check_output(const std::filesystem::path& output) {
 }
 
 driver::RunPlan make_plan(const SimConfig& config, Forcing& forcing) {
-  driver::RunPlan plan;
-  plan.config = config;
-  plan.size = validate(config);
-  plan.log_stride = collision_log_stride(config, plan.size, config.initial_temperature);
-  plan.forcing = &forcing;
-  if (config.collisions_per_particle > 0.0) {
-    plan.frames_total = 0;
-  } else if (config.duration > 0.0) {
-    plan.frames_total =
-        static_cast<std::int64_t>(std::floor(config.duration / config.frame_interval + 1e-9)) + 1;
-  } else {
-    plan.frames_total = config.frames > 0 ? config.frames : 100;
-  }
-  return plan;
+  return driver::make_plan(config, validate(config), forcing);
 }
 
 /// A refused write (a full disk) with the way on: the frames kept can be continued.
@@ -164,6 +151,12 @@ void report_temperature(const RunSummary& summary, const std::filesystem::path& 
 }  // namespace
 
 SystemSize validate(const SimConfig& config) {
+  const SystemSize size = validate_parameters(config);
+  check_output(config.output);
+  return size;
+}
+
+SystemSize validate_parameters(const SimConfig& config) {
   SystemSize size;
   if (!(config.packing > 0.0 && config.packing < close_packing)) {
     throw std::invalid_argument("--packing: expected 0 < nu < 0.9069 (close packing), found " +
@@ -241,8 +234,21 @@ SystemSize validate(const SimConfig& config) {
                                 number(config.initial_temperature));
   }
   (void)collision_log_stride(config, size, config.initial_temperature);  // checks the mode
-  check_output(config.output);
   return size;
+}
+
+double enskog_collisions(const SimConfig& config, const SystemSize& size, double temperature) {
+  // Enskog rate per particle omega = 8 G sqrt(T) / sqrt(pi), G = nu g(sigma), Henderson's
+  // g(sigma) = (1 - 7 nu / 16) / (1 - nu)^2; collisions = N omega t / 2.
+  const double nu = size.packing;
+  const double g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+  const double omega = 8.0 * nu * g * std::sqrt(temperature / std::numbers::pi);
+  const auto n = static_cast<double>(size.particles);
+  if (config.collisions_per_particle > 0.0) return config.collisions_per_particle * n / 2.0;
+  const double frames = config.duration > 0.0
+                            ? config.duration / config.frame_interval
+                            : static_cast<double>(config.frames > 0 ? config.frames : 100);
+  return 0.5 * n * omega * frames * config.frame_interval;
 }
 
 std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& size,
@@ -251,21 +257,7 @@ std::int64_t collision_log_stride(const SimConfig& config, const SystemSize& siz
   if (mode == "none") return 0;
   if (mode == "all") return 1;
   if (mode == "auto") {
-    // Enskog rate per particle omega = 8 G sqrt(T) / sqrt(pi), G = nu g(sigma), Henderson's
-    // g(sigma) = (1 - 7 nu / 16) / (1 - nu)^2; collisions = N omega t / 2.
-    const double nu = size.packing;
-    const double g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
-    const double omega = 8.0 * nu * g * std::sqrt(temperature / std::numbers::pi);
-    const auto n = static_cast<double>(size.particles);
-    double expected = 0.0;
-    if (config.collisions_per_particle > 0.0) {
-      expected = config.collisions_per_particle * n / 2.0;
-    } else {
-      const double frames = config.duration > 0.0
-                                ? config.duration / config.frame_interval
-                                : static_cast<double>(config.frames > 0 ? config.frames : 100);
-      expected = 0.5 * n * omega * frames * config.frame_interval;
-    }
+    const double expected = enskog_collisions(config, size, temperature);
     return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(expected / 1e6)));
   }
   std::size_t used = 0;

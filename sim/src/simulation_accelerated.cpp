@@ -13,4 +13,8 @@ RunSummary run_resumed_accelerated(const RunPlan& plan, const RunControl& contro
   return run_resumed<Accelerated>(plan, control);
 }
 
+TrialMeasurement timed_trial_accelerated(const RunPlan& plan, double budget_seconds) {
+  return timed_trial<Accelerated>(plan, budget_seconds);
+}
+
 }  // namespace gran::sim::driver

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The workflow end to end on tiny configs: the paper report (every rule: calibrations, runs,
-# analyses, snapshot, figures, report) and a sweep summary; then a second invocation has
-# nothing to do (Snakemake's up-to-date check replaces the old restart bookkeeping).
+# analyses, snapshot, figures, report) and a sweep summary, whose jobs' logs hold progress
+# lines; then a second invocation has nothing to do (Snakemake's up-to-date check replaces the
+# old restart bookkeeping).
 source "$(dirname "$0")/lib.sh"
 TESTS="$SRC/tests/workflow"
 
@@ -21,6 +22,11 @@ gran_snakemake --configfile "$TESTS/tiny-sweep.yaml" --cores 2 --keep-going --di
 grep -q "^| 1 | 1 |" "$WORK/sweep/summary.md" || fail "summary.md has no row for K = 1 with 1 seed"
 grep -q "^| 4 | 1 |" "$WORK/sweep/summary.md" || fail "summary.md has no row for K = 4 with 1 seed"
 [[ $(wc -l < "$WORK/sweep/summary.tsv") -eq 3 ]] || fail "summary.tsv should have a header and 2 rows"
+# progress: 0 puts gran-sim's and gran-analyze's progress lines into the jobs' logs.
+grep -q "^gran-sim: frame [0-9]*/8, t = .* collisions/s, ETA " "$WORK/sweep/logs/runs/boltzmann-K1/seed1100.log" \
+  || fail "the run's log has no progress line: $(cat "$WORK/sweep/logs/runs/boltzmann-K1/seed1100.log")"
+grep -q ": frame [0-9]* of [0-9]*, .* frames/s, ETA " "$WORK/sweep/logs/analyses/vortex-K1.log" \
+  || fail "the analysis's log has no progress line: $(cat "$WORK/sweep/logs/analyses/vortex-K1.log")"
 
 again=$(gran_snakemake --configfile "$TESTS/tiny-sweep.yaml" --cores 2 --directory "$WORK/sweep" -n 2>&1)
 grep -q "Nothing to be done" <<<"$again" || fail "a second invocation would redo jobs: $again"

@@ -2,6 +2,7 @@
 # the bath temperature calibrated per K, one seed each, the flow-field ratio against K. For the
 # workflow's local and SLURM tests; its numbers mean nothing.
 study: tiny-sweep
+progress: 0  # a progress line at every update, so that the logs of these short jobs hold some
 
 x-common: &common {packing: 0.5, restitution: paper, forcing: boltzmann}
 x-short: &short {<<: *common, particles: 200, initial-temperature: 1.05, equilibrate: 20, frames: 6,

@@ -35,6 +35,13 @@ properties:
     additionalProperties: {$ref: "#/definitions/figure"}
   report: {$ref: "#/definitions/report", default: {kind: none}}
   resources: {$ref: "#/definitions/resources", default: {}}
+  progress:
+    type: number
+    minimum: 0
+    default: 10
+    description: >
+      seconds between the progress lines (rate and ETA) that gran-sim and gran-analyze write
+      into the logs of runs and analyses (their --progress); 0: a line at every update
 
 definitions:
   name:

@@ -124,13 +124,13 @@ def gran_sim(words):
 
 if os.path.exists(args.unfinished):
     say(f"continuing {args.unfinished} (an earlier attempt stopped) from its last complete frame")
-    code = gran_sim(["--resume", args.unfinished, *options, "--quiet"])
+    code = gran_sim(["--resume", args.unfinished, *options])
     if code in REFUSED:
         say(f"{args.unfinished} cannot be continued: {REFUSED[code]} (gran-sim exit {code}, above); "
             "starting the run afresh")
-        code = gran_sim([*options, "--quiet", "--overwrite", "-o", args.unfinished])
+        code = gran_sim([*options, "--overwrite", "-o", args.unfinished])
 else:
-    code = gran_sim([*options, "--quiet", "-o", args.unfinished])
+    code = gran_sim([*options, "-o", args.unfinished])
 
 if code == 0:
     os.replace(args.unfinished, args.output)

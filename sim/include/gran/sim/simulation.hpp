@@ -69,6 +69,13 @@ struct SystemSize {
 /// the option (e.g. "--packing: expected 0 < nu < 0.9069 (close packing), found 0.95").
 SystemSize validate(const SimConfig& config);
 
+/// validate() without the check of -o (gran-sim --estimate writes no file).
+SystemSize validate_parameters(const SimConfig& config);
+
+/// The collisions of the recorded part of `config` at the Enskog collision rate (Henderson's
+/// contact value) at `temperature` [m v0^2], or exactly those of --collisions-per-particle.
+double enskog_collisions(const SimConfig& config, const SystemSize& size, double temperature);
+
 /// Collision-log stride for `config`: 0 = none, 1 = all, k = every k-th. "auto" aims at about
 /// 1e6 records from the Enskog collision rate (Henderson's contact value) at `temperature`
 /// [m v0^2]: a fresh run passes the calibrated --target-temperature if given, else the
