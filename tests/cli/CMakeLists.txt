@@ -5,3 +5,9 @@ add_test(NAME cli.messages
 set_tests_properties(cli.messages PROPERTIES
   ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_PLOT=${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TIMEOUT 300)
+# --progress / --quiet of gran-sim and gran-analyze (results unchanged), gran-sim --estimate.
+add_test(NAME cli.progress
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_progress.py)
+set_tests_properties(cli.progress PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  TIMEOUT 300)
