@@ -1,9 +1,7 @@
 #include "gran/analysis/trajectory_pass.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
-#include <cstdio>
 #include <stdexcept>
 
 #include "gran/analysis/output_path.hpp"

@@ -2,12 +2,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "accelerated_driver.hpp"
 #include "driver.hpp"
-#include "gran/formats/progress.hpp"
 #include "gran/formats/trajectory_size.hpp"
 #include "gran/sim/kick_calibration.hpp"
 #include "gran/sim/motion.hpp"

@@ -143,8 +143,9 @@ def test_estimate_writes_nothing_and_sizes_the_file(work, log):
     assert f"file with --collision-log {log}" in estimate.stdout and "(this run)" in estimate.stdout
     done = run(BIN / "gran-sim", *options, "--quiet", "-o", out)
     assert done.returncode == 0, done.stderr
-    # docs/simulator.md: within 5 % (the compressed frames are sized from one sample frame,
-    # HDF5's own metadata from a measured layout).
+    # docs/simulator.md states 4 % (frames sized from one compressed sample frame, HDF5's own
+    # metadata from a layout measured on HDF5 1.10); 5 % leaves room for other HDF5 and zlib
+    # versions' metadata and deflate output, which this check must not mistake for a bug.
     assert estimated_bytes(estimate.stdout, log) == pytest.approx(out.stat().st_size, rel=0.05)
     # The trial covered this short run: its collisions are the run's, to the 3 digits shown.
     assert "the whole run" in estimate.stdout

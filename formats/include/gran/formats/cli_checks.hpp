@@ -140,7 +140,7 @@ inline void add_progress_options(CLI::App& app, ProgressOptions& options,
             const std::string problem = progress_seconds_problem(seconds);
             return problem.empty() ? problem : problem + ", found '" + text + "'";
           },
-          "SECONDS >= 0"))
+          ""))
       ->type_name("SECONDS")
       ->capture_default_str();
   app.add_flag_callback("-q,--quiet", [&options] { options.enabled = false; }, quiet_help);
