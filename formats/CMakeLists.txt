@@ -31,6 +31,7 @@ add_library(gran_formats
   src/output_lock.cpp
   src/parameters_io.cpp
   src/csv_results.cpp
+  src/progress.cpp
   src/repack.cpp
   src/result_writer.cpp
   src/schema.cpp
@@ -38,6 +39,7 @@ add_library(gran_formats
   src/trajectory_reader.cpp
   src/trajectory_reader_checks.cpp
   src/trajectory_reader_layout.cpp
+  src/trajectory_size.cpp
   src/trajectory_writer.cpp
   src/trajectory_writer_layout.cpp
   src/validation.cpp
