@@ -6,15 +6,22 @@ editing this file), README.md and docs/*.md. A command's accepted options are th
 option of each line of its option table (what CLI11 and argparse print); programs without one
 (the benchmarks) and third-party tools accept what their help text names.
 
-A help text may name its own command's options anywhere; any other option it names is
-attributed as in a page. In a page an option belongs to the command named nearest on the
-same line (before it, else after it; in a code block the line is the whole command line,
-continuations included), else to the last command of the enclosing code block, else to the
-innermost heading that names one. An option no command claims must be accepted by some gran
-command. Short options (-o) count only in code (a code block or a `span`) on a line that
-names a command; elsewhere a dash and a letter is too often something else (a formula's -b).
-Third-party tools are checked against their own help: h5repack -f and snakemake --cores
-must exist there."""
+A help text may name its own command's options anywhere, and a row of its subcommand table
+those of that subcommand; any other option it names is attributed as in a page. In a page an
+option belongs to the command named nearest on the same line (before it, else after it; in a
+code block the line is the whole command line, continuations included), else to the last
+command of the enclosing code block, else to the innermost heading that names one. In the
+prose of a page a command is named in code (`gran-sim --resume`, or `snapshot` under a
+gran-analyze heading); a bare word is a noun ("a gran-sim parameter"). A heading naming a
+program without its subcommand (## gran-plot) gives its options to the subcommands named in
+code in the section's latest paragraph (not a list item) that names any (one of them must
+accept it), else to any subcommand. Placeholders: `gran-plot FIGURE` is some figure,
+`gran-analyze <analysis>` every subcommand with options of its own. Options after ` -- ` of
+a command that passes them on (gran-analyze repack) are the receiving tool's (h5repack). An
+option no command claims must be accepted by some gran command. Short options (-o) count only
+in code (a code block or a `span`) on a line that names a command; elsewhere a dash and a
+letter is too often something else (a formula's -b). Third-party tools are checked against
+their own help: h5repack -f and snakemake --cores must exist there."""
 import functools
 import os
 import re
@@ -41,10 +48,17 @@ TOOLS = {
     "python3": [[sys.executable, "--help"]],
     "apt-get": [["apt-get", "--help"]],
 }
+# Commands that pass the options after ` -- ` on to another tool.
+PASS_ON = {("gran-analyze", "repack"): ("h5repack", None)}
 ANY = "*"  # `gran-analyze COMMAND`, `gran-plot FIGURE`: some subcommand of the program
+EVERY = "<>"  # `gran-analyze <analysis>`: every subcommand with options of its own
+HELP = {"-h", "--help"}
 LONG = re.compile(r"(?<![\w-])--[a-zA-Z][\w-]*")
 SHORT = re.compile(r"(?<![\w-])-[a-zA-Z](?![\w-])")
-TABLE_LINE = re.compile(r"^ {2}(?:(-[a-zA-Z])(?: [A-Z_]+)?, ?)?(--[a-zA-Z][\w-]*)?", re.M)
+# A line of an option table: CLI11's `  -o,--output TEXT`, argparse's `  -o OUT, --output OUT`.
+TABLE_LINE = re.compile(
+    r"^ {2}(?:(-[a-zA-Z])(?: (?:\{[^}]*\}|[^\s,]+))?(?:, ?|(?= |$)))?(--[a-zA-Z][\w-]*)?", re.M)
+SEPARATOR = re.compile(r"(?<!\S)--(?!\S)")
 
 
 def output(command):
@@ -98,6 +112,11 @@ class Commands:
         name, sub = target
         if sub == ANY:
             return any(option in self.accepted((name, s)) for s in self.subcommands(name))
+        if sub == EVERY:
+            own = [s for s in self.subcommands(name) if self.accepted((name, s)) - HELP]
+            return all(option in self.accepted((name, s)) for s in own)
+        if isinstance(sub, tuple):  # one of these subcommands
+            return any(option in self.accepted((name, s)) for s in sub)
         return option in self.accepted(target)
 
     def gran_targets(self):
@@ -112,24 +131,36 @@ class Commands:
         """A command's name, and the word after it (a subcommand, or a placeholder)."""
         names = sorted(list(self.tools) + self.programs, key=len, reverse=True)
         return re.compile(r"(?<![\w.-])(" + "|".join(map(re.escape, names)) +
-                          r")(?![\w-])(?:[ `]+([\w-]+))?")
+                          r")(?![\w-])(?:[ `]+(<[\w-]+>|[\w-]+))?")
 
-    def mentions(self, text):
-        """(start, end, target) for every command named in text (end: of its name)."""
+    def mentions(self, text, spans=None, program=None):
+        """(start, end, target) for every command named in text (end: of its name). With the
+        code `spans` of prose only names in code count, and a span that starts with a
+        subcommand of `program` names that subcommand."""
+        prose = spans is not None
         found = []
         for m in self.mention_pattern.finditer(text):
+            if prose and not any(m.start() in s for s in spans):
+                continue
             name, word = m.group(1), m.group(2)
             subs = self.subcommands(name)
             if not subs:
                 target = (name, None)
             elif word in subs:
                 target = (name, word)
+            elif word and word.startswith("<"):
+                target = (name, EVERY)  # a placeholder: <analysis>
             elif word and word.isupper():
                 target = (name, ANY)  # a placeholder: COMMAND, FIGURE
             else:
                 target = (name, None)
             found.append((m.start(), m.end(1), target))
-        return found
+        if prose and program:
+            for span in spans:
+                word = re.match(r"`?([\w-]+)", text[span.start:span.stop])
+                if word and word.group(1) in self.subcommands(program):
+                    found.append((span.start, span.start + word.end(), (program, word.group(1))))
+        return sorted(found, key=lambda f: f[0])
 
 
 class Unit:
@@ -192,33 +223,64 @@ def units(text):
     return found
 
 
+def code_spans(line, open_at_start):
+    """The `code` spans of a line of prose (one may go on from the line before or to the next),
+    and whether one is open at its end."""
+    ticks = [k for k, c in enumerate(line) if c == "`"]
+    if open_at_start:
+        ticks.insert(0, -1)
+    spans = [range(max(a, 0), b + 1) for a, b in zip(ticks[::2], ticks[1::2])]
+    if len(ticks) % 2:
+        spans.append(range(ticks[-1], len(line)))
+    return spans, len(ticks) % 2 == 1
+
+
 def check_page(commands, name, text, default=None):
     """Problems of one page (or help text, with `default` its command): 'name:line: OPTION'."""
     problems = []
     block_command = {}
+    rows = subcommand_rows(commands, text, default) if default is not None else {}
+    recent, last_line = [], None  # subcommands named in the section's latest paragraph naming any
+    in_span = False
     for unit in units(text):
         # A command line of a code block is one line, continuations included.
         lines = [(unit.lines[0][0], " ".join(l.rstrip("\\") for _, l in unit.lines))] \
             if unit.code else unit.lines
+        heading = heading_command(commands, unit.headings)
+        prose = default is None and not unit.code
+        if not unit.code and unit.lines[0][1].startswith("#"):
+            recent = []
+        new_paragraph = last_line is None or unit.lines[0][0] != last_line + 1
+        last_line = None if unit.code else unit.lines[-1][0]
         for number, line in lines:
-            mentions = commands.mentions(line)
+            own = rows.get(number, default)
+            spans, in_span = code_spans(line, in_span and not new_paragraph)
+            mentions = commands.mentions(line, spans if prose else None,
+                                         heading[0] if prose and heading else None)
             named = [range(start, end) for start, end, _ in mentions]
-            spans = [range(m.start(), m.end()) for m in re.finditer(r"`[^`]*`", line)]
             found = [m for m in LONG.finditer(line)]
             found += [m for m in SHORT.finditer(line)
                       if mentions and (unit.code or any(m.start() in s for s in spans))]
+            if prose and heading and not re.match(r"[-*] | ", line):  # not a list of options
+                subs = [t[1] for _, _, t in mentions
+                        if t[0] == heading[0] and t[1] in commands.subcommands(t[0])]
+                if subs:
+                    recent = subs if new_paragraph else recent + subs
+                    new_paragraph = False
             for m in found:
                 if any(m.start() in n for n in named):
                     continue  # part of a command's name: python3 -m venv
-                if default is not None and commands.accepts(default, m.group()):
+                if own is not None and commands.accepts(own, m.group()):
                     continue  # a help text naming its own command's option
-                target = nearest(mentions, m.start())
+                start, target = nearest(mentions, m.start())
+                if target in PASS_ON and SEPARATOR.search(line, start, m.start()):
+                    target = PASS_ON[target]  # repack FILE -o OUT -- -f GZIP=9: h5repack's -f
                 if target is None and unit.block is not None:
                     target = block_command.get(unit.block)
+                if target is None and heading is not None:
+                    target = section_command(commands, heading, recent, m.group())
                 if target is None:
-                    target = heading_command(commands, unit.headings)
-                if target is None:
-                    target = default
+                    target = own
                 problems += problem(commands, f"{name}:{number}: {m.group()}", target, m.group(),
                                     line)
             if unit.block is not None and mentions:
@@ -226,11 +288,39 @@ def check_page(commands, name, text, default=None):
     return problems
 
 
+def subcommand_rows(commands, text, program):
+    """{line number: (program, subcommand)} for the rows of a help text's subcommand table,
+    continuation lines included."""
+    rows, current, table = {}, None, False
+    for number, line in enumerate(text.splitlines(), 1):
+        if re.match(r"subcommands:", line, re.I):
+            table = True
+        elif table and line.startswith("  "):
+            word = re.match(r"  ([\w-]+)\s", line)
+            if word and word.group(1) in commands.subcommands(program[0]):
+                current = (program[0], word.group(1))
+            if current:
+                rows[number] = current
+        else:
+            table, current = False, None
+    return rows
+
+
+def section_command(commands, heading, recent, option):
+    """A heading's command; of a program with subcommands named alone, the subcommands named
+    in the section's latest paragraph naming any, else any subcommand."""
+    program, sub = heading
+    if sub is not None or not commands.subcommands(program) or \
+            commands.accepts(heading, option):
+        return heading
+    return (program, tuple(recent) if recent else ANY)
+
+
 def nearest(mentions, column):
-    """The command named nearest before `column`, else the first after it."""
-    before = [t for start, _, t in mentions if start < column]
-    after = [t for start, _, t in mentions if start > column]
-    return before[-1] if before else after[0] if after else None
+    """(start, target) of the command named nearest before `column`, else the first after it."""
+    before = [(start, t) for start, _, t in mentions if start < column]
+    after = [(start, t) for start, _, t in mentions if start > column]
+    return before[-1] if before else after[0] if after else (None, None)
 
 
 def heading_command(commands, headings):
@@ -248,7 +338,9 @@ def problem(commands, where, target, option, line):
         return [f"{where}: no gran command accepts it ({line.strip()})"]
     if commands.accepts(target, option):
         return []
-    shown = " ".join(t for t in target if t)
+    name, sub = target
+    shown = {None: name, ANY: f"{name} (any subcommand)", EVERY: f"{name} (every subcommand)"}.get(
+        sub, f"{name} {'|'.join(sub) if isinstance(sub, tuple) else sub}")
     return [f"{where}: `{shown}` does not accept it ({line.strip()})"]
 
 
@@ -266,6 +358,7 @@ def test_the_commands_are_found(commands):
     assert "--blocks" not in commands.accepted(("gran-analyze", "vortex"))
     assert {"--raw", "-o"} <= commands.accepted(("gran-plot", "corr"))
     assert {"-f", "-l", "-L"} <= commands.accepted(("h5repack", None))
+    assert {"-o", "--output", "--diameter"} <= commands.accepted(("gran-convert", None))  # argparse
 
 
 def test_every_option_a_help_text_names_exists(commands):
@@ -302,3 +395,42 @@ def test_a_made_up_option_is_caught(commands):
         "\n".join(problems)
     assert "`gran-analyze corr` does not accept it" in " ".join(problems), problems
     assert "`h5repack` does not accept it" in " ".join(problems), problems
+
+
+MADE_UP_ATTRIBUTED = """## gran-analyze movie
+
+Its first frame matches `snapshot --frame 0 --made-up-frame 1` at the same `--width`.
+
+    gran-analyze repack run.h5md -o small.h5md -- -f GZIP=9 -Q
+
+`gran-analyze <analysis> ... -o OUT.csv`, and `gran-analyze <analysis> ... --ensemble`.
+
+## gran-plot
+
+`gran-plot pressure` draws G against L.
+
+- `--x KEY` plots against a gran-sim parameter; `--raw` and `--made-up-axis` do not exist.
+"""
+
+
+def test_a_made_up_option_is_caught_where_options_are_passed_on_or_shared(commands):
+    problems = check_page(commands, "made-up.md", MADE_UP_ATTRIBUTED)
+    caught = {p.split(": ")[1]: p for p in problems}
+    # snapshot's --frame, h5repack's -f, -o of every analysis and pressure's --x exist; --ensemble
+    # is not an option of every analysis (snapshot), --raw is corr's, not pressure's.
+    assert set(caught) == {"--made-up-frame", "-Q", "--ensemble", "--raw", "--made-up-axis"}, \
+        "\n".join(problems)
+    assert "`gran-analyze snapshot` does not accept" in caught["--made-up-frame"]
+    assert "`h5repack` does not accept" in caught["-Q"]
+    assert "`gran-plot pressure` does not accept" in caught["--raw"]
+
+
+def test_a_subcommand_table_row_is_checked_against_its_subcommand(commands):
+    text = ("Subcommands:\n"
+            "  movie    Draw frames as snapshot does (the same --color and --width,\n"
+            "           and --made-up-fps).\n"
+            "  corr     Correlations binned by --dr, no --color.\n")
+    problems = check_page(commands, "gran-analyze --help", text, default=("gran-analyze", None))
+    assert [p.split(" (")[0] for p in problems] == [
+        "gran-analyze --help:3: --made-up-fps: `gran-analyze movie` does not accept it",
+        "gran-analyze --help:4: --color: `gran-analyze corr` does not accept it"], problems
