@@ -28,6 +28,7 @@ void add_movie_command(CLI::App& app) {
                   "movie frames per second of playback (a .gif rounds each frame's delay to "
                   "1/100 s)")
       ->capture_default_str();
+  add_progress_options(*sub, config->progress);
   sub->add_option("-o,--output", *output,
                   "movie file, .mp4 or .gif; written under a temporary name and renamed when "
                   "ffmpeg has finished")

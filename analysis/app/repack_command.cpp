@@ -33,6 +33,7 @@ void add_repack_command(CLI::App& app) {
   sub->add_option("-o,--output", request->output, "the repacked trajectory (a new file)")
       ->required();
   sub->add_flag("--overwrite", request->overwrite, "replace an existing output file");
+  add_progress_options(*sub, request->progress);
   sub->add_option("H5REPACK_OPTIONS", request->h5repack_options,
                   "after `--`: h5repack's options (h5repack --help), without file names; "
                   "none copies the file as it is");

@@ -23,7 +23,7 @@ MovieSummary run_movie(const MovieConfig& config, std::ostream& summary) {
   const FrameSelection selection(config.frames);
   const std::filesystem::path ffmpeg = detail::find_ffmpeg();
 
-  const TrajectoryInput input(config.input, 0);
+  const TrajectoryInput input(config.input, 0, config.progress);
   input.require_velocities("to colour the disks by");
   input.require_frames(1);
   const std::vector<std::size_t> frames = selection.indices(input);

@@ -152,8 +152,9 @@ void check_output(const RepackRequest& request) {
 }
 
 /// Throws FormatError naming the first problem (and their count) of `path`.
-void require_valid(const fs::path& path, const std::string& what) {
-  const std::vector<ValidationProblem> problems = validate_trajectory(path);
+void require_valid(const fs::path& path, const std::string& what,
+                   const ProgressOptions& progress) {
+  const std::vector<ValidationProblem> problems = validate_trajectory(path, progress);
   if (problems.empty()) return;
   throw FormatError(path.string(), problems.front().hdf5_path,
                     what + ": " + problems.front().message + " (" +
@@ -240,7 +241,7 @@ RepackSummary repack_trajectory(const RepackRequest& request) {
     summary.frames = reader.frame_count();
     particles = reader.info().particle_count;
   }
-  require_valid(request.input, "expected a valid trajectory to repack");
+  require_valid(request.input, "expected a valid trajectory to repack", request.progress);
 
   const Scratch copy(fs::path(request.output.string() + ".unpacked.partial"));
   const Scratch packed(fs::path(request.output.string() + ".partial"));
@@ -268,7 +269,7 @@ RepackSummary repack_trajectory(const RepackRequest& request) {
     const detail::Handle file = detail::open_file(packed.path(), true);
     (void)writer_layout::restore_view(file.get(), particles);
   }
-  require_valid(packed.path(), "expected the repacked file to be valid");
+  require_valid(packed.path(), "expected the repacked file to be valid", request.progress);
   if (const std::size_t frames = TrajectoryReader(packed.path()).frame_count();
       frames != summary.frames) {
     throw FormatError(packed.path().string(), std::string(layout::primary),

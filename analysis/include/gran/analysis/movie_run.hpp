@@ -10,6 +10,7 @@
 #include <string>
 
 #include "gran/analysis/snapshot.hpp"
+#include "gran/formats/progress.hpp"
 
 namespace gran::analysis {
 
@@ -20,6 +21,7 @@ struct MovieConfig {
   int width = 800;                ///< --width: box width in pixels, as snapshot
   double fps = 10.0;              ///< --fps: movie frames per second of playback, > 0
   std::filesystem::path output;   ///< -o: .mp4 or .gif
+  formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
 };
 
 struct MovieSummary {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "gran/formats/progress.hpp"
+
 namespace gran::formats {
 
 struct RepackRequest {
@@ -19,6 +21,7 @@ struct RepackRequest {
   /// is gran's: it is always NONE, as in the files gran-sim writes (data-schema/on-disk.md).
   std::vector<std::string> h5repack_options;
   bool overwrite = false;  ///< replace an existing output
+  ProgressOptions progress;  ///< of reading the input's and the result's frames to validate them
 };
 
 struct RepackSummary {
