@@ -36,6 +36,15 @@ def wrapped(x, length, image):
     return x, image + shift.astype(np.int64)
 
 
+def _open_for_reading(fl, path):
+    """gsd.fl.open in read mode: gsd 3 (Debian 13) spells it "r", gsd 2 (Debian 12) "rb", and
+    each refuses the other's spelling with ValueError."""
+    try:
+        return fl.open(name=path, mode="r")
+    except ValueError:
+        return fl.open(name=path, mode="rb")
+
+
 class GSDTrajectory:
     """A GSD file opened with gran.open(path) (or gran.open(path, time_step=DT)).
 
@@ -68,7 +77,7 @@ class GSDTrajectory:
             raise ValueError(f"time_step: expected a positive time per step in sigma/v0, found "
                              f"{time_step}")
         try:
-            self._file = gsd.fl.open(name=self.path, mode="rb")
+            self._file = _open_for_reading(gsd.fl, self.path)
         except RuntimeError as error:
             raise FormatError(f"{self.path}: expected a GSD file, found that gsd cannot read "
                               f"it ({error})") from None

@@ -21,6 +21,16 @@ import gran
 from test_lammps import TEXT_DUMP, TIMESTEP, run_lammps, lmp  # noqa: F401 (lmp: a fixture)
 
 N, L, FRAMES, STEPS_PER_FRAME, TIME_STEP = 300, 20.0, 8, 50, 0.01
+# gsd 3 (Debian 13) names a frame Frame and spells the modes "w", "r"; gsd 2.7 (Debian 12)
+# has Snapshot and "wb", "rb", and each refuses the other's modes with ValueError.
+GSDFrame = getattr(gsd.hoomd, "Frame", None) or gsd.hoomd.Snapshot
+
+
+def open_gsd(path, mode):
+    try:
+        return gsd.hoomd.open(path, mode)
+    except ValueError:
+        return gsd.hoomd.open(path, mode + "b")
 
 
 def write_gsd(path, frames=FRAMES, box=(L, L, 0, 0, 0, 0), z=0.0, velocities=True, seed=3,
@@ -28,9 +38,9 @@ def write_gsd(path, frames=FRAMES, box=(L, L, 0, 0, 0, 0), z=0.0, velocities=Tru
     """A HOOMD-schema GSD file of N disks; positions uniform in [-L/2, L/2); `velocity_frames`:
     the frames that store velocities (default every frame when `velocities`)."""
     rng = np.random.default_rng(seed)
-    with gsd.hoomd.open(path, "wb") as f:
+    with open_gsd(path, "w") as f:
         for k in range(frames):
-            s = gsd.hoomd.Snapshot()
+            s = GSDFrame()
             s.configuration.step = STEPS_PER_FRAME * k
             s.configuration.box = list(box)
             s.configuration.dimensions = 2 if box[2] == 0 else 3
@@ -77,7 +87,7 @@ def test_gsd_frames_are_shifted_into_the_gran_box(gsd_file):
     np.testing.assert_array_equal(traj.box, [L, L])
     np.testing.assert_array_equal(traj.times, np.arange(FRAMES) * STEPS_PER_FRAME * TIME_STEP)
     assert traj.has_velocities and traj.file_dimension == 2 and traj.diameter == 1.0
-    with gsd.hoomd.open(gsd_file, "rb") as f:
+    with open_gsd(gsd_file, "r") as f:
         for k, (frame, snapshot) in enumerate(zip(traj, f)):
             p = snapshot.particles.position[:, :2].astype(np.float64)
             assert frame.step == STEPS_PER_FRAME * k
