@@ -1,9 +1,9 @@
 // gran-analyze repack FILE -o OUT [-- H5REPACK_OPTIONS]: h5repack that keeps the view virtual.
 
 #include <iomanip>
-#include <sstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "command.hpp"
 #include "gran/formats/repack.hpp"

@@ -114,7 +114,7 @@ std::size_t structure_bins(double dk, double k_max) {
 StructureSums structure_sums_direct(const Eigen::Vector2d& box,
                                     std::span<const Eigen::Vector2d> position,
                                     std::span<const Eigen::Vector2d> velocity, double dk,
-                                    double k_max) {
+                                    double k_max, const ParticleProgress& report) {
   detail::check_structure_input(box, position.size(), velocity.size(), dk, k_max);
   const detail::HalfPlane plane(box, k_max);
   // Accumulators row by row: row ny holds nx = -nx_max .. nx_max (row 0 uses its right half).
@@ -125,6 +125,7 @@ StructureSums structure_sums_direct(const Eigen::Vector2d& box,
   std::vector<double> row_re(width), row_im(width);  // e^{i nx qx x}, nx = -nx_max .. nx_max
   const auto half = static_cast<std::size_t>(plane.nx_max);
   for (std::size_t j = 0; j < position.size(); ++j) {
+    if (report && j % 64 == 0) report(j, position.size());
     powers(plane.qx, position[j].x(), half + 1, ex_re, ex_im);
     powers(plane.qy, position[j].y(), rows, ey_re, ey_im);
     for (std::size_t n = 0; n <= half; ++n) {
@@ -229,7 +230,7 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
   std::vector<Eigen::Vector2d> v;
   const double temperature = prepare_velocities(velocity, params_.lab_frame, v);
   if (direct) {
-    per_frame_.push_back(structure_sums_direct(box, position, v, params_.dk, params_.k_max));
+    per_frame_.push_back(structure_sums_direct(box, position, v, params_.dk, params_.k_max, report_));
     method_used_ = "direct";
   } else {
     per_frame_.push_back(gridded_.compute(box, position, v, params_.dk, params_.k_max));

@@ -11,6 +11,7 @@
 #include "gran/analysis/block_average.hpp"
 #include "gran/analysis/structure_factor_table.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
+#include "gran/formats/progress.hpp"
 
 namespace gran::analysis {
 namespace {
@@ -33,8 +34,24 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
   StructureFactor accumulate(const TrajectoryInput& input,
                              std::span<const std::size_t> frames) const override {
     StructureFactor sf(sf_config(input.info().first_box));
-    for_each_frame(input, frames,
-                   [&](std::size_t f, FrameCache& cache) { sf.accumulate(cache.get(f)); });
+    // A direct sum over many wave vectors can take minutes per frame: its progress within the
+    // frame, besides the pass's frame by frame.
+    formats::ProgressMeter meter(input.progress(), input.file() + ": ");
+    std::size_t frame = 0;
+    double frame_start = 0.0;
+    sf.report_particles([&](std::size_t done, std::size_t total) {
+      if (done == 0) frame_start = meter.elapsed_seconds();
+      if (done > 0 && meter.due()) {
+        meter.show("frame " + std::to_string(frame) + ", direct sum: " +
+                   formats::count_progress("particle", done, total,
+                                           meter.elapsed_seconds() - frame_start));
+      }
+    });
+    for_each_frame(input, frames, [&](std::size_t f, FrameCache& cache) {
+      frame = f;
+      sf.accumulate(cache.get(f));
+    });
+    sf.report_particles({});  // it refers to this function's locals
     return sf;
   }
 

@@ -82,14 +82,13 @@ ProcessResult run(const std::vector<std::string>& argv) {
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned =
-      posix_spawnp(&pid, args.front(), &actions, nullptr, args.data(), environ);
+  const int spawned = posix_spawnp(&pid, args.front(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(pipe_fds[1]);
   if (spawned != 0) {
     ::close(pipe_fds[0]);
-    throw std::invalid_argument("expected to run " + argv.front() + ", found: " +
-                                std::strerror(spawned) +
+    throw std::invalid_argument("expected to run " + argv.front() +
+                                ", found: " + std::strerror(spawned) +
                                 " (h5repack is in Debian's package hdf5-tools)");
   }
   ProcessResult result;
@@ -146,14 +145,14 @@ void check_output(const RepackRequest& request) {
   }
   const fs::path directory = parent_of(request.output);
   if (!fs::is_directory(directory, ec)) {
-    throw std::invalid_argument("-o " + request.output.string() + ": expected an existing directory '" +
-                                directory.string() + "', found none");
+    throw std::invalid_argument("-o " + request.output.string() +
+                                ": expected an existing directory '" + directory.string() +
+                                "', found none");
   }
 }
 
 /// Throws FormatError naming the first problem (and their count) of `path`.
-void require_valid(const fs::path& path, const std::string& what,
-                   const ProgressOptions& progress) {
+void require_valid(const fs::path& path, const std::string& what, const ProgressOptions& progress) {
   const std::vector<ValidationProblem> problems = validate_trajectory(path, progress);
   if (problems.empty()) return;
   throw FormatError(path.string(), problems.front().hdf5_path,
@@ -185,7 +184,8 @@ void write_copy_without_view(const fs::path& input, const fs::path& copy) {
   const detail::Handle file = detail::open_file(copy, true);
   for (const char* series : view_series) {
     const std::string target = std::string(layout::view) + series;
-    if (detail::exists(file.get(), target) && H5Ldelete(file.get(), target.c_str(), H5P_DEFAULT) < 0) {
+    if (detail::exists(file.get(), target) &&
+        H5Ldelete(file.get(), target.c_str(), H5P_DEFAULT) < 0) {
       detail::fail(file.get(), target, "expected to leave the view's dataset out, found refusal");
     }
   }

@@ -16,12 +16,12 @@ gran-analyze heading); a bare word is a noun ("a gran-sim parameter"). A heading
 program without its subcommand (## gran-plot) gives its options to the subcommands named in
 code in the section's latest paragraph (not a list item) that names any (one of them must
 accept it), else to any subcommand. Placeholders: `gran-plot FIGURE` is some figure,
-`gran-analyze <analysis>` every subcommand with options of its own. Options after ` -- ` of
-a command that passes them on (gran-analyze repack) are the receiving tool's (h5repack). An
-option no command claims must be accepted by some gran command. Short options (-o) count only
-in code (a code block or a `span`) on a line that names a command; elsewhere a dash and a
-letter is too often something else (a formula's -b). Third-party tools are checked against
-their own help: h5repack -f and snakemake --cores must exist there."""
+`gran-analyze <analysis>` every trajectory analysis (a subcommand with --ensemble). Options
+after ` -- ` of a command that passes them on (gran-analyze repack) are the receiving tool's
+(h5repack). An option no command claims must be accepted by some gran command. Short options
+(-o) count only in code (a code block or a `span`) on a line that names a command; elsewhere a
+dash and a letter is too often something else (a formula's -b). Third-party tools are checked
+against their own help: h5repack -f and snakemake --cores must exist there."""
 import functools
 import os
 import re
@@ -51,7 +51,7 @@ TOOLS = {
 # Commands that pass the options after ` -- ` on to another tool.
 PASS_ON = {("gran-analyze", "repack"): ("h5repack", None)}
 ANY = "*"  # `gran-analyze COMMAND`, `gran-plot FIGURE`: some subcommand of the program
-EVERY = "<>"  # `gran-analyze <analysis>`: every subcommand with options of its own
+EVERY = "<>"  # `gran-analyze <analysis>`: every trajectory analysis (subcommands with --ensemble)
 HELP = {"-h", "--help"}
 LONG = re.compile(r"(?<![\w-])--[a-zA-Z][\w-]*")
 SHORT = re.compile(r"(?<![\w-])-[a-zA-Z](?![\w-])")
@@ -113,8 +113,9 @@ class Commands:
         if sub == ANY:
             return any(option in self.accepted((name, s)) for s in self.subcommands(name))
         if sub == EVERY:
-            own = [s for s in self.subcommands(name) if self.accepted((name, s)) - HELP]
-            return all(option in self.accepted((name, s)) for s in own)
+            analyses = [s for s in self.subcommands(name)
+                        if "--ensemble" in self.accepted((name, s))]
+            return bool(analyses) and all(option in self.accepted((name, s)) for s in analyses)
         if isinstance(sub, tuple):  # one of these subcommands
             return any(option in self.accepted((name, s)) for s in sub)
         return option in self.accepted(target)
@@ -403,7 +404,7 @@ Its first frame matches `snapshot --frame 0 --made-up-frame 1` at the same `--wi
 
     gran-analyze repack run.h5md -o small.h5md -- -f GZIP=9 -Q
 
-`gran-analyze <analysis> ... -o OUT.csv`, and `gran-analyze <analysis> ... --ensemble`.
+`gran-analyze <analysis> ... -o OUT.csv`, and `gran-analyze <analysis> ... --blocks 5`.
 
 ## gran-plot
 
@@ -416,9 +417,9 @@ Its first frame matches `snapshot --frame 0 --made-up-frame 1` at the same `--wi
 def test_a_made_up_option_is_caught_where_options_are_passed_on_or_shared(commands):
     problems = check_page(commands, "made-up.md", MADE_UP_ATTRIBUTED)
     caught = {p.split(": ")[1]: p for p in problems}
-    # snapshot's --frame, h5repack's -f, -o of every analysis and pressure's --x exist; --ensemble
-    # is not an option of every analysis (snapshot), --raw is corr's, not pressure's.
-    assert set(caught) == {"--made-up-frame", "-Q", "--ensemble", "--raw", "--made-up-axis"}, \
+    # snapshot's --frame, h5repack's -f, -o of every analysis and pressure's --x exist; --blocks
+    # is not an option of every analysis (vortex), --raw is corr's, not pressure's.
+    assert set(caught) == {"--made-up-frame", "-Q", "--blocks", "--raw", "--made-up-axis"}, \
         "\n".join(problems)
     assert "`gran-analyze snapshot` does not accept" in caught["--made-up-frame"]
     assert "`h5repack` does not accept" in caught["-Q"]

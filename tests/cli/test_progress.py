@@ -90,6 +90,8 @@ def test_bad_progress_is_refused(work, trajectory, value):
 ANALYSES = {
     "corr": ([], "frame"),
     "structure": ([], "frame"),
+    # a direct sum reports within each frame too: one frame of a large k disc can take minutes
+    "structure --method direct": (["--method", "direct", "--kmax", 12], "particle"),
     "vortex": (["--extent", 4, "--bin", 1, "--lag", 0, 1], "frame"),
     "collisions": ([], "collision"),
     "pressure": (["--skip", 1, "--blocks", 3], "file"),
@@ -99,12 +101,13 @@ ANALYSES = {
 @pytest.mark.parametrize("command", sorted(ANALYSES))
 def test_analysis_progress_changes_nothing_else(work, trajectory, command):
     options, unit = ANALYSES[command]
-    out = work / f"{command}.h5"
+    out = work / f"{command.replace(' ', '')}.h5"
+    command = command.split()[0]
     shown = run(BIN / "gran-analyze", command, trajectory, *options, "--progress", 0, "-o", out)
     assert shown.returncode == 0, shown.stderr
     line = re.compile(rf"\b{unit} \d+ of \d+, \S+ {unit}s/s, ETA ")
     assert line.search(shown.stderr), shown.stderr
-    first = work / f"{command}-shown.h5"
+    first = out.with_name(out.stem + "-shown.h5")
     out.rename(first)
     quiet = run(BIN / "gran-analyze", command, trajectory, *options, "--quiet", "-o", out)
     assert quiet.returncode == 0, quiet.stderr

@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <span>
@@ -75,16 +76,21 @@ struct StructureSums {
   [[nodiscard]] std::size_t bins() const { return wave_vectors.size(); }
 };
 
+/// Called within a long per-frame sum with (particles summed, particles in the frame).
+using ParticleProgress = std::function<void(std::size_t, std::size_t)>;
+
 /// Number of bins for a bin width dk and edge k_max (both 1/sigma, positive).
 std::size_t structure_bins(double dk, double k_max);
 
 /// The direct sum over every wave vector with |k| < k_max, into structure_bins(dk, k_max)
 /// bins. `velocity` is used as given (subtract the mean first if wanted); positions in sigma,
 /// any periodic image. Throws std::invalid_argument for mismatched lengths or a bad box.
+/// `report`, if given, is called with the particles summed so far and their number, now and
+/// then: one frame's sum over many wave vectors can take minutes.
 StructureSums structure_sums_direct(const Eigen::Vector2d& box,
                                     std::span<const Eigen::Vector2d> position,
                                     std::span<const Eigen::Vector2d> velocity, double dk,
-                                    double k_max);
+                                    double k_max, const ParticleProgress& report = {});
 
 /// The gridded method as an object that keeps its grids, FFTW plans and window transforms
 /// between calls with the same grid (what StructureFactor uses frame after frame).
@@ -150,6 +156,8 @@ class StructureFactor {
   /// series. Throws std::invalid_argument if the bins differ.
   void append(const StructureFactor& other);
   void reset();
+  /// Reports the progress of each frame's direct sum (structure_sums_direct).
+  void report_particles(ParticleProgress report) { report_ = std::move(report); }
 
   [[nodiscard]] const StructureFactorConfig& params() const { return params_; }
   [[nodiscard]] std::size_t bins() const { return bins_; }
@@ -185,6 +193,7 @@ class StructureFactor {
   std::vector<std::size_t> series_;
   std::string method_used_;
   GriddedStructure gridded_;
+  ParticleProgress report_;
 };
 
 }  // namespace gran::analysis
