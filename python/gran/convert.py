@@ -114,14 +114,17 @@ def _mdanalysis_frames(path, universe, time_step):
         if np.any(z != z0):
             raise FormatError(f"{where}: positions: expected a 2-D system (one z for every "
                               f"particle and frame), found z from {z.min()} to {z.max()}")
-        if "time" in ts.data:
-            if time_step is not None:
-                raise UsageError(f"--time-step: {path} stores times; the option is for sources "
-                                 "that store steps only")
+        # A step count with --time-step gives the time: MDAnalysis readers of formats that store
+        # only steps make up a time from a default dt in some versions (LAMMPS dumps in 2.9).
+        if time_step is not None:
+            if "step" not in ts.data:
+                raise UsageError(f"--time-step: {path} stores no step numbers that it could "
+                                 "turn into times")
+            time = float(ts.data["step"]) * time_step
+        elif "time" in ts.data:
             time = float(ts.time)
         else:
-            time = float(ts.data.get("step", ts.frame)) * (1.0 if time_step is None
-                                                           else time_step)
+            time = float(ts.data.get("step", ts.frame))
         columns = [_gsd.wrapped(positions[:, a], length, np.zeros(len(z), np.int64))
                    for a, length in enumerate((lx, ly))]
         yield Frame(int(ts.data.get("step", ts.frame)), time, [lx, ly],
