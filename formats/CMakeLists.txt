@@ -32,6 +32,7 @@ add_library(gran_formats
   src/parameters_io.cpp
   src/csv_results.cpp
   src/progress.cpp
+  src/removed_on_signal.cpp
   src/repack.cpp
   src/result_writer.cpp
   src/schema.cpp

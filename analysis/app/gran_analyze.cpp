@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   using namespace gran::analysis::app;
   using gran::formats::exit_status;
   using gran::formats::ExitCode;
+  gran::formats::open_closed_standard_streams();
   if (const int status = supervise(argc, argv); status >= 0) return status;
   install_signal_handlers();
   CLI::App app{

@@ -44,7 +44,8 @@ void add_repack_command(CLI::App& app) {
               << ")\n";
     for (const std::string& series : summary.contiguous_series) {
       std::cout << request->output.string() << ": note: " << series
-                << " is contiguous; gran-sim --resume cannot append to it\n";
+                << " is not extendible (contiguous or fixed size); gran-sim --resume cannot "
+                   "append to it\n";
     }
   });
 }

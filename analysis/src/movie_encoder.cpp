@@ -53,49 +53,12 @@ std::vector<std::string> ffmpeg_arguments(MovieFormat format, int width, int hei
                                      "-f", "gif"};
   args.insert(args.end(), encoding.begin(), encoding.end());
   args.push_back("-y");
-  args.push_back(temporary.string());
+  // file: and an absolute path, so that no output name reads as an option or a protocol.
+  args.push_back("file:" + std::filesystem::absolute(temporary).string());
   return args;
 }
 
-// What the signal handler needs, set before it is installed.
-char removed_on_signal[4096];
-struct sigaction previous_sigint {};
-struct sigaction previous_sigterm {};
-bool removal_armed = false;
-
-extern "C" void remove_then_chain(int signal) {
-  ::unlink(removed_on_signal);
-  const struct sigaction& previous = signal == SIGINT ? previous_sigint : previous_sigterm;
-  if (previous.sa_handler == SIG_IGN) return;
-  if (previous.sa_handler == SIG_DFL || (previous.sa_flags & SA_SIGINFO) != 0) {
-    ::sigaction(signal, &previous, nullptr);
-    ::raise(signal);
-    return;
-  }
-  previous.sa_handler(signal);
-}
-
 }  // namespace
-
-RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path) {
-  const std::string text = path.string();
-  if (removal_armed || text.size() >= sizeof removed_on_signal) {
-    throw std::logic_error("movie: cannot guard the temporary file " + text);
-  }
-  std::memcpy(removed_on_signal, text.c_str(), text.size() + 1);
-  struct sigaction action {};
-  action.sa_handler = remove_then_chain;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGINT, &action, &previous_sigint);
-  ::sigaction(SIGTERM, &action, &previous_sigterm);
-  removal_armed = true;
-}
-
-RemovedOnSignal::~RemovedOnSignal() {
-  ::sigaction(SIGINT, &previous_sigint, nullptr);
-  ::sigaction(SIGTERM, &previous_sigterm, nullptr);
-  removal_armed = false;
-}
 
 MovieFormat movie_format(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -128,7 +91,7 @@ MovieEncoder::MovieEncoder(const std::filesystem::path& ffmpeg, const std::files
                            MovieFormat format, int width, int height, double fps)
     : output_(output),
       temporary_(output.string() + ".tmp-" + std::to_string(::getpid())),
-      temporary_on_signal_(temporary_),
+      temporary_on_signal_({temporary_}),
       frame_bytes_(3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
   const std::vector<std::string> args = ffmpeg_arguments(format, width, height, fps, temporary_);
   const std::string program = ffmpeg.string();

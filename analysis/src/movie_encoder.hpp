@@ -16,6 +16,8 @@
 #include <span>
 #include <string>
 
+#include "gran/formats/removed_on_signal.hpp"
+
 namespace gran::analysis::detail {
 
 enum class MovieFormat { mp4, gif };
@@ -27,16 +29,6 @@ enum class MovieFormat { mp4, gif };
 /// The ffmpeg program found on PATH; throws std::invalid_argument naming ffmpeg if there is
 /// none.
 [[nodiscard]] std::filesystem::path find_ffmpeg();
-
-/// While it lives, SIGINT and SIGTERM first remove `path` (ffmpeg's unfinished file), then
-/// take their previous action (gran-analyze's handlers end the process). One at a time.
-class RemovedOnSignal {
- public:
-  explicit RemovedOnSignal(const std::filesystem::path& path);
-  RemovedOnSignal(const RemovedOnSignal&) = delete;
-  RemovedOnSignal& operator=(const RemovedOnSignal&) = delete;
-  ~RemovedOnSignal();
-};
 
 /// One running ffmpeg encoding frames of width x height pixels at `fps` frames per second.
 /// Destroyed before finish(): ffmpeg is killed and the temporary file removed.
@@ -63,7 +55,7 @@ class MovieEncoder {
 
   std::filesystem::path output_;
   std::filesystem::path temporary_;
-  RemovedOnSignal temporary_on_signal_;
+  formats::RemovedOnSignal temporary_on_signal_;  ///< ffmpeg's unfinished file
   std::size_t frame_bytes_;
   std::FILE* messages_ = nullptr;  ///< ffmpeg's stdout and stderr (an unnamed temporary file)
   int pipe_ = -1;                  ///< write end of ffmpeg's stdin

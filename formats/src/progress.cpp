@@ -23,8 +23,10 @@ ProgressMeter::ProgressMeter(const ProgressOptions& options, std::string prefix,
       out_(out),
       enabled_(options.enabled),
       terminal_(terminal),
-      period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-          terminal ? std::min(options.interval_seconds, 1.0) : options.interval_seconds))) {}
+      // At most 1e9 s (over 30 years, i.e. never): more would overflow the clock's count.
+      period_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(terminal ? std::min(options.interval_seconds, 1.0)
+                                                 : std::min(options.interval_seconds, 1e9)))) {}
 
 ProgressMeter::~ProgressMeter() {
   clear();

@@ -4,7 +4,8 @@
 #include "gran/formats/repack.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,13 +19,12 @@
 
 #include "gran/formats/error.hpp"
 #include "gran/formats/output_lock.hpp"
+#include "gran/formats/removed_on_signal.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 #include "gran/formats/validation.hpp"
 #include "hdf5_io.hpp"
 #include "layout.hpp"
 #include "trajectory_writer_layout.hpp"
-
-extern char** environ;
 
 namespace gran::formats {
 
@@ -43,11 +43,22 @@ std::string h5repack_program() {
   return "h5repack";
 }
 
-/// Refuses options that name files or set what gran fixes; throws std::invalid_argument.
+/// h5repack's options whose value is the next argument (h5repack --help).
+bool takes_value(const std::string& option) {
+  static const char* const options[] = {"-c", "-d", "-s", "-m", "-e", "-u", "-b", "-M", "-t",
+                                        "-a", "-q", "-z", "-f", "-l", "-P", "-T", "-G"};
+  for (const char* o : options) {
+    if (option == o) return true;
+  }
+  return false;
+}
+
+/// Refuses file names and what gran fixes among h5repack's options; throws
+/// std::invalid_argument.
 void check_options(const std::vector<std::string>& options) {
-  for (const std::string& option : options) {
-    const bool sets_strategy = option == "-S" || option.rfind("--fs_strategy", 0) == 0 ||
-                               (option.rfind("-S", 0) == 0 && option.size() > 2);
+  for (std::size_t k = 0; k < options.size(); ++k) {
+    const std::string& option = options[k];
+    const bool sets_strategy = option.rfind("-S", 0) == 0 || option.rfind("--fs_strategy", 0) == 0;
     if (sets_strategy) {
       throw std::invalid_argument(
           "h5repack option '" + option +
@@ -55,10 +66,12 @@ void check_options(const std::vector<std::string>& options) {
           "which their crash safety needs)");
     }
     if (option == "-i" || option == "-o" || option.rfind("--infile", 0) == 0 ||
-        option.rfind("--outfile", 0) == 0) {
+        option.rfind("--outfile", 0) == 0 || option.empty() || option.front() != '-') {
       throw std::invalid_argument("h5repack option '" + option +
-                                  "': the input and output are repack's own FILE and -o");
+                                  "': expected options only; the input and output are repack's "
+                                  "own FILE and -o");
     }
+    if (takes_value(option)) ++k;  // its value, e.g. GZIP=9 after -f
   }
 }
 
@@ -68,28 +81,32 @@ struct ProcessResult {
 };
 
 /// Runs `argv` (searched on PATH) with stdout and stderr captured; throws std::invalid_argument
-/// if the program cannot be started.
+/// if the program cannot be started. The child dies with this process (a repack stopped by a
+/// signal leaves no h5repack writing on).
 ProcessResult run(const std::vector<std::string>& argv) {
   std::array<int, 2> pipe_fds{};
   if (::pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
     throw std::system_error(errno, std::generic_category(), "pipe for " + argv.front());
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDERR_FILENO);
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, args.front(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(pipe_fds[1], STDOUT_FILENO);
+    ::dup2(pipe_fds[1], STDERR_FILENO);
+    ::execvp(args.front(), args.data());
+    const std::string said = std::string("cannot run: ") + std::strerror(errno) + "\n";
+    (void)!::write(STDERR_FILENO, said.c_str(), said.size());
+    ::_exit(127);
+  }
   ::close(pipe_fds[1]);
-  if (spawned != 0) {
+  if (pid < 0) {
     ::close(pipe_fds[0]);
-    throw std::invalid_argument("expected to run " + argv.front() +
-                                ", found: " + std::strerror(spawned) +
-                                " (h5repack is in Debian's package hdf5-tools)");
+    throw std::system_error(errno, std::generic_category(), "fork for " + argv.front());
   }
   ProcessResult result;
   std::array<char, 4096> buffer{};
@@ -103,6 +120,12 @@ ProcessResult run(const std::vector<std::string>& argv) {
   }
   ::close(pipe_fds[0]);
   while (::waitpid(pid, &result.status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(result.status) && WEXITSTATUS(result.status) == 127 &&
+      result.output.rfind("cannot run: ", 0) == 0) {
+    throw std::invalid_argument("expected to run " + argv.front() +
+                                ", found: " + result.output.substr(12) +
+                                " (h5repack is in Debian's package hdf5-tools)");
   }
   return result;
 }
@@ -129,6 +152,13 @@ fs::path parent_of(const fs::path& path) {
 /// link, not an existing file unless `overwrite`, in an existing directory.
 void check_output(const RepackRequest& request) {
   std::error_code ec;
+  if (request.output.empty() || !request.output.has_filename()) {
+    throw std::invalid_argument("-o '" + request.output.string() + "': expected a file name");
+  }
+  if (fs::is_directory(request.output, ec)) {
+    throw std::invalid_argument("-o " + request.output.string() +
+                                ": expected a file name, found a directory");
+  }
   if (fs::is_symlink(fs::symlink_status(request.output, ec))) {
     throw std::invalid_argument("-o " + request.output.string() +
                                 ": expected a file name, found a symbolic link; give its target");
@@ -191,6 +221,23 @@ void write_copy_without_view(const fs::path& input, const fs::path& copy) {
   }
 }
 
+/// Throws std::invalid_argument unless the output's file system has room for the copy h5repack
+/// reads and a result as large as the input (h5repack fails obscurely on a full disk).
+void require_space(const RepackRequest& request, std::uintmax_t input_bytes) {
+  struct statvfs info {};
+  if (::statvfs(parent_of(request.output).c_str(), &info) != 0) return;
+  const auto available = static_cast<double>(info.f_bavail) * static_cast<double>(info.f_frsize);
+  const double needed = 2.0 * static_cast<double>(input_bytes);
+  if (available < needed) {
+    throw std::invalid_argument(
+        "-o " + request.output.string() + ": expected room for two copies of the input (" +
+        std::to_string(static_cast<long long>(needed / 1e6)) + " MB: the copy h5repack reads and " +
+        "its result), found " + std::to_string(static_cast<long long>(available / 1e6)) +
+        " MB free on that file system");
+  }
+}
+
+/// The per-frame series a resume cannot append to: not chunked, or not extendible.
 std::vector<std::string> contiguous_series(const fs::path& path) {
   std::vector<std::string> found;
   const detail::Handle file = detail::open_file(path, false);
@@ -200,7 +247,12 @@ std::vector<std::string> contiguous_series(const fs::path& path) {
     if (!detail::exists(file.get(), name)) continue;
     const detail::Handle dataset = detail::open_dataset(file.get(), name);
     const detail::Handle dcpl = detail::plist_handle(H5Dget_create_plist(dataset.get()));
-    if (dcpl && H5Pget_layout(dcpl.get()) != H5D_CHUNKED) found.push_back(name);
+    const detail::Handle space = detail::space_handle(H5Dget_space(dataset.get()));
+    hsize_t dims[H5S_MAX_RANK] = {};
+    hsize_t max_dims[H5S_MAX_RANK] = {};
+    const bool extendible = space && H5Sget_simple_extent_dims(space.get(), dims, max_dims) > 0 &&
+                            max_dims[0] == H5S_UNLIMITED;
+    if ((dcpl && H5Pget_layout(dcpl.get()) != H5D_CHUNKED) || !extendible) found.push_back(name);
   }
   return found;
 }
@@ -245,6 +297,8 @@ RepackSummary repack_trajectory(const RepackRequest& request) {
 
   const Scratch copy(fs::path(request.output.string() + ".unpacked.partial"));
   const Scratch packed(fs::path(request.output.string() + ".partial"));
+  const RemovedOnSignal removed_on_signal({copy.path(), packed.path()});
+  require_space(request, fs::file_size(request.input));
   write_copy_without_view(request.input, copy.path());
 
   std::vector<std::string> argv{h5repack_program(), "-S", "NONE"};

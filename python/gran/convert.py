@@ -42,7 +42,9 @@ def _parser():
                "use (triclinic or 3-D box, no velocities, ...).")
     p.add_argument("input", metavar="IN", help="the trajectory to convert")
     p.add_argument("-o", "--output", metavar="OUT.h5md", required=True,
-                   help="gran trajectory to write (.h5md; replaced if it exists)")
+                   help="gran trajectory to write (.h5md, a new file unless --overwrite)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an existing output (never one a gran-sim is writing)")
     p.add_argument("--diameter", type=float, metavar="D",
                    help="particle diameter, sigma (default: the source's, if it records one "
                         "diameter for every particle, else 1)")
@@ -189,6 +191,20 @@ def convert(args, command_line):
         raise UsageError(f"-o: {args.output} is the input file")
     if not os.path.isdir(os.path.dirname(output)):
         raise UsageError(f"-o: {args.output}: the directory does not exist")
+    try:
+        lock = _gran._OutputLock(output)
+    except _gran._OutputBusy as busy:
+        raise UsageError(f"-o: {args.output}: a gran-sim is writing it ({busy}); convert to "
+                         "another name") from None
+    try:
+        if os.path.lexists(output) and not args.overwrite:
+            raise UsageError(f"-o: {args.output}: the file exists; --overwrite replaces it")
+        return _write(args, output, command_line)
+    finally:
+        lock.release()
+
+
+def _write(args, output, command_line):
     source = _open_source(args)
     diameter = source.diameter if args.diameter is None else args.diameter
     parameters = {
@@ -212,6 +228,13 @@ def convert(args, command_line):
             writer.write_frame(frame)
         frames = writer.frames_written
         writer.close()
+        # What the source holds may still be outside what gran reads (a box that changes, a
+        # packing fraction above 1): the file gets its name only if validate passes it.
+        problems = _gran._validate(temporary)
+        if problems:
+            where, what = problems[0]
+            raise FormatError(f"{args.input}: converted, the file fails validation at {where}: "
+                              f"{what} ({len(problems)} problem(s))")
         os.replace(temporary, output)
     except BaseException:
         if writer is not None:

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "gran/formats/output_lock.hpp"
 #include "gran/formats/trajectory_writer.hpp"
+#include "gran/formats/validation.hpp"
 #include "gran/formats/version.hpp"
 #include "numpy_views.hpp"
 
@@ -69,6 +71,24 @@ log. write_frame(frame) appends a gran.Frame with velocities; close() finishes t
           py::arg("frame"), "Append one frame (it must carry velocities).")
       .def_property_readonly("frames_written", &TrajectoryWriter::frames_written)
       .def("close", &TrajectoryWriter::close, "Flush and close the file.");
+
+  // The one-writer-per-output lock gran-sim takes, so that gran-convert never replaces a file
+  // a run is still writing (formats/output_lock.hpp).
+  py::register_exception<formats::OutputBusy>(m, "_OutputBusy", PyExc_RuntimeError);
+  py::class_<formats::OutputLock>(m, "_OutputLock",
+                                  "_OutputLock(path): the lock of output `path` until release().")
+      .def(py::init(&formats::OutputLock::acquire), py::arg("path"))
+      .def("release", &formats::OutputLock::release);
+  m.def(
+      "_validate",
+      [](const std::filesystem::path& path) {
+        std::vector<std::pair<std::string, std::string>> problems;
+        for (const auto& p : formats::validate_trajectory(path)) {
+          problems.emplace_back(p.hdf5_path, p.message);
+        }
+        return problems;
+      },
+      py::arg("path"), "(hdf5 path, message) of every problem of a trajectory, as validate finds.");
 }
 
 }  // namespace gran::python

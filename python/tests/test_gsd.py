@@ -8,8 +8,10 @@ passes the conversion; bad files are refused naming the file and the frame. A LA
 dump converted through MDAnalysis holds the numbers MDAnalysis reads from it.
 """
 
+import glob
 import os
 import subprocess
+import time
 
 import gsd.hoomd
 import h5py
@@ -249,3 +251,36 @@ def test_lammps_dump_converted_through_mdanalysis(lmp, gran_bin, scratch):  # no
                                    atol=1e-12)
         np.testing.assert_array_equal(frame.velocities, ts.velocities[:, :2])
         assert frame.time == pytest.approx(ts.data["step"] * TIMESTEP, rel=1e-15)
+
+
+def test_convert_keeps_an_existing_file_and_a_running_writers(gran_bin, gsd_file, scratch):
+    out = os.path.join(scratch, "kept.h5md")
+    with open(out, "w") as f:
+        f.write("a user's file\n")
+    result = convert(gran_bin, gsd_file, "-o", out)
+    assert result.returncode == 2 and "--overwrite replaces it" in result.stderr, result.stderr
+    assert open(out).read() == "a user's file\n"
+    assert convert(gran_bin, gsd_file, "-o", out, "--overwrite").returncode == 0
+    running = os.path.join(scratch, "running.h5md")
+    sim = subprocess.Popen([os.path.join(gran_bin, "gran-sim"), "--particles", "400", "--frames",
+                            "100000", "--seed", "5", "--quiet", "-o", running],
+                           stderr=subprocess.DEVNULL)
+    try:
+        while not os.path.exists(running + ".lock"):
+            time.sleep(0.02)
+        result = convert(gran_bin, gsd_file, "-o", running, "--overwrite")
+        assert result.returncode == 2 and "a gran-sim is writing it" in result.stderr, \
+            result.stderr
+    finally:
+        sim.terminate()
+        sim.wait(timeout=60)
+    assert gran.open(running).n_particles == 400  # the run's own file, not the conversion
+
+
+def test_convert_refuses_what_gran_cannot_read(gran_bin, scratch):
+    # A packing fraction above 1: the converted file would fail validation.
+    path = write_gsd(os.path.join(scratch, "too-dense.gsd"), frames=2)
+    out = os.path.join(scratch, "too-dense.h5md")
+    result = convert(gran_bin, path, "-o", out, "--diameter", 100)
+    assert result.returncode == 3 and "fails validation" in result.stderr, result.stderr
+    assert not os.path.exists(out) and not glob.glob(out + ".tmp-*")

@@ -51,6 +51,7 @@ std::string typed_command_line(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace gran::sim;
+  gran::formats::open_closed_standard_streams();
   CLI::App cli{
       "gran-sim: event-driven simulation of inelastic hard disks in a periodic square box.\n"
       "Units: diameter sigma = 1, mass m = 1, velocities in v0 (the restitution scale), time in\n"

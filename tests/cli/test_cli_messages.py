@@ -196,6 +196,8 @@ def test_a_setting_the_run_does_not_use_is_refused(work, given, model):
     (["--", "-f", "BOGUS"], "h5repack -f BOGUS: expected to repack the file, found exit 1"),
     (["--", "-S", "FSM_AGGR"], "repack sets the free-space strategy itself"),
     (["--", "-i", "other.h5"], "the input and output are repack's own FILE and -o"),
+    # h5repack would write any file named there, without --overwrite or a lock
+    (["--", "-f", "GZIP=1", "run.h5md", "victim.h5md"], "expected options only"),
 ])
 def test_repack_refuses_what_it_cannot_do(work, args, said):
     root, traj = work
@@ -239,3 +241,37 @@ def test_repack_waits_for_a_running_writer(work):
     finally:
         sim.terminate()
         sim.wait(timeout=60)
+
+
+def test_repack_says_a_resume_cannot_append_to_a_fixed_size_series(work):
+    root, traj = work
+    out = root / "compact.h5md"
+    out.unlink(missing_ok=True)
+    done = run(BIN / "gran-analyze", "repack", traj, "-o", out, "--",
+               "-l", "/particles/disks/position/value:COMPA")
+    assert done.returncode == 0, done.stderr
+    assert "/particles/disks/position/value is not extendible" in done.stdout, done.stdout
+
+
+def test_repack_stopped_leaves_no_copy_and_no_h5repack(work):
+    root, _ = work
+    big = root / "big.h5md"
+    if not big.exists():
+        made = run(BIN / "gran-sim", "--particles", 12000, "--frames", 40, "--frame-interval",
+                   0.02, "--seed", 4, "--quiet", "-o", big)
+        assert made.returncode == 0, made.stderr
+    out = root / "stopped.h5md"
+    copy, partial = Path(f"{out}.unpacked.partial"), Path(f"{out}.partial")
+    repack = subprocess.Popen([str(BIN / "gran-analyze"), "repack", str(big), "-o", str(out),
+                               "--quiet", "--", "-f", "SHUF", "-f", "GZIP=9"],
+                              stderr=subprocess.PIPE, text=True)
+    while not partial.exists() and repack.poll() is None:  # h5repack has started writing
+        subprocess.run(["sleep", "0.01"])
+    repack.terminate()
+    assert repack.wait(timeout=60) == 143, repack.stderr.read()
+    subprocess.run(["sleep", "0.5"])  # h5repack's death signal is delivered asynchronously
+    assert not copy.exists() and not partial.exists() and not out.exists()
+    running = [p for p in Path("/proc").iterdir() if p.name.isdigit()
+               and str(out).encode() in (p / "cmdline").read_bytes()] \
+        if Path("/proc/self/cmdline").exists() else []
+    assert not running, running

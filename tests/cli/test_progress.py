@@ -163,3 +163,28 @@ def test_estimate_refuses_what_the_run_refuses(work):
     assert done.returncode == USAGE and "--packing" in done.stderr
     done = run(BIN / "gran-sim", "--resume", work / "a.h5md", "--estimate")
     assert done.returncode == USAGE and "--estimate" in done.stderr
+
+
+def test_a_vast_interval_means_no_line(work, trajectory):
+    # 1e10 s used to overflow the clock's count and print a line at every update.
+    shown = run(BIN / "gran-analyze", "corr", trajectory, "--progress", "1e10", "-o",
+                work / "vast.h5")
+    assert shown.returncode == 0, shown.stderr
+    assert "ETA" not in shown.stderr, shown.stderr
+
+
+def test_closed_stderr_does_not_become_the_lock_file(work):
+    out = work / "closed-stderr.h5md"
+    sim = subprocess.Popen(["bash", "-c", f'exec 2>&-; exec "{BIN / "gran-sim"}" --particles 400 '
+                            f'--frames 100000 --seed 2 --progress 0 --overwrite -o "{out}"'])
+    lock = Path(f"{out}.lock")
+    try:
+        for _ in range(500):
+            if out.exists():
+                break
+            subprocess.run(["sleep", "0.02"])
+        subprocess.run(["sleep", "0.3"])
+        assert re.fullmatch(r"\d+ \S+\n?", lock.read_text()), lock.read_text()
+    finally:
+        sim.terminate()
+        sim.wait(timeout=60)

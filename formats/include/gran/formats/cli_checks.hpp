@@ -5,7 +5,9 @@
 // so the message is about a file called "10". Header-only, like command_line.hpp, so that
 // gran::formats does not depend on CLI11.
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -91,6 +93,19 @@ inline std::string did_you_mean(const std::string& typed, const std::vector<std:
 /// none of `app`'s (or, when a subcommand of `app` is named, none of that subcommand's), with
 /// the nearest real option. To be called before `app.parse`; arguments after `--` and the value
 /// that follows an option taking one are not looked at.
+/// Opens /dev/null on any of stdin, stdout and stderr that the caller left closed (`2>&-`), so
+/// that no file the program opens later (an output's lock) becomes fd 2 and receives messages.
+inline void open_closed_standard_streams() {
+  for (const int fd : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) {
+    if (::fcntl(fd, F_GETFD) >= 0) continue;
+    const int opened = ::open("/dev/null", fd == STDIN_FILENO ? O_RDONLY : O_WRONLY);
+    if (opened >= 0 && opened != fd) {
+      ::dup2(opened, fd);
+      ::close(opened);
+    }
+  }
+}
+
 inline void refuse_unknown_options(const CLI::App& app, int argc, const char* const* argv) {
   const CLI::App* scope = &app;
   std::string where;  // " in <subcommand>", once one is named

@@ -28,8 +28,8 @@ struct RepackSummary {
   std::size_t frames = 0;
   std::uintmax_t input_bytes = 0;
   std::uintmax_t output_bytes = 0;
-  /// Extendible series h5repack made contiguous (-l CONTI): `gran-sim --resume` cannot append
-  /// to them.
+  /// Per-frame series h5repack made contiguous or of fixed size (-l CONTI, -l COMPA):
+  /// `gran-sim --resume` cannot append to them.
   std::vector<std::string> contiguous_series;
 };
 
