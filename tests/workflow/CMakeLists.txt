@@ -10,6 +10,9 @@ endforeach()
 # The Ornstein-Zernike fit of the study's structure factors on synthetic bins (no programs).
 add_test(NAME workflow.structure_fit
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_structure_fit.py)
+# The SLURM profile's status script on the states scontrol reports (fake clients, no cluster).
+add_test(NAME workflow.slurm_status
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_status.py)
 # The cluster has two CPUs, and the test compares against a local run on two cores; its
 # time-limited run takes minutes (SLURM limits are whole minutes).
 add_test(NAME workflow.slurm

@@ -27,19 +27,24 @@ def query(args):
 
 
 def state(job):
+    """(JobState, ExitCode) of the job; ExitCode is None where only squeue knows the job."""
     out = query(["scontrol", "--oneliner", "show", "job", job])
     if out:
-        for field in out.split():
-            if field.startswith("JobState="):
-                return field.split("=", 1)[1]
+        fields = dict(f.split("=", 1) for f in out.split() if "=" in f)
+        if "JobState" in fields:
+            return fields["JobState"], fields.get("ExitCode")
     out = query(["squeue", "--noheader", "--jobs", job, "--format=%T"])
-    return out.strip() if out else None
+    return (out.strip() if out else None), None
 
 
 def main():
     job = sys.argv[1].split(";")[0]
-    current = state(job)
-    if current == "COMPLETED":
+    current, exit_code = state(job)
+    # A job whose script ends by itself after its time limit, before SLURM's next limit check
+    # (every 30 s) stops it, is TIMEOUT with exit code 0:0: its work is done, and reporting it
+    # failed would make Snakemake delete the finished output and run it again. A job SLURM
+    # stopped has a non-zero code (the signal, or gran-sim's 143).
+    if current == "COMPLETED" or (current == "TIMEOUT" and exit_code == "0:0"):
         print("success")
     elif current in RUNNING:
         print("running")
