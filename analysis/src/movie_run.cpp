@@ -30,6 +30,14 @@ MovieSummary run_movie(const MovieConfig& config, std::ostream& summary) {
   options.diameter = input.info().diameter;
   MovieSummary result{0, snapshot_geometry(input.info().first_box, options)};
   const SnapshotImage& image = result.image;
+  // ffmpeg refuses pictures with (w + 128)(h + 128) >= INT_MAX / 8 (av_image_check_size).
+  if ((static_cast<double>(image.width) + 128.0) * (static_cast<double>(image.height) + 128.0) >=
+      268435455.0) {
+    throw std::invalid_argument("--width " + std::to_string(config.width) + ": the picture, " +
+                                std::to_string(image.width) + " x " +
+                                std::to_string(image.height) +
+                                " px, is larger than ffmpeg encodes (about 16000 px a side)");
+  }
 
   detail::MovieEncoder encoder(ffmpeg, config.output, format, image.width, image.height,
                                config.fps);

@@ -151,7 +151,7 @@ def _mdanalysis_source(path, time_step, format_name, topology):
                 universe = MDAnalysis.Universe(topology, path, **kwargs)
             else:
                 universe = MDAnalysis.Universe(path, **kwargs)
-    except (ValueError, TypeError, OSError, EOFError, IndexError) as error:
+    except Exception as error:  # noqa: BLE001 (MDAnalysis' readers raise many kinds)
         first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
         raise FormatError(f"{path}: expected a trajectory MDAnalysis reads "
                           f"(give --format, or --topology for formats that need one), found: "

@@ -284,3 +284,12 @@ def test_convert_refuses_what_gran_cannot_read(gran_bin, scratch):
     result = convert(gran_bin, path, "-o", out, "--diameter", 100)
     assert result.returncode == 3 and "fails validation" in result.stderr, result.stderr
     assert not os.path.exists(out) and not glob.glob(out + ".tmp-*")
+
+
+def test_convert_names_a_file_no_reader_reads(gran_bin, scratch):
+    path = os.path.join(scratch, "not-really.gsd")
+    with open(path, "w") as f:
+        f.write("not a trajectory\n")
+    result = convert(gran_bin, path, "-o", os.path.join(scratch, "not-really.h5md"))
+    assert result.returncode == 3, result.stderr
+    assert "Traceback" not in result.stderr and path in result.stderr, result.stderr
