@@ -187,12 +187,13 @@ def test_failing_ffmpeg_shows_its_messages_and_leaves_no_file(tmp_path, kind):
 def test_bad_options_are_named(tmp_path):
     for option, value, message in [("--fps", "0", "--fps: expected a positive frame rate"),
                                    ("--color", "red", "--color: expected one of sign-vx"),
-                                   ("--frames", "5:2", "--frames 5:2"),
-                                   # within snapshot's range, beyond what ffmpeg encodes
-                                   ("--width", "17000", "larger than ffmpeg encodes")]:
+                                   ("--frames", "5:2", "--frames 5:2")]:
         done = movie(tmp_path / "run.mp4", option, value)
         assert done.returncode == USAGE, (option, done.stderr)
         assert message in done.stderr, (option, done.stderr)
+    # within snapshot's range of --width, beyond what ffmpeg encodes: refused before any work
+    done = run(ANALYZE, "movie", RUN, "--width", "17000", "-o", tmp_path / "run.mp4")
+    assert done.returncode == USAGE and "larger than ffmpeg encodes" in done.stderr, done.stderr
     assert leftovers(tmp_path, "run.") == []
 
 
