@@ -30,6 +30,7 @@ add_library(gran_formats
   src/hdf5_io.cpp
   src/output_lock.cpp
   src/parameters_io.cpp
+  src/child_process.cpp
   src/csv_results.cpp
   src/progress.cpp
   src/removed_on_signal.cpp

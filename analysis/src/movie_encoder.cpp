@@ -1,7 +1,6 @@
 #include "movie_encoder.hpp"
 
 #include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +15,7 @@
 #include <system_error>
 #include <vector>
 
+#include "gran/formats/child_process.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis::detail {
@@ -94,10 +94,8 @@ MovieEncoder::MovieEncoder(const std::filesystem::path& ffmpeg, const std::files
       temporary_on_signal_({temporary_}),
       frame_bytes_(3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
   const std::vector<std::string> args = ffmpeg_arguments(format, width, height, fps, temporary_);
-  const std::string program = ffmpeg.string();
-  std::vector<char*> argv{const_cast<char*>(program.c_str())};
-  for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
+  std::vector<std::string> argv{ffmpeg.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
 
   messages_ = std::tmpfile();
   int fds[2];
@@ -106,28 +104,17 @@ MovieEncoder::MovieEncoder(const std::filesystem::path& ffmpeg, const std::files
     if (messages_ != nullptr) std::fclose(messages_);
     throw std::runtime_error("movie: cannot start ffmpeg: " + why);
   }
-  const pid_t parent = ::getpid();
+  // ffmpeg dies with this process, so that a killed gran-analyze leaves no encoder running.
   const int messages = ::fileno(messages_);
-  child_ = ::fork();
-  if (child_ == 0) {
-    // ffmpeg dies with this process, so that a killed gran-analyze leaves no encoder running.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    ::dup2(fds[0], STDIN_FILENO);
-    ::dup2(messages, STDOUT_FILENO);
-    ::dup2(messages, STDERR_FILENO);
-    ::execv(argv[0], argv.data());
-    constexpr char text[] = "cannot run ffmpeg\n";
-    (void)!::write(STDERR_FILENO, text, sizeof text - 1);
-    ::_exit(127);
-  }
-  const int error = errno;
-  ::close(fds[0]);
-  if (child_ < 0) {
+  try {
+    child_ = formats::start_child(argv, fds[0], messages, messages);
+  } catch (const std::system_error& e) {
+    ::close(fds[0]);
     ::close(fds[1]);
     std::fclose(messages_);
-    throw std::runtime_error("movie: cannot start ffmpeg: " + std::string(std::strerror(error)));
+    throw std::runtime_error(std::string("movie: cannot start ffmpeg: ") + e.what());
   }
+  ::close(fds[0]);
   pipe_ = fds[1];
   // A write to a pipe ffmpeg has closed must fail with EPIPE, not kill this process.
   struct sigaction ignore {};

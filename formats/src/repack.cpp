@@ -4,7 +4,6 @@
 #include "gran/formats/repack.hpp"
 
 #include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +16,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "gran/formats/child_process.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/output_lock.hpp"
 #include "gran/formats/removed_on_signal.hpp"
@@ -88,26 +88,15 @@ ProcessResult run(const std::vector<std::string>& argv) {
   if (::pipe2(pipe_fds.data(), O_CLOEXEC) != 0) {
     throw std::system_error(errno, std::generic_category(), "pipe for " + argv.front());
   }
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
-    ::dup2(pipe_fds[1], STDOUT_FILENO);
-    ::dup2(pipe_fds[1], STDERR_FILENO);
-    ::execvp(args.front(), args.data());
-    const std::string said = std::string("cannot run: ") + std::strerror(errno) + "\n";
-    (void)!::write(STDERR_FILENO, said.c_str(), said.size());
-    ::_exit(127);
+  pid_t pid = -1;
+  try {
+    pid = start_child(argv, -1, pipe_fds[1], pipe_fds[1]);
+  } catch (...) {
+    ::close(pipe_fds[0]);
+    ::close(pipe_fds[1]);
+    throw;
   }
   ::close(pipe_fds[1]);
-  if (pid < 0) {
-    ::close(pipe_fds[0]);
-    throw std::system_error(errno, std::generic_category(), "fork for " + argv.front());
-  }
   ProcessResult result;
   std::array<char, 4096> buffer{};
   for (;;) {
