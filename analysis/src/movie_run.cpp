@@ -34,8 +34,7 @@ MovieSummary run_movie(const MovieConfig& config, std::ostream& summary) {
   if ((static_cast<double>(image.width) + 128.0) * (static_cast<double>(image.height) + 128.0) >=
       268435455.0) {
     throw std::invalid_argument("--width " + std::to_string(config.width) + ": the picture, " +
-                                std::to_string(image.width) + " x " +
-                                std::to_string(image.height) +
+                                std::to_string(image.width) + " x " + std::to_string(image.height) +
                                 " px, is larger than ffmpeg encodes (about 16000 px a side)");
   }
 

@@ -230,7 +230,8 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
   std::vector<Eigen::Vector2d> v;
   const double temperature = prepare_velocities(velocity, params_.lab_frame, v);
   if (direct) {
-    per_frame_.push_back(structure_sums_direct(box, position, v, params_.dk, params_.k_max, report_));
+    per_frame_.push_back(
+        structure_sums_direct(box, position, v, params_.dk, params_.k_max, report_));
     method_used_ = "direct";
   } else {
     per_frame_.push_back(gridded_.compute(box, position, v, params_.dk, params_.k_max));

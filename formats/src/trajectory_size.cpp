@@ -72,13 +72,15 @@ double TrajectorySize::file_bytes(std::int64_t frames, double collisions) const 
 TrajectorySize trajectory_size(const TrajectoryHeader& header, const Frame& sample) {
   const std::size_t n = header.particle_count;
   if (sample.position.size() != n || sample.velocity.size() != n || sample.image.size() != n) {
-    throw std::invalid_argument("trajectory size: the sample frame has not N positions, "
-                                "velocities and image counters");
+    throw std::invalid_argument(
+        "trajectory size: the sample frame has not N positions, "
+        "velocities and image counters");
   }
   const std::size_t chunk = 2 * std::min<std::size_t>(n, layout::max_particles_per_chunk);
   TrajectorySize size;
   // mass, diameter, radius (float64) and species (int32) per particle.
-  size.fixed_bytes = metadata_bytes + (header.collision_log ? collision_table_metadata_bytes : 0.0) +
+  size.fixed_bytes = metadata_bytes +
+                     (header.collision_log ? collision_table_metadata_bytes : 0.0) +
                      static_cast<double>(n) * (3 * 8 + 4);
   size.particle_frame_bytes =
       stored_bytes(sample.position.data(), 2 * n, sizeof(double), chunk) +
@@ -86,9 +88,8 @@ TrajectorySize trajectory_size(const TrajectoryHeader& header, const Frame& samp
       stored_bytes(sample.image.data(), 2 * n, sizeof(std::int32_t), chunk) +
       8.0 * static_cast<double>(header.checkpoint_words) + frame_metadata_bytes;
   // step (int64), time, two box edges, the observables (float64) and the checksums (4 uint64).
-  size.series_row_bytes =
-      8.0 * (1 + 1 + 2 + static_cast<double>(header.observables.size()) +
-             static_cast<double>(layout::checksum_columns));
+  size.series_row_bytes = 8.0 * (1 + 1 + 2 + static_cast<double>(header.observables.size()) +
+                                 static_cast<double>(layout::checksum_columns));
   // time, approach and relative speed, restitution, impulse (float64) and the pair (2 int32).
   size.collision_row_bytes = header.collision_log ? 5 * 8 + 2 * 4 : 0.0;
   return size;

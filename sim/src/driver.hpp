@@ -399,8 +399,8 @@ TrialMeasurement timed_trial(const RunPlan& plan, double budget_seconds) {
   bool time_up = false;
   try {
     while (m.collisions < equilibration && !time_up) {
-      const std::int64_t count = std::min(std::max<std::int64_t>(5 * n, 1),
-                                          equilibration - m.collisions);
+      const std::int64_t count =
+          std::min(std::max<std::int64_t>(5 * n, 1), equilibration - m.collisions);
       const double time = engine.run_collisions(count);
       m.collisions += count;
       steps.push_back({wall(), count, time});

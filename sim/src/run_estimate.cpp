@@ -66,9 +66,9 @@ RunEstimate estimate_run(const SimConfig& config, double trial_seconds) {
       static_cast<std::int64_t>(std::llround(config.equilibrate * n / 2.0));
 
   const double target = trial_config.forcing.calibrated_temperature;
-  const driver::TrialMeasurement trial =
-      forcing->uses_acceleration() ? driver::timed_trial_accelerated(plan, trial_seconds)
-                                   : driver::timed_trial<Ballistic>(plan, trial_seconds);
+  const driver::TrialMeasurement trial = forcing->uses_acceleration()
+                                             ? driver::timed_trial_accelerated(plan, trial_seconds)
+                                             : driver::timed_trial<Ballistic>(plan, trial_seconds);
   estimate.trial_seconds = trial.wall_seconds;
   estimate.trial_collisions = trial.collisions;
   estimate.trial_is_whole_run = trial.whole_run;
@@ -86,8 +86,7 @@ RunEstimate estimate_run(const SimConfig& config, double trial_seconds) {
     estimate.collisions = static_cast<double>(trial.collisions - trial.equilibration_collisions);
   } else if (plan.frames_total > 0) {
     estimate.frames = plan.frames_total;
-    estimate.collisions =
-        estimate.collision_rate * static_cast<double>(plan.frames_total - 1) * dt;
+    estimate.collisions = estimate.collision_rate * static_cast<double>(plan.frames_total - 1) * dt;
   } else {
     const double wanted = config.collisions_per_particle * n / 2.0;
     const double per_frame = estimate.collision_rate * dt;
@@ -131,12 +130,12 @@ RunEstimate estimate_run(const SimConfig& config, double trial_seconds) {
   // target or the trial's temperature.
   SimConfig automatic = trial_config;
   automatic.collision_log = "auto";
-  const std::int64_t auto_stride = collision_log_stride(
-      automatic, estimate.size, target > 0.0 ? target : trial.temperature);
+  const std::int64_t auto_stride =
+      collision_log_stride(automatic, estimate.size, target > 0.0 ? target : trial.temperature);
   for (const auto& [setting, stride] :
        {std::pair<std::string, std::int64_t>{"none", 0}, {"all", 1}, {"auto", auto_stride}}) {
-    estimate.files.push_back(file_estimate(plan, setting, stride, trial.frame, estimate.frames,
-                                           estimate.collisions));
+    estimate.files.push_back(
+        file_estimate(plan, setting, stride, trial.frame, estimate.frames, estimate.collisions));
     if (setting == config.collision_log) estimate.requested = estimate.files.size() - 1;
   }
   if (config.collision_log != "none" && config.collision_log != "all" &&

@@ -111,9 +111,8 @@ std::string estimate_report(const RunEstimate& e) {
     if (f.collision_log == "auto") log += " = " + std::to_string(f.stride);
     char rows[64] = "";
     if (f.stride > 0) std::snprintf(rows, sizeof rows, ", %.3g collision rows", f.collision_rows);
-    std::snprintf(line, sizeof line, "  file with --collision-log %s: about %s%s%s\n",
-                  log.c_str(), bytes_text(f.bytes).c_str(), rows,
-                  k == e.requested ? " (this run)" : "");
+    std::snprintf(line, sizeof line, "  file with --collision-log %s: about %s%s%s\n", log.c_str(),
+                  bytes_text(f.bytes).c_str(), rows, k == e.requested ? " (this run)" : "");
     out += line;
   }
   return out;

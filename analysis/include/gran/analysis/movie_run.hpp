@@ -16,11 +16,11 @@ namespace gran::analysis {
 
 struct MovieConfig {
   std::filesystem::path input;
-  std::string frames = ":";       ///< --frames start:stop:step (frame_range.hpp)
-  std::string color = "sign-vx";  ///< --color sign-vx|vx|vy|speed, as snapshot
-  int width = 800;                ///< --width: box width in pixels, as snapshot
-  double fps = 10.0;              ///< --fps: movie frames per second of playback, > 0
-  std::filesystem::path output;   ///< -o: .mp4 or .gif
+  std::string frames = ":";           ///< --frames start:stop:step (frame_range.hpp)
+  std::string color = "sign-vx";      ///< --color sign-vx|vx|vy|speed, as snapshot
+  int width = 800;                    ///< --width: box width in pixels, as snapshot
+  double fps = 10.0;                  ///< --fps: movie frames per second of playback, > 0
+  std::filesystem::path output;       ///< -o: .mp4 or .gif
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
 };
 

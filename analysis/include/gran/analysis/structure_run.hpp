@@ -26,8 +26,8 @@ struct StructureConfig {
   std::string frames = ":";                   ///< --frames start:stop:step
   StructureFactorMethod method = StructureFactorMethod::automatic;
   bool lab_frame = false;
-  std::size_t blocks = 10;  ///< blocks for the error bars (at most one per frame)
-  bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, group_by_state)
+  std::size_t blocks = 10;            ///< blocks for the error bars (at most one per frame)
+  bool ensemble = false;              ///< one table per state (trajectory_pass.hpp, group_by_state)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
   std::string command_line;
 };

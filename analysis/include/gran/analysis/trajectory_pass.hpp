@@ -218,7 +218,7 @@ struct PassConfig {
 /// progress).
 template <class Config>
 [[nodiscard]] PassConfig pass_of(std::string kind, const Config& config) {
-  return {std::move(kind), config.inputs,   config.output,
+  return {std::move(kind),     config.inputs,   config.output,
           config.command_line, config.ensemble, config.progress};
 }
 

@@ -26,13 +26,13 @@ struct VortexConfig {
   /// --frames start:stop:step selecting the origin frames; unset: about 100 frames spread
   /// evenly over the file (every ceil(F / 100)-th frame from the first).
   std::optional<std::string> frames;
-  bool lab_frame = false;         ///< --lab-frame: do not subtract each frame's mean velocity
-  std::size_t threads = 1;        ///< --threads: worker threads per frame
-  std::size_t error_blocks = 10;  ///< blocks of origin frames behind the error bars
-  std::filesystem::path output;   ///< -o: .h5 or .csv
-  bool ensemble = false;          ///< one set of tables per state (trajectory_pass.hpp)
+  bool lab_frame = false;             ///< --lab-frame: do not subtract each frame's mean velocity
+  std::size_t threads = 1;            ///< --threads: worker threads per frame
+  std::size_t error_blocks = 10;      ///< blocks of origin frames behind the error bars
+  std::filesystem::path output;       ///< -o: .h5 or .csv
+  bool ensemble = false;              ///< one set of tables per state (trajectory_pass.hpp)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  std::string command_line;       ///< stored as provenance
+  std::string command_line;           ///< stored as provenance
 };
 
 /// One --lag as gran-analyze vortex uses it in a file.

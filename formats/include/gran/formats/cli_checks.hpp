@@ -158,7 +158,8 @@ inline void add_progress_options(CLI::App& app, ProgressOptions& options,
           ""))
       ->type_name("SECONDS")
       ->capture_default_str();
-  app.add_flag_callback("-q,--quiet", [&options] { options.enabled = false; }, quiet_help);
+  app.add_flag_callback(
+      "-q,--quiet", [&options] { options.enabled = false; }, quiet_help);
 }
 
 /// A TOML config reader for options spelt with dashes: it reads `target_temperature` as

@@ -20,7 +20,7 @@ struct RepackRequest {
   /// h5repack's options, e.g. {"-f", "GZIP=9"}; no file names. -S (the free-space strategy)
   /// is gran's: it is always NONE, as in the files gran-sim writes (data-schema/on-disk.md).
   std::vector<std::string> h5repack_options;
-  bool overwrite = false;  ///< replace an existing output
+  bool overwrite = false;    ///< replace an existing output
   ProgressOptions progress;  ///< of reading the input's and the result's frames to validate them
 };
 

@@ -15,15 +15,15 @@ inline constexpr double default_trial_seconds = 2.0;
 
 struct RunEstimate {
   SystemSize size;
-  double trial_seconds = 0.0;          ///< wall time of the trial
-  std::int64_t trial_collisions = 0;   ///< from the lattice start
-  bool trial_is_whole_run = false;     ///< the trial ran every collision of the run
+  double trial_seconds = 0.0;                 ///< wall time of the trial
+  std::int64_t trial_collisions = 0;          ///< from the lattice start
+  bool trial_is_whole_run = false;            ///< the trial ran every collision of the run
   std::int64_t equilibration_collisions = 0;  ///< before frame 0 (--equilibrate N / 2)
-  std::int64_t frames = 0;             ///< frames written (estimated for a stop by collisions)
-  double collisions = 0.0;             ///< expected collisions since frame 0
-  double collision_rate = 0.0;         ///< collisions per sigma/v0 (all N), at the trial's end
-  double temperature = 0.0;            ///< at the trial's end, m v0^2
-  double wall_seconds = 0.0;           ///< of the run: equilibration and recording
+  std::int64_t frames = 0;      ///< frames written (estimated for a stop by collisions)
+  double collisions = 0.0;      ///< expected collisions since frame 0
+  double collision_rate = 0.0;  ///< collisions per sigma/v0 (all N), at the trial's end
+  double temperature = 0.0;     ///< at the trial's end, m v0^2
+  double wall_seconds = 0.0;    ///< of the run: equilibration and recording
   /// --target-temperature without --kick: the calibration runs come first (at most
   /// calibration_runs of calibration_run_collisions each, about calibration_run_seconds each;
   /// 0 runs otherwise). The trial used the mean-field kick.
@@ -37,7 +37,7 @@ struct RunEstimate {
     double collision_rows = 0.0;
     double bytes = 0.0;
   };
-  std::vector<File> files;  ///< none, all, auto and the requested setting if another
+  std::vector<File> files;    ///< none, all, auto and the requested setting if another
   std::size_t requested = 0;  ///< the index in files of config.collision_log
 };
 
