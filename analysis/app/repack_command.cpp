@@ -42,7 +42,7 @@ void add_repack_command(CLI::App& app) {
     std::cout << request->output.string() << ": " << summary.frames << " frames, "
               << megabytes(summary.output_bytes) << " (input " << megabytes(summary.input_bytes)
               << ")\n";
-    for (const std::string& series : summary.contiguous_series) {
+    for (const std::string& series : summary.unextendible_series) {
       std::cout << request->output.string() << ": note: " << series
                 << " is not extendible (contiguous or fixed size); gran-sim --resume cannot "
                    "append to it\n";

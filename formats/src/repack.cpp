@@ -227,7 +227,7 @@ void require_space(const RepackRequest& request, std::uintmax_t input_bytes) {
 }
 
 /// The per-frame series a resume cannot append to: not chunked, or not extendible.
-std::vector<std::string> contiguous_series(const fs::path& path) {
+std::vector<std::string> unextendible_series(const fs::path& path) {
   std::vector<std::string> found;
   const detail::Handle file = detail::open_file(path, false);
   for (const char* series : {"position/value", "velocity/value", "image/value", "position/step",
@@ -319,7 +319,7 @@ RepackSummary repack_trajectory(const RepackRequest& request) {
                       "expected the input's " + std::to_string(summary.frames) +
                           " frames after repacking, found " + std::to_string(frames));
   }
-  summary.contiguous_series = contiguous_series(packed.path());
+  summary.unextendible_series = unextendible_series(packed.path());
   fs::rename(packed.path(), request.output);
   summary.input_bytes = fs::file_size(request.input);
   summary.output_bytes = fs::file_size(request.output);

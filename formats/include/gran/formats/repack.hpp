@@ -30,7 +30,7 @@ struct RepackSummary {
   std::uintmax_t output_bytes = 0;
   /// Per-frame series h5repack made contiguous or of fixed size (-l CONTI, -l COMPA):
   /// `gran-sim --resume` cannot append to them.
-  std::vector<std::string> contiguous_series;
+  std::vector<std::string> unextendible_series;
 };
 
 /// Writes `request.output`: the input's every object and attribute as h5repack writes them
