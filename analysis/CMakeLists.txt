@@ -3,6 +3,7 @@
 
 add_library(gran_analysis
   src/block_average.cpp
+  src/compute.cpp
   src/memory_budget.cpp
   src/frame_range.cpp
   src/fit_range.cpp
@@ -26,6 +27,7 @@ add_library(gran_analysis
   src/corr_run.cpp
   src/collisions_run.cpp
   src/flow_field.cpp
+  src/flow_field_state.cpp
   src/vortex_structure.cpp
   src/snapshot.cpp
   src/snapshot_keys.cpp
@@ -51,6 +53,7 @@ add_executable(gran-analyze
   app/snapshot_command.cpp
   app/repack_command.cpp
   app/movie_command.cpp
+  app/merge_command.cpp
   app/vortex_command.cpp
 )
 target_link_libraries(gran-analyze PRIVATE gran::analysis CLI11::CLI11 gran::warnings gran::tuning)

@@ -36,6 +36,7 @@ add_library(gran_formats
   src/removed_on_signal.cpp
   src/repack.cpp
   src/result_writer.cpp
+  src/partial_result.cpp
   src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp

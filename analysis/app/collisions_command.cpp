@@ -27,10 +27,11 @@ void add_collisions_command(CLI::App& app) {
                   "time blocks of consecutive collisions for the error bars")
       ->capture_default_str();
   add_progress_options(*sub, config->progress);
+  add_pass_options(*sub, config->pass, false);
   sub->add_flag("--ensemble", config->ensemble,
                 ensemble_help() + "\n(T over every seed's window scales every seed's log)");
   sub->callback([config, sub]() {
-    config->command_line = formats::effective_command_line(*sub);
+    record_command(*sub, *config);
     run_collisions(*config, std::cout);
   });
 }

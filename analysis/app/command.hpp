@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "gran/analysis/pass_options.hpp"
+#include "gran/analysis/trajectory_pass.hpp"
 #include "gran/formats/cli_checks.hpp"
 #include "gran/formats/command_line.hpp"
 
@@ -27,6 +29,33 @@ inline void add_inputs_and_output(CLI::App& sub, std::vector<std::filesystem::pa
 inline void add_progress_options(CLI::App& sub, formats::ProgressOptions& progress) {
   formats::add_progress_options(sub, progress,
                                 "no progress line on stderr (warnings and errors still are)");
+}
+
+/// --threads N on an analysis, and with `partial` (analyses that select frames) --partial and
+/// the hidden --merge-parts through which gran-analyze merge replays a part's command.
+inline void add_pass_options(CLI::App& sub, PassOptions& pass, bool partial) {
+  pass.threads = available_threads();
+  sub.add_option("--threads", pass.threads,
+                 "worker threads, each reading and computing its own contiguous piece of the\n"
+                 "frames (default: the CPUs this process may use, e.g. a SLURM allocation); the\n"
+                 "results have the same bits for any number")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1024}))
+      ->capture_default_str();
+  if (!partial) return;
+  sub.add_flag("--partial", pass.partial,
+               "write the per-frame sums of the selected --frames (a partial result, .h5)\n"
+               "instead of tables: parts of one analysis run as separate jobs (e.g. --frames\n"
+               "0:300 and --frames 300:600) join with gran-analyze merge into the tables of\n"
+               "one run over all their frames");
+  sub.add_option("--merge-parts", pass.parts)->group("");
+}
+
+/// What the callback of an analysis records of its parsed command: the provenance's command
+/// line and the arguments a partial result stores.
+template <class Config>
+void record_command(const CLI::App& sub, Config& config) {
+  config.command_line = formats::effective_command_line(sub);
+  config.pass.arguments = formats::effective_arguments(sub);
 }
 
 /// A subcommand that takes trajectory files and nothing else, e.g. info and validate.
@@ -62,5 +91,10 @@ void add_vortex_command(CLI::App& app);
 void add_snapshot_command(CLI::App& app);
 void add_repack_command(CLI::App& app);
 void add_movie_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+
+/// Every subcommand above, registered on `app` (main's, and the one merge replays a part's
+/// command on).
+void add_commands(CLI::App& app);
 
 }  // namespace gran::analysis::app

@@ -38,11 +38,12 @@ void add_corr_command(CLI::App& app) {
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
   add_progress_options(*sub, config->progress);
+  add_pass_options(*sub, config->pass, true);
   sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, r_max, sub]() {
     config->method = parse_correlation_method(*method);
     if (sub->count("--rmax") > 0) config->r_max = *r_max;
-    config->command_line = formats::effective_command_line(*sub);
+    record_command(*sub, *config);
     run_corr(*config, std::cout);
   });
 }

@@ -98,6 +98,24 @@ int supervise(int argc, char** argv) {
 
 }  // namespace
 
+namespace gran::analysis::app {
+
+void add_commands(CLI::App& app) {
+  add_info_command(app);
+  add_validate_command(app);
+  add_pressure_command(app);
+  add_corr_command(app);
+  add_structure_command(app);
+  add_collisions_command(app);
+  add_vortex_command(app);
+  add_snapshot_command(app);
+  add_repack_command(app);
+  add_movie_command(app);
+  add_merge_command(app);
+}
+
+}  // namespace gran::analysis::app
+
 int main(int argc, char** argv) {
   using namespace gran::analysis::app;
   using gran::formats::exit_status;
@@ -112,16 +130,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(gran::formats::software_version) + " (" +
                                         gran::formats::git_commit + ")");
   app.require_subcommand(1);
-  add_info_command(app);
-  add_validate_command(app);
-  add_pressure_command(app);
-  add_corr_command(app);
-  add_structure_command(app);
-  add_collisions_command(app);
-  add_vortex_command(app);
-  add_snapshot_command(app);
-  add_repack_command(app);
-  add_movie_command(app);
+  add_commands(app);
 
   std::string subcommand = "gran-analyze";
   try {

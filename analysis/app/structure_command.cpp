@@ -41,11 +41,12 @@ void add_structure_command(CLI::App& app) {
                   "blocks of consecutive frames for the error bars (at most one per frame)")
       ->capture_default_str();
   add_progress_options(*sub, config->progress);
+  add_pass_options(*sub, config->pass, true);
   sub->add_flag("--ensemble", config->ensemble, ensemble_help());
   sub->callback([config, method, dk, sub]() {
     config->method = parse_structure_factor_method(*method);
     if (sub->count("--dk") > 0) config->dk = *dk;
-    config->command_line = formats::effective_command_line(*sub);
+    record_command(*sub, *config);
     run_structure(*config, std::cout);
   });
 }

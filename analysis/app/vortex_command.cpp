@@ -37,8 +37,8 @@ void add_vortex_command(CLI::App& app) {
                   "origin frames start:stop:step (default: about 100 spread over the file)");
   sub->add_flag("--lab-frame", config->lab_frame,
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
-  sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
   add_progress_options(*sub, config->progress);
+  add_pass_options(*sub, config->pass, true);
   sub->add_flag("--ensemble", config->ensemble,
                 ensemble_help(std::to_string(config->error_blocks) + " blocks of origin frames"));
   sub->add_option("-o,--output", *output, "result file, .h5 or .csv")->required();
@@ -46,7 +46,7 @@ void add_vortex_command(CLI::App& app) {
     config->inputs.assign(inputs->begin(), inputs->end());
     config->output = *output;
     if (!frames->empty()) config->frames = *frames;
-    config->command_line = formats::effective_command_line(*sub);
+    record_command(*sub, *config);
     run_vortex(*config, std::cout);
   });
 }

@@ -1,6 +1,7 @@
 #include "gran/analysis/collision_distribution.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -87,13 +88,61 @@ void CollisionDistribution::reset() {
   collisions_ = 0;
 }
 
-void CollisionDistribution::append(const CollisionDistribution& other) {
+void CollisionDistribution::append(const CollisionDistribution& other, Series how) {
   if (other.bins_ != bins_ || other.params_.bin_width != params_.bin_width) {
     throw std::invalid_argument("collisions: cannot append a distribution with other bins");
   }
   blocks_.insert(blocks_.end(), other.blocks_.begin(), other.blocks_.end());
-  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  join_series(series_, other.series_, how);
   collisions_ += other.collisions_;
+}
+
+namespace {
+
+constexpr std::size_t block_sums = 4;  ///< n, vc2, u2, vc of a Block
+
+}  // namespace
+
+ComputeState CollisionDistribution::state() const {
+  ComputeState s;
+  s.series = series_;
+  StateArray vc{"vc_counts", bins_ + 1, {}};
+  StateArray u{"u_counts", bins_ + 1, {}};
+  StateArray sums{"sums", block_sums, {}};
+  for (const Block& b : blocks_) {
+    vc.values.insert(vc.values.end(), b.vc_counts.begin(), b.vc_counts.end());
+    u.values.insert(u.values.end(), b.u_counts.begin(), b.u_counts.end());
+    sums.values.insert(sums.values.end(), {b.n, b.vc2, b.u2, b.vc});
+  }
+  s.arrays = {std::move(vc), std::move(u), std::move(sums)};
+  return s;
+}
+
+void CollisionDistribution::restore(const ComputeState& state) {
+  const auto& vc = state.array("vc_counts", bins_ + 1).values;
+  const auto& u = state.array("u_counts", bins_ + 1).values;
+  const auto& sums = state.array("sums", block_sums).values;
+  reset();
+  const auto width = static_cast<std::ptrdiff_t>(bins_ + 1);
+  for (std::size_t k = 0; k < state.samples(); ++k) {
+    Block b;
+    const auto at = static_cast<std::ptrdiff_t>(k) * width;
+    b.vc_counts.assign(vc.begin() + at, vc.begin() + at + width);
+    b.u_counts.assign(u.begin() + at, u.begin() + at + width);
+    const double* sum = sums.data() + k * block_sums;
+    b.n = sum[0];
+    b.vc2 = sum[1];
+    b.u2 = sum[2];
+    b.vc = sum[3];
+    collisions_ += static_cast<std::size_t>(b.n);
+    blocks_.push_back(std::move(b));
+  }
+  series_ = state.series;
+}
+
+CollisionDistribution::Result CollisionDistribution::result() const {
+  return {relative_speed(), approach_speed(), mean_square_relative_speed(),
+          mean_square_approach_speed(), mean_relative_speed()};
 }
 
 CollisionDistribution::Histogram CollisionDistribution::histogram(

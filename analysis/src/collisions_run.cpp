@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <numeric>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <stdexcept>
@@ -75,26 +77,35 @@ CollisionWindow read_window(const TrajectoryInput& input) {
   return w;
 }
 
-/// The log of `input` in `blocks` time blocks of consecutive collisions.
+/// The log of `input` in `blocks` time blocks of consecutive collisions, on input.threads()
+/// threads each binning a contiguous piece of the blocks (joined in order: the same bits for
+/// any number of threads).
 CollisionDistribution distribution_of(const CollisionsConfig& config, const TrajectoryInput& input,
                                       std::size_t collisions, double temperature) {
-  CollisionDistribution dist({temperature, config.bin_width, config.x_max});
+  const CollisionDistributionConfig params{temperature, config.bin_width, config.x_max};
   const std::size_t blocks = std::min(config.blocks, collisions);
-  formats::ProgressMeter meter(input.progress(), input.file() + ": ");
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const auto records =
-        input.reader().read_collisions(b * collisions / blocks, (b + 1) * collisions / blocks);
-    try {
-      dist.accumulate(records);
-    } catch (const std::invalid_argument& e) {
-      throw formats::FormatError(input.file(), "/events/collisions", e.what());
-    }
-    if (meter.due()) {
-      meter.show(formats::count_progress("collision", (b + 1) * collisions / blocks, collisions,
-                                         meter.elapsed_seconds()));
-    }
-  }
-  return dist;
+  std::vector<std::optional<CollisionDistribution>> pieces(input.threads());
+  const std::size_t used = for_each_piece(
+      input, blocks, input.threads(), "collision block",
+      [&](std::size_t piece, std::size_t first, std::size_t last, FrameCache& cache,
+          const std::function<void()>& tick) {
+        CollisionDistribution dist(params);
+        for (std::size_t b = first; b < last; ++b) {
+          const auto records = cache.read([&](const formats::TrajectoryReader& reader) {
+            return reader.read_collisions(b * collisions / blocks, (b + 1) * collisions / blocks);
+          });
+          try {
+            dist.accumulate(records);
+          } catch (const std::invalid_argument& e) {
+            throw formats::FormatError(input.file(), "/events/collisions", e.what());
+          }
+          tick();
+        }
+        pieces[piece].emplace(std::move(dist));
+      });
+  CollisionDistribution all = std::move(*pieces.front());
+  for (std::size_t p = 1; p < used; ++p) all.append(*pieces[p], Series::continued);
+  return all;
 }
 
 /// The table of the seeds `inputs` of one state (one file without --ensemble): T over every

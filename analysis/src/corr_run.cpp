@@ -29,12 +29,14 @@ class CorrAnalysis final : public ComputeAnalysis<VelocityCorrelation> {
     input.require_velocities("(corr correlates them)");
   }
 
-  VelocityCorrelation accumulate(const TrajectoryInput& input,
-                                 std::span<const std::size_t> frames) const override {
-    VelocityCorrelation corr(parameters(input));
-    for_each_frame(input, frames,
-                   [&](std::size_t f, FrameCache& cache) { corr.accumulate(cache.get(f)); });
-    return corr;
+  VelocityCorrelation start(const TrajectoryInput& input,
+                            std::size_t /*inner_threads*/) const override {
+    return VelocityCorrelation(parameters(input));
+  }
+
+  void add(VelocityCorrelation& corr, const TrajectoryInput& /*input*/, std::size_t frame,
+           FrameCache& cache) const override {
+    corr.accumulate(cache.get(frame));
   }
 
   std::vector<formats::ResultTable> tables(const VelocityCorrelation& corr,

@@ -18,6 +18,7 @@
 
 #include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/velocity_correlation.hpp"
+#include "fftw_planner.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
@@ -50,7 +51,7 @@ class FftwPlan {
   }
   FftwPlan(const FftwPlan&) = delete;
   FftwPlan& operator=(const FftwPlan&) = delete;
-  ~FftwPlan() { fftw_destroy_plan(plan_); }
+  ~FftwPlan() { detail::destroy_plan(plan_); }
   void execute() const { fftw_execute(plan_); }
   /// The same transform on other arrays of the same size and alignment (both fftw_malloc'd).
   void execute_r2c(double* in, fftw_complex* out) const { fftw_execute_dft_r2c(plan_, in, out); }
@@ -91,8 +92,12 @@ struct FftCorrelator::Workspace {
         spec_x(complex_size),
         spec_y(complex_size),
         // FFTW_ESTIMATE plans never touch the arrays, so planning before filling is safe.
-        forward(fftw_plan_dft_r2c_2d(mx_, my_, real.data(), work.data(), FFTW_ESTIMATE)),
-        backward(fftw_plan_dft_c2r_2d(mx_, my_, work.data(), real.data(), FFTW_ESTIMATE)) {}
+        forward(detail::planned([&] {
+          return fftw_plan_dft_r2c_2d(mx_, my_, real.data(), work.data(), FFTW_ESTIMATE);
+        })),
+        backward(detail::planned([&] {
+          return fftw_plan_dft_c2r_2d(mx_, my_, work.data(), real.data(), FFTW_ESTIMATE);
+        })) {}
 
   int mx, my;
   std::size_t real_size, complex_size;

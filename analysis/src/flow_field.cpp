@@ -256,12 +256,12 @@ void FlowField::check_box(const Eigen::Vector2d& box) const {
   }
 }
 
-void FlowField::append(const FlowField& other) {
+void FlowField::append(const FlowField& other, Series how) {
   if (other.grid_.bin != grid_.bin || other.grid_.half_bins != grid_.half_bins) {
     throw std::invalid_argument("flow field: cannot append a field on a different grid");
   }
   sums_.insert(sums_.end(), other.sums_.begin(), other.sums_.end());
-  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  join_series(series_, other.series_, how);
 }
 
 void FlowField::accumulate(const FrameView& frame) {

@@ -1,6 +1,7 @@
 #include "gran/analysis/pressure.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -220,7 +221,7 @@ void PressureEstimator::accumulate(const IntervalSums& interval) {
   ++series_.back();
 }
 
-void PressureEstimator::append(const PressureEstimator& other) {
+void PressureEstimator::append(const PressureEstimator& other, Series how) {
   const PressureSystem& a = system_;
   const PressureSystem& b = other.system_;
   if (a.particles != b.particles || a.box != b.box || a.diameter != b.diameter ||
@@ -230,7 +231,41 @@ void PressureEstimator::append(const PressureEstimator& other) {
         "mass differ)");
   }
   intervals_.insert(intervals_.end(), other.intervals_.begin(), other.intervals_.end());
-  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  join_series(series_, other.series_, how);
+}
+
+namespace {
+
+/// The members of IntervalSums in state-array order.
+constexpr std::array interval_members{
+    &IntervalSums::duration,           &IntervalSums::collisions,
+    &IntervalSums::sum_approach_speed, &IntervalSums::sum_restitution_approach_speed,
+    &IntervalSums::sum_virial,         &IntervalSums::thermal_energy_integral};
+
+}  // namespace
+
+ComputeState PressureEstimator::state() const {
+  ComputeState s;
+  s.series = series_;
+  StateArray a{"intervals", interval_members.size(), {}};
+  for (const IntervalSums& interval : intervals_) {
+    for (auto member : interval_members) a.values.push_back(interval.*member);
+  }
+  s.arrays = {std::move(a)};
+  return s;
+}
+
+void PressureEstimator::restore(const ComputeState& state) {
+  const auto& values = state.array("intervals", interval_members.size()).values;
+  reset();
+  for (std::size_t k = 0; k < state.samples(); ++k) {
+    IntervalSums interval;
+    for (std::size_t m = 0; m < interval_members.size(); ++m) {
+      interval.*interval_members[m] = values[k * interval_members.size() + m];
+    }
+    intervals_.push_back(interval);
+  }
+  series_ = state.series;
 }
 
 void PressureEstimator::reset() {

@@ -1,6 +1,7 @@
 #include "gran/analysis/structure_factor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -236,13 +237,14 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
   } else {
     per_frame_.push_back(gridded_.compute(box, position, v, params_.dk, params_.k_max));
     method_used_ = "gridded";
+    grid_size_ = gridded_.grid_size();
   }
   temperatures_.push_back(temperature);
   if (series_.empty()) series_.push_back(0);
   ++series_.back();
 }
 
-void StructureFactor::append(const StructureFactor& other) {
+void StructureFactor::append(const StructureFactor& other, Series how) {
   if (other.bins_ != bins_ || other.params_.dk != params_.dk ||
       other.params_.k_max != params_.k_max) {
     throw std::invalid_argument("structure factor: cannot append " + std::to_string(other.bins_) +
@@ -252,8 +254,51 @@ void StructureFactor::append(const StructureFactor& other) {
   }
   per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
   temperatures_.insert(temperatures_.end(), other.temperatures_.begin(), other.temperatures_.end());
-  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  join_series(series_, other.series_, how);
   if (!other.method_used_.empty()) method_used_ = other.method_used_;
+  if (other.grid_size_ != Eigen::Vector2i::Zero()) grid_size_ = other.grid_size_;
+}
+
+ComputeState StructureFactor::state() const {
+  ComputeState s;
+  s.series = series_;
+  StateArray par{"par", bins_, {}};
+  StateArray perp{"perp", bins_, {}};
+  StateArray wave_vectors{"wave_vectors", bins_, {}};
+  StateArray k_sum{"k_sum", bins_, {}};
+  for (const StructureSums& f : per_frame_) {
+    par.values.insert(par.values.end(), f.par.begin(), f.par.end());
+    perp.values.insert(perp.values.end(), f.perp.begin(), f.perp.end());
+    wave_vectors.values.insert(wave_vectors.values.end(), f.wave_vectors.begin(),
+                               f.wave_vectors.end());
+    k_sum.values.insert(k_sum.values.end(), f.k_sum.begin(), f.k_sum.end());
+  }
+  s.arrays = {std::move(par), std::move(perp), std::move(wave_vectors), std::move(k_sum),
+              StateArray{"temperature", 1, temperatures_}};
+  s.attributes = {{"method_used", method_used_},
+                  {"grid_x", static_cast<std::int64_t>(grid_size_.x())},
+                  {"grid_y", static_cast<std::int64_t>(grid_size_.y())}};
+  return s;
+}
+
+void StructureFactor::restore(const ComputeState& state) {
+  const std::array arrays{&state.array("par", bins_).values, &state.array("perp", bins_).values,
+                          &state.array("wave_vectors", bins_).values,
+                          &state.array("k_sum", bins_).values};
+  reset();
+  for (std::size_t f = 0; f < state.samples(); ++f) {
+    StructureSums sums(bins_);
+    const std::array into{&sums.par, &sums.perp, &sums.wave_vectors, &sums.k_sum};
+    for (std::size_t a = 0; a < arrays.size(); ++a) {
+      const auto from = arrays[a]->begin() + static_cast<std::ptrdiff_t>(f * bins_);
+      std::copy(from, from + static_cast<std::ptrdiff_t>(bins_), into[a]->begin());
+    }
+    per_frame_.push_back(std::move(sums));
+  }
+  temperatures_ = state.array("temperature", 1).values;
+  series_ = state.series;
+  method_used_ = state.text("method_used");
+  grid_size_ = {static_cast<int>(state.number("grid_x")), static_cast<int>(state.number("grid_y"))};
 }
 
 void StructureFactor::reset() {
@@ -261,10 +306,11 @@ void StructureFactor::reset() {
   temperatures_.clear();
   series_.clear();
   method_used_.clear();
+  grid_size_ = Eigen::Vector2i::Zero();
 }
 
 Eigen::Vector2i StructureFactor::grid_size() const {
-  return gridded_.grid_size();
+  return grid_size_;
 }
 
 StructureFactorResult StructureFactor::result(std::size_t blocks) const {

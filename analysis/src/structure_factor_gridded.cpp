@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "fftw_planner.hpp"
 #include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/structure_factor.hpp"
 #include "number_text.hpp"
@@ -32,7 +33,7 @@ struct FftwFree {
   void operator()(void* p) const { fftw_free(p); }
 };
 struct FftwPlanDestroy {
-  void operator()(fftw_plan p) const { fftw_destroy_plan(p); }
+  void operator()(fftw_plan p) const { detail::destroy_plan(p); }
 };
 using RealArray = std::unique_ptr<double[], FftwFree>;
 using ComplexArray = std::unique_ptr<fftw_complex[], FftwFree>;
@@ -125,7 +126,9 @@ struct GriddedStructure::Workspace {
         spec_x(fftw_array<ComplexArray, fftw_complex>(static_cast<std::size_t>(mx_) * half_y)),
         spec_y(fftw_array<ComplexArray, fftw_complex>(static_cast<std::size_t>(mx_) * half_y)),
         // FFTW_ESTIMATE plans never touch the arrays, so planning before filling is safe.
-        forward(fftw_plan_dft_r2c_2d(mx_, my_, grid_x.get(), spec_x.get(), FFTW_ESTIMATE)),
+        forward(detail::planned([&] {
+          return fftw_plan_dft_r2c_2d(mx_, my_, grid_x.get(), spec_x.get(), FFTW_ESTIMATE);
+        })),
         deconvolve_x(window.transform(nx_max, mx_)),
         deconvolve_y(window.transform(ny_max, my_)) {
     if (!forward) throw std::runtime_error("structure factor: FFTW could not make a plan");

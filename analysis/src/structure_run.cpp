@@ -4,6 +4,7 @@
 #include "gran/analysis/structure_run.hpp"
 
 #include <cstdio>
+#include <memory>
 #include <limits>
 #include <ostream>
 #include <stdexcept>
@@ -31,28 +32,29 @@ class StructureAnalysis final : public ComputeAnalysis<StructureFactor> {
     input.require_velocities("(structure transforms them)");
   }
 
-  StructureFactor accumulate(const TrajectoryInput& input,
-                             std::span<const std::size_t> frames) const override {
+  StructureFactor start(const TrajectoryInput& input,
+                        std::size_t /*inner_threads*/) const override {
     StructureFactor sf(sf_config(input.info().first_box));
     // A direct sum over many wave vectors can take minutes per frame: its progress within the
-    // frame, besides the pass's frame by frame.
-    formats::ProgressMeter meter(input.progress(), input.file() + ": ");
-    std::size_t frame = 0;
-    double frame_start = 0.0;
-    sf.report_particles([&](std::size_t done, std::size_t total) {
-      if (done == 0) frame_start = meter.elapsed_seconds();
-      if (done > 0 && meter.due()) {
-        meter.show("frame " + std::to_string(frame) + ", direct sum: " +
-                   formats::count_progress("particle", done, total,
-                                           meter.elapsed_seconds() - frame_start));
-      }
-    });
-    for_each_frame(input, frames, [&](std::size_t f, FrameCache& cache) {
-      frame = f;
-      sf.accumulate(cache.get(f));
-    });
-    sf.report_particles({});  // it refers to this function's locals
+    // frame, besides the pass's frame by frame (one frame at a time: the first thread's).
+    if (input.progress().enabled) {
+      auto meter = std::make_shared<formats::ProgressMeter>(input.progress(), input.file() + ": ");
+      auto frame_start = std::make_shared<double>(0.0);
+      sf.report_particles([meter, frame_start](std::size_t done, std::size_t total) {
+        if (done == 0) *frame_start = meter->elapsed_seconds();
+        if (done > 0 && meter->due()) {
+          meter->show("direct sum: " +
+                      formats::count_progress("particle", done, total,
+                                              meter->elapsed_seconds() - *frame_start));
+        }
+      });
+    }
     return sf;
+  }
+
+  void add(StructureFactor& sf, const TrajectoryInput& /*input*/, std::size_t frame,
+           FrameCache& cache) const override {
+    sf.accumulate(cache.get(frame));
   }
 
   std::vector<formats::ResultTable> tables(const StructureFactor& sf, const TrajectoryInput& first,

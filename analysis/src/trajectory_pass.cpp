@@ -1,8 +1,15 @@
 #include "gran/analysis/trajectory_pass.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
+#include <variant>
 
 #include "gran/analysis/output_path.hpp"
 #include "gran/analysis/provenance.hpp"
@@ -11,8 +18,12 @@
 namespace gran::analysis {
 
 TrajectoryInput::TrajectoryInput(const std::filesystem::path& path, std::size_t run,
-                                 const formats::ProgressOptions& progress)
-    : reader_(path), file_(path.string()), run_(run), progress_(progress) {}
+                                 const formats::ProgressOptions& progress, std::size_t threads)
+    : reader_(path),
+      file_(path.string()),
+      run_(run),
+      progress_(progress),
+      threads_(std::max<std::size_t>(1, threads)) {}
 
 std::string TrajectoryInput::table_name(const std::string& table) const {
   return "run" + std::to_string(run_) + "/" + table;
@@ -82,11 +93,11 @@ std::string FrameSelection::text(const TrajectoryInput& input) const {
          " (default)";
 }
 
-formats::Parameters frame_attributes(const TrajectoryInput& input, const FrameSelection& selection,
+formats::Parameters frame_attributes(const TrajectoryInput& input, const std::string& selection,
                                      std::span<const std::size_t> frames) {
   const std::vector<double>& times = input.reader().times();
   return {{"frames_used", static_cast<std::int64_t>(frames.size())},
-          {"frame_selection", selection.text(input)},
+          {"frame_selection", selection},
           {"first_frame", static_cast<std::int64_t>(frames.front())},
           {"last_frame", static_cast<std::int64_t>(frames.back())},
           {"first_time", times[frames.front()]},
@@ -95,7 +106,12 @@ formats::Parameters frame_attributes(const TrajectoryInput& input, const FrameSe
 
 const formats::Frame& FrameCache::get(std::size_t index) {
   auto it = frames_.find(index);
-  if (it == frames_.end()) it = frames_.emplace(index, reader_.read_frame(index)).first;
+  if (it == frames_.end()) {
+    formats::Frame frame = read([index](const formats::TrajectoryReader& reader) {
+      return reader.read_frame(index);
+    });
+    it = frames_.emplace(index, std::move(frame)).first;
+  }
   return it->second;
 }
 
@@ -105,7 +121,7 @@ void FrameCache::forget_before(std::size_t index) {
 
 void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> frames,
                     const std::function<void(std::size_t, FrameCache&)>& visit) {
-  FrameCache cache(input.reader());
+  FrameCache cache(input);
   formats::ProgressMeter meter(input.progress(), input.file() + ": ");
   std::size_t done = 0;
   for (std::size_t f : frames) {
@@ -119,6 +135,115 @@ void for_each_frame(const TrajectoryInput& input, std::span<const std::size_t> f
     if (meter.due())
       meter.show(formats::count_progress("frame", done, frames.size(), meter.elapsed_seconds()));
   }
+}
+
+std::size_t available_threads() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    return static_cast<std::size_t>(std::max(1, CPU_COUNT(&set)));
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+namespace {
+
+/// Thrown into a piece when another piece has failed: its remaining samples would be discarded.
+struct PassStopped {};
+
+}  // namespace
+
+std::size_t for_each_piece(
+    const TrajectoryInput& input, std::size_t count, std::size_t threads, const std::string& what,
+    const std::function<void(std::size_t, std::size_t, std::size_t, FrameCache&,
+                             const std::function<void()>&)>& visit) {
+  const std::size_t pieces = std::max<std::size_t>(1, std::min(threads, count));
+  formats::ProgressMeter meter(input.progress(), input.file() + ": ");
+  std::mutex progress_lock;
+  std::size_t done = 0;
+  std::atomic<bool> failed{false};
+  const std::function<void()> tick = [&] {
+    if (failed.load()) throw PassStopped{};
+    const std::lock_guard lock(progress_lock);
+    ++done;
+    if (meter.due()) meter.show(formats::count_progress(what, done, count, meter.elapsed_seconds()));
+  };
+  std::vector<std::exception_ptr> failures(pieces);
+  const auto run = [&](std::size_t piece) {
+    try {
+      FrameCache cache(input);
+      visit(piece, count * piece / pieces, count * (piece + 1) / pieces, cache, tick);
+    } catch (const PassStopped&) {
+    } catch (...) {
+      failures[piece] = std::current_exception();
+      failed = true;
+    }
+  };
+  {
+    std::vector<std::jthread> workers;
+    for (std::size_t piece = 1; piece < pieces; ++piece) workers.emplace_back(run, piece);
+    run(0);
+  }
+  for (const auto& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+  return pieces;
+}
+
+std::vector<std::size_t> merged_frames(const TrajectoryInput& input) {
+  std::vector<std::size_t> frames;
+  const auto& parts = input.parts();
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const formats::PartialInput& part = *parts[k].input;
+    if (static_cast<std::size_t>(part.samples.back()) >= input.info().frame_count) {
+      throw formats::FormatError(parts[k].file, "/",
+                                 "expected frames of " + input.file() + " below its " +
+                                     std::to_string(input.info().frame_count) + " frames, found " +
+                                     std::to_string(part.samples.back()));
+    }
+    if (!frames.empty() && static_cast<std::size_t>(part.samples.front()) <= frames.back()) {
+      throw std::invalid_argument(parts[k].file + ": frames " +
+                                  std::to_string(part.samples.front()) + " to " +
+                                  std::to_string(part.samples.back()) + " of " + input.file() +
+                                  " overlap those of " + parts[k - 1].file + " (to frame " +
+                                  std::to_string(frames.back()) + ")");
+    }
+    for (const std::int64_t f : part.samples) frames.push_back(static_cast<std::size_t>(f));
+  }
+  return frames;
+}
+
+ComputeState part_state(const TrajectoryInput& input, std::size_t k) {
+  const formats::PartialInput& part = *input.parts().at(k).input;
+  ComputeState state{part.series, part.arrays, part.attributes};
+  state.attributes.erase("frame_selection");
+  return state;
+}
+
+std::string merged_selection_text(const TrajectoryInput& input,
+                                  std::span<const std::size_t> frames) {
+  const std::size_t step = frames.size() > 1 ? frames[1] - frames[0] : 1;
+  bool even = true;
+  for (std::size_t k = 1; k < frames.size(); ++k) even = even && frames[k] - frames[k - 1] == step;
+  if (even) {
+    return std::to_string(frames.front()) + ":" + std::to_string(frames.back() + 1) + ":" +
+           std::to_string(step);
+  }
+  std::string text;
+  for (const auto& part : input.parts()) {
+    const auto it = part.input->attributes.find("frame_selection");
+    const std::string own = it != part.input->attributes.end() &&
+                                    std::holds_alternative<std::string>(it->second)
+                                ? std::get<std::string>(it->second)
+                                : "?";
+    if (!text.empty()) text += " + ";
+    text += own;
+  }
+  return text;
+}
+
+formats::PartialInput FileAnalysis::partial(const TrajectoryInput& /*input*/) const {
+  throw std::invalid_argument("--partial: not supported by this analysis");
 }
 
 const std::vector<std::string>& state_free_keys() {
@@ -185,7 +310,7 @@ formats::Parameters seeds_attributes(std::span<const TrajectoryInput> inputs) {
 }
 
 formats::Parameters ensemble_source_attributes(
-    const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
+    const std::vector<TrajectoryInput>& inputs, const std::string& selection,
     const std::vector<std::vector<std::size_t>>& frames) {
   formats::Parameters attributes = seeds_attributes(inputs);
   formats::Parameters frame = frame_attributes(inputs.front(), selection, frames.front());
@@ -196,17 +321,66 @@ formats::Parameters ensemble_source_attributes(
   return frame;
 }
 
+namespace {
+
+/// The partial results of a merge, read once; each input's parts are attached to it.
+class MergeParts {
+ public:
+  explicit MergeParts(const PassConfig& pass) {
+    for (const auto& path : pass.pass.parts) parts_.emplace_back(path.string(), formats::read_partial(path));
+  }
+
+  /// Attaches to `input` the parts' samples of its file, in order of their first frame.
+  /// Throws std::invalid_argument naming a part without them.
+  void attach(TrajectoryInput& input) const {
+    if (parts_.empty()) return;
+    std::vector<TrajectoryInput::Part> mine;
+    for (const auto& [file, partial] : parts_) {
+      const auto it = std::find_if(partial.inputs.begin(), partial.inputs.end(),
+                                   [&](const auto& p) { return p.source_file == input.file(); });
+      if (it == partial.inputs.end()) {
+        throw std::invalid_argument(file + ": expected samples of " + input.file() +
+                                    ", found none (the parts must share their input files)");
+      }
+      mine.push_back({file, &*it});
+    }
+    std::sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) {
+      return a.input->samples.front() < b.input->samples.front();
+    });
+    input.set_parts(std::move(mine));
+  }
+
+ private:
+  std::vector<std::pair<std::string, formats::PartialResult>> parts_;
+};
+
+}  // namespace
+
 formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig& pass,
                                  std::ostream& summary) {
   if (pass.inputs.empty()) throw std::invalid_argument(pass.kind + ": expected at least one FILE");
+  const MergeParts parts(pass);
   formats::ResultSet results;
   results.kind = pass.kind;
   results.provenance = result_provenance(pass.command_line, pass.inputs);
+  if (!pass.pass.parts.empty()) {
+    std::string list;
+    for (const auto& part : pass.pass.parts) {
+      if (!list.empty()) list += ' ';
+      list += part.string();
+    }
+    results.provenance["merged_parts"] = list;
+  }
+  const auto open = [&](std::size_t k, std::size_t run) {
+    TrajectoryInput input(pass.inputs[k], run, pass.progress, pass.pass.threads);
+    parts.attach(input);
+    return input;
+  };
   if (pass.ensemble) {
     const auto groups = group_by_state(pass.inputs);
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::vector<TrajectoryInput> inputs;
-      for (std::size_t k : groups[g]) inputs.emplace_back(pass.inputs[k], g, pass.progress);
+      for (std::size_t k : groups[g]) inputs.push_back(open(k, g));
       for (auto& table : analysis.analyze_ensemble(inputs, summary)) {
         results.tables.push_back(std::move(table));
       }
@@ -214,14 +388,42 @@ formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig&
     return results;
   }
   for (std::size_t k = 0; k < pass.inputs.size(); ++k) {
-    const TrajectoryInput input(pass.inputs[k], k, pass.progress);
+    const TrajectoryInput input = open(k, k);
     for (auto& table : analysis.analyze(input, summary)) results.tables.push_back(std::move(table));
   }
   return results;
 }
 
+formats::PartialResult partial_of(const FileAnalysis& analysis, const PassConfig& pass) {
+  if (pass.inputs.empty()) throw std::invalid_argument(pass.kind + ": expected at least one FILE");
+  formats::PartialResult partial;
+  partial.kind = pass.kind;
+  partial.command = pass.pass.arguments;
+  partial.provenance = result_provenance(pass.command_line, pass.inputs);
+  for (std::size_t k = 0; k < pass.inputs.size(); ++k) {
+    const TrajectoryInput input(pass.inputs[k], k, pass.progress, pass.pass.threads);
+    partial.inputs.push_back(analysis.partial(input));
+  }
+  return partial;
+}
+
 void run_pass(const FileAnalysis& analysis, const PassConfig& pass, std::ostream& summary) {
   check_output_path(pass.output);  // before any file is read
+  if (pass.pass.partial && pass.output.extension() != ".h5") {
+    throw std::invalid_argument("--partial: expected an output file ending in .h5, found " +
+                                pass.output.string());
+  }
+  if (pass.pass.partial) {
+    if (!pass.pass.parts.empty()) throw std::logic_error("a merge cannot write a partial result");
+    const formats::PartialResult partial = partial_of(analysis, pass);
+    formats::write_partial(pass.output, partial);
+    std::size_t samples = 0;
+    for (const auto& input : partial.inputs) samples += input.samples.size();
+    summary << "gran-analyze " << pass.kind << ": wrote " << pass.output.string()
+            << " (partial result: " << samples << " frame(s) of " << partial.inputs.size()
+            << " file(s); gran-analyze merge joins parts)\n";
+    return;
+  }
   const formats::ResultSet results = analyze_files(analysis, pass, summary);
   formats::write_results(pass.output, results);
   summary << "gran-analyze " << pass.kind << ": wrote " << pass.output.string() << " ("

@@ -157,7 +157,7 @@ CorrelationSums VelocityCorrelation::totals() const {
   return total;
 }
 
-void VelocityCorrelation::append(const VelocityCorrelation& other) {
+void VelocityCorrelation::append(const VelocityCorrelation& other, Series how) {
   if (other.bins_ != bins_ || other.params_.dr != params_.dr) {
     throw std::invalid_argument(
         "velocity correlation: cannot append " + std::to_string(other.bins_) + " bins of width " +
@@ -166,9 +166,46 @@ void VelocityCorrelation::append(const VelocityCorrelation& other) {
   }
   per_frame_.insert(per_frame_.end(), other.per_frame_.begin(), other.per_frame_.end());
   temperatures_.insert(temperatures_.end(), other.temperatures_.begin(), other.temperatures_.end());
-  series_.insert(series_.end(), other.series_.begin(), other.series_.end());
+  join_series(series_, other.series_, how);
   method_used_ = other.method_used_;
   grid_spacing_used_ = other.grid_spacing_used_;
+}
+
+ComputeState VelocityCorrelation::state() const {
+  ComputeState s;
+  s.series = series_;
+  StateArray par{"par", bins_, {}};
+  StateArray perp{"perp", bins_, {}};
+  StateArray pairs{"pairs", bins_, {}};
+  for (const CorrelationSums& f : per_frame_) {
+    par.values.insert(par.values.end(), f.par.begin(), f.par.end());
+    perp.values.insert(perp.values.end(), f.perp.begin(), f.perp.end());
+    pairs.values.insert(pairs.values.end(), f.pairs.begin(), f.pairs.end());
+  }
+  s.arrays = {std::move(par), std::move(perp), std::move(pairs),
+              StateArray{"temperature", 1, temperatures_}};
+  s.attributes = {{"method_used", method_used_}, {"grid_spacing_used", grid_spacing_used_}};
+  return s;
+}
+
+void VelocityCorrelation::restore(const ComputeState& state) {
+  const auto& par = state.array("par", bins_).values;
+  const auto& perp = state.array("perp", bins_).values;
+  const auto& pairs = state.array("pairs", bins_).values;
+  reset();
+  for (std::size_t f = 0; f < state.samples(); ++f) {
+    CorrelationSums sums(bins_);
+    const auto from = static_cast<std::ptrdiff_t>(f * bins_);
+    const auto to = from + static_cast<std::ptrdiff_t>(bins_);
+    std::copy(par.begin() + from, par.begin() + to, sums.par.begin());
+    std::copy(perp.begin() + from, perp.begin() + to, sums.perp.begin());
+    std::copy(pairs.begin() + from, pairs.begin() + to, sums.pairs.begin());
+    per_frame_.push_back(std::move(sums));
+  }
+  temperatures_ = state.array("temperature", 1).values;
+  series_ = state.series;
+  method_used_ = state.text("method_used");
+  grid_spacing_used_ = state.number("grid_spacing_used");
 }
 
 CorrelationResult VelocityCorrelation::result(std::size_t blocks) const {

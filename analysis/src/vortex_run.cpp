@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
 #include <iomanip>
 #include <limits>
 #include <ostream>
@@ -245,17 +248,154 @@ void print_summary(std::ostream& out, const std::string& file, std::size_t seeds
   }
 }
 
-class VortexAnalysis final : public FileAnalysis {
+/// The flow fields of one file (or the seeds of one state), one per lag, over its origin
+/// frames: a compute object (compute.hpp) whose sample is an origin frame with the frame of
+/// each lag (none where the lag reaches past the file).
+class LaggedFields {
+ public:
+  struct Sample {
+    std::vector<std::optional<LaggedFrames>> lags;
+  };
+
+  LaggedFields(std::string file, double interval, CollisionCount count, std::vector<LagPlan> lags,
+               const FlowFieldConfig& options)
+      : file_(std::move(file)),
+        interval_(interval),
+        count_(count),
+        lags_(std::move(lags)),
+        fields_(lags_.size(), FlowField(options)) {}
+
+  void accumulate(const Sample& sample) {
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      if (sample.lags[k]) fields_[k].accumulate(*sample.lags[k]);
+    }
+    origins_.push_back(0.0);
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      if (sample.lags[k]) origins_.back() += std::ldexp(1.0, static_cast<int>(k));
+    }
+    if (series_.empty()) series_.push_back(0);
+    ++series_.back();
+  }
+
+  /// The seeds' lags must be the same numbers of frames; their collisions count towards the
+  /// mean collision time (a later piece of the same file does not count them again).
+  void append(const LaggedFields& other, Series how = Series::separate) {
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      if (other.lags_[k].frames != lags_[k].frames) {
+        throw std::invalid_argument(other.file_ + ": --lag " +
+                                    detail::number_text(lags_[k].requested) + " is " +
+                                    std::to_string(other.lags_[k].frames) + " frames, " +
+                                    std::to_string(lags_[k].frames) + " in " + file_);
+      }
+      fields_[k].append(other.fields_[k], how);
+    }
+    origins_.insert(origins_.end(), other.origins_.begin(), other.origins_.end());
+    join_series(series_, other.series_, how);
+    if (how == Series::separate) {
+      count_.collisions += other.count_.collisions;
+      count_.duration += other.count_.duration;
+    }
+  }
+
+  void reset() {
+    for (auto& field : fields_) field.reset();
+    origins_.clear();
+    series_.clear();
+  }
+
+  /// Each lag's state arrays as "lag<k>.<name>", with a row for every origin frame (zero where
+  /// the lag has none), and "lags_present": which lags each origin has, as bits.
+  [[nodiscard]] ComputeState state() const {
+    ComputeState s;
+    s.series = series_;
+    s.arrays.push_back({"lags_present", 1, origins_});
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      const ComputeState lag = fields_[k].state();
+      for (const StateArray& a : lag.arrays) {
+        StateArray padded{"lag" + std::to_string(k) + "." + a.name, a.width, {}};
+        std::size_t row = 0;
+        for (double present : origins_) {
+          const auto at = a.values.begin() + static_cast<std::ptrdiff_t>(row * a.width);
+          if (has_lag(present, k)) {
+            padded.values.insert(padded.values.end(), at,
+                                 at + static_cast<std::ptrdiff_t>(a.width));
+            ++row;
+          } else {
+            padded.values.insert(padded.values.end(), a.width, 0.0);
+          }
+        }
+        s.arrays.push_back(std::move(padded));
+      }
+    }
+    return s;
+  }
+
+  void restore(const ComputeState& state) {
+    origins_ = state.array("lags_present", 1).values;
+    series_ = state.series;
+    for (std::size_t k = 0; k < lags_.size(); ++k) {
+      const ComputeState empty = FlowField(fields_[k].options()).state();
+      ComputeState lag;
+      // Each series of the origins keeps those of its origins that have this lag.
+      std::size_t origin = 0;
+      for (std::size_t n : series_) {
+        std::size_t kept = 0;
+        for (std::size_t j = 0; j < n; ++j) kept += has_lag(origins_[origin + j], k) ? 1U : 0U;
+        origin += n;
+        if (kept > 0) lag.series.push_back(kept);
+      }
+      for (const StateArray& a : empty.arrays) {
+        const std::string name = "lag" + std::to_string(k) + "." + a.name;
+        const StateArray& padded = state.array(name, a.width);
+        StateArray rows{a.name, a.width, {}};
+        for (std::size_t j = 0; j < origins_.size(); ++j) {
+          if (!has_lag(origins_[j], k)) continue;
+          const auto at = padded.values.begin() + static_cast<std::ptrdiff_t>(j * a.width);
+          rows.values.insert(rows.values.end(), at, at + static_cast<std::ptrdiff_t>(a.width));
+        }
+        lag.arrays.push_back(std::move(rows));
+      }
+      fields_[k].restore(lag);
+    }
+  }
+
+  [[nodiscard]] std::size_t samples() const { return origins_.size(); }
+  [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
+  [[nodiscard]] FlowFieldResult result(std::size_t blocks, std::size_t lag) const {
+    return fields_[lag].result(blocks);
+  }
+  [[nodiscard]] FlowFieldResult result(std::size_t blocks) const { return result(blocks, 0); }
+
+  [[nodiscard]] const std::vector<LagPlan>& lags() const { return lags_; }
+  [[nodiscard]] const std::vector<FlowField>& fields() const { return fields_; }
+  [[nodiscard]] double interval() const { return interval_; }
+  [[nodiscard]] const CollisionCount& count() const { return count_; }
+
+ private:
+  static bool has_lag(double present, std::size_t k) {
+    return (static_cast<std::uint64_t>(present) >> k) & 1U;
+  }
+
+  std::string file_;
+  double interval_;
+  CollisionCount count_;
+  std::vector<LagPlan> lags_;
+  std::vector<FlowField> fields_;
+  std::vector<double> origins_;  ///< per origin frame: its lags, as bits
+  std::vector<std::size_t> series_;
+};
+
+class VortexAnalysis final : public ComputeAnalysis<LaggedFields> {
  public:
   explicit VortexAnalysis(const VortexConfig& config)
-      : config_(config),
-        frames_(config.frames ? FrameSelection(*config.frames)
-                              : FrameSelection::spread(default_frames)),
-        options_{config.extent, config.bin, !config.lab_frame, config.threads} {
+      : ComputeAnalysis(config.frames ? *config.frames : std::string(":")),
+        config_(config),
+        options_{config.extent, config.bin, !config.lab_frame, 1} {
+    if (!config.frames) frames_ = FrameSelection::spread(default_frames);
     if (config.error_blocks < 1) throw std::invalid_argument("vortex: error blocks must be >= 1");
-    if (config.threads < 1 || config.threads > 256) {
-      throw std::invalid_argument("--threads: expected 1 to 256, found " +
-                                  std::to_string(config.threads));
+    if (config.lags.size() > 52) {
+      throw std::invalid_argument("--lag: expected at most 52 lags, found " +
+                                  std::to_string(config.lags.size()));
     }
     FlowField check(options_);  // validates --extent and --bin
     for (double tau : config.lags) {
@@ -266,112 +406,103 @@ class VortexAnalysis final : public FileAnalysis {
     }
   }
 
-  std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
-                                            std::ostream& summary) const override {
-    return tables({&input, 1}, false, summary);
+ protected:
+  void require(const TrajectoryInput& input) const override;
+  LaggedFields start(const TrajectoryInput& input, std::size_t inner_threads) const override;
+  void add(LaggedFields& fields, const TrajectoryInput& input, std::size_t origin,
+           FrameCache& cache) const override {
+    LaggedFields::Sample sample;
+    const formats::Frame& at = cache.get(origin);
+    for (const LagPlan& lag : fields.lags()) {
+      const std::size_t later = origin + lag.frames;
+      if (later < input.info().frame_count) {
+        sample.lags.emplace_back(LaggedFrames{at, cache.get(later)});
+      } else {
+        sample.lags.emplace_back();
+      }
+    }
+    fields.accumulate(sample);
   }
-
-  std::vector<formats::ResultTable> analyze_ensemble(const std::vector<TrajectoryInput>& inputs,
-                                                     std::ostream& summary) const override {
-    return tables(inputs, true, summary);
-  }
+  std::vector<formats::ResultTable> tables(const LaggedFields& fields,
+                                           const TrajectoryInput& first,
+                                           const formats::Parameters& attributes,
+                                           std::ostream& summary) const override;
 
  private:
-  /// One file's fields, one per lag, over its selected origin frames.
-  struct Fields {
-    double interval = nan;  ///< frame interval, sigma/v0
-    CollisionCount count;
-    std::vector<LagPlan> lags;
-    std::vector<FlowField> fields;
-  };
-  [[nodiscard]] Fields fields_of(const TrajectoryInput& input) const;
-  /// The tables of the seeds `inputs` of one state (one file without --ensemble): each lag's
-  /// field over every seed's origins, errors from the blocks within each seed.
-  [[nodiscard]] std::vector<formats::ResultTable> tables(std::span<const TrajectoryInput> inputs,
-                                                         bool ensemble,
-                                                         std::ostream& summary) const;
+  bool need_lags() const {
+    return std::any_of(config_.lags.begin(), config_.lags.end(),
+                       [](double tau) { return tau > 0.0; });
+  }
 
   const VortexConfig& config_;
-  FrameSelection frames_;
   FlowFieldConfig options_;
 };
 
-VortexAnalysis::Fields VortexAnalysis::fields_of(const TrajectoryInput& input) const {
-  const formats::TrajectoryReader& reader = input.reader();
+void VortexAnalysis::require(const TrajectoryInput& input) const {
   input.require_velocities();
   input.require_frames(1);
-  const bool need_lags =
-      std::any_of(config_.lags.begin(), config_.lags.end(), [](double tau) { return tau > 0.0; });
-  Fields f;
-  f.interval = frame_interval(reader, need_lags);
-  f.count = collision_count(reader);
-  f.lags = plan_lags(config_, f.interval, input.file());
-  const std::vector<std::size_t> origins = frames_.indices(input);
-  f.fields.assign(f.lags.size(), FlowField(options_));
+  const std::vector<LagPlan> lags =
+      plan_lags(config_, frame_interval(input.reader(), need_lags()), input.file());
   // Every origin frame keeps its sums per lag (3 doubles a bin) for the block errors, each
   // worker thread its own, and each lag's result its fields, vorticity, stream function and
   // table columns (about 32 doubles a bin): a grid too fine for memory is refused first.
-  const auto bins = static_cast<double>(f.fields.front().grid().bins());
-  const auto lags = static_cast<double>(f.lags.size());
-  const auto threads = static_cast<double>(std::max<std::size_t>(1, options_.threads));
+  const FlowField field(options_);
+  const auto bins = static_cast<double>(field.grid().bins());
+  const std::size_t origins =
+      input.parts().empty() ? frames_.indices(input).size() : merged_frames(input).size();
+  const auto n_lags = static_cast<double>(lags.size());
+  const auto threads = static_cast<double>(input.threads());
   require_memory(
-      8.0 * bins * (3.0 * (static_cast<double>(origins.size()) * lags + threads) + 32.0 * lags),
+      8.0 * bins * (3.0 * (static_cast<double>(origins) * n_lags + threads) + 32.0 * n_lags),
       "--extent / --bin",
       input.file() + ": a grid of " + detail::number_text(bins) + " bins for " +
-          std::to_string(origins.size()) + " origin frame(s) x " + std::to_string(f.lags.size()) +
+          std::to_string(origins) + " origin frame(s) x " + std::to_string(lags.size()) +
           " lag(s)",
       "use a coarser --bin, a smaller --extent or fewer --frames");
   try {
-    f.fields.front().check_box(input.info().first_box);
+    field.check_box(input.info().first_box);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(input.file() + ": " + e.what());
   }
-  for_each_frame(input, origins, [&](std::size_t origin, FrameCache& cache) {
-    for (std::size_t k = 0; k < f.lags.size(); ++k) {
-      const std::size_t later = origin + f.lags[k].frames;
-      if (later < reader.frame_count()) f.fields[k].accumulate(cache.get(origin), cache.get(later));
-    }
-  });
-  for (std::size_t k = 0; k < f.lags.size(); ++k) {
-    if (f.fields[k].frame_sums().empty()) {
-      throw std::invalid_argument(
-          input.file() + ": --lag " + detail::number_text(f.lags[k].requested) +
-          ": no selected origin frame has a frame " + std::to_string(f.lags[k].frames) +
-          " frames later (the file has " + std::to_string(reader.frame_count()) + " frames)");
-    }
-  }
-  return f;
 }
 
-std::vector<formats::ResultTable> VortexAnalysis::tables(std::span<const TrajectoryInput> inputs,
-                                                         bool ensemble,
+LaggedFields VortexAnalysis::start(const TrajectoryInput& input, std::size_t inner_threads) const {
+  const double interval = frame_interval(input.reader(), need_lags());
+  FlowFieldConfig options = options_;
+  options.threads = inner_threads;
+  return LaggedFields(input.file(), interval, collision_count(input.reader()),
+                      plan_lags(config_, interval, input.file()), options);
+}
+
+std::vector<formats::ResultTable> VortexAnalysis::tables(const LaggedFields& all,
+                                                         const TrajectoryInput& input,
+                                                         const formats::Parameters& attributes,
                                                          std::ostream& summary) const {
   const VortexConfig& config = config_;
-  const TrajectoryInput& input = inputs.front();
   const formats::TrajectoryInfo& info = input.info();
-  Fields all = fields_of(input);
-  for (std::size_t s = 1; s < inputs.size(); ++s) {
-    const Fields seed = fields_of(inputs[s]);
-    for (std::size_t k = 0; k < all.lags.size(); ++k) {
-      if (seed.lags[k].frames != all.lags[k].frames) {
-        throw std::invalid_argument(inputs[s].file() + ": --lag " +
-                                    detail::number_text(all.lags[k].requested) + " is " +
-                                    std::to_string(seed.lags[k].frames) + " frames, " +
-                                    std::to_string(all.lags[k].frames) + " in " + input.file());
-      }
-      all.fields[k].append(seed.fields[k]);
+  const std::vector<LagPlan>& lags = all.lags();
+  const std::vector<FlowField>& fields = all.fields();
+  for (std::size_t k = 0; k < lags.size(); ++k) {
+    if (fields[k].frame_sums().empty()) {
+      throw std::invalid_argument(
+          input.file() + ": --lag " + detail::number_text(lags[k].requested) +
+          ": no selected origin frame has a frame " + std::to_string(lags[k].frames) +
+          " frames later (the file has " + std::to_string(info.frame_count) + " frames)");
     }
-    all.count.collisions += seed.count.collisions;
-    all.count.duration += seed.count.duration;
   }
-  const std::vector<LagPlan>& lags = all.lags;
-  const std::vector<FlowField>& fields = all.fields;
-  const double interval = all.interval;
-  const double collision_time = all.count.mean_collision_time();
+  const double interval = all.interval();
+  const double collision_time = all.count().mean_collision_time();
+  const std::size_t seeds = all.series().size();
 
-  formats::Parameters common = ensemble ? seeds_attributes(inputs) : input.source_attributes();
+  formats::Parameters common;
+  for (const char* key : {"source_file", "particles", "box_x", "box_y", "seeds"}) {
+    if (const auto it = attributes.find(key); it != attributes.end()) common[key] = it->second;
+  }
   common.merge(formats::Parameters{
-      {"frame_selection", config.frames ? *config.frames : frames_.text(input)},
+      // --frames as given (a merge: the parts' frames as one selection)
+      {"frame_selection", config.frames && input.parts().empty()
+                              ? formats::ParameterValue(*config.frames)
+                              : attributes.at("frame_selection")},
       {"frame_interval", interval},
       {"mean_collision_time", collision_time},
       {"extent", config.extent},
@@ -390,24 +521,24 @@ std::vector<formats::ResultTable> VortexAnalysis::tables(std::span<const Traject
     row.lag_collision_times = lags[k].time / collision_time;
     row.result = fields[k].result(config.error_blocks);
     row.vortices = vortex_structure(row.result.grid, row.result.u_x, row.result.u_y);
-    formats::Parameters attributes = common;
-    attributes["lag_requested"] = row.lag.requested;
-    attributes["lag_time"] = row.lag.time;
-    attributes["lag_frames"] = static_cast<std::int64_t>(row.lag.frames);
-    attributes["lag_collision_times"] = row.lag_collision_times;
-    attributes["frames_used"] = static_cast<std::int64_t>(row.result.frames);
-    attributes["centres"] = row.result.centres;
-    attributes["skipped"] = row.result.skipped;
-    attributes["origin_speed"] = row.result.origin.mean;
-    attributes["origin_speed_error"] = row.result.origin.error;
-    attributes["ratio"] = row.result.ratio;
-    attributes["ratio_error"] = row.result.ratio_error;
-    tables.push_back(field_table(input.table_name("lag" + std::to_string(k)), attributes,
+    formats::Parameters lag_attributes = common;
+    lag_attributes["lag_requested"] = row.lag.requested;
+    lag_attributes["lag_time"] = row.lag.time;
+    lag_attributes["lag_frames"] = static_cast<std::int64_t>(row.lag.frames);
+    lag_attributes["lag_collision_times"] = row.lag_collision_times;
+    lag_attributes["frames_used"] = static_cast<std::int64_t>(row.result.frames);
+    lag_attributes["centres"] = row.result.centres;
+    lag_attributes["skipped"] = row.result.skipped;
+    lag_attributes["origin_speed"] = row.result.origin.mean;
+    lag_attributes["origin_speed_error"] = row.result.origin.error;
+    lag_attributes["ratio"] = row.result.ratio;
+    lag_attributes["ratio_error"] = row.result.ratio_error;
+    tables.push_back(field_table(input.table_name("lag" + std::to_string(k)), lag_attributes,
                                  row.result, row.vortices));
     rows.push_back(std::move(row));
   }
   tables.push_back(summary_table(input.table_name("summary"), common, rows));
-  print_summary(summary, input.file(), inputs.size(), info.particle_count, info.first_box, rows);
+  print_summary(summary, input.file(), seeds, info.particle_count, info.first_box, rows);
   return tables;
 }
 

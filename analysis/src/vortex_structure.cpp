@@ -1,5 +1,7 @@
 #include "gran/analysis/vortex_structure.hpp"
 
+#include "fftw_planner.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -19,7 +21,9 @@ class SineTransform2d {
       : size_(static_cast<std::size_t>(side) * static_cast<std::size_t>(side)),
         data_(static_cast<double*>(fftw_malloc(sizeof(double) * size_))) {
     if (data_ == nullptr) throw std::bad_alloc();
-    plan_ = fftw_plan_r2r_2d(side, side, data_, data_, FFTW_RODFT00, FFTW_RODFT00, FFTW_ESTIMATE);
+    plan_ = detail::planned([&] {
+      return fftw_plan_r2r_2d(side, side, data_, data_, FFTW_RODFT00, FFTW_RODFT00, FFTW_ESTIMATE);
+    });
     if (plan_ == nullptr) {
       fftw_free(data_);
       throw std::runtime_error("vortex structure: FFTW could not plan a " + std::to_string(side) +
@@ -29,7 +33,7 @@ class SineTransform2d {
   SineTransform2d(const SineTransform2d&) = delete;
   SineTransform2d& operator=(const SineTransform2d&) = delete;
   ~SineTransform2d() {
-    fftw_destroy_plan(plan_);
+    detail::destroy_plan(plan_);
     fftw_free(data_);
   }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gran/analysis/block_average.hpp"
+#include "gran/analysis/compute.hpp"
 #include "gran/formats/frame.hpp"
 
 namespace gran::analysis {
@@ -38,6 +39,8 @@ struct CollisionDistributionConfig {
 
 class CollisionDistribution {
  public:
+  using Sample = std::span<const formats::CollisionRecord>;
+
   /// Throws std::invalid_argument naming the parameter.
   explicit CollisionDistribution(const CollisionDistributionConfig& params);
 
@@ -46,8 +49,13 @@ class CollisionDistribution {
   void accumulate(std::span<const formats::CollisionRecord> block);
   void reset();
   /// Adds the blocks of `other` (same bins; its own temperature scaled them) as a further
-  /// series. Throws std::invalid_argument if the bins differ.
-  void append(const CollisionDistribution& other);
+  /// series, or to the last series (compute.hpp). Throws std::invalid_argument if the bins
+  /// differ.
+  void append(const CollisionDistribution& other, Series how = Series::separate);
+  /// The per-block histograms and sums (compute.hpp); restore() replaces every block by those
+  /// of `state` (of a distribution with the same bins).
+  [[nodiscard]] ComputeState state() const;
+  void restore(const ComputeState& state);
   [[nodiscard]] std::size_t samples() const { return blocks_.size(); }
   /// Blocks per series, in order (one series unless append() was called).
   [[nodiscard]] const std::vector<std::size_t>& series() const { return series_; }
@@ -76,6 +84,13 @@ class CollisionDistribution {
   [[nodiscard]] MeanError mean_square_approach_speed() const;
   /// <v_c>/sqrt(T) (elastic 4/sqrt(pi)).
   [[nodiscard]] MeanError mean_relative_speed() const;
+
+  /// Everything above at once.
+  struct Result {
+    Histogram relative_speed, approach_speed;
+    MeanError mean_square_relative_speed, mean_square_approach_speed, mean_relative_speed;
+  };
+  [[nodiscard]] Result result() const;
 
  private:
   struct Block {

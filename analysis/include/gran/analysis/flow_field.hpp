@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "gran/analysis/block_average.hpp"
+#include "gran/analysis/compute.hpp"
 #include "gran/analysis/frame_view.hpp"
 
 namespace gran::analysis {
@@ -88,8 +89,17 @@ struct FlowFieldResult {
   double ratio_error = 0.0;
 };
 
+/// One sample of a flow field: the origin frame (time t) and the later frame (t' >= t; the
+/// origin itself for the equal-time field).
+struct LaggedFrames {
+  FrameView origin;
+  FrameView later;
+};
+
 class FlowField {
  public:
+  using Sample = LaggedFrames;
+
   /// Throws std::invalid_argument naming --extent or --bin for non-positive or inconsistent
   /// values.
   explicit FlowField(const FlowFieldConfig& options);
@@ -103,14 +113,19 @@ class FlowField {
   /// positions and velocities from `later` (time t'). Both frames must have the same particles
   /// and box.
   void accumulate(const FrameView& origin, const FrameView& later);
+  void accumulate(const LaggedFrames& frames) { accumulate(frames.origin, frames.later); }
 
   void reset() {
     sums_.clear();
     series_.clear();
   }
-  /// Adds the origin frames of `other` (same grid) as a further series (compute.hpp). Throws
-  /// std::invalid_argument if the grids differ.
-  void append(const FlowField& other);
+  /// Adds the origin frames of `other` (same grid) as a further series, or to the last series
+  /// (compute.hpp). Throws std::invalid_argument if the grids differ.
+  void append(const FlowField& other, Series how = Series::separate);
+  /// The per-origin sums (compute.hpp); restore() replaces every origin frame by those of
+  /// `state` (of a field on the same grid). Both in flow_field_state.cpp.
+  [[nodiscard]] ComputeState state() const;
+  void restore(const ComputeState& state);
   /// Throws std::invalid_argument naming --extent if the grid does not fit in `box` (its
   /// half-diagonal must stay below half the shorter box edge, so no neighbour is seen twice).
   void check_box(const Eigen::Vector2d& box) const;

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "gran/analysis/block_average.hpp"
+#include "gran/analysis/compute.hpp"
 
 namespace gran::analysis {
 
@@ -100,6 +101,8 @@ struct PressureResult {
 /// further seeds of the same system, read the result.
 class PressureEstimator {
  public:
+  using Sample = IntervalSums;
+
   /// `blocks` per series for the error bars, or automatic_blocks. Throws std::invalid_argument
   /// naming the offending parameter (particles, box, diameter, mass, blocks >= 2 or automatic).
   PressureEstimator(const PressureSystem& system, std::size_t blocks);
@@ -111,9 +114,13 @@ class PressureEstimator {
   /// Adds one interval to the last series. Throws std::invalid_argument for a non-positive
   /// duration or a negative or non-finite sum.
   void accumulate(const IntervalSums& interval);
-  /// Adds the intervals of `other` (the same system: another seed) as a further series; blocks
-  /// never straddle two series. Throws std::invalid_argument if the systems differ.
-  void append(const PressureEstimator& other);
+  /// Adds the intervals of `other` (the same system: another seed) as a further series (blocks
+  /// never straddle two series), or to the last series (compute.hpp). Throws
+  /// std::invalid_argument if the systems differ.
+  void append(const PressureEstimator& other, Series how = Series::separate);
+  /// The intervals (compute.hpp); restore() replaces every interval by those of `state`.
+  [[nodiscard]] ComputeState state() const;
+  void restore(const ComputeState& state);
 
   /// Estimates over everything accumulated. Means use every interval; error bars come from the
   /// blocks within each series. Throws std::invalid_argument if a series has fewer intervals

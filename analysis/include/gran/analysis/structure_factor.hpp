@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "gran/analysis/block_average.hpp"
+#include "gran/analysis/compute.hpp"
 #include "gran/formats/frame.hpp"
 
 namespace gran::analysis {
@@ -142,6 +143,8 @@ struct StructureFactorResult {
 
 class StructureFactor {
  public:
+  using Sample = formats::Frame;
+
   /// Throws std::invalid_argument naming the parameter (--dk, --kmax, oversampling, window
   /// width, direct_up_to) for a bad value.
   explicit StructureFactor(const StructureFactorConfig& params);
@@ -152,9 +155,14 @@ class StructureFactor {
   /// The same on plain arrays (sigma, v0).
   void accumulate(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
                   std::span<const Eigen::Vector2d> velocity);
-  /// Adds the frames of `other` (same bins) as a further series: blocks never straddle two
-  /// series. Throws std::invalid_argument if the bins differ.
-  void append(const StructureFactor& other);
+  /// Adds the frames of `other` (same bins) as a further series (blocks never straddle two
+  /// series), or to the last series (compute.hpp). Throws std::invalid_argument if the bins
+  /// differ.
+  void append(const StructureFactor& other, Series how = Series::separate);
+  /// The per-frame sums and temperatures (compute.hpp); restore() replaces every frame by
+  /// those of `state` (of an object with the same parameters).
+  [[nodiscard]] ComputeState state() const;
+  void restore(const ComputeState& state);
   void reset();
   /// Reports the progress of each frame's direct sum (structure_sums_direct).
   void report_particles(ParticleProgress report) { report_ = std::move(report); }
@@ -192,6 +200,7 @@ class StructureFactor {
   std::vector<double> temperatures_;
   std::vector<std::size_t> series_;
   std::string method_used_;
+  Eigen::Vector2i grid_size_ = Eigen::Vector2i::Zero();  ///< of the last gridded frame
   GriddedStructure gridded_;
   ParticleProgress report_;
 };

@@ -6,11 +6,13 @@
 // FileAnalysis; its calculation is a compute object (compute.hpp) that takes plain frames and
 // never needs this pass.
 
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <ostream>
 #include <span>
@@ -18,29 +20,46 @@
 #include <utility>
 #include <vector>
 
+#include "gran/analysis/compute.hpp"
 #include "gran/analysis/frame_range.hpp"
+#include "gran/analysis/pass_options.hpp"
 #include "gran/formats/parameters.hpp"
+#include "gran/formats/partial_result.hpp"
 #include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
 
 namespace gran::analysis {
 
-/// One input file, opened; run() is its position among the inputs (tables run<k>/...), and
-/// progress() how the passes over its frames report (silent by default).
+/// One input file, opened; run() is its position among the inputs (tables run<k>/...),
+/// progress() how the passes over its frames report (silent by default), threads() how many
+/// worker threads they may use, and parts() the partial results (merge) that stand for its
+/// frames.
 class TrajectoryInput {
  public:
   /// Throws formats::FormatError if the file cannot be read.
   TrajectoryInput(const std::filesystem::path& path, std::size_t run,
-                  const formats::ProgressOptions& progress = {});
+                  const formats::ProgressOptions& progress = {}, std::size_t threads = 1);
 
   [[nodiscard]] const formats::TrajectoryReader& reader() const { return reader_; }
   [[nodiscard]] const formats::TrajectoryInfo& info() const { return reader_.info(); }
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] std::size_t run() const { return run_; }
   [[nodiscard]] const formats::ProgressOptions& progress() const { return progress_; }
+  [[nodiscard]] std::size_t threads() const { return threads_; }
   /// "run<k>/<table>".
   [[nodiscard]] std::string table_name(const std::string& table) const;
+  /// Serialises the reads of this file's worker threads (the HDF5 library is not thread-safe).
+  [[nodiscard]] std::mutex& read_lock() const { return *read_lock_; }
+
+  /// The parts' samples of this file (merge), in order of their first frame, each with the
+  /// part file it came from; empty for a pass that reads frames.
+  struct Part {
+    std::string file;
+    const formats::PartialInput* input;
+  };
+  [[nodiscard]] const std::vector<Part>& parts() const { return parts_; }
+  void set_parts(std::vector<Part> parts) { parts_ = std::move(parts); }
 
   /// Throws formats::FormatError on <particles>/position ("expected at least one frame (why),
   /// found 0") if the file has fewer than `minimum` frames (1 or 2).
@@ -57,6 +76,9 @@ class TrajectoryInput {
   std::string file_;
   std::size_t run_;
   formats::ProgressOptions progress_;
+  std::size_t threads_;
+  std::unique_ptr<std::mutex> read_lock_ = std::make_unique<std::mutex>();
+  std::vector<Part> parts_;
 };
 
 /// A --frames selection: parsed once (malformed text fails before any file is read), then
@@ -82,21 +104,43 @@ class FrameSelection {
 /// frames_used, frame_selection, first_frame, last_frame, first_time and last_time of the
 /// frames `frames` (non-empty) of `input`.
 [[nodiscard]] formats::Parameters frame_attributes(const TrajectoryInput& input,
-                                                   const FrameSelection& selection,
+                                                   const std::string& selection,
                                                    std::span<const std::size_t> frames);
 
 /// Reads the frames of one file on demand and keeps those a later call may still need (a
-/// lagged analysis reads frame f + lag while at origin f).
+/// lagged analysis reads frame f + lag while at origin f). Every read of the file holds the
+/// input's read_lock(), so that worker threads each with their own cache may share the file.
 class FrameCache {
  public:
-  explicit FrameCache(const formats::TrajectoryReader& reader) : reader_(reader) {}
+  explicit FrameCache(const TrajectoryInput& input) : input_(input) {}
   const formats::Frame& get(std::size_t index);
   void forget_before(std::size_t index);
+  /// f(reader) under the read lock, for reads other than frames (e.g. the collision log).
+  template <class F>
+  auto read(F&& f) const {
+    const std::lock_guard lock(input_.read_lock());
+    return f(input_.reader());
+  }
 
  private:
-  const formats::TrajectoryReader& reader_;
+  const TrajectoryInput& input_;
   std::map<std::size_t, formats::Frame> frames_;
 };
+
+/// Calls visit(piece, first, last, cache) for the contiguous pieces [first, last) of
+/// [0, count) (as many pieces as threads, at most one per sample), on `threads` threads, each
+/// piece with its own cache. visit calls tick() after each sample, for a progress line as
+/// input.progress() asks ("file: frame 40 of 100, 3.1 frames/s, ETA 19 s"; `what` names a
+/// sample). The exception of the first piece that failed is rethrown once all have stopped.
+/// Returns the number of pieces.
+std::size_t for_each_piece(
+    const TrajectoryInput& input, std::size_t count, std::size_t threads, const std::string& what,
+    const std::function<void(std::size_t piece, std::size_t first, std::size_t last,
+                             FrameCache& cache, const std::function<void()>& tick)>& visit);
+
+/// The number of worker threads the process may run: the CPUs of its affinity mask (a SLURM
+/// allocation or taskset), at least 1.
+[[nodiscard]] std::size_t available_threads();
 
 /// Calls visit(frame index, cache) for every frame of `frames` in order, dropping the cached
 /// frames before each index once it is done, with a progress line as input.progress() asks
@@ -132,12 +176,30 @@ class FileAnalysis {
   /// std::invalid_argument naming --ensemble unless the analysis supports ensembles.
   virtual std::vector<formats::ResultTable> analyze_ensemble(
       const std::vector<TrajectoryInput>& inputs, std::ostream& summary) const;
+  /// The samples `input` contributes, not yet reduced to tables (--partial). Throws
+  /// std::invalid_argument naming --partial unless the analysis supports partial results.
+  virtual formats::PartialInput partial(const TrajectoryInput& input) const;
 };
 
+/// Merging (TrajectoryInput::parts()): the parts' frames of `input`, one after the other;
+/// throws std::invalid_argument naming two parts whose frames overlap or are out of order, or
+/// a part whose frames the file no longer holds as they were.
+[[nodiscard]] std::vector<std::size_t> merged_frames(const TrajectoryInput& input);
+/// The state of `input`'s k-th part.
+[[nodiscard]] ComputeState part_state(const TrajectoryInput& input, std::size_t k);
+/// The parts' frames as a selection: start:stop:step if they are equally spaced, else the
+/// parts' own selections joined by " + ".
+[[nodiscard]] std::string merged_selection_text(const TrajectoryInput& input,
+                                                std::span<const std::size_t> frames);
+
 /// An analysis whose calculation is one compute object (compute.hpp) per file: the pass reads
-/// the selected frames into it, and for an ensemble appends the seeds' objects, one series
-/// each, so that the errors come from blocks within each seed.
-template <class Compute>
+/// the selected frames into it, on input.threads() threads, each accumulating a contiguous
+/// piece of the frames into its own object, joined in frame order (Series::continued), so
+/// that the result has the same bits for any number of threads. For an ensemble it appends
+/// the seeds' objects, one series each, so that the errors come from blocks within each seed.
+/// With --partial the objects' samples are written instead of tables; a merge restores them
+/// from the parts in place of reading frames.
+template <ComputeObject Compute>
 class ComputeAnalysis : public FileAnalysis {
  public:
   explicit ComputeAnalysis(const std::string& frames) : frames_(frames) {}
@@ -145,10 +207,10 @@ class ComputeAnalysis : public FileAnalysis {
   std::vector<formats::ResultTable> analyze(const TrajectoryInput& input,
                                             std::ostream& summary) const override {
     require(input);
-    const std::vector<std::size_t> frames = frames_.indices(input);
-    const Compute compute = accumulate(input, frames);
+    const std::vector<std::size_t> frames = selected(input);
+    const Compute compute = collect(input, frames);
     formats::Parameters attributes = input.source_attributes();
-    attributes.merge(frame_attributes(input, frames_, frames));
+    attributes.merge(frame_attributes(input, selection_text(input, frames), frames));
     return tables(compute, input, attributes, summary);
   }
 
@@ -157,30 +219,98 @@ class ComputeAnalysis : public FileAnalysis {
     std::vector<std::vector<std::size_t>> frames;
     for (const auto& input : inputs) {
       require(input);
-      frames.push_back(frames_.indices(input));
+      frames.push_back(selected(input));
     }
-    Compute ensemble = accumulate(inputs.front(), frames.front());
+    Compute ensemble = collect(inputs.front(), frames.front());
     for (std::size_t k = 1; k < inputs.size(); ++k)
-      ensemble.append(accumulate(inputs[k], frames[k]));
-    return tables(ensemble, inputs.front(), ensemble_attributes(inputs, frames), summary);
+      ensemble.append(collect(inputs[k], frames[k]));
+    const formats::Parameters attributes =
+        ensemble_source_attributes(inputs, selection_text(inputs.front(), frames.front()), frames);
+    return tables(ensemble, inputs.front(), attributes, summary);
+  }
+
+  formats::PartialInput partial(const TrajectoryInput& input) const override {
+    require(input);
+    const std::vector<std::size_t> frames = selected(input);
+    ComputeState state = collect(input, frames).state();
+    formats::PartialInput part;
+    part.source_file = input.file();
+    part.source_frames = static_cast<std::int64_t>(input.info().frame_count);
+    part.samples.assign(frames.begin(), frames.end());
+    part.series = std::move(state.series);
+    part.arrays = std::move(state.arrays);
+    part.attributes = std::move(state.attributes);
+    part.attributes["frame_selection"] = selection_text(input, frames);
+    return part;
   }
 
  protected:
   /// Checks what a file must hold (require_frames, require_velocities) before its frames are
   /// selected, so that an empty file is named as such rather than as a bad --frames.
   virtual void require(const TrajectoryInput& input) const = 0;
-  /// One file's compute object over `frames`.
-  virtual Compute accumulate(const TrajectoryInput& input,
-                             std::span<const std::size_t> frames) const = 0;
+  /// A fresh compute object for `input`'s frames; `inner_threads` (>= 1) threads it may use
+  /// within one sample, when there are fewer samples than threads.
+  virtual Compute start(const TrajectoryInput& input, std::size_t inner_threads) const = 0;
+  /// Adds frame `frame` of `input` to `compute`, reading through `cache`.
+  virtual void add(Compute& compute, const TrajectoryInput& input, std::size_t frame,
+                   FrameCache& cache) const = 0;
   /// The tables of `compute`, named like `first`'s, with `attributes` (source and frames).
   virtual std::vector<formats::ResultTable> tables(const Compute& compute,
                                                    const TrajectoryInput& first,
                                                    const formats::Parameters& attributes,
                                                    std::ostream& summary) const = 0;
 
-  [[nodiscard]] formats::Parameters ensemble_attributes(
-      const std::vector<TrajectoryInput>& inputs,
-      const std::vector<std::vector<std::size_t>>& frames) const;
+  /// The selection as stored in the tables: --frames's, or the parts' frames as one when
+  /// merging.
+  [[nodiscard]] std::string selection_text(const TrajectoryInput& input,
+                                           std::span<const std::size_t> frames) const {
+    return input.parts().empty() ? frames_.text(input) : merged_selection_text(input, frames);
+  }
+
+  /// The frames of `input`: those of --frames, or of its parts when merging.
+  [[nodiscard]] std::vector<std::size_t> selected(const TrajectoryInput& input) const {
+    if (input.parts().empty()) return frames_.indices(input);
+    return merged_frames(input);
+  }
+
+  /// One file's compute object over `frames`: read on input.threads() threads, or restored
+  /// from its parts.
+  [[nodiscard]] Compute collect(const TrajectoryInput& input,
+                                std::span<const std::size_t> frames) const {
+    if (!input.parts().empty()) {
+      Compute all = start(input, 1);
+      for (std::size_t k = 0; k < input.parts().size(); ++k) {
+        Compute piece = start(input, 1);
+        piece.restore(part_state(input, k));
+        all.append(piece, Series::continued);
+      }
+      return all;
+    }
+    const std::size_t outer = std::max<std::size_t>(1, std::min(input.threads(), frames.size()));
+    const std::size_t inner = std::max<std::size_t>(1, input.threads() / outer);
+    std::vector<std::optional<Compute>> pieces(outer);
+    const std::size_t used = for_each_piece(
+        input, frames.size(), outer, "frame",
+        [&](std::size_t piece, std::size_t first, std::size_t last, FrameCache& cache,
+            const std::function<void()>& tick) {
+          Compute compute = start(input, inner);
+          for (std::size_t k = first; k < last; ++k) {
+            const std::size_t f = frames[k];
+            try {
+              add(compute, input, f, cache);
+            } catch (const std::invalid_argument& e) {
+              throw std::invalid_argument(input.file() + ": frame " + std::to_string(f) + ": " +
+                                          e.what());
+            }
+            cache.forget_before(f + 1);
+            tick();
+          }
+          pieces[piece].emplace(std::move(compute));
+        });
+    Compute all = std::move(*pieces.front());
+    for (std::size_t p = 1; p < used; ++p) all.append(*pieces[p], Series::continued);
+    return all;
+  }
 
   FrameSelection frames_;
 };
@@ -192,15 +322,8 @@ class ComputeAnalysis : public FileAnalysis {
 /// The source attributes of an ensemble: seeds_attributes, with frame_attributes of the first
 /// seed and frames_used summed over the seeds.
 [[nodiscard]] formats::Parameters ensemble_source_attributes(
-    const std::vector<TrajectoryInput>& inputs, const FrameSelection& selection,
+    const std::vector<TrajectoryInput>& inputs, const std::string& selection,
     const std::vector<std::vector<std::size_t>>& frames);
-
-template <class Compute>
-formats::Parameters ComputeAnalysis<Compute>::ensemble_attributes(
-    const std::vector<TrajectoryInput>& inputs,
-    const std::vector<std::vector<std::size_t>>& frames) const {
-  return ensemble_source_attributes(inputs, frames_, frames);
-}
 
 /// What the pass writes where.
 struct PassConfig {
@@ -212,14 +335,16 @@ struct PassConfig {
   /// for the k-th state in order of its first file.
   bool ensemble = false;
   formats::ProgressOptions progress;  ///< --progress / --quiet, given to every input
+  PassOptions pass;                   ///< threads, --partial, merge
 };
 
-/// The PassConfig of an analysis's config (its inputs, output, command_line, ensemble and
-/// progress).
+/// The PassConfig of an analysis's config (its inputs, output, command_line, ensemble,
+/// progress and pass).
 template <class Config>
 [[nodiscard]] PassConfig pass_of(std::string kind, const Config& config) {
   return {std::move(kind),     config.inputs,   config.output,
-          config.command_line, config.ensemble, config.progress};
+          config.command_line, config.ensemble, config.progress,
+          config.pass};
 }
 
 /// The inputs grouped by state: indices into `inputs`, each group in command-line order, the
@@ -233,8 +358,13 @@ template <class Config>
 [[nodiscard]] formats::ResultSet analyze_files(const FileAnalysis& analysis, const PassConfig& pass,
                                                std::ostream& summary);
 
-/// Checks pass.output (before any file is read), analyze_files, writes pass.output and says so
-/// on `summary`.
+/// The partial result of every input through `analysis` (nothing written): their samples,
+/// not yet reduced to tables. Throws std::invalid_argument without inputs.
+[[nodiscard]] formats::PartialResult partial_of(const FileAnalysis& analysis,
+                                                const PassConfig& pass);
+
+/// Checks pass.output (before any file is read), analyze_files (or partial_of with
+/// pass.pass.partial), writes pass.output and says so on `summary`.
 void run_pass(const FileAnalysis& analysis, const PassConfig& pass, std::ostream& summary);
 
 }  // namespace gran::analysis

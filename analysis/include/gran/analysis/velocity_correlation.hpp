@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/analysis/compute.hpp"
 #include "gran/analysis/frame_view.hpp"
 
 namespace gran::analysis {
@@ -123,6 +124,8 @@ struct CorrelationResult {
 
 class VelocityCorrelation {
  public:
+  using Sample = FrameView;
+
   /// Throws std::invalid_argument naming the option (--dr, --rmax) for a bad parameter.
   explicit VelocityCorrelation(const VelocityCorrelationConfig& params);
 
@@ -130,9 +133,14 @@ class VelocityCorrelation {
   /// velocities of the wrong length, or if r_max > min(Lx, Ly) / 2.
   void accumulate(const FrameView& frame);
   void reset();
-  /// Adds the frames of `other` (same parameters) as a further series: blocks never straddle
-  /// two series. Throws std::invalid_argument if the bins differ.
-  void append(const VelocityCorrelation& other);
+  /// Adds the frames of `other` (same parameters) as a further series (blocks never straddle
+  /// two series), or to the last series (compute.hpp). Throws std::invalid_argument if the
+  /// bins differ.
+  void append(const VelocityCorrelation& other, Series how = Series::separate);
+  /// The per-frame sums and temperatures (compute.hpp); restore() replaces every frame by
+  /// those of `state` (of an object with the same parameters).
+  [[nodiscard]] ComputeState state() const;
+  void restore(const ComputeState& state);
 
   /// Averages over every frame; errors from min(blocks, frames per series) blocks of
   /// consecutive frames within each series (blocks_within). Throws std::logic_error before the

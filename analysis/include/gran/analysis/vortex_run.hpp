@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gran/analysis/pass_options.hpp"
 #include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 #include "gran/formats/trajectory_reader.hpp"
@@ -27,11 +28,11 @@ struct VortexConfig {
   /// evenly over the file (every ceil(F / 100)-th frame from the first).
   std::optional<std::string> frames;
   bool lab_frame = false;             ///< --lab-frame: do not subtract each frame's mean velocity
-  std::size_t threads = 1;            ///< --threads: worker threads per frame
   std::size_t error_blocks = 10;      ///< blocks of origin frames behind the error bars
   std::filesystem::path output;       ///< -o: .h5 or .csv
   bool ensemble = false;              ///< one set of tables per state (trajectory_pass.hpp)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
+  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;           ///< stored as provenance
 };
 
