@@ -66,12 +66,13 @@ void add_merge_command(CLI::App& app) {
   auto progress = std::make_shared<formats::ProgressOptions>();
   CLI::App* sub = app.add_subcommand(
       "merge",
-      "Joins partial results (gran-analyze corr|structure|vortex ... --frames A:B --partial)\n"
-      "into the tables of one run over all their frames: the same as the analysis run once\n"
-      "with every part's frames. The parts must come from one analysis of the same files with\n"
-      "the same options (only --frames, --threads and --progress may differ) and their frames\n"
-      "must not overlap; their order does not matter. The input files are read again for\n"
-      "their metadata, so they must still be where the parts found them.");
+      "Joins partial results (written by corr, structure or vortex with a frame selection and\n"
+      "the partial flag) into the tables of one run over all their frames: the same as the\n"
+      "analysis run once with every part's frames. The parts must come from one analysis of\n"
+      "the same files with the same options (only the frame selection, threads and progress\n"
+      "may differ) and their frames must not overlap; their order does not matter. The input\n"
+      "files are read again for their metadata, so they must still be where the parts found\n"
+      "them.");
   sub->add_option("PART", *parts, "partial results (.h5) of one analysis")
       ->required()
       ->check(formats::existing_input_file());

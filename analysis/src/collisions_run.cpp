@@ -86,9 +86,9 @@ CollisionDistribution distribution_of(const CollisionsConfig& config, const Traj
   const std::size_t blocks = std::min(config.blocks, collisions);
   std::vector<std::optional<CollisionDistribution>> pieces(input.threads());
   const std::size_t used = for_each_piece(
-      input, blocks, input.threads(), "collision block",
+      input, blocks, input.threads(), "collision", collisions,
       [&](std::size_t piece, std::size_t first, std::size_t last, FrameCache& cache,
-          const std::function<void()>& tick) {
+          const std::function<void(std::size_t)>& tick) {
         CollisionDistribution dist(params);
         for (std::size_t b = first; b < last; ++b) {
           const auto records = cache.read([&](const formats::TrajectoryReader& reader) {
@@ -99,7 +99,7 @@ CollisionDistribution distribution_of(const CollisionsConfig& config, const Traj
           } catch (const std::invalid_argument& e) {
             throw formats::FormatError(input.file(), "/events/collisions", e.what());
           }
-          tick();
+          tick(records.size());
         }
         pieces[piece].emplace(std::move(dist));
       });

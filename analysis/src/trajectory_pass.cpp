@@ -155,18 +155,19 @@ struct PassStopped {};
 
 std::size_t for_each_piece(
     const TrajectoryInput& input, std::size_t count, std::size_t threads, const std::string& what,
+    std::size_t total,
     const std::function<void(std::size_t, std::size_t, std::size_t, FrameCache&,
-                             const std::function<void()>&)>& visit) {
+                             const std::function<void(std::size_t)>&)>& visit) {
   const std::size_t pieces = std::max<std::size_t>(1, std::min(threads, count));
   formats::ProgressMeter meter(input.progress(), input.file() + ": ");
   std::mutex progress_lock;
   std::size_t done = 0;
   std::atomic<bool> failed{false};
-  const std::function<void()> tick = [&] {
+  const std::function<void(std::size_t)> tick = [&](std::size_t amount) {
     if (failed.load()) throw PassStopped{};
     const std::lock_guard lock(progress_lock);
-    ++done;
-    if (meter.due()) meter.show(formats::count_progress(what, done, count, meter.elapsed_seconds()));
+    done += amount;
+    if (meter.due()) meter.show(formats::count_progress(what, done, total, meter.elapsed_seconds()));
   };
   std::vector<std::exception_ptr> failures(pieces);
   const auto run = [&](std::size_t piece) {

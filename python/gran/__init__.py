@@ -18,9 +18,11 @@ Universes: gran.mda. Units are gran's reduced units throughout: lengths in sigma
 particle diameter), velocities in v0, times in sigma/v0, mass m = 1, temperatures in m v0^2.
 """
 
+import concurrent.futures
 import contextlib
 import errno
 import math
+import numbers
 import operator
 import os
 import warnings
@@ -127,13 +129,48 @@ def _velocities(frame, traj):
     return frame.velocities
 
 
-def _add_frames(compute, traj, frames, progress):
+def _threads(threads):
+    """threads= of compute_trajectory: None for the CPUs this process may use (its affinity
+    mask, as gran-analyze --threads), else a whole number >= 1."""
+    if threads is None:
+        return len(os.sched_getaffinity(0))
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 1:
+        raise ValueError(f"threads: expected a whole number >= 1 or None, found {threads!r}")
+    return int(threads)
+
+
+def _in_pieces(compute, items, threads, add):
+    """add(obj, item) for every item, on `threads` threads, each adding a contiguous piece of
+    `items` to its own empty copy of `compute`; the pieces are then joined into `compute` in
+    order, so the sums are those of one pass (the same bits for any number of threads). The
+    C++ kernels release the GIL, the frames are read under it."""
+    pieces = min(_threads(threads), len(items))
+    if pieces <= 1:
+        for item in items:
+            add(compute, item)
+        return
+    bounds = [len(items) * p // pieces for p in range(pieces + 1)]
+    objects = [compute] + [compute._empty_like() for _ in range(pieces - 1)]
+
+    def run(p):
+        for item in items[bounds[p]:bounds[p + 1]]:
+            add(objects[p], item)
+
+    with concurrent.futures.ThreadPoolExecutor(pieces) as pool:
+        for done in [pool.submit(run, p) for p in range(pieces)]:
+            done.result()  # the first piece's error first
+    for later in objects[1:]:
+        compute._join(later)
+
+
+def _add_frames(compute, traj, frames, progress, threads):
     """compute.compute(box, positions, velocities) of every frame index in `frames`."""
     with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(frames)) as meter:
-        for k in frames:
+        def add(obj, k):
             frame = traj[k]
-            compute.compute(frame.box, frame.positions, _velocities(frame, traj))
+            obj.compute(frame.box, frame.positions, _velocities(frame, traj))
             meter.step()
+        _in_pieces(compute, list(frames), threads, add)
 
 
 class VelocityCorrelation(_gran.VelocityCorrelation):
@@ -150,13 +187,15 @@ class VelocityCorrelation(_gran.VelocityCorrelation):
                       DeprecationWarning, stacklevel=2)
         return self.rmax
 
-    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False):
+    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False,
+                           threads=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze corr
         --frames start:stop:step). progress=True prints a line with the rate and ETA
         on sys.stderr as gran-analyze --progress does (redrawn in place on a terminal, else
-        one every 10 s); progress=SECONDS sets that interval (0: a line every frame). Returns
-        self."""
-        _add_frames(self, traj, _selected(traj, start, stop, step), progress)
+        one every 10 s); progress=SECONDS sets that interval (0: a line every frame).
+        threads: worker threads as gran-analyze --threads (default None: the CPUs this process
+        may use; the result has the same bits for any number). Returns self."""
+        _add_frames(self, traj, _selected(traj, start, stop, step), progress, threads)
         return self
 
 
@@ -172,7 +211,7 @@ class FlowField(_gran.FlowField):
         self.lag_frames = self.lag_time = None
 
     def compute_trajectory(self, traj, *, lag=None, lag_frames=None, start=None, stop=None,
-                           step=None, progress=False):
+                           step=None, progress=False, threads=None):
         """Add every origin frame k of traj[start:stop:step] with its lagged frame (origins
         without one are skipped), as gran-analyze vortex --frames start:stop:step --lag LAG.
 
@@ -185,7 +224,9 @@ class FlowField(_gran.FlowField):
         ValueError if no selected origin has a lagged frame. progress=True prints a line with
         the rate and ETA on sys.stderr as gran-analyze --progress does (redrawn in place on a
         terminal, else one every 10 s); progress=SECONDS sets that interval (0: a line every
-        origin frame). Returns self."""
+        origin frame). threads: worker threads over the origin frames, as gran-analyze vortex
+        --threads (default None: the CPUs this process may use; the same bits for any number).
+        Returns self."""
         if lag is not None and lag_frames is not None:
             raise TypeError("compute_trajectory: give lag (sigma/v0) or lag_frames, not both")
         if isinstance(traj, GSDTrajectory) and (lag or lag_frames):
@@ -205,25 +246,18 @@ class FlowField(_gran.FlowField):
             raise ValueError(f"lag_frames: this FlowField holds origins at a lag of "
                              f"{self.lag_frames} frames, found {frames}; reset() first (one "
                              "FlowField per lag)")
-        cache = {}
-
-        def frame(k):
-            if k not in cache:
-                cache[k] = traj[k]
-            return cache[k]
-
         origins = [k for k in _selected(traj, start, stop, step) if k + frames < traj.n_frames]
         with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(origins)) as meter:
-            for k in origins:
-                now, then = frame(k), frame(k + frames)
+            def add(obj, k):
+                now = traj[k]
                 if frames == 0:
-                    self.compute(now.box, now.positions, _velocities(now, traj))
+                    obj.compute(now.box, now.positions, _velocities(now, traj))
                 else:
-                    self.compute(now.box, now.positions, _velocities(now, traj),
-                                 then.positions, _velocities(then, traj))
+                    then = traj[k + frames]
+                    obj.compute(now.box, now.positions, _velocities(now, traj),
+                                then.positions, _velocities(then, traj))
                 meter.step()
-                for old in [j for j in cache if j <= k]:
-                    del cache[old]
+            _in_pieces(self, origins, threads, add)
         if not origins:
             given = f"lag {lag}" if lag is not None else f"lag_frames {frames}"
             raise ValueError(f"{traj.path}: {given}: no selected origin frame has a frame "
@@ -253,13 +287,15 @@ class StructureFactor(_gran.StructureFactor):
                       stacklevel=2)
         return self.kmax
 
-    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False):
+    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False,
+                           threads=None):
         """Add the frames traj[start:stop:step] of a gran.Trajectory (as gran-analyze
         structure --frames start:stop:step). progress=True prints a line with the rate and ETA
         on sys.stderr as gran-analyze --progress does (redrawn in place on a terminal, else
-        one every 10 s); progress=SECONDS sets that interval (0: a line every frame). Returns
-        self."""
-        _add_frames(self, traj, _selected(traj, start, stop, step), progress)
+        one every 10 s); progress=SECONDS sets that interval (0: a line every frame).
+        threads: worker threads as gran-analyze --threads (default None: the CPUs this process
+        may use; the result has the same bits for any number). Returns self."""
+        _add_frames(self, traj, _selected(traj, start, stop, step), progress, threads)
         return self
 
 

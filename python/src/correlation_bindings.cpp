@@ -22,7 +22,7 @@ class Correlation {
  public:
   Correlation(double dr, std::optional<double> r_max, const std::string& method, bool lab_frame,
               std::size_t blocks)
-      : r_max_(r_max), corr_("VelocityCorrelation", blocks) {
+      : r_max_(r_max), method_(method), corr_("VelocityCorrelation", blocks) {
     if (blocks < 1) throw py::value_error("blocks: expected at least 1, found 0");
     params_.dr = dr;
     params_.lab_frame = lab_frame;
@@ -54,6 +54,11 @@ class Correlation {
   }
 
   void reset() { corr_.reset(); }
+  /// The same parameters without frames; join() adds its frames after this one's.
+  [[nodiscard]] Correlation empty_like() const {
+    return Correlation(params_.dr, r_max(), method_, params_.lab_frame, blocks());
+  }
+  void join(Correlation& later) { corr_.join(later.corr_); }
   [[nodiscard]] const analysis::CorrelationResult& result() { return corr_.result(); }
   [[nodiscard]] std::size_t frames() const { return corr_.frames(); }
   [[nodiscard]] const analysis::VelocityCorrelationConfig& params() const { return params_; }
@@ -66,6 +71,7 @@ class Correlation {
  private:
   analysis::VelocityCorrelationConfig params_;
   std::optional<double> r_max_;
+  std::string method_;
   FrameFedKernel<analysis::VelocityCorrelation> corr_;
 };
 
@@ -188,6 +194,8 @@ that differs from positions, a box that cannot hold N disks of diameter 1 sigma,
 TypeError for positions or velocities of another dtype than float32 or float64. The computation releases the GIL. Returns self, so results can be read as vc.compute(...).par.
 )")
       .def("reset", &Correlation::reset, "Forget every frame computed so far.")
+      .def("_empty_like", &Correlation::empty_like)
+      .def("_join", &Correlation::join)
       .def_property_readonly("n_frames", &Correlation::frames, "Frames computed so far.")
       .def_property_readonly(
           "dr", [](const Correlation& c) { return c.params().dr; }, "Bin width, sigma.")

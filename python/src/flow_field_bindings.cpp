@@ -78,6 +78,16 @@ class Flow {
   }
 
   [[nodiscard]] const analysis::FlowField& field() const { return field_; }
+  /// The same parameters without frames; join() adds its frames after this one's.
+  [[nodiscard]] Flow empty_like() const {
+    const analysis::FlowFieldConfig& o = field_.options();
+    return Flow(o.extent, o.bin, !o.subtract_mean_velocity, blocks_, o.threads);
+  }
+  void join(Flow& later) {
+    field_.append(later.field_, analysis::Series::continued);
+    later.reset();
+    result_.reset();
+  }
 
  private:
   static analysis::FlowFieldConfig options(double extent, double bin, bool lab_frame,
@@ -191,7 +201,8 @@ blocks : int
     Blocks of consecutive compute() calls behind the error bars (default 10, as
     gran-analyze vortex).
 threads : int
-    Worker threads per frame (default 1; sums identical up to rounding).
+    Worker threads within each frame (default 1; the sums have the same bits for any
+    number). compute_trajectory's threads= spreads whole frames over threads instead.
 
 Units: lengths sigma, velocities v0.
 )");
@@ -229,6 +240,8 @@ box; TypeError for positions or velocities of another dtype than float32 or floa
 Returns self.
 )")
       .def("reset", &Flow::reset, "Forget every frame computed so far.")
+      .def("_empty_like", &Flow::empty_like)
+      .def("_join", &Flow::join)
       .def_property_readonly(
           "n_frames", [](const Flow& f) { return f.field().frame_sums().size(); },
           "Origin frames computed so far.")

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "gran/analysis/compute.hpp"
 #include "numpy_views.hpp"
 
 namespace gran::python {
@@ -54,6 +55,18 @@ class FrameFedKernel {
 
   void reset() {
     kernel_.reset();
+    result_.reset();
+  }
+
+  /// Adds the frames of `other` (a later piece of the same frames) to the last series.
+  void join(FrameFedKernel& other) {
+    if (!other.kernel_) return;
+    if (kernel_) {
+      kernel_->append(*other.kernel_, analysis::Series::continued);
+    } else {
+      kernel_.emplace(std::move(*other.kernel_));
+    }
+    other.reset();
     result_.reset();
   }
 

@@ -25,7 +25,7 @@ class Structure {
  public:
   Structure(std::optional<double> dk, double k_max, const std::string& method, bool lab_frame,
             std::size_t blocks)
-      : dk_(dk), sf_("StructureFactor", blocks) {
+      : dk_(dk), method_(method), sf_("StructureFactor", blocks) {
     if (blocks < 1) throw py::value_error("blocks: expected at least 1, found 0");
     config_.k_max = k_max;
     config_.lab_frame = lab_frame;
@@ -61,6 +61,14 @@ class Structure {
     sf_.reset();
     result_.reset();
   }
+  /// The same parameters without frames; join() adds its frames after this one's.
+  [[nodiscard]] Structure empty_like() const {
+    return Structure(dk(), config_.k_max, method_, config_.lab_frame, sf_.requested_blocks());
+  }
+  void join(Structure& later) {
+    sf_.join(later.sf_);
+    result_.reset();
+  }
   /// The kernel's result without its empty bins, as gran-analyze structure writes it.
   [[nodiscard]] const analysis::StructureFactorResult& result() {
     if (!result_) result_ = analysis::without_empty_bins(sf_.result());
@@ -83,6 +91,7 @@ class Structure {
  private:
   StructureConfig config_;
   std::optional<double> dk_;
+  std::string method_;
   FrameFedKernel<analysis::StructureFactor> sf_;
   std::optional<analysis::StructureFactorResult> result_;  ///< until the next frame or reset
 };
@@ -198,6 +207,8 @@ a row count that differs from positions, a box that cannot hold N disks of diame
 method cannot reach in this box; TypeError for positions or velocities of another dtype than float32 or float64. The computation releases the GIL. Returns self.
 )")
       .def("reset", &Structure::reset, "Forget every frame computed so far.")
+      .def("_empty_like", &Structure::empty_like)
+      .def("_join", &Structure::join)
       .def_property_readonly("n_frames", &Structure::frames, "Frames computed so far.")
       .def_property_readonly("dk", &Structure::dk,
                              "Bin width, 1/sigma (None until the first frame when it defaults "

@@ -49,7 +49,8 @@ ANALYSES = {
 # What the interfaces offer besides analyses.
 NOT_ANALYSES_CLI = {"info", "validate",  # a file's summary and its schema check
                     "snapshot", "movie",  # an image of one frame, a movie of frames
-                    "repack"}             # h5repack keeping the view virtual
+                    "repack",             # h5repack keeping the view virtual
+                    "merge"}              # joins partial results of the analyses
 NOT_ANALYSES_PYTHON = {"open", "Trajectory", "GSDTrajectory", "Frame", "FormatError",
                        "block_average", "Table", "ErrorsNotConvergedWarning"}
 

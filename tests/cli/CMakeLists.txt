@@ -22,3 +22,11 @@ add_test(NAME cli.progress
 set_tests_properties(cli.progress PROPERTIES
   ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TIMEOUT 300)
+
+# --threads gives the same bits for 1, 2 and 3 threads; --partial parts merged by
+# gran-analyze merge equal one run over all their frames; merge refuses mismatched parts.
+add_test(NAME cli.threads_merge
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_threads_merge.py)
+set_tests_properties(cli.threads_merge PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  TIMEOUT 600)

@@ -127,16 +127,18 @@ class FrameCache {
   std::map<std::size_t, formats::Frame> frames_;
 };
 
-/// Calls visit(piece, first, last, cache) for the contiguous pieces [first, last) of
+/// Calls visit(piece, first, last, cache, tick) for the contiguous pieces [first, last) of
 /// [0, count) (as many pieces as threads, at most one per sample), on `threads` threads, each
-/// piece with its own cache. visit calls tick() after each sample, for a progress line as
-/// input.progress() asks ("file: frame 40 of 100, 3.1 frames/s, ETA 19 s"; `what` names a
-/// sample). The exception of the first piece that failed is rethrown once all have stopped.
-/// Returns the number of pieces.
+/// piece with its own cache. visit calls tick(n) as it completes n more of the `total` units
+/// the progress line counts (`what`: "frame", "collision"), for a line as input.progress()
+/// asks ("file: frame 40 of 100, 3.1 frames/s, ETA 19 s"). The exception of the first piece
+/// that failed is rethrown once all have stopped. Returns the number of pieces.
 std::size_t for_each_piece(
     const TrajectoryInput& input, std::size_t count, std::size_t threads, const std::string& what,
+    std::size_t total,
     const std::function<void(std::size_t piece, std::size_t first, std::size_t last,
-                             FrameCache& cache, const std::function<void()>& tick)>& visit);
+                             FrameCache& cache, const std::function<void(std::size_t)>& tick)>&
+        visit);
 
 /// The number of worker threads the process may run: the CPUs of its affinity mask (a SLURM
 /// allocation or taskset), at least 1.
@@ -290,9 +292,9 @@ class ComputeAnalysis : public FileAnalysis {
     const std::size_t inner = std::max<std::size_t>(1, input.threads() / outer);
     std::vector<std::optional<Compute>> pieces(outer);
     const std::size_t used = for_each_piece(
-        input, frames.size(), outer, "frame",
+        input, frames.size(), outer, "frame", frames.size(),
         [&](std::size_t piece, std::size_t first, std::size_t last, FrameCache& cache,
-            const std::function<void()>& tick) {
+            const std::function<void(std::size_t)>& tick) {
           Compute compute = start(input, inner);
           for (std::size_t k = first; k < last; ++k) {
             const std::size_t f = frames[k];
@@ -303,7 +305,7 @@ class ComputeAnalysis : public FileAnalysis {
                                           e.what());
             }
             cache.forget_before(f + 1);
-            tick();
+            tick(1);
           }
           pieces[piece].emplace(std::move(compute));
         });
