@@ -409,7 +409,8 @@ void PressureEstimator::check_convergence(const std::vector<IntervalSums>& block
 }
 
 TransientDetection detect_transient(std::span<const double> thermal_energy_integral,
-                                    std::span<const double> duration, double threshold) {
+                                    std::span<const double> duration, double threshold,
+                                    double trend_threshold) {
   constexpr std::size_t steps = 20;   // candidate starts at multiples of 1/20 of the series
   constexpr std::size_t tested = 10;  // ... up to half of it
   constexpr std::size_t blocks = 20;  // 18 successive differences estimate the spread
@@ -424,6 +425,7 @@ TransientDetection detect_transient(std::span<const double> thermal_energy_integ
   }
   TransientDetection detection;
   double statistic = 0.0;
+  double trend = 0.0;
   for (std::size_t step = 0; step <= tested; ++step) {
     const std::size_t start = step * count / steps;
     const std::size_t length = (count - start) / blocks;
@@ -453,17 +455,33 @@ TransientDetection detect_transient(std::span<const double> thermal_energy_integ
         std::max(std::sqrt(variance * (1.0 + 1.0 / static_cast<double>(blocks - 1))),
                  1e-12 * std::abs(rest.mean));
     statistic = std::abs(temperature[0] - rest.mean) / error;
+    // A slow rise over the whole window (the largest boxes' shear flows build up for hundreds
+    // of sigma/v0) moves the first block little against the rest; a straight line through all
+    // the block means sees it: its slope against the slope's error from the same block spread.
+    const double centre = 0.5 * static_cast<double>(blocks - 1);
+    double sxx = 0.0;
+    double sxy = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const double x = static_cast<double>(b) - centre;
+      sxx += x * x;
+      sxy += x * temperature[b];
+    }
+    const double slope_error =
+        std::max(std::sqrt(variance / sxx), 1e-12 * std::abs(rest.mean) / std::sqrt(sxx));
+    trend = std::abs(sxy / sxx) / slope_error;
     ++detection.candidates_tested;
-    if (statistic <= threshold) {
+    if (statistic <= threshold && trend <= trend_threshold) {
       detection.first_interval = start;
       detection.drift_statistic = statistic;
+      detection.trend_statistic = trend;
       return detection;
     }
   }
   throw std::runtime_error(
       "no steady state: the temperature still drifts after discarding half of the run (first "
       "block " +
-      detail::number_text(statistic) + " standard errors from the rest); give --skip TIME");
+      detail::number_text(statistic) + " standard errors from the rest, trend over the window " +
+      detail::number_text(trend) + " standard errors); give --skip TIME");
 }
 
 }  // namespace gran::analysis

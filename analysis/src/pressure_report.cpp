@@ -197,7 +197,10 @@ ResultTable blocks_table(const PressureRun& run, std::size_t index) {
     t.attributes["window_start"] = w.window_start;
     t.attributes["window_end"] = w.window_end;
     t.attributes["skip_automatic"] = static_cast<std::int64_t>(w.skip_automatic ? 1 : 0);
-    if (w.skip_automatic) t.attributes["drift_statistic"] = w.drift_statistic;
+    if (w.skip_automatic) {
+      t.attributes["drift_statistic"] = w.drift_statistic;
+      t.attributes["trend_statistic"] = w.trend_statistic;
+    }
   }
 
   ResultColumn seed{"seed", "1", "seed (file) of the block, index into run<i>/seeds", {}};
@@ -259,6 +262,9 @@ ResultTable seeds_table(const PressureRun& run, std::size_t index) {
              [](const W& w) { return w.skip_automatic ? 1.0 : 0.0; }),
       column("drift_statistic", "1", "TransientDetection statistic at the start (NaN: --skip)",
              [](const W& w) { return w.skip_automatic ? w.drift_statistic : std::nan(""); }),
+      column("trend_statistic", "1",
+             "|slope| of the window's 20 block temperatures in standard errors (NaN: --skip)",
+             [](const W& w) { return w.skip_automatic ? w.trend_statistic : std::nan(""); }),
   };
   return t;
 }

@@ -126,6 +126,7 @@ std::size_t transient_end(const std::array<std::vector<double>, needed.size()>& 
   try {
     const TransientDetection detection = detect_transient(energy, duration);
     w.drift_statistic = detection.drift_statistic;
+    w.trend_statistic = detection.trend_statistic;
     w.skip_automatic = true;
     return detection.first_interval;  // the interval of frame s + 1 starts at s
   } catch (const std::invalid_argument& e) {

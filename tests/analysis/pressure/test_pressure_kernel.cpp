@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -301,6 +302,34 @@ TEST(DetectTransient, SkipsAnExponentialTransient) {
   EXPECT_LE(d.first_interval, 1000u);
   EXPECT_LT(std::exp(-static_cast<double>(d.first_interval) / 40.0), 0.03);
   EXPECT_EQ(d.first_interval % 100, 0u);  // candidates are multiples of 1/20 of the series
+}
+
+TEST(DetectTransient, SlowRiseIsATrendNotASteadyState) {
+  // T rises linearly by A = 0.08 over the first half of 2000 unit intervals, then stays (the
+  // shape of the largest box's shear-flow build-up). With noise 0.1 per interval a
+  // 100-interval block has a spread of 0.01 = A / 8. The first-block test alone is noisy (one
+  // block against 19) and accepts early starts, leaving most of the rise in the window; the
+  // slope of the 20 block means there is several of its standard errors. So with the trend
+  // test the start must never come earlier, must come later in most draws (where the
+  // first-block test passed a start inside the rise), and must leave at most 0.7 A of it.
+  int later = 0;
+  for (std::uint64_t seed : {5u, 6u, 7u, 8u, 9u, 10u}) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.1);
+    std::vector<double> energy;
+    std::vector<double> duration(2000, 1.0);
+    for (int k = 0; k < 2000; ++k) {
+      energy.push_back(1.0 + 0.08 * std::min(1.0, (k + 0.5) / 1000.0) + noise(rng));
+    }
+    const TransientDetection alone = detect_transient(
+        energy, duration, 4.0, std::numeric_limits<double>::infinity());
+    const TransientDetection d = detect_transient(energy, duration);
+    EXPECT_GE(d.first_interval, alone.first_interval) << "seed " << seed;
+    EXPECT_GE(d.first_interval, 300u) << "seed " << seed;
+    EXPECT_LE(d.trend_statistic, 4.0);
+    later += d.first_interval > alone.first_interval ? 1 : 0;
+  }
+  EXPECT_GE(later, 3);
 }
 
 TEST(DetectTransient, CoolingGasHasNoSteadyState) {

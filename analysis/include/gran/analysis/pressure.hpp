@@ -167,6 +167,8 @@ struct TransientDetection {
   std::size_t first_interval = 0;  ///< index into the series of the first interval kept
   std::size_t candidates_tested = 0;
   double drift_statistic = 0.0;  ///< |first block - rest| in standard errors at the chosen start
+  /// |slope| of a line through the 20 block means in units of its standard error, there
+  double trend_statistic = 0.0;
 };
 
 /// Tests window starts at 0, 1/20, 2/20, ... 10/20 of the series of intervals (given as the
@@ -174,10 +176,15 @@ struct TransientDetection {
 /// intervals are cut into 20 blocks; the start is accepted when the first block's temperature
 /// differs from the mean of the other 19 by at most `threshold` standard errors (the block
 /// spread estimated from the mean squared successive difference of those 19, which a smooth
-/// drift hardly inflates). Returns the first accepted start. Throws
+/// drift hardly inflates), and when the slope of a least-squares line through the 20 block
+/// means differs from zero by at most `threshold` of its standard errors (from the same
+/// spread), so that a slow rise over the whole window is not taken for a steady state.
+/// Returns the first accepted start. Throws
 /// std::invalid_argument if the series has fewer than 40 intervals, and std::runtime_error if no
 /// start up to half the series is accepted (the run never reaches a steady state).
+/// `trend_threshold` bounds the slope's statistic (infinity: the first-block test alone).
 TransientDetection detect_transient(std::span<const double> thermal_energy_integral,
-                                    std::span<const double> duration, double threshold = 4.0);
+                                    std::span<const double> duration, double threshold = 4.0,
+                                    double trend_threshold = 4.0);
 
 }  // namespace gran::analysis

@@ -84,6 +84,7 @@ struct PressureWindow {
   std::size_t intervals = 0;    ///< samples in the window: intervals between its frames
   bool skip_automatic = false;
   double drift_statistic = 0.0;  ///< automatic detection only: see TransientDetection
+  double trend_statistic = 0.0;  ///< the same
 };
 
 /// One run analyzed: one input file, or under --ensemble the seeds of one state.
