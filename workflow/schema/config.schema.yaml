@@ -178,10 +178,25 @@ definitions:
 
   resources:
     description: >
-      What the rules' resources (cores, memory, time limit on a cluster) are estimated from.
+      What the rules' resources (cores, memory, time limit on a cluster) are estimated from, and
+      how the analyses use cores: threads per job, and large ones split into part jobs.
     type: object
     additionalProperties: false
     properties:
+      analysis_threads:
+        type: integer
+        minimum: 1
+        description: >
+          threads of each corr, structure, vortex and collisions job (gran-analyze --threads;
+          on SLURM its --cpus-per-task); default: snakemake's --cores, at most 8
+      split_above:
+        type: number
+        minimum: 0
+        description: >
+          a corr, structure or vortex analysis costing more than this many particle-frames
+          (N x frames, summed over its files) runs as split_parts part jobs and a merge job;
+          default: none is split
+      split_parts: {type: integer, minimum: 2, default: 4, description: part jobs of a split analysis}
       collisions_per_second: {$ref: "#/definitions/positive", default: 2.0e+5}
       analysis_seconds_per_particle_frame: {$ref: "#/definitions/positive", default: 2.0e-5}
       bytes_per_particle: {$ref: "#/definitions/positive", default: 4096}

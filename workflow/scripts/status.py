@@ -16,8 +16,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import study  # noqa: E402
 
 
-def jobs(config, run_files):
-    """(kind, name, output, log) of every job the config defines."""
+def jobs(config, run_files, parts):
+    """(kind, name, output, log) of every job the config defines; parts(NAME) is the number of
+    part jobs of analysis NAME (0: it runs as one job)."""
     out = []
     for name in config["calibrations"]:
         out.append(("calibration", name, f"calibration/{name}.value", f"logs/calibration/{name}.log"))
@@ -27,6 +28,8 @@ def jobs(config, run_files):
             out.append(("run", f"{point} {seed}", path, f"logs/runs/{point}/{seed}.log"))
     for name, analysis in config["analyses"].items():
         output = f"figures/{name}.png" if analysis["command"] == "snapshot" else f"results/{name}.h5"
+        for k in range(parts(name)):
+            out.append(("analysis part", f"{name} part{k}", study.part_file(name, k), study.part_log(name, k)))
         out.append(("analysis", name, output, f"logs/analyses/{name}.log"))
     for name in config["figures"]:
         out.append(("figure", name, f"figures/{name}.png", f"logs/figures/{name}.log"))
@@ -49,10 +52,10 @@ def existing(path):
     return f"`{path}`" if os.path.exists(path) else f"({path}: not made)"
 
 
-def write(path, config, run_files, success):
+def write(path, config, run_files, parts, success):
     """Writes status.md; returns one line per failed or interrupted job."""
     rows, failures = [], []
-    for kind, name, output, log in jobs(config, run_files):
+    for kind, name, output, log in jobs(config, run_files, parts):
         unfinished = study.unfinished_file(output) if kind == "run" else None
         shown = output
         if os.path.exists(output):

@@ -20,6 +20,16 @@ def unfinished_file(run_file):
     return os.path.join("unfinished", run_file)
 
 
+def part_file(analysis, k):
+    """Part k of an analysis split into part jobs: the per-frame sums of its piece of the frames
+    (gran-analyze --partial), joined by gran-analyze merge into results/ANALYSIS.h5."""
+    return f"parts/{analysis}/part{k}.h5"
+
+
+def part_log(analysis, k):
+    return f"logs/analyses/{analysis}/part{k}.log"
+
+
 def calibration_refs(sim):
     """{option: calibration name} for the options whose value a calibration supplies."""
     return {key: value["calibrated"] for key, value in sim.items() if isinstance(value, dict)}
@@ -81,8 +91,17 @@ def collisions(sim):
 
 
 def frames(sim):
+    """Frames of a run, estimated where `duration` or `collisions-per-particle` sets its length."""
     if "frames" in sim:
         return int(sim["frames"])
     if "duration" in sim:
         return int(sim["duration"] / sim.get("frame-interval", DEFAULT_FRAME_INTERVAL)) + 1
     return DEFAULT_FRAMES
+
+
+def exact_frames(sim):
+    """The frames of a run when the config fixes them: `frames`, or gran-sim's default when no
+    option stops the run; None when `duration` or `collisions-per-particle` may stop it first."""
+    if "duration" in sim or "collisions-per-particle" in sim:
+        return None
+    return int(sim.get("frames", DEFAULT_FRAMES))
