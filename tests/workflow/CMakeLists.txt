@@ -1,9 +1,10 @@
 # The Snakemake workflow (workflow/): tiny configs end to end, bad configs, a failing run, an
 # interrupted run continued, the DAG of a sweep with seeds, and the tiny sweep and a
-# time-limited run on a one-node SLURM cluster started by the test.
+# time-limited run on a one-node SLURM cluster started by the test; analyses split into part
+# jobs and merged, against the same study unsplit.
 # Each script takes the source tree, the directory of gran's programs and a scratch directory.
 set(workflow_args ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin)
-foreach(name e2e bad_config failing_run interrupt dry_run_seeds front_end)
+foreach(name e2e bad_config failing_run interrupt dry_run_seeds front_end split)
   add_test(NAME workflow.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh ${workflow_args} ${CMAKE_CURRENT_BINARY_DIR}/${name})
 endforeach()

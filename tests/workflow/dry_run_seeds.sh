@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The DAG of a sweep with seeds: workflow/config/boltzmann-sweep.yaml (5 values of K, 3 seeds
 # each) as a dry run: 5 calibrations, 15 gran-sim runs with the seeds seed, seed+1, seed+2 of
-# each state point, and each vortex analysis given its state point's 3 files with --ensemble.
+# each state point, and each vortex analysis given its state point's 3 files with --ensemble,
+# its frames and --threads.
 source "$(dirname "$0")/lib.sh"
 out=$(gran_snakemake --configfile "$SRC/workflow/config/boltzmann-sweep.yaml" --cores 2 \
       --directory "$WORK/dry" -n -p 2>&1) || fail "dry run failed: $out"
@@ -13,6 +14,9 @@ for k in 1 2 4 8 16; do
   line=$(grep -E "^gran-analyze vortex .* -o results/vortex-K$k.h5" <<<"$out") || fail "no vortex analysis for K = $k"
   expected="gran-analyze vortex --ensemble runs/boltzmann-K$k/seed$base.h5md runs/boltzmann-K$k/seed$((base + 1)).h5md runs/boltzmann-K$k/seed$((base + 2)).h5md "
   [[ $line == "$expected"* ]] || fail "K = $k: '$line' is not '$expected...'"
+  # The frames one run uses (every 2nd of 200), and snakemake's 2 cores as gran-analyze's threads.
+  [[ $line == *" --frames 0:199:2 --progress 10 --threads 2 -o results/vortex-K$k.h5 "* ]] \
+    || fail "K = $k: '$line' has not --frames 0:199:2 and --threads 2"
   grep -qE "simulate.py .* -- .*--bath-particles $k .*--seed $((base + 2))$" <<<"$out" || fail "K = $k: no run with seed $((base + 2))"
 done
 grep -q "sweep_summary" <<<"$out" || fail "no summary job"

@@ -33,3 +33,11 @@ same_trajectory() {
     ! grep -q "not comparable" <<<"$report" || fail "$1 and $2 differ in $group: $report"
   done
 }
+
+# Fails unless gran-analyze result files $1 and $2 hold the same tables bit for bit: h5diff of
+# every dataset and attribute except /gran_result/provenance (command line, inputs, version).
+same_result() {
+  local report
+  report=$(h5diff --exclude-path /gran_result/provenance "$1" "$2") || fail "$1 and $2 differ: $report"
+  ! grep -q "not comparable" <<<"$report" || fail "$1 and $2 differ: $report"
+}

@@ -2,7 +2,9 @@
 # The workflow on a real SLURM cluster: starts a one-node SLURM (Debian's munge, slurmctld,
 # slurmd; as root, no systemd, everything in a temporary directory, loopback only), runs the
 # tiny sweep through workflow/profiles/slurm, and checks that every trajectory is
-# bit-identical (same_trajectory in lib.sh) to the same sweep run locally; then one run longer
+# bit-identical (same_trajectory in lib.sh) to the same sweep run locally; then analyses split
+# into part jobs of 2 CPUs each and merged, equal to the same study run locally unsplit
+# (same_result); then one run longer
 # than its time limit, stopped by SLURM and continued by the resubmitted job. The
 # daemons this script started are stopped by their pids, also when it fails. A cluster that
 # does not start is a failure, not a skip.
@@ -141,6 +143,34 @@ done
 cmp -s "$WORK/local/summary.tsv" "$WORK/cluster/summary.tsv" || fail "summary.tsv differs"
 echo "sweep: $submitted SLURM jobs, $compared trajectories bit-identical to the local run"
 
+# Analyses split into parts on the cluster: tiny-split.yaml with split_above 0 and 2 parts, so
+# that corr, structure and vortex each run as 2 part jobs and a merge job, every one its own
+# SLURM job given 2 CPUs (--cores 2: the threads of each analysis job, its --cpus-per-task).
+# The merged results equal those of the same study run locally and unsplit.
+SPLIT_CONFIG="$SRC/tests/workflow/tiny-split.yaml"
+echo "resources: {split_above: 0, split_parts: 2}" > "$WORK/split.yaml"
+gran_snakemake --configfile "$SPLIT_CONFIG" --cores 2 --directory "$WORK/local-split" > "$WORK/local-split.out" 2>&1 \
+  || fail "local unsplit study failed: $(tail -n 30 "$WORK/local-split.out")"
+gran_snakemake --configfile "$SPLIT_CONFIG" "$WORK/split.yaml" --profile "$SRC/workflow/profiles/slurm" --jobs 4 \
+  --cores 2 --directory "$WORK/cluster-split" > "$WORK/cluster-split.out" 2>&1 \
+  || fail "split study through the SLURM profile failed: $(tail -n 40 "$WORK/cluster-split.out")"
+part_jobs=("$WORK"/cluster-split/logs/slurm/analyze_part-*.out)
+merge_jobs=("$WORK"/cluster-split/logs/slurm/merge-*.out)
+[[ ${#part_jobs[@]} -eq 6 && ${#merge_jobs[@]} -eq 3 ]] \
+  || fail "expected 6 part and 3 merge SLURM jobs, found ${#part_jobs[@]} and ${#merge_jobs[@]}: $(ls "$WORK/cluster-split/logs/slurm")"
+for out in "${part_jobs[@]}" "${merge_jobs[@]}"; do
+  job=${out##*-}
+  job=${job%.out}
+  scontrol --oneliner show job "$job" | grep -q " NumCPUs=2 " || fail "SLURM job $job ($out) did not get 2 CPUs: \
+$(scontrol --oneliner show job "$job")"
+done
+[[ $(grep -cE -- "^gran-analyze (corr|structure|vortex) .*--threads 2 --frames [0-9]+:[0-9]+:[0-9]+ --partial " \
+     "$WORK/cluster-split.out") -eq 6 ]] || fail "the part jobs' commands lack --threads 2: $(cat "$WORK/cluster-split.out")"
+for name in corr structure vortex corr-mixed collisions; do
+  same_result "$WORK/local-split/results/$name.h5" "$WORK/cluster-split/results/$name.h5"
+done
+echo "split: ${#part_jobs[@]} part and ${#merge_jobs[@]} merge SLURM jobs of 2 CPUs each, results equal to the local unsplit study's"
+
 # A run longer than its time limit: the job gets --time=1 (minimum_minutes 1, a collision rate
 # that makes every estimate shorter), SLURM stops it (SIGTERM; gran-sim closes its file), and
 # the profile's resubmission (attempt 2: --time=2) continues it from its last frame. SLURM
@@ -179,5 +209,5 @@ h5ls "$WORK/cluster-long/$RUN/parameters/resume/1" > /dev/null 2>&1 || fail "$RU
 same_trajectory "$WORK/local-long/$RUN" "$WORK/cluster-long/$RUN"
 grep -q "| run | boltzmann seed900 | done |" "$WORK/cluster-long/status.md" \
   || fail "status.md: $(cat "$WORK/cluster-long/status.md")"
-echo "ok: $submitted SLURM jobs, $compared trajectories bit-identical to the local run; a run stopped" \
-  "at its time limit $timed_out time(s) and continued is identical to the local run"
+echo "ok: $submitted SLURM jobs, $compared trajectories bit-identical to the local run; split analyses" \
+  "equal to unsplit ones; a run stopped at its time limit $timed_out time(s) and continued is identical to the local run"
