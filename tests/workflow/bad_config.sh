@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Bad configs fail before any job starts, with a message naming the offending key: each case
-# is a small config merged over tests/workflow/tiny-sweep.yaml (Snakemake merges later
-# --configfile's into earlier ones, key by key).
+# Bad configs fail before any job starts, with a message naming the offending key (also the
+# analyses' threads and parts): each case is a small config merged over
+# tests/workflow/tiny-sweep.yaml (Snakemake merges later --configfile's into earlier ones, key
+# by key).
 source "$(dirname "$0")/lib.sh"
 TESTS="$SRC/tests/workflow"
 
@@ -32,3 +33,7 @@ check unknown-calibration 'runs: {boltzmann-K1: {sim: {bath-temperature: {calibr
   "runs: boltzmann-K1: sim: bath-temperature: no calibration named 'bath-K9'"
 check name-clash 'runs: {boltzmann_K1: {seed: 1, sim: {particles: 100}}}' \
   "config: runs: boltzmann_K1: too like 'boltzmann-K1'"
+check one-part 'resources: {split_above: 0, split_parts: 1}' \
+  "config: resources: split_parts: 1 is less than the minimum of 2"
+check zero-threads 'resources: {analysis_threads: 0}' \
+  "config: resources: analysis_threads: 0 is less than the minimum of 1"
