@@ -11,6 +11,9 @@ endforeach()
 # The Ornstein-Zernike fit of the study's structure factors on synthetic bins (no programs).
 add_test(NAME workflow.structure_fit
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_structure_fit.py)
+# The sweep summary's power law, chi^2 and crossing of the reference (no programs).
+add_test(NAME workflow.sweep_fit
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_fit.py)
 # The SLURM profile's status script on the states scontrol reports (fake clients, no cluster).
 add_test(NAME workflow.slurm_status
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_status.py)

@@ -4,8 +4,10 @@ value: summary.tsv, summary.md and figures/flow-ratio.png.
 
 The ratio and its error are those gran-analyze vortex reports (for a state point with several
 seeds, the ensemble's). A power law ratio = c K^s is fitted by weighted least squares in
-log-log (the errors turned into errors of log ratio), and the K at which it reaches the
-reference is read off it."""
+log-log (the errors turned into errors of log ratio), with its chi^2/dof, and the K at which
+it reaches the reference is read off it; where one power law does not describe the points
+(chi^2 probability below sweep_fit.POOR_FIT_PROBABILITY), the K comes from interpolation
+between the two points that bracket the reference (sweep_fit.py)."""
 import math
 import os
 import sys
@@ -13,6 +15,7 @@ import sys
 sys.path.insert(0, snakemake.scriptdir)
 from results import steady_temperature  # noqa: E402
 import study  # noqa: E402
+import sweep_fit  # noqa: E402
 
 config = snakemake.config
 report = config["report"]
@@ -54,19 +57,8 @@ with open(snakemake.output.table, "w") as f:
     for row in rows:
         f.write("\t".join(f"{row[c]:.6g}" if isinstance(row[c], float) else str(row[c]) for c in columns) + "\n")
 
-# Weighted fit of log ratio = log c + s log K.
-xs = [math.log(r[parameter]) for r in rows]
-ys = [math.log(r["ratio"]) for r in rows]
-ws = [(r["ratio"] / r["ratio_error"]) ** 2 if r["ratio_error"] > 0 else 1.0 for r in rows]
-fit = None
-if len(rows) >= 2 and len(set(xs)) >= 2:
-    sw = sum(ws)
-    mx = sum(w * x for w, x in zip(ws, xs)) / sw
-    my = sum(w * y for w, y in zip(ws, ys)) / sw
-    sxx = sum(w * (x - mx) ** 2 for w, x in zip(ws, xs))
-    slope = sum(w * (x - mx) * (y - my) for w, x, y in zip(ws, xs, ys)) / sxx
-    intercept = my - slope * mx
-    fit = (intercept, slope, math.sqrt(1.0 / sxx))
+ks = [r[parameter] for r in rows]
+fit = sweep_fit.fit_power_law(ks, [r["ratio"] for r in rows], [r["ratio_error"] for r in rows])
 
 reference = report["reference"]
 lines = [f"# Flow-field ratio against {parameter} ({config['study']})", "",
@@ -88,14 +80,37 @@ for row in rows:
             cells.append(str(row[c]))
     lines.append("| " + " | ".join(cells) + " |")
 lines.append("")
+reference_k = None
 if fit:
-    intercept, slope, slope_error = fit
-    crossing = math.exp((math.log(reference) - intercept) / slope) if slope != 0 else float("inf")
-    lines += [f"Power law fitted to the ratios (weighted, log-log): ratio = {math.exp(intercept):.3g} "
-              f"{parameter}^({slope:.3f} ± {slope_error:.2g}); it reaches {reference:g} at {parameter} = "
-              f"{crossing:.3g}" + (" (an extrapolation beyond the sweep)." if not
-                                   min(r[parameter] for r in rows) <= crossing <= max(r[parameter] for r in rows)
-                                   else "."), ""]
+    within = lambda k: min(ks) <= k <= max(ks)  # noqa: E731
+    crossing = sweep_fit.fit_crossing(fit, reference)
+    chi2_text = (f"chi^2/dof = {fit['chi2']:.3g}/{fit['dof']}" +
+                 (f" (probability {fit['probability']:.2g})" if fit["dof"] > 0 else ""))
+    lines.append(f"Power law fitted to the ratios (weighted, log-log): ratio = {math.exp(fit['intercept']):.3g} "
+                 f"{parameter}^({fit['slope']:.3f} ± {fit['slope_error']:.2g}), {chi2_text}.")
+    if crossing:
+        lines.append(f"It reaches {reference:g} at {parameter} = {crossing[0]:.3g} ± {crossing[1]:.2g}" +
+                     (" (an extrapolation beyond the sweep)." if not within(crossing[0]) else "."))
+    poor = fit["dof"] > 0 and fit["probability"] < sweep_fit.POOR_FIT_PROBABILITY
+    local = sweep_fit.local_crossing(ks, [r["ratio"] for r in rows], [r["ratio_error"] for r in rows],
+                                     reference)
+    if local:
+        k, k_error, below, above = local
+        lines.append(("One power law does not describe the points, so the crossing comes from the two "
+                      "that bracket it: " if poor else "Interpolated between the two points that bracket it: ")
+                     + f"{parameter} = {k:.3g} ± {k_error:.2g} (between {below:g} and {above:g}, "
+                     "straight line in log-log).")
+        reference_k = (k, k_error) if poor else crossing
+    else:
+        lines.append(f"No two neighbouring points of the sweep bracket {reference:g}" +
+                     ("; the fit's crossing is the only estimate, and one power law does not describe "
+                      "the points." if poor else "."))
+        reference_k = None if poor else crossing
+    lines.append("")
+if reference_k:
+    extrapolated = not min(ks) <= reference_k[0] <= max(ks)
+    lines += [f"**Answer:** the ratio reaches {reference:g} at {parameter} = {reference_k[0]:.3g} ± "
+              f"{reference_k[1]:.2g}" + (" (extrapolated beyond the sweep)." if extrapolated else "."), ""]
 with open(snakemake.output.summary, "w") as f:
     f.write("\n".join(lines) + "\n")
 
@@ -104,13 +119,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 fig, ax = plt.subplots(figsize=(5, 3.6))
-ks = [r[parameter] for r in rows]
 ax.errorbar(ks, [r["ratio"] for r in rows], yerr=[r["ratio_error"] for r in rows], fmt="o", color="C0",
             capsize=3, label="ours")
 if fit:
     grid = [min(ks) * (max(ks) / min(ks)) ** (i / 50) for i in range(51)]
-    ax.plot(grid, [math.exp(fit[0]) * k ** fit[1] for k in grid], "-", color="C0", lw=1, alpha=0.6,
-            label=f"fit, slope {fit[1]:.2f}")
+    ax.plot(grid, [math.exp(fit["intercept"]) * k ** fit["slope"] for k in grid], "-", color="C0", lw=1,
+            alpha=0.6, label=f"fit, slope {fit['slope']:.2f}, chi²/dof {fit['chi2']:.1f}/{fit['dof']}")
+if reference_k:
+    ax.errorbar([reference_k[0]], [reference], xerr=[reference_k[1]], fmt="s", color="C3", capsize=3,
+                label=f"{parameter} = {reference_k[0]:.3g}")
 ax.axhline(reference, color="k", ls="--", lw=1, label=f"{report['reference_label']} ({reference:g})")
 ax.set_xscale("log", base=2)
 ax.set_yscale("log")
