@@ -26,6 +26,7 @@ add_library(gran_analysis
   src/corr_run.cpp
   src/collisions_run.cpp
   src/flow_field.cpp
+  src/flow_field_kernel.cpp
   src/vortex_structure.cpp
   src/snapshot.cpp
   src/snapshot_keys.cpp
