@@ -80,6 +80,100 @@ FlowFieldSums brute_force(const FlowGrid& grid, const Frame& origin, const Frame
   return sums;
 }
 
+/// Every pair with the kernel's own arithmetic (the same wrapping, mean velocity, rotation and
+/// bin expressions, minimum image): each pair gives the kernel's terms to the bit, so the sums
+/// may differ by summation order only. `magnitude` holds per bin the sums of |terms|, which
+/// bound that rounding.
+struct Reference {
+  FlowFieldSums sums;
+  std::vector<double> magnitude_x, magnitude_y;
+};
+
+Reference same_arithmetic(const FlowGrid& grid, const Frame& origin, const Frame& later,
+                          bool subtract_mean) {
+  const auto mean_of = [subtract_mean](const Frame& f) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const auto& v : f.velocity) sum += v;
+    return subtract_mean ? Eigen::Vector2d(sum / static_cast<double>(f.size()))
+                         : Eigen::Vector2d::Zero();
+  };
+  const auto wrap = [](const Eigen::Vector2d& p, const Eigen::Vector2d& box) {
+    Eigen::Vector2d w{p.x() - box.x() * std::floor(p.x() / box.x()),
+                      p.y() - box.y() * std::floor(p.y() / box.y())};
+    if (w.x() >= box.x()) w.x() = 0.0;
+    if (w.y() >= box.y()) w.y() = 0.0;
+    return w;
+  };
+  // The image k L (k = -1, 0, 1) of a wrapped coordinate nearest to the centre's.
+  const auto image = [](double to, double from, double length) {
+    const double d = to - from;
+    return d > 0.5 * length ? -length : (d < -0.5 * length ? length : 0.0);
+  };
+  const Eigen::Vector2d mean_o = mean_of(origin);
+  const Eigen::Vector2d mean_l = mean_of(later);
+  double square_sum = 0.0;
+  for (const auto& v : origin.velocity) square_sum += v.squaredNorm();
+  const double min_speed = 1e-9 * std::sqrt(square_sum / static_cast<double>(origin.size()));
+  const Eigen::Vector2d box = later.box;
+  Reference ref;
+  FlowFieldSums& sums = ref.sums;
+  for (auto* v : {&sums.sum_x, &sums.sum_y, &sums.count, &ref.magnitude_x, &ref.magnitude_y}) {
+    v->assign(grid.bins(), 0.0);
+  }
+  const double side = grid.side();
+  for (std::size_t i = 0; i < origin.size(); ++i) {
+    const Eigen::Vector2d home = wrap(origin.position[i], origin.box);
+    const Eigen::Vector2d v = origin.velocity[i] - mean_o;
+    const double speed = std::hypot(v.x(), v.y());
+    if (!(speed > min_speed)) {
+      sums.skipped += 1.0;
+      continue;
+    }
+    const double c = v.x() / speed;
+    const double s = v.y() / speed;
+    sums.centres += 1.0;
+    const Eigen::Vector2d own = later.velocity[i] - mean_l;
+    sums.origin_x += c * own.x() + s * own.y();
+    sums.origin_y += c * own.y() - s * own.x();
+    for (std::size_t j = 0; j < later.size(); ++j) {
+      if (j == i) continue;
+      const Eigen::Vector2d p = wrap(later.position[j], box);
+      const double dx = p.x() + (image(p.x(), home.x(), box.x()) - home.x());
+      const double dy = p.y() + (image(p.y(), home.y(), box.y()) - home.y());
+      const double fx = (c * dx + s * dy) * (1.0 / grid.bin) + (grid.half_bins + 0.5);
+      const double fy = (c * dy - s * dx) * (1.0 / grid.bin) + (grid.half_bins + 0.5);
+      if (!(fx >= 0.0 && fx < side && fy >= 0.0 && fy < side)) continue;
+      const auto b = static_cast<std::size_t>(static_cast<int>(fy) * grid.side() +
+                                              static_cast<int>(fx));
+      const Eigen::Vector2d w = later.velocity[j] - mean_l;
+      const double along = c * w.x() + s * w.y();
+      const double across = c * w.y() - s * w.x();
+      sums.sum_x[b] += along;
+      sums.sum_y[b] += across;
+      sums.count[b] += 1.0;
+      ref.magnitude_x[b] += std::abs(along);
+      ref.magnitude_y[b] += std::abs(across);
+    }
+  }
+  return ref;
+}
+
+/// The kernel's sums against the reference: counts exactly; sums to 1e-12 of the sum of |terms|
+/// (reordering n terms moves a sum by at most about n eps times that, 1e-13 for the few
+/// thousand terms of a bin here), so any pair lost, doubled or put in another bin fails.
+void expect_same_sums(const FlowFieldSums& fast, const Reference& ref) {
+  const FlowFieldSums& slow = ref.sums;
+  EXPECT_EQ(fast.centres, slow.centres);
+  EXPECT_EQ(fast.skipped, slow.skipped);
+  EXPECT_NEAR(fast.origin_x, slow.origin_x, 1e-12 * std::max(1.0, std::abs(slow.origin_x)));
+  EXPECT_NEAR(fast.origin_y, slow.origin_y, 1e-12 * std::max(1.0, std::abs(slow.origin_y)));
+  for (std::size_t k = 0; k < slow.count.size(); ++k) {
+    ASSERT_EQ(fast.count[k], slow.count[k]) << "bin " << k;
+    ASSERT_LE(std::abs(fast.sum_x[k] - slow.sum_x[k]), 1e-12 * ref.magnitude_x[k]) << "bin " << k;
+    ASSERT_LE(std::abs(fast.sum_y[k] - slow.sum_y[k]), 1e-12 * ref.magnitude_y[k]) << "bin " << k;
+  }
+}
+
 TEST(FlowGrid, BinsAreCentredOnTheOrigin) {
   FlowField field({.extent = 3.0, .bin = 0.5});
   const FlowGrid& grid = field.grid();
@@ -196,21 +290,93 @@ TEST(FlowField, CellListMatchesBruteForce) {
   EXPECT_GT(binned, 5e4);  // the comparison covered many pairs
 }
 
-TEST(FlowField, TwoThreadsGiveTheSameSums) {
+// The pair loop against every pair with the same arithmetic, on frames that exercise its
+// geometry: a grid whose half-diagonal nearly reaches half the box (runs of cells wrap round
+// the box and span most of a row), an oblong box, velocities exactly along the axes (the
+// rotated grid's corners degenerate), a sparse frame (few particles in many cells), a lagged
+// frame (separate cell lists, the particle itself found by its slot), the lab frame.
+TEST(FlowField, PairLoopMatchesEveryPairWithTheSameArithmetic) {
+  std::mt19937_64 rng(11);
+  struct Case {
+    const char* name;
+    std::size_t n;
+    Eigen::Vector2d box;
+    double extent, bin;
+    bool lagged, subtract_mean;
+  };
+  const Case cases[] = {
+      {"dense, bin 0.75", 900, {36.0, 36.0}, 9.0, 0.75, false, true},
+      {"grid near half the box", 700, {30.0, 30.0}, 9.5, 1.0, false, true},
+      {"oblong box, lab frame", 800, {60.0, 27.0}, 8.0, 0.5, false, false},
+      {"sparse", 40, {200.0, 150.0}, 30.0, 3.0, false, true},
+      {"lagged", 700, {34.0, 40.0}, 7.0, 1.0, true, true},
+  };
+  for (const Case& test : cases) {
+    SCOPED_TRACE(test.name);
+    Frame origin = random_frame(test.n, 1.0, rng);
+    origin.box = test.box;
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (auto& p : origin.position) p = {unit(rng) * test.box.x(), unit(rng) * test.box.y()};
+    // Some velocities exactly along +-x and +-y (after the mean subtraction too: zero mean).
+    for (std::size_t i = 0; i + 4 <= 12 && i + 4 <= origin.size(); i += 4) {
+      origin.velocity[i] = {1.5, 0.0};
+      origin.velocity[i + 1] = {-1.5, 0.0};
+      origin.velocity[i + 2] = {0.0, 0.7};
+      origin.velocity[i + 3] = {0.0, -0.7};
+    }
+    Frame later = origin;
+    if (test.lagged) {
+      for (std::size_t i = 0; i < later.size(); ++i) {
+        later.position[i] += 1.3 * origin.velocity[i];  // unwrapped: the kernel wraps
+        later.velocity[i] = {origin.velocity[i].y(), -origin.velocity[i].x()};
+      }
+    }
+    FlowField field({.extent = test.extent, .bin = test.bin,
+                     .subtract_mean_velocity = test.subtract_mean});
+    if (test.lagged) {
+      field.accumulate(origin, later);
+    } else {
+      field.accumulate(origin);
+    }
+    const Reference ref = same_arithmetic(field.grid(), origin, later, test.subtract_mean);
+    expect_same_sums(field.total(), ref);
+    // The comparison covered the pairs the density puts on the grid (half of them at least).
+    double binned = 0.0;
+    for (double n : ref.sums.count) binned += n;
+    const double width = 2.0 * field.grid().half_width();
+    const auto n = static_cast<double>(test.n);
+    EXPECT_GT(binned, 0.5 * n * (n - 1) / (test.box.x() * test.box.y()) * width * width);
+  }
+}
+
+// The work is split into pieces that do not depend on the thread count and added in piece
+// order, so 1, 2 and 3 threads give the same bits, at equal times and lagged.
+TEST(FlowField, AnyThreadCountGivesTheSameBits) {
   std::mt19937_64 rng(10);
   const Frame frame = random_frame(3000, 70.0, rng);
-  FlowField one({.extent = 10.0, .bin = 1.0, .threads = 1});
-  FlowField two({.extent = 10.0, .bin = 1.0, .threads = 2});
-  one.accumulate(frame);
-  two.accumulate(frame);
-  const FlowFieldSums a = one.total();
-  const FlowFieldSums b = two.total();
-  EXPECT_EQ(a.centres, b.centres);
-  EXPECT_NEAR(a.origin_x, b.origin_x, 1e-9);
-  for (std::size_t k = 0; k < a.count.size(); ++k) {
-    ASSERT_EQ(a.count[k], b.count[k]) << "bin " << k;
-    ASSERT_NEAR(a.sum_x[k], b.sum_x[k], 1e-10) << "bin " << k;  // summation order only
-    ASSERT_NEAR(a.sum_y[k], b.sum_y[k], 1e-10) << "bin " << k;
+  Frame later = frame;
+  for (std::size_t i = 0; i < later.size(); ++i) later.position[i] += 0.8 * frame.velocity[i];
+  const auto sums_with = [&](std::size_t threads, bool lagged) {
+    FlowField field({.extent = 10.0, .bin = 1.0, .threads = threads});
+    if (lagged) {
+      field.accumulate(frame, later);
+    } else {
+      field.accumulate(frame);
+    }
+    return field.total();
+  };
+  for (const bool lagged : {false, true}) {
+    const FlowFieldSums one = sums_with(1, lagged);
+    for (const std::size_t threads : {2u, 3u}) {
+      SCOPED_TRACE(std::to_string(threads) + (lagged ? " threads, lagged" : " threads"));
+      const FlowFieldSums many = sums_with(threads, lagged);
+      EXPECT_EQ(many.centres, one.centres);
+      EXPECT_EQ(many.origin_x, one.origin_x);
+      EXPECT_EQ(many.origin_y, one.origin_y);
+      EXPECT_EQ(many.count, one.count);
+      EXPECT_EQ(many.sum_x, one.sum_x);  // vector ==: every bin to the bit
+      EXPECT_EQ(many.sum_y, one.sum_y);
+    }
   }
 }
 
