@@ -37,7 +37,9 @@ void add_vortex_command(CLI::App& app) {
                   "origin frames start:stop:step (default: about 100 spread over the file)");
   sub->add_flag("--lab-frame", config->lab_frame,
                 "keep lab-frame velocities (default: subtract each frame's mean velocity)");
-  sub->add_option("--threads", config->threads, "worker threads per frame")->capture_default_str();
+  sub->add_option("--threads", config->threads,
+                  "worker threads per frame (the same numbers for any count)")
+      ->capture_default_str();
   add_progress_options(*sub, config->progress);
   sub->add_flag("--ensemble", config->ensemble,
                 ensemble_help(std::to_string(config->error_blocks) + " blocks of origin frames"));

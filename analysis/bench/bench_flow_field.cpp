@@ -2,7 +2,8 @@
 // size, N = 112768 in L = 420.8 (nu = 0.5), on synthetic frames (uniform random positions at
 // that density, Gaussian velocities): the cost depends on the density and the grid only.
 // Grids: "20 sigma" = --extent 10 (a 20 sigma wide grid, the figure) and --extent 20
-// (40 sigma wide), bin 1 and 0.5 sigma. Target: under 0.5 s per frame for the 20 sigma grid.
+// (40 sigma wide), bin 1 and 0.5 sigma. Target: at most 0.15 s per frame for the 20 sigma
+// grid on one core (threads:1); the sums are the same for any thread count.
 
 #include <benchmark/benchmark.h>
 

@@ -191,7 +191,7 @@ blocks : int
     Blocks of consecutive compute() calls behind the error bars (default 10, as
     gran-analyze vortex).
 threads : int
-    Worker threads per frame (default 1; sums identical up to rounding).
+    Worker threads per frame (default 1; the same sums, to the bit, for any number).
 
 Units: lengths sigma, velocities v0.
 )");

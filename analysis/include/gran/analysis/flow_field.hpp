@@ -32,7 +32,7 @@ struct FlowFieldConfig {
   double extent = 10.0;  ///< R: half-width of the grid to the outermost bin centre, sigma, > 0
   double bin = 1.0;      ///< B: side of a square bin, sigma, > 0 and <= R
   bool subtract_mean_velocity = true;  ///< velocities relative to each frame's mean velocity
-  std::size_t threads = 1;  ///< worker threads per frame (sums are identical up to rounding)
+  std::size_t threads = 1;  ///< worker threads per frame (the sums have the same bits for any)
 };
 
 /// Geometry of the square grid: side() x side() bins, bin (ix, iy) centred at
