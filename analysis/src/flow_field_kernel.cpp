@@ -5,10 +5,10 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 #include <vector>
-#include <cstdlib>
 
 namespace gran::analysis::detail {
 namespace {
@@ -85,12 +85,12 @@ class CellList {
   int columns_ = 1;
   int rows_ = 1;
   Eigen::Vector2d box_;
-  Eigen::Vector2d width_;            ///< column width, row height, sigma
-  std::vector<std::size_t> start_;   ///< particles of cell c are slots start_[c] .. start_[c+1)
-  std::vector<double> x_, y_;        ///< position (wrapped), sigma, in cell order
-  std::vector<double> vx_, vy_;      ///< velocity, v0, in cell order
-  std::vector<std::size_t> index_;   ///< original particle index of each slot
-  std::vector<std::size_t> slot_of_; ///< slot of each original particle index
+  Eigen::Vector2d width_;             ///< column width, row height, sigma
+  std::vector<std::size_t> start_;    ///< particles of cell c are slots start_[c] .. start_[c+1)
+  std::vector<double> x_, y_;         ///< position (wrapped), sigma, in cell order
+  std::vector<double> vx_, vy_;       ///< velocity, v0, in cell order
+  std::vector<std::size_t> index_;    ///< original particle index of each slot
+  std::vector<std::size_t> slot_of_;  ///< slot of each original particle index
 
  private:
   std::vector<std::size_t> fill_;  ///< next free slot of each cell while sorting
@@ -133,8 +133,8 @@ struct Binner {
   double margin;         ///< sigma: widens every run past the rounding of the positions
 
   /// The centre at `home` (wrapped), rotated by (c, s), whose own slot in `cells` is `self`.
-  void centre(const Eigen::Vector2d& home, std::size_t self, double c, double s,
-              Scratch& scratch, double* binned) const {
+  void centre(const Eigen::Vector2d& home, std::size_t self, double c, double s, Scratch& scratch,
+              double* binned) const {
     collect_runs(home, c, s, scratch.runs);
     std::size_t room = 0;
     for (const Run& run : scratch.runs) room += padded(run.end - run.begin);
@@ -166,8 +166,7 @@ struct Binner {
   }
 
   /// Row of cells by row, the runs of cells that meet the rotated grid.
-  void collect_runs(const Eigen::Vector2d& home, double c, double s,
-                    std::vector<Run>& runs) const {
+  void collect_runs(const Eigen::Vector2d& home, double c, double s, std::vector<Run>& runs) const {
     runs.clear();
     // The rotated grid is a square with corners right (reach, q), top (-q, reach), left
     // (-reach, -q) and bottom (q, -reach) about the centre. Its right edge rises from the
@@ -267,9 +266,8 @@ struct Buffers {
 
 }  // namespace
 
-FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later,
-                              const FlowGrid& grid, bool subtract_mean_velocity,
-                              std::size_t threads) {
+FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later, const FlowGrid& grid,
+                              bool subtract_mean_velocity, std::size_t threads) {
   const Eigen::Vector2d origin_mean =
       subtract_mean_velocity ? mean_velocity(origin) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d later_mean =
@@ -347,8 +345,8 @@ FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later,
   // Pieces: runs of centres in cell order. As many as keep clearing and adding a piece's grid
   // small beside its pairs (an estimate from the density), up to 64 for the threads to share.
   const std::size_t n = origin.size();
-  const double pairs = static_cast<double>(n) * static_cast<double>(later.size()) / area *
-                       4.0 * grid.half_width() * grid.half_width();
+  const double pairs = static_cast<double>(n) * static_cast<double>(later.size()) / area * 4.0 *
+                       grid.half_width() * grid.half_width();
   const auto pieces = static_cast<std::size_t>(
       std::clamp(std::floor(pairs / (100.0 * static_cast<double>(n_bins))), 1.0, 64.0));
   const std::size_t workers = std::clamp<std::size_t>(threads, 1, pieces);

@@ -13,8 +13,7 @@ namespace gran::analysis::detail {
 /// The work is split into pieces that depend on the frames and the grid only, each summed from
 /// zero and added in piece order, so the result has the same bits for any `threads` >= 1.
 /// `subtract_mean_velocity`: velocities relative to each frame's mean velocity.
-FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later,
-                              const FlowGrid& grid, bool subtract_mean_velocity,
-                              std::size_t threads);
+FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later, const FlowGrid& grid,
+                              bool subtract_mean_velocity, std::size_t threads);
 
 }  // namespace gran::analysis::detail

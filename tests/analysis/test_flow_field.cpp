@@ -143,8 +143,8 @@ Reference same_arithmetic(const FlowGrid& grid, const Frame& origin, const Frame
       const double fx = (c * dx + s * dy) * (1.0 / grid.bin) + (grid.half_bins + 0.5);
       const double fy = (c * dy - s * dx) * (1.0 / grid.bin) + (grid.half_bins + 0.5);
       if (!(fx >= 0.0 && fx < side && fy >= 0.0 && fy < side)) continue;
-      const auto b = static_cast<std::size_t>(static_cast<int>(fy) * grid.side() +
-                                              static_cast<int>(fx));
+      const auto b =
+          static_cast<std::size_t>(static_cast<int>(fy) * grid.side() + static_cast<int>(fx));
       const Eigen::Vector2d w = later.velocity[j] - mean_l;
       const double along = c * w.x() + s * w.y();
       const double across = c * w.y() - s * w.x();
@@ -331,8 +331,8 @@ TEST(FlowField, PairLoopMatchesEveryPairWithTheSameArithmetic) {
         later.velocity[i] = {origin.velocity[i].y(), -origin.velocity[i].x()};
       }
     }
-    FlowField field({.extent = test.extent, .bin = test.bin,
-                     .subtract_mean_velocity = test.subtract_mean});
+    FlowField field(
+        {.extent = test.extent, .bin = test.bin, .subtract_mean_velocity = test.subtract_mean});
     if (test.lagged) {
       field.accumulate(origin, later);
     } else {
