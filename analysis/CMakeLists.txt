@@ -28,6 +28,7 @@ add_library(gran_analysis
   src/collisions_run.cpp
   src/flow_field.cpp
   src/flow_field_state.cpp
+  src/flow_field_kernel.cpp
   src/vortex_structure.cpp
   src/snapshot.cpp
   src/snapshot_keys.cpp
