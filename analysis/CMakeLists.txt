@@ -18,6 +18,10 @@ add_library(gran_analysis
   src/structure_factor_hankel.cpp
   src/structure_factor_table.cpp
   src/structure_run.cpp
+  src/current_correlation.cpp
+  src/viscosity_fit.cpp
+  src/currents_run.cpp
+  src/frame_interval.cpp
   src/collision_distribution.cpp
   src/output_path.cpp
   src/provenance.cpp
@@ -47,6 +51,7 @@ add_executable(gran-analyze
   app/pressure_command.cpp
   app/corr_command.cpp
   app/structure_command.cpp
+  app/currents_command.cpp
   app/collisions_command.cpp
   app/snapshot_command.cpp
   app/repack_command.cpp

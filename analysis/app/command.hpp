@@ -57,6 +57,7 @@ void add_validate_command(CLI::App& app);
 void add_pressure_command(CLI::App& app);
 void add_corr_command(CLI::App& app);
 void add_structure_command(CLI::App& app);
+void add_currents_command(CLI::App& app);
 void add_collisions_command(CLI::App& app);
 void add_vortex_command(CLI::App& app);
 void add_snapshot_command(CLI::App& app);

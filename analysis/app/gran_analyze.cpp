@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
   add_pressure_command(app);
   add_corr_command(app);
   add_structure_command(app);
+  add_currents_command(app);
   add_collisions_command(app);
   add_vortex_command(app);
   add_snapshot_command(app);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "fourier_sums.hpp"
 #include "number_text.hpp"
 #include "structure_factor_wave_vectors.hpp"
 
@@ -12,40 +13,6 @@ namespace gran::analysis {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-/// e^{i n q x} for n = 0 .. count - 1 by repeated multiplication (rounding grows like n eps,
-/// below 1e-12 for the few thousand powers a box needs).
-void powers(double qx, double x, std::size_t count, std::vector<double>& re,
-            std::vector<double>& im) {
-  re.resize(count);
-  im.resize(count);
-  const double c = std::cos(qx * x);
-  const double s = std::sin(qx * x);
-  double r = 1.0;
-  double i = 0.0;
-  for (std::size_t n = 0; n < count; ++n) {
-    re[n] = r;
-    im[n] = i;
-    const double next = r * c - i * s;
-    i = r * s + i * c;
-    r = next;
-  }
-}
-
-/// Mean-subtracted (or lab-frame) velocities and the frame's temperature.
-double prepare_velocities(std::span<const Eigen::Vector2d> velocity, bool lab_frame,
-                          std::vector<Eigen::Vector2d>& out) {
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& v : velocity) mean += v;
-  mean /= static_cast<double>(velocity.size());
-  out.assign(velocity.begin(), velocity.end());
-  double thermal = 0.0;
-  for (auto& v : out) {
-    thermal += (v - mean).squaredNorm();
-    if (!lab_frame) v -= mean;
-  }
-  return thermal / (2.0 * static_cast<double>(velocity.size()));
-}
 
 void add_into(StructureSums& into, const StructureSums& from) {
   for (std::size_t b = 0; b < into.bins(); ++b) {
@@ -126,8 +93,8 @@ StructureSums structure_sums_direct(const Eigen::Vector2d& box,
   const auto half = static_cast<std::size_t>(plane.nx_max);
   for (std::size_t j = 0; j < position.size(); ++j) {
     if (report && j % 64 == 0) report(j, position.size());
-    powers(plane.qx, position[j].x(), half + 1, ex_re, ex_im);
-    powers(plane.qy, position[j].y(), rows, ey_re, ey_im);
+    detail::powers(plane.qx, position[j].x(), half + 1, ex_re, ex_im);
+    detail::powers(plane.qy, position[j].y(), rows, ey_re, ey_im);
     for (std::size_t n = 0; n <= half; ++n) {
       row_re[half + n] = ex_re[n];
       row_im[half + n] = ex_im[n];
@@ -228,7 +195,7 @@ void StructureFactor::accumulate(const Eigen::Vector2d& box,
              params_.direct_up_to;
   }
   std::vector<Eigen::Vector2d> v;
-  const double temperature = prepare_velocities(velocity, params_.lab_frame, v);
+  const double temperature = detail::prepare_velocities(velocity, params_.lab_frame, v);
   if (direct) {
     per_frame_.push_back(
         structure_sums_direct(box, position, v, params_.dk, params_.k_max, report_));

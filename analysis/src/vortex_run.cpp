@@ -7,10 +7,10 @@
 #include <limits>
 #include <ostream>
 #include <span>
-#include <sstream>
 #include <stdexcept>
 
 #include "gran/analysis/flow_field.hpp"
+#include "gran/analysis/frame_interval.hpp"
 #include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/trajectory_pass.hpp"
 #include "gran/analysis/vortex_structure.hpp"
@@ -26,28 +26,10 @@ constexpr std::size_t default_frames = 100;  ///< origin frames spread over a fi
 
 /// The frame interval, sigma/v0; lags need equally spaced frames (checked to 1e-6).
 double frame_interval(const formats::TrajectoryReader& reader, bool need_lags) {
+  if (need_lags) return equal_frame_interval(reader, "--lag");
   const std::vector<double>& t = reader.times();
-  if (need_lags && !reader.info().times_known) {
-    throw formats::FormatError(reader.info().path.string(),
-                               reader.info().particles_group + "/position/time",
-                               "expected frame times for --lag, found one time for every frame "
-                               "(times unknown)");
-  }
   if (t.size() < 2) return nan;
-  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  if (need_lags) {
-    for (std::size_t k = 1; k < t.size(); ++k) {
-      const double step = t[k] - t[k - 1];
-      if (std::abs(step - dt) > 1e-6 * dt) {
-        std::ostringstream what;
-        what << "expected equally spaced frame times for --lag, found an interval of " << step
-             << " sigma/v0 between frames " << k - 1 << " and " << k << " (mean " << dt << ")";
-        throw formats::FormatError(reader.info().path.string(),
-                                   reader.info().particles_group + "/position/time", what.str());
-      }
-    }
-  }
-  return dt;
+  return (t.back() - t.front()) / static_cast<double>(t.size() - 1);
 }
 
 /// What the mean time between collisions of one particle comes from: C collisions in
