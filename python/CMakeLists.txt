@@ -29,6 +29,7 @@ pybind11_add_module(_gran
   src/correlation_bindings.cpp
   src/flow_field_bindings.cpp
   src/structure_factor_bindings.cpp
+  src/current_correlation_bindings.cpp
   src/result_table_bindings.cpp
   src/trajectory_writer_bindings.cpp
 )

@@ -10,6 +10,7 @@ numpy arrays with block-average error bars, reset() starts again):
     gran.VelocityCorrelation   <v1par v2par>(r), <v1perp v2perp>(r)   (gran-analyze corr)
     gran.FlowField             co-moving velocity field, time lags   (gran-analyze vortex)
     gran.StructureFactor       S_par(k), S_perp(k)                   (velocity structure factors)
+    gran.CurrentCorrelation    C_perp(k, t), C_par(k, t), viscosity  (gran-analyze currents)
     gran.CollisionVelocities   collision-velocity distributions      (gran-analyze collisions)
     gran.pressure(paths)       P, T, Z, G, ... per run and fits       (gran-analyze pressure)
 
@@ -33,7 +34,7 @@ from ._tables import Table
 
 __version__ = _gran.__version__
 __all__ = ["open", "Trajectory", "GSDTrajectory", "Frame", "FormatError", "VelocityCorrelation", "FlowField",
-           "StructureFactor", "CollisionVelocities", "pressure", "block_average", "Table",
+           "StructureFactor", "CurrentCorrelation", "CollisionVelocities", "pressure", "block_average", "Table",
            "ErrorsNotConvergedWarning"]
 
 
@@ -127,12 +128,13 @@ def _velocities(frame, traj):
     return frame.velocities
 
 
-def _add_frames(compute, traj, frames, progress):
-    """compute.compute(box, positions, velocities) of every frame index in `frames`."""
+def _add_frames(compute, traj, frames, progress, with_time=False):
+    """compute.compute(box, positions, velocities[, time]) of every frame index in `frames`."""
     with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(frames)) as meter:
         for k in frames:
             frame = traj[k]
-            compute.compute(frame.box, frame.positions, _velocities(frame, traj))
+            extra = (frame.time,) if with_time else ()
+            compute.compute(frame.box, frame.positions, _velocities(frame, traj), *extra)
             meter.step()
 
 
@@ -260,6 +262,19 @@ class StructureFactor(_gran.StructureFactor):
         one every 10 s); progress=SECONDS sets that interval (0: a line every frame). Returns
         self."""
         _add_frames(self, traj, _selected(traj, start, stop, step), progress)
+        return self
+
+
+class CurrentCorrelation(_gran.CurrentCorrelation):
+    __doc__ = _gran.CurrentCorrelation.__doc__
+
+    def compute_trajectory(self, traj, start=None, stop=None, step=None, progress=False):
+        """Add the frames traj[start:stop:step] of a gran.Trajectory with their times (as
+        gran-analyze currents --frames start:stop:step). The frames must be equally spaced in
+        time. progress=True prints a line with the rate and ETA on sys.stderr as gran-analyze
+        --progress does (redrawn in place on a terminal, else one every 10 s); progress=SECONDS
+        sets that interval (0: a line every frame). Returns self."""
+        _add_frames(self, traj, _selected(traj, start, stop, step), progress, with_time=True)
         return self
 
 

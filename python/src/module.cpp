@@ -22,6 +22,7 @@ PYBIND11_MODULE(_gran, m) {
   gran::python::bind_correlation(m);
   gran::python::bind_flow_field(m);
   gran::python::bind_structure_factor(m);
+  gran::python::bind_current_correlation(m);
   gran::python::bind_result_tables(m);
   gran::python::bind_trajectory_writer(m);
   m.def(
