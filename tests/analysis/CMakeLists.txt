@@ -115,10 +115,10 @@ endif()
 # corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement,
 # blocks within each seed of an ensemble; then on synthetic trajectory files, through the
 # drivers and the command line.
-foreach(thing corr_kernel corr_fft collisions_kernel ensemble_blocks)
+foreach(thing corr_kernel corr_fft collisions_kernel ensemble_blocks current_correlation)
   gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp)
 endforeach()
-foreach(thing corr_file collisions_file result_schema)
+foreach(thing corr_file collisions_file result_schema currents_file)
   gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp DRIVES_CLI)
 endforeach()
 
@@ -167,6 +167,14 @@ add_test(NAME structure_cli_not_hdf5
 set_tests_properties(structure_cli_not_hdf5 PROPERTIES FIXTURES_REQUIRED corr_smoke_files
   PASS_REGULAR_EXPRESSION "text.h5: /: expected an HDF5 file.*exit-status-3")
 
+# currents on the same files (6 frames: lags of one frame): the summary line; its result feeds
+# the figure's smoke test. Bad input is tested in test_currents_file.
+add_test(NAME currents_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> currents ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    --blocks 3 -o ${corr_smoke}/currents.h5)
+set_tests_properties(currents_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  FIXTURES_SETUP corr_smoke_currents PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 1 seed\\(s\\), 6 frame\\(s\\), interval 1, max lag 1 \\(1 frames\\), 8 shell\\(s\\).*wrote .*currents.h5 \\(4 table")
+
 # A foreign H5MD file has no stored parameters, so no state: --ensemble refuses it (exit 3).
 add_test(NAME structure_cli_ensemble_foreign
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure --ensemble ${PROJECT_BINARY_DIR}/tests/formats/fixtures/foreign_mdanalysis.h5md -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
@@ -183,7 +191,7 @@ add_test(NAME csv_results_equal_h5
 set_tests_properties(csv_results_equal_h5 PROPERTIES
   FIXTURES_REQUIRED "corr_smoke_files;pressure_cli_trajectories")
 
-foreach(figure corr collisions structure)
+foreach(figure corr collisions structure currents)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
       "import subprocess, os, sys; d = sys.argv[1]; f = sys.argv[2]; out = os.path.join(d, f + '.png'); subprocess.run([sys.argv[3], f, os.path.join(d, f + '.h5'), '-o', out], check=True); sys.exit(0 if os.path.getsize(out) > 20000 else 1)"

@@ -2,7 +2,7 @@
 
 Usage: check_csv_tables.py GRAN_ANALYZE OUTDIR TRAJ_A TRAJ_B PRESSURE_RUN...
 
-Runs corr, structure, collisions and vortex on TRAJ_A TRAJ_B (two files: two runs, so several
+Runs corr, structure, currents, collisions and vortex on TRAJ_A TRAJ_B (two files: two runs, so several
 tables) and pressure --fit on PRESSURE_RUN..., each with -o OUT.h5 and -o OUT.csv. For each:
 OUT.csv holds the result's first table and names every table's file in '# file F table T'
 lines; each file reads with pandas.read_csv(F, comment="#", float_precision="round_trip")
@@ -113,6 +113,7 @@ def main(argv):
     runs = {
         "corr": ["corr", a, b],
         "structure": ["structure", a, b, "--blocks", "3"],
+        "currents": ["currents", a, b, "--blocks", "3"],
         "collisions": ["collisions", a, b],
         "vortex": ["vortex", a, b, "--extent", "3", "--lag", "0", "1"],
         "pressure": ["pressure", *pressure_runs, "--fit"],

@@ -1,4 +1,4 @@
-// data-schema/results/{corr,collisions,structure}.tsv against the files gran-analyze writes: every
+// data-schema/results/{corr,collisions,structure,currents}.tsv against the files gran-analyze writes: every
 // required path in the TSV exists in a real result, and every dataset and attribute of a
 // result table is listed in the TSV (so the documented layout cannot drift from the code).
 
@@ -14,6 +14,7 @@
 #include "corr_test_support.hpp"
 #include "gran/analysis/collisions_run.hpp"
 #include "gran/analysis/corr_run.hpp"
+#include "gran/analysis/currents_run.hpp"
 #include "gran/analysis/structure_run.hpp"
 
 namespace gran::analysis {
@@ -157,6 +158,28 @@ TEST(ResultSchema, CorrCollisionsAndStructureFilesMatchTheirTsv) {
   structure.output = dir / "structure.h5";
   run_structure(structure, summary);
   check(structure.output, "structure", "structure");
+}
+
+// Both tables of a currents result (12 equally spaced frames, lags up to 3).
+TEST(ResultSchema, CurrentsFileMatchesItsTsv) {
+  test::TempDir dir;
+  std::mt19937_64 rng(37);
+  std::vector<formats::Frame> frames;
+  for (int f = 0; f < 12; ++f) {
+    formats::Frame frame = test::random_positions(200, 20.0, rng);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (auto& v : frame.velocity) v = {g(rng), g(rng)};
+    frames.push_back(frame);
+  }
+  test::write_trajectory(dir / "run.h5", frames);
+  std::ostringstream summary;
+  CurrentsConfig currents;
+  currents.inputs = {dir / "run.h5"};
+  currents.output = dir / "currents.h5";
+  currents.max_lag = 3.0;
+  run_currents(currents, summary);
+  check(currents.output, "currents", "currents");
+  check(currents.output, "currents", "viscosity");
 }
 
 }  // namespace
