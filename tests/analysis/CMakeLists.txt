@@ -203,6 +203,11 @@ add_test(NAME structure_plot_bad_kmax
   COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/structure.h5 --kmax -1 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 2 && echo exit-status-2")
 set_tests_properties(structure_plot_bad_kmax PROPERTIES FIXTURES_REQUIRED corr_smoke_structure
   PASS_REGULAR_EXPRESSION "--kmax -1: expected a positive wave number.*exit-status-2")
+# gran-plot currents refuses a bad --shells (exit 2).
+add_test(NAME currents_plot_bad_shells
+  COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot currents ${corr_smoke}/currents.h5 --shells 0 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 2 && echo exit-status-2")
+set_tests_properties(currents_plot_bad_shells PROPERTIES FIXTURES_REQUIRED corr_smoke_currents
+  PASS_REGULAR_EXPRESSION "--shells 0: expected at least 1.*exit-status-2")
 add_test(NAME structure_plot_wrong_kind
   COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/corr.h5 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 3 && echo exit-status-3")
 set_tests_properties(structure_plot_wrong_kind PROPERTIES FIXTURES_REQUIRED corr_smoke_corr
