@@ -42,6 +42,7 @@ RTOL, ATOL = 1e-12, 1e-15
 ANALYSES = {
     "corr": ("corr", "VelocityCorrelation", "VelocityCorrelation"),
     "structure": ("structure", "StructureFactor", "StructureFactor"),
+    "currents": ("currents", "CurrentCorrelation", None),
     "vortex": ("vortex", "FlowField", "FlowField"),
     "collisions": ("collisions", "CollisionVelocities", None),
     "pressure": ("pressure", "pressure", None),
@@ -265,6 +266,23 @@ def test_structure_lammps(lammps, cli, selection):
     through_mda = gran.mda.StructureFactor(u.atoms).run(**run_options(*selection))
     assert through_mda.n_frames == attrs["frames_used"]
     structure_agree(through_mda.results, columns, attrs, "gran.mda against gran-analyze")
+
+
+# --- currents ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("selection", GRAN_SELECTIONS)
+def test_currents_gran_file(short_run, cli, scratch, selection):
+    """gran.CurrentCorrelation against gran-analyze currents (no gran.mda class: a Universe's
+    frame times are not checked for the equal spacing the lags need)."""
+    from test_current_correlation import assert_equals_result
+
+    f = cli(f"currents-gran-{selection[0]}", "currents", short_run, "--max-lag", 2,
+            "--frames", frames_option(*selection))
+    f.close()
+    array = gran.CurrentCorrelation(max_lag=2.0).compute_trajectory(gran.open(short_run),
+                                                                    **run_options(*selection))
+    assert_equals_result(array, os.path.join(scratch, f"cross-currents-gran-{selection[0]}.h5"),
+                         rtol=RTOL)
 
 
 # --- vortex (flow field) -------------------------------------------------------------------

@@ -15,6 +15,30 @@ PER_SHELL = ("k", "wave_vectors", "rate", "rate_error", "nu", "nu_error", "eta",
              "chi2_dof", "fit_lags", "fit_time")
 
 
+def assert_equals_result(cc, out, rtol=1e-12):
+    """Every column and attribute of the gran-analyze currents result `out` (run0) equals the
+    CurrentCorrelation `cc` to rtol."""
+    with h5py.File(out, "r") as f:
+        table, fits = f["run0/currents"], f["run0/viscosity"]
+        shells, lags = len(fits["k"]), table.attrs["lag_frames"] + 1
+        assert cc.c_perp.shape == (shells, lags)
+        for name in GRID:
+            for column in (name, name + "_error"):
+                np.testing.assert_allclose(getattr(cc, column).ravel(), table[column][()],
+                                           rtol=rtol, atol=0, err_msg=column)
+        for name in PER_SHELL:
+            np.testing.assert_allclose(getattr(cc, name), fits[name][()], rtol=rtol, atol=0,
+                                       err_msg=name)
+        np.testing.assert_allclose(cc.lag_time, table["time"][:lags], rtol=rtol)
+        for name in ("interval", "lag_frames", "origins", "blocks", "density", "temperature",
+                     "temperature_error"):
+            assert getattr(cc, name) == pytest.approx(table.attrs[name], rel=rtol), name
+        assert cc.nu[0] == pytest.approx(fits.attrs["nu_k0"], rel=rtol)
+        assert cc.n_frames == table.attrs["frames_used"]
+        stops = ("below_e2", "noise", "max_lag", "fit_until", "too_short")
+        assert cc.fit_stop == [stops[int(code)] for code in fits["fit_stop"][()]]
+
+
 @pytest.mark.parametrize("options, keywords, frames", [
     ([], {}, (None, None, None)),
     (["--frames", "10:50:2", "--kmax", "1.2", "--max-lag", "3", "--fit-until", "2",
@@ -26,24 +50,7 @@ def test_equals_the_command_line(gran_bin, sim_run, scratch, options, keywords, 
     out = os.path.join(scratch, f"currents-{len(options)}.h5")
     run(os.path.join(gran_bin, "gran-analyze"), "currents", sim_run, *options, "-o", out)
     cc = gran.CurrentCorrelation(**keywords).compute_trajectory(gran.open(sim_run), *frames)
-    with h5py.File(out, "r") as f:
-        table, fits = f["run0/currents"], f["run0/viscosity"]
-        shells, lags = len(fits["k"]), table.attrs["lag_frames"] + 1
-        assert cc.c_perp.shape == (shells, lags)
-        for name in GRID:
-            for column in (name, name + "_error"):
-                np.testing.assert_allclose(getattr(cc, column).ravel(), table[column][()],
-                                           rtol=1e-12, atol=0, err_msg=column)
-        for name in PER_SHELL:
-            np.testing.assert_allclose(getattr(cc, name), fits[name][()], rtol=1e-12, atol=0,
-                                       err_msg=name)
-        np.testing.assert_allclose(cc.lag_time, table["time"][:lags], rtol=1e-12)
-        for name in ("interval", "lag_frames", "origins", "blocks", "density", "temperature",
-                     "temperature_error"):
-            assert getattr(cc, name) == pytest.approx(table.attrs[name], rel=1e-12), name
-        assert cc.nu[0] == pytest.approx(fits.attrs["nu_k0"], rel=1e-12)
-        stops = ("below_e2", "noise", "max_lag", "fit_until", "too_short")
-        assert cc.fit_stop == [stops[int(code)] for code in fits["fit_stop"][()]]
+    assert_equals_result(cc, out)
 
 
 @pytest.mark.parametrize("kwargs, message", [
