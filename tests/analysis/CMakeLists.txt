@@ -84,6 +84,26 @@ add_test(NAME pressure.cli.foreign
     ${pressure_foreign}/foreign_lammps.h5md ${pressure_foreign}/foreign_mdanalysis.h5md)
 set_tests_properties(pressure.cli.foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures)
 
+# currents end to end: elastic disks at nu = 0.5 (N = 256, 3000 sigma/v0, about 5 s) give
+# Enskog's shear viscosity from the decay of C_perp (tolerances in check_currents_elastic.py).
+if(TARGET gran-sim)
+  set(currents_e2e ${CMAKE_CURRENT_BINARY_DIR}/currents_e2e)
+  file(MAKE_DIRECTORY ${currents_e2e})
+  gran_sim_run(currents.e2e.elastic_sim currents_elastic_run --particles 256 --packing 0.5
+    --restitution elastic --forcing none --frame-interval 0.5 --duration 3000 --equilibrate 20
+    --seed 21 --collision-log none -o ${currents_e2e}/elastic.h5)
+  add_test(NAME currents.e2e.elastic_analyze
+    COMMAND gran-analyze currents ${currents_e2e}/elastic.h5 --max-lag 40
+      -o ${currents_e2e}/currents.h5)
+  set_tests_properties(currents.e2e.elastic_analyze PROPERTIES
+    FIXTURES_REQUIRED currents_elastic_run FIXTURES_SETUP currents_elastic_result)
+  add_test(NAME currents.e2e.elastic_check
+    COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_currents_elastic.py
+      ${currents_e2e}/currents.h5)
+  set_tests_properties(currents.e2e.elastic_check PROPERTIES
+    FIXTURES_REQUIRED "currents_elastic_run;currents_elastic_result")
+endif()
+
 # pressure end to end: an elastic run at nu = 0.5 must give Kolafa & Rottner's G = 1.55318.
 # N = 1024 (finite-size effects below 1e-3), 200 frames of 2 sigma/v0: about 1.4e6 collisions
 # at T = 1, so the error of G is about 1.3 / sqrt(1.4e6) = 0.1 % (the check needs < 0.5 %).
