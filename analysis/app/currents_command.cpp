@@ -17,8 +17,9 @@ void add_currents_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "currents",
       "Current correlations C_a(k, t) = <Re j_a(k, t0 + t) conj(j_a(k, t0))> / N of the momentum\n"
-      "density j(k) = sum_i v_i exp(i k.r_i), a = perp (j across k) or par (along k), for the\n"
-      "smallest wave vectors k = 2 pi (nx/Lx, ny/Ly) of the box, averaged over time origins and\n"
+      "density j(k) = sum_i v_i exp(i k.r_i) (v_i relative to the frame's mean velocity unless\n"
+      "--lab-frame), a = perp (j across k) or par (along k), for the smallest wave vectors\n"
+      "k = 2 pi (nx/Lx, ny/Ly) of the box, averaged over time origins and\n"
       "over the wave vectors of each shell of equal |k|, with block-average error bars; and per\n"
       "shell the fit C_perp(k, t) / C_perp(k, 0) = exp(-nu k^2 t), giving the kinematic shear\n"
       "viscosity nu(k) [sigma v0] and eta = rho nu [m v0 / sigma], rho = m N / (Lx Ly). Frames\n"

@@ -301,11 +301,13 @@ std::size_t CurrentCorrelation::lag_frames() const {
     lags = rounded >= static_cast<double>(shortest) ? shortest : static_cast<std::size_t>(rounded);
   }
   if (lags >= shortest) {
-    throw std::invalid_argument(
-        "--max-lag: " + detail::number_text(params_.max_lag.value_or(nan)) + " sigma/v0 is " +
-        std::to_string(lags) + " frame intervals of " + detail::number_text(dt) +
-        " sigma/v0; a series of " + std::to_string(shortest) +
-        " frames holds lags of at most " + std::to_string(shortest - 1));
+    const std::string asked =
+        params_.max_lag ? detail::number_text(*params_.max_lag) + " sigma/v0 is "
+                        : "the default lag is ";
+    throw std::invalid_argument("--max-lag: " + asked + std::to_string(lags) +
+                                " frame intervals of " + detail::number_text(dt) +
+                                " sigma/v0; a series of " + std::to_string(shortest) +
+                                " frames holds lags of at most " + std::to_string(shortest - 1));
   }
   return lags;
 }
