@@ -86,8 +86,9 @@ WaveVectorShells current_wave_vectors(const Eigen::Vector2d& box,
   } else {
     check_count(params.wave_vectors);
     // A radius that holds the count with room for the last shell, doubled until it does.
-    double radius = std::sqrt(2.0 * cell * static_cast<double>(params.wave_vectors + 8) /
-                              std::numbers::pi) + 2.0 * q_min;
+    double radius =
+        std::sqrt(2.0 * cell * static_cast<double>(params.wave_vectors + 8) / std::numbers::pi) +
+        2.0 * q_min;
     for (;;) {
       vectors = half_plane_within(box, radius);
       if (vectors.size() > params.wave_vectors &&
@@ -187,7 +188,8 @@ void CurrentCorrelation::accumulate(const Eigen::Vector2d& box,
                                     std::span<const Eigen::Vector2d> position,
                                     std::span<const Eigen::Vector2d> velocity, double time) {
   check_box(box);
-  if (position.empty()) throw std::invalid_argument("current correlation: the frame has no particles");
+  if (position.empty())
+    throw std::invalid_argument("current correlation: the frame has no particles");
   if (velocity.size() != position.size()) {
     throw std::invalid_argument("current correlation: the frame has " +
                                 std::to_string(velocity.size()) + " velocities for " +
@@ -203,11 +205,11 @@ void CurrentCorrelation::accumulate(const Eigen::Vector2d& box,
     particles_ = position.size();
     series_ = {0};
   } else if ((box - box_).cwiseAbs().maxCoeff() > 1e-12 * box_.maxCoeff()) {
-    throw std::invalid_argument("current correlation: the frame's box " +
-                                detail::number_text(box.x()) + " x " + detail::number_text(box.y()) +
-                                " differs from the first frame's " + detail::number_text(box_.x()) +
-                                " x " + detail::number_text(box_.y()) +
-                                " (the wave vectors are the first box's)");
+    throw std::invalid_argument(
+        "current correlation: the frame's box " + detail::number_text(box.x()) + " x " +
+        detail::number_text(box.y()) + " differs from the first frame's " +
+        detail::number_text(box_.x()) + " x " + detail::number_text(box_.y()) +
+        " (the wave vectors are the first box's)");
   } else if (position.size() != particles_) {
     throw std::invalid_argument("current correlation: the frame has " +
                                 std::to_string(position.size()) + " particles, the first " +
@@ -228,10 +230,9 @@ void CurrentCorrelation::append(const CurrentCorrelation& other) {
   }
   const bool same_vectors =
       other.shells_.vectors.size() == shells_.vectors.size() &&
-      std::equal(shells_.vectors.begin(), shells_.vectors.end(), other.shells_.vectors.begin(),
-                 [](const WaveVector& a, const WaveVector& b) {
-                   return a.nx == b.nx && a.ny == b.ny;
-                 });
+      std::equal(
+          shells_.vectors.begin(), shells_.vectors.end(), other.shells_.vectors.begin(),
+          [](const WaveVector& a, const WaveVector& b) { return a.nx == b.nx && a.ny == b.ny; });
   if (!same_vectors || (other.box_ - box_).cwiseAbs().maxCoeff() > 1e-12 * box_.maxCoeff() ||
       other.particles_ != particles_) {
     throw std::invalid_argument(
@@ -252,8 +253,8 @@ double CurrentCorrelation::interval() const {
   for (std::size_t length : series_) {
     if (length >= 2) {
       const double first = samples_[offset].time;
-      const double dt = (samples_[offset + length - 1].time - first) /
-                        static_cast<double>(length - 1);
+      const double dt =
+          (samples_[offset + length - 1].time - first) / static_cast<double>(length - 1);
       if (!(dt > 0.0)) {
         throw std::invalid_argument("time: expected increasing frame times, found " +
                                     detail::number_text(first) + " to " +
@@ -266,8 +267,8 @@ double CurrentCorrelation::interval() const {
               "time: expected equally spaced frames, found an interval of " +
               detail::number_text(step) + " sigma/v0 between frames at " +
               detail::number_text(samples_[offset + k - 1].time) + " and " +
-              detail::number_text(samples_[offset + k].time) + " (mean " +
-              detail::number_text(dt) + ")");
+              detail::number_text(samples_[offset + k].time) + " (mean " + detail::number_text(dt) +
+              ")");
         }
       }
       if (std::isnan(interval)) {
@@ -301,9 +302,9 @@ std::size_t CurrentCorrelation::lag_frames() const {
     lags = rounded >= static_cast<double>(shortest) ? shortest : static_cast<std::size_t>(rounded);
   }
   if (lags >= shortest) {
-    const std::string asked =
-        params_.max_lag ? detail::number_text(*params_.max_lag) + " sigma/v0 is "
-                        : "the default lag is ";
+    const std::string asked = params_.max_lag
+                                  ? detail::number_text(*params_.max_lag) + " sigma/v0 is "
+                                  : "the default lag is ";
     throw std::invalid_argument("--max-lag: " + asked + std::to_string(lags) +
                                 " frame intervals of " + detail::number_text(dt) +
                                 " sigma/v0; a series of " + std::to_string(shortest) +
@@ -312,13 +313,52 @@ std::size_t CurrentCorrelation::lag_frames() const {
   return lags;
 }
 
+namespace {
+
+/// Per block of origins and lag, the sums over the block's origins of one shell's products
+/// (1 / (N x shell size)) sum_v Re j(t0 + l) conj(j(t0)), for perp and par: [lag][block].
+struct ShellSums {
+  std::vector<std::vector<double>> perp, par;
+};
+
+ShellSums shell_sums(const std::vector<CurrentSample>& samples,
+                     std::span<const std::size_t> origins, std::span<const BlockRange> ranges,
+                     std::size_t lags, std::size_t first, std::size_t last, std::size_t particles) {
+  const double scale = 1.0 / (static_cast<double>(particles) * static_cast<double>(last - first));
+  ShellSums sums{std::vector<std::vector<double>>(lags, std::vector<double>(ranges.size())), {}};
+  sums.par = sums.perp;
+  for (std::size_t b = 0; b < ranges.size(); ++b) {
+    for (std::size_t o = ranges[b].begin; o < ranges[b].end; ++o) {
+      const CurrentSample& then = samples[origins[o]];
+      for (std::size_t l = 0; l < lags; ++l) {
+        const CurrentSample& now = samples[origins[o] + l];
+        double perp = 0.0;
+        double par = 0.0;
+        for (std::size_t v = first; v < last; ++v) {
+          perp += (now.perp[v] * std::conj(then.perp[v])).real();
+          par += (now.par[v] * std::conj(then.par[v])).real();
+        }
+        sums.perp[l][b] += scale * perp;
+        sums.par[l][b] += scale * par;
+      }
+    }
+  }
+  return sums;
+}
+
+}  // namespace
+
 CurrentCorrelationResult CurrentCorrelation::result(std::size_t blocks) const {
   if (samples_.empty()) throw std::invalid_argument("current correlation: no frame accumulated");
   CurrentCorrelationResult r;
   r.interval = interval();
   r.lag_frames = lag_frames();
+  r.density = static_cast<double>(particles_) / (box_.x() * box_.y());
+  r.frames = samples_.size();
   const std::size_t lags = r.lag_frames + 1;
-  // Origins: the first n - L frames of each series, as global sample indices.
+  for (std::size_t l = 0; l < lags; ++l) r.lag_time.push_back(static_cast<double>(l) * r.interval);
+
+  // Origins: the first n - L frames of each series, as global sample indices, in blocks.
   std::vector<std::size_t> origin_counts;
   std::vector<std::size_t> origins;
   std::size_t offset = 0;
@@ -331,65 +371,39 @@ CurrentCorrelationResult CurrentCorrelation::result(std::size_t blocks) const {
   const std::size_t fewest = *std::min_element(origin_counts.begin(), origin_counts.end());
   r.blocks = std::clamp<std::size_t>(blocks, 1, fewest);
   const std::vector<BlockRange> ranges = blocks_within(origin_counts, r.blocks);
-  // Each block's sums act as one sample of block_ratio (the same estimate as the per-origin
-  // values in those blocks: ratio of the block's sums, spread of the block ratios).
+  // Each block's sums act as one sample of block_ratio: the same estimate as the per-origin
+  // values in those blocks (ratio of the block's sums, spread of the block ratios).
   std::vector<BlockRange> each(ranges.size());
-  for (std::size_t b = 0; b < ranges.size(); ++b) each[b] = {b, b + 1};
   std::vector<double> block_origins(ranges.size());
   for (std::size_t b = 0; b < ranges.size(); ++b) {
+    each[b] = {b, b + 1};
     block_origins[b] = static_cast<double>(ranges[b].end - ranges[b].begin);
   }
 
-  for (std::size_t l = 0; l < lags; ++l) r.lag_time.push_back(static_cast<double>(l) * r.interval);
-  r.density = static_cast<double>(particles_) / (box_.x() * box_.y());
-  r.frames = samples_.size();
-  const std::size_t shells = shells_.shells();
-  r.c_perp.resize(shells);
-  r.c_par.resize(shells);
-  r.c_perp_norm.resize(shells);
-  r.c_par_norm.resize(shells);
-  for (std::size_t s = 0; s < shells; ++s) {
+  for (std::size_t s = 0; s < shells_.shells(); ++s) {
     const std::size_t first = shells_.shell_begin[s];
     const std::size_t last = shells_.shell_begin[s + 1];
     r.k.push_back(shells_.vectors[first].k);
     r.wave_vectors.push_back(static_cast<double>(last - first));
-    const double scale = 1.0 / (static_cast<double>(particles_) * static_cast<double>(last - first));
-    // [lag][block]: sums over the block's origins of the shell-averaged products.
-    std::vector<std::vector<double>> perp(lags, std::vector<double>(ranges.size()));
-    std::vector<std::vector<double>> par = perp;
-    for (std::size_t b = 0; b < ranges.size(); ++b) {
-      for (std::size_t o = ranges[b].begin; o < ranges[b].end; ++o) {
-        const std::size_t t0 = origins[o];
-        for (std::size_t l = 0; l < lags; ++l) {
-          const CurrentSample& now = samples_[t0 + l];
-          const CurrentSample& then = samples_[t0];
-          double sum_perp = 0.0;
-          double sum_par = 0.0;
-          for (std::size_t v = first; v < last; ++v) {
-            sum_perp += (now.perp[v] * std::conj(then.perp[v])).real();
-            sum_par += (now.par[v] * std::conj(then.par[v])).real();
-          }
-          perp[l][b] += scale * sum_perp;
-          par[l][b] += scale * sum_par;
-        }
-      }
-    }
-    std::vector<std::vector<double>> block_y(ranges.size(), std::vector<double>(lags));
-    for (std::size_t l = 0; l < lags; ++l) {
-      r.c_perp[s].push_back(block_ratio(perp[l], block_origins, each));
-      r.c_par[s].push_back(block_ratio(par[l], block_origins, each));
-      r.c_perp_norm[s].push_back(block_ratio(perp[l], perp[0], each));
-      r.c_par_norm[s].push_back(block_ratio(par[l], par[0], each));
-      for (std::size_t b = 0; b < ranges.size(); ++b) block_y[b][l] = perp[l][b] / perp[0][b];
-    }
+    const ShellSums sums = shell_sums(samples_, origins, ranges, lags, first, last, particles_);
+    r.c_perp.emplace_back();
+    r.c_par.emplace_back();
+    r.c_perp_norm.emplace_back();
+    r.c_par_norm.emplace_back();
     std::vector<double> y, e;
-    for (const MeanError& m : r.c_perp_norm[s]) {
-      y.push_back(m.mean);
-      e.push_back(m.error);
+    std::vector<std::vector<double>> block_y(r.blocks >= 2 ? ranges.size() : 0,
+                                             std::vector<double>(lags));
+    for (std::size_t l = 0; l < lags; ++l) {
+      r.c_perp.back().push_back(block_ratio(sums.perp[l], block_origins, each));
+      r.c_par.back().push_back(block_ratio(sums.par[l], block_origins, each));
+      r.c_perp_norm.back().push_back(block_ratio(sums.perp[l], sums.perp[0], each));
+      r.c_par_norm.back().push_back(block_ratio(sums.par[l], sums.par[0], each));
+      y.push_back(r.c_perp_norm.back().back().mean);
+      e.push_back(r.c_perp_norm.back().back().error);
+      for (std::size_t b = 0; b < block_y.size(); ++b)
+        block_y[b][l] = sums.perp[l][b] / sums.perp[0][b];
     }
-    const ViscosityFit fit =
-        fit_exponential_decay(r.lag_time, y, e, r.blocks >= 2 ? block_y : decltype(block_y){},
-                              params_.fit_until);
+    const ViscosityFit fit = fit_exponential_decay(r.lag_time, y, e, block_y, params_.fit_until);
     const double k2 = r.k.back() * r.k.back();
     r.fit.push_back(fit);
     r.nu.push_back({fit.rate / k2, fit.rate_error / k2, r.blocks});

@@ -199,12 +199,11 @@ class CurrentsAnalysis final : public ComputeAnalysis<CurrentCorrelation> {
         (t[frames.back()] - t[frames.front()]) / static_cast<double>(frames.size() - 1);
     const double lags = std::round(*config_.max_lag / dt);
     if (lags >= static_cast<double>(frames.size())) {
-      throw std::invalid_argument(file + ": --max-lag " + detail::number_text(*config_.max_lag) +
-                                  ": is " + detail::number_text(lags) + " frame intervals of " +
-                                  detail::number_text(dt) + " sigma/v0; the " +
-                                  std::to_string(frames.size()) +
-                                  " selected frames hold lags of at most " +
-                                  std::to_string(frames.size() - 1));
+      throw std::invalid_argument(
+          file + ": --max-lag " + detail::number_text(*config_.max_lag) + ": is " +
+          detail::number_text(lags) + " frame intervals of " + detail::number_text(dt) +
+          " sigma/v0; the " + std::to_string(frames.size()) +
+          " selected frames hold lags of at most " + std::to_string(frames.size() - 1));
     }
   }
 
@@ -232,8 +231,8 @@ class CurrentsAnalysis final : public ComputeAnalysis<CurrentCorrelation> {
 
 std::vector<formats::ResultTable> current_correlation_tables(const CurrentCorrelation& cc,
                                                              const CurrentCorrelationResult& r) {
-  const std::string v = cc.params().lab_frame ? "lab-frame velocity"
-                                              : "velocity relative to the frame mean";
+  const std::string v =
+      cc.params().lab_frame ? "lab-frame velocity" : "velocity relative to the frame mean";
   const std::string err = "standard error from " + std::to_string(r.blocks) +
                           " block(s) of time origins per series (NaN below 2 blocks)";
   std::vector<formats::ResultTable> out = {correlation_table(r, v, err), viscosity_table(r, err)};

@@ -13,9 +13,9 @@ double equal_frame_interval(const formats::TrajectoryReader& reader, const std::
   const std::string file = reader.info().path.string();
   const std::string dataset = reader.info().particles_group + "/position/time";
   if (!reader.info().times_known) {
-    throw formats::FormatError(file, dataset,
-                               "expected frame times for " + option +
-                                   ", found one time for every frame (times unknown)");
+    throw formats::FormatError(
+        file, dataset,
+        "expected frame times for " + option + ", found one time for every frame (times unknown)");
   }
   const std::vector<double>& t = reader.times();
   if (t.size() < 2) return std::numeric_limits<double>::quiet_NaN();

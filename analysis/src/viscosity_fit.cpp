@@ -12,12 +12,11 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-constexpr std::pair<FitStop, std::string_view> stop_names[] = {
-    {FitStop::below_e2, "below_e2"},
-    {FitStop::noise, "noise"},
-    {FitStop::max_lag, "max_lag"},
-    {FitStop::fit_until, "fit_until"},
-    {FitStop::too_short, "too_short"}};
+constexpr std::pair<FitStop, std::string_view> stop_names[] = {{FitStop::below_e2, "below_e2"},
+                                                               {FitStop::noise, "noise"},
+                                                               {FitStop::max_lag, "max_lag"},
+                                                               {FitStop::fit_until, "fit_until"},
+                                                               {FitStop::too_short, "too_short"}};
 
 /// Lags 1 .. end of the window and why it ends there.
 std::pair<std::size_t, FitStop> window(std::span<const double> time, std::span<const double> y,
@@ -122,9 +121,8 @@ ViscosityFit fit_exponential_decay(std::span<const double> time, std::span<const
   fit.until = time[fit.lags];
   const std::vector<double> w = weights(error, fit.lags);
   fit.rate = fit_rate(time, y, w, fit.lags);
-  fit.chi2_dof = fit.lags > 1 ? chi2(time, y, w, fit.lags, fit.rate) /
-                                    static_cast<double>(fit.lags - 1)
-                              : nan;
+  fit.chi2_dof =
+      fit.lags > 1 ? chi2(time, y, w, fit.lags, fit.rate) / static_cast<double>(fit.lags - 1) : nan;
   fit.rate_error = nan;
   if (block_y.size() >= 2) {
     double sum = 0.0;

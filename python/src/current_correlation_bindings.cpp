@@ -99,8 +99,9 @@ py::array_t<double> per_shell(const CurrentCorrelationResult& r, Value value) {
 }  // namespace
 
 void bind_current_correlation(py::module_& m) {
-  py::class_<Currents> cls(m, "CurrentCorrelation",
-                           R"(Transverse and longitudinal current correlations and the shear viscosity.
+  py::class_<Currents> cls(
+      m, "CurrentCorrelation",
+      R"(Transverse and longitudinal current correlations and the shear viscosity.
 
 The momentum density of a frame, j(k) = sum_i v_i exp(i k . r_i) (velocities relative to the
 frame's mean unless lab_frame), at the wave vectors k = 2 pi (nx / Lx, ny / Ly) of the box,
@@ -186,8 +187,7 @@ Returns self.
           "lag_time", [](Currents& c) { return read_only(c.result().lag_time); },
           "Lag times l x interval, l = 0 .. lag_frames, sigma/v0.")
       .def_property_readonly(
-          "interval", [](Currents& c) { return c.result().interval; },
-          "Frame interval, sigma/v0.")
+          "interval", [](Currents& c) { return c.result().interval; }, "Frame interval, sigma/v0.")
       .def_property_readonly(
           "lag_frames", [](Currents& c) { return c.result().lag_frames; },
           "Largest lag in frame intervals.")
@@ -231,39 +231,61 @@ Returns self.
   using R = CurrentCorrelationResult;
   cls.def_property_readonly(
          "rate",
-         [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].rate; }); },
+         [](Currents& c) {
+           return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].rate; });
+         },
          "Gamma of the fit C_perp / C_perp(0) = exp(-Gamma t) per shell, v0/sigma.")
       .def_property_readonly(
           "rate_error",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].rate_error; }); },
+          [](Currents& c) {
+            return per_shell(c.result(),
+                             [](const R& r, std::size_t s) { return r.fit[s].rate_error; });
+          },
           "Standard error of rate (the fit repeated per block), v0/sigma.")
       .def_property_readonly(
           "nu",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.nu[s].mean; }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) { return r.nu[s].mean; });
+          },
           "Kinematic shear viscosity Gamma / k^2 per shell, sigma v0.")
       .def_property_readonly(
           "nu_error",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.nu[s].error; }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) { return r.nu[s].error; });
+          },
           "Standard error of nu, sigma v0.")
       .def_property_readonly(
           "eta",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.eta[s].mean; }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) { return r.eta[s].mean; });
+          },
           "Shear viscosity rho nu per shell, m v0 / sigma.")
       .def_property_readonly(
           "eta_error",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.eta[s].error; }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) { return r.eta[s].error; });
+          },
           "Standard error of eta, m v0 / sigma.")
       .def_property_readonly(
           "chi2_dof",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].chi2_dof; }); },
+          [](Currents& c) {
+            return per_shell(c.result(),
+                             [](const R& r, std::size_t s) { return r.fit[s].chi2_dof; });
+          },
           "chi^2 / (fit_lags - 1) of each fit, block errors as weights.")
       .def_property_readonly(
           "fit_lags",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return static_cast<double>(r.fit[s].lags); }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) {
+              return static_cast<double>(r.fit[s].lags);
+            });
+          },
           "Lags fitted per shell, 1 .. fit_lags.")
       .def_property_readonly(
           "fit_time",
-          [](Currents& c) { return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].until; }); },
+          [](Currents& c) {
+            return per_shell(c.result(), [](const R& r, std::size_t s) { return r.fit[s].until; });
+          },
           "Time of the last lag fitted per shell, sigma/v0.")
       .def_property_readonly(
           "fit_stop",

@@ -239,8 +239,7 @@ TEST(CurrentCorrelation, RefusesUnequalSpacingAndLongLags) {
     (void)cc.result(2);
     ADD_FAILURE() << "unequal spacing accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("time: expected equally spaced frames"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("time: expected equally spaced frames"), std::string::npos)
         << e.what();
   }
   CurrentCorrelation three(config);

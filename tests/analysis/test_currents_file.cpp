@@ -84,11 +84,13 @@ TEST_F(CurrentsCli, BadInputExitsNamingTheOptionOrTheFile) {
       << text(out());
   expect_error(novel, 3, novel + ": /particles/disks/velocity: expected");
   expect_error(uneven, 3,
-               uneven + ": /particles/disks/position/time: expected equally spaced frame times "
-                        "for the time lags of currents (--max-lag)");
+               uneven +
+                   ": /particles/disks/position/time: expected equally spaced frame times "
+                   "for the time lags of currents (--max-lag)");
   expect_error(good + " --max-lag 25", 2,
-               good + ": --max-lag 25: is 50 frame intervals of 0.5 sigma/v0; the 40 selected "
-                      "frames hold lags of at most 39");
+               good +
+                   ": --max-lag 25: is 50 frame intervals of 0.5 sigma/v0; the 40 selected "
+                   "frames hold lags of at most 39");
   expect_error(good + " --max-lag 0.1", 2, "--max-lag: 0.1 sigma/v0 is less than one frame");
   expect_error(good + " --wave-vectors 0", 2, "--wave-vectors: expected 1 to 5000");
   expect_error(good + " --kmax 0.01", 2, "--kmax: 0.01 is below the smallest wave number");

@@ -1,6 +1,6 @@
-// data-schema/results/{corr,collisions,structure,currents}.tsv against the files gran-analyze writes: every
-// required path in the TSV exists in a real result, and every dataset and attribute of a
-// result table is listed in the TSV (so the documented layout cannot drift from the code).
+// data-schema/results/{corr,collisions,structure,currents}.tsv against the files gran-analyze
+// writes: every required path in the TSV exists in a real result, and every dataset and attribute
+// of a result table is listed in the TSV (so the documented layout cannot drift from the code).
 
 #include <gtest/gtest.h>
 #include <hdf5.h>

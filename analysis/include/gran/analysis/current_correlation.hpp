@@ -44,10 +44,12 @@ struct CurrentCorrelationConfig {
   /// The shells of this many smallest wave vectors (half plane), the last shell completed; in
   /// [1, max_wave_vectors]. Ignored when k_max is set.
   std::size_t wave_vectors = 20;
-  std::optional<double> k_max;    ///< every wave vector with |k| <= k_max instead, 1/sigma
-  std::optional<double> max_lag;  ///< largest lag, sigma/v0; unset: a quarter of the shortest series
-  std::optional<double> fit_until;  ///< fit window end, sigma/v0; unset: automatic (viscosity_fit.hpp)
-  bool lab_frame = false;           ///< false: velocities relative to the frame's mean velocity
+  std::optional<double> k_max;  ///< every wave vector with |k| <= k_max instead, 1/sigma
+  std::optional<double>
+      max_lag;  ///< largest lag, sigma/v0; unset: a quarter of the shortest series
+  std::optional<double>
+      fit_until;           ///< fit window end, sigma/v0; unset: automatic (viscosity_fit.hpp)
+  bool lab_frame = false;  ///< false: velocities relative to the frame's mean velocity
 };
 
 /// Upper bound on the wave vectors of one analysis (each costs N operations a frame).
@@ -80,8 +82,8 @@ struct CurrentSample {
   double temperature = 0.0;  ///< (1/2N) sum |v - V|^2, m v0^2
 };
 
-/// The sums j_par, j_perp of one frame in `box` over `vectors` (direct sums with exp(i k.r) built by
-/// repeated multiplication per particle: O(N x (vectors + largest |n|))).
+/// The sums j_par, j_perp of one frame in `box` over `vectors` (direct sums with exp(i k.r) built
+/// by repeated multiplication per particle: O(N x (vectors + largest |n|))).
 CurrentSample current_sample(const Eigen::Vector2d& box, std::span<const WaveVector> vectors,
                              std::span<const Eigen::Vector2d> position,
                              std::span<const Eigen::Vector2d> velocity, bool lab_frame);
