@@ -84,6 +84,26 @@ add_test(NAME pressure.cli.foreign
     ${pressure_foreign}/foreign_lammps.h5md ${pressure_foreign}/foreign_mdanalysis.h5md)
 set_tests_properties(pressure.cli.foreign PROPERTIES FIXTURES_REQUIRED formats_fixtures)
 
+# currents end to end: elastic disks at nu = 0.5 (N = 256, 3000 sigma/v0, about 5 s) give
+# Enskog's shear viscosity from the decay of C_perp (tolerances in check_currents_elastic.py).
+if(TARGET gran-sim)
+  set(currents_e2e ${CMAKE_CURRENT_BINARY_DIR}/currents_e2e)
+  file(MAKE_DIRECTORY ${currents_e2e})
+  gran_sim_run(currents.e2e.elastic_sim currents_elastic_run --particles 256 --packing 0.5
+    --restitution elastic --forcing none --frame-interval 0.5 --duration 3000 --equilibrate 20
+    --seed 21 --collision-log none -o ${currents_e2e}/elastic.h5)
+  add_test(NAME currents.e2e.elastic_analyze
+    COMMAND gran-analyze currents ${currents_e2e}/elastic.h5 --max-lag 40
+      -o ${currents_e2e}/currents.h5)
+  set_tests_properties(currents.e2e.elastic_analyze PROPERTIES
+    FIXTURES_REQUIRED currents_elastic_run FIXTURES_SETUP currents_elastic_result)
+  add_test(NAME currents.e2e.elastic_check
+    COMMAND ${GRAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_currents_elastic.py
+      ${currents_e2e}/currents.h5)
+  set_tests_properties(currents.e2e.elastic_check PROPERTIES
+    FIXTURES_REQUIRED "currents_elastic_run;currents_elastic_result")
+endif()
+
 # pressure end to end: an elastic run at nu = 0.5 must give Kolafa & Rottner's G = 1.55318.
 # N = 1024 (finite-size effects below 1e-3), 200 frames of 2 sigma/v0: about 1.4e6 collisions
 # at T = 1, so the error of G is about 1.3 / sqrt(1.4e6) = 0.1 % (the check needs < 0.5 %).
@@ -115,10 +135,10 @@ endif()
 # corr and collisions: kernels on synthetic frames and collision logs, FFT vs exact agreement,
 # blocks within each seed of an ensemble; then on synthetic trajectory files, through the
 # drivers and the command line.
-foreach(thing corr_kernel corr_fft collisions_kernel ensemble_blocks)
+foreach(thing corr_kernel corr_fft collisions_kernel ensemble_blocks current_correlation)
   gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp)
 endforeach()
-foreach(thing corr_file collisions_file result_schema)
+foreach(thing corr_file collisions_file result_schema currents_file)
   gran_analysis_test(test_${thing} SOURCES test_${thing}.cpp DRIVES_CLI)
 endforeach()
 
@@ -167,6 +187,14 @@ add_test(NAME structure_cli_not_hdf5
 set_tests_properties(structure_cli_not_hdf5 PROPERTIES FIXTURES_REQUIRED corr_smoke_files
   PASS_REGULAR_EXPRESSION "text.h5: /: expected an HDF5 file.*exit-status-3")
 
+# currents on the same files (6 frames: lags of one frame): the summary line; its result feeds
+# the figure's smoke test. Bad input is tested in test_currents_file.
+add_test(NAME currents_smoke_analyze
+  COMMAND $<TARGET_FILE:gran-analyze> currents ${corr_smoke}/L20.h5 ${corr_smoke}/L30.h5
+    --blocks 3 -o ${corr_smoke}/currents.h5)
+set_tests_properties(currents_smoke_analyze PROPERTIES FIXTURES_REQUIRED corr_smoke_files
+  FIXTURES_SETUP corr_smoke_currents PASS_REGULAR_EXPRESSION "L30.h5: N = 540, L = 30, 1 seed\\(s\\), 6 frame\\(s\\), interval 1, max lag 1 \\(1 frames\\), 8 shell\\(s\\).*wrote .*currents.h5 \\(4 table")
+
 # A foreign H5MD file has no stored parameters, so no state: --ensemble refuses it (exit 3).
 add_test(NAME structure_cli_ensemble_foreign
   COMMAND sh -c "$<TARGET_FILE:gran-analyze> structure --ensemble ${PROJECT_BINARY_DIR}/tests/formats/fixtures/foreign_mdanalysis.h5md -o ${corr_smoke}/bad.h5 2>&1; test $? -eq 3 && echo exit-status-3")
@@ -183,7 +211,7 @@ add_test(NAME csv_results_equal_h5
 set_tests_properties(csv_results_equal_h5 PROPERTIES
   FIXTURES_REQUIRED "corr_smoke_files;pressure_cli_trajectories")
 
-foreach(figure corr collisions structure)
+foreach(figure corr collisions structure currents)
   add_test(NAME ${figure}_plot_smoke
     COMMAND ${GRAN_PYTHON} -c
       "import subprocess, os, sys; d = sys.argv[1]; f = sys.argv[2]; out = os.path.join(d, f + '.png'); subprocess.run([sys.argv[3], f, os.path.join(d, f + '.h5'), '-o', out], check=True); sys.exit(0 if os.path.getsize(out) > 20000 else 1)"
@@ -195,6 +223,11 @@ add_test(NAME structure_plot_bad_kmax
   COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/structure.h5 --kmax -1 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 2 && echo exit-status-2")
 set_tests_properties(structure_plot_bad_kmax PROPERTIES FIXTURES_REQUIRED corr_smoke_structure
   PASS_REGULAR_EXPRESSION "--kmax -1: expected a positive wave number.*exit-status-2")
+# gran-plot currents refuses a bad --shells (exit 2).
+add_test(NAME currents_plot_bad_shells
+  COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot currents ${corr_smoke}/currents.h5 --shells 0 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 2 && echo exit-status-2")
+set_tests_properties(currents_plot_bad_shells PROPERTIES FIXTURES_REQUIRED corr_smoke_currents
+  PASS_REGULAR_EXPRESSION "--shells 0: expected at least 1.*exit-status-2")
 add_test(NAME structure_plot_wrong_kind
   COMMAND sh -c "${PROJECT_SOURCE_DIR}/analysis/plot/gran-plot structure ${corr_smoke}/corr.h5 -o ${corr_smoke}/bad.png 2>&1; test $? -eq 3 && echo exit-status-3")
 set_tests_properties(structure_plot_wrong_kind PROPERTIES FIXTURES_REQUIRED corr_smoke_corr

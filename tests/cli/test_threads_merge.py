@@ -28,6 +28,7 @@ ANALYSES = {
     "structure": ["--blocks", 4],
     "vortex": ["--lag", 0, 0.5, 1, "--extent", 4],
     "collisions": ["--blocks", 7],
+    "currents": ["--blocks", 3, "--max-lag", 1],
 }
 
 
@@ -94,18 +95,19 @@ def test_threads_give_the_same_bits(work, seeds, command, ensemble):
         assert_same(results[0], other)
 
 
-@pytest.mark.parametrize("command", ["corr", "structure", "vortex"])
+@pytest.mark.parametrize("command", ["corr", "structure", "vortex", "currents"])
 def test_more_threads_than_frames(work, seeds, command):
     results = []
     for threads in (1, 3):
         out = work / f"{command}-two-frames-t{threads}.h5"
-        run(ANALYZE, command, seeds[0], *ANALYSES[command], "--frames", "4:6",
+        options = ["--max-lag", 0.5] if command == "currents" else ANALYSES[command]
+        run(ANALYZE, command, seeds[0], *options, "--frames", "4:6",
             "--threads", threads, "-q", "-o", out)
         results.append(out)
     assert_same(*results)
 
 
-@pytest.mark.parametrize("command", ["corr", "structure", "vortex"])
+@pytest.mark.parametrize("command", ["corr", "structure", "vortex", "currents"])
 @pytest.mark.parametrize("ensemble", [False, True], ids=["files", "ensemble"])
 def test_merged_parts_equal_one_run(work, seeds, command, ensemble):
     extra = ANALYSES[command] + (["--ensemble"] if ensemble else [])
