@@ -17,8 +17,13 @@
 namespace gran::formats::detail {
 
 void silence_hdf5_errors() {
-  static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  // A thread-safe HDF5 keeps the automatic printing per thread, so each thread that reads
+  // (the analyses' workers, Python's thread pools) silences its own.
+  thread_local const bool silenced = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)silenced;
 }
 
 namespace {
@@ -286,6 +291,7 @@ std::string kind_name(ObjectKind kind) {
 }  // namespace
 
 Handle open_group(hid_t loc, const std::string& path) {
+  silence_hdf5_errors();
   const ObjectKind kind = kind_of(loc, path);
   if (kind != ObjectKind::group) fail(loc, path, "expected a group, found " + kind_name(kind));
   Handle group = group_handle(H5Gopen2(loc, path.c_str(), H5P_DEFAULT));
@@ -294,6 +300,7 @@ Handle open_group(hid_t loc, const std::string& path) {
 }
 
 Handle open_dataset(hid_t loc, const std::string& path) {
+  silence_hdf5_errors();
   const ObjectKind kind = kind_of(loc, path);
   if (kind != ObjectKind::dataset) {
     fail(loc, path, "expected a dataset, found " + kind_name(kind));
@@ -442,6 +449,7 @@ RowSelection select_rows(hid_t dataset, const std::vector<hsize_t>& dims, hsize_
 }  // namespace
 
 void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void* buffer) {
+  silence_hdf5_errors();
   if (count == 0) return;
   const std::vector<hsize_t> dims = shape_of(dataset);
   if (dims.empty() || first + count > dims[0]) {
@@ -457,6 +465,7 @@ void read_rows(hid_t dataset, hid_t memtype, hsize_t first, hsize_t count, void*
 }
 
 bool row_is_readable(hid_t dataset, hsize_t row) {
+  silence_hdf5_errors();
   const std::vector<hsize_t> dims = shape_of(dataset);
   if (dims.empty() || row >= dims[0]) return false;
   // A chunk that was never written reads as the fill value without an error: for datasets
@@ -494,6 +503,7 @@ bool row_is_readable(hid_t dataset, hsize_t row) {
 }
 
 void read_all(hid_t dataset, hid_t memtype, void* buffer) {
+  silence_hdf5_errors();
   if (H5Dread(dataset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) {
     fail(dataset, "expected readable numeric data, found data HDF5 cannot read or convert (" +
                       describe_type(dataset) + ")");

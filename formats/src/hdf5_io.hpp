@@ -15,7 +15,8 @@
 
 namespace gran::formats::detail {
 
-/// Turns off HDF5's automatic error-stack printing (once per process).
+/// Turns off HDF5's automatic error-stack printing for the calling thread (once per thread;
+/// every open and read calls it).
 void silence_hdf5_errors();
 
 /// The file name and HDF5 path of an open object, for messages.

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# The DAG of a sweep with seeds: workflow/config/boltzmann-sweep.yaml (5 values of K, 3 seeds
-# each) as a dry run: 5 calibrations, 15 gran-sim runs with the seeds seed, seed+1, seed+2 of
+# The DAG of a sweep with seeds: workflow/config/boltzmann-sweep.yaml (7 values of K, 3 seeds
+# each) as a dry run: 7 calibrations, 21 gran-sim runs with the seeds seed, seed+1, seed+2 of
 # each state point, and each vortex analysis given its state point's 3 files with --ensemble,
 # its frames and --threads.
 source "$(dirname "$0")/lib.sh"
 out=$(gran_snakemake --configfile "$SRC/workflow/config/boltzmann-sweep.yaml" --cores 2 \
       --directory "$WORK/dry" -n -p 2>&1) || fail "dry run failed: $out"
 count() { grep -cE "$1" <<<"$out" || true; }
-[[ $(count 'simulate.py --output runs/') -eq 15 ]] || fail "expected 15 gran-sim runs: $out"
-[[ $(count '^ +wildcards: calibration=bath-K') -eq 5 ]] || fail "expected 5 calibrations"
-for k in 1 2 4 8 16; do
+[[ $(count 'simulate.py --output runs/') -eq 21 ]] || fail "expected 21 gran-sim runs: $out"
+[[ $(count '^ +wildcards: calibration=bath-K') -eq 7 ]] || fail "expected 7 calibrations"
+for k in 1 2 4 8 12 16 24; do
   base=$((1000 + 100 * k))
   line=$(grep -E "^gran-analyze vortex .* -o results/vortex-K$k.h5" <<<"$out") || fail "no vortex analysis for K = $k"
   expected="gran-analyze vortex --ensemble runs/boltzmann-K$k/seed$base.h5md runs/boltzmann-K$k/seed$((base + 1)).h5md runs/boltzmann-K$k/seed$((base + 2)).h5md "
