@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -31,30 +32,55 @@ std::vector<std::string> shared_arguments(const std::vector<std::string>& comman
   return kept;
 }
 
-/// The option a token of a command belongs to: the nearest "--name" at or before it, or the
-/// positional FILE list.
-std::string option_at(const std::vector<std::string>& command, std::size_t k) {
-  for (std::size_t j = std::min(k, command.size() - 1) + 1; j-- > 1;) {
-    if (command[j].starts_with("--")) return command[j];
+/// A command's arguments by option: "FILE" for the positional inputs, each option's values in
+/// order ("" for a flag). An option's values never start with "--" (effective_arguments gives
+/// one `--name value` per value).
+std::map<std::string, std::vector<std::string>> by_option(const std::vector<std::string>& command) {
+  std::map<std::string, std::vector<std::string>> options;
+  std::string current = "FILE";
+  options[current];
+  for (std::size_t k = 1; k < command.size(); ++k) {  // command[0] is the analysis
+    if (command[k].starts_with("--")) {
+      current = command[k];
+      const bool flag = k + 1 == command.size() || command[k + 1].starts_with("--");
+      if (flag) options[current].emplace_back();
+      continue;
+    }
+    options[current].push_back(command[k]);
   }
-  return "FILE";
+  return options;
+}
+
+std::string values_text(const std::vector<std::string>& values) {
+  if (values.empty()) return "not given";
+  if (values.size() == 1 && values.front().empty()) return "given";
+  std::string text;
+  for (const auto& v : values) text += (text.empty() ? "" : " ") + v;
+  return text;
 }
 
 /// Throws std::invalid_argument naming the part and the first option in which `other`'s
 /// command differs from the first part's.
 void require_same_command(const std::string& first_file, const std::vector<std::string>& first,
                           const std::string& file, const std::vector<std::string>& other) {
-  if (first == other) return;
-  std::size_t k = 0;
-  while (k < first.size() && k < other.size() && first[k] == other[k]) ++k;
-  const std::string option = option_at(k < other.size() ? other : first, k);
-  const auto value = [&](const std::vector<std::string>& command) {
-    return k < command.size() ? command[k] : std::string("nothing");
-  };
-  throw std::invalid_argument(
-      file + ": " + option + " is " + value(other) + ", " + value(first) + " in " + first_file +
-      " (parts must come from one analysis of the same files with the same options, apart from "
-      "--frames, --threads and --progress)");
+  const auto a = by_option(first);
+  const auto b = by_option(other);
+  std::set<std::string> names;
+  for (const auto& [name, values] : a) names.insert(name);
+  for (const auto& [name, values] : b) names.insert(name);
+  for (const std::string& name : names) {
+    const auto in_a = a.find(name);
+    const auto in_b = b.find(name);
+    const std::vector<std::string> none;
+    const auto& va = in_a == a.end() ? none : in_a->second;
+    const auto& vb = in_b == b.end() ? none : in_b->second;
+    if (va == vb) continue;
+    throw std::invalid_argument(
+        file + ": " + name + " is " + values_text(vb) + ", " + values_text(va) + " in " +
+        first_file +
+        " (parts must come from one analysis of the same files with the same options, apart "
+        "from --frames, --threads and --progress)");
+  }
 }
 
 }  // namespace
@@ -66,8 +92,8 @@ void add_merge_command(CLI::App& app) {
   auto progress = std::make_shared<formats::ProgressOptions>();
   CLI::App* sub = app.add_subcommand(
       "merge",
-      "Joins partial results (written by corr, structure or vortex with a frame selection and\n"
-      "the partial flag) into the tables of one run over all their frames: the same as the\n"
+      "Joins partial results (written by corr, structure, vortex or currents with a frame\n"
+      "selection and the partial flag) into the tables of one run over all their frames: the same as the\n"
       "analysis run once with every part's frames. The parts must come from one analysis of\n"
       "the same files with the same options (only the frame selection, threads and progress\n"
       "may differ) and their frames must not overlap; their order does not matter. The input\n"

@@ -143,10 +143,12 @@ class CurrentsAnalysis final : public ComputeAnalysis<CurrentCorrelation> {
 
  protected:
   void require(const TrajectoryInput& input) const override {
-    input.require_frames(2, "(currents correlates frames at time lags)");
+    // A part of a merge may hold one frame, and its lags reach into the next part: the lags
+    // are checked on all of the merge's frames.
+    input.require_frames(input.partial() ? 1 : 2, "(currents correlates frames at time lags)");
     input.require_velocities("(currents sums momenta)");
     (void)equal_frame_interval(input.reader(), "the time lags of currents (--max-lag)");
-    check_lags(input, selected(input));
+    if (!input.partial()) check_lags(input, selected(input));
   }
 
   CurrentCorrelation start(const TrajectoryInput& /*input*/,

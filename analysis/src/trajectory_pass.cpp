@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <variant>
 
 #include "gran/analysis/output_path.hpp"
@@ -218,6 +219,7 @@ ComputeState part_state(const TrajectoryInput& input, std::size_t k) {
   const formats::PartialInput& part = *input.parts().at(k).input;
   ComputeState state{part.series, part.arrays, part.attributes};
   state.attributes.erase("frame_selection");
+  state.attributes.erase("source_seed");
   return state;
 }
 
@@ -324,11 +326,50 @@ formats::Parameters ensemble_source_attributes(
 
 namespace {
 
+/// The seed a file stores, as text ("" if none): with the frame count, what tells a merge that
+/// a file is not the one a part was made of.
+std::string stored_seed(const TrajectoryInput& input) {
+  const auto seed = input.reader().parameter("seed");
+  if (!seed) return {};
+  return std::visit([](const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>) {
+      return v;
+    } else {
+      return std::to_string(v);
+    }
+  }, *seed);
+}
+
+/// Throws std::invalid_argument naming the part and the file if the file has changed since
+/// the part read it: another frame count (resumed, or replaced) or another stored seed.
+void require_unchanged(const std::string& part_file, const formats::PartialInput& part,
+                       const TrajectoryInput& input) {
+  const auto frames = static_cast<std::int64_t>(input.info().frame_count);
+  if (part.source_frames != frames) {
+    throw std::invalid_argument(part_file + ": made when " + input.file() + " had " +
+                                std::to_string(part.source_frames) + " frames; it has " +
+                                std::to_string(frames) +
+                                " now (resumed or replaced): make the parts again");
+  }
+  const auto seed = part.attributes.find("source_seed");
+  if (seed != part.attributes.end() && std::get<std::string>(seed->second) != stored_seed(input)) {
+    throw std::invalid_argument(part_file + ": made of " + input.file() + " with seed " +
+                                std::get<std::string>(seed->second) + "; it holds seed " +
+                                stored_seed(input) + " now (replaced): make the parts again");
+  }
+}
+
 /// The partial results of a merge, read once; each input's parts are attached to it.
 class MergeParts {
  public:
   explicit MergeParts(const PassConfig& pass) {
-    for (const auto& path : pass.pass.parts) parts_.emplace_back(path.string(), formats::read_partial(path));
+    for (const auto& path : pass.pass.parts) {
+      parts_.emplace_back(path.string(), formats::read_partial(path));
+      if (parts_.back().second.kind != pass.kind) {
+        throw std::invalid_argument(path.string() + ": a partial result of " +
+                                    parts_.back().second.kind + ", not of " + pass.kind);
+      }
+    }
   }
 
   /// Attaches to `input` the parts' samples of its file, in order of their first frame.
@@ -343,6 +384,7 @@ class MergeParts {
         throw std::invalid_argument(file + ": expected samples of " + input.file() +
                                     ", found none (the parts must share their input files)");
       }
+      require_unchanged(file, *it, input);
       mine.push_back({file, &*it});
     }
     std::sort(mine.begin(), mine.end(), [](const auto& a, const auto& b) {
@@ -402,14 +444,37 @@ formats::PartialResult partial_of(const FileAnalysis& analysis, const PassConfig
   partial.command = pass.pass.arguments;
   partial.provenance = result_provenance(pass.command_line, pass.inputs);
   for (std::size_t k = 0; k < pass.inputs.size(); ++k) {
-    const TrajectoryInput input(pass.inputs[k], k, pass.progress, pass.pass.threads);
-    partial.inputs.push_back(analysis.partial(input));
+    TrajectoryInput input(pass.inputs[k], k, pass.progress, pass.pass.threads);
+    input.set_partial();
+    formats::PartialInput part = analysis.partial(input);
+    if (const std::string seed = stored_seed(input); !seed.empty()) {
+      part.attributes["source_seed"] = seed;
+    }
+    partial.inputs.push_back(std::move(part));
   }
   return partial;
 }
 
+namespace {
+
+/// Refuses an -o that names one of the inputs or parts: writing it would destroy what is read.
+void require_output_apart(const PassConfig& pass) {
+  std::vector<std::filesystem::path> read = pass.inputs;
+  read.insert(read.end(), pass.pass.parts.begin(), pass.pass.parts.end());
+  for (const auto& path : read) {
+    std::error_code error;
+    if (std::filesystem::equivalent(pass.output, path, error)) {
+      throw std::invalid_argument("-o " + pass.output.string() + ": is the input " +
+                                  path.string() + "; give another output file");
+    }
+  }
+}
+
+}  // namespace
+
 void run_pass(const FileAnalysis& analysis, const PassConfig& pass, std::ostream& summary) {
   check_output_path(pass.output);  // before any file is read
+  require_output_apart(pass);
   if (pass.pass.partial && pass.output.extension() != ".h5") {
     throw std::invalid_argument("--partial: expected an output file ending in .h5, found " +
                                 pass.output.string());

@@ -135,8 +135,9 @@ def _threads(threads):
     mask, as gran-analyze --threads), else a whole number >= 1."""
     if threads is None:
         return len(os.sched_getaffinity(0))
-    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 1:
-        raise ValueError(f"threads: expected a whole number >= 1 or None, found {threads!r}")
+    if (isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 1
+            or threads > 1024):
+        raise ValueError(f"threads: expected a whole number 1 to 1024 or None, found {threads!r}")
     return int(threads)
 
 
@@ -145,23 +146,28 @@ def _in_pieces(compute, items, threads, add):
     `items` to its own empty copy of `compute`; the pieces are then joined into `compute` in
     order, so the sums are those of one pass (the same bits for any number of threads). The
     C++ kernels release the GIL, the frames are read under it."""
-    pieces = min(_threads(threads), len(items))
-    if pieces <= 1:
+    pieces = max(1, min(_threads(threads), len(items)))
+    if not hasattr(compute, "_empty_like"):  # an object fed on one thread only
         for item in items:
             add(compute, item)
         return
     bounds = [len(items) * p // pieces for p in range(pieces + 1)]
-    objects = [compute] + [compute._empty_like() for _ in range(pieces - 1)]
+    # Every piece, the first too, goes to its own copy, joined only when all have succeeded:
+    # an error leaves `compute` as it was, for any number of threads.
+    objects = [compute._empty_like() for _ in range(pieces)]
 
     def run(p):
         for item in items[bounds[p]:bounds[p + 1]]:
             add(objects[p], item)
 
-    with concurrent.futures.ThreadPoolExecutor(pieces) as pool:
-        for done in [pool.submit(run, p) for p in range(pieces)]:
-            done.result()  # the first piece's error first
-    for later in objects[1:]:
-        compute._join(later)
+    if pieces == 1:
+        run(0)
+    else:
+        with concurrent.futures.ThreadPoolExecutor(pieces) as pool:
+            for done in [pool.submit(run, p) for p in range(pieces)]:
+                done.result()  # the first piece's error first
+    for piece in objects:
+        compute._join(piece)
 
 
 def _add_frames(compute, traj, frames, progress, threads=1, with_time=False):

@@ -58,7 +58,10 @@ class Correlation {
   [[nodiscard]] Correlation empty_like() const {
     return Correlation(params_.dr, r_max(), method_, params_.lab_frame, blocks());
   }
-  void join(Correlation& later) { corr_.join(later.corr_); }
+  void join(Correlation& later) {
+    if (!corr_.built()) params_ = later.params_;  // the parameters its kernel was built with
+    corr_.join(later.corr_);
+  }
   [[nodiscard]] const analysis::CorrelationResult& result() { return corr_.result(); }
   [[nodiscard]] std::size_t frames() const { return corr_.frames(); }
   [[nodiscard]] const analysis::VelocityCorrelationConfig& params() const { return params_; }

@@ -66,6 +66,7 @@ class Structure {
     return Structure(dk(), config_.k_max, method_, config_.lab_frame, sf_.requested_blocks());
   }
   void join(Structure& later) {
+    if (!sf_.built()) config_ = later.config_;  // the parameters its kernel was built with
     sf_.join(later.sf_);
     result_.reset();
   }

@@ -61,3 +61,22 @@ def test_frames_already_held_come_first(trajectory):
 def test_bad_threads(trajectory, bad):
     with pytest.raises(ValueError, match="threads"):
         gran.VelocityCorrelation().compute_trajectory(trajectory, threads=bad)
+
+
+def test_an_error_leaves_the_object_as_it_was(trajectory, monkeypatch):
+    """A frame that cannot be read stops compute_trajectory and leaves the object unchanged,
+    for any number of threads."""
+    real = type(trajectory).__getitem__
+
+    def failing(self, k):
+        if k == 6:
+            raise gran.FormatError("frame 6: damaged")
+        return real(self, k)
+
+    for threads in (1, 3):
+        obj = gran.VelocityCorrelation(blocks=3).compute_trajectory(trajectory, stop=2, threads=1)
+        monkeypatch.setattr(type(trajectory), "__getitem__", failing)
+        with pytest.raises(gran.FormatError, match="frame 6"):
+            obj.compute_trajectory(trajectory, start=2, threads=threads)
+        monkeypatch.setattr(type(trajectory), "__getitem__", real)
+        assert obj.n_frames == 2

@@ -146,7 +146,8 @@ def corr_parts(work, seeds):
     made = {}
     for name, options in {"a": ["--frames", "0:6"], "b": ["--frames", "6:12"],
                           "overlap": ["--frames", "4:8"],
-                          "dr": ["--frames", "6:12", "--dr", 0.25]}.items():
+                          "dr": ["--frames", "6:12", "--dr", 0.25],
+                          "lab": ["--frames", "6:12", "--lab-frame"]}.items():
         part = work / f"refuse-{name}.h5"
         run(ANALYZE, "corr", seeds[0], *options, "--partial", "-q", "-o", part)
         made[name] = part
@@ -161,6 +162,7 @@ def corr_parts(work, seeds):
 @pytest.mark.parametrize("other, status, message", [
     ("overlap", USAGE, "overlap those of"),
     ("dr", USAGE, "--dr is 0.25, 0.5 in"),
+    ("lab", USAGE, "--lab-frame is given, not given in"),
     ("structure", USAGE, "a partial result of structure"),
     ("finished", BAD_DATA, "found a finished result file"),
 ])
@@ -194,3 +196,48 @@ def test_one_frame_split_within_it(work, seeds):
             "--threads", threads, "-q", "-o", out)
         results.append(out)
     assert_same(*results)
+
+
+def test_output_may_not_be_an_input(work, seeds, corr_parts):
+    """An -o naming an input or a part would destroy it: refused before anything is written."""
+    copy = work / "input-copy.h5"  # a trajectory may have any name
+    copy.write_bytes(seeds[0].read_bytes())
+    done = run(ANALYZE, "corr", copy, "-o", work / "." / copy.name, check=False)
+    assert done.returncode == USAGE and "is the input" in done.stderr
+    assert run(ANALYZE, "info", copy).returncode == 0
+    part = work / "part-copy.h5"
+    part.write_bytes(corr_parts["a"].read_bytes())
+    done = run(ANALYZE, "merge", part, corr_parts["b"], "-o", part, check=False)
+    assert done.returncode == USAGE and "is the input" in done.stderr
+
+
+def test_merge_refuses_a_changed_file(work, seeds):
+    """Parts of a file that was replaced or extended since are refused, naming the part."""
+    path = work / "changing.h5md"
+    path.write_bytes(seeds[0].read_bytes())
+    first = work / "changing-part0.h5"
+    run(ANALYZE, "corr", path, "--frames", "0:6", "--partial", "-q", "-o", first)
+    path.write_bytes(seeds[1].read_bytes())  # another seed, the same frames
+    second = work / "changing-part1.h5"
+    run(ANALYZE, "corr", path, "--frames", "6:12", "--partial", "-q", "-o", second)
+    done = run(ANALYZE, "merge", first, second, "-o", work / "changed.h5", check=False)
+    assert done.returncode == USAGE and "replaced" in done.stderr and str(first) in done.stderr
+    path.write_bytes(seeds[0].read_bytes())
+    run(BIN / "gran-sim", "--resume", path, "--frames", 14, "--quiet")
+    done = run(ANALYZE, "merge", first, second, "-o", work / "changed.h5", check=False)
+    assert done.returncode == USAGE and "frames" in done.stderr
+
+
+def test_currents_parts_of_one_frame(work, seeds):
+    """A currents part may hold a single frame: its lags are checked on the merged frames."""
+    one = work / "currents-all.h5"
+    run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", "0:12", "-q", "-o", one)
+    parts = []
+    for k, frames in enumerate(["0:1", "1:12"]):
+        part = work / f"currents-one-frame-{k}.h5"
+        run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", frames, "--partial", "-q",
+            "-o", part)
+        parts.append(part)
+    merged = work / "currents-merged.h5"
+    run(ANALYZE, "merge", *parts, "-q", "-o", merged)
+    assert_same(one, merged)

@@ -60,6 +60,10 @@ class TrajectoryInput {
   };
   [[nodiscard]] const std::vector<Part>& parts() const { return parts_; }
   void set_parts(std::vector<Part> parts) { parts_ = std::move(parts); }
+  /// True when the pass writes a partial result of this file: checks that concern all of a
+  /// merge's frames (e.g. how many there are) wait for the merge.
+  [[nodiscard]] bool partial() const { return partial_; }
+  void set_partial() { partial_ = true; }
 
   /// Throws formats::FormatError on <particles>/position ("expected at least one frame (why),
   /// found 0") if the file has fewer than `minimum` frames (1 or 2).
@@ -79,6 +83,7 @@ class TrajectoryInput {
   std::size_t threads_;
   std::unique_ptr<std::mutex> read_lock_ = std::make_unique<std::mutex>();
   std::vector<Part> parts_;
+  bool partial_ = false;
 };
 
 /// A --frames selection: parsed once (malformed text fails before any file is read), then
