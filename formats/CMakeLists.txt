@@ -37,6 +37,7 @@ add_library(gran_formats
   src/repack.cpp
   src/result_writer.cpp
   src/partial_result.cpp
+  src/result_files.cpp
   src/schema.cpp
   src/schema_version.cpp
   src/trajectory_reader.cpp

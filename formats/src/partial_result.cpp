@@ -3,18 +3,15 @@
 
 #include "gran/formats/partial_result.hpp"
 
-#include <unistd.h>
-
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 
 #include "gran/formats/error.hpp"
 #include "gran/formats/validation.hpp"
-#include "gran/formats/version.hpp"
 #include "hdf5_io.hpp"
 #include "layout.hpp"
 #include "parameters_io.hpp"
+#include "result_files.hpp"
 
 namespace gran::formats {
 
@@ -23,25 +20,16 @@ using detail::Handle;
 namespace {
 
 void write_int64s(hid_t loc, const std::string& name, const std::vector<std::int64_t>& values) {
-  detail::write_array(loc, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {values.size()},
-                      values.data());
+  detail::write_array(loc, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {values.size()}, values.data());
 }
 
 void write_file(const std::filesystem::path& temporary, const std::filesystem::path& shown,
                 const PartialResult& partial) {
-  Handle file = [&] {
-    try {
-      return detail::create_file(temporary);
-    } catch (const FormatError&) {
-      throw FormatError(shown.string(), "/",
-                        "expected a writable location, found that the file cannot be created");
-    }
-  }();
+  Handle file = detail::create_file_as(temporary, shown);
   Handle root = detail::create_group(file.get(), "/gran_partial");
   detail::write_string_attribute(root.get(), "kind", partial.kind);
   detail::write_string_attribute(root.get(), "schema_version", schema_version());
-  detail::write_string_attribute(root.get(), "creator",
-                                 std::string("gran ") + software_version + " (" + git_commit + ")");
+  detail::write_string_attribute(root.get(), "creator", detail::creator());
   detail::write_string_array_attribute(root.get(), "command", partial.command);
   Handle provenance = detail::create_group(root.get(), "provenance");
   detail::write_parameters(provenance.get(), partial.provenance);
@@ -77,8 +65,9 @@ std::vector<std::int64_t> read_index_list(hid_t group, const std::string& name,
   if (detail::shape_of(dataset.get()).size() != 1 ||
       detail::type_class_of(dataset.get()) != H5T_INTEGER) {
     throw FormatError(file, path,
-                      "expected a 1-D integer dataset, found " + detail::describe_type(dataset.get()) +
-                          " " + detail::describe_shape(detail::shape_of(dataset.get())));
+                      "expected a 1-D integer dataset, found " +
+                          detail::describe_type(dataset.get()) + " " +
+                          detail::describe_shape(detail::shape_of(dataset.get())));
   }
   return detail::read_int64s(dataset.get());
 }
@@ -98,8 +87,9 @@ PartialInput read_input(hid_t group, const std::string& file) {
   input.samples = read_index_list(group, "samples", file);
   std::int64_t total = 0;
   for (std::int64_t n : read_index_list(group, "series", file)) {
-    if (n < 1) throw FormatError(file, where + "/series", "expected lengths >= 1, found " +
-                                                              std::to_string(n));
+    if (n < 1)
+      throw FormatError(file, where + "/series",
+                        "expected lengths >= 1, found " + std::to_string(n));
     input.series.push_back(static_cast<std::size_t>(n));
     total += n;
   }
@@ -151,21 +141,8 @@ void write_partial(const std::filesystem::path& path, const PartialResult& parti
                                 ": expected a partial result file ending in .h5, found '" +
                                 path.extension().string() + "'");
   }
-  std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid());
-  try {
-    write_file(temporary, path, partial);
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-      throw FormatError(path.string(), "/",
-                        "expected to rename the finished file into place, found " + ec.message());
-    }
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
-  }
+  detail::write_through_temporary(
+      path, [&](const std::filesystem::path& temporary) { write_file(temporary, path, partial); });
 }
 
 PartialResult read_partial(const std::filesystem::path& path) {
@@ -181,7 +158,8 @@ PartialResult read_partial(const std::filesystem::path& path) {
   Handle root = detail::open_group(h5.get(), "/gran_partial");
   PartialResult partial;
   partial.kind = detail::read_string_attribute(root.get(), "kind").value_or("");
-  const std::string version = detail::read_string_attribute(root.get(), "schema_version").value_or("");
+  const std::string version =
+      detail::read_string_attribute(root.get(), "schema_version").value_or("");
   std::istringstream in(version);
   int major = 0;
   char dot = 0;
@@ -191,7 +169,8 @@ PartialResult read_partial(const std::filesystem::path& path) {
                       "expected schema_version " + std::to_string(layout::schema_major) +
                           ".x or older, found \"" + version + "\"");
   }
-  if (partial.kind.empty()) throw FormatError(file, "/gran_partial", "expected the attribute kind, found none");
+  if (partial.kind.empty())
+    throw FormatError(file, "/gran_partial", "expected the attribute kind, found none");
   partial.command = detail::read_string_array_attribute(root.get(), "command");
   if (partial.command.empty()) {
     throw FormatError(file, "/gran_partial", "expected the attribute command, found none");
@@ -206,7 +185,8 @@ PartialResult read_partial(const std::filesystem::path& path) {
     Handle group = detail::open_group(h5.get(), name);
     partial.inputs.push_back(read_input(group.get(), file));
   }
-  if (partial.inputs.empty()) throw FormatError(file, "/input0", "expected at least one input, found none");
+  if (partial.inputs.empty())
+    throw FormatError(file, "/input0", "expected at least one input, found none");
   return partial;
 }
 

@@ -3,28 +3,21 @@
 
 #include "gran/formats/result_writer.hpp"
 
-#include <unistd.h>
-
 #include <set>
 #include <stdexcept>
-#include <system_error>
 
 #include "csv_results.hpp"
 #include "gran/formats/error.hpp"
 #include "gran/formats/validation.hpp"
-#include "gran/formats/version.hpp"
 #include "hdf5_io.hpp"
 #include "parameters_io.hpp"
+#include "result_files.hpp"
 
 namespace gran::formats {
 
 using detail::Handle;
 
 namespace {
-
-std::string creator() {
-  return std::string("gran ") + software_version + " (" + git_commit + ")";
-}
 
 void check_tables(const std::filesystem::path& path, const ResultSet& results) {
   std::set<std::string> names;
@@ -60,19 +53,11 @@ void check_tables(const std::filesystem::path& path, const ResultSet& results) {
 
 void write_hdf5(const std::filesystem::path& temporary, const std::filesystem::path& shown,
                 const ResultSet& results) {
-  // create_file names the file it was given; the user should see -o, not the temporary name.
-  Handle file = [&] {
-    try {
-      return detail::create_file(temporary);
-    } catch (const FormatError&) {
-      throw FormatError(shown.string(), "/",
-                        "expected a writable location, found that the file cannot be created");
-    }
-  }();
+  Handle file = detail::create_file_as(temporary, shown);
   Handle root = detail::create_group(file.get(), "/gran_result");
   detail::write_string_attribute(root.get(), "kind", results.kind);
   detail::write_string_attribute(root.get(), "schema_version", schema_version());
-  detail::write_string_attribute(root.get(), "creator", creator());
+  detail::write_string_attribute(root.get(), "creator", detail::creator());
   Handle provenance = detail::create_group(root.get(), "provenance");
   detail::write_parameters(provenance.get(), results.provenance);
   for (const ResultTable& table : results.tables) {
@@ -110,25 +95,11 @@ void write_results(const std::filesystem::path& path, const ResultSet& results) 
   }
   check_tables(path, results);
   if (extension == ".csv") {
-    detail::write_csv_results(path, results, creator());
+    detail::write_csv_results(path, results, detail::creator());
     return;
   }
-  std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid());
-  try {
-    write_hdf5(temporary, path, results);
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-      throw FormatError(path.string(), "/",
-                        "expected to rename the finished file into place, " +
-                            std::string("found ") + ec.message());
-    }
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
-  }
+  detail::write_through_temporary(
+      path, [&](const std::filesystem::path& temporary) { write_hdf5(temporary, path, results); });
 }
 
 }  // namespace gran::formats
