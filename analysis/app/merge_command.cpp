@@ -93,7 +93,8 @@ void add_merge_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "merge",
       "Joins partial results (written by corr, structure, vortex or currents with a frame\n"
-      "selection and the partial flag) into the tables of one run over all their frames: the same as the\n"
+      "selection and the partial flag) into the tables of one run over all their frames: the same "
+      "as the\n"
       "analysis run once with every part's frames. The parts must come from one analysis of\n"
       "the same files with the same options (only the frame selection, threads and progress\n"
       "may differ) and their frames must not overlap; their order does not matter. The input\n"
@@ -112,9 +113,9 @@ void add_merge_command(CLI::App& app) {
     const std::vector<std::string> command = shared_arguments(read.front().command);
     for (std::size_t k = 1; k < read.size(); ++k) {
       if (read[k].kind != read.front().kind) {
-        throw std::invalid_argument((*parts)[k].string() + ": a partial result of " +
-                                    read[k].kind + ", " + first_file + " is of " +
-                                    read.front().kind + " (parts must come from one analysis)");
+        throw std::invalid_argument((*parts)[k].string() + ": a partial result of " + read[k].kind +
+                                    ", " + first_file + " is of " + read.front().kind +
+                                    " (parts must come from one analysis)");
       }
       require_same_command(first_file, command, (*parts)[k].string(),
                            shared_arguments(read[k].command));
@@ -122,8 +123,8 @@ void add_merge_command(CLI::App& app) {
     std::vector<std::string> replay = command;
     replay.emplace_back("--merge-parts");
     for (const auto& part : *parts) replay.push_back(part.string());
-    replay.insert(replay.end(), {"--output", output->string(), "--threads",
-                                 std::to_string(pass->threads)});
+    replay.insert(replay.end(),
+                  {"--output", output->string(), "--threads", std::to_string(pass->threads)});
     if (!progress->enabled) {
       replay.emplace_back("--quiet");
     } else {

@@ -14,11 +14,10 @@ const StateArray& ComputeState::array(const std::string& name, std::size_t width
   for (const StateArray& a : arrays) {
     if (a.name != name) continue;
     if (a.width != width || a.values.size() != samples() * width) {
-      throw std::invalid_argument("state array " + name + ": expected " +
-                                  std::to_string(samples()) + " samples of " +
-                                  std::to_string(width) + " values, found " +
-                                  std::to_string(a.values.size()) + " values of width " +
-                                  std::to_string(a.width));
+      throw std::invalid_argument(
+          "state array " + name + ": expected " + std::to_string(samples()) + " samples of " +
+          std::to_string(width) + " values, found " + std::to_string(a.values.size()) +
+          " values of width " + std::to_string(a.width));
     }
     return a;
   }

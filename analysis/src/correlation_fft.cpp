@@ -16,9 +16,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "fftw_planner.hpp"
 #include "gran/analysis/memory_budget.hpp"
 #include "gran/analysis/velocity_correlation.hpp"
-#include "fftw_planner.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {

@@ -17,8 +17,7 @@ constexpr std::array bin_sums{std::pair{"sum_x", &FlowFieldSums::sum_x},
 constexpr std::array scalars{
     std::pair{"centres", &FlowFieldSums::centres}, std::pair{"skipped", &FlowFieldSums::skipped},
     std::pair{"origin_x", &FlowFieldSums::origin_x},
-    std::pair{"origin_y", &FlowFieldSums::origin_y},
-    std::pair{"density", &FlowFieldSums::density}};
+    std::pair{"origin_y", &FlowFieldSums::origin_y}, std::pair{"density", &FlowFieldSums::density}};
 
 }  // namespace
 

@@ -4,8 +4,8 @@
 #include "gran/analysis/structure_run.hpp"
 
 #include <cstdio>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 

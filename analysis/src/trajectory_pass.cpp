@@ -108,9 +108,8 @@ formats::Parameters frame_attributes(const TrajectoryInput& input, const std::st
 const formats::Frame& FrameCache::get(std::size_t index) {
   auto it = frames_.find(index);
   if (it == frames_.end()) {
-    formats::Frame frame = read([index](const formats::TrajectoryReader& reader) {
-      return reader.read_frame(index);
-    });
+    formats::Frame frame =
+        read([index](const formats::TrajectoryReader& reader) { return reader.read_frame(index); });
     it = frames_.emplace(index, std::move(frame)).first;
   }
   return it->second;
@@ -168,7 +167,8 @@ std::size_t for_each_piece(
     if (failed.load()) throw PassStopped{};
     const std::lock_guard lock(progress_lock);
     done += amount;
-    if (meter.due()) meter.show(formats::count_progress(what, done, total, meter.elapsed_seconds()));
+    if (meter.due())
+      meter.show(formats::count_progress(what, done, total, meter.elapsed_seconds()));
   };
   std::vector<std::exception_ptr> failures(pieces);
   const auto run = [&](std::size_t piece) {
@@ -204,11 +204,10 @@ std::vector<std::size_t> merged_frames(const TrajectoryInput& input) {
                                      std::to_string(part.samples.back()));
     }
     if (!frames.empty() && static_cast<std::size_t>(part.samples.front()) <= frames.back()) {
-      throw std::invalid_argument(parts[k].file + ": frames " +
-                                  std::to_string(part.samples.front()) + " to " +
-                                  std::to_string(part.samples.back()) + " of " + input.file() +
-                                  " overlap those of " + parts[k - 1].file + " (to frame " +
-                                  std::to_string(frames.back()) + ")");
+      throw std::invalid_argument(
+          parts[k].file + ": frames " + std::to_string(part.samples.front()) + " to " +
+          std::to_string(part.samples.back()) + " of " + input.file() + " overlap those of " +
+          parts[k - 1].file + " (to frame " + std::to_string(frames.back()) + ")");
     }
     for (const std::int64_t f : part.samples) frames.push_back(static_cast<std::size_t>(f));
   }
@@ -235,10 +234,10 @@ std::string merged_selection_text(const TrajectoryInput& input,
   std::string text;
   for (const auto& part : input.parts()) {
     const auto it = part.input->attributes.find("frame_selection");
-    const std::string own = it != part.input->attributes.end() &&
-                                    std::holds_alternative<std::string>(it->second)
-                                ? std::get<std::string>(it->second)
-                                : "?";
+    const std::string own =
+        it != part.input->attributes.end() && std::holds_alternative<std::string>(it->second)
+            ? std::get<std::string>(it->second)
+            : "?";
     if (!text.empty()) text += " + ";
     text += own;
   }
@@ -331,13 +330,15 @@ namespace {
 std::string stored_seed(const TrajectoryInput& input) {
   const auto seed = input.reader().parameter("seed");
   if (!seed) return {};
-  return std::visit([](const auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>) {
-      return v;
-    } else {
-      return std::to_string(v);
-    }
-  }, *seed);
+  return std::visit(
+      [](const auto& v) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>) {
+          return v;
+        } else {
+          return std::to_string(v);
+        }
+      },
+      *seed);
 }
 
 /// Throws std::invalid_argument naming the part and the file if the file has changed since
@@ -464,8 +465,8 @@ void require_output_apart(const PassConfig& pass) {
   for (const auto& path : read) {
     std::error_code error;
     if (std::filesystem::equivalent(pass.output, path, error)) {
-      throw std::invalid_argument("-o " + pass.output.string() + ": is the input " +
-                                  path.string() + "; give another output file");
+      throw std::invalid_argument("-o " + pass.output.string() + ": is the input " + path.string() +
+                                  "; give another output file");
     }
   }
 }

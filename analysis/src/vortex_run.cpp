@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <optional>
-#include <string>
-#include <utility>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/frame_interval.hpp"
@@ -405,8 +405,7 @@ class VortexAnalysis final : public ComputeAnalysis<LaggedFields> {
     }
     fields.accumulate(sample);
   }
-  std::vector<formats::ResultTable> tables(const LaggedFields& fields,
-                                           const TrajectoryInput& first,
+  std::vector<formats::ResultTable> tables(const LaggedFields& fields, const TrajectoryInput& first,
                                            const formats::Parameters& attributes,
                                            std::ostream& summary) const override;
 
@@ -438,8 +437,7 @@ void VortexAnalysis::require(const TrajectoryInput& input) const {
       8.0 * bins * (3.0 * (static_cast<double>(origins) * n_lags + threads) + 32.0 * n_lags),
       "--extent / --bin",
       input.file() + ": a grid of " + detail::number_text(bins) + " bins for " +
-          std::to_string(origins) + " origin frame(s) x " + std::to_string(lags.size()) +
-          " lag(s)",
+          std::to_string(origins) + " origin frame(s) x " + std::to_string(lags.size()) + " lag(s)",
       "use a coarser --bin, a smaller --extent or fewer --frames");
   try {
     field.check_box(input.info().first_box);

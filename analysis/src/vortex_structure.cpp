@@ -1,7 +1,5 @@
 #include "gran/analysis/vortex_structure.hpp"
 
-#include "fftw_planner.hpp"
-
 #include <fftw3.h>
 
 #include <algorithm>
@@ -9,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "fftw_planner.hpp"
 
 namespace gran::analysis {
 namespace {

@@ -321,8 +321,8 @@ TEST(DetectTransient, SlowRiseIsATrendNotASteadyState) {
     for (int k = 0; k < 2000; ++k) {
       energy.push_back(1.0 + 0.08 * std::min(1.0, (k + 0.5) / 1000.0) + noise(rng));
     }
-    const TransientDetection alone = detect_transient(
-        energy, duration, 4.0, std::numeric_limits<double>::infinity());
+    const TransientDetection alone =
+        detect_transient(energy, duration, 4.0, std::numeric_limits<double>::infinity());
     const TransientDetection d = detect_transient(energy, duration);
     EXPECT_GE(d.first_interval, alone.first_interval) << "seed " << seed;
     EXPECT_GE(d.first_interval, 300u) << "seed " << seed;

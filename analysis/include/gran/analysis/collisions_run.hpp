@@ -23,7 +23,7 @@ struct CollisionsConfig {
   std::size_t blocks = 10;  ///< time blocks of consecutive collisions for the error bars
   bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, PassConfig::ensemble)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
+  PassOptions pass;                   ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;
 };
 

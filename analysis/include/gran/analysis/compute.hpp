@@ -72,7 +72,11 @@ concept ComputeObject = requires(C& c, const C& other, const typename C::Sample&
   { other.state() } -> std::same_as<ComputeState>;
   { other.samples() } -> std::convertible_to<std::size_t>;
   { other.series() } -> std::convertible_to<std::vector<std::size_t>>;
-  requires requires { other.result(blocks); } || requires { other.result(); };
+  requires requires {
+    other.result(blocks);
+  } || requires {
+    other.result();
+  };
 };
 
 }  // namespace gran::analysis

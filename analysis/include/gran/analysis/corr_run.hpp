@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "gran/analysis/velocity_correlation.hpp"
 #include "gran/analysis/pass_options.hpp"
+#include "gran/analysis/velocity_correlation.hpp"
 #include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 
@@ -28,7 +28,7 @@ struct CorrConfig {
   std::size_t blocks = 10;  ///< blocks for the error bars (at most one per frame)
   bool ensemble = false;    ///< one table per state (trajectory_pass.hpp, PassConfig::ensemble)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
+  PassOptions pass;                   ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;
 };
 

@@ -30,7 +30,7 @@ struct CurrentsConfig {
   std::size_t blocks = 10;            ///< blocks of time origins for the error bars
   bool ensemble = false;              ///< one pair of tables per state (trajectory_pass.hpp)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
+  PassOptions pass;                   ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;
 };
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "gran/analysis/structure_factor.hpp"
 #include "gran/analysis/pass_options.hpp"
+#include "gran/analysis/structure_factor.hpp"
 #include "gran/formats/progress.hpp"
 #include "gran/formats/result_writer.hpp"
 
@@ -30,7 +30,7 @@ struct StructureConfig {
   std::size_t blocks = 10;            ///< blocks for the error bars (at most one per frame)
   bool ensemble = false;              ///< one table per state (trajectory_pass.hpp, group_by_state)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
+  PassOptions pass;                   ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;
 };
 

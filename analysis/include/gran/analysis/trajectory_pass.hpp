@@ -229,8 +229,7 @@ class ComputeAnalysis : public FileAnalysis {
       frames.push_back(selected(input));
     }
     Compute ensemble = collect(inputs.front(), frames.front());
-    for (std::size_t k = 1; k < inputs.size(); ++k)
-      ensemble.append(collect(inputs[k], frames[k]));
+    for (std::size_t k = 1; k < inputs.size(); ++k) ensemble.append(collect(inputs[k], frames[k]));
     const formats::Parameters attributes =
         ensemble_source_attributes(inputs, selection_text(inputs.front(), frames.front()), frames);
     return tables(ensemble, inputs.front(), attributes, summary);
@@ -296,24 +295,24 @@ class ComputeAnalysis : public FileAnalysis {
     const std::size_t outer = std::max<std::size_t>(1, std::min(input.threads(), frames.size()));
     const std::size_t inner = std::max<std::size_t>(1, input.threads() / outer);
     std::vector<std::optional<Compute>> pieces(outer);
-    const std::size_t used = for_each_piece(
-        input, frames.size(), outer, "frame", frames.size(),
-        [&](std::size_t piece, std::size_t first, std::size_t last, FrameCache& cache,
-            const std::function<void(std::size_t)>& tick) {
-          Compute compute = start(input, inner);
-          for (std::size_t k = first; k < last; ++k) {
-            const std::size_t f = frames[k];
-            try {
-              add(compute, input, f, cache);
-            } catch (const std::invalid_argument& e) {
-              throw std::invalid_argument(input.file() + ": frame " + std::to_string(f) + ": " +
-                                          e.what());
-            }
-            cache.forget_before(f + 1);
-            tick(1);
-          }
-          pieces[piece].emplace(std::move(compute));
-        });
+    const std::size_t used =
+        for_each_piece(input, frames.size(), outer, "frame", frames.size(),
+                       [&](std::size_t piece, std::size_t first, std::size_t last,
+                           FrameCache& cache, const std::function<void(std::size_t)>& tick) {
+                         Compute compute = start(input, inner);
+                         for (std::size_t k = first; k < last; ++k) {
+                           const std::size_t f = frames[k];
+                           try {
+                             add(compute, input, f, cache);
+                           } catch (const std::invalid_argument& e) {
+                             throw std::invalid_argument(input.file() + ": frame " +
+                                                         std::to_string(f) + ": " + e.what());
+                           }
+                           cache.forget_before(f + 1);
+                           tick(1);
+                         }
+                         pieces[piece].emplace(std::move(compute));
+                       });
     Compute all = std::move(*pieces.front());
     for (std::size_t p = 1; p < used; ++p) all.append(*pieces[p], Series::continued);
     return all;
@@ -349,9 +348,8 @@ struct PassConfig {
 /// progress and pass).
 template <class Config>
 [[nodiscard]] PassConfig pass_of(std::string kind, const Config& config) {
-  return {std::move(kind),     config.inputs,   config.output,
-          config.command_line, config.ensemble, config.progress,
-          config.pass};
+  return {std::move(kind), config.inputs,   config.output, config.command_line,
+          config.ensemble, config.progress, config.pass};
 }
 
 /// The inputs grouped by state: indices into `inputs`, each group in command-line order, the

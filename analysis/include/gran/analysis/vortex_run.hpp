@@ -32,7 +32,7 @@ struct VortexConfig {
   std::filesystem::path output;       ///< -o: .h5 or .csv
   bool ensemble = false;              ///< one set of tables per state (trajectory_pass.hpp)
   formats::ProgressOptions progress;  ///< --progress / --quiet (gran/formats/progress.hpp)
-  PassOptions pass;  ///< --threads, --partial, merge (pass_options.hpp)
+  PassOptions pass;                   ///< --threads, --partial, merge (pass_options.hpp)
   std::string command_line;           ///< stored as provenance
 };
 
