@@ -221,8 +221,15 @@ def test_sigterm_leaves_no_file_and_no_encoder(tmp_path):
     assert process.returncode == 128 + signal.SIGTERM, stderr
     assert leftovers(tmp_path, "run.") == []
     assert len(children) == 1
-    ffmpeg = Path(f"/proc/{children[0]}/stat")
     deadline = time.monotonic() + 10
-    while ffmpeg.exists() and ffmpeg.read_text().split(")")[-1].split()[0] != "Z":
+    while process_state(int(children[0])) not in (None, "Z"):
         assert time.monotonic() < deadline, "ffmpeg still runs after gran-analyze ended"
         time.sleep(0.05)
+
+
+def process_state(pid):
+    """The state letter of pid (R, S, Z, ...), or None once it has been reaped."""
+    try:  # the process may be reaped between any two reads
+        return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0]
+    except (FileNotFoundError, ProcessLookupError):
+        return None

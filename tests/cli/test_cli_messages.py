@@ -6,6 +6,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -269,9 +270,21 @@ def test_repack_stopped_leaves_no_copy_and_no_h5repack(work):
         subprocess.run(["sleep", "0.01"])
     repack.terminate()
     assert repack.wait(timeout=60) == 143, repack.stderr.read()
-    subprocess.run(["sleep", "0.5"])  # h5repack's death signal is delivered asynchronously
+    # h5repack's death signal is delivered asynchronously: wait for it, with a generous bound.
+    deadline = time.monotonic() + 30
+    while processes_naming(out) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not processes_naming(out), processes_naming(out)
     assert not copy.exists() and not partial.exists() and not out.exists()
-    running = [p for p in Path("/proc").iterdir() if p.name.isdigit()
-               and str(out).encode() in (p / "cmdline").read_bytes()] \
-        if Path("/proc/self/cmdline").exists() else []
-    assert not running, running
+
+
+def processes_naming(path):
+    """The pids whose command line mentions path (empty where /proc is absent)."""
+    found = []
+    for proc in Path("/proc").glob("[0-9]*"):
+        try:  # any process on the host may exit between the listing and the read
+            if str(path).encode() in (proc / "cmdline").read_bytes():
+                found.append(int(proc.name))
+        except (FileNotFoundError, ProcessLookupError, PermissionError):
+            pass
+    return found
