@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "fourier_sums.hpp"
+#include "gran/analysis/centre_of_mass.hpp"
 #include "number_text.hpp"
 
 namespace gran::analysis {
@@ -121,7 +122,8 @@ WaveVectorShells current_wave_vectors(const Eigen::Vector2d& box,
 
 CurrentSample current_sample(const Eigen::Vector2d& box, std::span<const WaveVector> vectors,
                              std::span<const Eigen::Vector2d> position,
-                             std::span<const Eigen::Vector2d> velocity, bool lab_frame) {
+                             std::span<const Eigen::Vector2d> velocity, bool lab_frame,
+                             const Eigen::Vector2d& centre) {
   const double qx = 2.0 * std::numbers::pi / box.x();
   const double qy = 2.0 * std::numbers::pi / box.y();
   std::size_t mx = 0;
@@ -158,8 +160,10 @@ CurrentSample current_sample(const Eigen::Vector2d& box, std::span<const WaveVec
   sample.perp.resize(count);
   for (std::size_t v = 0; v < count; ++v) {
     const WaveVector& w = vectors[v];
-    const std::complex<double> jx(jxr[v], jxi[v]);
-    const std::complex<double> jy(jyr[v], jyi[v]);
+    const std::complex<double> phase =
+        lab_frame ? 1.0 : std::polar(1.0, -(w.kx * centre.x() + w.ky * centre.y()));
+    const std::complex<double> jx = std::complex<double>(jxr[v], jxi[v]) * phase;
+    const std::complex<double> jy = std::complex<double>(jyr[v], jyi[v]) * phase;
     sample.par[v] = (w.kx * jx + w.ky * jy) / w.k;
     sample.perp[v] = (w.kx * jy - w.ky * jx) / w.k;
   }
@@ -182,12 +186,18 @@ void CurrentCorrelation::accumulate(const formats::Frame& frame) {
   if (frame.velocity.empty()) {
     throw std::invalid_argument("current correlation: the frame has no velocities");
   }
-  accumulate(frame.box, frame.position, frame.velocity, frame.time);
+  const Eigen::Vector2d centre =
+      params_.lab_frame ? Eigen::Vector2d::Zero()
+                        : file_centre_of_mass(
+                              frame, "current correlation",
+                              "give lab-frame velocities and phases (--lab-frame) for such a file");
+  accumulate(frame.box, frame.position, frame.velocity, frame.time, centre);
 }
 
 void CurrentCorrelation::accumulate(const Eigen::Vector2d& box,
                                     std::span<const Eigen::Vector2d> position,
-                                    std::span<const Eigen::Vector2d> velocity, double time) {
+                                    std::span<const Eigen::Vector2d> velocity, double time,
+                                    const std::optional<Eigen::Vector2d>& centre_given) {
   check_box(box);
   if (position.empty())
     throw std::invalid_argument("current correlation: the frame has no particles");
@@ -216,7 +226,14 @@ void CurrentCorrelation::accumulate(const Eigen::Vector2d& box,
                                 std::to_string(position.size()) + " particles, the first " +
                                 std::to_string(particles_));
   }
-  samples_.push_back(current_sample(box_, shells_.vectors, position, velocity, params_.lab_frame));
+  const Eigen::Vector2d centre = params_.lab_frame
+                                     ? Eigen::Vector2d::Zero()
+                                     : centre_given.value_or(centre_of_mass(box, position, {}));
+  if (!centre.allFinite()) {
+    throw std::invalid_argument("current correlation: the centre of mass is not finite");
+  }
+  samples_.push_back(
+      current_sample(box_, shells_.vectors, position, velocity, params_.lab_frame, centre));
   samples_.back().time = time;
   ++series_.back();
 }

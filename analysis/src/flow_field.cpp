@@ -105,7 +105,8 @@ void FlowField::accumulate(const FrameView& frame) {
   accumulate(frame, frame);
 }
 
-void FlowField::accumulate(const FrameView& origin, const FrameView& later) {
+void FlowField::accumulate(const FrameView& origin, const FrameView& later,
+                           const Eigen::Vector2d& displacement) {
   check_frame(origin, "origin");
   check_frame(later, "later");
   if (origin.size() != later.size()) {
@@ -117,8 +118,11 @@ void FlowField::accumulate(const FrameView& origin, const FrameView& later) {
     throw std::invalid_argument("flow field: origin and later frames have different boxes");
   }
   check_box(origin.box);
-  FlowFieldSums sums = detail::flow_field_sums(origin, later, grid_,
-                                               options_.subtract_mean_velocity, options_.threads);
+  if (!displacement.allFinite()) {
+    throw std::invalid_argument("flow field: the centre of mass's displacement is not finite");
+  }
+  FlowFieldSums sums = detail::flow_field_sums(
+      origin, later, grid_, options_.subtract_mean_velocity, options_.threads, displacement);
   sums.density = static_cast<double>(origin.size() - std::min<std::size_t>(origin.size(), 1)) /
                  (origin.box.x() * origin.box.y());
   sums_.push_back(std::move(sums));

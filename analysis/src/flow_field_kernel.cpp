@@ -23,10 +23,12 @@ Eigen::Vector2d mean_velocity(const FrameView& frame) {
 /// another, so that the particles of a run of cells along a row are one run of slots.
 class CellList {
  public:
-  /// Sorts `frame` into cells of about `width` (column width, row height), sigma, reusing the
-  /// storage of the previous call.
+  /// Sorts `frame`, its positions moved by `position_offset` and its velocities by
+  /// -`velocity_offset`, into cells of about `width` (column width, row height), sigma, reusing
+  /// the storage of the previous call.
   void assign(const FrameView& frame, const Eigen::Vector2d& velocity_offset,
-              const Eigen::Vector2d& width) {
+              const Eigen::Vector2d& width,
+              const Eigen::Vector2d& position_offset = Eigen::Vector2d::Zero()) {
     box_ = frame.box;
     const std::size_t n = frame.size();
     // At most 2 sqrt(N) rows and 8 N cells: wider cells find the same neighbours, and a vast box
@@ -40,14 +42,16 @@ class CellList {
     const std::size_t n_cells =
         static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
     start_.assign(n_cells + 1, 0);
-    for (std::size_t j = 0; j < n; ++j) ++start_[cell_index(wrap(frame.position[j])) + 1];
+    for (std::size_t j = 0; j < n; ++j) {
+      ++start_[cell_index(wrap(frame.position[j] + position_offset)) + 1];
+    }
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     fill_.assign(start_.begin(), start_.end() - 1);
     for (std::vector<double>* column : {&x_, &y_, &vx_, &vy_}) column->resize(n + padding);
     index_.resize(n);
     slot_of_.resize(n);
     for (std::size_t j = 0; j < n; ++j) {
-      const Eigen::Vector2d p = wrap(frame.position[j]);
+      const Eigen::Vector2d p = wrap(frame.position[j] + position_offset);
       const std::size_t slot = fill_[cell_index(p)]++;
       const Eigen::Vector2d v = frame.velocity[j] - velocity_offset;
       x_[slot] = p.x();
@@ -267,7 +271,8 @@ struct Buffers {
 }  // namespace
 
 FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later, const FlowGrid& grid,
-                              bool subtract_mean_velocity, std::size_t threads) {
+                              bool subtract_mean_velocity, std::size_t threads,
+                              const Eigen::Vector2d& displacement) {
   const Eigen::Vector2d origin_mean =
       subtract_mean_velocity ? mean_velocity(origin) : Eigen::Vector2d::Zero();
   const Eigen::Vector2d later_mean =
@@ -285,7 +290,9 @@ FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later, c
   const bool same_frame = origin.position.data() == later.position.data() &&
                           origin.velocity.data() == later.velocity.data() &&
                           origin.size() == later.size() && origin.box == later.box;
-  if (!same_frame) buffers.origin_cells.assign(origin, origin_mean, cell_width);
+  // The centres move with the centre of mass, x_j(t') - x_i(t) - displacement being the
+  // separation in its frame.
+  if (!same_frame) buffers.origin_cells.assign(origin, origin_mean, cell_width, displacement);
   const CellList& centres = same_frame ? cells : buffers.origin_cells;
 
   // A direction needs a speed clearly above the rounding of the mean subtraction, which scales

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "gran/analysis/centre_of_mass.hpp"
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/frame_interval.hpp"
 #include "gran/analysis/memory_budget.hpp"
@@ -395,13 +396,21 @@ class VortexAnalysis final : public ComputeAnalysis<LaggedFields> {
            FrameCache& cache) const override {
     LaggedFields::Sample sample;
     const formats::Frame& at = cache.get(origin);
+    std::optional<Eigen::Vector2d> centre;  // of `at`, once a lag needs it
     for (const LagPlan& lag : fields.lags()) {
       const std::size_t later = origin + lag.frames;
-      if (later < input.info().frame_count) {
-        sample.lags.emplace_back(LaggedFrames{at, cache.get(later)});
-      } else {
+      if (later >= input.info().frame_count) {
         sample.lags.emplace_back();
+        continue;
       }
+      const formats::Frame& then = cache.get(later);
+      LaggedFrames frames{at, then};
+      if (lag.frames > 0 && options_.subtract_mean_velocity) {
+        const std::string instead = "give --lab-frame for a lagged field of such a file";
+        if (!centre) centre = file_centre_of_mass(at, "vortex --lag", instead);
+        frames.displacement = file_centre_of_mass(then, "vortex --lag", instead) - *centre;
+      }
+      sample.lags.push_back(frames);
     }
     fields.accumulate(sample);
   }

@@ -171,14 +171,30 @@ def _in_pieces(compute, items, threads, add):
 
 
 def _add_frames(compute, traj, frames, progress, threads=1, with_time=False):
-    """compute.compute(box, positions, velocities[, time]) of every frame index in `frames`."""
+    """compute.compute(box, positions, velocities[, time, centre]) of every frame index in
+    `frames` (with_time: the time and the centre of mass the phases follow)."""
     with _naming_the_file(traj), _Progress(progress, f"{traj.path}: ", len(frames)) as meter:
         def add(obj, k):
             frame = traj[k]
-            extra = (frame.time,) if with_time else ()
+            extra = (frame.time, _centre(frame, compute, "CurrentCorrelation")) if with_time else ()
             obj.compute(frame.box, frame.positions, _velocities(frame, traj), *extra)
             meter.step()
         _in_pieces(compute, list(frames), threads, add)
+
+
+def _centre(frame, compute, who):
+    """The centre of mass of a frame read from a file, which a computation relative to the
+    frame's mean velocity follows (None for a lab-frame one): from the image counters, or the
+    origin for a frame without them whose mean velocity is zero; ValueError otherwise."""
+    return None if compute.lab_frame else _gran._file_centre_of_mass(frame, who)
+
+
+def _displacement(now, then, compute):
+    """The centre of mass's displacement from frame `now` to `then`, sigma (None: lab frame)."""
+    if compute.lab_frame:
+        return None
+    a, b = (_centre(f, compute, "FlowField (a lagged field)") for f in (now, then))
+    return [b[0] - a[0], b[1] - a[1]]
 
 
 class VelocityCorrelation(_gran.VelocityCorrelation):
@@ -263,7 +279,8 @@ class FlowField(_gran.FlowField):
                 else:
                     then = traj[k + frames]
                     obj.compute(now.box, now.positions, _velocities(now, traj),
-                                then.positions, _velocities(then, traj))
+                                then.positions, _velocities(then, traj),
+                                _displacement(now, then, obj))
                 meter.step()
             _in_pieces(self, origins, threads, add)
         if not origins:

@@ -174,6 +174,21 @@ class FlowField(_GranAnalysis):
                          **kwargs)
         self._lag = lag
 
+    def _displacement(self, velocities, later_velocities):
+        """The centre of mass's displacement between the frames, which a field relative to the
+        frames' mean velocity follows. MDAnalysis gives no image counters, so only a gas at rest
+        (zero mean velocity in both frames: it does not drift) is followed, with zero; any other
+        is refused, as gran-analyze refuses a file without image counters."""
+        if self._kernel.lab_frame:
+            return None
+        if gran._gran._at_rest(velocities) and gran._gran._at_rest(later_velocities):
+            return [0.0, 0.0]
+        raise ValueError("gran.mda.FlowField: a lagged field relative to the frames' mean velocity "
+                         "follows the centre of mass, and this gas drifts (its mean velocity is not "
+                         "zero), but MDAnalysis gives no periodic image counters to follow it with: "
+                         "read the file with gran.open and gran.FlowField.compute_trajectory, or "
+                         "give lab_frame=True")
+
     def _single_frame(self):
         box = _box(self._ts)
         positions = self._ag.positions
@@ -190,8 +205,9 @@ class FlowField(_GranAnalysis):
             return
         trajectory[later]
         try:
-            self._kernel.compute(box, positions, velocities, self._ag.positions,
-                                  _velocities(self._ag, trajectory.ts))
+            later_velocities = _velocities(self._ag, trajectory.ts)
+            self._kernel.compute(box, positions, velocities, self._ag.positions, later_velocities,
+                                 self._displacement(velocities, later_velocities))
         finally:
             # Back to the origin, so that the iteration continues from the next frame.
             trajectory[origin]

@@ -42,17 +42,20 @@ class Currents {
   }
 
   void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities,
-               double time) {
+               double time, const py::handle& centre) {
     const Eigen::Vector2d edges = box_from(box, "box");
     const FrameArrays frame = frame_arrays(edges, positions, velocities);
     if (frame.positions.size() == 0) {
       throw py::value_error("positions: expected at least one particle, found 0");
     }
+    const std::optional<Eigen::Vector2d> point =
+        centre.is_none() ? std::nullopt
+                         : std::optional<Eigen::Vector2d>(displacement_from(centre, "centre"));
     guarded([&] {
       analysis::CurrentCorrelation& kernel = cc_.build_once(config_);
       py::gil_scoped_release release;
       count_gil_state();
-      kernel.accumulate(edges, frame.positions.view(), frame.velocities.view(), time);
+      kernel.accumulate(edges, frame.positions.view(), frame.velocities.view(), time, point);
     });
   }
 
@@ -149,11 +152,12 @@ Units: lengths sigma, wave numbers 1/sigma, time sigma/v0, velocities v0, C in v
       .def(
           "compute",
           [](py::object self, const py::handle& box, const py::handle& positions,
-             const py::handle& velocities, double time) {
-            self.cast<Currents&>().compute(box, positions, velocities, time);
+             const py::handle& velocities, double time, const py::handle& centre) {
+            self.cast<Currents&>().compute(box, positions, velocities, time, centre);
             return self;
           },
           py::arg("box"), py::arg("positions"), py::arg("velocities"), py::arg("time"),
+          py::arg("centre") = py::none(),
           R"(Add one frame.
 
 Parameters
@@ -162,11 +166,17 @@ box : float or array_like
     L (square box), [Lx, Ly] or [Lx, Ly, Lz] (Lz ignored): periodic box edges, sigma. Every
     frame must have the first frame's box.
 positions : array_like, N x 2 or N x 3
-    Positions, sigma (z dropped; any periodic image).
+    Positions, sigma (z dropped).
 velocities : array_like, N x 2 or N x 3
     Lab-frame velocities, v0 (z dropped), one row per position.
 time : float
     The frame's time, sigma/v0 (frames must be equally spaced, to 1e-6 relative).
+centre : array_like, [x, y], optional
+    The centre of mass, sigma, which the phases follow unless lab_frame (velocities are
+    relative to the frame's mean, so positions must move with it: a gas that drifts would
+    otherwise turn every j(k) by k . its displacement). Default: the mean of `positions`,
+    right for unwrapped positions; for positions wrapped into the box give the mean of
+    positions + images x L (compute_trajectory does).
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, no particles,
 another box or particle number than the first frame's. The computation releases the GIL.

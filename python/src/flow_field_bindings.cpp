@@ -5,8 +5,10 @@
 
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "bindings.hpp"
+#include "gran/analysis/centre_of_mass.hpp"
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/vortex_run.hpp"
 #include "gran/analysis/vortex_structure.hpp"
@@ -32,7 +34,8 @@ class Flow {
   }
 
   void compute(const py::handle& box, const py::handle& positions, const py::handle& velocities,
-               const py::handle& later_positions, const py::handle& later_velocities) {
+               const py::handle& later_positions, const py::handle& later_velocities,
+               const py::handle& displacement) {
     const Eigen::Vector2d edges = box_from(box, "box");
     const bool lagged = !later_positions.is_none() || !later_velocities.is_none();
     if (lagged && (later_positions.is_none() || later_velocities.is_none())) {
@@ -43,6 +46,12 @@ class Flow {
     const FrameArrays later =
         lagged ? frame_arrays(edges, later_positions, later_velocities, "later_") : FrameArrays{};
     if (lagged) check_rows(later.positions, now.positions.size(), "later_positions", "positions");
+    if (!displacement.is_none() && !lagged) {
+      throw py::value_error("displacement: belongs to a lagged field (give later_positions too)");
+    }
+    const Eigen::Vector2d shift = displacement.is_none()
+                                      ? Eigen::Vector2d::Zero()
+                                      : displacement_from(displacement, "displacement");
     result_.reset();
     try {
       py::gil_scoped_release release;
@@ -50,7 +59,8 @@ class Flow {
       const analysis::FrameView origin(edges, now.positions.view(), now.velocities.view());
       if (lagged) {
         field_.accumulate(
-            origin, analysis::FrameView(edges, later.positions.view(), later.velocities.view()));
+            origin, analysis::FrameView(edges, later.positions.view(), later.velocities.view()),
+            shift);
       } else {
         field_.accumulate(origin);
       }
@@ -122,6 +132,28 @@ py::object centre(const analysis::VortexCentre& c) {
 }  // namespace
 
 void bind_flow_field(py::module_& m) {
+  m.def(
+      "_at_rest",
+      [](const py::handle& velocities) {
+        const Points v = Points::from(velocities, "velocities");
+        return analysis::at_rest(v.view());
+      },
+      py::arg("velocities"),
+      "Whether the mean velocity vanishes (below 1e-6 of the rms speed): a gas that does not "
+      "drift.");
+  m.def(
+      "_file_centre_of_mass",
+      [](const formats::Frame& frame, const std::string& who) {
+        try {
+          const Eigen::Vector2d c =
+              analysis::file_centre_of_mass(frame, who, "give lab_frame=True for such a file");
+          return py::make_tuple(c.x(), c.y());
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+      },
+      py::arg("frame"), py::arg("who"),
+      "The centre of mass of a frame read from a file, sigma, as gran-analyze follows it.");
   m.def(
       "_lag_frames",
       [](const formats::TrajectoryReader& reader, double lag) {
@@ -213,13 +245,14 @@ Units: lengths sigma, velocities v0.
           "compute",
           [](py::object self, const py::handle& box, const py::handle& positions,
              const py::handle& velocities, const py::handle& later_positions,
-             const py::handle& later_velocities) {
+             const py::handle& later_velocities, const py::handle& displacement) {
             self.cast<Flow&>().compute(box, positions, velocities, later_positions,
-                                       later_velocities);
+                                       later_velocities, displacement);
             return self;
           },
           py::arg("box"), py::arg("positions"), py::arg("velocities"),
           py::arg("later_positions") = py::none(), py::arg("later_velocities") = py::none(),
+          py::arg("displacement") = py::none(),
           R"(Add one origin frame.
 
 Parameters
@@ -232,6 +265,11 @@ positions, velocities : array_like, N x 2 or N x 3
     float64 N x 2 arrays are read in place.
 later_positions, later_velocities : array_like, N x 2 or N x 3, optional
     The same particles (same order) at t' > t for the lagged field; omitted: t' = t.
+displacement : array_like, [dx, dy], optional
+    The centre of mass's displacement from t to t', sigma, subtracted from every separation
+    of the lagged field (compute_trajectory takes it from the frames' image counters). With
+    velocities relative to the frames' mean (not lab_frame) the separations belong in the
+    centre of mass's frame too: a gas that drifts would otherwise shift the lagged field.
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, a row count
 different from positions, a box that cannot hold N disks of diameter 1 sigma, a position more than
@@ -245,6 +283,9 @@ Returns self.
       .def_property_readonly(
           "n_frames", [](const Flow& f) { return f.field().frame_sums().size(); },
           "Origin frames computed so far.")
+      .def_property_readonly(
+          "lab_frame", [](const Flow& f) { return !f.field().options().subtract_mean_velocity; },
+          "Whether velocities are used as given (True) or relative to the frame mean.")
       .def_property_readonly(
           "side", [](const Flow& f) { return f.field().grid().side(); },
           "Bins along each axis, 2K + 1.")

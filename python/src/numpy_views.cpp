@@ -245,4 +245,41 @@ std::string keyword_message(const std::string& message,
   return message;
 }
 
+std::vector<Eigen::Vector2i> images_from(const py::handle& object, std::size_t rows,
+                                         const std::string& name) {
+  const py::array array = py::array::ensure(object);
+  if (!array || (array.dtype().kind() != 'i' && array.dtype().kind() != 'u')) {
+    throw py::type_error(name + ": expected an N x 2 array of integers");
+  }
+  if (array.ndim() != 2 || static_cast<std::size_t>(array.shape(0)) != rows ||
+      (array.shape(1) != 2 && array.shape(1) != 3)) {
+    throw py::value_error(name + ": expected " + std::to_string(rows) +
+                          " rows of 2 (or 3) image counters");
+  }
+  const auto counters = array.cast<py::array_t<std::int64_t, py::array::c_style>>();
+  const auto view = counters.unchecked<2>();
+  std::vector<Eigen::Vector2i> images(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (py::ssize_t a = 0; a < 2; ++a) {
+      const std::int64_t n = view(static_cast<py::ssize_t>(i), a);
+      if (n < INT32_MIN || n > INT32_MAX) {
+        throw py::value_error(name + ": expected 32-bit counters, found " + std::to_string(n) +
+                              " in row " + std::to_string(i));
+      }
+      images[i][static_cast<int>(a)] = static_cast<int>(n);
+    }
+  }
+  return images;
+}
+
+Eigen::Vector2d displacement_from(const py::handle& object, const std::string& name) {
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(object);
+  if (!array || array.ndim() != 1 || (array.shape(0) != 2 && array.shape(0) != 3)) {
+    throw py::value_error(name + ": expected [dx, dy] in sigma");
+  }
+  const Eigen::Vector2d d{array.at(0), array.at(1)};
+  if (!d.allFinite()) throw py::value_error(name + ": expected finite components");
+  return d;
+}
+
 }  // namespace gran::python

@@ -84,6 +84,13 @@ struct FrameArrays {
 FrameArrays frame_arrays(const Eigen::Vector2d& box, const py::handle& positions,
                          const py::handle& velocities, const std::string& prefix = "");
 
+/// N x 2 (or N x 3, z dropped) integer image counters of `rows` particles, 32-bit; errors name
+/// the argument `name`.
+std::vector<Eigen::Vector2i> images_from(const py::handle& object, std::size_t rows,
+                                         const std::string& name);
+/// A displacement [dx, dy] (or [dx, dy, dz], dz ignored), sigma, finite.
+Eigen::Vector2d displacement_from(const py::handle& object, const std::string& name);
+
 /// Throws py::value_error unless `points` has `expected` rows.
 void check_rows(const Points& points, std::size_t expected, const std::string& name,
                 const std::string& reference);

@@ -70,33 +70,6 @@ std::vector<Eigen::Vector2d> copy_of(const Points& points) {
   return {points.view().begin(), points.view().end()};
 }
 
-/// N x 2 (or N x 3, z dropped) integer image counters.
-std::vector<Eigen::Vector2i> images_from(const py::handle& object, std::size_t rows) {
-  const py::array array = py::array::ensure(object);
-  if (!array || (array.dtype().kind() != 'i' && array.dtype().kind() != 'u')) {
-    throw py::type_error("images: expected an N x 2 array of integers");
-  }
-  if (array.ndim() != 2 || static_cast<std::size_t>(array.shape(0)) != rows ||
-      (array.shape(1) != 2 && array.shape(1) != 3)) {
-    throw py::value_error("images: expected " + std::to_string(rows) +
-                          " rows of 2 (or 3) image counters");
-  }
-  const auto counters = array.cast<py::array_t<std::int64_t, py::array::c_style>>();
-  const auto view = counters.unchecked<2>();
-  std::vector<Eigen::Vector2i> images(rows);
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (py::ssize_t a = 0; a < 2; ++a) {
-      const std::int64_t n = view(static_cast<py::ssize_t>(i), a);
-      if (n < INT32_MIN || n > INT32_MAX) {
-        throw py::value_error("images: expected 32-bit counters, found " + std::to_string(n) +
-                              " in row " + std::to_string(i));
-      }
-      images[i][static_cast<int>(a)] = static_cast<int>(n);
-    }
-  }
-  return images;
-}
-
 /// A frame built from arrays (gran's GSD reader, gran-convert): positions already in [0, L).
 formats::Frame frame_from(std::int64_t step, double time, const py::handle& box,
                           const py::handle& positions, const py::handle& velocities,
@@ -120,7 +93,7 @@ formats::Frame frame_from(std::int64_t step, double time, const py::handle& box,
     check_rows(v, points.size(), "velocities", "positions");
     frame.velocity = copy_of(v);
   }
-  if (!images.is_none()) frame.image = images_from(images, points.size());
+  if (!images.is_none()) frame.image = images_from(images, points.size(), "images");
   return frame;
 }
 

@@ -335,9 +335,16 @@ def test_vortex_gran_file(short_run, gran_universe, cli, selection):
         flow_agree(array_field(by_time), columns, attrs, f"{what}: array API, lag")
         assert (by_time.lag_frames, by_time.lag_time) == (lag, attrs["lag_time"])
 
-        through_mda = gran.mda.FlowField(gran_universe.atoms, extent=4, lag_frames=lag).run(
-            **run_options(*selection))
-        fed = gran.FlowField(extent=4)
+        # The gas drifts (white noise): a lagged field in the centre of mass's frame needs the
+        # image counters, which MDAnalysis does not give, so gran.mda refuses it and is compared
+        # in the lab frame.
+        if lag:
+            with pytest.raises(ValueError, match="image counters"):
+                gran.mda.FlowField(gran_universe.atoms, extent=4, lag_frames=lag).run(
+                    **run_options(*selection))
+        through_mda = gran.mda.FlowField(gran_universe.atoms, extent=4, lag_frames=lag,
+                                         lab_frame=True).run(**run_options(*selection))
+        fed = gran.FlowField(extent=4, lab_frame=True)
         for k in selected(len(frames), *selection):
             if k + lag < len(frames):
                 box, p, v = frames[k]
@@ -370,7 +377,7 @@ def test_mda_flow_field_lag_uses_every_origin(gran_universe, short_run):
     iteration must continue from the origin's successor (it used to continue from the lagged
     frame's, so that only every (lag+1)-th frame was an origin)."""
     n = len(gran_universe.trajectory)
-    analysis = gran.mda.FlowField(gran_universe.atoms, extent=4, lag_frames=2).run()
+    analysis = gran.mda.FlowField(gran_universe.atoms, extent=4, lag_frames=2, lab_frame=True).run()
     assert analysis.results.n_frames == n - 2
 
 

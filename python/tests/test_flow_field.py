@@ -40,7 +40,14 @@ def test_lagged_arrays_equal_frame_by_frame_feeding(sim_run):
     by_hand = gran.FlowField(extent=4)
     for k in range(10):
         now, later = traj[k], traj[k + 2]
+        # The gas drifts: the separations follow its centre of mass, the mean of the unwrapped
+        # positions (computed as gran does, so that every pair lands in the same bin).
+        centres = [np.array(gran._gran._file_centre_of_mass(f, "test")) for f in (now, later)]
+        np.testing.assert_allclose(centres[1] - centres[0],
+                                   np.mean(later.positions + later.images * later.box, axis=0)
+                                   - np.mean(now.positions + now.images * now.box, axis=0),
+                                   rtol=0, atol=1e-9)
         by_hand.compute(now.box, now.positions, now.velocities, later.positions,
-                        later.velocities)
+                        later.velocities, centres[1] - centres[0])
     np.testing.assert_array_equal(by_trajectory.u_x, by_hand.u_x)
     np.testing.assert_array_equal(by_trajectory.u_y_error, by_hand.u_y_error)

@@ -9,7 +9,10 @@
 #include <complex>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
+#include "gran/analysis/centre_of_mass.hpp"
 #include "gran/analysis/current_correlation.hpp"
 
 namespace gran::analysis {
@@ -98,7 +101,8 @@ TEST(CurrentSample, MatchesABruteForceSum) {
   CurrentCorrelationConfig config;
   config.wave_vectors = 30;
   const WaveVectorShells shells = current_wave_vectors(box, config);
-  const CurrentSample sample = current_sample(box, shells.vectors, r, v, true);
+  const CurrentSample sample =
+      current_sample(box, shells.vectors, r, v, true, Eigen::Vector2d::Zero());
   for (std::size_t w = 0; w < shells.vectors.size(); ++w) {
     const WaveVector& k = shells.vectors[w];
     std::complex<double> jx, jy;
@@ -154,6 +158,76 @@ TEST(CurrentCorrelation, RecoversTheViscosityOfADecayingShearWave) {
   // The wave is transverse: C_par is only what the wave sampled at random positions leaks
   // into k = (2 pi / L, 0), of order A^2 / 4, far below C_perp's N A^2 / 8.
   EXPECT_LT(r.c_par[0][0].mean, 0.01 * r.c_perp[0][0].mean);
+}
+
+// The shear wave of the test above in a gas that drifts at V = (0.7, -0.4): positions wrapped
+// into the box with their image counters, velocities plus V. The correlations follow the centre
+// of mass, so they equal those of the gas at rest to rounding. Without following it the phases
+// turn by k . V t, which at the largest lag (k V_y t = 0.63) is far outside that tolerance.
+TEST(CurrentCorrelation, FollowsADriftingCentreOfMass) {
+  std::mt19937_64 rng(11);
+  const double box = 40.0;
+  const std::size_t n = 2000;
+  const double k = two_pi / box;
+  const Eigen::Vector2d drift(0.7, -0.4);
+  const auto positions = random_positions(n, box, rng);
+  CurrentCorrelationConfig config;
+  config.max_lag = 10.0;
+  CurrentCorrelation rest(config), drifting(config);
+  for (int f = 0; f < 80; ++f) {
+    const double t = f * 0.5;
+    auto velocities = gaussian_velocities(n, 0.05, rng);
+    std::vector<Eigen::Vector2d> moved(n), moving(n);
+    std::vector<Eigen::Vector2i> image(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      velocities[i].x() += std::exp(-0.04 * t) * std::sin(k * positions[i].y());
+      const Eigen::Vector2d unwrapped = positions[i] + drift * t;
+      image[i] = (unwrapped / box).array().floor().cast<int>();
+      moved[i] = unwrapped - image[i].cast<double>() * box;
+      moving[i] = velocities[i] + drift;
+    }
+    rest.accumulate({box, box}, positions, velocities, t);
+    drifting.accumulate({box, box}, moved, moving, t, centre_of_mass({box, box}, moved, image));
+  }
+  const CurrentCorrelationResult a = rest.result(10);
+  const CurrentCorrelationResult b = drifting.result(10);
+  ASSERT_EQ(a.k.size(), b.k.size());
+  for (std::size_t s = 0; s < a.k.size(); ++s) {
+    for (std::size_t l = 0; l <= a.lag_frames; ++l) {
+      const double scale = std::abs(a.c_perp[s][0].mean) + std::abs(a.c_par[s][0].mean);
+      EXPECT_NEAR(b.c_perp[s][l].mean, a.c_perp[s][l].mean, 1e-9 * scale) << s << " " << l;
+      EXPECT_NEAR(b.c_par[s][l].mean, a.c_par[s][l].mean, 1e-9 * scale) << s << " " << l;
+    }
+  }
+  EXPECT_NEAR(b.nu[0].mean, a.nu[0].mean, 1e-9 * a.nu[0].mean);
+}
+
+// A frame read from a file holds wrapped positions: without image counters the centre of mass
+// of a drifting gas cannot be followed, and the frame is refused unless lab-frame; a gas at
+// rest (zero mean velocity) does not drift and is accepted.
+TEST(CurrentCorrelation, RefusesAFileFrameOfADriftingGasWithoutImageCounters) {
+  std::mt19937_64 rng(3);
+  formats::Frame frame;
+  frame.box = {10.0, 10.0};
+  frame.position = random_positions(50, 10.0, rng);
+  frame.velocity = gaussian_velocities(50, 1.0, rng);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& v : frame.velocity) mean += v / 50.0;
+  formats::Frame at_rest = frame;
+  for (auto& v : at_rest.velocity) v -= mean;
+  CurrentCorrelation resting(CurrentCorrelationConfig{});
+  EXPECT_NO_THROW(resting.accumulate(at_rest));
+  CurrentCorrelation cc(CurrentCorrelationConfig{});
+  try {
+    cc.accumulate(frame);
+    FAIL() << "accepted a frame without image counters";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("image counters"), std::string::npos) << e.what();
+  }
+  CurrentCorrelationConfig lab;
+  lab.lab_frame = true;
+  CurrentCorrelation lab_frame(lab);
+  EXPECT_NO_THROW(lab_frame.accumulate(frame));
 }
 
 // Independent Gaussian velocities (T = 1) in every frame, fresh random positions: C(k, t > 0)

@@ -351,6 +351,46 @@ TEST(FlowField, PairLoopMatchesEveryPairWithTheSameArithmetic) {
 
 // The work is split into pieces that do not depend on the thread count and added in piece
 // order, so 1, 2 and 3 threads give the same bits, at equal times and lagged.
+// A lagged field of a gas that drifts by D between the frames (every later position + D, every
+// later velocity + V), given D, equals that of the gas at rest: the separations are taken in the
+// centre of mass's frame. Positions on a grid of 2^-10 sigma and a D of that grid keep the
+// shifted separations exact, so every pair lands in the same bin; the sums differ only by the
+// rounding of the mean velocity. Without D the field is shifted, and the counts differ.
+TEST(FlowField, LaggedFieldFollowsTheCentreOfMass) {
+  std::mt19937_64 rng(12);
+  Frame origin = random_frame(3000, 70.0, rng);
+  for (auto& p : origin.position) p = (p * 1024.0).array().round() / 1024.0;
+  Frame later = origin;
+  for (std::size_t i = 0; i < later.size(); ++i) {
+    later.position[i] += (origin.velocity[i] * 1024.0).array().round().matrix() / 1024.0;
+  }
+  const Eigen::Vector2d displacement(2.5, -1.25);
+  const Eigen::Vector2d drift(0.6, -0.3);
+  Frame drifted = later;
+  for (std::size_t i = 0; i < drifted.size(); ++i) {
+    drifted.position[i] += displacement;
+    drifted.velocity[i] += drift;
+  }
+  const auto total = [&](const Frame& then, const Eigen::Vector2d& d) {
+    FlowField field({.extent = 10.0, .bin = 1.0});
+    field.accumulate(origin, then, d);
+    return field.total();
+  };
+  const FlowFieldSums rest = total(later, Eigen::Vector2d::Zero());
+  const FlowFieldSums followed = total(drifted, displacement);
+  EXPECT_EQ(followed.count, rest.count);
+  double scale = 0.0;
+  for (std::size_t b = 0; b < rest.sum_x.size(); ++b) {
+    scale = std::max({scale, std::abs(rest.sum_x[b]), std::abs(rest.sum_y[b])});
+  }
+  for (std::size_t b = 0; b < rest.sum_x.size(); ++b) {
+    EXPECT_NEAR(followed.sum_x[b], rest.sum_x[b], 1e-12 * scale) << b;
+    EXPECT_NEAR(followed.sum_y[b], rest.sum_y[b], 1e-12 * scale) << b;
+  }
+  EXPECT_NEAR(followed.origin_x, rest.origin_x, 1e-12 * std::abs(rest.origin_x));
+  EXPECT_NE(total(drifted, Eigen::Vector2d::Zero()).count, rest.count);
+}
+
 TEST(FlowField, AnyThreadCountGivesTheSameBits) {
   std::mt19937_64 rng(10);
   const Frame frame = random_frame(3000, 70.0, rng);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../common/temp_dir.hpp"
+#include "gran/analysis/centre_of_mass.hpp"
 #include "gran/analysis/flow_field.hpp"
 #include "gran/analysis/vortex_run.hpp"
 #include "gran/formats/error.hpp"
@@ -56,6 +57,7 @@ std::vector<formats::Frame> write_trajectory(const fs::path& path, std::size_t f
   header.creator_version = "test";
   auto writer = formats::TrajectoryWriter::create(path, header);
   std::vector<formats::Frame> written;
+  frame.image.assign(particles, Eigen::Vector2i::Zero());  // the frames drift: kept unwrapped
   for (std::size_t k = 0; k < frames; ++k) {
     frame.step = static_cast<std::int64_t>(k);
     frame.time = interval * static_cast<double>(k);
@@ -65,8 +67,9 @@ std::vector<formats::Frame> write_trajectory(const fs::path& path, std::size_t f
     for (std::size_t i = 0; i < particles; ++i) {
       Eigen::Vector2d& p = frame.position[i];
       p += frame.velocity[i] * interval;
-      p.x() -= box * std::floor(p.x() / box);
-      p.y() -= box * std::floor(p.y() / box);
+      const Eigen::Vector2i wraps = (p / box).array().floor().cast<int>();
+      p -= wraps.cast<double>() * box;
+      frame.image[i] += wraps;
     }
   }
   writer.close();
@@ -95,7 +98,11 @@ TEST(VortexRun, LagsAreRoundedToFramesAndCountedInCollisionTimes) {
 
   // The lagged table is exactly the kernel fed with frame pairs (k, k + 2).
   FlowField direct({.extent = 6.0, .bin = 1.0});
-  for (std::size_t k = 0; k + 2 < frames.size(); ++k) direct.accumulate(frames[k], frames[k + 2]);
+  // The frames drift: the pass follows their centre of mass (centre_of_mass.hpp).
+  const auto centre = [&](std::size_t k) { return file_centre_of_mass(frames[k], "test", ""); };
+  for (std::size_t k = 0; k + 2 < frames.size(); ++k) {
+    direct.accumulate(frames[k], frames[k + 2], centre(k + 2) - centre(k));
+  }
   const FlowFieldResult expected = direct.result(10);
   const auto& lagged = table(results, "run0/lag1");
   const auto& u_x = column(lagged, "u_x");

@@ -65,6 +65,8 @@ analyses:
              options: [--blocks, auto, --fit, --fit-range, all, --fit-range, largest=3, --l0, 52]}
   elastic-pressure: {command: pressure, runs: [elastic-check]}
   structure: {command: structure, runs: *boxes}
+  # the time correlations of the momentum density and the shear viscosity nu(k) of their decay
+  currents: {command: currents, runs: *boxes, options: [--max-lag, 100]}
   vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
   vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
   vortex-boltzmann: {command: vortex, runs: [flow-boltzmann], options: *vortex}
@@ -85,6 +87,7 @@ figures:
     results: [vortex-white-noise, vortex-elastic]
     options: [--labels, white noise, elastic, --closeup, 0, 5, 0, 5, --background, vorticity]
   fig7-structure: {command: structure, results: [structure], options: [--logx, --logy]}
+  fig8-currents: {command: currents, results: [currents]}
 
 # The Ornstein-Zernike fit of S_perp(k)/T takes k <= 0.5/sigma, where S_perp rises steeply above T
 # (the form leaves chi^2/dof of several with k up to 1/sigma, of order 1 up to 0.5/sigma).

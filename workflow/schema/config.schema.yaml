@@ -135,7 +135,7 @@ definitions:
     additionalProperties: false
     required: [command, runs]
     properties:
-      command: {enum: [corr, collisions, pressure, vortex, structure, snapshot]}
+      command: {enum: [corr, collisions, pressure, vortex, structure, currents, snapshot]}
       runs: {type: array, minItems: 1, items: {type: string}}
       options: {$ref: "#/definitions/options", default: []}
 
@@ -145,16 +145,17 @@ definitions:
     additionalProperties: false
     required: [command, results]
     properties:
-      command: {enum: [corr, collisions, pressure, vortex, structure]}
+      command: {enum: [corr, collisions, pressure, vortex, structure, currents]}
       results: {type: array, minItems: 1, items: {type: string}}
       options: {$ref: "#/definitions/options", default: []}
 
   report:
     description: >
       paper: report.md beside the paper's numbers (needs the analyses corr, collisions,
-      pressure, elastic-pressure, structure, vortex-white-noise, vortex-accelerated,
-      vortex-boltzmann, vortex-elastic, the flow-* runs and the `kick` calibration; the
-      Ornstein-Zernike fit of the structure analysis takes the bins with k up to
+      pressure, elastic-pressure, structure, currents (of the runs of structure, in the same
+      order), vortex-white-noise, vortex-accelerated, vortex-boltzmann, vortex-elastic, the
+      flow-* runs and the `kick` calibration; the Ornstein-Zernike fit of the structure
+      analysis and the driven check's viscosity take the bins and shells with k up to
       `structure_fit_k_max`, in 1/sigma). flow-sweep: summary.md,
       summary.tsv and figures/flow-ratio.png, the flow-field ratio of the vortex `analyses`
       against the gran-sim option `parameter`, beside `reference`. sweep: report.md,

@@ -14,10 +14,12 @@ import time
 
 sys.path.insert(0, snakemake.scriptdir)
 from structure_fit import independent_of_box, read_table, versus_box  # noqa: E402
-from report_parts import figures_section, run_times_section  # noqa: E402
+from driven_check import read_table as read_check  # noqa: E402
+from report_parts import analysis_times_section, figures_section, run_times_section  # noqa: E402
 from results import collisions_and_particles, steady_temperature  # noqa: E402
 import study as study_config  # noqa: E402
 
+ENSKOG_NU = 1.8525  # Enskog's kinematic shear viscosity of hard disks at nu = 0.5 and T = 1 [sigma v0]
 ELASTIC_Z = 4.10636
 ELASTIC_G = 1.55318
 PAPER_FITS = {"all": (1.3, -0.04), "largest=3": (1.295, -0.038)}
@@ -179,6 +181,58 @@ def structure_section(config, results):
     return lines
 
 
+def currents_section(config, results):
+    """Section 5: the shear viscosity of each box's current decay, and the fluctuating-hydrodynamics
+    check of the 1/k^2 rise of S_perp (results/driven-check.tsv, workflow/scripts/driven_check.py)."""
+    import h5py
+    rows = read_check(results["driven-check"])
+    k0 = {}
+    with h5py.File(results["currents"], "r") as f:
+        for row in rows:
+            table = f[f"{row['run']}/viscosity"]
+            k0[row["run"]] = (attr(table, "k0"), attr(table, "nu_k0"), attr(table, "nu_k0_error"))
+    k_max = config["report"]["structure_fit_k_max"]
+    lines = ["## 5. Shear viscosity and the driven check (white noise, the boxes of section 1)", "",
+             "nu(k) from the decay C_perp(k, t) = C_perp(k, 0) exp(-nu k^2 t) of the transverse momentum density "
+             "(gran-analyze currents; data-schema/results/currents.md): at the smallest shell k0 = 2 pi/L, and the "
+             f"weighted mean over the shells with k <= {k_max:g}/sigma whose decay the fit resolved. Enskog: "
+             f"elastic hard disks at this T, {ENSKOG_NU} sqrt(T). Driven check: with the bath's kicks as a "
+             "momentum noise independent from particle to particle, linear hydrodynamics predicts "
+             "S_perp(k)/T - 1 = B/k^2 with B = Q / (2 nu T), Q the energy injected per particle and unit time "
+             "(the runs' interval_energy_injected), nu the mean above; B measured is section 4's. nu implied "
+             "is the viscosity for which the prediction gives the measured B.", "",
+             "| L (sigma) | T | nu at k0 (k0) | nu, mean (shells) | Enskog | Q | B predicted | B measured | "
+             "measured / predicted | nu implied |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        k, nu0, nu0_error = k0[row["run"]]
+        mean = (f"{fmt(row['nu'], row['nu_error'], 3)} ({row['nu_shells']})" if row["nu_shells"] else "-")
+        predicted = fmt(row["B_predicted"], row["B_predicted_error"], 3) if row["status"] == "ok" else row["status"]
+        ratio = fmt(row["B_ratio"], row["B_ratio_error"], 3) if row["status"] == "ok" else "-"
+        lines.append(f"| {row['L']:.1f} | {row['T']:.4g} | {fmt(nu0, nu0_error, 3)} ({k:.3g}) | {mean} | "
+                     f"{ENSKOG_NU * math.sqrt(row['T']):.3g} | {fmt(row['Q'], row['Q_error'], 4)} | {predicted} | "
+                     f"{fmt(row['B'], row['B_error'], 3)} | {ratio} | {fmt(row['nu_implied'], row['nu_implied_error'], 3)} |")
+    lines.append("")
+    checked = [r for r in rows if r["status"] == "ok"]
+    if checked:
+        agree = [r for r in checked if abs(r["B_ratio"] - 1) <= 2 * r["B_ratio_error"]]
+        low, high = min(r["B_ratio"] for r in checked), max(r["B_ratio"] for r in checked)
+        if len(agree) == len(checked):
+            lines.append(f"In every box checked the measured B agrees with the prediction within 2 standard errors "
+                         f"(ratios {low:.3g} to {high:.3g}).")
+        else:
+            lines.append(f"The measured B is {low:.3g} to {high:.3g} times the prediction "
+                         f"({len(checked) - len(agree)} of {len(checked)} boxes beyond 2 standard errors): "
+                         "with these viscosities, linear fluctuating hydrodynamics "
+                         + ("underestimates" if low > 1 else "overestimates" if high < 1 else "does not describe")
+                         + " the transverse flows. Equivalently, the measured B requires the viscosity in the last "
+                         "column instead of the current decay's."
+                         + (" The current decay is a fit of one exponential; a decay faster than viscous (for "
+                            "example the advection of a mode by the other modes' flows) gives a nu above the one "
+                            "that damps the flows." if low > 1 else ""))
+        lines.append("")
+    return lines
+
+
 def write_report(config, inputs, output):
     """Writes report.md, our numbers beside the paper's."""
     import h5py
@@ -285,6 +339,7 @@ def write_report(config, inputs, output):
         failed.append("white-noise flow-field ratio well above (5x) the elastic one")
 
     lines += structure_section(config, results)
+    lines += currents_section(config, results)
 
     lines += figures_section(config, [path for path in results.values()
                                       if isinstance(path, str) and path.startswith("figures/")])
@@ -298,7 +353,7 @@ def write_report(config, inputs, output):
         "G below the elastic value in every box",
         "velocity correlation <v1par v2par> positive at contact in every box",
         "white-noise flow-field ratio well above (5x) the elastic one")]
-    lines += [""] + run_times_section(inputs.runs)
+    lines += [""] + run_times_section(inputs.runs) + analysis_times_section(config)
     with open(output, "w") as f:
         f.write("\n".join(lines) + "\n")
 

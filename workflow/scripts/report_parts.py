@@ -1,8 +1,9 @@
 """Sections shared by the paper report (report.py) and the sweep report (sweep_report.py):
-the figures, shown inline with a caption each, and the run times."""
+the figures, shown inline with a caption each, the run times and the analysis times."""
+import glob
 import os
 
-from results import calibration_times, run_times
+from results import benchmark_seconds, calibration_times, run_times
 
 # What each gran-plot figure (by its command) and gran-analyze snapshot shows.
 CAPTIONS = {
@@ -17,6 +18,8 @@ CAPTIONS = {
               "vortex centre only where the circulation of u around it has the sense of its half and is "
               "at least 4 times its block error, so pure noise (the elastic field) shows none",
     "structure": "velocity structure factors S_par(k)/T and S_perp(k)/T (gran-plot structure)",
+    "currents": "transverse current correlations C_perp(k, t)/C_perp(k, 0) of the smallest shells with the "
+                "fitted exp(-nu k^2 t), and the shear viscosity nu(k) against k (gran-plot currents)",
     "snapshot": "a frame of the run, the disks coloured by their velocity (gran-analyze snapshot, --color)",
     "sweep": "T, Z, G, the flow-field ratio, S_perp/T at the smallest k and its fitted amplitude B against "
              "the swept option, one standard error; dashed: elastic hard disks (and S_perp/T = 1)",
@@ -50,4 +53,20 @@ def run_times_section(runs):
         wall = f"{seconds:.1f}" if seconds is not None else "-"
         rate = f"{collisions / seconds:.3g}" if seconds else "-"
         lines.append(f"| {name} | {n} | {collisions:.3g} | {wall} | {rate} |")
+    return lines + [""]
+
+
+def analysis_times_section(config):
+    """## Analysis times: wall time of every gran-analyze job (benchmarks/analyses/), an analysis
+    run as parts summed over its parts and its merge."""
+    lines = ["## Analysis times", "",
+             "gran-analyze wall time per analysis on this machine (benchmarks/analyses/; an analysis split "
+             "into parts: the sum over its part jobs and the merge, which ran side by side).", "",
+             "| analysis | command | runs | wall time (s) |", "|---|---|---|---|"]
+    for name, analysis in config["analyses"].items():
+        parts = sorted(glob.glob(os.path.join("benchmarks", "analyses", name, "part*.tsv")))
+        times = [benchmark_seconds(path) for path in parts + [os.path.join("benchmarks", "analyses", name + ".tsv")]]
+        timed = [t for t in times if t is not None]
+        wall = f"{sum(timed):.1f}" if timed else "-"
+        lines.append(f"| {name} | {analysis['command']} | {', '.join(analysis['runs'])} | {wall} |")
     return lines + [""]

@@ -84,10 +84,13 @@ struct CurrentSample {
 };
 
 /// The sums j_par, j_perp of one frame in `box` over `vectors` (direct sums with exp(i k.r) built
-/// by repeated multiplication per particle: O(N x (vectors + largest |n|))).
+/// by repeated multiplication per particle: O(N x (vectors + largest |n|))). Unless lab_frame,
+/// velocities are relative to their mean and the phases to the centre of mass `centre`:
+/// j(k) exp(-i k . centre), so that the correlations of two frames follow the drifting gas.
 CurrentSample current_sample(const Eigen::Vector2d& box, std::span<const WaveVector> vectors,
                              std::span<const Eigen::Vector2d> position,
-                             std::span<const Eigen::Vector2d> velocity, bool lab_frame);
+                             std::span<const Eigen::Vector2d> velocity, bool lab_frame,
+                             const Eigen::Vector2d& centre);
 
 /// The per-shell correlations over lags 0 .. lag_frames and the viscosity fit of each shell.
 struct CurrentCorrelationResult {
@@ -117,12 +120,17 @@ class CurrentCorrelation {
   /// --fit-until) for a bad value.
   explicit CurrentCorrelation(const CurrentCorrelationConfig& params);
 
-  /// Adds one frame (its time from frame.time). Throws std::invalid_argument for a frame
-  /// without velocities, of another box or particle count than the first, or a bad box.
+  /// Adds one frame (its time from frame.time), its phases following the centre of mass of
+  /// its image counters unless lab_frame (file_centre_of_mass). Throws std::invalid_argument
+  /// for a frame without velocities, of another box or particle count than the first, a bad
+  /// box, or one file_centre_of_mass refuses.
   void accumulate(const formats::Frame& frame);
-  /// The same on plain arrays: box edges and positions in sigma, velocities v0, time sigma/v0.
+  /// The same on plain arrays: box edges and positions in sigma, velocities v0, time sigma/v0,
+  /// and the centre of mass the phases follow, sigma (default: the mean of the positions,
+  /// right for unwrapped ones; centre_of_mass.hpp).
   void accumulate(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
-                  std::span<const Eigen::Vector2d> velocity, double time);
+                  std::span<const Eigen::Vector2d> velocity, double time,
+                  const std::optional<Eigen::Vector2d>& centre = std::nullopt);
   /// Adds the samples of `other` (same box, wave vectors and N) as a further series, or to the
   /// last series (compute.hpp).
   void append(const CurrentCorrelation& other, Series how = Series::separate);

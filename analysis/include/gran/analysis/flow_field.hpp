@@ -94,6 +94,10 @@ struct FlowFieldResult {
 struct LaggedFrames {
   FrameView origin;
   FrameView later;
+  /// The centre of mass's displacement from origin to later, sigma (centre_of_mass.hpp): with
+  /// velocities relative to the frames' mean, separations are taken in its frame. Zero for a
+  /// lab-frame field or a gas that does not drift.
+  Eigen::Vector2d displacement = Eigen::Vector2d::Zero();
 };
 
 class FlowField {
@@ -110,10 +114,14 @@ class FlowField {
   void accumulate(const FrameView& frame);
 
   /// Adds the lagged field (eq. 7): origins and rotations from `origin` (time t), neighbour
-  /// positions and velocities from `later` (time t'). Both frames must have the same particles
-  /// and box.
-  void accumulate(const FrameView& origin, const FrameView& later);
-  void accumulate(const LaggedFrames& frames) { accumulate(frames.origin, frames.later); }
+  /// positions and velocities from `later` (time t'), the separations less `displacement` (the
+  /// centre of mass's from t to t', LaggedFrames). Both frames must have the same particles and
+  /// box.
+  void accumulate(const FrameView& origin, const FrameView& later,
+                  const Eigen::Vector2d& displacement = Eigen::Vector2d::Zero());
+  void accumulate(const LaggedFrames& frames) {
+    accumulate(frames.origin, frames.later, frames.displacement);
+  }
 
   void reset() {
     sums_.clear();
