@@ -7,7 +7,7 @@ namespace gran::formats::layout {
 
 /// Schema version written by this build; the reader refuses a newer major version.
 inline constexpr int schema_major = 1;
-inline constexpr int schema_minor = 5;
+inline constexpr int schema_minor = 6;
 
 inline constexpr std::string_view module_group = "/h5md/modules/gran";
 inline constexpr std::string_view particles_root = "/particles";

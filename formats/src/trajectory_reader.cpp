@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "gran/formats/observables.hpp"
+#include "gran/formats/parameter_keys.hpp"
 #include "layout.hpp"
 #include "parameters_io.hpp"
 #include "trajectory_reader_impl.hpp"
@@ -313,7 +314,14 @@ Parameters TrajectoryReader::parameters() const {
   const Impl& r = *impl_;
   if (detail::kind_of(r.file.get(), str(layout::parameters)) != ObjectKind::group) return {};
   Handle group = detail::open_group(r.file.get(), str(layout::parameters));
-  return detail::read_parameters(group.get());
+  Parameters parameters = detail::read_parameters(group.get());
+  // Accelerated runs of schema 1.5 and earlier redrew both partners always: P = 1.
+  namespace keys = parameter_keys;
+  const auto model = parameters.find(std::string(keys::forcing_model));
+  if (model != parameters.end() && model->second == ParameterValue(std::string("accelerated"))) {
+    parameters.try_emplace(std::string(keys::forcing_redraw_probability), 1.0);
+  }
+  return parameters;
 }
 
 std::optional<ParameterValue> TrajectoryReader::parameter(const std::string& key) const {

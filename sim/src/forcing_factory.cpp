@@ -31,6 +31,8 @@ void validate_forcing(const ForcingConfig& config) {
   refuse_unless(white, config.target_temperature, "--target-temperature", m);
   refuse_unless(white, config.remove_drift ? 1.0 : 0.0, "--remove-drift", m);
   refuse_unless(m == "accelerated", config.acceleration, "--acceleration", m);
+  refuse_unless(m == "accelerated", config.redraw_probability == 1.0 ? 0.0 : 1.0,
+                "--redraw-probability", m);
   refuse_unless(m == "boltzmann", config.bath_temperature, "--bath-temperature", m);
   refuse_unless(m == "boltzmann", config.bath_particles == 1 ? 0.0 : 1.0, "--bath-particles", m);
   if (white) {
@@ -65,7 +67,7 @@ std::unique_ptr<Forcing> make_forcing(const ForcingConfig& config) {
                                             config.calibrated_temperature);
   }
   if (config.model == "accelerated") {
-    return std::make_unique<AcceleratedBath>(config.acceleration);
+    return std::make_unique<AcceleratedBath>(config.acceleration, config.redraw_probability);
   }
   if (config.model == "boltzmann") {
     return std::make_unique<BoltzmannBath>(config.bath_particles, config.bath_temperature);

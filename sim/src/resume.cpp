@@ -72,6 +72,8 @@ const std::vector<OptionRule>& option_rules() {
        [](C c) { return std::string(c.forcing.remove_drift ? "true" : "false"); }},
       {"--acceleration", Rule::must_match,
        [](C c) { return optional_number(c.forcing.acceleration); }},
+      {"--redraw-probability", Rule::must_match,
+       [](C c) { return exact(c.forcing.redraw_probability); }},
       {"--bath-particles", Rule::must_match,
        [](C c) { return std::to_string(c.forcing.bath_particles); }},
       {"--bath-temperature", Rule::must_match,

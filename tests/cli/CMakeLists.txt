@@ -30,3 +30,11 @@ add_test(NAME cli.threads_merge
 set_tests_properties(cli.threads_merge PROPERTIES
   ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TIMEOUT 600)
+
+# Accelerated runs stored before --redraw-probability (P = 1): one --ensemble state with a new
+# P = 1 run, and --resume continues them bit for bit.
+add_test(NAME cli.redraw_probability
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_redraw_probability.py)
+set_tests_properties(cli.redraw_probability PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;GRAN_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  TIMEOUT 300)

@@ -181,6 +181,8 @@ def test_more_blocks_than_frames_is_said(work):
 @pytest.mark.parametrize("given, model", [
     (["--epsilon", "0.5"], "elastic"), (["--beta", "0.5"], "constant"), (["--v0", "2"], "elastic"),
     (["--kick", "1"], None), (["--bath-temperature", "2"], None),
+    (["--redraw-probability", "0.5"], None),
+    (["--redraw-probability", "0.5", "--forcing", "boltzmann", "--bath-temperature", "1"], None),
 ])
 def test_a_setting_the_run_does_not_use_is_refused(work, given, model):
     """An option that the chosen restitution model or bath ignores is refused, naming it."""
@@ -192,6 +194,37 @@ def test_a_setting_the_run_does_not_use_is_refused(work, given, model):
     assert done.returncode == USAGE, done.stderr
     assert f"{given[0]}: not used by" in done.stderr, done.stderr
 
+
+
+ACCELERATED = ["--particles", 64, "--frames", 2, "--frame-interval", 0.5, "--seed", 5,
+               "--forcing", "accelerated", "--acceleration", 1, "--quiet", "--overwrite"]
+
+
+@pytest.mark.parametrize("value", ["0", "-0.5", "1.5", "nan", "inf"])
+def test_redraw_probability_outside_zero_to_one_is_refused(work, value):
+    """0 < P <= 1 or exit 2 naming --redraw-probability, on the command line and in --config."""
+    root, _ = work
+    out = root / "p.h5md"
+    out.unlink(missing_ok=True)
+    done = run(BIN / "gran-sim", *ACCELERATED, "--redraw-probability", value, "-o", out)
+    assert done.returncode == USAGE and "--redraw-probability" in done.stderr, done.stderr
+    config = write_config(root, f"redraw_probability = {value}\n")
+    done = run(BIN / "gran-sim", *ACCELERATED, "--config", config, "-o", out)
+    assert done.returncode == USAGE and "--redraw-probability" in done.stderr, done.stderr
+    assert not out.exists()
+
+
+def test_redraw_probability_one_is_the_run_without_the_option(work):
+    """P = 1 draws no extra random number: the frames are those of a run without the option."""
+    root, _ = work
+    without = run(BIN / "gran-sim", *ACCELERATED, "-o", root / "p_default.h5md")
+    assert without.returncode == 0, without.stderr
+    given = run(BIN / "gran-sim", *ACCELERATED, "--redraw-probability", 1, "-o", root / "p_one.h5md")
+    assert given.returncode == 0, given.stderr
+    for dataset in ("/particles/disks/position/value", "/particles/disks/velocity/value",
+                    "/checkpoint/state"):
+        diff = run("h5diff", root / "p_default.h5md", root / "p_one.h5md", dataset)
+        assert diff.returncode == 0, dataset + ": " + diff.stdout + diff.stderr
 
 @pytest.mark.parametrize("args, said", [
     (["--", "-f", "BOGUS"], "h5repack -f BOGUS: expected to repack the file, found exit 1"),

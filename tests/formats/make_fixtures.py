@@ -198,7 +198,7 @@ def check_attributes(sample):
         assert value.attrs["description"] == "total kinetic energy", dict(value.attrs)
         assert "unit" not in value.attrs
         assert list(f["h5md"].attrs["version"]) == [1, 1]
-        assert list(f["h5md/modules/gran"].attrs["version"]) == [1, 5]
+        assert list(f["h5md/modules/gran"].attrs["version"]) == [1, 6]
         assert f["particles/disks/box"].attrs["dimension"] == 2
         assert list(f["particles/disks/box"].attrs["boundary"]) == ["periodic", "periodic"]
         assert list(f["particles"]) == ["trajectory", "disks"]

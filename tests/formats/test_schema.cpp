@@ -90,7 +90,7 @@ TEST(Schema, FreshFileMatchesTsvObjectForObject) {
   const std::vector<ValidationProblem> problems = validate_trajectory(path);
   for (const ValidationProblem& p : problems) ADD_FAILURE() << p.hdf5_path << ": " << p.message;
   EXPECT_EQ(TrajectoryReader(path).info().schema_version, schema_version());
-  EXPECT_EQ(schema_version(), "1.5");
+  EXPECT_EQ(schema_version(), "1.6");
 }
 
 TEST(Schema, ValidatorReportsUnreadableFileAtRoot) {

@@ -376,6 +376,68 @@ TEST(AcceleratedBath, RedrawsOnlyThePartners) {
   EXPECT_EQ(std::get<double>(bath.parameters().at(std::string(keys::forcing_acceleration))), 2.0);
 }
 
+TEST(AcceleratedBath, AtProbabilityOneDrawsOnlyTheTwoAnglesAsWithoutTheOption) {
+  // P = 1 must consume the forcing stream as the bath did before --redraw-probability existed
+  // (two angles per collision, i then j), so that old runs and resumed files are unchanged.
+  ArrayForcingContext ctx(10, 21);
+  AcceleratedBath bath(1.5, 1.0);
+  bath.start(ctx);
+  for (int c = 0; c < 50; ++c) {
+    gran::sim::Rng expected(ctx.rng().state());
+    const double phi_i = expected.angle();
+    const double phi_j = expected.angle();
+    bath.after_collision(ctx, 3, 7);
+    EXPECT_EQ(ctx.accelerations[3], 1.5 * Vector2d(std::cos(phi_i), std::sin(phi_i)));
+    EXPECT_EQ(ctx.accelerations[7], 1.5 * Vector2d(std::cos(phi_j), std::sin(phi_j)));
+    ASSERT_EQ(ctx.rng().state(), expected.state()) << "collision " << c;
+  }
+}
+
+TEST(AcceleratedBath, RedrawsEachPartnerWithProbabilityP) {
+  // M collisions of the pair (2, 5) at P = 1/4: each partner's direction changes in a fraction
+  // P of its 2M chances, both at once in P^2 of the M collisions (independent draws). A redraw
+  // always shows (a new angle equals the old one with probability ~2^-53). Binomial standard
+  // errors: sqrt(P (1 - P) / 2M) = 0.0022 and sqrt(P^2 (1 - P^2) / M) = 0.0017; the bounds are
+  // 5 of them (fixed seed; a wrong rule, e.g. u > P, one u for both or P^2 per partner, misses
+  // by more than 0.06).
+  constexpr double p = 0.25;
+  constexpr int collisions = 20000;
+  ArrayForcingContext ctx(10, 22);
+  AcceleratedBath bath(2.0, p);
+  bath.start(ctx);
+  int changed = 0, both = 0;
+  for (int c = 0; c < collisions; ++c) {
+    const Vector2d before_i = ctx.accelerations[2], before_j = ctx.accelerations[5];
+    ctx.touched.clear();
+    bath.after_collision(ctx, 2, 5);
+    const bool i = ctx.accelerations[2] != before_i, j = ctx.accelerations[5] != before_j;
+    changed += int{i} + int{j};
+    both += int{i && j};
+    EXPECT_NEAR(ctx.accelerations[2].norm(), 2.0, 1e-15);
+    for (const std::size_t k : ctx.touched) EXPECT_TRUE(k == 2 || k == 5) << k;
+  }
+  EXPECT_NEAR(changed / (2.0 * collisions), p, 5 * 0.0022);
+  EXPECT_NEAR(both / static_cast<double>(collisions), p * p, 5 * 0.0017);
+  EXPECT_EQ(std::get<double>(bath.parameters().at(std::string(keys::forcing_redraw_probability))),
+            p);
+}
+
+TEST(AcceleratedBath, RedrawProbabilityOutsideZeroToOneIsRefusedNamingTheOption) {
+  for (double bad : {0.0, -0.5, 1.0 + 1e-12, 2.0, std::nan(""),
+                     std::numeric_limits<double>::infinity()}) {
+    try {
+      AcceleratedBath bath(1.0, bad);
+      ADD_FAILURE() << "accepted P = " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--redraw-probability"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW(AcceleratedBath(1.0, 1e-9));
+  EXPECT_EQ(std::get<double>(AcceleratedBath(1.0).parameters().at(
+                std::string(keys::forcing_redraw_probability))),
+            1.0);  // stored for every accelerated run
+}
+
 // ---------------------------------------------------------------------------------------------
 // Boltzmann
 
@@ -532,6 +594,16 @@ TEST(ForcingFactory, ValidationNamesTheOffendingOption) {
   config.acceleration = 1.0;
   config.kick = 1.0;  // another bath's option
   EXPECT_NE(rejection(config).find("--kick: not used by --forcing accelerated"), std::string::npos);
+  config.kick = 0.0;
+  config.redraw_probability = 1.5;
+  EXPECT_NE(rejection(config).find("--redraw-probability"), std::string::npos);
+  config.redraw_probability = 0.5;
+  EXPECT_EQ(rejection(config), "");
+  config.model = "boltzmann";
+  config.acceleration = 0.0;
+  config.bath_temperature = 1.0;
+  EXPECT_NE(rejection(config).find("--redraw-probability: not used by --forcing boltzmann"),
+            std::string::npos);
   config = {};
   config.model = "boltzmann";
   config.bath_temperature = 1.0;

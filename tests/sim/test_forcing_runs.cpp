@@ -21,6 +21,7 @@ namespace gran::sim {
 /// Readable test parameters in ctest names.
 inline void PrintTo(const ForcingConfig& config, std::ostream* out) {
   *out << config.model << (config.remove_drift ? " (drift removed)" : "");
+  if (config.redraw_probability != 1.0) *out << " (redraw probability " << config.redraw_probability << ")";
 }
 }  // namespace gran::sim
 
@@ -119,16 +120,21 @@ ForcingConfig white_noise_without_drift() {
 ForcingConfig accelerated() {
   return {.model = "accelerated", .acceleration = 1.0};
 }
+ForcingConfig accelerated_sometimes_redrawn() {
+  return {.model = "accelerated", .acceleration = 1.0, .redraw_probability = 0.5};
+}
 ForcingConfig boltzmann() {
   return {.model = "boltzmann", .bath_particles = 2, .bath_temperature = 1.5};
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryBath, BathRuns,
                          ::testing::Values(white_noise(), white_noise_without_drift(),
-                                           accelerated(), boltzmann()),
+                                           accelerated(), accelerated_sometimes_redrawn(),
+                                           boltzmann()),
                          [](const auto& param_info) {
-                           std::string name = param_info.param.model +
-                                              (param_info.param.remove_drift ? "_no_drift" : "");
+                           const ForcingConfig& f = param_info.param;
+                           std::string name = f.model + (f.remove_drift ? "_no_drift" : "") +
+                                              (f.redraw_probability != 1.0 ? "_p_half" : "");
                            for (char& c : name) {
                              if (c == '-') c = '_';
                            }
@@ -142,6 +148,9 @@ TEST(BathRunParameters, EachBathRecordsItsOptions) {
   EXPECT_EQ(parameter_of<std::int64_t>(dir / "w.h5", keys::forcing_remove_drift), 1);
   run_simulation(small_run(accelerated(), dir / "a.h5"));
   EXPECT_EQ(parameter_double(dir / "a.h5", keys::forcing_acceleration), 1.0);
+  EXPECT_EQ(parameter_double(dir / "a.h5", keys::forcing_redraw_probability), 1.0);
+  run_simulation(small_run(accelerated_sometimes_redrawn(), dir / "a2.h5"));
+  EXPECT_EQ(parameter_double(dir / "a2.h5", keys::forcing_redraw_probability), 0.5);
   run_simulation(small_run(boltzmann(), dir / "b.h5"));
   EXPECT_EQ(parameter_double(dir / "b.h5", keys::forcing_bath_temperature), 1.5);
   EXPECT_EQ(parameter_of<std::int64_t>(dir / "b.h5", keys::forcing_bath_particles), 2);

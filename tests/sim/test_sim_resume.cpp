@@ -80,6 +80,8 @@ TEST(ResumeOptions, ContradictionsAreRefusedNamingTheOptionAndTheStoredValue) {
        "has --initial-temperature 1"},
       {"--collision-log", [](SimConfig& c) { c.collision_log = "all"; },
        "has --collision-log auto"},
+      {"--redraw-probability", [](SimConfig& c) { c.forcing.redraw_probability = 0.5; },
+       "has --redraw-probability 1"},
       {"--bath-particles", [](SimConfig& c) { c.forcing.bath_particles = 3; },
        "has --bath-particles 1"},
   };
@@ -133,6 +135,15 @@ TEST(ResumeOptions, StoredTextsOfEarlierVersionsAreReadAsWritten) {
   EXPECT_EQ(c.box, 0.0);
   EXPECT_EQ(c.frames, 0);
   EXPECT_EQ(c.seed, ~std::uint64_t{0});
+  // An accelerated run stored before --redraw-probability redrew both partners always.
+  const SimConfig accelerated =
+      parse_stored_config("particles=100\nforcing=\"accelerated\"\nacceleration=0.5\n", "old.h5");
+  EXPECT_EQ(accelerated.forcing.redraw_probability, 1.0);
+  EXPECT_EQ(parse_stored_config("forcing=\"accelerated\"\nacceleration=0.5\n"
+                                "redraw-probability=0.25\n",
+                                "new.h5")
+                .forcing.redraw_probability,
+            0.25);
   // A seed past 2^64 (a damaged text) is read as the CLI11 in use reads it or refused as a bad
   // file, never another exception.
   try {

@@ -21,6 +21,9 @@ inline constexpr std::string_view forcing_model =
 inline constexpr std::string_view forcing_kick = "forcing/kick";  ///< dv [v0]
 inline constexpr std::string_view forcing_acceleration =
     "forcing/acceleration";  ///< a [v0^2/sigma]
+/// accelerated: P [1], the probability that a partner's direction is redrawn after a collision
+/// (schema 1.6). A file without it is read as P = 1 (see TrajectoryReader::parameters).
+inline constexpr std::string_view forcing_redraw_probability = "forcing/redraw_probability";
 inline constexpr std::string_view forcing_bath_temperature =
     "forcing/bath_temperature";                                                       ///< [m v0^2]
 inline constexpr std::string_view forcing_bath_particles = "forcing/bath_particles";  ///< K (int)

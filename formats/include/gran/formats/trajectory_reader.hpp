@@ -63,6 +63,9 @@ class TrajectoryReader {
   /// One value per frame. Throws FormatError if absent or of the wrong length.
   [[nodiscard]] std::vector<double> observable(const std::string& name) const;
 
+  /// The stored /parameters, plus the defaults of keys that earlier gran-sim versions did not
+  /// write (forcing/redraw_probability = 1 in an accelerated run), so that an old file and a
+  /// new one of the same run compare equal (--ensemble) and read alike.
   [[nodiscard]] Parameters parameters() const;
   [[nodiscard]] std::optional<ParameterValue> parameter(const std::string& key) const;
 

@@ -22,12 +22,14 @@ struct ForcingConfig {
   /// kick, and target_temperature cleared) by resolve_white_noise_kick; recorded only.
   double calibrated_temperature = 0.0;
   double acceleration = 0.0;        ///< accelerated: a [v0^2/sigma]
+  double redraw_probability = 1.0;  ///< accelerated: P, each partner's redraw after a collision
   std::int64_t bath_particles = 1;  ///< boltzmann: K particles redrawn per collision
   double bath_temperature = 0.0;    ///< boltzmann: T_b [m v0^2]
 };
 
 /// Checks the forcing options before any work: the model is known, its own options are valid
-/// (--kick or --target-temperature for white noise, not both; --acceleration; --bath-particles
+/// (--kick or --target-temperature for white noise, not both; --acceleration and
+/// --redraw-probability; --bath-particles
 /// and --bath-temperature) and no option of another bath is set. Throws std::invalid_argument
 /// naming the option.
 void validate_forcing(const ForcingConfig& config);

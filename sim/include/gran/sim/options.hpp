@@ -54,7 +54,12 @@ inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
                "default: independent directions, V_cm random-walks; analyses subtract it)");
   app.add_option("--acceleration", forcing.acceleration,
                  "accelerated: magnitude a [v0^2/sigma] of every particle's constant "
-                 "acceleration; its direction is redrawn for both partners after a collision");
+                 "acceleration in a random direction");
+  app.add_option("--redraw-probability", forcing.redraw_probability,
+                 "accelerated: probability P, 0 < P <= 1, that each partner of a collision gets "
+                 "a fresh random direction of its acceleration after it (else it keeps its "
+                 "direction, on average over 1/P of its collisions); 1 = both always")
+      ->capture_default_str();
   app.add_option("--bath-particles", forcing.bath_particles,
                  "boltzmann: number K of random particles given a fresh velocity after every "
                  "collision")
