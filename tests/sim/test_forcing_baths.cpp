@@ -423,8 +423,8 @@ TEST(AcceleratedBath, RedrawsEachPartnerWithProbabilityP) {
 }
 
 TEST(AcceleratedBath, RedrawProbabilityOutsideZeroToOneIsRefusedNamingTheOption) {
-  for (double bad : {0.0, -0.5, 1.0 + 1e-12, 2.0, std::nan(""),
-                     std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {0.0, -0.5, 1.0 + 1e-12, 2.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
     try {
       AcceleratedBath bath(1.0, bad);
       ADD_FAILURE() << "accepted P = " << bad;

@@ -21,7 +21,8 @@ namespace gran::sim {
 /// Readable test parameters in ctest names.
 inline void PrintTo(const ForcingConfig& config, std::ostream* out) {
   *out << config.model << (config.remove_drift ? " (drift removed)" : "");
-  if (config.redraw_probability != 1.0) *out << " (redraw probability " << config.redraw_probability << ")";
+  if (config.redraw_probability != 1.0)
+    *out << " (redraw probability " << config.redraw_probability << ")";
 }
 }  // namespace gran::sim
 

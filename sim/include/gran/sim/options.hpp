@@ -56,9 +56,10 @@ inline void add_forcing_options(CLI::App& app, ForcingConfig& forcing) {
                  "accelerated: magnitude a [v0^2/sigma] of every particle's constant "
                  "acceleration in a random direction");
   app.add_option("--redraw-probability", forcing.redraw_probability,
-                 "accelerated: probability P, 0 < P <= 1, that each partner of a collision gets "
-                 "a fresh random direction of its acceleration after it (else it keeps its "
-                 "direction, on average over 1/P of its collisions); 1 = both always")
+                 "accelerated: probability P (0 < P <= 1) that each partner of a collision gets "
+                 "a fresh random direction of its acceleration after the collision; otherwise "
+                 "it keeps it, so a direction lasts 1/P of the particle's collisions on "
+                 "average; 1 = both partners always")
       ->capture_default_str();
   app.add_option("--bath-particles", forcing.bath_particles,
                  "boltzmann: number K of random particles given a fresh velocity after every "
