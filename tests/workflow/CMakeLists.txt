@@ -14,6 +14,11 @@ add_test(NAME workflow.structure_fit
 # The sweep summary's power law, chi^2 and crossing of the reference (no programs).
 add_test(NAME workflow.sweep_fit
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_fit.py)
+# The fluctuating-hydrodynamics check of the paper report on a nearly elastic white-noise gas.
+add_test(NAME workflow.driven_check
+  COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_driven_check.py)
+set_tests_properties(workflow.driven_check PROPERTIES
+  ENVIRONMENT "GRAN_BIN=${PROJECT_BINARY_DIR}/bin;PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 # The SLURM profile's status script on the states scontrol reports (fake clients, no cluster).
 add_test(NAME workflow.slurm_status
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_status.py)

@@ -40,6 +40,7 @@ analyses:
   pressure: {command: pressure, runs: *boxes, options: [--skip, 0, --blocks, 4, --fit, --fit-range, all, --l0, 10]}
   elastic-pressure: {command: pressure, runs: [elastic-check], options: [--skip, 0, --blocks, 4]}
   structure: {command: structure, runs: *boxes, options: [--blocks, 4]}
+  currents: {command: currents, runs: *boxes, options: [--blocks, 4, --max-lag, 2]}
   vortex-white-noise: {command: vortex, runs: [flow-white-noise], options: *vortex}
   vortex-accelerated: {command: vortex, runs: [flow-accelerated], options: *vortex}
   vortex-boltzmann: {command: vortex, runs: [flow-boltzmann], options: *vortex}

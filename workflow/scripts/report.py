@@ -353,7 +353,7 @@ def write_report(config, inputs, output):
         "G below the elastic value in every box",
         "velocity correlation <v1par v2par> positive at contact in every box",
         "white-noise flow-field ratio well above (5x) the elastic one")]
-    lines += [""] + run_times_section(inputs.runs) + analysis_times_section(config)
+    lines += [""] + analysis_times_section(config) + run_times_section(inputs.runs)
     with open(output, "w") as f:
         f.write("\n".join(lines) + "\n")
 
