@@ -36,7 +36,8 @@ void add_vortex_command(CLI::App& app) {
   sub->add_option("--frames", *frames,
                   "origin frames start:stop:step (default: about 100 spread over the file)");
   sub->add_flag("--lab-frame", config->lab_frame,
-                "keep lab-frame velocities (default: subtract each frame's mean velocity)");
+                "keep lab-frame velocities (default: subtract each frame's mean velocity and, at a "
+                "lag, the centre of mass's displacement from the separations)");
   add_progress_options(*sub, config->progress);
   add_pass_options(*sub, config->pass, true);
   sub->add_flag("--ensemble", config->ensemble,

@@ -25,6 +25,10 @@ ELASTIC_G = 1.55318
 PAPER_FITS = {"all": (1.3, -0.04), "largest=3": (1.295, -0.038)}
 PAPER_FLOW_RATIOS = {"white-noise": 0.2, "accelerated": 0.27, "boltzmann": 0.008, "elastic": 0.008}
 PAPER_T = {52.6: 28.0, 420.8: 32.0}
+# The flow-field ratio of uncorrelated velocities over 100 frames of N centres, with the default
+# grid (bin 1, extent 10) at nu = 0.5, is about FLOOR_100 / sqrt(N): measured for elastic disks
+# (docs/physics.md, "Noise floor of the ratio"); it falls as 1 / sqrt(N frames).
+FLOOR_100 = 0.24
 SHORT_RUN = 1e4  # collisions per particle below which box-to-box differences in G are noise
 
 
@@ -181,6 +185,14 @@ def structure_section(config, results):
     return lines
 
 
+def noise_floor(table, flow_bin, flow_extent):
+    """The ratio of uncorrelated velocities over the table's centres and frames (FLOOR_100), NaN
+    for a grid other than the default one it was measured on."""
+    if flow_bin != 1.0 or flow_extent != 10.0:
+        return math.nan
+    return FLOOR_100 / math.sqrt(attr(table, "centres") / 100.0)  # centres summed over frames
+
+
 def currents_section(config, results):
     """Section 5: the shear viscosity of each box's current decay, and the fluctuating-hydrodynamics
     check of the 1/k^2 rise of S_perp (results/driven-check.tsv, workflow/scripts/driven_check.py)."""
@@ -315,15 +327,16 @@ def write_report(config, inputs, output):
               f"(grid bin {flow_bin:g} sigma, extent {flow_extent:g} sigma). For the Alder-Wainwright "
               "lags the longest off-origin vector of the lagged field is given relative to the "
               "lag-0 origin vector (the initial velocity), as in Alder & Wainwright.", "",
-              "| bath | T | ratio (ours, lag 0) | ratio (paper) | lagged: lag (sigma/v0, collision times): ratio |",
-              "|---|---|---|---|---|"]
-    ratios = {}
+              "| bath | T | ratio (ours, lag 0) | ratio (paper) | noise floor | lagged: lag (sigma/v0, collision times): ratio |",
+              "|---|---|---|---|---|---|"]
+    ratios, floors = {}, {}
     for bath, paper_ratio in PAPER_FLOW_RATIOS.items():
         with h5py.File(results[f"vortex-{bath}"], "r") as f:
             lags = sorted((k for k in f["run0"].keys() if k.startswith("lag")), key=lambda k: int(k[3:]))
             tables = [f[f"run0/{k}"] for k in lags]
             origin = attr(tables[0], "origin_speed")
             ratios[bath] = (attr(tables[0], "ratio"), attr(tables[0], "ratio_error"))
+            floors[bath] = noise_floor(tables[0], flow_bin, flow_extent)
             lagged = []
             for table in tables[1:]:
                 x, y = table["x"][()], table["y"][()]
@@ -333,8 +346,16 @@ def write_report(config, inputs, output):
                               f"{np.nanmax(speed) / origin:.3g}")
         files = runs_of[f"flow-{bath}"]
         temperature = sum(steady_temperature(p) for p in files) / len(files)
-        lines.append(f"| {bath} | {temperature:.3g} | {fmt(*ratios[bath], 3)} | {paper_ratio} | {', '.join(lagged)} |")
-    lines.append("")
+        floor = f"{floors[bath]:.2g}" if math.isfinite(floors[bath]) else "-"
+        lines.append(f"| {bath} | {temperature:.3g} | {fmt(*ratios[bath], 3)} | {paper_ratio} | {floor} | "
+                     f"{', '.join(lagged)} |")
+    lines += ["", "Noise floor: the ratio uncorrelated velocities give over the same centres and frames, "
+              f"{FLOOR_100:g} / sqrt(N x frames / 100) for the default grid (docs/physics.md, \"Noise floor of the "
+              "ratio\"). A ratio at the floor resolves no flow. The paper's 0.008, the same for the Boltzmann bath "
+              "and for elastic disks, is this floor for about N = 900 over its 100 frames; our Boltzmann bath "
+              "re-draws one particle per collision, and how many the paper's 0.008 needs is answered by "
+              "workflow/config/boltzmann-sweep.yaml (summary.md: the ratio against K, the K at which it "
+              "reaches 0.008).", ""]
     if not ratios["white-noise"][0] > 5 * ratios["elastic"][0]:
         failed.append("white-noise flow-field ratio well above (5x) the elastic one")
 
