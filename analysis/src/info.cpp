@@ -84,10 +84,12 @@ void print_info(const std::filesystem::path& path, std::ostream& out) {
       << (info.has_image ? ", image counters" : "") << '\n';
   const std::string forcing = get(keys::forcing_model);
   if (!forcing.empty()) {
-    const std::string constants = listed(p, {{"kick", keys::forcing_kick},
-                                             {"acceleration", keys::forcing_acceleration},
-                                             {"bath temperature", keys::forcing_bath_temperature},
-                                             {"bath particles", keys::forcing_bath_particles}});
+    const std::string constants =
+        listed(p, {{"kick", keys::forcing_kick},
+                   {"acceleration", keys::forcing_acceleration},
+                   {"redraw probability", keys::forcing_redraw_probability},
+                   {"bath temperature", keys::forcing_bath_temperature},
+                   {"bath particles", keys::forcing_bath_particles}});
     out << "  forcing:      " << forcing << (constants.empty() ? "" : " (" + constants + ")")
         << '\n';
   }
