@@ -34,4 +34,16 @@ grep -q ": frame [0-9]* of [0-9]*, .* frames/s, ETA " "$WORK/sweep/logs/analyses
 
 again=$(gran_snakemake --configfile "$TESTS/tiny-sweep.yaml" --cores 2 --directory "$WORK/sweep" -n 2>&1)
 grep -q "Nothing to be done" <<<"$again" || fail "a second invocation would redo jobs: $again"
+
+# The paper report showing the finished sweep (report: flow_sweep): only the report is redone.
+echo "report: {flow_sweep: ../sweep}" > "$WORK/with-sweep.yaml"
+gran_snakemake --configfile "$TESTS/tiny-paper.yaml" "$WORK/with-sweep.yaml" --cores 2 --directory "$WORK/paper" \
+  report.md report.html
+grep -qF "### Flow-field ratio against bath-particles" "$WORK/paper/report.md" || fail "report.md does not show the sweep's summary"
+grep -qF "](../sweep/figures/flow-ratio.png)" "$WORK/paper/report.md" || fail "report.md does not show the sweep's figure"
+[[ $(grep -o 'src="data:image/png;base64,' "$WORK/paper/report.html" | wc -l) -eq 6 ]] || fail "report.html does not embed the sweep's figure"
+echo "report: {flow_sweep: ../nowhere}" > "$WORK/with-nothing.yaml"
+missing=$(gran_snakemake --configfile "$TESTS/tiny-paper.yaml" "$WORK/with-nothing.yaml" --cores 2 \
+  --directory "$WORK/paper" -n 2>&1) && fail "a missing flow_sweep was accepted"
+grep -qF "report: flow_sweep" <<<"$missing" || fail "a missing flow_sweep is not named: $missing"
 echo "ok"

@@ -169,6 +169,13 @@ definitions:
       kind: {enum: [paper, flow-sweep, sweep, none]}
       kick: {type: string}
       structure_fit_k_max: {$ref: "#/definitions/positive", default: 0.5}
+      flow_sweep:
+        description: >
+          paper: the directory of a finished flow-sweep study (absolute, or relative to this
+          study's directory), whose summary.md and figures/flow-ratio.png the report shows
+          in its flow-field section, e.g. the Boltzmann bath's strength that gives the
+          paper's 0.008 (workflow/config/boltzmann-sweep.yaml)
+        type: string
       analyses: {type: array, minItems: 1, items: {type: string}}
       parameter: {type: string}
       reference: {$ref: "#/definitions/positive"}

@@ -185,6 +185,17 @@ def structure_section(config, results):
     return lines
 
 
+def flow_sweep_section(summary, figure, output):
+    """The flow-sweep study's summary.md (its title as a subsection) and its figure, relative to
+    the report."""
+    import os
+    text = open(summary).read().splitlines()
+    title = text[0].lstrip("# ") if text and text[0].startswith("# ") else "Flow-field ratio sweep"
+    figure_path = os.path.relpath(figure, os.path.dirname(os.path.abspath(output)) or ".")
+    return ([f"### {title}", "", f"From {summary}.", ""] + text[1:] +
+            ["", f"![flow-field ratio of the sweep against the reference]({figure_path})", ""])
+
+
 def noise_floor(table, flow_bin, flow_extent):
     """The ratio of uncorrelated velocities over the table's centres and frames (FLOOR_100), NaN
     for a grid other than the default one it was measured on."""
@@ -355,7 +366,9 @@ def write_report(config, inputs, output):
               "and for elastic disks, is this floor for about N = 900 over its 100 frames; our Boltzmann bath "
               "re-draws one particle per collision, and how many the paper's 0.008 needs is answered by "
               "workflow/config/boltzmann-sweep.yaml (summary.md: the ratio against K, the K at which it "
-              "reaches 0.008).", ""]
+              "reaches 0.008)" + (", whose summary follows." if "flow-sweep-summary" in results else "."), ""]
+    if "flow-sweep-summary" in results:
+        lines += flow_sweep_section(results["flow-sweep-summary"], results["flow-sweep-figure"], output)
     if not ratios["white-noise"][0] > 5 * ratios["elastic"][0]:
         failed.append("white-noise flow-field ratio well above (5x) the elastic one")
 
