@@ -188,9 +188,8 @@ void CurrentCorrelation::accumulate(const formats::Frame& frame) {
   }
   const Eigen::Vector2d centre =
       params_.lab_frame ? Eigen::Vector2d::Zero()
-                        : file_centre_of_mass(
-                              frame, "current correlation",
-                              "give lab-frame velocities and phases (--lab-frame) for such a file");
+                        : file_centre_of_mass(frame, "current correlation",
+                                              "take lab-frame velocities and phases (--lab-frame)");
   accumulate(frame.box, frame.position, frame.velocity, frame.time, centre);
 }
 
@@ -226,9 +225,8 @@ void CurrentCorrelation::accumulate(const Eigen::Vector2d& box,
                                 std::to_string(position.size()) + " particles, the first " +
                                 std::to_string(particles_));
   }
-  const Eigen::Vector2d centre = params_.lab_frame
-                                     ? Eigen::Vector2d::Zero()
-                                     : centre_given.value_or(centre_of_mass(box, position, {}));
+  const Eigen::Vector2d centre =
+      params_.lab_frame ? Eigen::Vector2d::Zero() : centre_given.value_or(Eigen::Vector2d::Zero());
   if (!centre.allFinite()) {
     throw std::invalid_argument("current correlation: the centre of mass is not finite");
   }

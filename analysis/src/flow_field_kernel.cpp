@@ -289,7 +289,8 @@ FlowFieldSums flow_field_sums(const FrameView& origin, const FrameView& later, c
   // same list at equal times.
   const bool same_frame = origin.position.data() == later.position.data() &&
                           origin.velocity.data() == later.velocity.data() &&
-                          origin.size() == later.size() && origin.box == later.box;
+                          origin.size() == later.size() && origin.box == later.box &&
+                          displacement.isZero(0.0);
   // The centres move with the centre of mass, x_j(t') - x_i(t) - displacement being the
   // separation in its frame.
   if (!same_frame) buffers.origin_cells.assign(origin, origin_mean, cell_width, displacement);

@@ -406,7 +406,7 @@ class VortexAnalysis final : public ComputeAnalysis<LaggedFields> {
       const formats::Frame& then = cache.get(later);
       LaggedFrames frames{at, then};
       if (lag.frames > 0 && options_.subtract_mean_velocity) {
-        const std::string instead = "give --lab-frame for a lagged field of such a file";
+        const std::string instead = "take a lab-frame lagged field (--lab-frame)";
         if (!centre) centre = file_centre_of_mass(at, "vortex --lag", instead);
         frames.displacement = file_centre_of_mass(then, "vortex --lag", instead) - *centre;
       }

@@ -171,6 +171,15 @@ PartialResult read_partial(const std::filesystem::path& path) {
   }
   if (partial.kind.empty())
     throw FormatError(file, "/gran_partial", "expected the attribute kind, found none");
+  // Before 1.6 the per-frame sums of currents and of lagged vortex fields did not follow the
+  // drifting centre of mass (data-schema/CHANGELOG.md): joining them with newer ones would mix
+  // two definitions.
+  if ((partial.kind == "currents" || partial.kind == "vortex") && major == 1 && minor < 6) {
+    throw FormatError(file, "/gran_partial",
+                      "a " + partial.kind + " part of schema " + version +
+                          " holds sums that do not follow the centre of mass (changed in 1.6); "
+                          "write the part again");
+  }
   partial.command = detail::read_string_array_attribute(root.get(), "command");
   if (partial.command.empty()) {
     throw FormatError(file, "/gran_partial", "expected the attribute command, found none");

@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "frame_fed_kernel.hpp"
+#include "gran/analysis/centre_of_mass.hpp"
 #include "gran/analysis/current_correlation.hpp"
 #include "numpy_views.hpp"
 
@@ -47,6 +48,15 @@ class Currents {
     const FrameArrays frame = frame_arrays(edges, positions, velocities);
     if (frame.positions.size() == 0) {
       throw py::value_error("positions: expected at least one particle, found 0");
+    }
+    if (!centre.is_none() && config_.lab_frame) {
+      throw py::value_error("centre: not used by a lab-frame correlation (lab_frame=True)");
+    }
+    if (centre.is_none() && !config_.lab_frame && !analysis::at_rest(frame.velocities.view())) {
+      throw py::value_error(
+          "centre: needed: the gas drifts (its mean velocity is not zero), and with velocities "
+          "relative to the frame's mean the phases must follow its centre of mass, the mean of "
+          "positions + images x L (compute_trajectory passes it); or lab_frame=True");
     }
     const std::optional<Eigen::Vector2d> point =
         centre.is_none() ? std::nullopt
@@ -174,9 +184,10 @@ time : float
 centre : array_like, [x, y], optional
     The centre of mass, sigma, which the phases follow unless lab_frame (velocities are
     relative to the frame's mean, so positions must move with it: a gas that drifts would
-    otherwise turn every j(k) by k . its displacement). Default: the mean of `positions`,
-    right for unwrapped positions; for positions wrapped into the box give the mean of
-    positions + images x L (compute_trajectory does).
+    otherwise turn every j(k) by k . its displacement): the mean of positions + images x L,
+    or of unwrapped positions (compute_trajectory passes it). Needed unless the frame's mean
+    velocity vanishes (below 1e-6 of the rms speed: the gas does not drift, and the origin
+    is used); refused with lab_frame.
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, no particles,
 another box or particle number than the first frame's. The computation releases the GIL.

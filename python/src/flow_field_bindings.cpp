@@ -49,6 +49,18 @@ class Flow {
     if (!displacement.is_none() && !lagged) {
       throw py::value_error("displacement: belongs to a lagged field (give later_positions too)");
     }
+    const bool lab_frame = !field_.options().subtract_mean_velocity;
+    if (!displacement.is_none() && lab_frame) {
+      throw py::value_error("displacement: not used by a lab-frame field (lab_frame=True)");
+    }
+    if (lagged && displacement.is_none() && !lab_frame &&
+        !(analysis::at_rest(now.velocities.view()) && analysis::at_rest(later.velocities.view()))) {
+      throw py::value_error(
+          "displacement: needed: the gas drifts (its mean velocity is not zero), and with "
+          "velocities relative to the frames' mean the separations must follow its centre of "
+          "mass (compute_trajectory passes its displacement from the image counters); or "
+          "lab_frame=True");
+    }
     const Eigen::Vector2d shift = displacement.is_none()
                                       ? Eigen::Vector2d::Zero()
                                       : displacement_from(displacement, "displacement");
@@ -270,6 +282,8 @@ displacement : array_like, [dx, dy], optional
     of the lagged field (compute_trajectory takes it from the frames' image counters). With
     velocities relative to the frames' mean (not lab_frame) the separations belong in the
     centre of mass's frame too: a gas that drifts would otherwise shift the lagged field.
+    Needed for a lagged field unless both frames' mean velocities vanish (below 1e-6 of the
+    rms speed: the gas does not drift); refused with lab_frame.
 
 Raises ValueError naming the argument for a wrong shape, a non-finite value, a row count
 different from positions, a box that cannot hold N disks of diameter 1 sigma, a position more than

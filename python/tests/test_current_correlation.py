@@ -73,23 +73,54 @@ def test_lags_and_spacing_are_checked():
     with pytest.raises(RuntimeError, match="no frame computed yet"):
         cc.nu
     for t in (0.0, 1.0, 2.0):
-        cc.compute(10.0, positions, rng.normal(size=(50, 2)), t)
+        cc.compute(10.0, positions, rng.normal(size=(50, 2)), t, centre=(0, 0))
     with pytest.raises(ValueError, match="max_lag: 5 sigma/v0 is 3 frame intervals"):
         cc.nu
-    cc.compute(10.0, positions, rng.normal(size=(50, 2)), 3.5)
+    cc.compute(10.0, positions, rng.normal(size=(50, 2)), 3.5, centre=(0, 0))
     with pytest.raises(ValueError, match="time: expected equally spaced frames"):
         cc.nu
     with pytest.raises(ValueError, match="differs from the first frame's"):
-        cc.compute(11.0, positions, rng.normal(size=(50, 2)), 4.5)
+        cc.compute(11.0, positions, rng.normal(size=(50, 2)), 4.5, centre=(0, 0))
 
 
 def test_results_are_read_only_and_reset():
     rng = np.random.default_rng(5)
     cc = gran.CurrentCorrelation(wave_vectors=2, max_lag=2.0)
     for t in range(12):
-        cc.compute([12.0, 12.0], rng.uniform(0, 12, (80, 2)), rng.normal(size=(80, 2)), float(t))
+        cc.compute([12.0, 12.0], rng.uniform(0, 12, (80, 2)), rng.normal(size=(80, 2)), float(t),
+                   centre=(0, 0))
     assert cc.n_frames == 12 and cc.lag_frames == 2 and cc.origins == 10
     with pytest.raises(ValueError):
         cc.c_perp[0, 0] = 1.0
     cc.reset()
     assert cc.n_frames == 0
+
+
+def test_centre_and_displacement_follow_a_drifting_gas(sim_run):
+    """Frames of a drifting gran-sim gas fed by hand with the centre of mass equal
+    compute_trajectory; without it (or with it in the lab frame) compute() refuses, naming the
+    argument. The same for a lagged FlowField and its displacement."""
+    traj = gran.open(sim_run)
+    frames = [traj[k] for k in range(12)]
+    centres = [np.array(gran._gran._file_centre_of_mass(f, "test")) for f in frames]
+    by_hand = gran.CurrentCorrelation(max_lag=2.0)
+    for f, c in zip(frames, centres):
+        by_hand.compute(f.box, f.positions, f.velocities, f.time, centre=c)
+    by_file = gran.CurrentCorrelation(max_lag=2.0).compute_trajectory(traj, stop=12)
+    np.testing.assert_array_equal(by_hand.c_perp, by_file.c_perp)
+    f = frames[0]
+    with pytest.raises(ValueError, match="centre: needed: the gas drifts"):
+        gran.CurrentCorrelation().compute(f.box, f.positions, f.velocities, f.time)
+    with pytest.raises(ValueError, match="centre: not used by a lab-frame"):
+        gran.CurrentCorrelation(lab_frame=True).compute(f.box, f.positions, f.velocities, f.time,
+                                                        centre=centres[0])
+    later = frames[2]
+    with pytest.raises(ValueError, match="displacement: needed: the gas drifts"):
+        gran.FlowField(extent=3).compute(f.box, f.positions, f.velocities, later.positions,
+                                         later.velocities)
+    with pytest.raises(ValueError, match="displacement: not used by a lab-frame"):
+        gran.FlowField(extent=3, lab_frame=True).compute(f.box, f.positions, f.velocities,
+                                                         later.positions, later.velocities, [1, 0])
+    # The mean velocity of a gas at rest vanishes: no centre is needed.
+    v = f.velocities - f.velocities.mean(axis=0)
+    gran.CurrentCorrelation().compute(f.box, f.positions, v, 0.0)

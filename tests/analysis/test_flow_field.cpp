@@ -389,6 +389,14 @@ TEST(FlowField, LaggedFieldFollowsTheCentreOfMass) {
   }
   EXPECT_NEAR(followed.origin_x, rest.origin_x, 1e-12 * std::abs(rest.origin_x));
   EXPECT_NE(total(drifted, Eigen::Vector2d::Zero()).count, rest.count);
+  // The same arrays as origin and later frame with a displacement: a lagged pair, not the
+  // equal-time shortcut.
+  const Frame copy = origin;
+  FlowField same({.extent = 10.0, .bin = 1.0}), copied({.extent = 10.0, .bin = 1.0});
+  same.accumulate(origin, origin, displacement);
+  copied.accumulate(origin, copy, displacement);
+  EXPECT_EQ(same.total().count, copied.total().count);
+  EXPECT_EQ(same.total().sum_x, copied.total().sum_x);
 }
 
 TEST(FlowField, AnyThreadCountGivesTheSameBits) {

@@ -241,3 +241,19 @@ def test_currents_parts_of_one_frame(work, seeds):
     merged = work / "currents-merged.h5"
     run(ANALYZE, "merge", *parts, "-q", "-o", merged)
     assert_same(one, merged)
+
+
+def test_merge_refuses_a_currents_part_from_before_the_centre_of_mass(work, seeds):
+    """Parts of schema 1.5 summed currents (and lagged vortex fields) without following the
+    drifting centre of mass: merge refuses them, naming the part and the version."""
+    parts = []
+    for k, frames in enumerate(["0:6", "6:12"]):
+        part = work / f"currents-old-{k}.h5"
+        run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", frames, "--partial", "-q",
+            "-o", part)
+        parts.append(part)
+    with h5py.File(parts[0], "r+") as f:
+        f["gran_partial"].attrs["schema_version"] = "1.5"
+    done = run(ANALYZE, "merge", *parts, "-q", "-o", work / "currents-old.h5", check=False)
+    assert done.returncode == 3, done.stderr
+    assert str(parts[0]) in done.stderr and "schema 1.5" in done.stderr, done.stderr

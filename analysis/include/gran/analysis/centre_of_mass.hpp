@@ -63,9 +63,10 @@ inline Eigen::Vector2d file_centre_of_mass(const formats::Frame& frame, const st
   if (at_rest(frame.velocity)) return Eigen::Vector2d::Zero();
   throw std::invalid_argument(
       who +
-      ": the frame has no periodic image counters (/particles/all/image) and its mean "
-      "velocity is not zero: the gas drifts, and velocities relative to the frame's mean "
-      "need positions that move with it, which the image counters give; " +
+      ": the file has no periodic image counters (the `image` element of its particles group) "
+      "and the frame's mean velocity is not zero: the gas drifts, and velocities relative to "
+      "the frame's mean need positions that move with it, which only image counters (or "
+      "unwrapped positions) give; write the file with them, or " +
       instead);
 }
 

@@ -126,8 +126,9 @@ class CurrentCorrelation {
   /// box, or one file_centre_of_mass refuses.
   void accumulate(const formats::Frame& frame);
   /// The same on plain arrays: box edges and positions in sigma, velocities v0, time sigma/v0,
-  /// and the centre of mass the phases follow, sigma (default: the mean of the positions,
-  /// right for unwrapped ones; centre_of_mass.hpp).
+  /// and the centre of mass the phases follow, sigma (centre_of_mass.hpp; default: the origin,
+  /// right only for a gas that does not drift; the Python binding refuses a drifting gas
+  /// without it). Ignored with lab_frame.
   void accumulate(const Eigen::Vector2d& box, std::span<const Eigen::Vector2d> position,
                   std::span<const Eigen::Vector2d> velocity, double time,
                   const std::optional<Eigen::Vector2d>& centre = std::nullopt);
