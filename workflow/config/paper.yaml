@@ -1,15 +1,16 @@
 # The paper's study (Bizon et al. 1999): the white-noise box-size study in the paper's four
 # boxes (L = 52.6 ... 420.8, N = 1762 ... 112768), the elastic hard-disk check and the four
-# flow-field runs at T = 1.05. Like the paper, the largest box runs half as many collisions per
-# particle as the next one.
+# flow-field runs at T = 1.05.
 #
-# The largest box is one run of 600 frames, as in the paper. Its slowest shear flows take
-# about 250-300 sigma/v0 to build up after the start (T rises from 33 to about 35 and Z falls from
-# 3.09 to 3.01 over that time; the runs' equilibration of 2000 collisions per particle is
-# 49 sigma/v0), so a seed must be much longer than that transient: two seeds of half the length
-# would each spend most of their window in it and give a G biased high by about 0.03. For error
-# bars from independent seeds in this box, give it `seeds: 2` of 600 frames each (an estimated
-# 50 min on 2 cores instead of about 36); the box analyses then get the files with --ensemble.
+# The largest box is one run of 800 frames, two thirds of the collisions per particle of the
+# next box (the paper ran it for half). Its slowest shear flows relax over 1 / (nu k^2), about
+# 260 sigma/v0 at k = 2 pi / L with the nu of its current decay, so T wanders between 33 and 36
+# on that time scale. The pressure analysis starts the window after the detected transient
+# and takes the shortest blocks that pass the blocking check; in this box those are a few
+# hundred sigma/v0 long, so its error bars rest on few blocks. Seeds of half the length would
+# each spend most of their window in the transient. For error bars from independent seeds,
+# give it `seeds: 2` (about 70 min on 2 cores); the box analyses then get the files with
+# --ensemble.
 study: full
 
 x-common: &common {packing: 0.5, restitution: paper}
@@ -46,7 +47,7 @@ runs:
   box-L52.6: {seed: 100, sim: {<<: *box, particles: 1762, frames: 1200}}
   box-L105.2: {seed: 101, sim: {<<: *box, particles: 7048, frames: 1200}}
   box-L210.4: {seed: 102, sim: {<<: *box, particles: 28192, frames: 1200}}
-  box-L420.8: {seed: 103, sim: {<<: *box, particles: 112768, frames: 600}}
+  box-L420.8: {seed: 103, sim: {<<: *box, particles: 112768, frames: 800}}
   flow-white-noise: {seed: 201, sim: {<<: *flow, forcing: white-noise, target-temperature: 1.05}}
   flow-accelerated: {seed: 202, sim: {<<: *flow, forcing: accelerated, acceleration: {calibrated: acceleration}}}
   flow-boltzmann: {seed: 203, sim: {<<: *flow, forcing: boltzmann, bath-temperature: {calibrated: bath-temperature}}}

@@ -101,7 +101,9 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
                f"({flow_bin:g} sigma here) and on how many frames are averaged: the elastic ratio is set by noise "
                "and falls as frames are added, and the Boltzmann bath's ratio depends on how many particles it "
                "re-draws per collision. The paper states neither, so only the ordering (white noise and "
-               "accelerated far above Boltzmann and elastic) is a like-for-like comparison.")
+               "accelerated far above Boltzmann and elastic) is a like-for-like comparison. How the ratios "
+               "depend on the bin, the frames, N and the baths' rules is measured in docs/physics.md "
+               "(\"What the flow-field ratio depends on\").")
     out.append("")
     return out
 
