@@ -278,7 +278,11 @@ PressureResult PressureEstimator::result() const {
   // The most blocks per series (the shortest blocks) whose every error passes the check.
   if (series_.empty()) throw std::invalid_argument("pressure: no intervals accumulated");
   const std::size_t shortest = *std::min_element(series_.begin(), series_.end());
-  const std::size_t fewest = series_.size() >= 2 ? 1 : 2;
+  // At least 4 blocks in all where they fit: an error from K blocks is itself uncertain by
+  // 1 / sqrt(2 (K - 1)), 71 % for 2, and the check passes an error that is small by chance.
+  const std::size_t least = series_.size() >= 2 ? 1 : 2;
+  const std::size_t wanted = (4 + series_.size() - 1) / series_.size();
+  const std::size_t fewest = std::max(least, std::min(wanted, shortest));
   std::optional<PressureResult> last;
   for (std::size_t length = 1; shortest / length >= fewest; length *= 2) {
     PressureResult r = result(shortest / length);

@@ -5,10 +5,10 @@
 # The largest box is one run of 800 frames, two thirds of the collisions per particle of the
 # next box (the paper ran it for half). Its slowest shear flows relax over 1 / (nu k^2), about
 # 260 sigma/v0 at k = 2 pi / L with the nu of its current decay, so T wanders between 33 and 36
-# on that time scale. The pressure analysis starts the window after the detected transient
-# and takes the shortest blocks that pass the blocking check; in this box those are a few
-# hundred sigma/v0 long, so its error bars rest on few blocks. Seeds of half the length would
-# each spend most of their window in the transient. For error bars from independent seeds,
+# on that time scale. The pressure analysis starts the window after the detected transient;
+# its 5 blocks of 128 sigma/v0 still fail the blocking check (the report marks the errors as
+# too small): an honest error needs runs or seeds of about 3000 sigma/v0. Seeds of half the
+# length would each spend most of their window in the transient. For error bars from independent seeds,
 # give it `seeds: 2` (about 70 min on 2 cores); the box analyses then get the files with
 # --ensemble.
 study: full
