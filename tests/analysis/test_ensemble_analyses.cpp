@@ -287,6 +287,22 @@ TEST(PressureSeries, BlocksNeverStraddleTwoSeries) {
                std::invalid_argument);
 }
 
+TEST(PressureSeries, AutomaticBlocksAreAtLeastFour) {
+  // tau = 30 intervals in a run of 600: no level with 4 or more blocks passes the check (it
+  // needs blocks of ~230 intervals), and 2 blocks of 300 give an error from one degree of
+  // freedom. The automatic choice stops at 4 blocks and says the errors have not converged;
+  // two seeds may share the 4 blocks between them.
+  const PressureResult one =
+      estimator_of(correlated_intervals(600, 30.0, 5), PressureEstimator::automatic_blocks)
+          .result();
+  EXPECT_EQ(one.blocks_per_series, 4u);
+  EXPECT_FALSE(one.unconverged.empty());
+  PressureEstimator two =
+      estimator_of(correlated_intervals(600, 30.0, 6), PressureEstimator::automatic_blocks);
+  two.append(estimator_of(correlated_intervals(600, 30.0, 7), PressureEstimator::automatic_blocks));
+  EXPECT_GE(two.result().blocks_per_series, 2u);
+}
+
 TEST(PressureSeries, AutomaticBlocksAreAsManyAsTheCorrelationTimeAllows) {
   // White intervals (tau -> 0) pass with short blocks; tau = 30 intervals needs blocks of
   // hundreds of intervals (B^3 > 2 n (2 tau)^2 with n = 20000: B > ~230), so far fewer of them.
