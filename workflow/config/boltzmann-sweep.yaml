@@ -5,7 +5,7 @@
 # T), three seeds per K, and the flow field of the paper-full study's size and length; K = 12
 # and 24 bracket the crossing of 0.008 closely (one power law does not describe the points:
 # the ratio falls faster than K^-0.7 beyond K = 8, and 0.008 lies between K = 8 and 12). About
-# 40 minutes on 2 cores. It ends in summary.md / summary.tsv (ratio
+# 20 minutes on an idle 2-core machine. It ends in summary.md / summary.tsv (ratio
 # against K, the power law fitted to it with its chi^2/dof, and the K at which the ratio
 # reaches 0.008, by interpolation between the bracketing points where the law fails) and
 # figures/flow-ratio.png.
