@@ -91,6 +91,7 @@ void create_primary(hid_t file, const TrajectoryHeader& header) {
   Handle image = detail::create_series(file, element("image/value"),
                                        {H5T_STD_I32LE, {hn, 2}, 1, {particle_chunk(n), 2}, true});
   detail::write_string_attribute(image.get(), "gran_unit", "1");
+  if (!header.image_counters_known) detail::write_int_attribute(image.get(), "gran_unknown", 1);
   Handle edges =
       detail::create_series(file, element("box/edges/value"),
                             {H5T_IEEE_F64LE, {2}, layout::series_chunk_rows, {2}, false});

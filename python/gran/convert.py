@@ -75,12 +75,13 @@ class _Source:
     n_particles: int
     diameter: float  # sigma
     format: str  # what IN is, for /parameters/convert/source_format
+    image_counters: bool  # whether IN gives the frames' periodic image counters
 
 
 def _gsd_source(path, time_step):
     traj = _gsd.GSDTrajectory(path, 1.0 if time_step is None else time_step)
     return _Source(iter(traj), traj.n_frames, traj.n_particles, traj.diameter,
-                   f"GSD, hoomd schema, written by {traj.creator}")
+                   f"GSD, hoomd schema, written by {traj.creator}", traj[0].images is not None)
 
 
 def _h5md_source(path, time_step):
@@ -92,7 +93,8 @@ def _h5md_source(path, time_step):
         raise FormatError(f"{path}: {traj.particles_group}/velocity: expected velocities, "
                           "found none (gran's analyses need them)")
     return _Source(iter(traj), traj.n_frames, traj.n_particles, traj.diameter,
-                   f"H5MD, written by {traj.creator or 'an unnamed program'}")
+                   f"H5MD, written by {traj.creator or 'an unnamed program'}",
+                   traj[0].images is not None)
 
 
 def _mdanalysis_frames(path, universe, time_step):
@@ -160,7 +162,7 @@ def _mdanalysis_source(path, time_step, format_name, topology):
     return _Source(_mdanalysis_frames(path, universe, time_step), universe.trajectory.n_frames,
                    universe.atoms.n_atoms, 1.0,
                    f"{getattr(universe.trajectory, 'format', name)} (MDAnalysis "
-                   f"{MDAnalysis.__version__}, {name})")
+                   f"{MDAnalysis.__version__}, {name})", False)  # MDAnalysis gives no image counters
 
 
 def _open_source(args):
@@ -223,7 +225,7 @@ def _write(args, output, command_line):
     writer = None
     try:
         writer = _gran._TrajectoryWriter(temporary, source.n_particles, diameter, parameters,
-                                         PROGRAM)
+                                         PROGRAM, image_counters=source.image_counters)
         for frame in source.frames:
             writer.write_frame(frame)
         frames = writer.frames_written

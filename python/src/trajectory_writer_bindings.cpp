@@ -45,14 +45,16 @@ void bind_trajectory_writer(py::module_& m) {
   m.attr("_build") = std::string(formats::software_version) + " (" + formats::git_commit + ")";
   py::class_<TrajectoryWriter>(m, "_TrajectoryWriter", R"(gran's H5MD trajectory writer.
 
-_TrajectoryWriter(path, n_particles, diameter, parameters, creator_name) creates `path`
-(data-schema/README.md): N disks of one diameter (sigma) and mass 1, /parameters from the
-dict (int, float or str values; '/' in a key makes subgroups), no observables, no collision
-log. write_frame(frame) appends a gran.Frame with velocities; close() finishes the file.
+_TrajectoryWriter(path, n_particles, diameter, parameters, creator_name, image_counters=True)
+creates `path` (data-schema/README.md): N disks of one diameter (sigma) and mass 1, /parameters
+from the dict (int, float or str values; '/' in a key makes subgroups), no observables, no
+collision log; image_counters=False marks the image counters unknown (gran_unknown). write_frame(frame) appends a gran.Frame with velocities; close() finishes the file.
 )")
       .def(py::init([](const std::filesystem::path& path, std::size_t n_particles, double diameter,
-                       const py::dict& parameters, const std::string& creator_name) {
+                       const py::dict& parameters, const std::string& creator_name,
+                       bool image_counters) {
              formats::TrajectoryHeader header;
+             header.image_counters_known = image_counters;
              header.particle_count = n_particles;
              header.diameter = diameter;
              header.parameters = parameters_from(parameters);
@@ -62,7 +64,7 @@ log. write_frame(frame) appends a gran.Frame with velocities; close() finishes t
              return TrajectoryWriter::create(path, header);
            }),
            py::arg("path"), py::arg("n_particles"), py::arg("diameter"), py::arg("parameters"),
-           py::arg("creator_name"))
+           py::arg("creator_name"), py::arg("image_counters") = true)
       .def(
           "write_frame",
           [](TrajectoryWriter& writer, const formats::Frame& frame) {

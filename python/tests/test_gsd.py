@@ -251,6 +251,25 @@ def test_lammps_dump_converted_through_mdanalysis(lmp, gran_bin, scratch):  # no
                                    atol=1e-12)
         np.testing.assert_array_equal(frame.velocities, ts.velocities[:, :2])
         assert frame.time == pytest.approx(ts.data["step"] * TIMESTEP, rel=1e-15)
+        # MDAnalysis gives no image counters: the file marks them unknown, so it has none.
+        assert frame.images is None
+
+
+def test_gsd_without_images_converts_to_a_file_without_them(gran_bin, scratch, converted):
+    """A GSD file without particles/image has no image counters, and neither has its
+    conversion (the writer's zeros are marked unknown): nothing unwraps with made-up ones."""
+    with_images, without = (os.path.join(scratch, name) for name in ("img.gsd", "noimg.gsd"))
+    write_gsd(with_images)
+    with open_gsd(with_images, "r") as f, open_gsd(without, "w") as g:
+        for snapshot in f:
+            snapshot.particles.image = None
+            g.append(snapshot)
+    assert gran.open(without, time_step=TIME_STEP)[0].images is None
+    out = os.path.join(scratch, "noimg.h5md")
+    result = convert(gran_bin, without, "-o", out, "--time-step", TIME_STEP)
+    assert result.returncode == 0, result.stderr
+    assert gran.open(out)[0].images is None
+    assert gran.open(converted)[0].images is not None
 
 
 def test_convert_keeps_an_existing_file_and_a_running_writers(gran_bin, gsd_file, scratch):

@@ -35,6 +35,10 @@ struct TrajectoryHeader {
   std::string author_name = "gran user";
   bool collision_log = false;        ///< create the extendible /events/collisions table
   std::size_t checkpoint_words = 0;  ///< width of the per-frame /checkpoint/state series
+  /// false: the frames' image counters are unknown (a converted source without them). The
+  /// image element is then written as zeros marked gran_unknown = 1, which readers take as
+  /// no image counters, so that nothing unwraps positions with made-up counters.
+  bool image_counters_known = true;
 };
 
 class TrajectoryWriter {
