@@ -44,9 +44,10 @@ void add_currents_command(CLI::App& app) {
   sub->add_option("--frames", config->frames,
                   "frames to use, Python slice start:stop:step (negative counts from the end)")
       ->capture_default_str();
-  sub->add_flag("--lab-frame", config->lab_frame,
-                "lab-frame velocities and phases (default: velocities relative to each frame's mean "
-                "and phases relative to its centre of mass, from the image counters)");
+  sub->add_flag(
+      "--lab-frame", config->lab_frame,
+      "lab-frame velocities and phases (default: velocities relative to each frame's mean "
+      "and phases relative to its centre of mass, from the image counters)");
   sub->add_option("--blocks", config->blocks,
                   "blocks of consecutive time origins for the error bars")
       ->capture_default_str();

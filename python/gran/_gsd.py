@@ -51,7 +51,7 @@ class GSDTrajectory:
     The same interface as gran.Trajectory where GSD has the data: traj[k] is a gran.Frame
     (positions in [0, L), sigma; velocities, v0; images; time = step x time_step, sigma/v0),
     traj[start:stop:step] a list of frames, iteration, len(traj), n_frames, n_particles, box,
-    box_is_constant, times, diameter, has_velocities, creator, warnings. Units: the file's
+    box_is_constant, times, diameter, has_velocities, has_images, creator, warnings. Units: the file's
     length unit is taken as sigma, its velocity unit as v0. GSD files hold no observables and
     no collision log: observable() and collisions() raise gran.FormatError saying so.
     """
@@ -98,6 +98,7 @@ class GSDTrajectory:
                                   f"in frame 0, found {n}")
         self._check_velocities()
         self._check_diameters()
+        self.has_images = self._file.chunk_exists(frame=0, name="particles/image")
         steps = np.array([int(self._chunk(k, "configuration/step", [0])[0])
                           for k in range(self.n_frames)], dtype=np.int64)
         for k in np.flatnonzero(np.diff(steps) <= 0):
@@ -165,7 +166,7 @@ class GSDTrajectory:
         velocity = self._chunk(k, "particles/velocity").astype(np.float64)
         # Without particles/image in the file the counters are unknown, not zero: the frames then
         # have none (the analyses that follow the centre of mass refuse a drifting gas).
-        stored = self._chunk(k, "particles/image")
+        stored = self._chunk(k, "particles/image") if self.has_images else None
         image = np.zeros((self.n_particles, 3), np.int32) if stored is None else stored
         if np.any(position[:, 2] != 0):
             raise self._error(k, "particles/position", f"expected a 2-D system (every z = 0), "

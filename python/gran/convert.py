@@ -81,7 +81,7 @@ class _Source:
 def _gsd_source(path, time_step):
     traj = _gsd.GSDTrajectory(path, 1.0 if time_step is None else time_step)
     return _Source(iter(traj), traj.n_frames, traj.n_particles, traj.diameter,
-                   f"GSD, hoomd schema, written by {traj.creator}", traj[0].images is not None)
+                   f"GSD, hoomd schema, written by {traj.creator}", traj.has_images)
 
 
 def _h5md_source(path, time_step):
@@ -93,8 +93,7 @@ def _h5md_source(path, time_step):
         raise FormatError(f"{path}: {traj.particles_group}/velocity: expected velocities, "
                           "found none (gran's analyses need them)")
     return _Source(iter(traj), traj.n_frames, traj.n_particles, traj.diameter,
-                   f"H5MD, written by {traj.creator or 'an unnamed program'}",
-                   traj[0].images is not None)
+                   f"H5MD, written by {traj.creator or 'an unnamed program'}", traj.has_images)
 
 
 def _mdanalysis_frames(path, universe, time_step):

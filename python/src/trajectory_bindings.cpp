@@ -191,6 +191,9 @@ velocities v0, times sigma/v0.
           "has_velocities", [](const TrajectoryReader& r) { return r.info().has_velocity; },
           "Whether the frames carry velocities.")
       .def_property_readonly(
+          "has_images", [](const TrajectoryReader& r) { return r.info().has_image; },
+          "Whether the frames carry periodic image counters (not those marked unknown).")
+      .def_property_readonly(
           "file_dimension", [](const TrajectoryReader& r) { return r.info().file_dimension; },
           "2, or 3 for a quasi-2D file read with z dropped.")
       .def_property_readonly(

@@ -288,13 +288,13 @@ def test_currents_gran_file(short_run, cli, scratch, selection):
 
 # --- vortex (flow field) -------------------------------------------------------------------
 
-def vortex_cli(cli, path, selection, tag):
+def vortex_cli(cli, path, selection, tag, *extra):
     """The tables of one gran-analyze vortex call with --lag 0, 1 and 2 frame intervals."""
     times = gran.open(path).times
     interval = (times[-1] - times[0]) / (len(times) - 1)
     lags = [str(lag * interval) for lag in LAGS]
     f = cli(f"vortex-{tag}", "vortex", path, "--extent", 4, "--bin", 1, "--frames",
-            frames_option(*selection), "--lag", *lags)
+            frames_option(*selection), "--lag", *lags, *extra)
     out = []
     for k, lag in enumerate(LAGS):
         table = f[f"run0/lag{k}"]
@@ -323,9 +323,10 @@ def mda_field(analysis):
 @pytest.mark.parametrize("selection", GRAN_SELECTIONS)
 def test_vortex_gran_file(short_run, gran_universe, cli, selection):
     tables = vortex_cli(cli, short_run, selection, f"gran-{selection[0]}")
+    lab_tables = vortex_cli(cli, short_run, selection, f"gran-lab-{selection[0]}", "--lab-frame")
     traj = gran.open(short_run)
     frames = universe_frames(gran_universe)
-    for lag, (columns, attrs) in zip(LAGS, tables):
+    for lag, (columns, attrs), (lab_columns, lab_attrs) in zip(LAGS, tables, lab_tables):
         what = f"lag {lag} frames"
         by_frames = gran.FlowField(extent=4).compute_trajectory(
             traj, lag_frames=lag, **run_options(*selection))
@@ -334,6 +335,10 @@ def test_vortex_gran_file(short_run, gran_universe, cli, selection):
             traj, lag=attrs["lag_requested"], **run_options(*selection))
         flow_agree(array_field(by_time), columns, attrs, f"{what}: array API, lag")
         assert (by_time.lag_frames, by_time.lag_time) == (lag, attrs["lag_time"])
+        # The lab frame, which gran.mda is compared in below (its float32 frames, fed by hand).
+        lab = gran.FlowField(extent=4, lab_frame=True).compute_trajectory(
+            traj, lag_frames=lag, **run_options(*selection))
+        flow_agree(array_field(lab), lab_columns, lab_attrs, f"{what}: array API, lab frame")
 
         # The gas drifts (white noise): a lagged field in the centre of mass's frame needs the
         # image counters, which MDAnalysis does not give, so gran.mda refuses it and is compared

@@ -228,16 +228,22 @@ def test_merge_refuses_a_changed_file(work, seeds):
     assert done.returncode == USAGE and "frames" in done.stderr
 
 
+def currents_parts(work, path, name, selections):
+    """One `currents --max-lag 2 --partial` part of `path` per --frames selection."""
+    parts = []
+    for k, frames in enumerate(selections):
+        part = work / f"{name}-{k}.h5"
+        run(ANALYZE, "currents", path, "--max-lag", 2, "--frames", frames, "--partial", "-q",
+            "-o", part)
+        parts.append(part)
+    return parts
+
+
 def test_currents_parts_of_one_frame(work, seeds):
     """A currents part may hold a single frame: its lags are checked on the merged frames."""
     one = work / "currents-all.h5"
     run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", "0:12", "-q", "-o", one)
-    parts = []
-    for k, frames in enumerate(["0:1", "1:12"]):
-        part = work / f"currents-one-frame-{k}.h5"
-        run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", frames, "--partial", "-q",
-            "-o", part)
-        parts.append(part)
+    parts = currents_parts(work, seeds[0], "currents-one-frame", ["0:1", "1:12"])
     merged = work / "currents-merged.h5"
     run(ANALYZE, "merge", *parts, "-q", "-o", merged)
     assert_same(one, merged)
@@ -246,12 +252,7 @@ def test_currents_parts_of_one_frame(work, seeds):
 def test_merge_refuses_a_currents_part_from_before_the_centre_of_mass(work, seeds):
     """Parts of schema 1.5 summed currents (and lagged vortex fields) without following the
     drifting centre of mass: merge refuses them, naming the part and the version."""
-    parts = []
-    for k, frames in enumerate(["0:6", "6:12"]):
-        part = work / f"currents-old-{k}.h5"
-        run(ANALYZE, "currents", seeds[0], "--max-lag", 2, "--frames", frames, "--partial", "-q",
-            "-o", part)
-        parts.append(part)
+    parts = currents_parts(work, seeds[0], "currents-old", ["0:6", "6:12"])
     with h5py.File(parts[0], "r+") as f:
         f["gran_partial"].attrs["schema_version"] = "1.5"
     done = run(ANALYZE, "merge", *parts, "-q", "-o", work / "currents-old.h5", check=False)

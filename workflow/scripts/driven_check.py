@@ -19,10 +19,12 @@ the table back (read_table).
 
 Units: k 1/sigma, nu sigma v0, T m v0^2, Q m v0^3 / sigma, B 1/sigma^2."""
 import argparse
-import csv
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results import gran_module, read_tsv, write_tsv  # noqa: E402
 
 COLUMNS = ["run", "L", "N", "seeds", "T", "Q", "Q_error", "nu", "nu_error", "nu_shells", "nu_k_min",
            "nu_k_max", "B_predicted", "B_predicted_error", "B", "B_error", "B_ratio", "B_ratio_error",
@@ -43,8 +45,6 @@ def heating_rate(paths, first, last, particles):
     """(Q, error) over the intervals that end at frames first + 1 .. last of every file: the energy
     injected per particle and unit time, its error from the scatter of BLOCKS blocks per file."""
     import numpy as np
-
-    from results import gran_module
 
     energy, duration = [], []
     for path in paths:
@@ -150,18 +150,11 @@ def check_files(structure_path, fit_path, currents_path, k_max, root="."):
 
 
 def write_table(rows, path):
-    with open(path, "w", newline="") as f:
-        out = csv.DictWriter(f, COLUMNS, delimiter="\t", lineterminator="\n")
-        out.writeheader()
-        for row in rows:
-            out.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+    write_tsv(rows, path, COLUMNS)
 
 
 def read_table(path):
-    numbers = {"N": int, "seeds": int, "nu_shells": int}
-    with open(path) as f:
-        return [{k: numbers.get(k, float)(v) if k not in ("run", "status") else v for k, v in row.items()}
-                for row in csv.DictReader(f, delimiter="\t")]
+    return read_tsv(path, integers=("N", "seeds", "nu_shells"))
 
 
 def main(argv):
@@ -193,5 +186,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     sys.exit(main(sys.argv[1:]))

@@ -7,6 +7,24 @@ import shutil
 import sys
 
 
+def write_tsv(rows, path, columns):
+    """Rows (dicts with the keys `columns`) as a tab-separated table with a header line, floats
+    to 6 significant digits: the workflow's fit and check tables."""
+    with open(path, "w", newline="") as f:
+        out = csv.DictWriter(f, columns, delimiter="\t", lineterminator="\n")
+        out.writeheader()
+        for row in rows:
+            out.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+
+
+def read_tsv(path, integers=(), texts=("run", "status")):
+    """The rows of a write_tsv table: the `integers` columns as int, `texts` as str, every other
+    column as float."""
+    with open(path) as f:
+        return [{k: v if k in texts else (int if k in integers else float)(v) for k, v in row.items()}
+                for row in csv.DictReader(f, delimiter="\t")]
+
+
 def gran_module():
     """The gran Python package: installed, or in the build tree beside the gran-analyze on PATH
     (<build>/bin/gran-analyze, <build>/python/gran)."""

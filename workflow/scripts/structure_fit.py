@@ -13,9 +13,12 @@ fit"). The report reads the table back (read_table) and tests whether xi and B d
 
 Units: k and kappa 1/sigma, xi and L sigma, A dimensionless, B 1/sigma^2."""
 import argparse
-import csv
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results import read_tsv, write_tsv  # noqa: E402
 
 COLUMNS = ["run", "L", "N", "seeds", "k_min", "k_max", "points", "B", "B_error", "kappa2", "kappa2_error",
            "A", "A_error", "xi", "xi_error", "xi_lower", "chi2", "dof", "chi2_per_dof", "status"]
@@ -96,18 +99,11 @@ def fit_file(path, k_max):
 
 
 def write_table(rows, path):
-    with open(path, "w", newline="") as f:
-        out = csv.DictWriter(f, COLUMNS, delimiter="\t", lineterminator="\n")
-        out.writeheader()
-        for row in rows:
-            out.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+    write_tsv(rows, path, COLUMNS)
 
 
 def read_table(path):
-    numbers = {"L": float, "N": int, "seeds": int, "points": int, "dof": int}
-    with open(path) as f:
-        return [{k: numbers.get(k, float)(v) if k not in ("run", "status") else v for k, v in row.items()}
-                for row in csv.DictReader(f, delimiter="\t")]
+    return read_tsv(path, integers=("N", "seeds", "points", "dof"))
 
 
 def versus_box(rows, column):
