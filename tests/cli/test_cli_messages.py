@@ -260,12 +260,17 @@ def test_repack_keeps_what_exists(work):
 def test_repack_waits_for_a_running_writer(work):
     root, _ = work
     running = root / "running.h5md"
+    lock = Path(f"{running}.lock")
+    # The scratch directory outlives a run: a file left by an earlier one would be taken for
+    # this writer's (and an earlier repack's output would be refused as existing).
+    for stale in (running, lock, root / "busy.h5md"):
+        stale.unlink(missing_ok=True)
     sim = subprocess.Popen([str(BIN / "gran-sim"), "--particles", "400", "--frames", "100000",
                             "--seed", "5", "--quiet", "--overwrite", "-o", str(running)],
                            stderr=subprocess.DEVNULL)
     try:
-        for _ in range(600):  # the lock is taken before equilibration; the file after frame 0
-            if running.exists():
+        for _ in range(600):  # the lock is taken before equilibration
+            if lock.exists():
                 break
             subprocess.run(["sleep", "0.05"])
         done = run(BIN / "gran-analyze", "repack", running, "-o", root / "busy.h5md")
