@@ -269,8 +269,8 @@ def test_repack_waits_for_a_running_writer(work):
                             "--seed", "5", "--quiet", "--overwrite", "-o", str(running)],
                            stderr=subprocess.DEVNULL)
     try:
-        for _ in range(600):  # the lock is taken before equilibration
-            if lock.exists():
+        for _ in range(600):  # the lock is taken before equilibration; the file after frame 0
+            if lock.exists() and running.exists():
                 break
             subprocess.run(["sleep", "0.05"])
         done = run(BIN / "gran-analyze", "repack", running, "-o", root / "busy.h5md")
