@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "number_text.hpp"
 
@@ -283,13 +284,19 @@ PressureResult PressureEstimator::result() const {
   const std::size_t least = series_.size() >= 2 ? 1 : 2;
   const std::size_t wanted = (4 + series_.size() - 1) / series_.size();
   const std::size_t fewest = std::max(least, std::min(wanted, shortest));
-  std::optional<PressureResult> last;
+  // Blocks double in length down to the fewest, which are the last rung even where the
+  // doubling skips them (3000 intervals: 5 blocks of 600, then the 4 of 750).
+  std::vector<std::size_t> ladder;
   for (std::size_t length = 1; shortest / length >= fewest; length *= 2) {
-    PressureResult r = result(shortest / length);
+    ladder.push_back(shortest / length);
+  }
+  if (ladder.empty() || ladder.back() != fewest) ladder.push_back(fewest);
+  std::optional<PressureResult> last;
+  for (const std::size_t blocks : ladder) {
+    PressureResult r = result(blocks);  // throws for too few intervals
     if (r.unconverged.empty()) return r;
     last = std::move(r);
   }
-  if (!last) return result(fewest);  // throws: too few intervals
   return *last;
 }
 

@@ -303,6 +303,25 @@ TEST(PressureSeries, AutomaticBlocksAreAtLeastFour) {
   EXPECT_GE(two.result().blocks_per_series, 2u);
 }
 
+TEST(PressureSeries, AutomaticBlocksEndAtTheFewestWhereDoublingSkipsThem) {
+  // 3000 intervals: the doubling ladder goes from 11 blocks of 272 to 5 of 600, and 2 of 1500
+  // are too few; the 4 blocks of 750 are its last rung. tau = 1000 intervals passes nowhere,
+  // and the choice ends there.
+  const PressureResult slow =
+      estimator_of(correlated_intervals(3000, 1000.0, 8), PressureEstimator::automatic_blocks)
+          .result();
+  EXPECT_EQ(slow.blocks_per_series, 4u);
+  EXPECT_FALSE(slow.unconverged.empty());
+  // tau = 110 intervals needs blocks of about 650 (B^3 > 2 n (2 tau)^2): the 5 of 600 fail,
+  // the 4 of 750 pass.
+  const std::vector<IntervalSums> intervals = correlated_intervals(3000, 110.0, 9);
+  EXPECT_FALSE(estimator_of(intervals, 5).result().unconverged.empty());
+  const PressureResult chosen =
+      estimator_of(intervals, PressureEstimator::automatic_blocks).result();
+  EXPECT_EQ(chosen.blocks_per_series, 4u);
+  EXPECT_TRUE(chosen.unconverged.empty());
+}
+
 TEST(PressureSeries, AutomaticBlocksAreAsManyAsTheCorrelationTimeAllows) {
   // White intervals (tau -> 0) pass with short blocks; tau = 30 intervals needs blocks of
   // hundreds of intervals (B^3 > 2 n (2 tau)^2 with n = 20000: B > ~230), so far fewer of them.
