@@ -15,7 +15,7 @@ import time
 sys.path.insert(0, snakemake.scriptdir)
 from structure_fit import independent_of_box, read_table, versus_box  # noqa: E402
 from driven_check import read_table as read_check  # noqa: E402
-from report_parts import analysis_times_section, figures_section, run_times_section  # noqa: E402
+from report_parts import analysis_times_section, few_blocks_caveat, figures_section, run_times_section  # noqa: E402
 from results import collisions_and_particles, steady_temperature  # noqa: E402
 import study as study_config  # noqa: E402
 
@@ -73,7 +73,8 @@ def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
         out.append(f"- Error bars: {which} of every box passes the blocking check of gran-analyze pressure "
                    f"(data-schema/results/pressure.md), with {blocks} blocks per seed, smallest box first."
                    + (f" In L = {', '.join(others)} the errors of other quantities (the run's warning in "
-                      "logs/analyses/pressure.log names them) still fail it." if others else ""))
+                      "logs/analyses/pressure.log names them) still fail it." if others else "")
+                   + few_blocks_caveat(runs))
     if unconverged:
         out.append(f"- Error bars: in the box{'es' if len(unconverged) > 1 else ''} L = "
                    f"{', '.join(unconverged)} G's error bar (marked * above) has not converged by the blocking check of gran-analyze "

@@ -1,6 +1,8 @@
 """Sections shared by the paper report (report.py) and the sweep report (sweep_report.py):
-the figures, shown inline with a caption each, the run times and the analysis times."""
+the figures, shown inline with a caption each, the run times and the analysis times, and the
+caveat on error bars from few blocks."""
 import glob
+import math
 import os
 
 from results import benchmark_seconds, calibration_times, run_times
@@ -70,3 +72,16 @@ def analysis_times_section(config):
         wall = f"{sum(timed):.1f}" if timed else "-"
         lines.append(f"| {name} | {analysis['command']} | {', '.join(analysis['runs'])} | {wall} |")
     return lines + [""]
+
+
+def few_blocks_caveat(runs):
+    """The uncertainty of the error bars of boxes whose errors rest on fewer than 10 blocks."""
+    if "blocks" not in runs:
+        return ""
+    seeds = runs["seeds"] if "seeds" in runs else [1] * len(runs["blocks"])
+    few = [(box, int(b) * int(s)) for box, b, s in zip(runs["L"], runs["blocks"], seeds) if int(b) * int(s) < 10]
+    if not few:
+        return ""
+    listed = ", ".join(f"L = {box:.1f} ({k} blocks, {100 / math.sqrt(2 * (k - 1)):.0f} %)" for box, k in few)
+    return (" An error from K blocks is itself uncertain by 1/sqrt(2 (K - 1)), so these error bars are "
+            f"rough: {listed}; the result file's run<i>/blocking table shows the errors at every block length.")
