@@ -14,7 +14,7 @@ add_test(NAME workflow.structure_fit
 # The sweep summary's power law, chi^2 and crossing of the reference (no programs).
 add_test(NAME workflow.sweep_fit
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_fit.py)
-# The report's caveat on error bars that rest on few blocks (no programs).
+# The report's caveat on error bars from few blocks and its numbers with errors (no programs).
 add_test(NAME workflow.report_text
   COMMAND ${GRAN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_report_text.py)
 # The fluctuating-hydrodynamics check of the paper report on a nearly elastic white-noise gas.

@@ -6,7 +6,7 @@
 # (same_trajectory: frames, observables, collision log, checkpoints) to an uninterrupted
 # workflow. status.md names only files that exist. A job still writing the run (a lock held
 # by another process) makes the next one fail, naming it. The report does not time a resumed
-# run by its last attempt.
+# run by its last attempt, even one whose last attempt had nothing left to do.
 source "$(dirname "$0")/lib.sh"
 RUN=runs/white-noise/seed700.h5md
 UNFINISHED=unfinished/$RUN
@@ -121,6 +121,17 @@ grep -q "cannot be continued: the configuration differs .*starting the run afres
   || fail "no fresh start: $(cat "$WORK/changed/logs/runs/white-noise/seed700.log")"
 same_trajectory "$WORK/whole/$RUN" "$WORK/changed/$RUN"
 [[ $(run_time "$WORK/changed") == "white-noise seed700 timed" ]] || fail "the fresh run has a resume record"
+
+# Stopped after gran-sim wrote the last frame but before the rename: the next job has nothing
+# to run and its benchmark times almost nothing, so the report does not time the run either.
+mkdir -p "$WORK/complete/$(dirname "$UNFINISHED")"
+cp "$WORK/whole/$RUN" "$WORK/complete/$UNFINISHED"
+study "$WORK/complete" > "$WORK/complete.out" 2>&1 || fail "study over a complete unfinished file failed: $(tail "$WORK/complete.out")"
+grep -q "nothing to do" "$WORK/complete/logs/runs/white-noise/seed700.log" \
+  || fail "gran-sim ran again: $(cat "$WORK/complete/logs/runs/white-noise/seed700.log")"
+same_trajectory "$WORK/whole/$RUN" "$WORK/complete/$RUN"
+[[ $(run_time "$WORK/complete") == "white-noise seed700 (resumed) None" ]] \
+  || fail "run time of a run finished by an earlier attempt: $(run_time "$WORK/complete")"
 
 # A job still writing the file (here: a process holding its lock) is not joined by another.
 mkdir -p "$WORK/locked/$(dirname "$UNFINISHED")"

@@ -15,7 +15,7 @@ import time
 sys.path.insert(0, snakemake.scriptdir)
 from structure_fit import independent_of_box, read_table, versus_box  # noqa: E402
 from driven_check import read_table as read_check  # noqa: E402
-from report_parts import analysis_times_section, few_blocks_caveat, figures_section, run_times_section  # noqa: E402
+from report_parts import analysis_times_section, few_blocks_caveat, figures_section, fmt, run_times_section  # noqa: E402
 from results import collisions_and_particles, steady_temperature  # noqa: E402
 import study as study_config  # noqa: E402
 
@@ -42,12 +42,6 @@ def attr(obj, name):
     if isinstance(value, bytes):
         return value.decode()
     return value.item() if hasattr(value, "item") else value
-
-
-def fmt(value, error=None, digits=4):
-    if error is None or not math.isfinite(error):
-        return f"{value:.{digits}g}"
-    return f"{value:.{digits}g} ± {error:.2g}"
 
 
 def differences(box_lengths, runs, fits, fit_names, ratios, flow_bin):
@@ -191,7 +185,6 @@ def structure_section(config, results):
 def flow_sweep_section(summary, figure, output):
     """The flow-sweep study's summary.md (its title as a subsection) and its figure, relative to
     the report."""
-    import os
     text = open(summary).read().splitlines()
     title = text[0].lstrip("# ") if text and text[0].startswith("# ") else "Flow-field ratio sweep"
     figure_path = os.path.relpath(figure, os.path.dirname(os.path.abspath(output)) or ".")

@@ -1,6 +1,6 @@
 """Sections shared by the paper report (report.py) and the sweep report (sweep_report.py):
-the figures, shown inline with a caption each, the run times and the analysis times, and the
-caveat on error bars from few blocks."""
+the figures, shown inline with a caption each, the run times and the analysis times, the
+caveat on error bars from few blocks, and how a number and its error are written."""
 import glob
 import math
 import os
@@ -72,6 +72,17 @@ def analysis_times_section(config):
         wall = f"{sum(timed):.1f}" if timed else "-"
         lines.append(f"| {name} | {analysis['command']} | {', '.join(analysis['runs'])} | {wall} |")
     return lines + [""]
+
+
+def fmt(value, error=None, digits=4):
+    """A value with its error to the error's second significant digit ("1.2004 ± 0.0046"); without
+    a finite, positive error, the value to `digits` significant digits; "-" for no value."""
+    if not math.isfinite(value):
+        return "-"
+    if error is None or not math.isfinite(error) or error <= 0:
+        return f"{value:.{digits}g}"
+    decimals = max(0, 1 - math.floor(math.log10(error)))
+    return f"{value:.{decimals}f} ± {error:.{decimals}f}"
 
 
 def few_blocks_caveat(runs):

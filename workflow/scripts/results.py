@@ -7,6 +7,13 @@ import shutil
 import sys
 
 
+# simulate.py's last line in a run's log (logs/runs/POINT/seedS.log) when the job finished a
+# run that an earlier attempt had started: the job's benchmark timed only its own part, which
+# is nothing at all when the earlier attempt had written every frame but was stopped before
+# the file was renamed (gran-sim --resume then has nothing to do and leaves no resume record).
+CONTINUED_RUN = "finished a run that an earlier attempt started; this job's benchmark timed only its part"
+
+
 def write_tsv(rows, path, columns):
     """Rows (dicts with the keys `columns`) as a tab-separated table with a header line, floats
     to 6 significant digits: the workflow's fit and check tables."""
@@ -69,8 +76,13 @@ def benchmark_seconds(path):
     return float(row["s"])
 
 
-def resumed(path):
-    """Whether a run was continued after an interruption (it has /parameters/resume records)."""
+def resumed(path, log=None):
+    """Whether a run was continued after an interruption: it has /parameters/resume records, or
+    its workflow log (`log`) says that its job continued an earlier attempt."""
+    if log is not None and os.path.exists(log):
+        with open(log) as f:
+            if any(line.rstrip("\n").endswith(CONTINUED_RUN) for line in f):
+                return True
     return any(key.startswith("resume/") for key in gran_module().open(path).parameters)
 
 
@@ -83,7 +95,7 @@ def run_times(runs):
         point, seed = path.split(os.sep)[-2], os.path.basename(path)[:-len(".h5md")]
         seconds = benchmark_seconds(os.path.join("benchmarks", "runs", point, seed + ".tsv"))
         n, collisions = collisions_and_particles(path)
-        if resumed(path):
+        if resumed(path, os.path.join("logs", "runs", point, seed + ".log")):
             rows.append((f"{point} {seed} (resumed)", n, collisions, None))
         else:
             rows.append((f"{point} {seed}", n, collisions, seconds))

@@ -31,6 +31,9 @@ import socket
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results import CONTINUED_RUN  # noqa: E402
+
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--output", required=True, help="the rule's output, made when the run is complete")
 parser.add_argument("--unfinished", required=True, help="the file gran-sim writes until then")
@@ -122,17 +125,21 @@ def gran_sim(words):
     return 128 - code if code < 0 else code
 
 
-if os.path.exists(args.unfinished):
+continued = os.path.exists(args.unfinished)
+if continued:
     say(f"continuing {args.unfinished} (an earlier attempt stopped) from its last complete frame")
     code = gran_sim(["--resume", args.unfinished, *options])
     if code in REFUSED:
         say(f"{args.unfinished} cannot be continued: {REFUSED[code]} (gran-sim exit {code}, above); "
             "starting the run afresh")
+        continued = False
         code = gran_sim([*options, "--overwrite", "-o", args.unfinished])
 else:
     code = gran_sim([*options, "-o", args.unfinished])
 
 if code == 0:
+    if continued:
+        say(CONTINUED_RUN)
     os.replace(args.unfinished, args.output)
     os.remove(lock_path)
     sys.exit(0)

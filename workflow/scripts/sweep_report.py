@@ -13,12 +13,11 @@ from blocks of consecutive frames within each seed, pooled over the seeds (gran-
 --ensemble), so they hold the scatter between seeds.
 
 Units: T m v0^2, B 1/sigma^2; Z, G, the ratio and S_perp/T are dimensionless."""
-import math
 import os
 import sys
 
 sys.path.insert(0, snakemake.scriptdir)
-from report_parts import figures_section, run_times_section  # noqa: E402
+from report_parts import figures_section, fmt, run_times_section  # noqa: E402
 from structure_fit import fit_file  # noqa: E402
 
 COLUMNS = ["point", "value", "seeds", "T", "T_error", "Z", "Z_error", "Z_elastic", "G", "G_error", "G_elastic",
@@ -73,14 +72,6 @@ def read_rows(config, inputs):
                 S_perp_kmin_error=float(table["s_perp_over_T_error"][first]), k_min=float(table["k"][first]),
                 B=fit["B"], B_error=fit["B_error"], fit_status=fit["status"])
     return sorted(rows.values(), key=lambda r: r["value"])
-
-
-def fmt(value, error=None, digits=4):
-    if not math.isfinite(value):
-        return "-"
-    if error is None or not math.isfinite(error):
-        return f"{value:.{digits}g}"
-    return f"{value:.{digits}g} ± {error:.2g}"
 
 
 def write_table(rows, path):

@@ -13,6 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, snakemake.scriptdir)
+from report_parts import fmt  # noqa: E402
 from results import steady_temperature  # noqa: E402
 import study  # noqa: E402
 import sweep_fit  # noqa: E402
@@ -73,7 +74,7 @@ for row in rows:
         if c in ("analysis", "ratio_error"):
             continue
         if c == "ratio":
-            cells.append(f"{row['ratio']:.4g} ± {row['ratio_error']:.2g}")
+            cells.append(fmt(row['ratio'], row['ratio_error']))
         elif isinstance(row[c], float):
             cells.append(f"{row[c]:.4g}")
         else:
@@ -87,9 +88,9 @@ if fit:
     chi2_text = (f"chi^2/dof = {fit['chi2']:.3g}/{fit['dof']}" +
                  (f" (probability {fit['probability']:.2g})" if fit["dof"] > 0 else ""))
     lines.append(f"Power law fitted to the ratios (weighted, log-log): ratio = {math.exp(fit['intercept']):.3g} "
-                 f"{parameter}^({fit['slope']:.3f} ± {fit['slope_error']:.2g}), {chi2_text}.")
+                 f"{parameter}^({fmt(fit['slope'], fit['slope_error'])}), {chi2_text}.")
     if crossing:
-        lines.append(f"It reaches {reference:g} at {parameter} = {crossing[0]:.3g} ± {crossing[1]:.2g}" +
+        lines.append(f"It reaches {reference:g} at {parameter} = {fmt(*crossing)}" +
                      (" (an extrapolation beyond the sweep)." if not within(crossing[0]) else "."))
     poor = fit["dof"] > 0 and fit["probability"] < sweep_fit.POOR_FIT_PROBABILITY
     local = sweep_fit.local_crossing(ks, [r["ratio"] for r in rows], [r["ratio_error"] for r in rows],
@@ -98,7 +99,7 @@ if fit:
         k, k_error, below, above = local
         lines.append(("One power law does not describe the points, so the crossing comes from the two "
                       "that bracket it: " if poor else "Interpolated between the two points that bracket it: ")
-                     + f"{parameter} = {k:.3g} ± {k_error:.2g} (between {below:g} and {above:g}, "
+                     + f"{parameter} = {fmt(k, k_error)} (between {below:g} and {above:g}, "
                      "straight line in log-log).")
         reference_k = (k, k_error) if poor else crossing
     else:
@@ -109,8 +110,8 @@ if fit:
     lines.append("")
 if reference_k:
     extrapolated = not min(ks) <= reference_k[0] <= max(ks)
-    lines += [f"**Answer:** the ratio reaches {reference:g} at {parameter} = {reference_k[0]:.3g} ± "
-              f"{reference_k[1]:.2g}" + (" (extrapolated beyond the sweep)." if extrapolated else "."), ""]
+    lines += [f"**Answer:** the ratio reaches {reference:g} at {parameter} = {fmt(*reference_k)}"
+              + (" (extrapolated beyond the sweep)." if extrapolated else "."), ""]
 with open(snakemake.output.summary, "w") as f:
     f.write("\n".join(lines) + "\n")
 
