@@ -1,10 +1,8 @@
 # How strong a Boltzmann bath does the paper's flow-field ratio of 0.008 imply? With one
 # particle re-drawn per collision our ratio is 0.053 (paper-full report). This sweep re-draws
-# K = 1, 2, 4, 8, 16 particles per collision (gran-sim --bath-particles) at nu = 0.5 and
-# T = 1.05, the bath temperature calibrated for each K (a stronger bath needs a T_b closer to
-# T), three seeds per K, and the flow field of the paper-full study's size and length; K = 12
-# and 24 bracket the crossing of 0.008 closely (one power law does not describe the points:
-# the ratio falls faster than K^-0.7 beyond K = 8, and 0.008 lies between K = 8 and 12). About
+# K = 1, 2, 4, 8, 12, 16, 24 particles per collision (gran-sim --bath-particles) at nu = 0.5
+# and T = 1.05, the bath temperature calibrated for each K (a stronger bath needs a T_b closer
+# to T), three seeds per K, and the flow field of the paper-full study's size and length. About
 # 20 minutes on an idle 2-core machine. It ends in summary.md / summary.tsv (ratio
 # against K, the power law fitted to it with its chi^2/dof, and the K at which the ratio
 # reaches 0.008, by interpolation between the bracketing points where the law fails) and

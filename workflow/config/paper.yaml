@@ -2,15 +2,12 @@
 # boxes (L = 52.6 ... 420.8, N = 1762 ... 112768), the elastic hard-disk check and the four
 # flow-field runs at T = 1.05.
 #
-# The largest box is one run of 800 frames, two thirds of the collisions per particle of the
-# next box (the paper ran it for half). Its slowest shear flows relax over 1 / (nu k^2), about
-# 260 sigma/v0 at k = 2 pi / L with the nu of its current decay, so T wanders between 33 and 36
-# on that time scale. The pressure analysis starts the window after the detected transient;
-# its 5 blocks of 128 sigma/v0 still fail the blocking check (the report marks the errors as
-# too small): an honest error needs runs or seeds of about 3000 sigma/v0. Seeds of half the
-# length would each spend most of their window in the transient. For error bars from independent seeds,
-# give it `seeds: 2` (about 70 min on 2 cores); the box analyses then get the files with
-# --ensemble.
+# The largest box is one run of 3000 frames. Its slowest shear flows relax over 1 / (nu k^2),
+# about 260 sigma/v0 at k = 2 pi / L with the nu of its current decay, so T wanders between 33
+# and 36 on that time scale and the blocking check of its errors needs blocks of about
+# 500 sigma/v0 or more. Independent seeds (`seeds: 4`, run side by side; the box analyses then
+# get the files with --ensemble) are the alternative only if each seed holds such a block after
+# its transient.
 study: full
 
 x-common: &common {packing: 0.5, restitution: paper}
@@ -47,7 +44,7 @@ runs:
   box-L52.6: {seed: 100, sim: {<<: *box, particles: 1762, frames: 1200}}
   box-L105.2: {seed: 101, sim: {<<: *box, particles: 7048, frames: 1200}}
   box-L210.4: {seed: 102, sim: {<<: *box, particles: 28192, frames: 1200}}
-  box-L420.8: {seed: 103, sim: {<<: *box, particles: 112768, frames: 800}}
+  box-L420.8: {seed: 103, sim: {<<: *box, particles: 112768, frames: 3000}}
   flow-white-noise: {seed: 201, sim: {<<: *flow, forcing: white-noise, target-temperature: 1.05}}
   flow-accelerated: {seed: 202, sim: {<<: *flow, forcing: accelerated, acceleration: {calibrated: acceleration}}}
   flow-boltzmann: {seed: 203, sim: {<<: *flow, forcing: boltzmann, bath-temperature: {calibrated: bath-temperature}}}
