@@ -8,7 +8,8 @@ never removes it. A run that is stopped (Ctrl-C, SIGTERM from SLURM at the job's
 from scancel, a killed machine) keeps every finished frame there, and the next attempt - the
 next invocation of the workflow, or the SLURM profile's resubmission - continues it with
 `gran-sim --resume FILE GRAN_SIM_OPTIONS`, which is bit for bit the uninterrupted run. Once
-gran-sim has finished, the file is renamed to --output.
+gran-sim has finished, the file is renamed to --output; a job that continued an earlier attempt
+first ends its log with results.CONTINUED_RUN, as its benchmark timed only its own part.
 
 The options are given with --resume too, so gran-sim checks that the unfinished file is a run
 of this configuration (a longer stop extends it). When it refuses the file (exit 2: the config
