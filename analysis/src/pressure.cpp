@@ -5,11 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
-#include <vector>
 
 #include "number_text.hpp"
 
@@ -286,18 +284,11 @@ PressureResult PressureEstimator::result() const {
   const std::size_t fewest = std::max(least, std::min(wanted, shortest));
   // Blocks double in length down to the fewest, which are the last rung even where the
   // doubling skips them (3000 intervals: 5 blocks of 600, then the 4 of 750).
-  std::vector<std::size_t> ladder;
-  for (std::size_t length = 1; shortest / length >= fewest; length *= 2) {
-    ladder.push_back(shortest / length);
-  }
-  if (ladder.empty() || ladder.back() != fewest) ladder.push_back(fewest);
-  std::optional<PressureResult> last;
-  for (const std::size_t blocks : ladder) {
+  for (std::size_t length = 1;; length *= 2) {
+    const std::size_t blocks = std::max(fewest, shortest / length);
     PressureResult r = result(blocks);  // throws for too few intervals
-    if (r.unconverged.empty()) return r;
-    last = std::move(r);
+    if (r.unconverged.empty() || blocks == fewest) return r;
   }
-  return *last;
 }
 
 PressureResult PressureEstimator::result(std::size_t blocks_per_series) const {

@@ -52,9 +52,9 @@ TrajectoryReader::TrajectoryReader(const std::filesystem::path& path)
     }
   }
   r.info.has_velocity = r.velocity.value.valid();
-  r.image_unknown =
-      r.image.value.valid() && detail::has_attribute(r.image.value.get(), "gran_unknown");
-  r.info.has_image = r.image.value.valid() && !r.image_unknown;
+  // Counters marked unknown (data-schema/README.md) are read for the checksum only.
+  r.info.has_image =
+      r.image.value.valid() && !detail::has_attribute(r.image.value.get(), "gran_unknown");
 
   bool float32_time = false;
   r.read_sampling(r.position, r.times, r.steps, float32_time);
@@ -243,7 +243,7 @@ Frame TrajectoryReader::read_frame(std::size_t index) const {
     detail::read_rows(r.image.value.get(), H5T_NATIVE_INT32, index, 1, counters.data());
     crc = crc32_z(crc, reinterpret_cast<const Bytef*>(counters.data()),
                   counters.size() * sizeof(std::int32_t));
-    if (!r.image_unknown) {
+    if (r.info.has_image) {
       frame.image.resize(n);
       for (std::size_t i = 0; i < n; ++i) frame.image[i] = {counters[d * i], counters[d * i + 1]};
     }

@@ -44,7 +44,6 @@ struct TrajectoryReader::Impl {
   detail::Handle file;
   std::string group;  ///< particles group path
   bool own_file = false;
-  bool image_unknown = false;  ///< image/value marked gran_unknown = 1: read for the checksum only
 
   reader_detail::Element position, velocity, image;
   bool edges_time_dependent = false;

@@ -166,8 +166,8 @@ class GSDTrajectory:
         velocity = self._chunk(k, "particles/velocity").astype(np.float64)
         # Without particles/image in the file the counters are unknown, not zero: the frames then
         # have none (the analyses that follow the centre of mass refuse a drifting gas).
-        stored = self._chunk(k, "particles/image") if self.has_images else None
-        image = np.zeros((self.n_particles, 3), np.int32) if stored is None else stored
+        image = (self._chunk(k, "particles/image") if self.has_images
+                 else np.zeros((self.n_particles, 3), np.int32))
         if np.any(position[:, 2] != 0):
             raise self._error(k, "particles/position", f"expected a 2-D system (every z = 0), "
                               f"found a 3-D one (Lz = {box[2]}, |z| up to "
@@ -177,7 +177,7 @@ class GSDTrajectory:
         positions = np.column_stack([x for x, _ in columns])
         images = np.column_stack([n for _, n in columns])
         return Frame(int(self._steps[k]), float(self.times[k]), box[:2], positions,
-                     velocity[:, :2], None if stored is None else images)
+                     velocity[:, :2], images if self.has_images else None)
 
     def __len__(self):
         return self.n_frames

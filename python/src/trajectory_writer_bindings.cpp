@@ -48,7 +48,8 @@ void bind_trajectory_writer(py::module_& m) {
 _TrajectoryWriter(path, n_particles, diameter, parameters, creator_name, image_counters=True)
 creates `path` (data-schema/README.md): N disks of one diameter (sigma) and mass 1, /parameters
 from the dict (int, float or str values; '/' in a key makes subgroups), no observables, no
-collision log; image_counters=False marks the image counters unknown (gran_unknown). write_frame(frame) appends a gran.Frame with velocities; close() finishes the file.
+collision log; image_counters=False marks the image counters unknown (gran_unknown).
+write_frame(frame) appends a gran.Frame with velocities; close() finishes the file.
 )")
       .def(py::init([](const std::filesystem::path& path, std::size_t n_particles, double diameter,
                        const py::dict& parameters, const std::string& creator_name,

@@ -408,17 +408,19 @@ def test_collisions(short_run, cli, lammps, gran_bin):
         gran.open(converted).collisions()
 
 
-def test_pressure(short_run, cli, gran_bin, scratch):
-    f = cli("pressure", "pressure", short_run, "--skip", 5, "--blocks", 5)
+@pytest.mark.parametrize("blocks", [5, "auto"])
+def test_pressure(short_run, cli, gran_bin, scratch, blocks):
+    f = cli(f"pressure-{blocks}", "pressure", short_run, "--skip", 5, "--blocks", blocks)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        tables = gran.pressure(short_run, skip=5.0, blocks=5)
+        tables = gran.pressure(short_run, skip=5.0, blocks=blocks)
     for name, table in tables.items():
         for column in table:
             agree("pressure", table[column], np.asarray(f[name][column]), f"{name}/{column}")
     # The warnings gran-analyze prints, word for word, as Python warnings.
     printed = run(os.path.join(gran_bin, "gran-analyze"), "pressure", short_run, "--skip", 5,
-                  "--blocks", 5, "-o", os.path.join(scratch, "cross-pressure.csv")).stdout
+                  "--blocks", blocks, "-o",
+                  os.path.join(scratch, f"cross-pressure-{blocks}.csv")).stdout
     expected = [line.strip() for line in printed.splitlines()
                 if line.strip().startswith("warning:")]
     assert [str(w.message) for w in caught if w.category is gran.ErrorsNotConvergedWarning] == \

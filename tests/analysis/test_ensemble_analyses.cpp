@@ -273,6 +273,12 @@ PressureEstimator estimator_of(const std::vector<IntervalSums>& intervals, std::
   return estimator;
 }
 
+/// The automatic choice of blocks over one AR(1) series (correlated_intervals).
+PressureResult automatic_result(std::size_t count, double tau, unsigned seed) {
+  return estimator_of(correlated_intervals(count, tau, seed), PressureEstimator::automatic_blocks)
+      .result();
+}
+
 TEST(PressureSeries, BlocksNeverStraddleTwoSeries) {
   PressureEstimator both = estimator_of(correlated_intervals(30, 1.0, 1), 5);
   both.append(estimator_of(correlated_intervals(50, 1.0, 2), 5));
@@ -292,9 +298,7 @@ TEST(PressureSeries, AutomaticBlocksAreAtLeastFour) {
   // needs blocks of ~230 intervals), and 2 blocks of 300 give an error from one degree of
   // freedom. The automatic choice stops at 4 blocks and says the errors have not converged;
   // two seeds may share the 4 blocks between them.
-  const PressureResult one =
-      estimator_of(correlated_intervals(600, 30.0, 5), PressureEstimator::automatic_blocks)
-          .result();
+  const PressureResult one = automatic_result(600, 30.0, 5);
   EXPECT_EQ(one.blocks_per_series, 4u);
   EXPECT_FALSE(one.unconverged.empty());
   PressureEstimator two =
@@ -307,17 +311,13 @@ TEST(PressureSeries, AutomaticBlocksEndAtTheFewestWhereDoublingSkipsThem) {
   // 3000 intervals: the doubling ladder goes from 11 blocks of 272 to 5 of 600, and 2 of 1500
   // are too few; the 4 blocks of 750 are its last rung. tau = 1000 intervals passes nowhere,
   // and the choice ends there.
-  const PressureResult slow =
-      estimator_of(correlated_intervals(3000, 1000.0, 8), PressureEstimator::automatic_blocks)
-          .result();
+  const PressureResult slow = automatic_result(3000, 1000.0, 8);
   EXPECT_EQ(slow.blocks_per_series, 4u);
   EXPECT_FALSE(slow.unconverged.empty());
   // tau = 110 intervals needs blocks of about 650 (B^3 > 2 n (2 tau)^2): the 5 of 600 fail,
   // the 4 of 750 pass.
-  const std::vector<IntervalSums> intervals = correlated_intervals(3000, 110.0, 9);
-  EXPECT_FALSE(estimator_of(intervals, 5).result().unconverged.empty());
-  const PressureResult chosen =
-      estimator_of(intervals, PressureEstimator::automatic_blocks).result();
+  EXPECT_FALSE(estimator_of(correlated_intervals(3000, 110.0, 9), 5).result().unconverged.empty());
+  const PressureResult chosen = automatic_result(3000, 110.0, 9);
   EXPECT_EQ(chosen.blocks_per_series, 4u);
   EXPECT_TRUE(chosen.unconverged.empty());
 }
@@ -325,12 +325,8 @@ TEST(PressureSeries, AutomaticBlocksEndAtTheFewestWhereDoublingSkipsThem) {
 TEST(PressureSeries, AutomaticBlocksAreAsManyAsTheCorrelationTimeAllows) {
   // White intervals (tau -> 0) pass with short blocks; tau = 30 intervals needs blocks of
   // hundreds of intervals (B^3 > 2 n (2 tau)^2 with n = 20000: B > ~230), so far fewer of them.
-  const PressureResult white =
-      estimator_of(correlated_intervals(20000, 0.01, 3), PressureEstimator::automatic_blocks)
-          .result();
-  const PressureResult slow =
-      estimator_of(correlated_intervals(20000, 30.0, 4), PressureEstimator::automatic_blocks)
-          .result();
+  const PressureResult white = automatic_result(20000, 0.01, 3);
+  const PressureResult slow = automatic_result(20000, 30.0, 4);
   EXPECT_TRUE(white.unconverged.empty());
   EXPECT_TRUE(slow.unconverged.empty());
   EXPECT_GT(white.blocks_per_series, 4 * slow.blocks_per_series);

@@ -76,10 +76,10 @@ def benchmark_seconds(path):
     return float(row["s"])
 
 
-def resumed(path, log=None):
+def resumed(path, log):
     """Whether a run was continued after an interruption: it has /parameters/resume records, or
     its workflow log (`log`) says that its job continued an earlier attempt."""
-    if log is not None and os.path.exists(log):
+    if os.path.exists(log):
         with open(log) as f:
             if any(line.rstrip("\n").endswith(CONTINUED_RUN) for line in f):
                 return True
